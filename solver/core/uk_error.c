@@ -1,0 +1,60 @@
+#include "uk_error.h"
+
+#include <stdarg.h>
+#include <stdio.h>
+#include <string.h>
+
+/* One record per thread: OpenMP workers may fail independently. */
+static _Thread_local char error_message[2048];
+static _Thread_local char error_origin[256];
+static _Thread_local int error_code;
+
+int uk_error_set(int code, const char *src_file, int src_line, const char *fmt, ...)
+{
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(error_message, sizeof error_message, fmt, ap);
+    va_end(ap);
+    const char *base = strrchr(src_file, '/');
+    snprintf(error_origin, sizeof error_origin, "%s:%d", base ? base + 1 : src_file, src_line);
+    error_code = code;
+    return code;
+}
+
+int uk_error_prefix(const char *fmt, ...)
+{
+    char prefix[1024];
+    char old[sizeof error_message];
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(prefix, sizeof prefix, fmt, ap);
+    va_end(ap);
+    memcpy(old, error_message, sizeof old);
+    snprintf(error_message, sizeof error_message, "%s: %s", prefix, old);
+    return error_code;
+}
+
+const char *uk_error_message(void) { return error_message; }
+const char *uk_error_origin(void) { return error_origin; }
+int uk_error_code(void) { return error_code; }
+
+void uk_error_clear(void)
+{
+    error_message[0] = '\0';
+    error_origin[0] = '\0';
+    error_code = UK_OK;
+}
+
+const char *uk_status_name(int code)
+{
+    switch (code) {
+    case UK_OK: return "ok";
+    case UK_ERR_INPUT: return "input";
+    case UK_ERR_IO: return "io";
+    case UK_ERR_NOMEM: return "memory";
+    case UK_ERR_NUMERIC: return "numeric";
+    case UK_ERR_LIB: return "library";
+    case UK_ERR_NOTIMPL: return "not implemented";
+    default: return "unknown";
+    }
+}

@@ -1,0 +1,46 @@
+/* uk_roof — the packed roof: layered rigid spheres.
+ *
+ * Packing rule (docs/theory.md): particles of radius r sit on a square or
+ * hexagonal lattice of spacing 2r (touching neighbours), layers stacked
+ * directly above each other at 2r; a particle is kept when it lies wholly
+ * inside the roof footprint (the tank cross-section shrunk by the rim gap).
+ * The roof floats at its equilibrium draft: the bottom of the lowest layer is
+ * at z = -draft with  mass = liquid density * footprint area * draft.
+ */
+#ifndef UK_ROOF_H
+#define UK_ROOF_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#include "uk_scene.h"
+
+typedef enum { UK_PART_DECK = 0, UK_PART_PONTOON = 1, UK_PART_TOP_DECK = 2 } uk_roof_part;
+
+typedef struct uk_roof {
+    size_t n;          /* particles */
+    double *positions; /* [n][3], m */
+    double *radii;     /* [n], m */
+    int32_t *layer;    /* [n], 0 = bottom layer */
+    int32_t *part;     /* [n], uk_roof_part */
+    double mass;       /* kg, all particles */
+    double footprint_area; /* m^2, area the roof covers on the liquid */
+    double draft;      /* m, depth of the roof bottom below the still level */
+    int n_layers;      /* layers in the packing */
+} uk_roof;
+
+/* Pack the scene's roof.  *out is NULL when the scene has no roof section. */
+int uk_roof_pack(const uk_scene *scene, uk_roof **out);
+
+/* Allocate an empty roof for n particles. */
+int uk_roof_create(size_t n, uk_roof **out);
+void uk_roof_destroy(uk_roof **roof);
+
+/* Half-size of the roof footprint: its radius for a cylinder tank; for a box
+ * the half-length along x and half-width along y. */
+void uk_roof_footprint(const uk_scene *scene, double *half_x, double *half_y);
+
+/* Particles in layer `layer` (for reports and tests). */
+size_t uk_roof_count_layer(const uk_roof *roof, int layer);
+
+#endif

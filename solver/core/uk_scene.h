@@ -1,0 +1,149 @@
+/* uk_scene — a YAML scene file turned into validated, typed settings.
+ *
+ * Coordinates: z is the tank axis, z = 0 the still liquid level, the bottom at
+ * z = -tank.liquid_depth.  All values SI (m, s, kg, Pa).  Every key, its unit
+ * and its default is documented in docs/scenes.md.
+ *
+ * Errors name the file, line and column, the key path and what was expected:
+ *   scenes/x.yaml:4:11: tank.radius: expected a positive length in m, got "abc"
+ */
+#ifndef UK_SCENE_H
+#define UK_SCENE_H
+
+#include <stddef.h>
+
+typedef enum { UK_TANK_CYLINDER = 0, UK_TANK_BOX = 1, UK_TANK_GEO = 2 } uk_tank_shape;
+typedef enum { UK_EXCITE_NONE = 0, UK_EXCITE_SINE = 1, UK_EXCITE_TABLE = 2 } uk_excite_type;
+typedef enum { UK_SURFACE_LINEAR = 0, UK_SURFACE_NONLINEAR = 1 } uk_surface_mode;
+typedef enum { UK_FLUID_BEM = 0, UK_FLUID_HYDROSTATIC = 1 } uk_fluid_model;
+typedef enum { UK_ROOF_NONE = 0, UK_ROOF_PLATE = 1, UK_ROOF_SINGLE_DECK = 2, UK_ROOF_DOUBLE_DECK = 3 } uk_roof_type;
+typedef enum { UK_LATTICE_SQUARE = 0, UK_LATTICE_HEX = 1 } uk_lattice;
+typedef enum { UK_LOAD_UNIFORM = 0, UK_LOAD_POINT = 1 } uk_load_type;
+typedef enum { UK_COUPLING_IMPLICIT = 0, UK_COUPLING_EXPLICIT = 1 } uk_coupling;
+
+typedef struct {
+    uk_tank_shape shape;
+    double radius;       /* m, cylinder */
+    double length;       /* m, box, along x */
+    double width;        /* m, box, along y */
+    double liquid_depth; /* m, still depth (bottom at z = -liquid_depth) */
+    double height;       /* m, wall height above the bottom */
+    char *geo;           /* .geo path resolved against the scene's folder, or NULL */
+} uk_tank_settings;
+
+typedef struct {
+    double density; /* kg/m^3 */
+    double damping; /* mu, 1/s */
+} uk_liquid_settings;
+
+typedef struct {
+    double size;         /* m, target triangle edge */
+    double surface_size; /* m, target edge on the liquid surface (= size if not given) */
+} uk_mesh_settings;
+
+typedef struct {
+    uk_excite_type type;
+    double axis[3];   /* unit vector of the acceleration direction */
+    double amplitude; /* m/s^2 (sine) */
+    double frequency; /* Hz (sine) */
+    double phase;     /* rad (sine): a(t) = amplitude * sin(2 pi f t + phase) */
+    char *file;       /* table path resolved against the scene's folder, or NULL */
+} uk_excitation_settings;
+
+typedef struct {
+    double end;  /* s */
+    double step; /* s, liquid time step */
+} uk_time_settings;
+
+typedef struct {
+    char *name;
+    double x, y; /* m */
+} uk_probe;
+
+typedef struct {
+    double interval; /* s */
+    uk_probe *probes;
+    size_t n_probes;
+} uk_output_settings;
+
+typedef struct {
+    double young;     /* Pa */
+    double poisson;   /* - */
+    double thickness; /* m, thickness of the real plate the particles stand for (0 = solid particle layers) */
+} uk_material;
+
+typedef struct {
+    uk_load_type type;
+    double pressure; /* Pa, downward on the deck (uniform) */
+    double x, y;     /* m (point) */
+    double force;    /* N, downward (point) */
+} uk_load;
+
+typedef struct {
+    uk_roof_type type;      /* UK_ROOF_NONE when the scene has no roof section */
+    double particle_radius; /* m */
+    double density;         /* kg/m^3, particle material */
+    int layers;             /* plate: layers; single/double-deck: pontoon layers */
+    uk_lattice lattice;
+    double rim_gap;         /* m, roof edge to wall */
+    double pontoon_width;   /* m, radial width of the pontoon ring (single/double-deck) */
+    uk_material material;
+    uk_load *loads;
+    size_t n_loads;
+    uk_probe *track;        /* particles nearest these points are reported by name */
+    size_t n_track;
+} uk_roof_settings;
+
+/* Location of a key in the scene file (1-based; 0 when unknown). */
+typedef struct {
+    char *path; /* dotted key path, e.g. "output.probes[1].x" */
+    int line, column;
+    char *text; /* the scalar's text, or NULL for mappings/sequences */
+} uk_scene_location;
+
+typedef struct uk_scene {
+    char *file;     /* the scene path as given */
+    char *dir;      /* its folder, for relative paths */
+    char *text;     /* the whole file, stored in case files */
+    double gravity; /* m/s^2 */
+    uk_tank_settings tank;
+    uk_liquid_settings liquid;
+    uk_mesh_settings mesh;
+    uk_excitation_settings excitation;
+    uk_surface_mode free_surface;
+    uk_fluid_model fluid;
+    uk_coupling coupling;
+    uk_time_settings time;
+    uk_output_settings output;
+    uk_roof_settings roof;
+    uk_scene_location *locations; /* every key seen in the file */
+    size_t n_locations;
+} uk_scene;
+
+/* Load and validate a scene file.  *out receives a new scene owned by the
+ * caller (uk_scene_destroy).  On error *out stays NULL and the message names
+ * file:line:column and the key. */
+int uk_scene_load(const char *path, uk_scene **out);
+
+/* The same from text in memory; `name` is the file name used in messages and
+ * `dir` the folder relative paths are resolved against. */
+int uk_scene_load_text(const char *text, const char *name, const char *dir, uk_scene **out);
+
+void uk_scene_destroy(uk_scene **scene);
+
+/* Record an error located at key `path` ("file:line:col: path: message");
+ * when the key is absent, the nearest present parent key is used. Returns UK_ERR_INPUT. */
+int uk_scene_error(const uk_scene *scene, const char *path, const char *fmt, ...)
+    __attribute__((format(printf, 3, 4)));
+
+/* The location of key `path`, or NULL if it is not in the file. */
+const uk_scene_location *uk_scene_where(const uk_scene *scene, const char *path);
+
+/* Free-surface area of the still liquid in m^2 (tank cross-section), 0 for geo tanks. */
+double uk_scene_tank_area(const uk_scene *scene);
+
+/* Names for messages and plans. */
+const char *uk_tank_shape_name(uk_tank_shape s);
+const char *uk_roof_type_name(uk_roof_type t);
+
+#endif

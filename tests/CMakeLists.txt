@@ -1,0 +1,25 @@
+# One cmocka program per module: tests/test_<module>.c.  Each is run from the
+# repository root so that scenes/ and geometries/ paths work as in the docs.
+find_program(UK_SYSTEM_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
+file(GLOB UK_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.c)
+foreach(src ${UK_TEST_SOURCES})
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(${name} ${src} ${CMAKE_CURRENT_SOURCE_DIR}/support/uk_test_support.c)
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
+  target_link_libraries(${name} PRIVATE ukpost ukmesher ukiyane PkgConfig::CMOCKA)
+  target_compile_definitions(${name} PRIVATE UK_BIN_DIR="${CMAKE_BINARY_DIR}/bin")
+  add_test(NAME ${name} COMMAND ${name} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  set_tests_properties(${name} PROPERTIES ENVIRONMENT "UK_BIN_DIR=${CMAKE_BINARY_DIR}/bin;OMP_NUM_THREADS=2")
+endforeach()
+
+# Command-line and file-format tests in shell and Python (the VTK library's own reader).
+file(GLOB UK_SCRIPT_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli_*.sh ${CMAKE_CURRENT_SOURCE_DIR}/vtk_*.py)
+foreach(script ${UK_SCRIPT_TESTS})
+  get_filename_component(name ${script} NAME_WE)
+  if(script MATCHES "\\.py$")
+    add_test(NAME ${name} COMMAND ${UK_SYSTEM_PYTHON} ${script} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  else()
+    add_test(NAME ${name} COMMAND bash ${script} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  endif()
+  set_tests_properties(${name} PROPERTIES ENVIRONMENT "UK_BIN_DIR=${CMAKE_BINARY_DIR}/bin")
+endforeach()

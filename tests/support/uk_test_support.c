@@ -1,0 +1,58 @@
+#include "uk_test_support.h"
+
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <math.h>
+#include <sys/wait.h>
+
+char *uk_test_tmpdir(void)
+{
+    const char *base = getenv("TMPDIR");
+    char *tmpl = malloc(4096);
+    snprintf(tmpl, 4096, "%s/uktest-XXXXXX", base && *base ? base : "/tmp");
+    if (!mkdtemp(tmpl)) { free(tmpl); return NULL; }
+    return tmpl;
+}
+
+char *uk_test_write_file(const char *dir, const char *name, const char *text)
+{
+    size_t n = strlen(dir) + strlen(name) + 2;
+    char *path = malloc(n);
+    snprintf(path, n, "%s/%s", dir, name);
+    FILE *f = fopen(path, "w");
+    if (f) { fputs(text, f); fclose(f); }
+    return path;
+}
+
+int uk_test_run(const char *command, char **output)
+{
+    FILE *p = popen(command, "r");
+    if (!p) return -1;
+    size_t cap = 4096, len = 0;
+    char *buf = malloc(cap);
+    size_t got;
+    while ((got = fread(buf + len, 1, cap - len - 1, p)) > 0) {
+        len += got;
+        if (cap - len < 2) { cap *= 2; buf = realloc(buf, cap); }
+    }
+    buf[len] = '\0';
+    int st = pclose(p);
+    if (output) *output = buf; else free(buf);
+    return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+}
+
+char *uk_test_bin(const char *program)
+{
+    const char *dir = getenv("UK_BIN_DIR");
+    if (!dir) dir = UK_BIN_DIR;
+    size_t n = strlen(dir) + strlen(program) + 2;
+    char *path = malloc(n);
+    snprintf(path, n, "%s/%s", dir, program);
+    return path;
+}
+
+double uk_test_rel(double a, double b)
+{
+    return b == 0.0 ? fabs(a - b) : fabs(a - b) / fabs(b);
+}

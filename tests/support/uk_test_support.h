@@ -1,0 +1,25 @@
+/* Helpers shared by the cmocka test programs. */
+#ifndef UK_TEST_SUPPORT_H
+#define UK_TEST_SUPPORT_H
+
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <cmocka.h>
+
+/* A fresh empty folder under the system temp dir; the returned string is static per call site copy. */
+char *uk_test_tmpdir(void);
+
+/* Write text to dir/name and return the full path (malloc'ed). */
+char *uk_test_write_file(const char *dir, const char *name, const char *text);
+
+/* Run a shell command, returning its exit status; output goes to *output (malloc'ed) if non-NULL. */
+int uk_test_run(const char *command, char **output);
+
+/* Path of a program in the build's bin folder (malloc'ed). */
+char *uk_test_bin(const char *program);
+
+/* Relative difference |a-b|/|b| (or |a-b| when b == 0). */
+double uk_test_rel(double a, double b);
+
+#endif
