@@ -30,7 +30,7 @@ int uk_error_prefix(const char *fmt, ...)
     vsnprintf(prefix, sizeof prefix, fmt, ap);
     va_end(ap);
     memcpy(old, error_message, sizeof old);
-    snprintf(error_message, sizeof error_message, "%s: %s", prefix, old);
+    snprintf(error_message, sizeof error_message, "%.1000s: %.1000s", prefix, old);
     return error_code;
 }
 

@@ -1,0 +1,27 @@
+# scenes/rainwater-single-deck.yaml — a roof-only static load case: a
+# single-deck roof (annular pontoon, one-layer deck) under 250 mm of
+# rainwater on its deck, floating on the hydrostatic liquid stand-in.
+fluid: hydrostatic
+tank:
+  shape: cylinder
+  radius: 0.5
+  liquid_depth: 0.5
+  height: 1.0
+time:
+  end: 2.0                 # s, long enough for the deck to settle
+output:
+  interval: 0.05
+roof:
+  type: single-deck
+  particle_radius: 0.01    # m
+  density: 7850.0          # kg/m^3, steel
+  layers: 3                # pontoon layers
+  pontoon_width: 0.08      # m
+  lattice: square
+  rim_gap: 0.02            # m
+  material: {young: 2.06e11, poisson: 0.3, thickness: 0.005}
+  loads:
+    - {type: uniform, pressure: 2452.0}   # Pa: 0.25 m of water x 9.81 m/s^2 x 1000 kg/m^3
+  track:
+    - {name: center, x: 0.0, y: 0.0}
+    - {name: rim, x: 0.45, y: 0.0}
