@@ -1,0 +1,78 @@
+# ukiyane — user-facing targets.  Everything builds into build/.
+#
+#   make demo                                  the seed floating-roof scene, end to end
+#   make test                                  build and run the test suite
+#   make run SCENE=scenes/x.yaml OUT=out/x     mesh -> solve -> post for one scene
+#   make mesh SCENE=... OUT=...                only the mesh stage (and its VTK view)
+#   make bench / make accuracy                 measurements written to docs/
+#   make deps                                  install missing Debian packages only
+#
+# Stages are file targets: re-running does only the stages whose inputs changed.
+
+BUILD      ?= build
+BUILD_TYPE ?= RelWithDebInfo
+CMAKE_ARGS ?=
+JOBS       ?= $(shell nproc 2>/dev/null || echo 2)
+BIN        := $(BUILD)/bin
+SCENE      ?= scenes/seed-floating-roof.yaml
+OUT        ?= out/$(basename $(notdir $(SCENE)))
+
+MESH_BIN  := $(BIN)/ukiyane-mesh
+SOLVE_BIN := $(BIN)/ukiyane-solve
+POST_BIN  := $(BIN)/ukiyane-post
+
+.PHONY: all deps build test demo run mesh bench accuracy clean FORCE
+
+all: build
+
+deps:
+	@bash scripts/install-deps.sh
+
+$(BUILD)/CMakeCache.txt: | deps
+	cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=$(BUILD_TYPE) $(CMAKE_ARGS)
+
+build: deps $(BUILD)/CMakeCache.txt
+	cmake --build $(BUILD) -j $(JOBS)
+
+test: build
+	cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
+
+# The demo: the seed floating-roof scene through the whole pipeline as far as
+# it is implemented, ending with VTK files to open in ParaView.
+demo: build
+	$(MAKE) --no-print-directory run SCENE=scenes/seed-floating-roof.yaml OUT=out/seed-floating-roof
+
+# ---- the pipeline ---------------------------------------------------------
+# The binaries are order-only prerequisites: `make build` runs first, and a
+# rebuilt program does not by itself redo finished stages.
+
+$(OUT)/mesh.h5: $(SCENE) | build
+	@mkdir -p $(OUT)
+	$(MESH_BIN) $(SCENE) -o $@ --depfile $(OUT)/mesh.d
+
+$(OUT)/vtk/mesh.vtk: $(OUT)/mesh.h5 | build
+	$(POST_BIN) $< --vtk $(OUT)/vtk
+
+$(OUT)/results.h5: $(OUT)/mesh.h5 | build
+	$(SOLVE_BIN) run $< -o $@
+
+$(OUT)/post.done: $(OUT)/results.h5 | build
+	$(POST_BIN) $< --out $(OUT) --vtk $(OUT)/vtk
+	@touch $@
+
+# files the scene refers to (.geo shapes, excitation tables), written by the mesher
+-include $(OUT)/mesh.d
+
+mesh: $(OUT)/mesh.h5 $(OUT)/vtk/mesh.vtk
+
+run: mesh $(OUT)/post.done
+
+bench: build
+	cmake --build $(BUILD) -j $(JOBS) --target bench
+	bash bench/run.sh $(BUILD)
+
+accuracy: build
+	bash bench/accuracy.sh $(BUILD)
+
+clean:
+	rm -rf $(BUILD) out
