@@ -1,0 +1,117 @@
+/* uk_h5io — HDF5 files of ukiyane: case files (mesh + roof + scene) and
+ * results files (time records appended as the run goes).
+ *
+ * This module is the only code that includes hdf5.h.  HDF5's own error
+ * printing is switched off; every HDF5 failure becomes one uk_error message
+ * naming the file, the object and the innermost HDF5 reason.  The layout of
+ * both files (every dataset, type, shape, unit) is in docs/formats.md.
+ *
+ * Case file (written by ukiyane-mesh, read by ukiyane-solve and ukiyane-post):
+ *   written to "<path>.tmp" and renamed to <path> when complete, so a failed
+ *   write never leaves a half-written <path> (and removes the .tmp).
+ *
+ * Results file (written by ukiyane-solve, read by ukiyane-post):
+ *   created with every series declared up front; each uk_h5io_results_append
+ *   adds one record to every series and flushes the file, so after a crash the
+ *   records appended so far can be read (the file is written in HDF5's SWMR
+ *   mode, which keeps it consistent on disk between flushes and lets a reader
+ *   follow a running solve).  A results file also holds the case (/mesh,
+ *   /roof, /scene) so post needs no other file.
+ */
+#ifndef UK_H5IO_H
+#define UK_H5IO_H
+
+#include <stddef.h>
+
+#include "uk_mesh.h"
+#include "uk_roof.h"
+
+/* ---- case files ------------------------------------------------------- */
+
+/* Write mesh (required), roof (NULL = no roof), the scene text (NULL = "")
+ * and the scene file name (NULL = "") to the case file `path`, atomically.
+ * UK_ERR_IO when the file cannot be created or renamed into place. */
+int uk_h5io_case_write(const char *path, const uk_mesh *mesh, const uk_roof *roof,
+                       const char *scene_text, const char *scene_file);
+
+/* Read a case file (or the case part of a results file).  Every output is
+ * optional (pass NULL to skip it); each one read is new and owned by the
+ * caller: *mesh (uk_mesh_destroy), *roof (uk_roof_destroy; NULL when the file
+ * has no roof), *scene_text and *scene_file (free).  UK_ERR_IO when the file
+ * cannot be opened, UK_ERR_INPUT when it is not a ukiyane file or is
+ * inconsistent.  On error every output is NULL. */
+int uk_h5io_case_read(const char *path, uk_mesh **mesh, uk_roof **roof, char **scene_text,
+                      char **scene_file);
+
+/* ---- results files: writing ------------------------------------------- */
+
+#define UK_H5IO_MAX_RANK 3 /* per-record rank of a series */
+
+/* One series: a float64 dataset /results/<name> of shape [T, dims...]. */
+typedef struct {
+    const char *name;        /* [A-Za-z0-9_.-]+, not "time", unique */
+    int rank;                /* per-record rank, 0 (one number per record) .. 3 */
+    size_t dims[UK_H5IO_MAX_RANK]; /* per-record shape (first `rank` entries) */
+    const char *unit;        /* SI unit, e.g. "m", "Pa", "m^2/s"; NULL = "" */
+    const char *description; /* one line; NULL = "" */
+} uk_h5io_series;
+
+/* What the results file records about its run (every field may be NULL). */
+typedef struct {
+    const uk_mesh *mesh;    /* initial boundary mesh -> /mesh */
+    const uk_roof *roof;    /* initial roof -> /roof */
+    const char *scene_text; /* -> /scene/text */
+    const char *scene_file; /* -> /scene attribute "file" */
+    const char *case_file;  /* the case file the run started from -> root attribute "case_file" */
+} uk_h5io_results_info;
+
+typedef struct uk_h5io_results uk_h5io_results;
+
+/* Create (truncate) the results file `path` with the case info and the
+ * `n_series` series (copied: the caller's array may go).  *out owns the open file. */
+int uk_h5io_results_create(const char *path, const uk_h5io_results_info *info,
+                           const uk_h5io_series *series, size_t n_series, uk_h5io_results **out);
+
+/* Append one record at time t (s): data[i] holds series i's per-record values
+ * (product of its dims, row-major), in the order given at create.  The file is
+ * flushed before returning.  No allocation by ukiyane. */
+int uk_h5io_results_append(uk_h5io_results *res, double t, const double *const *data);
+
+/* Records appended so far. */
+size_t uk_h5io_results_records(const uk_h5io_results *res);
+
+/* Close the file (accepts NULL; sets *res to NULL).  Returns the status of the final flush. */
+int uk_h5io_results_close(uk_h5io_results **res);
+
+/* ---- results files: reading ------------------------------------------- */
+
+typedef struct uk_h5io_reader uk_h5io_reader;
+
+/* Open a results file for reading (also one still being written or left by a crash). */
+int uk_h5io_reader_open(const char *path, uk_h5io_reader **out);
+void uk_h5io_reader_close(uk_h5io_reader **reader);
+
+/* Complete records: the shortest length of /results/time and every series
+ * (a crash between two series' extensions leaves them one apart). */
+size_t uk_h5io_reader_records(const uk_h5io_reader *reader);
+
+/* Number of series (time not counted) and the name of series i (owned by the reader). */
+size_t uk_h5io_reader_series_count(const uk_h5io_reader *reader);
+const char *uk_h5io_reader_series_name(const uk_h5io_reader *reader, size_t i);
+
+/* Per-record shape of series `name`: *rank and dims[0..rank-1]; *count = product.
+ * Any output may be NULL.  UK_ERR_INPUT (naming the known series) if absent. */
+int uk_h5io_reader_shape(const uk_h5io_reader *reader, const char *name, int *rank,
+                         size_t dims[UK_H5IO_MAX_RANK], size_t *count);
+
+/* Unit attribute of series `name` ("" when absent; owned by the reader), NULL if no such series. */
+const char *uk_h5io_reader_unit(const uk_h5io_reader *reader, const char *name);
+
+/* Time of record k, s. */
+int uk_h5io_reader_time(const uk_h5io_reader *reader, size_t k, double *t);
+
+/* Read record k of series `name` into out[0..n-1]; n must equal the per-record count. */
+int uk_h5io_reader_read(const uk_h5io_reader *reader, const char *name, size_t k, double *out,
+                        size_t n);
+
+#endif
