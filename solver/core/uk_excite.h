@@ -1,0 +1,31 @@
+/* uk_excite — the base acceleration a(t) of the tank, m/s^2.
+ *
+ * a(t) = s(t) * axis, where s(t) is a sine (amplitude sin(2 pi f t + phase))
+ * or a table read from a file (two columns t, a; linear between samples,
+ * zero before the first sample and after the last). */
+#ifndef UK_EXCITE_H
+#define UK_EXCITE_H
+
+#include <stddef.h>
+
+#include "uk_scene.h"
+
+typedef struct uk_excite uk_excite;
+
+/* Build a(t) from the scene's excitation section (reads the table file). */
+int uk_excite_create(const uk_scene *scene, uk_excite **out);
+void uk_excite_destroy(uk_excite **ex);
+
+/* The acceleration vector at time t (s). */
+void uk_excite_eval(const uk_excite *ex, double t, double a[3]);
+
+/* The scalar signal s(t) (m/s^2). */
+double uk_excite_signal(const uk_excite *ex, double t);
+
+/* Largest |s(t)| (sine: |amplitude|; table: max |a_i|), m/s^2. */
+double uk_excite_peak(const uk_excite *ex);
+
+/* Table samples (0 for sine/none). */
+size_t uk_excite_samples(const uk_excite *ex);
+
+#endif
