@@ -1,0 +1,266 @@
+/* uk_vtk — legacy VTK ASCII writers (see uk_vtk.h, docs/formats.md). */
+#include "uk_vtk.h"
+
+#include <errno.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "uk_error.h"
+
+#define VTK_NAME_MAX 63
+#define VTK_VERTEX 1
+#define VTK_LINE 3
+
+/* An output file being written as "<path>.tmp". */
+typedef struct {
+    const char *path;
+    char *tmp;
+    FILE *f;
+} vtk_out;
+
+static int out_open(vtk_out *o, const char *path)
+{
+    memset(o, 0, sizeof *o);
+    UK_CHECK(path && *path, UK_ERR_INPUT, "uk_vtk: no file name given");
+    o->path = path;
+    size_t n = strlen(path) + 5;
+    UK_CHECK(o->tmp = malloc(n), UK_ERR_NOMEM, "out of memory");
+    snprintf(o->tmp, n, "%s.tmp", path);
+    o->f = fopen(o->tmp, "w");
+    if (!o->f) {
+        int e = errno;
+        int code = UK_ERROR(UK_ERR_IO, "cannot create %s (writing %s first): %s", path, o->tmp, strerror(e));
+        free(o->tmp);
+        o->tmp = NULL;
+        return code;
+    }
+    return UK_OK;
+}
+
+/* Finish: on success (status UK_OK) close and rename into place; otherwise remove the tmp. */
+static int out_close(vtk_out *o, int status)
+{
+    if (!o->tmp) return status;
+    if (o->f) {
+        int bad = ferror(o->f);
+        int e = errno;
+        if (fclose(o->f) != 0 && !bad) {
+            bad = 1;
+            e = errno;
+        }
+        o->f = NULL;
+        if (bad && status == UK_OK)
+            status = UK_ERROR(UK_ERR_IO, "cannot write %s: %s", o->tmp, strerror(e));
+    }
+    if (status == UK_OK && rename(o->tmp, o->path) != 0) {
+        int e = errno;
+        status = UK_ERROR(UK_ERR_IO, "cannot move %s into place as %s: %s", o->tmp, o->path, strerror(e));
+    }
+    if (status != UK_OK) remove(o->tmp);
+    free(o->tmp);
+    o->tmp = NULL;
+    return status;
+}
+
+static void write_header(FILE *f, const char *title, const char *fallback, const char *dataset)
+{
+    char t[256];
+    snprintf(t, sizeof t, "%s", title && *title ? title : fallback);
+    for (char *c = t; *c; c++)
+        if (*c == '\n' || *c == '\r') *c = ' ';
+    fprintf(f, "# vtk DataFile Version 3.0\n%s\nASCII\nDATASET %s\n", t, dataset);
+}
+
+static int valid_name(const char *name)
+{
+    size_t n = name ? strlen(name) : 0;
+    if (n == 0 || n > VTK_NAME_MAX) return 0;
+    for (size_t i = 0; i < n; i++)
+        if (name[i] <= ' ' || name[i] == 127) return 0;
+    return 1;
+}
+
+/* Check a set of fields of n tuples: names valid, unique (also against `reserved`), values finite. */
+static int check_fields(const char *path, const char *kind, const uk_vtk_field *fields, size_t n_fields,
+                        size_t n, const char *const *reserved)
+{
+    UK_CHECK(n_fields == 0 || fields != NULL, UK_ERR_INPUT, "%s: %s fields missing", path, kind);
+    for (size_t i = 0; i < n_fields; i++) {
+        const uk_vtk_field *fl = &fields[i];
+        UK_CHECK(valid_name(fl->name), UK_ERR_INPUT,
+                 "%s: %s array name '%s' must be 1..%d characters without blanks", path, kind,
+                 fl->name ? fl->name : "(null)", VTK_NAME_MAX);
+        UK_CHECK(fl->components == 1 || fl->components == 3, UK_ERR_INPUT,
+                 "%s: %s array '%s' has %d components, expected 1 (scalar) or 3 (vector)", path, kind,
+                 fl->name, fl->components);
+        UK_CHECK(n == 0 || fl->values != NULL, UK_ERR_INPUT, "%s: %s array '%s' has no values", path, kind,
+                 fl->name);
+        for (const char *const *r = reserved; r && *r; r++)
+            UK_CHECK(strcmp(fl->name, *r) != 0, UK_ERR_INPUT, "%s: %s array name '%s' is taken by the writer",
+                     path, kind, fl->name);
+        for (size_t j = 0; j < i; j++)
+            UK_CHECK(strcmp(fl->name, fields[j].name) != 0, UK_ERR_INPUT, "%s: %s array '%s' given twice", path,
+                     kind, fl->name);
+        size_t m = n * (size_t)fl->components;
+        for (size_t k = 0; k < m; k++)
+            UK_CHECK(isfinite(fl->values[k]), UK_ERR_NUMERIC,
+                     "%s: %s array '%s' value %zu (tuple %zu) is not finite (%g)", path, kind, fl->name, k,
+                     k / (size_t)fl->components, fl->values[k]);
+    }
+    return UK_OK;
+}
+
+static int check_finite(const char *path, const char *what, const double *v, size_t m)
+{
+    for (size_t k = 0; k < m; k++)
+        UK_CHECK(isfinite(v[k]), UK_ERR_NUMERIC, "%s: %s value %zu (point %zu) is not finite (%g)", path, what, k,
+                 k / 3, v[k]);
+    return UK_OK;
+}
+
+static void write_points(FILE *f, const double *xyz, size_t n)
+{
+    fprintf(f, "POINTS %zu double\n", n);
+    for (size_t i = 0; i < n; i++)
+        fprintf(f, "%.17g %.17g %.17g\n", xyz[3 * i], xyz[3 * i + 1], xyz[3 * i + 2]);
+}
+
+static void write_int_scalars(FILE *f, const char *name, const int32_t *v, size_t n)
+{
+    fprintf(f, "SCALARS %s int 1\nLOOKUP_TABLE default\n", name);
+    for (size_t i = 0; i < n; i++) fprintf(f, "%d\n", (int)v[i]);
+}
+
+/* Field values for tuples [0, n); `pad` leading tuples of zeros first (cell
+ * data of particle cells before the bond cells). */
+static void write_field(FILE *f, const uk_vtk_field *fl, size_t pad, size_t n)
+{
+    if (fl->components == 1)
+        fprintf(f, "SCALARS %s double 1\nLOOKUP_TABLE default\n", fl->name);
+    else
+        fprintf(f, "VECTORS %s double\n", fl->name);
+    for (size_t i = 0; i < pad; i++) fputs(fl->components == 1 ? "0\n" : "0 0 0\n", f);
+    for (size_t i = 0; i < n; i++) {
+        const double *v = fl->values + (size_t)fl->components * i;
+        if (fl->components == 1)
+            fprintf(f, "%.17g\n", v[0]);
+        else
+            fprintf(f, "%.17g %.17g %.17g\n", v[0], v[1], v[2]);
+    }
+}
+
+int uk_vtk_write_mesh(const char *path, const uk_mesh *mesh, const double *nodes,
+                      const uk_vtk_field *point_fields, size_t n_point_fields,
+                      const uk_vtk_field *cell_fields, size_t n_cell_fields, const char *title)
+{
+    static const char *const reserved_cell[] = {"tag", NULL};
+    vtk_out o;
+    UK_CHECK(mesh != NULL, UK_ERR_INPUT, "uk_vtk_write_mesh: no mesh");
+    UK_CHECK(path && *path, UK_ERR_INPUT, "uk_vtk_write_mesh: no file name given");
+    const double *xyz = nodes ? nodes : mesh->nodes;
+    UK_CALL(check_finite(path, "node coordinate", xyz, 3 * mesh->n_nodes));
+    for (size_t t = 0; t < 3 * mesh->n_tris; t++)
+        UK_CHECK(mesh->tris[t] >= 0 && (size_t)mesh->tris[t] < mesh->n_nodes, UK_ERR_INPUT,
+                 "%s: triangle %zu refers to node %d, the mesh has %zu", path, t / 3, (int)mesh->tris[t],
+                 mesh->n_nodes);
+    UK_CALL(check_fields(path, "point", point_fields, n_point_fields, mesh->n_nodes, NULL));
+    UK_CALL(check_fields(path, "cell", cell_fields, n_cell_fields, mesh->n_tris, reserved_cell));
+    UK_CALL(out_open(&o, path));
+    FILE *f = o.f;
+    write_header(f, title, "ukiyane mesh", "POLYDATA");
+    write_points(f, xyz, mesh->n_nodes);
+    fprintf(f, "POLYGONS %zu %zu\n", mesh->n_tris, 4 * mesh->n_tris);
+    for (size_t t = 0; t < mesh->n_tris; t++)
+        fprintf(f, "3 %d %d %d\n", (int)mesh->tris[3 * t], (int)mesh->tris[3 * t + 1], (int)mesh->tris[3 * t + 2]);
+    fprintf(f, "CELL_DATA %zu\n", mesh->n_tris);
+    write_int_scalars(f, "tag", mesh->tags, mesh->n_tris);
+    for (size_t i = 0; i < n_cell_fields; i++) write_field(f, &cell_fields[i], 0, mesh->n_tris);
+    if (n_point_fields > 0) {
+        fprintf(f, "POINT_DATA %zu\n", mesh->n_nodes);
+        for (size_t i = 0; i < n_point_fields; i++) write_field(f, &point_fields[i], 0, mesh->n_nodes);
+    }
+    return out_close(&o, UK_OK);
+}
+
+int uk_vtk_write_particles(const char *path, const uk_roof *roof, const double *positions,
+                           const uk_vtk_field *fields, size_t n_fields, const uk_vtk_bonds *bonds,
+                           const char *title)
+{
+    static const char *const reserved_point[] = {"radius", "layer", "part", NULL};
+    static const char *const reserved_cell[] = {"cell_kind", NULL};
+    vtk_out o;
+    UK_CHECK(roof != NULL, UK_ERR_INPUT, "uk_vtk_write_particles: no roof");
+    UK_CHECK(path && *path, UK_ERR_INPUT, "uk_vtk_write_particles: no file name given");
+    const size_t n = roof->n;
+    const double *xyz = positions ? positions : roof->positions;
+    const size_t nb = bonds ? bonds->n : 0;
+    UK_CALL(check_finite(path, "particle coordinate", xyz, 3 * n));
+    UK_CALL(check_finite(path, "particle radius", roof->radii, n));
+    UK_CALL(check_fields(path, "point", fields, n_fields, n, reserved_point));
+    if (bonds) {
+        UK_CHECK(nb == 0 || bonds->pairs != NULL, UK_ERR_INPUT, "%s: bonds given without pairs", path);
+        for (size_t b = 0; b < 2 * nb; b++)
+            UK_CHECK(bonds->pairs[b] >= 0 && (size_t)bonds->pairs[b] < n, UK_ERR_INPUT,
+                     "%s: bond %zu refers to particle %d, the roof has %zu", path, b / 2, (int)bonds->pairs[b], n);
+        UK_CALL(check_fields(path, "bond", bonds->fields, bonds->n_fields, nb, reserved_cell));
+    }
+    UK_CALL(out_open(&o, path));
+    FILE *f = o.f;
+    const size_t nc = n + nb;
+    write_header(f, title, "ukiyane roof particles", "UNSTRUCTURED_GRID");
+    write_points(f, xyz, n);
+    fprintf(f, "CELLS %zu %zu\n", nc, 2 * n + 3 * nb);
+    for (size_t i = 0; i < n; i++) fprintf(f, "1 %zu\n", i);
+    for (size_t b = 0; b < nb; b++) fprintf(f, "2 %d %d\n", (int)bonds->pairs[2 * b], (int)bonds->pairs[2 * b + 1]);
+    fprintf(f, "CELL_TYPES %zu\n", nc);
+    for (size_t i = 0; i < n; i++) fprintf(f, "%d\n", VTK_VERTEX);
+    for (size_t b = 0; b < nb; b++) fprintf(f, "%d\n", VTK_LINE);
+    fprintf(f, "CELL_DATA %zu\nSCALARS cell_kind int 1\nLOOKUP_TABLE default\n", nc);
+    for (size_t i = 0; i < n; i++) fputs("0\n", f);
+    for (size_t b = 0; b < nb; b++) fputs("1\n", f);
+    for (size_t i = 0; bonds && i < bonds->n_fields; i++) write_field(f, &bonds->fields[i], n, nb);
+    fprintf(f, "POINT_DATA %zu\nSCALARS radius double 1\nLOOKUP_TABLE default\n", n);
+    for (size_t i = 0; i < n; i++) fprintf(f, "%.17g\n", roof->radii[i]);
+    write_int_scalars(f, "layer", roof->layer, n);
+    write_int_scalars(f, "part", roof->part, n);
+    for (size_t i = 0; i < n_fields; i++) write_field(f, &fields[i], 0, n);
+    return out_close(&o, UK_OK);
+}
+
+/* A JSON string literal. */
+static void json_string(FILE *f, const char *s)
+{
+    fputc('"', f);
+    for (const unsigned char *c = (const unsigned char *)s; *c; c++) {
+        if (*c == '"' || *c == '\\')
+            fprintf(f, "\\%c", *c);
+        else if (*c < 0x20)
+            fprintf(f, "\\u%04x", *c);
+        else
+            fputc(*c, f);
+    }
+    fputc('"', f);
+}
+
+int uk_vtk_write_series(const char *path, const char *const *names, const double *times, size_t n)
+{
+    vtk_out o;
+    UK_CHECK(path && *path, UK_ERR_INPUT, "uk_vtk_write_series: no file name given");
+    UK_CHECK(n == 0 || (names && times), UK_ERR_INPUT, "%s: series names or times missing", path);
+    for (size_t i = 0; i < n; i++) {
+        UK_CHECK(names[i] && *names[i], UK_ERR_INPUT, "%s: file %zu of the series has no name", path, i);
+        UK_CHECK(isfinite(times[i]), UK_ERR_NUMERIC, "%s: time of %s is not finite (%g)", path, names[i], times[i]);
+    }
+    UK_CALL(out_open(&o, path));
+    FILE *f = o.f;
+    fputs("{\n  \"file-series-version\": \"1.0\",\n  \"files\": [\n", f);
+    for (size_t i = 0; i < n; i++) {
+        fputs("    {\"name\": ", f);
+        json_string(f, names[i]);
+        fprintf(f, ", \"time\": %.17g}%s\n", times[i], i + 1 < n ? "," : "");
+    }
+    fputs("  ]\n}\n", f);
+    return out_close(&o, UK_OK);
+}

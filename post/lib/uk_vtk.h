@@ -1,0 +1,59 @@
+/* uk_vtk — legacy VTK (ASCII, version 3.0) files written by hand, for ParaView.
+ *
+ * Every writer writes "<path>.tmp" and renames it to <path> when complete, so a
+ * failed write leaves no half-written file.  Numbers are printed with %.17g
+ * (doubles round-trip exactly; see docs/formats.md).  Non-finite values are
+ * refused (UK_ERR_NUMERIC naming the array and index): the legacy reader
+ * cannot parse "nan"/"inf".  Array names must be 1..63 characters without
+ * whitespace (the legacy format separates tokens by blanks).
+ */
+#ifndef UK_VTK_H
+#define UK_VTK_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#include "uk_mesh.h"
+#include "uk_roof.h"
+
+/* A named float64 data array: `components` = 1 (SCALARS) or 3 (VECTORS);
+ * values[n][components], n = number of points (point data) or cells (cell data). */
+typedef struct {
+    const char *name;
+    int components;
+    const double *values;
+} uk_vtk_field;
+
+/* The boundary mesh as POLYDATA (triangles as POLYGONS).  Cell data: "tag"
+ * (int, uk_tag) plus cell_fields (one value per triangle); point data:
+ * point_fields (one value per node).  `nodes` overrides mesh->nodes (moved
+ * surface nodes, [n_nodes][3] m) when non-NULL.  `title` (NULL = "ukiyane
+ * mesh") is the header line. */
+int uk_vtk_write_mesh(const char *path, const uk_mesh *mesh, const double *nodes,
+                      const uk_vtk_field *point_fields, size_t n_point_fields,
+                      const uk_vtk_field *cell_fields, size_t n_cell_fields, const char *title);
+
+/* Optional bonds between particles, written as line cells. */
+typedef struct {
+    const int32_t *pairs;         /* [n][2] zero-based particle indices */
+    size_t n;
+    const uk_vtk_field *fields;   /* cell data per bond (1 or 3 components) */
+    size_t n_fields;
+} uk_vtk_bonds;
+
+/* The roof particles as UNSTRUCTURED_GRID: one VTK_VERTEX cell per particle,
+ * then (when bonds != NULL) one VTK_LINE cell per bond.  Point data: "radius"
+ * (m), "layer" (int), "part" (int, uk_roof_part) and `fields` (one value per
+ * particle).  Cell data (always): "cell_kind" (int, 0 = particle, 1 = bond);
+ * with bonds, each bond field is written with value 0 on the particle cells.
+ * `positions` overrides roof->positions when non-NULL. */
+int uk_vtk_write_particles(const char *path, const uk_roof *roof, const double *positions,
+                           const uk_vtk_field *fields, size_t n_fields, const uk_vtk_bonds *bonds,
+                           const char *title);
+
+/* A ParaView ".vtk.series" file: {"file-series-version":"1.0","files":[
+ * {"name":names[i],"time":times[i]},...]}.  Names are relative to the series
+ * file's folder; times (s) must be finite. */
+int uk_vtk_write_series(const char *path, const char *const *names, const double *times, size_t n);
+
+#endif
