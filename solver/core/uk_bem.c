@@ -1,0 +1,935 @@
+/* BEM core: node set with multiple nodes, influence coefficients, assembly, plan.
+ * Formulas and accuracy figures: docs/bem.md. */
+#include "uk_bem.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#include <omp.h>
+
+#include "uk_dense.h"
+#include "uk_error.h"
+#include "uk_quad.h"
+
+#define BEM_PI 3.14159265358979323846
+
+/* Distance/size thresholds of the regular rules (docs/bem.md, "Quadrature"). */
+#define RATIO_FAR 3.0   /* d/h >= this: far rule (degree 2 by default) */
+#define RATIO_MID 1.2   /* d/h >= this: degree 4 */
+#define RATIO_NEAR 0.5  /* d/h >= this: degree 8; below: subdivide */
+#define MAX_LEVEL 12    /* subdivision depth limit */
+#define ROW_BLOCK 32    /* collocation rows per assembly task */
+
+/* ------------------------------------------------------------------ vectors */
+
+static inline void v_sub(const double *a, const double *b, double *r)
+{
+    r[0] = a[0] - b[0]; r[1] = a[1] - b[1]; r[2] = a[2] - b[2];
+}
+static inline double v_dot(const double *a, const double *b)
+{
+    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+}
+static inline void v_cross(const double *a, const double *b, double *r)
+{
+    r[0] = a[1] * b[2] - a[2] * b[1];
+    r[1] = a[2] * b[0] - a[0] * b[2];
+    r[2] = a[0] * b[1] - a[1] * b[0];
+}
+static inline double v_norm(const double *a) { return sqrt(v_dot(a, a)); }
+
+/* Squared distance from p to triangle abc (Ericson, Real-Time Collision Detection, 5.1.5). */
+static double tri_dist2(const double *p, const double *a, const double *b, const double *c)
+{
+    double ab[3], ac[3], ap[3], bp[3], cp[3], q[3];
+    v_sub(b, a, ab); v_sub(c, a, ac); v_sub(p, a, ap);
+    double d1 = v_dot(ab, ap), d2 = v_dot(ac, ap);
+    if (d1 <= 0 && d2 <= 0) return v_dot(ap, ap);
+    v_sub(p, b, bp);
+    double d3 = v_dot(ab, bp), d4 = v_dot(ac, bp);
+    if (d3 >= 0 && d4 <= d3) return v_dot(bp, bp);
+    double vc = d1 * d4 - d3 * d2;
+    if (vc <= 0 && d1 >= 0 && d3 <= 0) {
+        double v = d1 / (d1 - d3);
+        for (int k = 0; k < 3; k++) q[k] = ap[k] - v * ab[k];
+        return v_dot(q, q);
+    }
+    v_sub(p, c, cp);
+    double d5 = v_dot(ab, cp), d6 = v_dot(ac, cp);
+    if (d6 >= 0 && d5 <= d6) return v_dot(cp, cp);
+    double vb = d5 * d2 - d1 * d6;
+    if (vb <= 0 && d2 >= 0 && d6 <= 0) {
+        double w = d2 / (d2 - d6);
+        for (int k = 0; k < 3; k++) q[k] = ap[k] - w * ac[k];
+        return v_dot(q, q);
+    }
+    double va = d3 * d6 - d5 * d4;
+    if (va <= 0 && (d4 - d3) >= 0 && (d5 - d6) >= 0) {
+        double w = (d4 - d3) / ((d4 - d3) + (d5 - d6));
+        for (int k = 0; k < 3; k++) q[k] = bp[k] - w * (c[k] - b[k]);
+        return v_dot(q, q);
+    }
+    double den = 1.0 / (va + vb + vc);
+    double v = vb * den, w = vc * den;
+    for (int k = 0; k < 3; k++) q[k] = ap[k] - v * ab[k] - w * ac[k];
+    return v_dot(q, q);
+}
+
+void uk_bem_options_default(uk_bem_options *opt)
+{
+    opt->corner_angle_deg = 25.0;
+    opt->fixed_node = -1;
+    opt->shift = 0.5;
+    opt->quad_far_degree = 2;
+}
+
+/* ------------------------------------------------------- element integrals */
+
+/* Analytic G for p at vertex v0 of the flat triangle (v0, v1, v2) of area A.
+ * Duffy map x = v0 + u e1 + u v e2 (e1 = v1 - v0, e2 = v2 - v1) turns
+ * int N_k / r dA into A * {I0, I0 - I1, I1} with I0 = int_0^1 dv / rho(v),
+ * I1 = int_0^1 v dv / rho(v), rho(v) = |e1 + v e2| (docs/bem.md). */
+static void g_vertex(const double *v0, const double *v1, const double *v2, double A, double g[3])
+{
+    double e1[3], e2[3], w[3];
+    v_sub(v1, v0, e1); v_sub(v2, v1, e2); v_sub(v2, v0, w);
+    double a = v_dot(e1, e1), b = 2.0 * v_dot(e1, e2), c = v_dot(e2, e2);
+    double sc = sqrt(c), r0 = sqrt(a), r1 = v_norm(w);
+    /* I0 = [ln(2 sc rho + 2 c v + b)/sc]_0^1; the lower end is rewritten as
+     * 16 A^2 / (2 sc r0 - b) to avoid cancellation at a small angle at v1. */
+    double num = 2.0 * sc * r1 + 2.0 * c + b;
+    double den_alt = 2.0 * sc * r0 - b;
+    double I0 = (log(num) + log(den_alt) - log(16.0 * A * A)) / sc;
+    double I1 = (r1 - r0) / c - 0.5 * b / c * I0;
+    g[0] = A * I0;
+    g[1] = A * (I0 - I1);
+    g[2] = A * I1;
+}
+
+/* Regular rule on a sub-triangle given by parent barycentrics lsub[3][3]
+ * (vertex i of the sub-triangle = sum_k lsub[i][k] * parent vertex k). */
+static void integrate_rule(const double *p, const double *const V[3], const double *n, double As,
+                           const double lsub[3][3], const uk_quad_rule *rule, double g[3],
+                           double h[3])
+{
+    for (int q = 0; q < rule->n; q++) {
+        const double *m = rule->l[q];
+        double L[3], y[3], R[3];
+        for (int k = 0; k < 3; k++) L[k] = m[0] * lsub[0][k] + m[1] * lsub[1][k] + m[2] * lsub[2][k];
+        for (int d = 0; d < 3; d++) y[d] = L[0] * V[0][d] + L[1] * V[1][d] + L[2] * V[2][d];
+        v_sub(y, p, R);
+        double ir = 1.0 / v_norm(R);
+        double wg = rule->w[q] * As * ir;
+        double wh = -wg * v_dot(R, n) * ir * ir;
+        for (int k = 0; k < 3; k++) { g[k] += L[k] * wg; h[k] += L[k] * wh; }
+    }
+}
+
+static void tri_geometry(const double *a, const double *b, const double *c, double n[3],
+                         double *area, double *hmax)
+{
+    double e1[3], e2[3], e3[3];
+    v_sub(b, a, e1); v_sub(c, a, e2); v_sub(c, b, e3);
+    v_cross(e1, e2, n);
+    double nn = v_norm(n);
+    *area = 0.5 * nn;
+    for (int k = 0; k < 3; k++) n[k] /= nn;
+    double l1 = v_dot(e1, e1), l2 = v_dot(e2, e2), l3 = v_dot(e3, e3);
+    double m = l1 > l2 ? l1 : l2;
+    *hmax = sqrt(m > l3 ? m : l3);
+}
+
+/* Adaptive regular/near-singular integration for p off the triangle. */
+static void element_regular(const double *p, const double *a, const double *b, const double *c,
+                            const double *n, double A, double hmax, int far_degree, double g[3],
+                            double h[3])
+{
+    uk_quad_rule rfar, r4, r8;
+    uk_quad_triangle(far_degree, &rfar);
+    uk_quad_triangle(4, &r4);
+    uk_quad_triangle(8, &r8);
+    const double *V[3] = {a, b, c};
+    struct { double l[3][3]; int level; } stack[4 * MAX_LEVEL + 8];
+    int top = 0;
+    memset(&stack[0], 0, sizeof stack[0]);
+    stack[0].l[0][0] = stack[0].l[1][1] = stack[0].l[2][2] = 1.0;
+    top = 1;
+    for (int k = 0; k < 3; k++) g[k] = h[k] = 0.0;
+    while (top > 0) {
+        top--;
+        double l[3][3];
+        memcpy(l, stack[top].l, sizeof l);
+        int level = stack[top].level;
+        double y[3][3];
+        for (int i = 0; i < 3; i++)
+            for (int d = 0; d < 3; d++) y[i][d] = l[i][0] * a[d] + l[i][1] * b[d] + l[i][2] * c[d];
+        double hs = ldexp(hmax, -level), As = ldexp(A, -2 * level);
+        double ratio = sqrt(tri_dist2(p, y[0], y[1], y[2])) / hs;
+        const uk_quad_rule *rule = NULL;
+        if (ratio >= RATIO_FAR) rule = &rfar;
+        else if (ratio >= RATIO_MID) rule = &r4;
+        else if (ratio >= RATIO_NEAR || level >= MAX_LEVEL) rule = &r8;
+        if (rule) {
+            integrate_rule(p, V, n, As, (const double(*)[3])l, rule, g, h);
+            continue;
+        }
+        /* split into four at the edge midpoints */
+        double m01[3], m12[3], m20[3];
+        for (int k = 0; k < 3; k++) {
+            m01[k] = 0.5 * (l[0][k] + l[1][k]);
+            m12[k] = 0.5 * (l[1][k] + l[2][k]);
+            m20[k] = 0.5 * (l[2][k] + l[0][k]);
+        }
+        const double *kids[4][3] = {{l[0], m01, m20}, {m01, l[1], m12}, {m20, m12, l[2]}, {m12, m20, m01}};
+        for (int s = 0; s < 4; s++) {
+            for (int i = 0; i < 3; i++) memcpy(stack[top].l[i], kids[s][i], 3 * sizeof(double));
+            stack[top].level = level + 1;
+            top++;
+        }
+    }
+}
+
+void uk_bem_element(const double p[3], const double a[3], const double b[3], const double c[3],
+                    int vertex, int far_degree, double g[3], double h[3])
+{
+    double n[3], A, hmax;
+    tri_geometry(a, b, c, n, &A, &hmax);
+    if (vertex >= 0 && vertex <= 2) {
+        const double *V[3] = {a, b, c};
+        double gg[3];
+        g_vertex(V[vertex], V[(vertex + 1) % 3], V[(vertex + 2) % 3], A, gg);
+        for (int k = 0; k < 3; k++) {
+            g[(vertex + k) % 3] = gg[k];
+            h[k] = 0.0; /* p lies in the element's plane: (x - p).n = 0 */
+        }
+        return;
+    }
+    element_regular(p, a, b, c, n, A, hmax, far_degree, g, h);
+}
+
+void uk_bem_element_inside(const double p[3], const double a[3], const double b[3],
+                           const double c[3], const double bary[3], double g[3], double h[3])
+{
+    const double *V[3] = {a, b, c};
+    for (int k = 0; k < 3; k++) g[k] = h[k] = 0.0;
+    double n[3], A, hmax;
+    tri_geometry(a, b, c, n, &A, &hmax);
+    for (int s = 0; s < 3; s++) {
+        int i1 = s, i2 = (s + 1) % 3;
+        double ns[3], As, hs, gs[3];
+        tri_geometry(p, V[i1], V[i2], ns, &As, &hs);
+        if (!(As > 1e-14 * A)) continue; /* p on this edge: no area */
+        g_vertex(p, V[i1], V[i2], As, gs);
+        /* parent shape functions on the sub-triangle: N_k = bary_k M0 + [k==i1] M1 + [k==i2] M2 */
+        for (int k = 0; k < 3; k++) g[k] += bary[k] * gs[0];
+        g[i1] += gs[1];
+        g[i2] += gs[2];
+    }
+}
+
+/* ------------------------------------------------------------- mesh check */
+
+typedef struct { int32_t lo, hi, tri; int8_t fwd; } edge_rec;
+
+static int edge_cmp(const void *x, const void *y)
+{
+    const edge_rec *a = x, *b = y;
+    if (a->lo != b->lo) return a->lo < b->lo ? -1 : 1;
+    if (a->hi != b->hi) return a->hi < b->hi ? -1 : 1;
+    return (a->tri > b->tri) - (a->tri < b->tri);
+}
+
+static int check_mesh(const uk_mesh *mesh)
+{
+    int status = UK_OK;
+    edge_rec *e = NULL;
+    UK_CHECK(mesh != NULL, UK_ERR_INPUT, "BEM: mesh is NULL");
+    UK_CHECK(mesh->n_nodes >= 4 && mesh->n_tris >= 4 && mesh->nodes && mesh->tris, UK_ERR_INPUT,
+             "BEM mesh: %zu nodes and %zu triangles cannot enclose a volume (need >= 4 of each)",
+             mesh->n_nodes, mesh->n_tris);
+    const size_t nt = mesh->n_tris;
+    double vol = 0.0;
+    for (size_t t = 0; t < nt; t++) {
+        const int32_t *tv = mesh->tris + 3 * t;
+        for (int k = 0; k < 3; k++)
+            UK_CHECK(tv[k] >= 0 && (size_t)tv[k] < mesh->n_nodes, UK_ERR_INPUT,
+                     "BEM mesh: triangle %zu refers to node %d, expected 0..%zu", t, (int)tv[k],
+                     mesh->n_nodes - 1);
+        UK_CHECK(tv[0] != tv[1] && tv[1] != tv[2] && tv[0] != tv[2], UK_ERR_INPUT,
+                 "BEM mesh: triangle %zu repeats a node (%d, %d, %d): degenerate", t, (int)tv[0],
+                 (int)tv[1], (int)tv[2]);
+        if (mesh->tags)
+            UK_CHECK(mesh->tags[t] >= 0 && mesh->tags[t] < UK_TAG_COUNT, UK_ERR_INPUT,
+                     "BEM mesh: triangle %zu has tag %d, expected 0..%d", t, (int)mesh->tags[t],
+                     UK_TAG_COUNT - 1);
+        const double *a = mesh->nodes + 3 * tv[0], *b = mesh->nodes + 3 * tv[1],
+                     *c = mesh->nodes + 3 * tv[2];
+        double n[3], A, hmax;
+        tri_geometry(a, b, c, n, &A, &hmax);
+        UK_CHECK(isfinite(A) && A > 1e-10 * hmax * hmax, UK_ERR_INPUT,
+                 "BEM mesh: triangle %zu (nodes %d, %d, %d) is degenerate: area %.3g m^2 for "
+                 "longest edge %.3g m", t, (int)tv[0], (int)tv[1], (int)tv[2], A, hmax);
+        double bc[3];
+        v_cross(b, c, bc);
+        vol += v_dot(a, bc) / 6.0;
+    }
+    UK_CHECK_GOTO(e = malloc(3 * nt * sizeof *e), UK_ERR_NOMEM, "BEM mesh check: out of memory");
+    for (size_t t = 0; t < nt; t++) {
+        for (int k = 0; k < 3; k++) {
+            int32_t u = mesh->tris[3 * t + k], v = mesh->tris[3 * t + (k + 1) % 3];
+            edge_rec *r = e + 3 * t + k;
+            r->lo = u < v ? u : v;
+            r->hi = u < v ? v : u;
+            r->tri = (int32_t)t;
+            r->fwd = u < v;
+        }
+    }
+    qsort(e, 3 * nt, sizeof *e, edge_cmp);
+    for (size_t i = 0; i < 3 * nt;) {
+        size_t j = i;
+        while (j < 3 * nt && e[j].lo == e[i].lo && e[j].hi == e[i].hi) j++;
+        UK_CHECK_GOTO(j - i != 1, UK_ERR_INPUT,
+                      "BEM mesh: the surface is open: edge (%d, %d) belongs to triangle %d only "
+                      "(a closed boundary needs 2)", (int)e[i].lo, (int)e[i].hi, (int)e[i].tri);
+        UK_CHECK_GOTO(j - i == 2, UK_ERR_INPUT,
+                      "BEM mesh: edge (%d, %d) belongs to %zu triangles (non-manifold; expected 2)",
+                      (int)e[i].lo, (int)e[i].hi, j - i);
+        UK_CHECK_GOTO(e[i].fwd != e[i + 1].fwd, UK_ERR_INPUT,
+                      "BEM mesh: inconsistent orientation: triangles %d and %d run through edge "
+                      "(%d, %d) in the same direction", (int)e[i].tri, (int)e[i + 1].tri,
+                      (int)e[i].lo, (int)e[i].hi);
+        i = j;
+    }
+    UK_CHECK_GOTO(vol > 0.0, UK_ERR_INPUT,
+                  "BEM mesh: the triangles enclose a volume of %.6g m^3: they must be oriented "
+                  "with (b-a)x(c-a) pointing out of the liquid", vol);
+cleanup:
+    free(e);
+    return status;
+}
+
+/* ---------------------------------------------------------------- BEM nodes */
+
+void uk_bem_nodes_destroy(uk_bem_nodes **nodes)
+{
+    if (!nodes || !*nodes) return;
+    uk_bem_nodes *b = *nodes;
+    free(b->x); free(b->normal); free(b->weight); free(b->mesh_node); free(b->tag);
+    free(b->dirichlet); free(b->first_copy); free(b->n_copies); free(b->tri_nodes);
+    free(b->coll_x); free(b->coll_tri); free(b->coll_bary); free(b->coll_node);
+    free(b);
+    *nodes = NULL;
+}
+
+static int find_root(int *parent, int i)
+{
+    while (parent[i] != i) { parent[i] = parent[parent[i]]; i = parent[i]; }
+    return i;
+}
+
+int uk_bem_nodes_update(uk_bem_nodes *b, const uk_mesh *mesh)
+{
+    UK_CHECK(b && mesh && mesh->n_nodes == b->n_mesh_nodes && mesh->n_tris == b->n_tris,
+             UK_ERR_INPUT, "BEM nodes update: the mesh has %zu nodes and %zu triangles, the BEM "
+             "nodes were built for %zu and %zu", mesh ? mesh->n_nodes : 0,
+             mesh ? mesh->n_tris : 0, b ? b->n_mesh_nodes : 0, b ? b->n_tris : 0);
+    for (size_t j = 0; j < b->n; j++) {
+        memcpy(b->x + 3 * j, mesh->nodes + 3 * (size_t)b->mesh_node[j], 3 * sizeof(double));
+        b->normal[3 * j] = b->normal[3 * j + 1] = b->normal[3 * j + 2] = 0.0;
+        b->weight[j] = 0.0;
+    }
+    for (size_t t = 0; t < b->n_tris; t++) {
+        const int32_t *tv = mesh->tris + 3 * t;
+        const double *V[3] = {mesh->nodes + 3 * tv[0], mesh->nodes + 3 * tv[1], mesh->nodes + 3 * tv[2]};
+        double n[3], A, hmax;
+        tri_geometry(V[0], V[1], V[2], n, &A, &hmax);
+        UK_CHECK(isfinite(A) && A > 1e-10 * hmax * hmax, UK_ERR_INPUT,
+                 "BEM: triangle %zu became degenerate (area %.3g m^2)", t, A);
+        for (int k = 0; k < 3; k++) {
+            double e1[3], e2[3];
+            v_sub(V[(k + 1) % 3], V[k], e1);
+            v_sub(V[(k + 2) % 3], V[k], e2);
+            double cosang = v_dot(e1, e2) / (v_norm(e1) * v_norm(e2));
+            double ang = acos(cosang < -1 ? -1 : cosang > 1 ? 1 : cosang);
+            int32_t j = b->tri_nodes[3 * t + k];
+            for (int d = 0; d < 3; d++) b->normal[3 * j + d] += ang * n[d];
+            b->weight[j] += A / 3.0;
+        }
+    }
+    for (size_t j = 0; j < b->n; j++) {
+        double nn = v_norm(b->normal + 3 * j);
+        for (int d = 0; d < 3; d++) b->normal[3 * j + d] /= nn;
+    }
+    for (size_t i = 0; i < b->n_coll; i++) {
+        if (b->coll_tri[i] < 0) {
+            memcpy(b->coll_x + 3 * i, mesh->nodes + 3 * i, 3 * sizeof(double));
+        } else {
+            const int32_t *tv = mesh->tris + 3 * (size_t)b->coll_tri[i];
+            for (int d = 0; d < 3; d++) {
+                b->coll_x[3 * i + d] = 0.0;
+                for (int k = 0; k < 3; k++)
+                    b->coll_x[3 * i + d] += b->coll_bary[3 * i + k] * mesh->nodes[3 * tv[k] + d];
+            }
+        }
+    }
+    return UK_OK;
+}
+
+int uk_bem_nodes_create(const uk_mesh *mesh, const uk_bc bc[UK_TAG_COUNT],
+                        const uk_bem_options *opt_in, uk_bem_nodes **out)
+{
+    int status = UK_OK;
+    uk_bem_nodes *b = NULL;
+    int32_t *adj_start = NULL, *adj = NULL, *grp = NULL;
+    int *parent = NULL;
+    uk_bem_options opt;
+    if (opt_in) opt = *opt_in; else uk_bem_options_default(&opt);
+    UK_CHECK(out != NULL, UK_ERR_INPUT, "BEM nodes: out is NULL");
+    *out = NULL;
+    UK_CALL(check_mesh(mesh));
+    UK_CHECK(opt.shift > 0.0 && opt.shift < 1.0, UK_ERR_INPUT,
+             "BEM options: shift must be in (0, 1), got %g", opt.shift);
+    const size_t nn = mesh->n_nodes, nt = mesh->n_tris;
+    const double cos_thr = cos(opt.corner_angle_deg * BEM_PI / 180.0);
+
+    UK_CHECK_GOTO(b = calloc(1, sizeof *b), UK_ERR_NOMEM, "BEM nodes: out of memory");
+    b->n_mesh_nodes = nn;
+    b->n_tris = nt;
+    b->shift = opt.shift;
+    /* node -> triangle adjacency (CSR) */
+    UK_CHECK_GOTO((adj_start = calloc(nn + 1, sizeof *adj_start)) && (adj = malloc(3 * nt * sizeof *adj)),
+                  UK_ERR_NOMEM, "BEM nodes: out of memory");
+    for (size_t t = 0; t < 3 * nt; t++) adj_start[mesh->tris[t] + 1]++;
+    for (size_t i = 0; i < nn; i++) adj_start[i + 1] += adj_start[i];
+    {
+        int32_t *fill = NULL;
+        UK_CHECK_GOTO(fill = malloc(nn * sizeof *fill), UK_ERR_NOMEM, "BEM nodes: out of memory");
+        memcpy(fill, adj_start, nn * sizeof *fill);
+        for (size_t t = 0; t < nt; t++)
+            for (int k = 0; k < 3; k++) adj[fill[mesh->tris[3 * t + k]]++] = (int32_t)t;
+        free(fill);
+    }
+    for (size_t i = 0; i < nn; i++)
+        UK_CHECK_GOTO(adj_start[i + 1] > adj_start[i], UK_ERR_INPUT,
+                      "BEM mesh: node %zu belongs to no triangle (remove unused nodes)", i);
+    /* group the triangles around each node: joined across an edge when the normals
+     * differ by less than the corner angle and the condition type is the same */
+    UK_CHECK_GOTO((grp = malloc(3 * nt * sizeof *grp)) && (parent = malloc(3 * nt * sizeof *parent)) &&
+                  (b->first_copy = malloc(nn * sizeof(int32_t))) && (b->n_copies = malloc(nn * sizeof(int32_t))) &&
+                  (b->tri_nodes = malloc(3 * nt * sizeof(int32_t))),
+                  UK_ERR_NOMEM, "BEM nodes: out of memory");
+    size_t nb = 0;
+    for (size_t i = 0; i < nn; i++) {
+        int s = adj_start[i], e = adj_start[i + 1], k = e - s;
+        for (int u = 0; u < k; u++) parent[s + u] = u;
+        for (int u = 0; u < k; u++) {
+            int32_t tu = adj[s + u];
+            double nu[3], A, hm;
+            const int32_t *vu = mesh->tris + 3 * tu;
+            tri_geometry(mesh->nodes + 3 * vu[0], mesh->nodes + 3 * vu[1], mesh->nodes + 3 * vu[2], nu, &A, &hm);
+            int bcu = mesh->tags ? bc[mesh->tags[tu]] : bc[0];
+            for (int w = u + 1; w < k; w++) {
+                int32_t tw = adj[s + w];
+                const int32_t *vw = mesh->tris + 3 * tw;
+                int shared = 0;
+                for (int p = 0; p < 3; p++)
+                    for (int q = 0; q < 3; q++)
+                        if (vu[p] == vw[q]) shared++;
+                if (shared < 2) continue;
+                int bcw = mesh->tags ? bc[mesh->tags[tw]] : bc[0];
+                if (bcu != bcw) continue;
+                double nw[3];
+                tri_geometry(mesh->nodes + 3 * vw[0], mesh->nodes + 3 * vw[1], mesh->nodes + 3 * vw[2], nw, &A, &hm);
+                if (v_dot(nu, nw) < cos_thr) continue;
+                int ru = find_root(parent + s, u), rw = find_root(parent + s, w);
+                if (ru != rw) parent[s + (ru > rw ? ru : rw)] = ru < rw ? ru : rw;
+            }
+        }
+        /* number the groups in order of first appearance */
+        int ng = 0;
+        b->first_copy[i] = (int32_t)nb;
+        for (int u = 0; u < k; u++) {
+            int r = find_root(parent + s, u);
+            if (r == u) grp[s + u] = ng++;
+            else grp[s + u] = grp[s + r];
+        }
+        b->n_copies[i] = ng;
+        if (ng > 1) b->n_multiple++;
+        nb += (size_t)ng;
+    }
+    b->n = nb;
+    UK_CHECK_GOTO((b->x = malloc(3 * nb * sizeof(double))) && (b->normal = malloc(3 * nb * sizeof(double))) &&
+                  (b->weight = malloc(nb * sizeof(double))) && (b->mesh_node = malloc(nb * sizeof(int32_t))) &&
+                  (b->tag = malloc(nb * sizeof(int32_t))) && (b->dirichlet = malloc(nb)),
+                  UK_ERR_NOMEM, "BEM nodes: out of memory");
+    for (size_t i = 0; i < nn; i++) {
+        int s = adj_start[i], e = adj_start[i + 1];
+        for (int u = s; u < e; u++) {
+            int32_t t = adj[u];
+            int32_t j = b->first_copy[i] + grp[u];
+            for (int k = 0; k < 3; k++)
+                if (mesh->tris[3 * t + k] == (int32_t)i) b->tri_nodes[3 * t + k] = j;
+        }
+        for (int g = 0; g < b->n_copies[i]; g++) {
+            int32_t j = b->first_copy[i] + g;
+            b->mesh_node[j] = (int32_t)i;
+            for (int u = s; u < e; u++)
+                if (grp[u] == g) {
+                    b->tag[j] = mesh->tags ? mesh->tags[adj[u]] : 0;
+                    break;
+                }
+            b->dirichlet[j] = bc[b->tag[j]] == UK_BC_DIRICHLET;
+        }
+    }
+    /* collocation points: one per mesh node, one more per extra Dirichlet copy */
+    size_t nc = nn;
+    for (size_t i = 0; i < nn; i++) {
+        int nd = 0;
+        for (int g = 0; g < b->n_copies[i]; g++) nd += b->dirichlet[b->first_copy[i] + g];
+        if (nd > 1) nc += (size_t)(nd - 1);
+    }
+    b->n_coll = nc;
+    UK_CHECK_GOTO((b->coll_x = malloc(3 * nc * sizeof(double))) && (b->coll_tri = malloc(nc * sizeof(int32_t))) &&
+                  (b->coll_bary = calloc(3 * nc, sizeof(double))) && (b->coll_node = malloc(nc * sizeof(int32_t))),
+                  UK_ERR_NOMEM, "BEM nodes: out of memory");
+    size_t ic = nn;
+    for (size_t i = 0; i < nn; i++) {
+        b->coll_tri[i] = -1;
+        b->coll_node[i] = (int32_t)i;
+        b->coll_bary[3 * i] = 1.0;
+        int seen_d = 0;
+        for (int g = 0; g < b->n_copies[i]; g++) {
+            int32_t j = b->first_copy[i] + g;
+            if (!b->dirichlet[j]) continue;
+            if (seen_d++ == 0) continue; /* the nodal equation serves the first one */
+            /* the triangle of this copy with the largest angle at the node */
+            int32_t best = -1;
+            int bestk = 0;
+            double best_ang = -1.0;
+            for (int u = adj_start[i]; u < adj_start[i + 1]; u++) {
+                int32_t t = adj[u];
+                if (grp[u] != g) continue;
+                int k = 0;
+                while (mesh->tris[3 * t + k] != (int32_t)i) k++;
+                const double *P = mesh->nodes + 3 * i;
+                double e1[3], e2[3];
+                v_sub(mesh->nodes + 3 * mesh->tris[3 * t + (k + 1) % 3], P, e1);
+                v_sub(mesh->nodes + 3 * mesh->tris[3 * t + (k + 2) % 3], P, e2);
+                double ang = acos(fmax(-1.0, fmin(1.0, v_dot(e1, e2) / (v_norm(e1) * v_norm(e2)))));
+                if (ang > best_ang) { best_ang = ang; best = t; bestk = k; }
+            }
+            b->coll_tri[ic] = best;
+            b->coll_node[ic] = j;
+            for (int k = 0; k < 3; k++) b->coll_bary[3 * ic + k] = 0.5 * opt.shift;
+            b->coll_bary[3 * ic + bestk] = 1.0 - opt.shift;
+            ic++;
+        }
+    }
+    UK_CALL_GOTO(uk_bem_nodes_update(b, mesh));
+    *out = b;
+    b = NULL;
+cleanup:
+    free(adj_start); free(adj); free(grp); free(parent);
+    uk_bem_nodes_destroy(&b);
+    return status;
+}
+
+/* ------------------------------------------------------------------ assembly */
+
+typedef struct {
+    double a[3], b[3], c[3], n[3], cen[3];
+    double area, hmax, rc; /* rc: largest centroid-vertex distance */
+    double qx[7][3];       /* far-rule points */
+} tri_data;
+
+static void tri_data_fill(const uk_mesh *mesh, const uk_quad_rule *rfar, tri_data *td)
+{
+    for (size_t t = 0; t < mesh->n_tris; t++) {
+        tri_data *d = td + t;
+        const int32_t *tv = mesh->tris + 3 * t;
+        memcpy(d->a, mesh->nodes + 3 * tv[0], sizeof d->a);
+        memcpy(d->b, mesh->nodes + 3 * tv[1], sizeof d->b);
+        memcpy(d->c, mesh->nodes + 3 * tv[2], sizeof d->c);
+        tri_geometry(d->a, d->b, d->c, d->n, &d->area, &d->hmax);
+        d->rc = 0.0;
+        for (int k = 0; k < 3; k++) d->cen[k] = (d->a[k] + d->b[k] + d->c[k]) / 3.0;
+        const double *V[3] = {d->a, d->b, d->c};
+        for (int v = 0; v < 3; v++) {
+            double r[3];
+            v_sub(V[v], d->cen, r);
+            double l = v_norm(r);
+            if (l > d->rc) d->rc = l;
+        }
+        for (int q = 0; q < rfar->n; q++)
+            for (int k = 0; k < 3; k++)
+                d->qx[q][k] = rfar->l[q][0] * d->a[k] + rfar->l[q][1] * d->b[k] + rfar->l[q][2] * d->c[k];
+    }
+}
+
+enum { SINK_MATRICES = 0, SINK_PLAN = 1 };
+
+struct uk_bem_plan {
+    uk_bem_nodes *nodes;
+    uk_bem_options opt;
+    uk_bc bc[UK_TAG_COUNT];
+    int pure_neumann;
+    long fixed_node;       /* BEM node */
+    int32_t dropped_row;   /* collocation point whose equation is dropped, or -1 */
+    int32_t *row_of;       /* [n_coll] equation row or -1 */
+    int32_t *phivar, *qvar;/* [n] >= 0 unknown index, < 0: -(1 + known index) */
+    int32_t *ksrc;         /* [nk] BEM node the known value is read from */
+    uint8_t *kkind;        /* [nk] 0 phi, 1 q */
+    int nu, nk;
+    double *A, *B;         /* nu x nu (LU after factoring), nu x nk */
+    int *ipiv;
+    double *y, *x;         /* [nk], [nu] */
+    tri_data *td;
+    double *bufs;          /* per-thread block buffers */
+    int nthreads;
+    uk_bem_stats stats;
+};
+
+typedef struct {
+    int mode;
+    const uk_mesh *mesh;
+    const uk_bem_nodes *nodes;
+    const tri_data *td;
+    int far_degree;
+    uk_quad_rule rfar;
+    uk_bem_matrices *M;
+    uk_bem_plan *P;
+} asm_ctx;
+
+/* Add value v for BEM node j's variable (phi if kind 0, q if 1) in row r of the plan. */
+static inline void plan_add(uk_bem_plan *P, int r, int32_t var, double v)
+{
+    if (var >= 0) P->A[(size_t)var * P->nu + r] += v;
+    else P->B[(size_t)(-1 - var) * P->nu + r] -= v;
+}
+
+static void assemble_block(const asm_ctx *cx, size_t i0, size_t nrow, double *gbuf, double *hbuf)
+{
+    const uk_bem_nodes *nb = cx->nodes;
+    const size_t ncol = nb->n;
+    const size_t B = ROW_BLOCK;
+    memset(gbuf, 0, ncol * B * sizeof(double));
+    memset(hbuf, 0, ncol * B * sizeof(double));
+    const uk_quad_rule *rfar = &cx->rfar;
+    const double ratio_far = RATIO_FAR;
+    for (size_t t = 0; t < nb->n_tris; t++) {
+        const tri_data *d = cx->td + t;
+        const int32_t *tv = cx->mesh->tris + 3 * t;
+        const int32_t *cols = nb->tri_nodes + 3 * t;
+        double *g0 = gbuf + (size_t)cols[0] * B, *g1 = gbuf + (size_t)cols[1] * B, *g2 = gbuf + (size_t)cols[2] * B;
+        double *h0 = hbuf + (size_t)cols[0] * B, *h1 = hbuf + (size_t)cols[1] * B, *h2 = hbuf + (size_t)cols[2] * B;
+        const double far2 = (d->rc + ratio_far * d->hmax) * (d->rc + ratio_far * d->hmax);
+        for (size_t ii = 0; ii < nrow; ii++) {
+            const size_t i = i0 + ii;
+            const double *p = nb->coll_x + 3 * i;
+            double g[3] = {0, 0, 0}, h[3] = {0, 0, 0};
+            double dc[3];
+            v_sub(p, d->cen, dc);
+            if (v_dot(dc, dc) > far2) {
+                for (int q = 0; q < rfar->n; q++) {
+                    double R[3];
+                    v_sub(d->qx[q], p, R);
+                    double ir = 1.0 / sqrt(v_dot(R, R));
+                    double wg = rfar->w[q] * d->area * ir;
+                    double wh = -wg * v_dot(R, d->n) * ir * ir;
+                    const double *L = rfar->l[q];
+                    g[0] += L[0] * wg; g[1] += L[1] * wg; g[2] += L[2] * wg;
+                    h[0] += L[0] * wh; h[1] += L[1] * wh; h[2] += L[2] * wh;
+                }
+            } else {
+                int vertex = -1;
+                if (nb->coll_tri[i] < 0) {
+                    for (int k = 0; k < 3; k++)
+                        if (tv[k] == (int32_t)i) vertex = k;
+                }
+                if (nb->coll_tri[i] == (int32_t)t) {
+                    uk_bem_element_inside(p, d->a, d->b, d->c, nb->coll_bary + 3 * i, g, h);
+                } else if (vertex >= 0) {
+                    double gg[3];
+                    const double *V[3] = {d->a, d->b, d->c};
+                    g_vertex(V[vertex], V[(vertex + 1) % 3], V[(vertex + 2) % 3], d->area, gg);
+                    for (int k = 0; k < 3; k++) g[(vertex + k) % 3] = gg[k];
+                } else {
+                    element_regular(p, d->a, d->b, d->c, d->n, d->area, d->hmax, cx->far_degree, g, h);
+                }
+            }
+            g0[ii] += g[0]; g1[ii] += g[1]; g2[ii] += g[2];
+            h0[ii] += h[0]; h1[ii] += h[1]; h2[ii] += h[2];
+        }
+    }
+    /* rigid mode: alpha_i = -sum_j H_ij */
+    double alpha[ROW_BLOCK];
+    for (size_t ii = 0; ii < nrow; ii++) alpha[ii] = 0.0;
+    for (size_t j = 0; j < ncol; j++)
+        for (size_t ii = 0; ii < nrow; ii++) alpha[ii] -= hbuf[j * B + ii];
+    if (cx->mode == SINK_MATRICES) {
+        uk_bem_matrices *M = cx->M;
+        for (size_t j = 0; j < ncol; j++) {
+            memcpy(M->G + j * M->n_rows + i0, gbuf + j * B, nrow * sizeof(double));
+            memcpy(M->H + j * M->n_rows + i0, hbuf + j * B, nrow * sizeof(double));
+        }
+        for (size_t ii = 0; ii < nrow; ii++) {
+            size_t i = i0 + ii;
+            M->alpha[i] = alpha[ii];
+            if (nb->coll_tri[i] < 0) {
+                M->H[(size_t)nb->first_copy[i] * M->n_rows + i] += alpha[ii];
+            } else {
+                const int32_t *cols = nb->tri_nodes + 3 * (size_t)nb->coll_tri[i];
+                for (int k = 0; k < 3; k++)
+                    M->H[(size_t)cols[k] * M->n_rows + i] += alpha[ii] * nb->coll_bary[3 * i + k];
+            }
+        }
+    } else {
+        uk_bem_plan *P = cx->P;
+        for (size_t j = 0; j < ncol; j++) {
+            int32_t pv = P->phivar[j], qv = P->qvar[j];
+            for (size_t ii = 0; ii < nrow; ii++) {
+                int r = P->row_of[i0 + ii];
+                if (r < 0) continue;
+                plan_add(P, r, pv, hbuf[j * B + ii]);
+                plan_add(P, r, qv, -gbuf[j * B + ii]);
+            }
+        }
+        for (size_t ii = 0; ii < nrow; ii++) {
+            size_t i = i0 + ii;
+            int r = P->row_of[i];
+            if (r < 0) continue;
+            if (nb->coll_tri[i] < 0) {
+                plan_add(P, r, P->phivar[nb->first_copy[i]], alpha[ii]);
+            } else {
+                const int32_t *cols = nb->tri_nodes + 3 * (size_t)nb->coll_tri[i];
+                for (int k = 0; k < 3; k++)
+                    plan_add(P, r, P->phivar[cols[k]], alpha[ii] * nb->coll_bary[3 * i + k]);
+            }
+        }
+    }
+}
+
+static void assemble(const asm_ctx *cx, double *bufs, int nthreads)
+{
+    const size_t nrows = cx->nodes->n_coll;
+    const size_t nblocks = (nrows + ROW_BLOCK - 1) / ROW_BLOCK;
+    const size_t per = 2 * (size_t)ROW_BLOCK * cx->nodes->n;
+#pragma omp parallel num_threads(nthreads)
+    {
+        double *gbuf = bufs + (size_t)omp_get_thread_num() * per;
+        double *hbuf = gbuf + (size_t)ROW_BLOCK * cx->nodes->n;
+#pragma omp for schedule(dynamic, 1)
+        for (size_t blk = 0; blk < nblocks; blk++) {
+            size_t i0 = blk * ROW_BLOCK;
+            size_t nrow = nrows - i0 < ROW_BLOCK ? nrows - i0 : ROW_BLOCK;
+            assemble_block(cx, i0, nrow, gbuf, hbuf);
+        }
+    }
+}
+
+static int check_far_degree(int deg, uk_quad_rule *r)
+{
+    UK_CHECK(deg >= 1 && deg <= 5, UK_ERR_INPUT,
+             "BEM options: quad_far_degree must be 1..5, got %d", deg);
+    return uk_quad_triangle(deg, r);
+}
+
+void uk_bem_matrices_destroy(uk_bem_matrices **m)
+{
+    if (!m || !*m) return;
+    free((*m)->G); free((*m)->H); free((*m)->alpha);
+    free(*m);
+    *m = NULL;
+}
+
+int uk_bem_matrices_create(const uk_mesh *mesh, const uk_bem_nodes *nodes,
+                           const uk_bem_options *opt_in, uk_bem_matrices **out)
+{
+    int status = UK_OK;
+    uk_bem_matrices *M = NULL;
+    tri_data *td = NULL;
+    double *bufs = NULL;
+    uk_bem_options opt;
+    if (opt_in) opt = *opt_in; else uk_bem_options_default(&opt);
+    UK_CHECK(out && mesh && nodes && mesh->n_tris == nodes->n_tris && mesh->n_nodes == nodes->n_mesh_nodes,
+             UK_ERR_INPUT, "BEM matrices: the mesh does not match the BEM nodes");
+    *out = NULL;
+    asm_ctx cx = {SINK_MATRICES, mesh, nodes, NULL, opt.quad_far_degree, {0}, NULL, NULL};
+    UK_CALL(check_far_degree(opt.quad_far_degree, &cx.rfar));
+    int nthreads = omp_get_max_threads();
+    UK_CHECK_GOTO((M = calloc(1, sizeof *M)) && (td = malloc(mesh->n_tris * sizeof *td)) &&
+                  (bufs = malloc((size_t)nthreads * 2 * ROW_BLOCK * nodes->n * sizeof(double))),
+                  UK_ERR_NOMEM, "BEM matrices: out of memory");
+    M->n_rows = nodes->n_coll;
+    M->n_cols = nodes->n;
+    UK_CHECK_GOTO((M->G = malloc(M->n_rows * M->n_cols * sizeof(double))) &&
+                  (M->H = malloc(M->n_rows * M->n_cols * sizeof(double))) &&
+                  (M->alpha = malloc(M->n_rows * sizeof(double))),
+                  UK_ERR_NOMEM, "BEM matrices: out of memory for %zu x %zu matrices", M->n_rows, M->n_cols);
+    tri_data_fill(mesh, &cx.rfar, td);
+    cx.td = td;
+    cx.M = M;
+    assemble(&cx, bufs, nthreads);
+    *out = M;
+    M = NULL;
+cleanup:
+    free(td);
+    free(bufs);
+    uk_bem_matrices_destroy(&M);
+    return status;
+}
+
+/* ---------------------------------------------------------------------- plan */
+
+void uk_bem_plan_destroy(uk_bem_plan **plan)
+{
+    if (!plan || !*plan) return;
+    uk_bem_plan *P = *plan;
+    uk_bem_nodes_destroy(&P->nodes);
+    free(P->row_of); free(P->phivar); free(P->qvar); free(P->ksrc); free(P->kkind);
+    free(P->A); free(P->B); free(P->ipiv); free(P->y); free(P->x); free(P->td); free(P->bufs);
+    free(P);
+    *plan = NULL;
+}
+
+static int plan_factor(uk_bem_plan *P, const uk_mesh *mesh)
+{
+    asm_ctx cx = {SINK_PLAN, mesh, P->nodes, P->td, P->opt.quad_far_degree, {0}, NULL, P};
+    UK_CALL(check_far_degree(P->opt.quad_far_degree, &cx.rfar));
+    double t0 = omp_get_wtime();
+    tri_data_fill(mesh, &cx.rfar, P->td);
+    memset(P->A, 0, (size_t)P->nu * P->nu * sizeof(double));
+    memset(P->B, 0, (size_t)P->nu * P->nk * sizeof(double));
+    assemble(&cx, P->bufs, P->nthreads);
+    double t1 = omp_get_wtime();
+    P->stats.assembly_s = t1 - t0;
+    double anorm = uk_dense_norm1(P->nu, P->nu, P->A, P->nu);
+    UK_CHECK(isfinite(anorm), UK_ERR_NUMERIC, "BEM: the system matrix has non-finite entries");
+    int st = uk_dense_lu_factor(P->nu, P->A, P->nu, P->ipiv);
+    if (st != UK_OK) return uk_error_prefix("BEM system (%d unknowns)", P->nu);
+    P->stats.factor_s = omp_get_wtime() - t1;
+    UK_CALL(uk_dense_lu_rcond(P->nu, P->A, P->nu, anorm, &P->stats.rcond));
+    UK_CHECK(P->stats.rcond > 1e-13, UK_ERR_NUMERIC,
+             "BEM system (%d unknowns) is numerically singular (reciprocal condition %.3g): "
+             "check the mesh and the boundary conditions", P->nu, P->stats.rcond);
+    return UK_OK;
+}
+
+int uk_bem_plan_create(const uk_mesh *mesh, const uk_bc bc[UK_TAG_COUNT],
+                       const uk_bem_options *opt_in, uk_bem_plan **out)
+{
+    int status = UK_OK;
+    uk_bem_plan *P = NULL;
+    UK_CHECK(out != NULL && bc != NULL, UK_ERR_INPUT, "BEM plan: out or bc is NULL");
+    *out = NULL;
+    UK_CHECK_GOTO(P = calloc(1, sizeof *P), UK_ERR_NOMEM, "BEM plan: out of memory");
+    if (opt_in) P->opt = *opt_in; else uk_bem_options_default(&P->opt);
+    memcpy(P->bc, bc, sizeof P->bc);
+    UK_CALL_GOTO(uk_bem_nodes_create(mesh, bc, &P->opt, &P->nodes));
+    uk_bem_nodes *nb = P->nodes;
+    const size_t n = nb->n, nc = nb->n_coll, nn = nb->n_mesh_nodes;
+    P->pure_neumann = 1;
+    for (size_t j = 0; j < n; j++)
+        if (nb->dirichlet[j]) P->pure_neumann = 0;
+    P->fixed_node = -1;
+    P->dropped_row = -1;
+    if (P->pure_neumann) {
+        long f = P->opt.fixed_node < 0 ? 0 : P->opt.fixed_node;
+        UK_CHECK_GOTO((size_t)f < n, UK_ERR_INPUT,
+                      "BEM plan: fixed_node %ld is out of range (0..%zu)", f, n - 1);
+        P->fixed_node = f;
+        P->dropped_row = nb->mesh_node[f];
+    }
+    UK_CHECK_GOTO((P->row_of = malloc(nc * sizeof(int32_t))) && (P->phivar = malloc(n * sizeof(int32_t))) &&
+                  (P->qvar = malloc(n * sizeof(int32_t))) && (P->ksrc = malloc(2 * n * sizeof(int32_t))) &&
+                  (P->kkind = malloc(2 * n)),
+                  UK_ERR_NOMEM, "BEM plan: out of memory");
+    int nu = 0, nk = 0, rows = 0;
+    for (size_t i = 0; i < nc; i++) P->row_of[i] = (int32_t)i == P->dropped_row ? -1 : rows++;
+    for (size_t m = 0; m < nn; m++) {
+        int32_t c0 = nb->first_copy[m], nc_m = nb->n_copies[m];
+        int32_t firstd = -1;
+        for (int32_t j = c0; j < c0 + nc_m; j++)
+            if (nb->dirichlet[j] && firstd < 0) firstd = j;
+        int32_t pv;
+        if (firstd >= 0 || (int32_t)m == P->dropped_row) {
+            int32_t src = firstd >= 0 ? firstd : (int32_t)P->fixed_node;
+            P->ksrc[nk] = src;
+            P->kkind[nk] = 0;
+            pv = -1 - nk++;
+        } else {
+            pv = nu++;
+        }
+        for (int32_t j = c0; j < c0 + nc_m; j++) {
+            P->phivar[j] = pv;
+            if (nb->dirichlet[j]) {
+                P->qvar[j] = nu++;
+            } else {
+                P->ksrc[nk] = j;
+                P->kkind[nk] = 1;
+                P->qvar[j] = -1 - nk++;
+            }
+        }
+    }
+    UK_CHECK_GOTO(nu == rows, UK_ERR_NUMERIC,
+                  "BEM plan: %d unknowns for %d equations (internal error in the multiple-node count)", nu, rows);
+    P->nu = nu;
+    P->nk = nk;
+    P->nthreads = omp_get_max_threads();
+    UK_CHECK_GOTO((P->A = malloc((size_t)nu * nu * sizeof(double))) &&
+                  (P->B = malloc((size_t)nu * (nk > 0 ? nk : 1) * sizeof(double))) &&
+                  (P->ipiv = malloc((size_t)nu * sizeof(int))) && (P->y = malloc((size_t)(nk > 0 ? nk : 1) * sizeof(double))) &&
+                  (P->x = malloc((size_t)nu * sizeof(double))) && (P->td = malloc(nb->n_tris * sizeof(tri_data))) &&
+                  (P->bufs = malloc((size_t)P->nthreads * 2 * ROW_BLOCK * n * sizeof(double))),
+                  UK_ERR_NOMEM, "BEM plan: out of memory for a %d x %d system", nu, nu);
+    UK_CALL_GOTO(plan_factor(P, mesh));
+    *out = P;
+    P = NULL;
+cleanup:
+    uk_bem_plan_destroy(&P);
+    return status;
+}
+
+int uk_bem_plan_update(uk_bem_plan *plan, const uk_mesh *mesh)
+{
+    UK_CHECK(plan != NULL, UK_ERR_INPUT, "BEM plan update: plan is NULL");
+    UK_CALL(uk_bem_nodes_update(plan->nodes, mesh));
+    return plan_factor(plan, mesh);
+}
+
+const uk_bem_nodes *uk_bem_plan_nodes(const uk_bem_plan *plan) { return plan->nodes; }
+int uk_bem_plan_pure_neumann(const uk_bem_plan *plan) { return plan->pure_neumann; }
+long uk_bem_plan_fixed_node(const uk_bem_plan *plan) { return plan->fixed_node; }
+const uk_bem_stats *uk_bem_plan_stats(const uk_bem_plan *plan) { return &plan->stats; }
+
+int uk_bem_plan_solve(uk_bem_plan *P, double *phi, double *q)
+{
+    UK_CHECK(P && phi && q, UK_ERR_INPUT, "BEM solve: plan, phi or q is NULL");
+    const uk_bem_nodes *nb = P->nodes;
+    if (P->pure_neumann) {
+        double flux = 0.0, scale = 0.0, W = 0.0;
+        for (size_t j = 0; j < nb->n; j++) {
+            flux += nb->weight[j] * q[j];
+            scale += nb->weight[j] * fabs(q[j]);
+            W += nb->weight[j];
+        }
+        P->stats.flux = flux;
+        P->stats.flux_scale = scale;
+        double c = flux / W;
+        for (size_t j = 0; j < nb->n; j++) q[j] -= c;
+    }
+    for (int k = 0; k < P->nk; k++) {
+        double v = P->kkind[k] ? q[P->ksrc[k]] : phi[P->ksrc[k]];
+        UK_CHECK(isfinite(v), UK_ERR_INPUT, "BEM solve: %s at BEM node %d is not finite",
+                 P->kkind[k] ? "q" : "phi", (int)P->ksrc[k]);
+        P->y[k] = v;
+    }
+    uk_dense_gemv(P->nu, P->nk, 1.0, P->B, P->nu, P->y, 0.0, P->x);
+    UK_CALL(uk_dense_lu_solve(P->nu, 1, P->A, P->nu, P->ipiv, P->x, P->nu));
+    for (size_t j = 0; j < nb->n; j++) {
+        int32_t pv = P->phivar[j], qv = P->qvar[j];
+        phi[j] = pv >= 0 ? P->x[pv] : P->y[-1 - pv];
+        q[j] = qv >= 0 ? P->x[qv] : P->y[-1 - qv];
+    }
+    return UK_OK;
+}

@@ -1,0 +1,133 @@
+/* uk_bem — boundary element method for the Laplace equation on the liquid.
+ *
+ * Boundary integral equation (design notes, section 2), kernel 1/r without 1/(4 pi):
+ *   alpha_P phi_P + int phi d(1/r)/dn dGamma - int q (1/r) dGamma = 0,
+ * n out of the liquid, q = dphi/dn, alpha_P the interior solid angle at P
+ * (4 pi inside, 2 pi on a smooth face, pi on a right-angle edge).  Linear
+ * triangles, collocation at nodes; alpha from the rigid mode (never integrated).
+ * Discretised: H phi = G q, H including alpha (so every row of H sums to 0).
+ *
+ * BEM nodes.  The mesh's nodes are split into "multiple nodes" (one per face
+ * group, same position) where the face normal jumps by more than
+ * corner_angle_deg or the boundary condition type changes.  Copies share phi.
+ * Per mesh position the unknowns are: phi once when no copy is Dirichlet,
+ * otherwise q of every Dirichlet copy.  Equations: one collocation at the
+ * position; each extra Dirichlet copy (Dirichlet faces meeting at an edge)
+ * adds one collocation point shifted into a triangle of its own face.
+ * Pure Neumann: phi is fixed at one node, its equation dropped, and the data
+ * are made compatible (int q dGamma = 0) before each solve.  See docs/bem.md.
+ *
+ * Units: positions m, phi m^2/s, q m/s (any consistent units work).
+ */
+#ifndef UK_BEM_H
+#define UK_BEM_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#include "uk_mesh.h"
+
+typedef enum { UK_BC_NEUMANN = 0, UK_BC_DIRICHLET = 1 } uk_bc;
+
+typedef struct {
+    double corner_angle_deg; /* split nodes where face normals differ by more (default 25) */
+    long fixed_node;         /* pure Neumann: BEM node with fixed phi (-1 = automatic: 0) */
+    double shift;            /* extra collocation points: barycentric weight moved off the node (default 0.25) */
+    int quad_far_degree;     /* rule for far elements (default 2) */
+} uk_bem_options;
+
+void uk_bem_options_default(uk_bem_options *opt);
+
+/* The BEM node set built from a mesh and a condition per tag. */
+typedef struct uk_bem_nodes {
+    size_t n;              /* BEM nodes */
+    size_t n_mesh_nodes;
+    size_t n_tris;
+    double *x;             /* [n][3] position, m (copies share it) */
+    double *normal;        /* [n][3] angle-weighted unit normal of the node's faces */
+    double *weight;        /* [n] int N_j dGamma over the node's triangles, m^2 */
+    int32_t *mesh_node;    /* [n] mesh node of each BEM node */
+    int32_t *tag;          /* [n] tag of the node's faces (first triangle of its group) */
+    uint8_t *dirichlet;    /* [n] 1 when the node's faces are Dirichlet */
+    int32_t *first_copy;   /* [n_mesh_nodes] first BEM node at each mesh node */
+    int32_t *n_copies;     /* [n_mesh_nodes] BEM nodes at each mesh node (consecutive) */
+    int32_t *tri_nodes;    /* [n_tris][3] BEM node of each triangle corner */
+    /* collocation points: n_mesh_nodes nodal ones (index = mesh node), then shifted ones */
+    size_t n_coll;
+    double *coll_x;        /* [n_coll][3] m */
+    int32_t *coll_tri;     /* [n_coll] triangle holding a shifted point, -1 for nodal points */
+    double *coll_bary;     /* [n_coll][3] barycentric position in coll_tri */
+    int32_t *coll_node;    /* [n_coll] mesh node (nodal) or BEM copy the shifted point serves */
+    double shift;
+    size_t n_multiple;     /* mesh nodes with more than one copy */
+} uk_bem_nodes;
+
+/* Check the mesh (closed, consistently oriented, no degenerate triangle) and
+ * build the BEM nodes.  bc[tag] is the condition of each tag.  opt may be NULL. */
+int uk_bem_nodes_create(const uk_mesh *mesh, const uk_bc bc[UK_TAG_COUNT],
+                        const uk_bem_options *opt, uk_bem_nodes **out);
+/* Recompute positions, normals, weights and shifted points after the mesh's
+ * nodes moved (same triangles).  No allocation. */
+int uk_bem_nodes_update(uk_bem_nodes *nodes, const uk_mesh *mesh);
+void uk_bem_nodes_destroy(uk_bem_nodes **nodes);
+
+/* Influence matrices, column-major, rows = collocation points, columns = BEM nodes. */
+typedef struct uk_bem_matrices {
+    size_t n_rows, n_cols;
+    double *G;      /* [n_cols][n_rows]: G_ij = int N_j / r, m */
+    double *H;      /* [n_cols][n_rows]: int N_j d(1/r)/dn, plus alpha_i phi(P_i) */
+    double *alpha;  /* [n_rows] interior solid angle at each collocation point, sr */
+} uk_bem_matrices;
+
+int uk_bem_matrices_create(const uk_mesh *mesh, const uk_bem_nodes *nodes,
+                           const uk_bem_options *opt, uk_bem_matrices **out);
+void uk_bem_matrices_destroy(uk_bem_matrices **m);
+
+/* Element influence of one triangle (vertices a, b, c) seen from point p:
+ * g[k] = int N_k / r dA, h[k] = int N_k d(1/r)/dn dA with n = unit normal of
+ * (b-a)x(c-a).  `vertex` = 0, 1, 2 when p is that vertex (analytic G, H = 0),
+ * -1 otherwise (Gauss rules by distance/size, adaptive subdivision). far_degree
+ * as in uk_bem_options. */
+void uk_bem_element(const double p[3], const double a[3], const double b[3], const double c[3],
+                    int vertex, int far_degree, double g[3], double h[3]);
+
+/* The same for p inside the triangle at barycentric bary (split in three). */
+void uk_bem_element_inside(const double p[3], const double a[3], const double b[3],
+                           const double c[3], const double bary[3], double g[3], double h[3]);
+
+/* Solve statistics of the last uk_bem_plan_solve. */
+typedef struct {
+    double flux;         /* int q dGamma of the data before correction, m^3/s (pure Neumann) */
+    double flux_scale;   /* int |q| dGamma, for a relative figure */
+    double assembly_s;   /* wall time of the last assembly, s */
+    double factor_s;     /* wall time of the last factorisation, s */
+    double rcond;        /* reciprocal 1-norm condition estimate of the system */
+} uk_bem_stats;
+
+/* A mixed problem: assembled and factored once, solved for any data. */
+typedef struct uk_bem_plan uk_bem_plan;
+
+/* Build nodes, assemble A x = B y for the conditions bc[tag], factor A.
+ * The plan keeps a pointer to nothing of the mesh. */
+int uk_bem_plan_create(const uk_mesh *mesh, const uk_bc bc[UK_TAG_COUNT],
+                       const uk_bem_options *opt, uk_bem_plan **out);
+/* Re-assemble and re-factor after the mesh's nodes moved (same triangles). */
+int uk_bem_plan_update(uk_bem_plan *plan, const uk_mesh *mesh);
+void uk_bem_plan_destroy(uk_bem_plan **plan);
+
+/* The plan's BEM nodes (owned by the plan). */
+const uk_bem_nodes *uk_bem_plan_nodes(const uk_bem_plan *plan);
+/* 1 when no face is Dirichlet (phi fixed at uk_bem_plan_fixed_node). */
+int uk_bem_plan_pure_neumann(const uk_bem_plan *plan);
+long uk_bem_plan_fixed_node(const uk_bem_plan *plan);
+const uk_bem_stats *uk_bem_plan_stats(const uk_bem_plan *plan);
+
+/* Solve.  phi and q have one entry per BEM node.  Input: phi at Dirichlet
+ * nodes (and at the fixed node when pure Neumann), q at Neumann nodes.
+ * Output: everything else filled in; phi is made equal on all copies of a
+ * position (from its first Dirichlet copy).  Pure Neumann: q is corrected in
+ * place by a constant so that int q dGamma = 0 (the raw flux is in the
+ * stats).  No allocation. */
+int uk_bem_plan_solve(uk_bem_plan *plan, double *phi, double *q);
+
+#endif

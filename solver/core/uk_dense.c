@@ -1,0 +1,80 @@
+/* The only file that includes lapacke.h and cblas.h. */
+#include "uk_dense.h"
+
+#include <cblas.h>
+#include <lapacke.h>
+#include <math.h>
+
+#include "uk_error.h"
+
+int uk_dense_lu_factor(int n, double *a, int lda, int *ipiv)
+{
+    UK_CHECK(n >= 0 && lda >= (n > 1 ? n : 1) && (n == 0 || (a && ipiv)), UK_ERR_INPUT,
+             "LU factorisation: bad arguments (n = %d, lda = %d)", n, lda);
+    if (n == 0) return UK_OK;
+    lapack_int info = LAPACKE_dgetrf(LAPACK_COL_MAJOR, n, n, a, lda, ipiv);
+    UK_CHECK(info >= 0, UK_ERR_LIB, "LAPACKE_dgetrf: argument %d is invalid", (int)-info);
+    UK_CHECK(info == 0, UK_ERR_NUMERIC,
+             "LU factorisation: the %d x %d matrix is singular (zero pivot in column %d)",
+             n, n, (int)info);
+    return UK_OK;
+}
+
+int uk_dense_lu_solve(int n, int nrhs, const double *lu, int lda, const int *ipiv, double *b,
+                      int ldb)
+{
+    UK_CHECK(n >= 0 && nrhs >= 0 && lda >= (n > 1 ? n : 1) && ldb >= (n > 1 ? n : 1),
+             UK_ERR_INPUT, "LU solve: bad arguments (n = %d, nrhs = %d)", n, nrhs);
+    if (n == 0 || nrhs == 0) return UK_OK;
+    lapack_int info = LAPACKE_dgetrs(LAPACK_COL_MAJOR, 'N', n, nrhs, lu, lda, ipiv, b, ldb);
+    UK_CHECK(info == 0, UK_ERR_LIB, "LAPACKE_dgetrs: argument %d is invalid", (int)-info);
+    return UK_OK;
+}
+
+int uk_dense_lu_rcond(int n, const double *lu, int lda, double anorm, double *rcond)
+{
+    *rcond = 0.0;
+    if (n == 0) { *rcond = 1.0; return UK_OK; }
+    double rc = 0.0;
+    lapack_int info = LAPACKE_dgecon(LAPACK_COL_MAJOR, '1', n, lu, lda, anorm, &rc);
+    UK_CHECK(info == 0, UK_ERR_LIB, "LAPACKE_dgecon: argument %d is invalid", (int)-info);
+    *rcond = rc;
+    return UK_OK;
+}
+
+double uk_dense_norm1(int m, int n, const double *a, int lda)
+{
+    double best = 0.0;
+    for (int j = 0; j < n; j++) {
+        double s = 0.0;
+        const double *col = a + (size_t)j * lda;
+        for (int i = 0; i < m; i++) s += fabs(col[i]);
+        if (s > best || isnan(s)) best = s;
+    }
+    return best;
+}
+
+void uk_dense_gemv(int m, int n, double alpha, const double *a, int lda, const double *x,
+                   double beta, double *y)
+{
+    if (m == 0) return;
+    if (n == 0) {
+        for (int i = 0; i < m; i++) y[i] *= beta;
+        return;
+    }
+    cblas_dgemv(CblasColMajor, CblasNoTrans, m, n, alpha, a, lda, x, 1, beta, y, 1);
+}
+
+void uk_dense_gemm(int m, int n, int k, double alpha, const double *a, int lda,
+                   const double *b, int ldb, double beta, double *c, int ldc)
+{
+    if (m == 0 || n == 0) return;
+    cblas_dgemm(CblasColMajor, CblasNoTrans, CblasNoTrans, m, n, k, alpha, a, lda, b, ldb,
+                beta, c, ldc);
+}
+
+int uk_dense_threads(int n)
+{
+    if (n > 0) openblas_set_num_threads(n);
+    return openblas_get_num_threads();
+}

@@ -1,0 +1,40 @@
+/* uk_dense — dense linear algebra, the only adapter to LAPACKE / CBLAS (OpenBLAS).
+ *
+ * All matrices are column-major with a leading dimension (lda >= rows).
+ * Factor once with uk_dense_lu_factor (dgetrf), then solve any number of
+ * right-hand sides with uk_dense_lu_solve (dgetrs).
+ */
+#ifndef UK_DENSE_H
+#define UK_DENSE_H
+
+#include <stddef.h>
+
+/* LU factorisation with partial pivoting of the n x n matrix a (overwritten by
+ * its factors); ipiv has room for n ints.  UK_ERR_NUMERIC when a pivot is
+ * exactly zero (the matrix is singular), naming the column. */
+int uk_dense_lu_factor(int n, double *a, int lda, int *ipiv);
+
+/* Solve A X = B with the factors of uk_dense_lu_factor; b (n x nrhs, leading
+ * dimension ldb) is overwritten by X. */
+int uk_dense_lu_solve(int n, int nrhs, const double *lu, int lda, const int *ipiv,
+                      double *b, int ldb);
+
+/* Reciprocal condition number (1-norm) of A from its LU factors; anorm is the
+ * 1-norm of A before factorisation (uk_dense_norm1). */
+int uk_dense_lu_rcond(int n, const double *lu, int lda, double anorm, double *rcond);
+
+/* 1-norm (largest column sum of |a_ij|) of an m x n matrix. */
+double uk_dense_norm1(int m, int n, const double *a, int lda);
+
+/* y = alpha A x + beta y, A m x n (dgemv). */
+void uk_dense_gemv(int m, int n, double alpha, const double *a, int lda, const double *x,
+                   double beta, double *y);
+
+/* C = alpha A B + beta C, A m x k, B k x n, C m x n (dgemm, no transposes). */
+void uk_dense_gemm(int m, int n, int k, double alpha, const double *a, int lda,
+                   const double *b, int ldb, double beta, double *c, int ldc);
+
+/* Threads the BLAS uses (0 = leave as is); returns the count in force. */
+int uk_dense_threads(int n);
+
+#endif
