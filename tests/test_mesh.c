@@ -7,6 +7,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
 #include "uk_error.h"
 #include "uk_mesh.h"
@@ -400,6 +401,21 @@ static void test_geo_errors(void **state)
     print_message("  error: %s\n", uk_error_message());
     free_scene(s);
 
+    /* a face in no group */
+    char *path4 = uk_test_write_file(dir, "orphan.geo",
+                                     "SetFactory(\"OpenCASCADE\");\n"
+                                     "Box(1) = {-0.5, -0.5, -0.5, 1, 1, 0.5};\n"
+                                     "Physical Surface(\"wall\") = {1, 2, 3};\n"
+                                     "Physical Surface(\"bottom\") = {5};\n"
+                                     "Physical Surface(\"surface\") = {6};\n");
+    s = make_geo(path4, 0.2);
+    assert_int_equal(uk_mesher_build(s, NULL, 1.0, &m, &rep), UK_ERR_INPUT);
+    print_message("  error: %s\n", uk_error_message());
+    assert_non_null(strstr(uk_error_message(), "surface 4 is in none of the physical surfaces"));
+    free_scene(s);
+    remove(path4);
+    free(path4);
+
     /* a .geo with a syntax error: a gmsh (library) error, not a crash */
     char *path3 = uk_test_write_file(dir, "broken.geo", "SetFactory(\"OpenCASCADE\");\nBox(1) = {0, 0;\n");
     s = make_geo(path3, 0.2);
@@ -408,9 +424,14 @@ static void test_geo_errors(void **state)
     assert_null(m);
     print_message("  error: %s\n", uk_error_message());
     free_scene(s);
+    remove(path);
+    remove(path2);
+    remove(path3);
+    rmdir(dir);
     free(path);
     free(path2);
     free(path3);
+    free(dir);
 }
 
 static void test_bad_input(void **state)
