@@ -27,10 +27,7 @@ static int roof_error(const uk_scene *scene, const char *key, const char *fmt, .
     va_start(ap, fmt);
     vsnprintf(msg, sizeof msg, fmt, ap);
     va_end(ap);
-    /* TODO(scene): switch to uk_scene_error(scene, key, "%s", msg) once uk_scene.c lands,
-     * which adds file:line:column of the key. */
-    (void)scene;
-    return UK_ERROR(UK_ERR_INPUT, "%s: %s", key, msg);
+    return uk_scene_error(scene, key, "%s", msg);
 }
 
 int uk_roof_create(size_t n, uk_roof **out)
