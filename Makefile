@@ -40,7 +40,7 @@ test: build
 # The demo: the seed floating-roof scene through the whole pipeline as far as
 # it is implemented, ending with VTK files to open in ParaView.
 demo: build
-	$(MAKE) --no-print-directory run SCENE=scenes/seed-floating-roof.yaml OUT=out/seed-floating-roof
+	$(MAKE) --no-print-directory mesh SCENE=scenes/seed-floating-roof.yaml OUT=out/seed-floating-roof
 
 # ---- the pipeline ---------------------------------------------------------
 # The binaries are order-only prerequisites: `make build` runs first, and a

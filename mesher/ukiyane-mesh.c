@@ -1,2 +1,135 @@
+/* ukiyane-mesh SCENE -o OUT/mesh.h5 — mesh the tank's liquid boundary, pack the roof,
+ * write the case file. */
+#include <getopt.h>
+#include <math.h>
 #include <stdio.h>
-int main(void) { fprintf(stderr, "not yet implemented\n"); return 2; }
+#include <stdlib.h>
+#include <string.h>
+
+#include "uk_error.h"
+#include "uk_fs.h"
+#include "uk_h5io.h"
+#include "uk_mesh.h"
+#include "uk_mesher.h"
+#include "uk_roof.h"
+#include "uk_scene.h"
+
+static const char *usage =
+    "usage: ukiyane-mesh SCENE.yaml -o OUT/mesh.h5 [--scale S] [--depfile FILE] [--quiet]\n"
+    "  Meshes the liquid boundary of the scene's tank (gmsh), packs its roof particles\n"
+    "  and writes the case file.\n"
+    "  -o, --output FILE   case file to write (HDF5; docs/formats.md)\n"
+    "  --scale S           multiply the scene's mesh sizes by S (default 1)\n"
+    "  --depfile FILE      write a make rule listing the files the scene reads\n"
+    "  -q, --quiet         print nothing but errors\n";
+
+static int fail(void)
+{
+    fprintf(stderr, "ukiyane-mesh: %s\n", uk_error_message());
+    if (getenv("UKIYANE_DEBUG")) fprintf(stderr, "ukiyane-mesh: (raised at %s)\n", uk_error_origin());
+    return 1;
+}
+
+/* A make rule: the case file depends on the scene and the files it names. */
+static int write_depfile(const char *path, const char *target, const uk_scene *scene)
+{
+    const char *deps[3] = {scene->file, scene->tank.geo, scene->excitation.file};
+    char tmp[4096];
+    snprintf(tmp, sizeof tmp, "%s.tmp", path);
+    FILE *f = fopen(tmp, "w");
+    UK_CHECK(f, UK_ERR_IO, "%s: cannot write the dependency file", path);
+    fprintf(f, "%s:", target);
+    for (int i = 0; i < 3; i++)
+        if (deps[i]) fprintf(f, " %s", deps[i]);
+    fprintf(f, "\n");
+    for (int i = 1; i < 3; i++) /* a deleted input must not break make */
+        if (deps[i]) fprintf(f, "%s:\n", deps[i]);
+    int bad = fclose(f) != 0;
+    if (bad || rename(tmp, path) != 0) {
+        remove(tmp);
+        return UK_ERROR(UK_ERR_IO, "%s: cannot write the dependency file", path);
+    }
+    return UK_OK;
+}
+
+static void print_report(const uk_scene *scene, const uk_roof *roof, const uk_mesh *mesh,
+                         const uk_mesher_report *rep, const char *out)
+{
+    uk_mesh_stats st;
+    if (uk_mesh_stats_compute(mesh, &st) != UK_OK) return;
+    printf("ukiyane-mesh: %s (%s tank, liquid depth %g m)\n", scene->file, uk_tank_shape_name(scene->tank.shape),
+           scene->tank.liquid_depth);
+    if (roof) {
+        printf("  roof     %s, %zu particles of radius %g m in %d layers (", uk_roof_type_name(scene->roof.type),
+               roof->n, scene->roof.particle_radius, roof->n_layers);
+        for (int l = 0; l < roof->n_layers; l++)
+            printf("%s%zu", l ? " + " : "", uk_roof_count_layer(roof, l));
+        printf("), mass %.4g kg, draft %.4g m\n", roof->mass, roof->draft);
+    }
+    printf("  mesh     %zu nodes, %zu triangles (", st.n_nodes, st.n_tris);
+    int first = 1;
+    for (int t = 0; t < UK_TAG_COUNT; t++) {
+        if (!st.n_tris_by_tag[t]) continue;
+        printf("%s%s %zu", first ? "" : ", ", uk_tag_name((uk_tag)t), st.n_tris_by_tag[t]);
+        first = 0;
+    }
+    printf("), min angle %.1f deg\n", st.min_angle_deg);
+    if (isfinite(rep->exact_volume))
+        printf("  volume   %.6g m^3 (exact %.6g m^3, error %+.3f %%)\n", st.volume, rep->exact_volume,
+               100.0 * (st.volume - rep->exact_volume) / rep->exact_volume);
+    else
+        printf("  volume   %.6g m^3\n", st.volume);
+    printf("  written  %s (meshing %.2f s)\n", out, rep->seconds);
+}
+
+int main(int argc, char **argv)
+{
+    static const struct option options[] = {
+        {"output", required_argument, NULL, 'o'}, {"scale", required_argument, NULL, 's'},
+        {"depfile", required_argument, NULL, 'd'}, {"quiet", no_argument, NULL, 'q'},
+        {"help", no_argument, NULL, 'h'},          {NULL, 0, NULL, 0}};
+    const char *out = NULL, *depfile = NULL;
+    double scale = 1.0;
+    int quiet = 0, c;
+    while ((c = getopt_long(argc, argv, "o:qh", options, NULL)) != -1) {
+        switch (c) {
+        case 'o': out = optarg; break;
+        case 'd': depfile = optarg; break;
+        case 'q': quiet = 1; break;
+        case 's': {
+            char *end;
+            scale = strtod(optarg, &end);
+            if (*end || !(scale > 0.0) || !isfinite(scale)) {
+                fprintf(stderr, "ukiyane-mesh: --scale: expected a positive number, got \"%s\"\n", optarg);
+                return 2;
+            }
+            break;
+        }
+        case 'h': fputs(usage, stdout); return 0;
+        default: fputs(usage, stderr); return 2;
+        }
+    }
+    if (optind != argc - 1 || !out) {
+        fprintf(stderr, "ukiyane-mesh: %s\n%s", !out ? "missing -o OUT/mesh.h5" : "expected one scene file", usage);
+        return 2;
+    }
+
+    int status = UK_OK;
+    uk_scene *scene = NULL;
+    uk_roof *roof = NULL;
+    uk_mesh *mesh = NULL;
+    uk_mesher_report rep = {0};
+    UK_CALL_GOTO(uk_scene_load(argv[optind], &scene));
+    UK_CALL_GOTO(uk_roof_pack(scene, &roof));
+    UK_CALL_GOTO(uk_mesher_build(scene, roof, scale, &mesh, &rep));
+    UK_CALL_GOTO(uk_fs_mkdirs_for(out));
+    UK_CALL_GOTO(uk_h5io_case_write(out, mesh, roof, scene->text, scene->file));
+    if (depfile) UK_CALL_GOTO(write_depfile(depfile, out, scene));
+    if (!quiet) print_report(scene, roof, mesh, &rep, out);
+cleanup:
+    if (status != UK_OK) fail();
+    uk_mesh_destroy(&mesh);
+    uk_roof_destroy(&roof);
+    uk_scene_destroy(&scene);
+    return status == UK_OK ? 0 : 1;
+}

@@ -1,2 +1,49 @@
+/* ukiyane-post FILE.h5 --vtk DIR [--out DIR] — VTK views, CSV series and plots. */
+#include <getopt.h>
 #include <stdio.h>
-int main(void) { fprintf(stderr, "not yet implemented\n"); return 2; }
+#include <stdlib.h>
+
+#include "uk_error.h"
+#include "uk_post.h"
+
+static const char *usage =
+    "usage: ukiyane-post FILE.h5 [--vtk DIR] [--out DIR] [--quiet]\n"
+    "  FILE.h5 is a case file (from ukiyane-mesh) or a results file (from ukiyane-solve).\n"
+    "  --vtk DIR   write legacy VTK files for ParaView into DIR\n"
+    "  --out DIR   write CSV series and PNG plots into DIR (results files)\n";
+
+int main(int argc, char **argv)
+{
+    static const struct option options[] = {{"vtk", required_argument, NULL, 'v'},
+                                            {"out", required_argument, NULL, 'o'},
+                                            {"quiet", no_argument, NULL, 'q'},
+                                            {"help", no_argument, NULL, 'h'},
+                                            {NULL, 0, NULL, 0}};
+    const char *vtk_dir = NULL, *out_dir = NULL;
+    int quiet = 0, c;
+    while ((c = getopt_long(argc, argv, "qh", options, NULL)) != -1) {
+        switch (c) {
+        case 'v': vtk_dir = optarg; break;
+        case 'o': out_dir = optarg; break;
+        case 'q': quiet = 1; break;
+        case 'h': fputs(usage, stdout); return 0;
+        default: fputs(usage, stderr); return 2;
+        }
+    }
+    if (optind != argc - 1 || (!vtk_dir && !out_dir)) {
+        fprintf(stderr, "ukiyane-post: %s\n%s", optind != argc - 1 ? "expected one .h5 file" : "nothing to do: give --vtk DIR and/or --out DIR", usage);
+        return 2;
+    }
+    const char *h5 = argv[optind];
+    if (out_dir) {
+        fprintf(stderr, "ukiyane-post: --out: time series need a results file from ukiyane-solve, which is not yet implemented\n");
+        return 2;
+    }
+    int n = 0;
+    if (uk_post_case_vtk(h5, vtk_dir, &n) != UK_OK) {
+        fprintf(stderr, "ukiyane-post: %s\n", uk_error_message());
+        return 1;
+    }
+    if (!quiet) printf("ukiyane-post: %s -> %d VTK file%s in %s\n", h5, n, n == 1 ? "" : "s", vtk_dir);
+    return 0;
+}

@@ -14,7 +14,8 @@ output:
 roof:
   type: single-deck
   particle_radius: 0.01    # m
-  density: 7850.0          # kg/m^3, steel
+  density: 1500.0          # kg/m^3, equivalent: a particle's mass stands for the thin
+                           # deck plate and the hollow pontoon it represents, not solid steel
   layers: 3                # pontoon layers
   pontoon_width: 0.08      # m
   lattice: square
