@@ -61,6 +61,14 @@ static int h5_error(int code, const char *src, int line, const char *fmt, ...)
     memset(&w, 0, sizeof w);
     H5Ewalk2(H5E_DEFAULT, H5E_WALK_DOWNWARD, h5_walk_cb, &w);
     H5Eclear2(H5E_DEFAULT);
+    /* the OS reason when HDF5 reports one ("..., error message = 'No such file or directory', ...") */
+    const char *os = strstr(w.last, "error message = '");
+    if (os) {
+        os += strlen("error message = '");
+        const char *end = strchr(os, '\'');
+        int len = end ? (int)(end - os) : (int)strlen(os);
+        return uk_error_set(code, src, line, "%s: %.*s", msg, len, os);
+    }
     if (w.n > 0 && w.last[0]) return uk_error_set(code, src, line, "%s (HDF5: %s)", msg, w.last);
     return uk_error_set(code, src, line, "%s", msg);
 }

@@ -1,0 +1,323 @@
+/* Tests of uk_h5io: case file round trip, results records, error paths. */
+#include "uk_test_support.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include "uk_error.h"
+#include "uk_h5io.h"
+#include "uk_mesh.h"
+#include "uk_roof.h"
+
+static char *join(const char *dir, const char *name)
+{
+    size_t n = strlen(dir) + strlen(name) + 2;
+    char *p = malloc(n);
+    assert_non_null(p);
+    snprintf(p, n, "%s/%s", dir, name);
+    return p;
+}
+
+static int exists(const char *path)
+{
+    struct stat st;
+    return stat(path, &st) == 0;
+}
+
+/* A tetrahedron, outward oriented, one triangle per tag. */
+static uk_mesh *tetra(void)
+{
+    static const double x[12] = {0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1};
+    static const int32_t t[12] = {0, 2, 1, 0, 1, 3, 0, 3, 2, 1, 2, 3};
+    uk_mesh *m = NULL;
+    assert_int_equal(uk_mesh_create(4, 4, &m), UK_OK);
+    memcpy(m->nodes, x, sizeof x);
+    memcpy(m->tris, t, sizeof t);
+    for (int i = 0; i < 4; i++) m->tags[i] = i; /* wall, bottom, surface, roof */
+    m->nodes[1] = 1.0 / 3.0; /* a value that needs all 17 digits */
+    return m;
+}
+
+static uk_roof *small_roof(void)
+{
+    uk_roof *r = NULL;
+    assert_int_equal(uk_roof_create(3, &r), UK_OK);
+    for (int i = 0; i < 3; i++) {
+        r->positions[3 * i] = 0.04 * i;
+        r->positions[3 * i + 1] = -0.1 / 3.0;
+        r->positions[3 * i + 2] = -0.01 + 0.04 * i;
+        r->radii[i] = 0.02;
+        r->layer[i] = i;
+        r->part[i] = i; /* deck, pontoon, top_deck */
+    }
+    r->mass = 0.0955;
+    r->draft = 0.0553303;
+    r->footprint_area = 0.754296;
+    r->n_layers = 3;
+    return r;
+}
+
+static const char *scene_text = "# seed roof\ntank:\n  shape: cylinder\n  radius: 0.5\nname: \"浮き屋根\"\n";
+
+static void test_case_round_trip(void **state)
+{
+    (void)state;
+    char *dir = uk_test_tmpdir();
+    char *path = join(dir, "case.h5");
+    uk_mesh *m = tetra(), *m2 = NULL;
+    uk_roof *r = small_roof(), *r2 = NULL;
+    char *text = NULL, *name = NULL;
+    assert_int_equal(uk_h5io_case_write(path, m, r, scene_text, "scenes/seed.yaml"), UK_OK);
+    assert_true(exists(path));
+    char *tmp = join(dir, "case.h5.tmp");
+    assert_false(exists(tmp));
+    assert_int_equal(uk_h5io_case_read(path, &m2, &r2, &text, &name), UK_OK);
+    /* exact: float64 stored as float64 */
+    assert_int_equal(m2->n_nodes, 4);
+    assert_int_equal(m2->n_tris, 4);
+    assert_memory_equal(m2->nodes, m->nodes, 12 * sizeof(double));
+    assert_memory_equal(m2->tris, m->tris, 12 * sizeof(int32_t));
+    assert_memory_equal(m2->tags, m->tags, 4 * sizeof(int32_t));
+    assert_int_equal(r2->n, 3);
+    assert_memory_equal(r2->positions, r->positions, 9 * sizeof(double));
+    assert_memory_equal(r2->radii, r->radii, 3 * sizeof(double));
+    assert_memory_equal(r2->layer, r->layer, 3 * sizeof(int32_t));
+    assert_memory_equal(r2->part, r->part, 3 * sizeof(int32_t));
+    assert_true(r2->mass == r->mass && r2->draft == r->draft && r2->footprint_area == r->footprint_area);
+    assert_int_equal(r2->n_layers, 3);
+    assert_string_equal(text, scene_text);
+    assert_string_equal(name, "scenes/seed.yaml");
+    free(text);
+    free(name);
+    uk_mesh_destroy(&m2);
+    uk_roof_destroy(&r2);
+
+    /* overwrite without a roof and with empty scene strings; outputs are optional */
+    assert_int_equal(uk_h5io_case_write(path, m, NULL, NULL, NULL), UK_OK);
+    r2 = (uk_roof *)m; /* must be reset to NULL */
+    assert_int_equal(uk_h5io_case_read(path, NULL, &r2, &text, NULL), UK_OK);
+    assert_null(r2);
+    assert_string_equal(text, "");
+    free(text);
+
+    uk_mesh_destroy(&m);
+    uk_roof_destroy(&r);
+    remove(path);
+    rmdir(dir);
+    free(tmp);
+    free(path);
+    free(dir);
+}
+
+static void test_case_errors(void **state)
+{
+    (void)state;
+    uk_mesh *m = tetra(), *m2 = NULL;
+    char *dir = uk_test_tmpdir();
+
+    /* a folder that does not exist: UK_ERR_IO and nothing written */
+    char *bad = join(dir, "no-such-folder/case.h5");
+    char *badtmp = join(dir, "no-such-folder/case.h5.tmp");
+    uk_error_clear();
+    assert_int_equal(uk_h5io_case_write(bad, m, NULL, "x", "x.yaml"), UK_ERR_IO);
+    assert_non_null(strstr(uk_error_message(), "cannot create case file"));
+    assert_false(exists(bad));
+    assert_false(exists(badtmp));
+
+    /* the target is a folder: the .tmp is written, the rename fails, the .tmp is removed */
+    char *sub = join(dir, "sub");
+    char *subtmp = join(dir, "sub.tmp");
+    assert_int_equal(mkdir(sub, 0700), 0);
+    assert_int_equal(uk_h5io_case_write(sub, m, NULL, "x", "x.yaml"), UK_ERR_IO);
+    assert_non_null(strstr(uk_error_message(), "cannot move"));
+    assert_false(exists(subtmp));
+    rmdir(sub);
+
+    /* missing file: UK_ERR_IO */
+    char *none = join(dir, "none.h5");
+    assert_int_equal(uk_h5io_case_read(none, &m2, NULL, NULL, NULL), UK_ERR_IO);
+    assert_null(m2);
+    assert_non_null(strstr(uk_error_message(), "none.h5"));
+
+    /* not an HDF5 file: UK_ERR_INPUT, a clear message */
+    char *txt = uk_test_write_file(dir, "scene.yaml", "tank:\n  radius: 0.5\n");
+    assert_int_equal(uk_h5io_case_read(txt, &m2, NULL, NULL, NULL), UK_ERR_INPUT);
+    assert_null(m2);
+    if (!strstr(uk_error_message(), "not an HDF5 file")) fail_msg("message: %s", uk_error_message());
+
+    /* a case file is not a results file */
+    char *c = join(dir, "case.h5");
+    assert_int_equal(uk_h5io_case_write(c, m, NULL, "x", "x.yaml"), UK_OK);
+    uk_h5io_reader *rd = NULL;
+    assert_int_equal(uk_h5io_reader_open(c, &rd), UK_ERR_INPUT);
+    assert_null(rd);
+    if (!strstr(uk_error_message(), "not a ukiyane results file")) fail_msg("message: %s", uk_error_message());
+
+    remove(c);
+    remove(txt);
+    rmdir(dir);
+    free(c);
+    free(txt);
+    free(none);
+    free(sub);
+    free(subtmp);
+    free(bad);
+    free(badtmp);
+    free(dir);
+    uk_mesh_destroy(&m);
+}
+
+static const uk_h5io_series demo_series[3] = {
+    {"energy", 0, {0}, "J", "total energy"},
+    {"eta", 1, {3}, "m", "wave height at the probes"},
+    {"velocity", 2, {2, 3}, "m/s", "particle velocities"},
+};
+
+/* The demo values of record k. */
+static void demo_record(int k, double *e, double eta[3], double v[6])
+{
+    *e = 10.0 + k;
+    for (int i = 0; i < 3; i++) eta[i] = 0.001 * k + i / 3.0;
+    for (int i = 0; i < 6; i++) v[i] = -k * 0.5 + i;
+}
+
+static void write_records(uk_h5io_results *res, int from, int to)
+{
+    double e, eta[3], v[6];
+    const double *data[3] = {&e, eta, v};
+    for (int k = from; k < to; k++) {
+        demo_record(k, &e, eta, v);
+        assert_int_equal(uk_h5io_results_append(res, 0.5 * k, data), UK_OK);
+    }
+}
+
+static void check_records(const char *path, size_t n)
+{
+    uk_h5io_reader *rd = NULL;
+    assert_int_equal(uk_h5io_reader_open(path, &rd), UK_OK);
+    assert_int_equal(uk_h5io_reader_records(rd), n);
+    assert_int_equal(uk_h5io_reader_series_count(rd), 3);
+    assert_string_equal(uk_h5io_reader_series_name(rd, 0), "energy"); /* listed by name */
+    int rank;
+    size_t dims[UK_H5IO_MAX_RANK], count;
+    assert_int_equal(uk_h5io_reader_shape(rd, "velocity", &rank, dims, &count), UK_OK);
+    assert_int_equal(rank, 2);
+    assert_int_equal(dims[0], 2);
+    assert_int_equal(dims[1], 3);
+    assert_int_equal(count, 6);
+    assert_string_equal(uk_h5io_reader_unit(rd, "eta"), "m");
+    assert_string_equal(uk_h5io_reader_unit(rd, "time"), "s");
+    for (size_t k = 0; k < n; k++) {
+        double t, e, eta[3], v[6], e0, eta0[3], v0[6];
+        demo_record((int)k, &e0, eta0, v0);
+        assert_int_equal(uk_h5io_reader_time(rd, k, &t), UK_OK);
+        assert_true(t == 0.5 * (double)k); /* exact: float64 round trip */
+        assert_int_equal(uk_h5io_reader_read(rd, "energy", k, &e, 1), UK_OK);
+        assert_int_equal(uk_h5io_reader_read(rd, "eta", k, eta, 3), UK_OK);
+        assert_int_equal(uk_h5io_reader_read(rd, "velocity", k, v, 6), UK_OK);
+        assert_true(e == e0);
+        assert_memory_equal(eta, eta0, sizeof eta);
+        assert_memory_equal(v, v0, sizeof v);
+    }
+    double buf[6];
+    assert_int_equal(uk_h5io_reader_read(rd, "pressure", 0, buf, 1), UK_ERR_INPUT);
+    if (!strstr(uk_error_message(), "no series 'pressure'") || !strstr(uk_error_message(), "eta"))
+        fail_msg("message: %s", uk_error_message());
+    assert_int_equal(uk_h5io_reader_read(rd, "eta", n, buf, 3), UK_ERR_INPUT);
+    assert_int_equal(uk_h5io_reader_read(rd, "eta", 0, buf, 6), UK_ERR_INPUT);
+    uk_h5io_reader_close(&rd);
+    assert_null(rd);
+}
+
+static void test_results(void **state)
+{
+    (void)state;
+    char *dir = uk_test_tmpdir();
+    char *path = join(dir, "results.h5");
+    uk_mesh *m = tetra(), *m2 = NULL;
+    uk_roof *r = small_roof(), *r2 = NULL;
+    uk_h5io_results_info info = {m, r, scene_text, "scenes/seed.yaml", "build/seed.h5"};
+    uk_h5io_results *res = NULL;
+    assert_int_equal(uk_h5io_results_create(path, &info, demo_series, 3, &res), UK_OK);
+    write_records(res, 0, 5);
+    assert_int_equal(uk_h5io_results_records(res), 5);
+    /* time must increase */
+    double e = 0, eta[3] = {0}, v[6] = {0};
+    const double *data[3] = {&e, eta, v};
+    assert_int_equal(uk_h5io_results_append(res, 1.0, data), UK_ERR_INPUT);
+    assert_int_equal(uk_h5io_results_records(res), 5);
+    assert_int_equal(uk_h5io_results_close(&res), UK_OK);
+    assert_null(res);
+    check_records(path, 5);
+
+    /* the case part of a results file reads like a case file */
+    char *text = NULL;
+    assert_int_equal(uk_h5io_case_read(path, &m2, &r2, &text, NULL), UK_OK);
+    assert_memory_equal(m2->nodes, m->nodes, 12 * sizeof(double));
+    assert_int_equal(r2->n, 3);
+    assert_string_equal(text, scene_text);
+    free(text);
+    uk_mesh_destroy(&m2);
+    uk_roof_destroy(&r2);
+
+    /* bad series declarations */
+    uk_h5io_series bad[2] = {{"eta", 1, {3}, "m", NULL}, {"eta", 0, {0}, "m", NULL}};
+    assert_int_equal(uk_h5io_results_create(path, NULL, bad, 2, &res), UK_ERR_INPUT);
+    assert_non_null(strstr(uk_error_message(), "declared twice"));
+    bad[1].name = "time";
+    assert_int_equal(uk_h5io_results_create(path, NULL, bad, 2, &res), UK_ERR_INPUT);
+    bad[1].name = "a b";
+    assert_int_equal(uk_h5io_results_create(path, NULL, bad, 2, &res), UK_ERR_INPUT);
+    assert_null(res);
+    char *bad_path = join(dir, "no-such-folder/results.h5");
+    assert_int_equal(uk_h5io_results_create(bad_path, NULL, demo_series, 3, &res), UK_ERR_IO);
+    assert_false(exists(bad_path));
+
+    remove(path);
+    rmdir(dir);
+    free(bad_path);
+    free(path);
+    free(dir);
+    uk_mesh_destroy(&m);
+    uk_roof_destroy(&r);
+}
+
+/* A solve that dies without closing its results file keeps the records it flushed. */
+static void test_results_crash(void **state)
+{
+    (void)state;
+    char *dir = uk_test_tmpdir();
+    char *path = join(dir, "crash.h5");
+    pid_t pid = fork();
+    assert_true(pid >= 0);
+    if (pid == 0) {
+        uk_h5io_results *res = NULL;
+        if (uk_h5io_results_create(path, NULL, demo_series, 3, &res) != UK_OK) _exit(2);
+        write_records(res, 0, 4);
+        _exit(0); /* no close, no atexit handlers: like a crash */
+    }
+    int st = 0;
+    assert_int_equal(waitpid(pid, &st, 0), pid);
+    assert_true(WIFEXITED(st) && WEXITSTATUS(st) == 0);
+    check_records(path, 4);
+    remove(path);
+    rmdir(dir);
+    free(path);
+    free(dir);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_case_round_trip),
+        cmocka_unit_test(test_case_errors),
+        cmocka_unit_test(test_results),
+        cmocka_unit_test(test_results_crash),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
