@@ -92,6 +92,14 @@ typedef struct {
     size_t n_loads;
     uk_probe *track;        /* particles nearest these points are reported by name */
     size_t n_track;
+    /* EDEM keys (docs/theory.md, EDEM); added after the contract fields. */
+    double damping_ratio;         /* roof.damping_ratio: -, pore-spring dashpots (default 0.0) */
+    double contact_damping_ratio; /* roof.contact_damping_ratio: -, element springs (default 0.2) */
+    double friction;              /* roof.friction: -, Coulomb coefficient (default 0.3) */
+    double bond_gap;              /* roof.bond_gap: m, largest gap given a pore spring (0 = 0.1 r) */
+    double break_strain;          /* roof.break_strain: -, pore-spring tensile strain limit (0 = off) */
+    double break_force;           /* roof.break_force: N, pore-spring force limit (0 = off) */
+    double time_step;             /* roof.time_step: s, EDEM step (0 = 0.5 of the stability limit) */
 } uk_roof_settings;
 
 /* Location of a key in the scene file (1-based; 0 when unknown). */

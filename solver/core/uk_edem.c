@@ -1,0 +1,589 @@
+/* uk_edem — creation, calibration, time-step limit, queries, energy.
+ * The force evaluation and the time step are in uk_edem_step.c. */
+#include "uk_edem_impl.h"
+
+#include <float.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "uk_error.h"
+
+#define SQ(a) ((a) * (a))
+
+static double dot3(const double *a, const double *b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
+
+void uk_edem_params_default(uk_edem_params *p)
+{
+    memset(p, 0, sizeof *p);
+    p->material.young = 2.06e11;
+    p->material.poisson = 0.3;
+    p->material.thickness = 0.0;
+    p->density = 7850.0;
+    p->lattice = UK_LATTICE_SQUARE;
+    p->friction = 0.3;
+    p->gravity = 9.81;
+}
+
+int uk_edem_params_from_scene(const uk_scene *scene, uk_edem_params *p)
+{
+    UK_CHECK(scene && p, UK_ERR_INPUT, "edem: no scene given");
+    uk_edem_params_default(p);
+    const uk_roof_settings *rs = &scene->roof;
+    p->material = rs->material;
+    p->density = rs->density;
+    p->lattice = rs->lattice;
+    p->damping_ratio = rs->damping_ratio;
+    p->contact_damping_ratio = rs->contact_damping_ratio;
+    p->friction = rs->friction;
+    p->bond_gap = rs->bond_gap;
+    p->break_strain = rs->break_strain;
+    p->break_force = rs->break_force;
+    p->gravity = scene->gravity;
+    p->liquid_density = scene->fluid == UK_FLUID_HYDROSTATIC ? scene->liquid.density : 0.0;
+    p->liquid_level = 0.0;
+    p->loads = rs->loads;
+    p->n_loads = rs->n_loads;
+    p->n_walls = 0;
+    const uk_tank_settings *tk = &scene->tank;
+    if (tk->shape == UK_TANK_CYLINDER) {
+        uk_edem_wall *wl = &p->walls[p->n_walls++];
+        wl->type = UK_EDEM_WALL_CYLINDER;
+        wl->radius = tk->radius;
+    } else if (tk->shape == UK_TANK_BOX) {
+        const double hx = 0.5 * tk->length, hy = 0.5 * tk->width;
+        const double pts[4][3] = {{-hx, 0, 0}, {hx, 0, 0}, {0, -hy, 0}, {0, hy, 0}};
+        const double nrm[4][3] = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}};
+        for (int k = 0; k < 4; k++) {
+            uk_edem_wall *wl = &p->walls[p->n_walls++];
+            wl->type = UK_EDEM_WALL_PLANE;
+            memcpy(wl->point, pts[k], sizeof wl->point);
+            memcpy(wl->normal, nrm[k], sizeof wl->normal);
+        }
+    }
+    /* Geo tanks: walls from the mesh are not supported yet; bottom only. */
+    uk_edem_wall *bt = &p->walls[p->n_walls++];
+    bt->type = UK_EDEM_WALL_PLANE;
+    bt->point[2] = -tk->liquid_depth;
+    bt->normal[2] = 1.0;
+    return UK_OK;
+}
+
+/* ---- calibration (docs/theory.md, "EDEM calibration") ---- */
+
+typedef struct {
+    int n_col;   /* particles in this particle's column */
+    int k_col;   /* its position from the bottom, 0-based */
+} column_info;
+
+/* In-plane springs of a bond in a column of n layers, lattice spacing L. */
+static int calibrate_inplane(const uk_edem_params *p, int n, double L, int thin,
+                             double *kn, double *ks, double *kb, double *kt)
+{
+    const double E = p->material.young, nu = p->material.poisson;
+    const double h = thin ? p->material.thickness : n * L;
+    const double Al = E * h / n;              /* N/m, membrane stiffness per layer */
+    const double sz2 = SQ(L) * n * ((double)n * n - 1.0) / 12.0; /* sum of z_k^2 */
+    const double D = E * h * h * h / (12.0 * (1.0 - nu * nu));
+    double Dn;
+    if (p->lattice == UK_LATTICE_HEX) {
+        const double nul = nu < 1.0 / 3.0 ? nu : 1.0 / 3.0;
+        const double alpha = (1.0 - 3.0 * nul) / (1.0 + nul);
+        *kn = Al * (3.0 + alpha) / (2.0 * sqrt(3.0) * (1.0 + alpha));
+        *ks = alpha * *kn;
+        Dn = Al * sz2 / (1.0 - nul * nul);
+    } else {
+        *kn = Al;
+        *ks = Al / (1.0 + nu);
+        Dn = Al * sz2;
+    }
+    const double Dr = D - Dn;
+    if (Dr < -1e-9 * D) {
+        return UK_ERROR(UK_ERR_INPUT,
+                        "roof.material.thickness: %g m is too thin for %d particle layers of spacing %g m "
+                        "(their normal springs alone give more bending stiffness); expected >= %g m, "
+                        "or 0 for solid layers, or layers: 1",
+                        h, n, L, L * sqrt((double)n * n - 1.0));
+    }
+    const double Dl = (Dr > 0 ? Dr : 0.0) / n; /* N m, bending stiffness per layer from rotation springs */
+    if (p->lattice == UK_LATTICE_HEX) {
+        *kb = Dl * (1.0 + nu) / sqrt(3.0);
+        *kt = Dl * (1.0 - 3.0 * nu) / sqrt(3.0);
+        if (*kt < 0) *kt = 0;
+    } else {
+        *kb = Dl;
+        *kt = (1.0 - nu) * Dl;
+    }
+    return UK_OK;
+}
+
+static void calibrate_vertical(const uk_edem_params *p, double L,
+                               double *kn, double *ks, double *kb, double *kt)
+{
+    const double E = p->material.young, nu = p->material.poisson;
+    const double Ac = p->lattice == UK_LATTICE_HEX ? 0.5 * sqrt(3.0) * L * L : L * L;
+    *kn = E * Ac / L;
+    *ks = *kn / (1.0 + nu);
+    *kb = E * Ac * L / 12.0;
+    *kt = E / (2.0 * (1.0 + nu)) * Ac * L / 6.0;
+}
+
+/* ---- time-step limit ---- */
+
+static void compute_dt(uk_edem *s, double zeta)
+{
+    double lam_t_max = 0, lam_r_max = 0;
+    size_t arg = 0;
+    double lam_max = -1;
+    for (size_t i = 0; i < s->n; i++) {
+        const double mi = s->m[i], Ii = s->I[i], ri = s->r[i];
+        double lt = 0, lr = 0;
+        for (size_t q = s->adj_start[i]; q < s->adj_start[i + 1]; q++) {
+            const uk_edem_bond_t *b = &s->bonds[s->adj[q]];
+            const size_t j = (size_t)(b->a == (int32_t)i ? b->b : b->a);
+            const double mj = s->m[j], Ij = s->I[j];
+            const double ai = b->d0 * ri / (ri + s->r[j]), aj = b->d0 - ai;
+            const double kmax = b->kn > b->ks ? b->kn : b->ks;
+            const double kbt = b->kb > b->kt ? b->kb : b->kt;
+            lt += kmax * (1.0 / mi + 1.0 / sqrt(mi * mj)) + b->ks * (ai / sqrt(mi * Ii) + aj / sqrt(mi * Ij));
+            lr += b->ks * (ai * ai / Ii + ai * aj / sqrt(Ii * Ij) + ai / sqrt(mi * Ii) + ai / sqrt(Ii * mj)) +
+                  kbt * (1.0 / Ii + 1.0 / sqrt(Ii * Ij));
+        }
+        /* one element-spring contact (a wall) may be active on top of the bonds */
+        const double kc = s->kn_c > s->ks_c ? s->kn_c : s->ks_c;
+        lt += kc / mi + s->ks_c * ri / sqrt(mi * Ii);
+        lr += s->ks_c * (ri * ri / Ii + ri / sqrt(mi * Ii));
+        if (s->area_bottom[i] > 0) lt += s->rho_liquid * s->gravity * s->area_bottom[i] / mi;
+        if (lt > lam_t_max) lam_t_max = lt;
+        if (lr > lam_r_max) lam_r_max = lr;
+        const double l = lt > lr ? lt : lr;
+        if (l > lam_max) { lam_max = l; arg = i; }
+    }
+    const double fac = 2.0 * (sqrt(1.0 + zeta * zeta) - zeta);
+    s->dt.dt_translation = lam_t_max > 0 ? fac / sqrt(lam_t_max) : INFINITY;
+    s->dt.dt_rotation = lam_r_max > 0 ? fac / sqrt(lam_r_max) : INFINITY;
+    s->dt.dt_crit = s->dt.dt_translation < s->dt.dt_rotation ? s->dt.dt_translation : s->dt.dt_rotation;
+    s->dt.particle = arg;
+}
+
+/* ---- create / destroy ---- */
+
+#define ALLOC(ptr, count) UK_CHECK_GOTO(((ptr) = calloc((count) > 0 ? (size_t)(count) : 1u, sizeof *(ptr))) != NULL, \
+                                        UK_ERR_NOMEM, "edem: out of memory")
+
+int uk_edem_create(const uk_roof *roof, const uk_edem_params *params, uk_edem **out)
+{
+    int status = UK_OK;
+    uk_edem *s = NULL;
+    uk_edem_bond_t *bl = NULL;
+    column_info *col = NULL;
+    int64_t *up = NULL, *down = NULL;
+    size_t *fill = NULL;
+    UK_CHECK(out, UK_ERR_INPUT, "edem: no output pointer");
+    *out = NULL;
+    UK_CHECK(roof && params, UK_ERR_INPUT, "edem: no roof or parameters given");
+    UK_CHECK(roof->n > 0 && roof->positions && roof->radii, UK_ERR_INPUT, "edem: the roof has no particles");
+    UK_CHECK(params->material.young > 0, UK_ERR_INPUT,
+             "roof.material.young: expected a positive Young's modulus in Pa, got %g", params->material.young);
+    UK_CHECK(params->material.poisson > -1.0 && params->material.poisson < 0.5, UK_ERR_INPUT,
+             "roof.material.poisson: expected -1 < nu < 0.5, got %g", params->material.poisson);
+    UK_CHECK(params->material.thickness >= 0, UK_ERR_INPUT,
+             "roof.material.thickness: expected a length >= 0 in m, got %g", params->material.thickness);
+    UK_CHECK(params->density > 0, UK_ERR_INPUT, "roof.density: expected a positive density in kg/m^3, got %g",
+             params->density);
+    UK_CHECK(params->friction >= 0, UK_ERR_INPUT, "roof.friction: expected >= 0, got %g", params->friction);
+    UK_CHECK(params->damping_ratio >= 0 && params->contact_damping_ratio >= 0, UK_ERR_INPUT,
+             "roof.damping_ratio: expected >= 0");
+    UK_CHECK(params->n_walls >= 0 && params->n_walls <= UK_EDEM_MAX_WALLS, UK_ERR_INPUT,
+             "edem: at most %d walls, got %d", UK_EDEM_MAX_WALLS, params->n_walls);
+
+    const size_t n = roof->n;
+    UK_CHECK_GOTO((s = calloc(1, sizeof *s)) != NULL, UK_ERR_NOMEM, "edem: out of memory");
+    s->n = n;
+    ALLOC(s->x, 3 * n); ALLOC(s->v, 3 * n); ALLOC(s->phi, 3 * n); ALLOC(s->w, 3 * n);
+    ALLOC(s->f, 3 * n); ALLOC(s->t, 3 * n); ALLOC(s->f_load, 3 * n); ALLOC(s->x_build, 3 * n);
+    ALLOC(s->r, n); ALLOC(s->m, n); ALLOC(s->inv_m, n); ALLOC(s->I, n); ALLOC(s->inv_I, n);
+    ALLOC(s->area_bottom, n); ALLOC(s->fix, n);
+    ALLOC(s->next, n); ALLOC(s->cell, 3 * n);
+    s->n_hash = 16;
+    while (s->n_hash < 2 * n) s->n_hash *= 2;
+    ALLOC(s->head, s->n_hash);
+
+    memcpy(s->x, roof->positions, 3 * n * sizeof(double));
+    s->r_min = DBL_MAX;
+    s->r_max = 0;
+    for (size_t i = 0; i < n; i++) {
+        const double r = roof->radii[i];
+        UK_CHECK_GOTO(r > 0 && isfinite(r), UK_ERR_INPUT, "edem: particle %zu has radius %g m, expected > 0", i, r);
+        for (int d = 0; d < 3; d++)
+            UK_CHECK_GOTO(isfinite(s->x[3 * i + d]), UK_ERR_INPUT, "edem: particle %zu has a non-finite position", i);
+        s->r[i] = r;
+        s->m[i] = 4.0 * M_PI * params->density * r * r * r / 3.0;
+        s->I[i] = 8.0 * M_PI * params->density * r * r * r * r * r / 15.0;
+        s->inv_m[i] = 1.0 / s->m[i];
+        s->inv_I[i] = 1.0 / s->I[i];
+        if (r < s->r_min) s->r_min = r;
+        if (r > s->r_max) s->r_max = r;
+    }
+
+    /* ---- pore springs: every pair whose gap is at most bond_gap ---- */
+    const double gap = params->bond_gap > 0 ? params->bond_gap : 0.1 * s->r_min;
+    {
+        const double h = 2.0 * s->r_max + gap;
+        uk_edem_impl_hash_build(s, h);
+        size_t cap = 8 * n, nb = 0;
+        ALLOC(bl, cap);
+        for (size_t i = 0; i < n; i++) {
+            const int64_t *ci = s->cell + 3 * i;
+            for (int dx = -1; dx <= 1; dx++)
+                for (int dy = -1; dy <= 1; dy++)
+                    for (int dz = -1; dz <= 1; dz++) {
+                        const int64_t cx = ci[0] + dx, cy = ci[1] + dy, cz = ci[2] + dz;
+                        for (int64_t j = s->head[uk_edem_impl_hash_cell(cx, cy, cz, s->n_hash)]; j >= 0; j = s->next[j]) {
+                            if ((size_t)j <= i) continue;
+                            const int64_t *cj = s->cell + 3 * j;
+                            if (cj[0] != cx || cj[1] != cy || cj[2] != cz) continue;
+                            double d[3];
+                            for (int k = 0; k < 3; k++) d[k] = s->x[3 * j + k] - s->x[3 * i + k];
+                            const double dist = sqrt(dot3(d, d));
+                            if (dist > s->r[i] + s->r[j] + gap) continue;
+                            UK_CHECK_GOTO(dist > 0.5 * (s->r[i] + s->r[j]), UK_ERR_INPUT,
+                                          "edem: particles %zu and %zu overlap by more than half their radii "
+                                          "(distance %g m)", i, (size_t)j, dist);
+                            if (nb == cap) {
+                                cap *= 2;
+                                uk_edem_bond_t *nbl = realloc(bl, cap * sizeof *bl);
+                                UK_CHECK_GOTO(nbl, UK_ERR_NOMEM, "edem: out of memory");
+                                bl = nbl;
+                            }
+                            memset(&bl[nb], 0, sizeof bl[nb]);
+                            bl[nb].a = (int32_t)i;
+                            bl[nb].b = (int32_t)j;
+                            bl[nb].d0 = dist;
+                            nb++;
+                        }
+                    }
+        }
+        s->bonds = bl;
+        bl = NULL;
+        s->n_bonds = nb;
+    }
+    ALLOC(s->adj_start, n + 1);
+    ALLOC(s->adj, 2 * s->n_bonds);
+    ALLOC(fill, n);
+    for (size_t b = 0; b < s->n_bonds; b++) {
+        s->adj_start[s->bonds[b].a + 1]++;
+        s->adj_start[s->bonds[b].b + 1]++;
+    }
+    for (size_t i = 0; i < n; i++) s->adj_start[i + 1] += s->adj_start[i];
+    for (size_t b = 0; b < s->n_bonds; b++) {
+        const size_t a = (size_t)s->bonds[b].a, c = (size_t)s->bonds[b].b;
+        s->adj[s->adj_start[a] + fill[a]++] = b;
+        s->adj[s->adj_start[c] + fill[c]++] = b;
+    }
+
+    /* ---- columns: chains of vertical bonds ---- */
+    ALLOC(col, n); ALLOC(up, n); ALLOC(down, n);
+    for (size_t i = 0; i < n; i++) up[i] = down[i] = -1;
+    for (size_t b = 0; b < s->n_bonds; b++) {
+        const uk_edem_bond_t *bd = &s->bonds[b];
+        const double dz = s->x[3 * bd->b + 2] - s->x[3 * bd->a + 2];
+        if (fabs(dz) < 0.9 * bd->d0) continue;
+        const int64_t lo = dz > 0 ? bd->a : bd->b, hi = dz > 0 ? bd->b : bd->a;
+        up[lo] = hi;
+        down[hi] = lo;
+    }
+    for (size_t i = 0; i < n; i++) {
+        int k = 0, nc = 1;
+        for (int64_t j = down[i]; j >= 0 && k < (int)n; j = down[j]) k++;
+        for (int64_t j = up[i]; j >= 0 && nc < (int)n; j = up[j]) nc++;
+        col[i].k_col = k;
+        col[i].n_col = nc + k;
+    }
+
+    /* ---- calibrate ---- */
+    const double zeta = params->damping_ratio;
+    double kn_inplane_max = 0;
+    for (size_t b = 0; b < s->n_bonds; b++) {
+        uk_edem_bond_t *bd = &s->bonds[b];
+        const size_t i = (size_t)bd->a, j = (size_t)bd->b;
+        const double L = bd->d0;
+        const double dz = s->x[3 * j + 2] - s->x[3 * i + 2];
+        if (fabs(dz) >= 0.9 * L) {
+            calibrate_vertical(params, L, &bd->kn, &bd->ks, &bd->kb, &bd->kt);
+        } else {
+            double k1[4], k2[4];
+            const int thin_i = params->material.thickness > 0 && !(roof->part && roof->part[i] == UK_PART_PONTOON);
+            const int thin_j = params->material.thickness > 0 && !(roof->part && roof->part[j] == UK_PART_PONTOON);
+            UK_CALL_GOTO(calibrate_inplane(params, col[i].n_col, L, thin_i, &k1[0], &k1[1], &k1[2], &k1[3]));
+            UK_CALL_GOTO(calibrate_inplane(params, col[j].n_col, L, thin_j, &k2[0], &k2[1], &k2[2], &k2[3]));
+            bd->kn = 0.5 * (k1[0] + k2[0]);
+            bd->ks = 0.5 * (k1[1] + k2[1]);
+            bd->kb = 0.5 * (k1[2] + k2[2]);
+            bd->kt = 0.5 * (k1[3] + k2[3]);
+            if (bd->kn > kn_inplane_max) kn_inplane_max = bd->kn;
+        }
+        const double me = s->m[i] * s->m[j] / (s->m[i] + s->m[j]);
+        const double Ie = s->I[i] * s->I[j] / (s->I[i] + s->I[j]);
+        bd->cn = 2.0 * zeta * sqrt(me * bd->kn);
+        bd->cs = 2.0 * zeta * sqrt(me * bd->ks);
+        bd->cb = 2.0 * zeta * sqrt(Ie * bd->kb);
+        bd->ct = 2.0 * zeta * sqrt(Ie * bd->kt);
+    }
+
+    /* ---- element springs ---- */
+    {
+        const double nu = params->material.poisson;
+        s->kn_c = params->contact_stiffness > 0 ? params->contact_stiffness
+                  : kn_inplane_max > 0         ? kn_inplane_max
+                                               : params->material.young * s->r_min;
+        s->ks_c = s->kn_c * 2.0 * (1.0 - nu) / (2.0 - nu);
+        s->zeta_c = params->contact_damping_ratio;
+        s->mu = params->friction;
+        s->skin = params->skin > 0 ? params->skin : 0.3 * s->r_min;
+        s->cell_size = 2.0 * s->r_max + s->skin;
+        const int per = params->max_contacts > 0 ? params->max_contacts : 8;
+        s->cap_pairs = (size_t)per * n;
+        ALLOC(s->pairs, s->cap_pairs);
+        ALLOC(s->pairs_old, s->cap_pairs);
+        ALLOC(s->pair_start, n + 1);
+        ALLOC(s->pair_start_old, n + 1);
+    }
+    s->n_walls = params->n_walls;
+    for (int k = 0; k < s->n_walls; k++) {
+        s->walls[k] = params->walls[k];
+        if (s->walls[k].type == UK_EDEM_WALL_PLANE) {
+            const double nn = sqrt(dot3(s->walls[k].normal, s->walls[k].normal));
+            UK_CHECK_GOTO(nn > 0, UK_ERR_INPUT, "edem: wall %d has a zero normal", k);
+            for (int d = 0; d < 3; d++) s->walls[k].normal[d] /= nn;
+        } else {
+            UK_CHECK_GOTO(s->walls[k].radius > 0, UK_ERR_INPUT, "edem: cylinder wall %d needs a radius > 0", k);
+        }
+    }
+    ALLOC(s->wall_fs, 3 * n * (size_t)(s->n_walls > 0 ? s->n_walls : 1));
+    ALLOC(s->wall_touch, n * (size_t)(s->n_walls > 0 ? s->n_walls : 1));
+
+    /* ---- liquid stand-in and loads ---- */
+    s->gravity = params->gravity;
+    s->rho_liquid = params->liquid_density;
+    s->level = params->liquid_level;
+    s->mass_damping = params->mass_damping;
+    s->break_strain = params->break_strain;
+    s->break_force = params->break_force;
+    {
+        const double L0 = 2.0 * s->r_min;
+        const double cell_area = params->lattice == UK_LATTICE_HEX ? 0.5 * sqrt(3.0) * L0 * L0 : L0 * L0;
+        size_t n_bottom = 0, n_top = 0;
+        for (size_t i = 0; i < n; i++) {
+            const int bottom = roof->layer ? roof->layer[i] == 0 : down[i] < 0;
+            if (bottom) n_bottom++;
+            if (up[i] < 0) n_top++;
+        }
+        for (size_t i = 0; i < n; i++) {
+            const int bottom = roof->layer ? roof->layer[i] == 0 : down[i] < 0;
+            if (params->bottom_area) s->area_bottom[i] = params->bottom_area[i];
+            else if (bottom) s->area_bottom[i] = roof->footprint_area > 0 ? roof->footprint_area / (double)n_bottom : cell_area;
+        }
+        for (size_t l = 0; l < params->n_loads; l++) {
+            const uk_load *ld = &params->loads[l];
+            if (ld->type == UK_LOAD_UNIFORM) {
+                for (size_t i = 0; i < n; i++) {
+                    double a = 0;
+                    if (params->top_area) a = params->top_area[i];
+                    else if (up[i] < 0) a = roof->footprint_area > 0 ? roof->footprint_area / (double)n_top : cell_area;
+                    s->f_load[3 * i + 2] -= ld->pressure * a;
+                }
+            } else {
+                size_t best = 0;
+                double bd2 = DBL_MAX;
+                for (size_t i = 0; i < n; i++) {
+                    if (up[i] >= 0) continue;
+                    const double d2 = SQ(s->x[3 * i] - ld->x) + SQ(s->x[3 * i + 1] - ld->y);
+                    if (d2 < bd2) { bd2 = d2; best = i; }
+                }
+                s->f_load[3 * best + 2] -= ld->force;
+            }
+        }
+    }
+
+    compute_dt(s, zeta > s->zeta_c ? zeta : s->zeta_c);
+    s->need_rebuild = 1;
+    UK_CALL_GOTO(uk_edem_impl_neighbours(s));
+    *out = s;
+    s = NULL;
+cleanup:
+    free(bl);
+    free(col);
+    free(up);
+    free(down);
+    free(fill);
+    uk_edem_destroy(&s);
+    return status;
+}
+
+void uk_edem_destroy(uk_edem **sys)
+{
+    if (!sys || !*sys) return;
+    uk_edem *s = *sys;
+    free(s->x); free(s->v); free(s->phi); free(s->w);
+    free(s->f); free(s->t); free(s->f_load); free(s->x_build);
+    free(s->r); free(s->m); free(s->inv_m); free(s->I); free(s->inv_I);
+    free(s->area_bottom); free(s->fix);
+    free(s->bonds); free(s->adj_start); free(s->adj);
+    free(s->pairs); free(s->pairs_old); free(s->pair_start); free(s->pair_start_old);
+    free(s->head); free(s->next); free(s->cell);
+    free(s->wall_fs); free(s->wall_touch);
+    free(s);
+    *sys = NULL;
+}
+
+/* ---- queries ---- */
+
+double uk_edem_critical_dt(const uk_edem *sys) { return sys->dt.dt_crit; }
+void uk_edem_dt_report_get(const uk_edem *sys, uk_edem_dt_report *report) { *report = sys->dt; }
+
+int uk_edem_fix(uk_edem *sys, size_t i, unsigned mask)
+{
+    UK_CHECK(i < sys->n, UK_ERR_INPUT, "edem: particle %zu out of range (n = %zu)", i, sys->n);
+    sys->fix[i] = (uint8_t)(mask & UK_EDEM_FIX_ALL);
+    for (int d = 0; d < 3; d++) {
+        if (mask & (1u << d)) sys->v[3 * i + d] = 0;
+        if (mask & (8u << d)) sys->w[3 * i + d] = 0;
+    }
+    return UK_OK;
+}
+
+void uk_edem_set_mass_damping(uk_edem *sys, double c)
+{
+    sys->mass_damping = c;
+    sys->forces_valid = 0;
+}
+
+int uk_edem_set_velocity(uk_edem *sys, size_t i, const double v[3], const double w[3])
+{
+    UK_CHECK(i < sys->n, UK_ERR_INPUT, "edem: particle %zu out of range (n = %zu)", i, sys->n);
+    for (int d = 0; d < 3; d++) {
+        if (v && !(sys->fix[i] & (1u << d))) sys->v[3 * i + d] = v[d];
+        if (w && !(sys->fix[i] & (8u << d))) sys->w[3 * i + d] = w[d];
+    }
+    sys->forces_valid = 0;
+    return UK_OK;
+}
+
+int uk_edem_add_point_force(uk_edem *sys, size_t i, const double f[3])
+{
+    UK_CHECK(i < sys->n, UK_ERR_INPUT, "edem: particle %zu out of range (n = %zu)", i, sys->n);
+    for (int d = 0; d < 3; d++) sys->f_load[3 * i + d] += f[d];
+    sys->forces_valid = 0;
+    return UK_OK;
+}
+
+size_t uk_edem_count(const uk_edem *sys) { return sys->n; }
+size_t uk_edem_bond_count(const uk_edem *sys) { return sys->n_bonds; }
+size_t uk_edem_broken_count(const uk_edem *sys) { return sys->n_broken; }
+size_t uk_edem_contact_count(const uk_edem *sys) { return sys->n_touching; }
+double uk_edem_time(const uk_edem *sys) { return sys->time; }
+const double *uk_edem_positions(const uk_edem *sys) { return sys->x; }
+const double *uk_edem_velocities(const uk_edem *sys) { return sys->v; }
+const double *uk_edem_rotations(const uk_edem *sys) { return sys->phi; }
+const double *uk_edem_angular_velocities(const uk_edem *sys) { return sys->w; }
+const double *uk_edem_masses(const uk_edem *sys) { return sys->m; }
+const double *uk_edem_inertias(const uk_edem *sys) { return sys->I; }
+const double *uk_edem_forces(const uk_edem *sys) { return sys->f; }
+
+int uk_edem_bond(const uk_edem *sys, size_t i, size_t *a, size_t *b, double force[3], int *broken)
+{
+    UK_CHECK(i < sys->n_bonds, UK_ERR_INPUT, "edem: bond %zu out of range (%zu bonds)", i, sys->n_bonds);
+    const uk_edem_bond_t *bd = &sys->bonds[i];
+    if (a) *a = (size_t)bd->a;
+    if (b) *b = (size_t)bd->b;
+    if (force) memcpy(force, bd->f, 3 * sizeof(double));
+    if (broken) *broken = bd->broken;
+    return UK_OK;
+}
+
+int uk_edem_bond_springs(const uk_edem *sys, size_t i, double *kn, double *ks, double *kb, double *kt)
+{
+    UK_CHECK(i < sys->n_bonds, UK_ERR_INPUT, "edem: bond %zu out of range (%zu bonds)", i, sys->n_bonds);
+    const uk_edem_bond_t *bd = &sys->bonds[i];
+    if (kn) *kn = bd->kn;
+    if (ks) *ks = bd->ks;
+    if (kb) *kb = bd->kb;
+    if (kt) *kt = bd->kt;
+    return UK_OK;
+}
+
+/* ---- energy and momentum ---- */
+
+void uk_edem_energy_get(const uk_edem *s, uk_edem_energy *e)
+{
+    memset(e, 0, sizeof *e);
+    for (size_t i = 0; i < s->n; i++) {
+        const double *v = s->v + 3 * i, *w = s->w + 3 * i, *x = s->x + 3 * i;
+        e->kinetic += 0.5 * s->m[i] * dot3(v, v);
+        e->rotational += 0.5 * s->I[i] * dot3(w, w);
+        e->gravity += s->m[i] * s->gravity * x[2];
+        e->load -= dot3(s->f_load + 3 * i, x);
+        if (s->area_bottom[i] > 0 && s->rho_liquid > 0) {
+            const double depth = s->level - (x[2] - s->r[i]);
+            if (depth > 0) e->buoyancy += 0.5 * s->rho_liquid * s->gravity * s->area_bottom[i] * depth * depth;
+        }
+    }
+    for (size_t b = 0; b < s->n_bonds; b++) {
+        const uk_edem_bond_t *bd = &s->bonds[b];
+        if (bd->broken) continue;
+        double d[3], dphi[3];
+        for (int k = 0; k < 3; k++) {
+            d[k] = s->x[3 * bd->b + k] - s->x[3 * bd->a + k];
+            dphi[k] = s->phi[3 * bd->b + k] - s->phi[3 * bd->a + k];
+        }
+        const double dist = sqrt(dot3(d, d));
+        const double dn = dist - bd->d0;
+        double n[3] = {d[0] / dist, d[1] / dist, d[2] / dist};
+        const double pn = dot3(dphi, n);
+        const double pb2 = dot3(dphi, dphi) - pn * pn;
+        e->spring += 0.5 * bd->kn * dn * dn + 0.5 * bd->kb * pb2 + 0.5 * bd->kt * pn * pn;
+        if (bd->ks > 0) e->spring += 0.5 * dot3(bd->fs, bd->fs) / bd->ks;
+    }
+    for (size_t q = 0; q < s->n_pairs; q++) {
+        const uk_edem_pair_t *p = &s->pairs[q];
+        if (!p->touching) continue;
+        double d[3];
+        for (int k = 0; k < 3; k++) d[k] = s->x[3 * p->b + k] - s->x[3 * p->a + k];
+        const double ov = s->r[p->a] + s->r[p->b] - sqrt(dot3(d, d));
+        if (ov > 0) e->contact += 0.5 * s->kn_c * ov * ov;
+        if (s->ks_c > 0) e->contact += 0.5 * dot3(p->fs, p->fs) / s->ks_c;
+    }
+    for (size_t i = 0; i < s->n; i++)
+        for (int k = 0; k < s->n_walls; k++) {
+            const uk_edem_wall *wl = &s->walls[k];
+            const double *x = s->x + 3 * i;
+            double gap;
+            if (wl->type == UK_EDEM_WALL_PLANE) {
+                double dx[3] = {x[0] - wl->point[0], x[1] - wl->point[1], x[2] - wl->point[2]};
+                gap = dot3(dx, wl->normal);
+            } else {
+                gap = wl->radius - sqrt(x[0] * x[0] + x[1] * x[1]);
+            }
+            const double ov = s->r[i] - gap;
+            if (ov > 0) e->contact += 0.5 * s->kn_c * ov * ov;
+            const double *fs = s->wall_fs + 3 * ((size_t)k + (size_t)s->n_walls * i);
+            if (s->ks_c > 0) e->contact += 0.5 * dot3(fs, fs) / s->ks_c;
+        }
+    e->total = e->kinetic + e->rotational + e->spring + e->contact + e->gravity + e->buoyancy + e->load;
+    e->dissipated = s->dissipated;
+    e->external = s->external;
+}
+
+void uk_edem_momentum(const uk_edem *s, double p[3], double l[3])
+{
+    for (int d = 0; d < 3; d++) p[d] = l[d] = 0;
+    for (size_t i = 0; i < s->n; i++) {
+        const double *x = s->x + 3 * i, *v = s->v + 3 * i, *w = s->w + 3 * i;
+        const double m = s->m[i];
+        for (int d = 0; d < 3; d++) p[d] += m * v[d];
+        l[0] += m * (x[1] * v[2] - x[2] * v[1]) + s->I[i] * w[0];
+        l[1] += m * (x[2] * v[0] - x[0] * v[2]) + s->I[i] * w[1];
+        l[2] += m * (x[0] * v[1] - x[1] * v[0]) + s->I[i] * w[2];
+    }
+}

@@ -1,0 +1,164 @@
+/* uk_edem — the roof as bonded rigid spheres (extended distinct element method).
+ *
+ * Particles (position, velocity, rotation vector, angular velocity; sphere mass
+ * m = 4 pi rho r^3/3 and inertia I = 8 pi rho r^5/15) are joined by
+ *  - pore springs (bonds): set once at creation between neighbours whose gap is
+ *    at most params.bond_gap; they keep their reference length and act in
+ *    tension and compression: normal spring, shear spring (from the relative
+ *    velocity at the contact point, rotation included), bending and twisting
+ *    springs on the relative rotation, dashpots on each; optional breakage;
+ *  - element springs: act only while two unbonded particles (or a particle and
+ *    a wall) overlap: normal and shear springs, dashpots, Coulomb slider.
+ * Loads: gravity (-z), hydrostatic buoyancy on the bottom layer (the liquid
+ * stand-in of `fluid: hydrostatic`), uniform deck pressure and point loads on
+ * the top particles, base excitation as a body force -m a, and caller forces
+ * (the coupling's per-particle fluid forces).
+ *
+ * Integration: velocity Verlet (kick-drift-kick), the symplectic variant of
+ * the seed's eqs. 16-19 (docs/theory.md says why).  Spring constants come
+ * from the material (E, nu, plate thickness) so that membrane stiffness and
+ * bending stiffness D = E h^3 / 12(1 - nu^2) are those of the plate
+ * (docs/theory.md, "EDEM calibration").
+ *
+ * Frame: the tank frame (walls at rest), z up, z = 0 the still liquid level.
+ * SI units throughout.  No allocation inside uk_edem_step.
+ */
+#ifndef UK_EDEM_H
+#define UK_EDEM_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#include "uk_roof.h"
+#include "uk_scene.h"
+
+typedef struct uk_edem uk_edem;
+
+typedef enum { UK_EDEM_WALL_PLANE = 0, UK_EDEM_WALL_CYLINDER = 1 } uk_edem_wall_type;
+
+/* A rigid wall, at rest in the tank frame. */
+typedef struct {
+    uk_edem_wall_type type;
+    double point[3];  /* plane: a point on it, m */
+    double normal[3]; /* plane: normal pointing into the domain (normalised on create) */
+    double radius;    /* cylinder: radius about the z axis, particles inside, m */
+} uk_edem_wall;
+
+#define UK_EDEM_MAX_WALLS 8
+
+/* Fix masks for uk_edem_fix (bit set = that component held at zero velocity). */
+enum {
+    UK_EDEM_FIX_X = 1, UK_EDEM_FIX_Y = 2, UK_EDEM_FIX_Z = 4,
+    UK_EDEM_FIX_RX = 8, UK_EDEM_FIX_RY = 16, UK_EDEM_FIX_RZ = 32,
+    UK_EDEM_FIX_TRANSLATION = 7, UK_EDEM_FIX_ROTATION = 56, UK_EDEM_FIX_ALL = 63
+};
+
+typedef struct {
+    uk_material material;  /* E (Pa), nu, thickness (m; 0 = solid particle layers) */
+    double density;        /* kg/m^3, particle material */
+    uk_lattice lattice;    /* in-plane lattice the calibration assumes */
+    double damping_ratio;         /* -, of the pore-spring dashpots (per spring) */
+    double contact_damping_ratio; /* -, of the element-spring dashpots (particles, walls) */
+    double mass_damping;   /* 1/s, global damping force -c m v, moment -c I w (0 = off) */
+    double friction;       /* -, Coulomb coefficient of the element-spring sliders */
+    double bond_gap;       /* m, largest gap between surfaces that gets a pore spring (<= 0: 0.1 r_min) */
+    double break_strain;   /* -, pore spring breaks above this tensile strain (0 = never) */
+    double break_force;    /* N, pore spring breaks above this force magnitude (0 = never) */
+    double gravity;        /* m/s^2, acts along -z */
+    double liquid_density; /* kg/m^3 of the hydrostatic stand-in (0 = no buoyancy) */
+    double liquid_level;   /* m, still level z of the stand-in (normally 0) */
+    const double *bottom_area; /* [n] m^2 wetted share per particle, or NULL: layer-0
+                                  particles share roof->footprint_area equally */
+    const double *top_area;    /* [n] m^2 loaded share per particle, or NULL: the top
+                                  particle of each column shares roof->footprint_area */
+    const uk_load *loads;  /* uniform deck pressures and point loads (uk_scene.h) */
+    size_t n_loads;
+    uk_edem_wall walls[UK_EDEM_MAX_WALLS];
+    int n_walls;
+    double contact_stiffness; /* N/m, element-spring normal stiffness (0 = stiffest in-plane pore spring) */
+    double skin;           /* m, neighbour-list skin (<= 0: 0.3 r_min) */
+    int max_contacts;      /* element-spring pair capacity per particle (0 = 8) */
+} uk_edem_params;
+
+/* Energy bookkeeping, J.  total = kinetic + rotational + spring + contact
+ * + gravity + buoyancy + load; dissipated = work of dashpots, mass damping and
+ * friction so far (>= 0); external = work of base excitation and caller forces. */
+typedef struct {
+    double kinetic, rotational, spring, contact, gravity, buoyancy, load;
+    double total;
+    double dissipated, external;
+} uk_edem_energy;
+
+/* Time-step report of uk_edem_critical_dt. */
+typedef struct {
+    double dt_crit;       /* s, stability limit (translation and rotation, all springs) */
+    double dt_translation; /* s, limit from translation alone */
+    double dt_rotation;   /* s, limit from rotation alone */
+    size_t particle;      /* the particle that sets dt_crit */
+} uk_edem_dt_report;
+
+/* Defaults: steel-like E = 2.06e11, nu = 0.3, thickness 0, density 7850,
+ * square lattice, no damping, friction 0.3, gravity 9.81, no liquid, no walls. */
+void uk_edem_params_default(uk_edem_params *p);
+
+/* Fill params from a scene (roof material, density, lattice, damping,
+ * friction, breakage, gravity, liquid density when fluid is hydrostatic,
+ * walls from the tank: cylinder or box sides and the flat bottom, point and
+ * uniform loads).  The scene must outlive the params (loads are borrowed). */
+int uk_edem_params_from_scene(const uk_scene *scene, uk_edem_params *p);
+
+/* Build the particle system from a packed roof (positions, radii, layer,
+ * part; footprint_area for the buoyancy/pressure shares).  Finds the pore
+ * springs, calibrates them, sizes every workspace.  *out owned by the caller. */
+int uk_edem_create(const uk_roof *roof, const uk_edem_params *params, uk_edem **out);
+void uk_edem_destroy(uk_edem **sys);
+
+/* Stability limit of the explicit step (Gershgorin bound on the
+ * mass-normalised stiffness, dashpots included), with what sets it. */
+double uk_edem_critical_dt(const uk_edem *sys);
+void uk_edem_dt_report_get(const uk_edem *sys, uk_edem_dt_report *report);
+
+/* Advance by dt (s).  accel_base[3]: tank acceleration in m/s^2 (NULL = 0),
+ * applied as body force -m a and, through its z part, to the buoyancy;
+ * external_forces: [n][3] N on each particle centre, held over the step
+ * (NULL = none).  Fails with UK_ERR_INPUT if dt > uk_edem_critical_dt (the
+ * message states the limit) and UK_ERR_NUMERIC on a non-finite state. */
+int uk_edem_step(uk_edem *sys, double dt, const double accel_base[3], const double *external_forces);
+
+/* Hold components of particle i at zero velocity (mask of UK_EDEM_FIX_*; 0 frees it). */
+int uk_edem_fix(uk_edem *sys, size_t i, unsigned mask);
+
+/* Change the global mass damping (1/s), e.g. to settle a static state. */
+void uk_edem_set_mass_damping(uk_edem *sys, double c);
+
+/* Set one particle's velocity and angular velocity (m/s, rad/s; NULL keeps). */
+int uk_edem_set_velocity(uk_edem *sys, size_t i, const double v[3], const double w[3]);
+
+/* Add a constant force (N) on particle i to the loads (on top of params.loads). */
+int uk_edem_add_point_force(uk_edem *sys, size_t i, const double f[3]);
+
+/* Queries. */
+size_t uk_edem_count(const uk_edem *sys);
+size_t uk_edem_bond_count(const uk_edem *sys);        /* pore springs, broken included */
+size_t uk_edem_broken_count(const uk_edem *sys);      /* pore springs broken so far */
+size_t uk_edem_contact_count(const uk_edem *sys);     /* element springs in contact now */
+double uk_edem_time(const uk_edem *sys);              /* s, sum of the steps taken */
+const double *uk_edem_positions(const uk_edem *sys);  /* [n][3] m */
+const double *uk_edem_velocities(const uk_edem *sys); /* [n][3] m/s */
+const double *uk_edem_rotations(const uk_edem *sys);  /* [n][3] rad, rotation vectors */
+const double *uk_edem_angular_velocities(const uk_edem *sys); /* [n][3] rad/s */
+const double *uk_edem_masses(const uk_edem *sys);     /* [n] kg */
+const double *uk_edem_inertias(const uk_edem *sys);   /* [n] kg m^2 */
+const double *uk_edem_forces(const uk_edem *sys);     /* [n][3] N, internal + loads at the last state */
+/* Bond i: particle indices (a < b), force on b by the bond (N, normal + shear),
+ * broken flag.  Any output pointer may be NULL. */
+int uk_edem_bond(const uk_edem *sys, size_t i, size_t *a, size_t *b, double force[3], int *broken);
+/* Calibrated springs of bond i: normal, shear (N/m), bending, twisting (N m/rad). */
+int uk_edem_bond_springs(const uk_edem *sys, size_t i, double *kn, double *ks, double *kb, double *kt);
+
+void uk_edem_energy_get(const uk_edem *sys, uk_edem_energy *e);
+/* Linear momentum (kg m/s) and angular momentum about the origin (kg m^2/s),
+ * particle spins included. */
+void uk_edem_momentum(const uk_edem *sys, double p[3], double l[3]);
+
+#endif
