@@ -1,5 +1,14 @@
 # One cmocka program per module: tests/test_<module>.c.  Each is run from the
 # repository root so that scenes/ and geometries/ paths work as in the docs.
+# Environment for every test; under the sanitizers, leaks inside third-party
+# libraries are suppressed (tests/lsan.supp) so that ours still fail the run.
+set(UK_TEST_ENV "UK_BIN_DIR=${CMAKE_BINARY_DIR}/bin;OMP_NUM_THREADS=2;OPENBLAS_NUM_THREADS=1")
+if(UK_SANITIZE)
+  list(APPEND UK_TEST_ENV "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp:print_suppressions=0"
+                          "ASAN_OPTIONS=detect_leaks=1:abort_on_error=0"
+                          "UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1")
+endif()
+
 find_program(UK_SYSTEM_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
 file(GLOB UK_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.c)
 foreach(src ${UK_TEST_SOURCES})
@@ -9,7 +18,7 @@ foreach(src ${UK_TEST_SOURCES})
   target_link_libraries(${name} PRIVATE ukpost ukmesher ukiyane PkgConfig::CMOCKA)
   target_compile_definitions(${name} PRIVATE UK_BIN_DIR="${CMAKE_BINARY_DIR}/bin")
   add_test(NAME ${name} COMMAND ${name} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
-  set_tests_properties(${name} PROPERTIES ENVIRONMENT "UK_BIN_DIR=${CMAKE_BINARY_DIR}/bin;OMP_NUM_THREADS=2")
+  set_tests_properties(${name} PROPERTIES ENVIRONMENT "${UK_TEST_ENV}")
 endforeach()
 
 # Command-line and file-format tests in shell and Python (the VTK library's own reader).
@@ -21,5 +30,5 @@ foreach(script ${UK_SCRIPT_TESTS})
   else()
     add_test(NAME ${name} COMMAND bash ${script} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
   endif()
-  set_tests_properties(${name} PROPERTIES ENVIRONMENT "UK_BIN_DIR=${CMAKE_BINARY_DIR}/bin")
+  set_tests_properties(${name} PROPERTIES ENVIRONMENT "${UK_TEST_ENV}")
 endforeach()
