@@ -127,27 +127,64 @@ static void write_points(FILE *f, const double *xyz, size_t n)
         fprintf(f, "%.17g %.17g %.17g\n", xyz[3 * i], xyz[3 * i + 1], xyz[3 * i + 2]);
 }
 
-static void write_int_scalars(FILE *f, const char *name, const int32_t *v, size_t n)
+/* One array of an attribute section (point or cell data): int or double
+ * values of `ncomp` components; `pad` tuples of zeros come first (bond fields
+ * on the particle cells), then `n` tuples of values. */
+typedef struct {
+    const char *name;
+    int ncomp;
+    const double *d;  /* double values, or NULL */
+    const int32_t *i; /* int values (when d == NULL), or NULL: every value is `fill` */
+    size_t pad, n;
+    int fill;
+} vtk_array;
+
+static void write_tuples(FILE *f, const vtk_array *a)
 {
-    fprintf(f, "SCALARS %s int 1\nLOOKUP_TABLE default\n", name);
-    for (size_t i = 0; i < n; i++) fprintf(f, "%d\n", (int)v[i]);
+    const char *zero = a->ncomp == 1 ? "0\n" : "0 0 0\n";
+    for (size_t k = 0; k < a->pad; k++) fputs(zero, f);
+    for (size_t k = 0; k < a->n; k++) {
+        if (!a->d && !a->i) {
+            fprintf(f, "%d\n", a->fill); /* int scalars only */
+        } else if (a->d) {
+            const double *v = a->d + (size_t)a->ncomp * k;
+            if (a->ncomp == 1) fprintf(f, "%.17g\n", v[0]);
+            else fprintf(f, "%.17g %.17g %.17g\n", v[0], v[1], v[2]);
+        } else {
+            const int32_t *v = a->i + (size_t)a->ncomp * k;
+            if (a->ncomp == 1) fprintf(f, "%d\n", (int)v[0]);
+            else fprintf(f, "%d %d %d\n", (int)v[0], (int)v[1], (int)v[2]);
+        }
+    }
 }
 
-/* Field values for tuples [0, n); `pad` leading tuples of zeros first (cell
- * data of particle cells before the bond cells). */
-static void write_field(FILE *f, const uk_vtk_field *fl, size_t pad, size_t n)
+/* An attribute section's arrays.  The legacy reader keeps only the first
+ * SCALARS and the first VECTORS of a section unless told otherwise
+ * (vtkDataReader::ReadAllScalars is off by default), so the first scalar
+ * array is written as SCALARS (the active scalars), the first vector array as
+ * VECTORS, and every other array in one FIELD block, which is always read in full. */
+static void write_arrays(FILE *f, const vtk_array *a, size_t n)
 {
-    if (fl->components == 1)
-        fprintf(f, "SCALARS %s double 1\nLOOKUP_TABLE default\n", fl->name);
-    else
-        fprintf(f, "VECTORS %s double\n", fl->name);
-    for (size_t i = 0; i < pad; i++) fputs(fl->components == 1 ? "0\n" : "0 0 0\n", f);
-    for (size_t i = 0; i < n; i++) {
-        const double *v = fl->values + (size_t)fl->components * i;
-        if (fl->components == 1)
-            fprintf(f, "%.17g\n", v[0]);
-        else
-            fprintf(f, "%.17g %.17g %.17g\n", v[0], v[1], v[2]);
+    size_t first_s = n, first_v = n, n_field = 0;
+    for (size_t k = 0; k < n; k++) {
+        if (a[k].ncomp == 1 && first_s == n) first_s = k;
+        else if (a[k].ncomp == 3 && first_v == n) first_v = k;
+        else n_field++;
+    }
+    if (first_s < n) {
+        fprintf(f, "SCALARS %s %s 1\nLOOKUP_TABLE default\n", a[first_s].name, a[first_s].d ? "double" : "int");
+        write_tuples(f, &a[first_s]);
+    }
+    if (first_v < n) {
+        fprintf(f, "VECTORS %s %s\n", a[first_v].name, a[first_v].d ? "double" : "int");
+        write_tuples(f, &a[first_v]);
+    }
+    if (n_field == 0) return;
+    fprintf(f, "FIELD FieldData %zu\n", n_field);
+    for (size_t k = 0; k < n; k++) {
+        if (k == first_s || k == first_v) continue;
+        fprintf(f, "%s %d %zu %s\n", a[k].name, a[k].ncomp, a[k].pad + a[k].n, a[k].d ? "double" : "int");
+        write_tuples(f, &a[k]);
     }
 }
 
@@ -167,7 +204,22 @@ int uk_vtk_write_mesh(const char *path, const uk_mesh *mesh, const double *nodes
                  mesh->n_nodes);
     UK_CALL(check_fields(path, "point", point_fields, n_point_fields, mesh->n_nodes, NULL));
     UK_CALL(check_fields(path, "cell", cell_fields, n_cell_fields, mesh->n_tris, reserved_cell));
-    UK_CALL(out_open(&o, path));
+    const size_t n_cell = 1 + n_cell_fields;
+    vtk_array *arr = malloc((n_cell + n_point_fields) * sizeof *arr);
+    UK_CHECK(arr, UK_ERR_NOMEM, "out of memory writing %s", path);
+    vtk_array *ca = arr, *pa = arr + n_cell;
+    ca[0] = (vtk_array){"tag", 1, NULL, mesh->tags, 0, mesh->n_tris, 0};
+    for (size_t i = 0; i < n_cell_fields; i++)
+        ca[1 + i] = (vtk_array){cell_fields[i].name, cell_fields[i].components, cell_fields[i].values, NULL, 0,
+                                mesh->n_tris, 0};
+    for (size_t i = 0; i < n_point_fields; i++)
+        pa[i] = (vtk_array){point_fields[i].name, point_fields[i].components, point_fields[i].values, NULL, 0,
+                            mesh->n_nodes, 0};
+    int status = out_open(&o, path);
+    if (status != UK_OK) {
+        free(arr);
+        return status;
+    }
     FILE *f = o.f;
     write_header(f, title, "ukiyane mesh", "POLYDATA");
     write_points(f, xyz, mesh->n_nodes);
@@ -175,12 +227,12 @@ int uk_vtk_write_mesh(const char *path, const uk_mesh *mesh, const double *nodes
     for (size_t t = 0; t < mesh->n_tris; t++)
         fprintf(f, "3 %d %d %d\n", (int)mesh->tris[3 * t], (int)mesh->tris[3 * t + 1], (int)mesh->tris[3 * t + 2]);
     fprintf(f, "CELL_DATA %zu\n", mesh->n_tris);
-    write_int_scalars(f, "tag", mesh->tags, mesh->n_tris);
-    for (size_t i = 0; i < n_cell_fields; i++) write_field(f, &cell_fields[i], 0, mesh->n_tris);
+    write_arrays(f, ca, n_cell);
     if (n_point_fields > 0) {
         fprintf(f, "POINT_DATA %zu\n", mesh->n_nodes);
-        for (size_t i = 0; i < n_point_fields; i++) write_field(f, &point_fields[i], 0, mesh->n_nodes);
+        write_arrays(f, pa, n_point_fields);
     }
+    free(arr);
     return out_close(&o, UK_OK);
 }
 
@@ -206,9 +258,27 @@ int uk_vtk_write_particles(const char *path, const uk_roof *roof, const double *
                      "%s: bond %zu refers to particle %d, the roof has %zu", path, b / 2, (int)bonds->pairs[b], n);
         UK_CALL(check_fields(path, "bond", bonds->fields, bonds->n_fields, nb, reserved_cell));
     }
-    UK_CALL(out_open(&o, path));
+    const size_t nc = n + nb, n_bf = bonds ? bonds->n_fields : 0;
+    const size_t n_cell = 1 + n_bf, n_point = 3 + n_fields;
+    vtk_array *arr = malloc((n_cell + n_point) * sizeof *arr);
+    UK_CHECK(arr, UK_ERR_NOMEM, "out of memory writing %s", path);
+    vtk_array *ca = arr, *pa = arr + n_cell;
+    /* cell_kind: 0 on the n particle cells (pad), 1 on the bonds */
+    ca[0] = (vtk_array){"cell_kind", 1, NULL, NULL, n, nb, 1};
+    for (size_t i = 0; i < n_bf; i++)
+        ca[1 + i] = (vtk_array){bonds->fields[i].name, bonds->fields[i].components, bonds->fields[i].values, NULL,
+                                n, nb, 0};
+    pa[0] = (vtk_array){"radius", 1, roof->radii, NULL, 0, n, 0};
+    pa[1] = (vtk_array){"layer", 1, NULL, roof->layer, 0, n, 0};
+    pa[2] = (vtk_array){"part", 1, NULL, roof->part, 0, n, 0};
+    for (size_t i = 0; i < n_fields; i++)
+        pa[3 + i] = (vtk_array){fields[i].name, fields[i].components, fields[i].values, NULL, 0, n, 0};
+    int status = out_open(&o, path);
+    if (status != UK_OK) {
+        free(arr);
+        return status;
+    }
     FILE *f = o.f;
-    const size_t nc = n + nb;
     write_header(f, title, "ukiyane roof particles", "UNSTRUCTURED_GRID");
     write_points(f, xyz, n);
     fprintf(f, "CELLS %zu %zu\n", nc, 2 * n + 3 * nb);
@@ -217,15 +287,11 @@ int uk_vtk_write_particles(const char *path, const uk_roof *roof, const double *
     fprintf(f, "CELL_TYPES %zu\n", nc);
     for (size_t i = 0; i < n; i++) fprintf(f, "%d\n", VTK_VERTEX);
     for (size_t b = 0; b < nb; b++) fprintf(f, "%d\n", VTK_LINE);
-    fprintf(f, "CELL_DATA %zu\nSCALARS cell_kind int 1\nLOOKUP_TABLE default\n", nc);
-    for (size_t i = 0; i < n; i++) fputs("0\n", f);
-    for (size_t b = 0; b < nb; b++) fputs("1\n", f);
-    for (size_t i = 0; bonds && i < bonds->n_fields; i++) write_field(f, &bonds->fields[i], n, nb);
-    fprintf(f, "POINT_DATA %zu\nSCALARS radius double 1\nLOOKUP_TABLE default\n", n);
-    for (size_t i = 0; i < n; i++) fprintf(f, "%.17g\n", roof->radii[i]);
-    write_int_scalars(f, "layer", roof->layer, n);
-    write_int_scalars(f, "part", roof->part, n);
-    for (size_t i = 0; i < n_fields; i++) write_field(f, &fields[i], 0, n);
+    fprintf(f, "CELL_DATA %zu\n", nc);
+    write_arrays(f, ca, n_cell);
+    fprintf(f, "POINT_DATA %zu\n", n);
+    write_arrays(f, pa, n_point);
+    free(arr);
     return out_close(&o, UK_OK);
 }
 
