@@ -85,12 +85,12 @@ int uk_edem_impl_neighbours(uk_edem *s)
  * magnitude) and add the increment -k vt dt. */
 static void shear_update(double *fs, const double *n, const double *vt, double k, double dt)
 {
-    const double f2 = dot3(fs, fs);
-    if (f2 > 0) {
-        const double fn = dot3(fs, n);
+    const double fn = dot3(fs, n);
+    if (fn != 0.0) {
+        const double f2 = dot3(fs, fs);
         for (int d = 0; d < 3; d++) fs[d] -= fn * n[d];
-        const double g2 = dot3(fs, fs);
-        if (g2 > 0) {
+        const double g2 = f2 - fn * fn;
+        if (g2 > 0 && fn * fn > 1e-14 * f2) {
             const double sc = sqrt(f2 / g2);
             for (int d = 0; d < 3; d++) fs[d] *= sc;
         }
