@@ -79,7 +79,6 @@ void uk_bem_options_default(uk_bem_options *opt)
 {
     opt->corner_angle_deg = 25.0;
     opt->fixed_node = -1;
-    opt->shift = 0.5;
     opt->quad_far_degree = 2;
 }
 
@@ -316,7 +315,8 @@ void uk_bem_nodes_destroy(uk_bem_nodes **nodes)
     uk_bem_nodes *b = *nodes;
     free(b->x); free(b->normal); free(b->weight); free(b->mesh_node); free(b->tag);
     free(b->dirichlet); free(b->first_copy); free(b->n_copies); free(b->tri_nodes);
-    free(b->coll_x); free(b->coll_tri); free(b->coll_bary); free(b->coll_node);
+    free(b->coll_x); free(b->rel_a); free(b->rel_b); free(b->rel_cq); free(b->rel_start);
+    free(b->rel_node); free(b->rel_coef);
     free(b);
     *nodes = NULL;
 }
@@ -325,6 +325,93 @@ static int find_root(int *parent, int i)
 {
     while (parent[i] != i) { parent[i] = parent[parent[i]]; i = parent[i]; }
     return i;
+}
+
+/* Solve the k x k system m y = rhs (Gaussian elimination, partial pivoting);
+ * 0 when a pivot is below tol times the largest diagonal entry. */
+static int small_solve(int k, double *m, double *rhs, double tol)
+{
+    double big = 0.0;
+    for (int i = 0; i < k; i++) big = fmax(big, fabs(m[i * k + i]));
+    for (int c = 0; c < k; c++) {
+        int p = c;
+        for (int i = c + 1; i < k; i++)
+            if (fabs(m[i * k + c]) > fabs(m[p * k + c])) p = i;
+        if (!(fabs(m[p * k + c]) > tol * big)) return 0;
+        if (p != c) {
+            for (int j = 0; j < k; j++) { double t = m[c * k + j]; m[c * k + j] = m[p * k + j]; m[p * k + j] = t; }
+            double t = rhs[c]; rhs[c] = rhs[p]; rhs[p] = t;
+        }
+        for (int i = c + 1; i < k; i++) {
+            double f = m[i * k + c] / m[c * k + c];
+            for (int j = c; j < k; j++) m[i * k + j] -= f * m[c * k + j];
+            rhs[i] -= f * rhs[c];
+        }
+    }
+    for (int c = k - 1; c >= 0; c--) {
+        for (int j = c + 1; j < k; j++) rhs[c] -= m[c * k + j] * rhs[j];
+        rhs[c] /= m[c * k + c];
+    }
+    return 1;
+}
+
+/* Least-squares weight of a stencil node at (u, v) (scaled by the stencil
+ * radius): favours the first ring, which shrinks the O(h^2) error constant of
+ * the fitted gradient (docs/bem.md, "Edges between Dirichlet faces"). */
+static double fit_weight(double u, double v) { return 1.0 / (1.0 + 16.0 * (u * u + v * v)); }
+
+/* Surface gradient at mesh node m of the face with unit normal nf, from a
+ * least-squares quadratic in the tangent plane through the stencil nodes:
+ * coef[k] = factor * (d grad / d phi_k) . no. */
+static int fit_gradient(const uk_mesh *mesh, int32_t m, const double *nf, const int32_t *nodes,
+                        int k, const double *no, double factor, double *coef)
+{
+    double s[3], t[3], ref[3] = {1, 0, 0};
+    if (fabs(nf[0]) > 0.8) { ref[0] = 0; ref[1] = 1; }
+    v_cross(nf, ref, s);
+    double ls = v_norm(s);
+    for (int d = 0; d < 3; d++) s[d] /= ls;
+    v_cross(nf, s, t);
+    const double *xm = mesh->nodes + 3 * (size_t)m;
+    double hs = 0.0;
+    for (int i = 0; i < k; i++) {
+        double r[3];
+        v_sub(mesh->nodes + 3 * (size_t)nodes[i], xm, r);
+        hs = fmax(hs, v_norm(r));
+    }
+    UK_CHECK(hs > 0 && k >= 3, UK_ERR_INPUT, "BEM: too few nodes (%d) around mesh node %d for a gradient fit", k, (int)m);
+    for (int nb = 6; nb >= 3; nb -= 3) {
+        double N[36] = {0}, y1[6] = {0}, y2[6] = {0};
+        if (k < nb + 1 && nb == 6) continue;
+        for (int i = 0; i < k; i++) {
+            double r[3], bf[6];
+            v_sub(mesh->nodes + 3 * (size_t)nodes[i], xm, r);
+            double u = v_dot(r, s) / hs, v = v_dot(r, t) / hs;
+            bf[0] = 1; bf[1] = u; bf[2] = v; bf[3] = u * u; bf[4] = u * v; bf[5] = v * v;
+            double wt = fit_weight(u, v);
+            for (int a = 0; a < nb; a++)
+                for (int c = 0; c < nb; c++) N[a * nb + c] += wt * bf[a] * bf[c];
+        }
+        double N2[36];
+        memcpy(N2, N, sizeof N);
+        y1[1] = 1.0;
+        y2[2] = 1.0;
+        if (!small_solve(nb, N, y1, 1e-10) || !small_solve(nb, N2, y2, 1e-10)) continue;
+        double gs = v_dot(s, no), gt = v_dot(t, no);
+        for (int i = 0; i < k; i++) {
+            double r[3], bf[6];
+            v_sub(mesh->nodes + 3 * (size_t)nodes[i], xm, r);
+            double u = v_dot(r, s) / hs, v = v_dot(r, t) / hs;
+            bf[0] = 1; bf[1] = u; bf[2] = v; bf[3] = u * u; bf[4] = u * v; bf[5] = v * v;
+            double ds = 0, dt = 0;
+            for (int a = 0; a < nb; a++) { ds += y1[a] * bf[a]; dt += y2[a] * bf[a]; }
+            double wt = fit_weight(u, v);
+            coef[i] = factor * wt * (ds * gs + dt * gt) / hs;
+        }
+        return UK_OK;
+    }
+    return UK_ERROR(UK_ERR_INPUT, "BEM: the nodes around mesh node %d do not span a face "
+                    "(gradient fit is singular)", (int)m);
 }
 
 int uk_bem_nodes_update(uk_bem_nodes *b, const uk_mesh *mesh)
@@ -360,16 +447,22 @@ int uk_bem_nodes_update(uk_bem_nodes *b, const uk_mesh *mesh)
         double nn = v_norm(b->normal + 3 * j);
         for (int d = 0; d < 3; d++) b->normal[3 * j + d] /= nn;
     }
-    for (size_t i = 0; i < b->n_coll; i++) {
-        if (b->coll_tri[i] < 0) {
-            memcpy(b->coll_x + 3 * i, mesh->nodes + 3 * i, 3 * sizeof(double));
-        } else {
-            const int32_t *tv = mesh->tris + 3 * (size_t)b->coll_tri[i];
-            for (int d = 0; d < 3; d++) {
-                b->coll_x[3 * i + d] = 0.0;
-                for (int k = 0; k < 3; k++)
-                    b->coll_x[3 * i + d] += b->coll_bary[3 * i + k] * mesh->nodes[3 * tv[k] + d];
-            }
+    for (size_t i = 0; i < b->n_mesh_nodes; i++) memcpy(b->coll_x + 3 * i, mesh->nodes + 3 * i, 3 * sizeof(double));
+    for (size_t r = 0; r < b->n_rel; r++) {
+        int32_t ja = b->rel_a[r], jb = b->rel_b[r];
+        memcpy(b->coll_x + 3 * (b->n_mesh_nodes + r), b->x + 3 * ja, 3 * sizeof(double));
+        const double *na = b->normal + 3 * ja, *nb = b->normal + 3 * jb;
+        double c = v_dot(na, nb);
+        UK_CHECK(1.0 + c > 1e-3, UK_ERR_INPUT,
+                 "BEM: the faces meeting at mesh node %d fold back onto each other (normals %.3g "
+                 "degrees apart)", (int)b->mesh_node[ja], acos(fmax(-1.0, c)) * 180.0 / BEM_PI);
+        double scale = sqrt(b->weight[ja] + b->weight[jb]); /* a local length, m */
+        b->rel_cq[r] = scale * (1.0 + c);
+        for (int side = 0; side < 2; side++) {
+            int32_t s0 = b->rel_start[2 * r + side], s1 = b->rel_start[2 * r + side + 1];
+            const double *nf = side ? nb : na, *no = side ? na : nb;
+            UK_CALL(fit_gradient(mesh, b->mesh_node[ja], nf, b->rel_node + s0, s1 - s0, no,
+                                 side ? -scale : scale, b->rel_coef + s0));
         }
     }
     return UK_OK;
@@ -387,15 +480,12 @@ int uk_bem_nodes_create(const uk_mesh *mesh, const uk_bc bc[UK_TAG_COUNT],
     UK_CHECK(out != NULL, UK_ERR_INPUT, "BEM nodes: out is NULL");
     *out = NULL;
     UK_CALL(check_mesh(mesh));
-    UK_CHECK(opt.shift > 0.0 && opt.shift < 1.0, UK_ERR_INPUT,
-             "BEM options: shift must be in (0, 1), got %g", opt.shift);
     const size_t nn = mesh->n_nodes, nt = mesh->n_tris;
     const double cos_thr = cos(opt.corner_angle_deg * BEM_PI / 180.0);
 
     UK_CHECK_GOTO(b = calloc(1, sizeof *b), UK_ERR_NOMEM, "BEM nodes: out of memory");
     b->n_mesh_nodes = nn;
     b->n_tris = nt;
-    b->shift = opt.shift;
     /* node -> triangle adjacency (CSR) */
     UK_CHECK_GOTO((adj_start = calloc(nn + 1, sizeof *adj_start)) && (adj = malloc(3 * nt * sizeof *adj)),
                   UK_ERR_NOMEM, "BEM nodes: out of memory");
@@ -481,49 +571,92 @@ int uk_bem_nodes_create(const uk_mesh *mesh, const uk_bc bc[UK_TAG_COUNT],
             b->dirichlet[j] = bc[b->tag[j]] == UK_BC_DIRICHLET;
         }
     }
-    /* collocation points: one per mesh node, one more per extra Dirichlet copy */
-    size_t nc = nn;
+    /* rows: one collocation per mesh node, one edge row per extra Dirichlet copy */
+    size_t nrel = 0;
     for (size_t i = 0; i < nn; i++) {
         int nd = 0;
         for (int g = 0; g < b->n_copies[i]; g++) nd += b->dirichlet[b->first_copy[i] + g];
-        if (nd > 1) nc += (size_t)(nd - 1);
+        if (nd > 1) nrel += (size_t)(nd - 1);
     }
-    b->n_coll = nc;
-    UK_CHECK_GOTO((b->coll_x = malloc(3 * nc * sizeof(double))) && (b->coll_tri = malloc(nc * sizeof(int32_t))) &&
-                  (b->coll_bary = calloc(3 * nc, sizeof(double))) && (b->coll_node = malloc(nc * sizeof(int32_t))),
+    b->n_rel = nrel;
+    b->n_coll = nn + nrel;
+    UK_CHECK_GOTO((b->coll_x = malloc(3 * b->n_coll * sizeof(double))) &&
+                  (b->rel_a = malloc((nrel + 1) * sizeof(int32_t))) && (b->rel_b = malloc((nrel + 1) * sizeof(int32_t))) &&
+                  (b->rel_cq = malloc((nrel + 1) * sizeof(double))) &&
+                  (b->rel_start = calloc(2 * nrel + 1, sizeof(int32_t))),
                   UK_ERR_NOMEM, "BEM nodes: out of memory");
-    size_t ic = nn;
-    for (size_t i = 0; i < nn; i++) {
-        b->coll_tri[i] = -1;
-        b->coll_node[i] = (int32_t)i;
-        b->coll_bary[3 * i] = 1.0;
-        int seen_d = 0;
-        for (int g = 0; g < b->n_copies[i]; g++) {
-            int32_t j = b->first_copy[i] + g;
-            if (!b->dirichlet[j]) continue;
-            if (seen_d++ == 0) continue; /* the nodal equation serves the first one */
-            /* the triangle of this copy with the largest angle at the node */
-            int32_t best = -1;
-            int bestk = 0;
-            double best_ang = -1.0;
-            for (int u = adj_start[i]; u < adj_start[i + 1]; u++) {
-                int32_t t = adj[u];
-                if (grp[u] != g) continue;
-                int k = 0;
-                while (mesh->tris[3 * t + k] != (int32_t)i) k++;
-                const double *P = mesh->nodes + 3 * i;
-                double e1[3], e2[3];
-                v_sub(mesh->nodes + 3 * mesh->tris[3 * t + (k + 1) % 3], P, e1);
-                v_sub(mesh->nodes + 3 * mesh->tris[3 * t + (k + 2) % 3], P, e2);
-                double ang = acos(fmax(-1.0, fmin(1.0, v_dot(e1, e2) / (v_norm(e1) * v_norm(e2)))));
-                if (ang > best_ang) { best_ang = ang; best = t; bestk = k; }
+    {
+        /* stencils: mesh nodes of the copy's triangles and of the triangles around
+         * those nodes that lie on the same smooth Dirichlet face (two rings) */
+        size_t cap = 64, used = 0, r = 0;
+        int32_t *mark = NULL;
+        UK_CHECK_GOTO((b->rel_node = malloc(cap * sizeof(int32_t))) && (mark = malloc(nn * sizeof *mark)),
+                      UK_ERR_NOMEM, "BEM nodes: out of memory");
+        for (size_t i = 0; i < nn; i++) mark[i] = -1;
+        int stamp = 0;
+        for (size_t i = 0; i < nn && status == UK_OK; i++) {
+            int32_t firstd = -1;
+            for (int g = 0; g < b->n_copies[i]; g++) {
+                int32_t j = b->first_copy[i] + g;
+                if (!b->dirichlet[j]) continue;
+                if (firstd < 0) { firstd = j; continue; }
+                b->rel_a[r] = firstd;
+                b->rel_b[r] = j;
+                for (int side = 0; side < 2; side++) {
+                    int32_t jc = side ? j : firstd;
+                    int gc = jc - b->first_copy[i];
+                    stamp++;
+                    /* normal of the copy from its own triangles (update computes the final one) */
+                    double nc[3] = {0, 0, 0};
+                    for (int u = adj_start[i]; u < adj_start[i + 1]; u++) {
+                        if (grp[u] != gc) continue;
+                        double tn[3], A, hm;
+                        const int32_t *tv = mesh->tris + 3 * adj[u];
+                        tri_geometry(mesh->nodes + 3 * tv[0], mesh->nodes + 3 * tv[1], mesh->nodes + 3 * tv[2], tn, &A, &hm);
+                        for (int d = 0; d < 3; d++) nc[d] += tn[d];
+                    }
+                    double ln = v_norm(nc);
+                    for (int d = 0; d < 3; d++) nc[d] /= ln;
+                    size_t ring1_start = used, ring1_end;
+                    for (int pass = 0; pass < 2 && status == UK_OK; pass++) {
+                        ring1_end = used;
+                        size_t nsrc = pass == 0 ? 1 : ring1_end - ring1_start;
+                        for (size_t src = 0; src < nsrc && status == UK_OK; src++) {
+                            int32_t node = pass == 0 ? (int32_t)i : b->rel_node[ring1_start + src];
+                            for (int w = adj_start[node]; w < adj_start[node + 1]; w++) {
+                                int32_t t = adj[w];
+                                if (pass == 0 && grp[w] != gc) continue;
+                                if (pass == 1) {
+                                    double tn[3], A, hm;
+                                    const int32_t *tv = mesh->tris + 3 * t;
+                                    int bct = mesh->tags ? bc[mesh->tags[t]] : bc[0];
+                                    if (bct != UK_BC_DIRICHLET) continue;
+                                    tri_geometry(mesh->nodes + 3 * tv[0], mesh->nodes + 3 * tv[1], mesh->nodes + 3 * tv[2], tn, &A, &hm);
+                                    if (v_dot(tn, nc) < cos_thr) continue;
+                                }
+                                for (int k = 0; k < 3; k++) {
+                                    int32_t v = mesh->tris[3 * t + k];
+                                    if (mark[v] == stamp) continue;
+                                    mark[v] = stamp;
+                                    if (used == cap) {
+                                        int32_t *nr = realloc(b->rel_node, 2 * cap * sizeof *nr);
+                                        if (!nr) { status = UK_ERROR(UK_ERR_NOMEM, "BEM nodes: out of memory"); break; }
+                                        b->rel_node = nr;
+                                        cap *= 2;
+                                    }
+                                    b->rel_node[used++] = v;
+                                }
+                            }
+                        }
+                    }
+                    b->rel_start[2 * r + side + 1] = (int32_t)used;
+                }
+                r++;
             }
-            b->coll_tri[ic] = best;
-            b->coll_node[ic] = j;
-            for (int k = 0; k < 3; k++) b->coll_bary[3 * ic + k] = 0.5 * opt.shift;
-            b->coll_bary[3 * ic + bestk] = 1.0 - opt.shift;
-            ic++;
         }
+        free(mark);
+        if (status != UK_OK) goto cleanup;
+        UK_CHECK_GOTO(b->rel_coef = malloc((used + 1) * sizeof(double)), UK_ERR_NOMEM, "BEM nodes: out of memory");
     }
     UK_CALL_GOTO(uk_bem_nodes_update(b, mesh));
     *out = b;
@@ -583,6 +716,9 @@ struct uk_bem_plan {
     double *A, *B;         /* nu x nu (LU after factoring), nu x nk */
     int *ipiv;
     double *y, *x;         /* [nk], [nu] */
+    double *drop_a, *drop_b; /* pure Neumann: the dropped equation, [nu] and [nk] */
+    double *z;             /* pure Neumann: A^-1 B e_q, the response to a unit shift of q */
+    double drop_s;         /* d(residual of the dropped equation)/d(shift) */
     tri_data *td;
     double *bufs;          /* per-thread block buffers */
     int nthreads;
@@ -605,6 +741,13 @@ static inline void plan_add(uk_bem_plan *P, int r, int32_t var, double v)
 {
     if (var >= 0) P->A[(size_t)var * P->nu + r] += v;
     else P->B[(size_t)(-1 - var) * P->nu + r] -= v;
+}
+
+/* The same for the dropped equation of a pure Neumann plan, kept apart. */
+static inline void drop_add(uk_bem_plan *P, int32_t var, double v)
+{
+    if (var >= 0) P->drop_a[var] += v;
+    else P->drop_b[-1 - var] -= v;
 }
 
 static void assemble_block(const asm_ctx *cx, size_t i0, size_t nrow, double *gbuf, double *hbuf)
@@ -642,13 +785,9 @@ static void assemble_block(const asm_ctx *cx, size_t i0, size_t nrow, double *gb
                 }
             } else {
                 int vertex = -1;
-                if (nb->coll_tri[i] < 0) {
-                    for (int k = 0; k < 3; k++)
-                        if (tv[k] == (int32_t)i) vertex = k;
-                }
-                if (nb->coll_tri[i] == (int32_t)t) {
-                    uk_bem_element_inside(p, d->a, d->b, d->c, nb->coll_bary + 3 * i, g, h);
-                } else if (vertex >= 0) {
+                for (int k = 0; k < 3; k++)
+                    if (tv[k] == (int32_t)i) vertex = k;
+                if (vertex >= 0) {
                     double gg[3];
                     const double *V[3] = {d->a, d->b, d->c};
                     g_vertex(V[vertex], V[(vertex + 1) % 3], V[(vertex + 2) % 3], d->area, gg);
@@ -675,13 +814,7 @@ static void assemble_block(const asm_ctx *cx, size_t i0, size_t nrow, double *gb
         for (size_t ii = 0; ii < nrow; ii++) {
             size_t i = i0 + ii;
             M->alpha[i] = alpha[ii];
-            if (nb->coll_tri[i] < 0) {
-                M->H[(size_t)nb->first_copy[i] * M->n_rows + i] += alpha[ii];
-            } else {
-                const int32_t *cols = nb->tri_nodes + 3 * (size_t)nb->coll_tri[i];
-                for (int k = 0; k < 3; k++)
-                    M->H[(size_t)cols[k] * M->n_rows + i] += alpha[ii] * nb->coll_bary[3 * i + k];
-            }
+            M->H[(size_t)nb->first_copy[i] * M->n_rows + i] += alpha[ii];
         }
     } else {
         uk_bem_plan *P = cx->P;
@@ -689,7 +822,11 @@ static void assemble_block(const asm_ctx *cx, size_t i0, size_t nrow, double *gb
             int32_t pv = P->phivar[j], qv = P->qvar[j];
             for (size_t ii = 0; ii < nrow; ii++) {
                 int r = P->row_of[i0 + ii];
-                if (r < 0) continue;
+                if (r < 0) {
+                    drop_add(P, pv, hbuf[j * B + ii]);
+                    drop_add(P, qv, -gbuf[j * B + ii]);
+                    continue;
+                }
                 plan_add(P, r, pv, hbuf[j * B + ii]);
                 plan_add(P, r, qv, -gbuf[j * B + ii]);
             }
@@ -697,21 +834,42 @@ static void assemble_block(const asm_ctx *cx, size_t i0, size_t nrow, double *gb
         for (size_t ii = 0; ii < nrow; ii++) {
             size_t i = i0 + ii;
             int r = P->row_of[i];
-            if (r < 0) continue;
-            if (nb->coll_tri[i] < 0) {
-                plan_add(P, r, P->phivar[nb->first_copy[i]], alpha[ii]);
-            } else {
-                const int32_t *cols = nb->tri_nodes + 3 * (size_t)nb->coll_tri[i];
-                for (int k = 0; k < 3; k++)
-                    plan_add(P, r, P->phivar[cols[k]], alpha[ii] * nb->coll_bary[3 * i + k]);
-            }
+            if (r < 0) drop_add(P, P->phivar[nb->first_copy[i]], alpha[ii]);
+            else plan_add(P, r, P->phivar[nb->first_copy[i]], alpha[ii]);
+        }
+    }
+}
+
+/* Edge rows: rel_cq (q_b - q_a) = sum coef phi, written as H phi - G q = 0. */
+static void assemble_edge_rows(const asm_ctx *cx)
+{
+    const uk_bem_nodes *nb = cx->nodes;
+    for (size_t r = 0; r < nb->n_rel; r++) {
+        size_t i = nb->n_mesh_nodes + r;
+        int32_t ja = nb->rel_a[r], jb = nb->rel_b[r];
+        int32_t s0 = nb->rel_start[2 * r], s1 = nb->rel_start[2 * r + 2];
+        if (cx->mode == SINK_MATRICES) {
+            uk_bem_matrices *M = cx->M;
+            for (size_t j = 0; j < M->n_cols; j++) M->G[j * M->n_rows + i] = M->H[j * M->n_rows + i] = 0.0;
+            M->alpha[i] = 0.0;
+            M->G[(size_t)jb * M->n_rows + i] = nb->rel_cq[r];
+            M->G[(size_t)ja * M->n_rows + i] = -nb->rel_cq[r];
+            for (int32_t k = s0; k < s1; k++)
+                M->H[(size_t)nb->first_copy[nb->rel_node[k]] * M->n_rows + i] += nb->rel_coef[k];
+        } else {
+            uk_bem_plan *P = cx->P;
+            int row = P->row_of[i];
+            plan_add(P, row, P->qvar[jb], -nb->rel_cq[r]);
+            plan_add(P, row, P->qvar[ja], nb->rel_cq[r]);
+            for (int32_t k = s0; k < s1; k++)
+                plan_add(P, row, P->phivar[nb->first_copy[nb->rel_node[k]]], nb->rel_coef[k]);
         }
     }
 }
 
 static void assemble(const asm_ctx *cx, double *bufs, int nthreads)
 {
-    const size_t nrows = cx->nodes->n_coll;
+    const size_t nrows = cx->nodes->n_mesh_nodes;
     const size_t nblocks = (nrows + ROW_BLOCK - 1) / ROW_BLOCK;
     const size_t per = 2 * (size_t)ROW_BLOCK * cx->nodes->n;
 #pragma omp parallel num_threads(nthreads)
@@ -725,6 +883,7 @@ static void assemble(const asm_ctx *cx, double *bufs, int nthreads)
             assemble_block(cx, i0, nrow, gbuf, hbuf);
         }
     }
+    assemble_edge_rows(cx);
 }
 
 static int check_far_degree(int deg, uk_quad_rule *r)
@@ -788,6 +947,7 @@ void uk_bem_plan_destroy(uk_bem_plan **plan)
     uk_bem_nodes_destroy(&P->nodes);
     free(P->row_of); free(P->phivar); free(P->qvar); free(P->ksrc); free(P->kkind);
     free(P->A); free(P->B); free(P->ipiv); free(P->y); free(P->x); free(P->td); free(P->bufs);
+    free(P->drop_a); free(P->drop_b); free(P->z);
     free(P);
     *plan = NULL;
 }
@@ -800,6 +960,8 @@ static int plan_factor(uk_bem_plan *P, const uk_mesh *mesh)
     tri_data_fill(mesh, &cx.rfar, P->td);
     memset(P->A, 0, (size_t)P->nu * P->nu * sizeof(double));
     memset(P->B, 0, (size_t)P->nu * P->nk * sizeof(double));
+    memset(P->drop_a, 0, (size_t)(P->nu + 1) * sizeof(double));
+    memset(P->drop_b, 0, (size_t)(P->nk + 1) * sizeof(double));
     assemble(&cx, P->bufs, P->nthreads);
     double t1 = omp_get_wtime();
     P->stats.assembly_s = t1 - t0;
@@ -812,6 +974,19 @@ static int plan_factor(uk_bem_plan *P, const uk_mesh *mesh)
     UK_CHECK(P->stats.rcond > 1e-13, UK_ERR_NUMERIC,
              "BEM system (%d unknowns) is numerically singular (reciprocal condition %.3g): "
              "check the mesh and the boundary conditions", P->nu, P->stats.rcond);
+    if (P->pure_neumann) {
+        /* response of the solution and of the dropped equation to q -> q - 1 */
+        for (int k = 0; k < P->nk; k++) P->y[k] = P->kkind[k] ? 1.0 : 0.0;
+        uk_dense_gemv(P->nu, P->nk, 1.0, P->B, P->nu, P->y, 0.0, P->z);
+        UK_CALL(uk_dense_lu_solve(P->nu, 1, P->A, P->nu, P->ipiv, P->z, P->nu));
+        double s = 0.0;
+        for (int k = 0; k < P->nu; k++) s += P->drop_a[k] * P->z[k];
+        for (int k = 0; k < P->nk; k++) s -= P->drop_b[k] * P->y[k];
+        P->drop_s = s;
+        UK_CHECK(fabs(s) > 0.0 && isfinite(s), UK_ERR_NUMERIC,
+                 "BEM: pure Neumann plan cannot enforce compatibility (the dropped equation does not "
+                 "depend on a shift of q)");
+    }
     return UK_OK;
 }
 
@@ -880,7 +1055,10 @@ int uk_bem_plan_create(const uk_mesh *mesh, const uk_bc bc[UK_TAG_COUNT],
                   (P->B = malloc((size_t)nu * (nk > 0 ? nk : 1) * sizeof(double))) &&
                   (P->ipiv = malloc((size_t)nu * sizeof(int))) && (P->y = malloc((size_t)(nk > 0 ? nk : 1) * sizeof(double))) &&
                   (P->x = malloc((size_t)nu * sizeof(double))) && (P->td = malloc(nb->n_tris * sizeof(tri_data))) &&
-                  (P->bufs = malloc((size_t)P->nthreads * 2 * ROW_BLOCK * n * sizeof(double))),
+                  (P->bufs = malloc((size_t)P->nthreads * 2 * ROW_BLOCK * n * sizeof(double))) &&
+                  (P->drop_a = malloc((size_t)(nu + 1) * sizeof(double))) &&
+                  (P->drop_b = malloc((size_t)(nk + 1) * sizeof(double))) &&
+                  (P->z = malloc((size_t)(nu + 1) * sizeof(double))),
                   UK_ERR_NOMEM, "BEM plan: out of memory for a %d x %d system", nu, nu);
     UK_CALL_GOTO(plan_factor(P, mesh));
     *out = P;
@@ -907,16 +1085,13 @@ int uk_bem_plan_solve(uk_bem_plan *P, double *phi, double *q)
     UK_CHECK(P && phi && q, UK_ERR_INPUT, "BEM solve: plan, phi or q is NULL");
     const uk_bem_nodes *nb = P->nodes;
     if (P->pure_neumann) {
-        double flux = 0.0, scale = 0.0, W = 0.0;
+        double flux = 0.0, scale = 0.0;
         for (size_t j = 0; j < nb->n; j++) {
             flux += nb->weight[j] * q[j];
             scale += nb->weight[j] * fabs(q[j]);
-            W += nb->weight[j];
         }
         P->stats.flux = flux;
         P->stats.flux_scale = scale;
-        double c = flux / W;
-        for (size_t j = 0; j < nb->n; j++) q[j] -= c;
     }
     for (int k = 0; k < P->nk; k++) {
         double v = P->kkind[k] ? q[P->ksrc[k]] : phi[P->ksrc[k]];
@@ -926,6 +1101,17 @@ int uk_bem_plan_solve(uk_bem_plan *P, double *phi, double *q)
     }
     uk_dense_gemv(P->nu, P->nk, 1.0, P->B, P->nu, P->y, 0.0, P->x);
     UK_CALL(uk_dense_lu_solve(P->nu, 1, P->A, P->nu, P->ipiv, P->x, P->nu));
+    if (P->pure_neumann) {
+        /* make the dropped equation hold: q -> q - c (discrete compatibility) */
+        double res = 0.0;
+        for (int k = 0; k < P->nu; k++) res += P->drop_a[k] * P->x[k];
+        for (int k = 0; k < P->nk; k++) res -= P->drop_b[k] * P->y[k];
+        double c = res / P->drop_s;
+        for (int k = 0; k < P->nu; k++) P->x[k] -= c * P->z[k];
+        for (int k = 0; k < P->nk; k++)
+            if (P->kkind[k]) P->y[k] -= c;
+        P->stats.q_shift = c;
+    }
     for (size_t j = 0; j < nb->n; j++) {
         int32_t pv = P->phivar[j], qv = P->qvar[j];
         phi[j] = pv >= 0 ? P->x[pv] : P->y[-1 - pv];

@@ -12,8 +12,10 @@
  * corner_angle_deg or the boundary condition type changes.  Copies share phi.
  * Per mesh position the unknowns are: phi once when no copy is Dirichlet,
  * otherwise q of every Dirichlet copy.  Equations: one collocation at the
- * position; each extra Dirichlet copy (Dirichlet faces meeting at an edge)
- * adds one collocation point shifted into a triangle of its own face.
+ * position; each extra Dirichlet copy b (Dirichlet faces meeting at an edge)
+ * adds a gradient-compatibility row with the first Dirichlet copy a,
+ *   (1 + n_a.n_b)(q_b - q_a) = grad_a phi . n_b - grad_b phi . n_a,
+ * the surface gradients from quadratic least-squares fits of the nodal phi.
  * Pure Neumann: phi is fixed at one node, its equation dropped, and the data
  * are made compatible (int q dGamma = 0) before each solve.  See docs/bem.md.
  *
@@ -32,7 +34,6 @@ typedef enum { UK_BC_NEUMANN = 0, UK_BC_DIRICHLET = 1 } uk_bc;
 typedef struct {
     double corner_angle_deg; /* split nodes where face normals differ by more (default 25) */
     long fixed_node;         /* pure Neumann: BEM node with fixed phi (-1 = automatic: 0) */
-    double shift;            /* extra collocation points: barycentric weight moved off the node (default 0.25) */
     int quad_far_degree;     /* rule for far elements (default 2) */
 } uk_bem_options;
 
@@ -52,13 +53,16 @@ typedef struct uk_bem_nodes {
     int32_t *first_copy;   /* [n_mesh_nodes] first BEM node at each mesh node */
     int32_t *n_copies;     /* [n_mesh_nodes] BEM nodes at each mesh node (consecutive) */
     int32_t *tri_nodes;    /* [n_tris][3] BEM node of each triangle corner */
-    /* collocation points: n_mesh_nodes nodal ones (index = mesh node), then shifted ones */
-    size_t n_coll;
-    double *coll_x;        /* [n_coll][3] m */
-    int32_t *coll_tri;     /* [n_coll] triangle holding a shifted point, -1 for nodal points */
-    double *coll_bary;     /* [n_coll][3] barycentric position in coll_tri */
-    int32_t *coll_node;    /* [n_coll] mesh node (nodal) or BEM copy the shifted point serves */
-    double shift;
+    /* rows: n_mesh_nodes collocation rows (row i at mesh node i), then n_rel
+     * edge-compatibility rows, one per extra Dirichlet copy */
+    size_t n_coll;         /* n_mesh_nodes + n_rel */
+    double *coll_x;        /* [n_coll][3] m, where each row's equation lives */
+    size_t n_rel;
+    int32_t *rel_a, *rel_b;/* [n_rel] first Dirichlet copy and the extra copy */
+    double *rel_cq;        /* [n_rel] row reads rel_cq (q_b - q_a) = sum_k rel_coef_k phi_k */
+    int32_t *rel_start;    /* [2 n_rel + 1] stencil of face a then face b of each row */
+    int32_t *rel_node;     /* stencil mesh nodes */
+    double *rel_coef;      /* stencil coefficients, m (rows scaled by a local length) */
     size_t n_multiple;     /* mesh nodes with more than one copy */
 } uk_bem_nodes;
 
@@ -66,17 +70,18 @@ typedef struct uk_bem_nodes {
  * build the BEM nodes.  bc[tag] is the condition of each tag.  opt may be NULL. */
 int uk_bem_nodes_create(const uk_mesh *mesh, const uk_bc bc[UK_TAG_COUNT],
                         const uk_bem_options *opt, uk_bem_nodes **out);
-/* Recompute positions, normals, weights and shifted points after the mesh's
+/* Recompute positions, normals, weights and edge rows after the mesh's
  * nodes moved (same triangles).  No allocation. */
 int uk_bem_nodes_update(uk_bem_nodes *nodes, const uk_mesh *mesh);
 void uk_bem_nodes_destroy(uk_bem_nodes **nodes);
 
-/* Influence matrices, column-major, rows = collocation points, columns = BEM nodes. */
+/* Influence matrices, column-major, rows = equations (collocation rows, then
+ * edge rows written in the same form H phi = G q), columns = BEM nodes. */
 typedef struct uk_bem_matrices {
     size_t n_rows, n_cols;
     double *G;      /* [n_cols][n_rows]: G_ij = int N_j / r, m */
     double *H;      /* [n_cols][n_rows]: int N_j d(1/r)/dn, plus alpha_i phi(P_i) */
-    double *alpha;  /* [n_rows] interior solid angle at each collocation point, sr */
+    double *alpha;  /* [n_rows] interior solid angle at each collocation point, sr (0 on edge rows) */
 } uk_bem_matrices;
 
 int uk_bem_matrices_create(const uk_mesh *mesh, const uk_bem_nodes *nodes,
@@ -99,6 +104,7 @@ void uk_bem_element_inside(const double p[3], const double a[3], const double b[
 typedef struct {
     double flux;         /* int q dGamma of the data before correction, m^3/s (pure Neumann) */
     double flux_scale;   /* int |q| dGamma, for a relative figure */
+    double q_shift;      /* constant subtracted from q to make the discrete system compatible, m/s */
     double assembly_s;   /* wall time of the last assembly, s */
     double factor_s;     /* wall time of the last factorisation, s */
     double rcond;        /* reciprocal 1-norm condition estimate of the system */
@@ -126,8 +132,9 @@ const uk_bem_stats *uk_bem_plan_stats(const uk_bem_plan *plan);
  * nodes (and at the fixed node when pure Neumann), q at Neumann nodes.
  * Output: everything else filled in; phi is made equal on all copies of a
  * position (from its first Dirichlet copy).  Pure Neumann: q is corrected in
- * place by a constant so that int q dGamma = 0 (the raw flux is in the
- * stats).  No allocation. */
+ * place by the constant that makes the discrete system compatible (the
+ * discrete form of int q dGamma = 0: the dropped equation at the fixed node
+ * then holds too); the raw flux and the shift are in the stats.  No allocation. */
 int uk_bem_plan_solve(uk_bem_plan *plan, double *phi, double *q);
 
 #endif

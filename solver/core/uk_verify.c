@@ -1,0 +1,461 @@
+/* BEM verification on exact harmonic solutions; procedural test meshes. */
+#include "uk_verify.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "uk_error.h"
+#include "uk_scene.h"
+
+#define VER_PI 3.14159265358979323846
+
+const char *uk_verify_case_name(uk_verify_case c)
+{
+    switch (c) {
+    case UK_VERIFY_X: return "x";
+    case UK_VERIFY_Z: return "z";
+    case UK_VERIFY_X2_Z2: return "x2-z2";
+    case UK_VERIFY_XY: return "xy";
+    case UK_VERIFY_SOURCE: return "source";
+    default: return "?";
+    }
+}
+
+const char *uk_verify_condition_name(uk_verify_condition c)
+{
+    switch (c) {
+    case UK_VERIFY_DIRICHLET: return "dirichlet";
+    case UK_VERIFY_NEUMANN: return "neumann";
+    case UK_VERIFY_MIXED: return "mixed";
+    default: return "?";
+    }
+}
+
+void uk_verify_exact(uk_verify_case c, const double x0[3], const double x[3], double *phi,
+                     double grad[3])
+{
+    grad[0] = grad[1] = grad[2] = 0.0;
+    switch (c) {
+    case UK_VERIFY_X: *phi = x[0]; grad[0] = 1.0; break;
+    case UK_VERIFY_Z: *phi = x[2]; grad[2] = 1.0; break;
+    case UK_VERIFY_X2_Z2:
+        *phi = x[0] * x[0] - x[2] * x[2];
+        grad[0] = 2.0 * x[0];
+        grad[2] = -2.0 * x[2];
+        break;
+    case UK_VERIFY_XY:
+        *phi = x[0] * x[1];
+        grad[0] = x[1];
+        grad[1] = x[0];
+        break;
+    default: {
+        double d[3] = {x[0] - x0[0], x[1] - x0[1], x[2] - x0[2]};
+        double r = sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+        *phi = 1.0 / r;
+        for (int k = 0; k < 3; k++) grad[k] = -d[k] / (r * r * r);
+    }
+    }
+}
+
+void uk_verify_source_point(const uk_mesh *mesh, double x0[3])
+{
+    double lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
+    for (size_t i = 0; i < mesh->n_nodes; i++)
+        for (int k = 0; k < 3; k++) {
+            lo[k] = fmin(lo[k], mesh->nodes[3 * i + k]);
+            hi[k] = fmax(hi[k], mesh->nodes[3 * i + k]);
+        }
+    double ext = fmax(hi[0] - lo[0], fmax(hi[1] - lo[1], hi[2] - lo[2]));
+    /* beside the +x side, above the top, off the y centre: outside the bounding box */
+    x0[0] = hi[0] + 0.25 * ext;
+    x0[1] = 0.5 * (lo[1] + hi[1]) + 0.1 * ext;
+    x0[2] = hi[2] + 0.25 * ext;
+}
+
+static int solve_cases(const uk_mesh *mesh, uk_verify_condition cond, const uk_bem_options *opt,
+                       uk_verify_result *res /* [NCASES] */)
+{
+    int status = UK_OK;
+    uk_bem_plan *plan = NULL;
+    double *phi = NULL, *q = NULL, *ephi = NULL, *eq = NULL;
+    uint8_t *phi_unknown = NULL;
+    uk_bc bc[UK_TAG_COUNT];
+    for (int t = 0; t < UK_TAG_COUNT; t++) {
+        bc[t] = cond == UK_VERIFY_DIRICHLET ? UK_BC_DIRICHLET : UK_BC_NEUMANN;
+        if (cond == UK_VERIFY_MIXED && t == UK_TAG_SURFACE) bc[t] = UK_BC_DIRICHLET;
+    }
+    for (int c = 0; c < UK_VERIFY_NCASES; c++) {
+        memset(&res[c], 0, sizeof res[c]);
+        res[c].fcase = (uk_verify_case)c;
+        res[c].cond = cond;
+    }
+    if (cond == UK_VERIFY_MIXED) {
+        int any = 0;
+        for (size_t t = 0; t < mesh->n_tris; t++) any |= mesh->tags[t] == UK_TAG_SURFACE;
+        if (!any) return UK_OK;
+    }
+    UK_CALL_GOTO(uk_bem_plan_create(mesh, bc, opt, &plan));
+    const uk_bem_nodes *nb = uk_bem_plan_nodes(plan);
+    const size_t n = nb->n;
+    UK_CHECK_GOTO((phi = malloc(n * sizeof *phi)) && (q = malloc(n * sizeof *q)) &&
+                  (ephi = malloc(n * sizeof *ephi)) && (eq = malloc(n * sizeof *eq)) &&
+                  (phi_unknown = calloc(n, 1)),
+                  UK_ERR_NOMEM, "verify: out of memory");
+    /* phi is an unknown once per position without a Dirichlet copy (first copy counts) */
+    for (size_t m = 0; m < nb->n_mesh_nodes; m++) {
+        int32_t c0 = nb->first_copy[m];
+        int anyd = 0;
+        for (int32_t j = c0; j < c0 + nb->n_copies[m]; j++) anyd |= nb->dirichlet[j];
+        if (!anyd && !(uk_bem_plan_pure_neumann(plan) && nb->mesh_node[uk_bem_plan_fixed_node(plan)] == (int32_t)m))
+            phi_unknown[c0] = 1;
+    }
+    double x0[3];
+    uk_verify_source_point(mesh, x0);
+    const uk_bem_stats *st = uk_bem_plan_stats(plan);
+    for (int c = 0; c < UK_VERIFY_NCASES; c++) {
+        double plo = INFINITY, phi_hi = -INFINITY, qlo = INFINITY, qhi = -INFINITY;
+        for (size_t j = 0; j < n; j++) {
+            double g[3];
+            uk_verify_exact((uk_verify_case)c, x0, nb->x + 3 * j, &ephi[j], g);
+            eq[j] = g[0] * nb->normal[3 * j] + g[1] * nb->normal[3 * j + 1] + g[2] * nb->normal[3 * j + 2];
+            plo = fmin(plo, ephi[j]); phi_hi = fmax(phi_hi, ephi[j]);
+            qlo = fmin(qlo, eq[j]); qhi = fmax(qhi, eq[j]);
+            phi[j] = nb->dirichlet[j] ? ephi[j] : NAN;
+            q[j] = nb->dirichlet[j] ? NAN : eq[j];
+        }
+        if (uk_bem_plan_pure_neumann(plan)) phi[uk_bem_plan_fixed_node(plan)] = ephi[uk_bem_plan_fixed_node(plan)];
+        UK_CALL_GOTO(uk_bem_plan_solve(plan, phi, q));
+        double prange = phi_hi - plo, qrange = qhi - qlo;
+        if (!(prange > 0)) prange = 1.0;
+        if (!(qrange > 0)) qrange = 1.0;
+        double emax = 0.0, esum = 0.0;
+        size_t cnt = 0;
+        for (size_t j = 0; j < n; j++) {
+            double e = -1.0;
+            if (phi_unknown[j]) e = fabs(phi[j] - ephi[j]) / prange;
+            if (e >= 0) { emax = fmax(emax, e); esum += e * e; cnt++; }
+            if (nb->dirichlet[j]) {
+                e = fabs(q[j] - eq[j]) / qrange;
+                emax = fmax(emax, e); esum += e * e; cnt++;
+            }
+        }
+        res[c].max_rel = emax;
+        res[c].rms_rel = cnt ? sqrt(esum / cnt) : 0.0;
+        res[c].nodes = n;
+        res[c].assembly_s = st->assembly_s;
+        res[c].factor_s = st->factor_s;
+        res[c].flux_rel = uk_bem_plan_pure_neumann(plan) && st->flux_scale > 0 ? fabs(st->flux) / st->flux_scale : 0.0;
+    }
+cleanup:
+    uk_bem_plan_destroy(&plan);
+    free(phi); free(q); free(ephi); free(eq); free(phi_unknown);
+    return status;
+}
+
+int uk_verify_mesh(const uk_mesh *mesh, const uk_bem_options *opt,
+                   uk_verify_result results[UK_VERIFY_NCONDS * UK_VERIFY_NCASES])
+{
+    for (int cond = 0; cond < UK_VERIFY_NCONDS; cond++) {
+        int st = solve_cases(mesh, (uk_verify_condition)cond, opt, results + cond * UK_VERIFY_NCASES);
+        if (st != UK_OK) return uk_error_prefix("verify (%s)", uk_verify_condition_name((uk_verify_condition)cond));
+    }
+    return UK_OK;
+}
+
+/* ------------------------------------------------------- procedural meshes */
+
+typedef struct {
+    double *x;
+    size_t nn, cap_n;
+    int32_t *t, *tag;
+    size_t nt, cap_t;
+} builder;
+
+static int b_node(builder *b, double x, double y, double z)
+{
+    if (b->nn == b->cap_n) {
+        size_t cap = b->cap_n ? 2 * b->cap_n : 256;
+        double *nx = realloc(b->x, 3 * cap * sizeof *nx);
+        if (!nx) return -1;
+        b->x = nx;
+        b->cap_n = cap;
+    }
+    b->x[3 * b->nn] = x; b->x[3 * b->nn + 1] = y; b->x[3 * b->nn + 2] = z;
+    return (int)b->nn++;
+}
+
+static int b_tri(builder *b, int i, int j, int k, int tag)
+{
+    if (b->nt == b->cap_t) {
+        size_t cap = b->cap_t ? 2 * b->cap_t : 256;
+        int32_t *nt = realloc(b->t, 3 * cap * sizeof *nt), *ng;
+        if (!nt) return -1;
+        b->t = nt;
+        ng = realloc(b->tag, cap * sizeof *ng);
+        if (!ng) return -1;
+        b->tag = ng;
+        b->cap_t = cap;
+    }
+    b->t[3 * b->nt] = i; b->t[3 * b->nt + 1] = j; b->t[3 * b->nt + 2] = k;
+    b->tag[b->nt] = tag;
+    b->nt++;
+    return 0;
+}
+
+/* Add triangle (i, j, k), flipped if its normal points against `out`. */
+static int b_tri_oriented(builder *b, int i, int j, int k, int tag, const double out[3])
+{
+    const double *a = b->x + 3 * i, *p = b->x + 3 * j, *c = b->x + 3 * k;
+    double e1[3] = {p[0] - a[0], p[1] - a[1], p[2] - a[2]}, e2[3] = {c[0] - a[0], c[1] - a[1], c[2] - a[2]};
+    double n[3] = {e1[1] * e2[2] - e1[2] * e2[1], e1[2] * e2[0] - e1[0] * e2[2], e1[0] * e2[1] - e1[1] * e2[0]};
+    if (n[0] * out[0] + n[1] * out[1] + n[2] * out[2] < 0) return b_tri(b, i, k, j, tag);
+    return b_tri(b, i, j, k, tag);
+}
+
+static int b_finish(builder *b, uk_mesh **out)
+{
+    int status = UK_OK;
+    uk_mesh *m = NULL;
+    UK_CHECK_GOTO(b->x && b->t, UK_ERR_NOMEM, "procedural mesh: out of memory");
+    UK_CALL_GOTO(uk_mesh_create(b->nn, b->nt, &m));
+    memcpy(m->nodes, b->x, 3 * b->nn * sizeof(double));
+    memcpy(m->tris, b->t, 3 * b->nt * sizeof(int32_t));
+    memcpy(m->tags, b->tag, b->nt * sizeof(int32_t));
+    *out = m;
+cleanup:
+    free(b->x); free(b->t); free(b->tag);
+    return status;
+}
+
+int uk_verify_box_mesh(double lx, double ly, double depth, double h, uk_mesh **out)
+{
+    int status = UK_OK;
+    builder b = {0};
+    int *idx = NULL;
+    UK_CHECK(out && lx > 0 && ly > 0 && depth > 0 && h > 0, UK_ERR_INPUT,
+             "box mesh: sizes must be > 0 (lx %g, ly %g, depth %g, h %g m)", lx, ly, depth, h);
+    *out = NULL;
+    int n[3] = {(int)fmax(1, round(lx / h)), (int)fmax(1, round(ly / h)), (int)fmax(1, round(depth / h))};
+    double lo[3] = {-0.5 * lx, -0.5 * ly, -depth}, len[3] = {lx, ly, depth};
+    size_t tot = (size_t)(n[0] + 1) * (n[1] + 1) * (n[2] + 1);
+    UK_CHECK_GOTO(idx = malloc(tot * sizeof *idx), UK_ERR_NOMEM, "box mesh: out of memory");
+    for (int k = 0; k <= n[2]; k++)
+        for (int j = 0; j <= n[1]; j++)
+            for (int i = 0; i <= n[0]; i++) {
+                size_t id = ((size_t)k * (n[1] + 1) + j) * (n[0] + 1) + i;
+                int on = i == 0 || i == n[0] || j == 0 || j == n[1] || k == 0 || k == n[2];
+                idx[id] = on ? b_node(&b, lo[0] + len[0] * i / n[0], lo[1] + len[1] * j / n[1],
+                                      lo[2] + len[2] * k / n[2]) : -1;
+            }
+#define IDX(i, j, k) idx[((size_t)(k) * (n[1] + 1) + (j)) * (n[0] + 1) + (i)]
+    for (int axis = 0; axis < 3; axis++) {
+        int u = (axis + 1) % 3, v = (axis + 2) % 3;
+        for (int side = 0; side < 2; side++) {
+            double outn[3] = {0, 0, 0};
+            outn[axis] = side ? 1.0 : -1.0;
+            int tag = axis == 2 ? (side ? UK_TAG_SURFACE : UK_TAG_BOTTOM) : UK_TAG_WALL;
+            for (int a = 0; a < n[u]; a++)
+                for (int c = 0; c < n[v]; c++) {
+                    int ijk[4][3];
+                    for (int s = 0; s < 4; s++) {
+                        ijk[s][axis] = side ? n[axis] : 0;
+                        ijk[s][u] = a + (s == 1 || s == 2);
+                        ijk[s][v] = c + (s >= 2);
+                    }
+                    int p[4];
+                    for (int s = 0; s < 4; s++) p[s] = IDX(ijk[s][0], ijk[s][1], ijk[s][2]);
+                    /* alternate the diagonal so that the grid has no preferred direction */
+                    if ((a + c) % 2 == 0) {
+                        if (b_tri_oriented(&b, p[0], p[1], p[2], tag, outn) || b_tri_oriented(&b, p[0], p[2], p[3], tag, outn))
+                            UK_CHECK_GOTO(0, UK_ERR_NOMEM, "box mesh: out of memory");
+                    } else {
+                        if (b_tri_oriented(&b, p[0], p[1], p[3], tag, outn) || b_tri_oriented(&b, p[1], p[2], p[3], tag, outn))
+                            UK_CHECK_GOTO(0, UK_ERR_NOMEM, "box mesh: out of memory");
+                    }
+                }
+        }
+    }
+#undef IDX
+    free(idx);
+    idx = NULL;
+    return b_finish(&b, out);
+cleanup:
+    free(idx);
+    free(b.x); free(b.t); free(b.tag);
+    return status;
+}
+
+/* Triangles between ring A (na nodes from ia, angles 2 pi i/na + oa) and ring B. */
+static int zip_rings(builder *b, int ia, int na, double oa, int ib, int nb, double ob, int tag,
+                     double zdir, int wall)
+{
+    int i = 0, j = 0;
+    while (i < na || j < nb) {
+        double ta = 2.0 * VER_PI * (i + 1) / na + oa, tb = 2.0 * VER_PI * (j + 1) / nb + ob;
+        int a0 = ia + i % na, a1 = ia + (i + 1) % na, b0 = ib + j % nb, b1 = ib + (j + 1) % nb;
+        int tri[3];
+        if (j >= nb || (i < na && ta <= tb)) {
+            tri[0] = a0; tri[1] = a1; tri[2] = b0;
+            i++;
+        } else {
+            tri[0] = a0; tri[1] = b1; tri[2] = b0;
+            j++;
+        }
+        double outn[3] = {0, 0, zdir};
+        if (wall) {
+            const double *p = b->x + 3 * tri[0], *q = b->x + 3 * tri[1], *r = b->x + 3 * tri[2];
+            outn[0] = p[0] + q[0] + r[0];
+            outn[1] = p[1] + q[1] + r[1];
+            outn[2] = 0.0;
+        }
+        if (b_tri_oriented(b, tri[0], tri[1], tri[2], tag, outn)) return -1;
+    }
+    return 0;
+}
+
+int uk_verify_cylinder_mesh(double radius, double depth, double h, uk_mesh **out)
+{
+    builder b = {0};
+    UK_CHECK(out && radius > 0 && depth > 0 && h > 0, UK_ERR_INPUT,
+             "cylinder mesh: sizes must be > 0 (radius %g, depth %g, h %g m)", radius, depth, h);
+    *out = NULL;
+    int nth = (int)fmax(8, round(2.0 * VER_PI * radius / h));
+    int nz = (int)fmax(1, round(depth / h));
+    int nr = (int)fmax(1, round(radius / h));
+    /* wall rings, staggered by half a step every other ring */
+    int *ring = malloc((size_t)(nz + 1) * sizeof *ring);
+    int *disc[2] = {malloc((size_t)(nr + 1) * sizeof(int)), malloc((size_t)(nr + 1) * sizeof(int))};
+    int *dcount[2] = {malloc((size_t)(nr + 1) * sizeof(int)), malloc((size_t)(nr + 1) * sizeof(int))};
+    double *doff[2] = {malloc((size_t)(nr + 1) * sizeof(double)), malloc((size_t)(nr + 1) * sizeof(double))};
+    int fail = !ring || !disc[0] || !disc[1] || !dcount[0] || !dcount[1] || !doff[0] || !doff[1];
+    for (int k = 0; k <= nz && !fail; k++) {
+        double off = (k % 2) * VER_PI / nth, z = -depth + depth * k / nz;
+        ring[k] = (int)b.nn;
+        for (int i = 0; i < nth; i++) {
+            double t = 2.0 * VER_PI * i / nth + off;
+            if (b_node(&b, radius * cos(t), radius * sin(t), z) < 0) fail = 1;
+        }
+    }
+    for (int k = 0; k < nz && !fail; k++)
+        if (zip_rings(&b, ring[k], nth, (k % 2) * VER_PI / nth, ring[k + 1], nth,
+                      ((k + 1) % 2) * VER_PI / nth, UK_TAG_WALL, 0.0, 1)) fail = 1;
+    for (int s = 0; s < 2 && !fail; s++) { /* s = 0 bottom, 1 top */
+        int k = s ? nz : 0;
+        double z = s ? 0.0 : -depth;
+        disc[s][nr] = ring[k];
+        dcount[s][nr] = nth;
+        doff[s][nr] = (k % 2) * VER_PI / nth;
+        for (int l = nr - 1; l >= 1 && !fail; l--) {
+            int m = (int)fmax(6, round(nth * (double)l / nr));
+            double off = (l % 2) * VER_PI / m;
+            disc[s][l] = (int)b.nn;
+            dcount[s][l] = m;
+            doff[s][l] = off;
+            for (int i = 0; i < m; i++) {
+                double t = 2.0 * VER_PI * i / m + off, r = radius * l / nr;
+                if (b_node(&b, r * cos(t), r * sin(t), z) < 0) fail = 1;
+            }
+        }
+        int centre = b_node(&b, 0.0, 0.0, z);
+        if (centre < 0) fail = 1;
+        int tag = s ? UK_TAG_SURFACE : UK_TAG_BOTTOM;
+        double zdir = s ? 1.0 : -1.0;
+        for (int l = nr; l >= 2 && !fail; l--)
+            if (zip_rings(&b, disc[s][l], dcount[s][l], doff[s][l], disc[s][l - 1], dcount[s][l - 1],
+                          doff[s][l - 1], tag, zdir, 0)) fail = 1;
+        for (int i = 0; i < dcount[s][1] && !fail; i++) {
+            double outn[3] = {0, 0, zdir};
+            int a0 = disc[s][1] + i, a1 = disc[s][1] + (i + 1) % dcount[s][1];
+            if (b_tri_oriented(&b, centre, a0, a1, tag, outn)) fail = 1;
+        }
+    }
+    free(ring);
+    for (int s = 0; s < 2; s++) { free(disc[s]); free(dcount[s]); free(doff[s]); }
+    if (fail) {
+        free(b.x); free(b.t); free(b.tag);
+        return UK_ERROR(UK_ERR_NOMEM, "cylinder mesh: out of memory");
+    }
+    return b_finish(&b, out);
+}
+
+/* ------------------------------------------------------------ scene verify */
+
+static double mesh_size(const uk_mesh *m)
+{
+    double s = 0.0;
+    for (size_t t = 0; t < m->n_tris; t++) {
+        const double *a = m->nodes + 3 * m->tris[3 * t], *b = m->nodes + 3 * m->tris[3 * t + 1];
+        double d[3] = {a[0] - b[0], a[1] - b[1], a[2] - b[2]};
+        s += sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+    }
+    return m->n_tris ? s / m->n_tris : 0.0;
+}
+
+int uk_verify_scene(const char *scene_path, int refine, int csv, uk_verify_mesher mesher,
+                    FILE *out)
+{
+    int status = UK_OK;
+    uk_scene *scene = NULL;
+    uk_mesh *mesh = NULL;
+    enum { NR = UK_VERIFY_NCONDS * UK_VERIFY_NCASES };
+    uk_verify_result *res = NULL;
+    size_t *nnodes = NULL;
+    UK_CHECK(refine >= 1 && refine <= 6, UK_ERR_INPUT,
+             "verify: --refine must be 1..6 meshes, got %d", refine);
+    UK_CHECK(mesher != NULL, UK_ERR_INPUT, "verify: no mesher given");
+    UK_CALL_GOTO(uk_scene_load(scene_path, &scene));
+    UK_CHECK_GOTO((res = calloc((size_t)refine * NR, sizeof *res)) && (nnodes = calloc((size_t)refine, sizeof *nnodes)),
+                  UK_ERR_NOMEM, "verify: out of memory");
+    if (csv) fprintf(out, "case,condition,max_rel_error,rms_rel_error,nodes\n");
+    for (int r = 0; r < refine; r++) {
+        double scale = ldexp(1.0, -r);
+        double mesh_s = 0.0;
+        UK_CALL_GOTO(mesher(scene, scale, &mesh, &mesh_s));
+        nnodes[r] = mesh->n_nodes;
+        UK_CALL_GOTO(uk_verify_mesh(mesh, NULL, res + (size_t)r * NR));
+        const uk_verify_result *rr = res + (size_t)r * NR;
+        if (csv) {
+            for (int k = 0; k < NR; k++) {
+                if (!rr[k].nodes) continue;
+                fprintf(out, "%s,%s,%.6e,%.6e,%zu\n", uk_verify_case_name(rr[k].fcase),
+                        uk_verify_condition_name(rr[k].cond), rr[k].max_rel, rr[k].rms_rel, rr[k].nodes);
+            }
+        } else {
+            fprintf(out, "mesh %d: size scale %g, %zu mesh nodes, %zu triangles, mean edge %.4f m, meshed in %.2f s\n",
+                    r + 1, scale, mesh->n_nodes, mesh->n_tris, mesh_size(mesh), mesh_s);
+            fprintf(out, "  %-10s %-7s %8s %12s %12s %10s %9s\n", "condition", "case", "nodes", "max_rel",
+                    "rms_rel", "assembly_s", "factor_s");
+            for (int k = 0; k < NR; k++) {
+                if (!rr[k].nodes) continue;
+                fprintf(out, "  %-10s %-7s %8zu %12.3e %12.3e %10.2f %9.2f\n", uk_verify_condition_name(rr[k].cond),
+                        uk_verify_case_name(rr[k].fcase), rr[k].nodes, rr[k].max_rel, rr[k].rms_rel,
+                        rr[k].assembly_s, rr[k].factor_s);
+            }
+        }
+        fflush(out);
+        uk_mesh_destroy(&mesh);
+    }
+    if (refine > 1 && !csv) {
+        fprintf(out, "observed order (h ~ N^-1/2; from max and RMS errors):\n");
+        fprintf(out, "  %-10s %-7s", "condition", "case");
+        for (int r = 1; r < refine; r++) fprintf(out, "   max %d->%d  rms %d->%d", r, r + 1, r, r + 1);
+        fprintf(out, "\n");
+        for (int k = 0; k < NR; k++) {
+            if (!res[k].nodes) continue;
+            fprintf(out, "  %-10s %-7s", uk_verify_condition_name(res[k].cond), uk_verify_case_name(res[k].fcase));
+            for (int r = 1; r < refine; r++) {
+                const uk_verify_result *a = res + (size_t)(r - 1) * NR + k, *b = res + (size_t)r * NR + k;
+                double lr = 0.5 * log((double)nnodes[r] / nnodes[r - 1]);
+                fprintf(out, "   %8.2f  %8.2f", log(a->max_rel / b->max_rel) / lr, log(a->rms_rel / b->rms_rel) / lr);
+            }
+            fprintf(out, "\n");
+        }
+    }
+cleanup:
+    uk_mesh_destroy(&mesh);
+    uk_scene_destroy(&scene);
+    free(res);
+    free(nnodes);
+    return status;
+}
