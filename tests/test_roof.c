@@ -291,13 +291,38 @@ static void test_errors(void **state)
     free(s);
 }
 
+/* Through the scene loader: the seed scene packs to the measured count, and an
+ * error names the scene file, line and column of the key. */
+static void test_scene_file(void **state)
+{
+    (void)state;
+    uk_scene *s = NULL;
+    uk_roof *roof = NULL;
+    assert_int_equal(uk_scene_load("scenes/seed-floating-roof.yaml", &s), UK_OK);
+    assert_int_equal(uk_roof_pack(s, &roof), UK_OK);
+    assert_int_equal(roof->n, 1311);
+    check_equilibrium(s, roof);
+    uk_roof_destroy(&roof);
+    uk_scene_destroy(&s);
+
+    const char *text = "tank:\n  shape: cylinder\n  radius: 0.5\n  liquid_depth: 0.5\n  height: 1.0\n"
+                       "time:\n  end: 1.0\n"
+                       "roof:\n  type: plate\n  particle_radius: 0.02\n  density: 3000.0\n  layers: 3\n";
+    if (uk_scene_load_text(text, "heavy.yaml", ".", &s) != UK_OK) fail_msg("scene: %s", uk_error_message());
+    assert_int_equal(uk_roof_pack(s, &roof), UK_ERR_INPUT);
+    assert_null(roof);
+    if (!strstr(uk_error_message(), "heavy.yaml:11:") || !strstr(uk_error_message(), "roof.density: roof sinks"))
+        fail_msg("unexpected message: %s", uk_error_message());
+    uk_scene_destroy(&s);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_seed_plate),  cmocka_unit_test(test_hex),
         cmocka_unit_test(test_box),         cmocka_unit_test(test_single_deck),
         cmocka_unit_test(test_double_deck), cmocka_unit_test(test_no_roof),
-        cmocka_unit_test(test_errors),
+        cmocka_unit_test(test_errors),      cmocka_unit_test(test_scene_file),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

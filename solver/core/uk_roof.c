@@ -179,10 +179,6 @@ int uk_roof_pack(const uk_scene *scene, uk_roof **out)
                           rs->density);
     if (rs->layers < 1)
         return roof_error(scene, "roof.layers", "expected at least 1 layer, got %d", rs->layers);
-    if (rs->type == UK_ROOF_SINGLE_DECK && rs->layers < 2)
-        return roof_error(scene, "roof.layers",
-                          "a single-deck roof needs at least 2 pontoon layers (deck + ring), got %d",
-                          rs->layers);
     if (rs->type == UK_ROOF_DOUBLE_DECK && rs->layers < 3)
         return roof_error(scene, "roof.layers",
                           "a double-deck roof needs at least 3 layers (bottom deck, ring, top deck), got %d",
