@@ -181,6 +181,7 @@ int uk_edem_create(const uk_roof *roof, const uk_edem_params *params, uk_edem **
     uk_edem_bond_t *bl = NULL;
     column_info *col = NULL;
     int64_t *up = NULL, *down = NULL;
+    uint8_t *top = NULL;
     size_t *fill = NULL;
     UK_CHECK(out, UK_ERR_INPUT, "edem: no output pointer");
     *out = NULL;
@@ -304,6 +305,38 @@ int uk_edem_create(const uk_roof *roof, const uk_edem_params *params, uk_edem **
         col[i].n_col = nc + k;
     }
 
+    /* ---- top particles: nothing above them within r/2 horizontally (the
+     * bottom deck of a double-deck roof is not loaded by rain) ---- */
+    ALLOC(top, n);
+    {
+        const double h = 2.0 * s->r_max;
+        for (size_t k = 0; k < s->n_hash; k++) s->head[k] = -1;
+        for (size_t i = 0; i < n; i++) {
+            int64_t *c = s->cell + 3 * i;
+            c[0] = (int64_t)floor(s->x[3 * i] / h);
+            c[1] = (int64_t)floor(s->x[3 * i + 1] / h);
+            c[2] = 0;
+            const size_t k = uk_edem_impl_hash_cell(c[0], c[1], 0, s->n_hash);
+            s->next[i] = s->head[k];
+            s->head[k] = (int64_t)i;
+        }
+        for (size_t i = 0; i < n; i++) {
+            top[i] = 1;
+            const int64_t *ci = s->cell + 3 * i;
+            for (int dx = -1; dx <= 1 && top[i]; dx++)
+                for (int dy = -1; dy <= 1 && top[i]; dy++)
+                    for (int64_t j = s->head[uk_edem_impl_hash_cell(ci[0] + dx, ci[1] + dy, 0, s->n_hash)]; j >= 0;
+                         j = s->next[j]) {
+                        const double ex = s->x[3 * j] - s->x[3 * i], ey = s->x[3 * j + 1] - s->x[3 * i + 1];
+                        if ((size_t)j != i && ex * ex + ey * ey < 0.25 * s->r[i] * s->r[i] &&
+                            s->x[3 * j + 2] > s->x[3 * i + 2]) {
+                            top[i] = 0;
+                            break;
+                        }
+                    }
+        }
+    }
+
     /* ---- calibrate ---- */
     const double zeta = params->damping_ratio;
     double kn_inplane_max = 0;
@@ -380,7 +413,7 @@ int uk_edem_create(const uk_roof *roof, const uk_edem_params *params, uk_edem **
         for (size_t i = 0; i < n; i++) {
             const int bottom = roof->layer ? roof->layer[i] == 0 : down[i] < 0;
             if (bottom) n_bottom++;
-            if (up[i] < 0) n_top++;
+            if (top[i]) n_top++;
         }
         for (size_t i = 0; i < n; i++) {
             const int bottom = roof->layer ? roof->layer[i] == 0 : down[i] < 0;
@@ -393,14 +426,14 @@ int uk_edem_create(const uk_roof *roof, const uk_edem_params *params, uk_edem **
                 for (size_t i = 0; i < n; i++) {
                     double a = 0;
                     if (params->top_area) a = params->top_area[i];
-                    else if (up[i] < 0) a = roof->footprint_area > 0 ? roof->footprint_area / (double)n_top : cell_area;
+                    else if (top[i]) a = roof->footprint_area > 0 ? roof->footprint_area / (double)n_top : cell_area;
                     s->f_load[3 * i + 2] -= ld->pressure * a;
                 }
             } else {
                 size_t best = 0;
                 double bd2 = DBL_MAX;
                 for (size_t i = 0; i < n; i++) {
-                    if (up[i] >= 0) continue;
+                    if (!top[i]) continue;
                     const double d2 = SQ(s->x[3 * i] - ld->x) + SQ(s->x[3 * i + 1] - ld->y);
                     if (d2 < bd2) { bd2 = d2; best = i; }
                 }
@@ -419,6 +452,7 @@ cleanup:
     free(col);
     free(up);
     free(down);
+    free(top);
     free(fill);
     uk_edem_destroy(&s);
     return status;
