@@ -10,7 +10,16 @@ static const char *usage =
     "usage: ukiyane-post FILE.h5 [--vtk DIR] [--out DIR] [--quiet]\n"
     "  FILE.h5 is a case file (from ukiyane-mesh) or a results file (from ukiyane-solve).\n"
     "  --vtk DIR   write legacy VTK files for ParaView into DIR\n"
-    "  --out DIR   write CSV series and PNG plots into DIR (results files)\n";
+    "  --out DIR   write CSV series and PNG plots into DIR (results files)\n"
+    "  --quiet     print nothing but errors\n"
+    "Outputs, columns, arrays and units: docs/post.md.\n";
+
+/* One summary line per output written. */
+static void print_output(void *ctx, const char *path, const char *summary)
+{
+    (void)ctx;
+    printf("ukiyane-post: wrote %s (%s)\n", path, summary);
+}
 
 int main(int argc, char **argv)
 {
@@ -35,9 +44,24 @@ int main(int argc, char **argv)
         return 2;
     }
     const char *h5 = argv[optind];
+    uk_post_file_kind kind;
+    if (uk_post_file_kind_of(h5, &kind) != UK_OK) {
+        fprintf(stderr, "ukiyane-post: %s\n", uk_error_message());
+        return 1;
+    }
+    if (kind == UK_POST_RESULTS_FILE) {
+        if (uk_post_results(h5, out_dir, vtk_dir, quiet ? NULL : print_output, NULL) != UK_OK) {
+            fprintf(stderr, "ukiyane-post: %s\n", uk_error_message());
+            return 1;
+        }
+        return 0;
+    }
     if (out_dir) {
-        fprintf(stderr, "ukiyane-post: --out: time series need a results file from ukiyane-solve, which is not yet implemented\n");
-        return 2;
+        fprintf(stderr,
+                "ukiyane-post: %s is a case file (from ukiyane-mesh); --out (CSV series, plots) needs a results "
+                "file from ukiyane-solve\n",
+                h5);
+        return 1;
     }
     int n = 0;
     if (uk_post_case_vtk(h5, vtk_dir, &n) != UK_OK) {

@@ -1,14 +1,27 @@
 #include "uk_post.h"
 
+#include <errno.h>
+#include <stdarg.h>
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
+#include <string.h>
 
+#include "uk_csv.h"
 #include "uk_error.h"
 #include "uk_fs.h"
 #include "uk_h5io.h"
 #include "uk_mesh.h"
+#include "uk_plot.h"
+#include "uk_results.h"
 #include "uk_roof.h"
+#include "uk_scene.h"
+#include "uk_series.h"
+#include "uk_theory.h"
 #include "uk_vtk.h"
+
+#define PATH_MAX_LEN 4096
+#define THEORY_MODES 12 /* modes per direction: coefficients fall as 1/n^2 */
 
 int uk_post_case_vtk(const char *h5_path, const char *dir, int *n_written)
 {
@@ -16,7 +29,7 @@ int uk_post_case_vtk(const char *h5_path, const char *dir, int *n_written)
     uk_mesh *mesh = NULL;
     uk_roof *roof = NULL;
     char *scene_file = NULL;
-    char path[4096];
+    char path[PATH_MAX_LEN];
     *n_written = 0;
     UK_CALL_GOTO(uk_h5io_case_read(h5_path, &mesh, &roof, NULL, &scene_file));
     UK_CALL_GOTO(uk_fs_mkdirs(dir));
@@ -35,5 +48,453 @@ cleanup:
     uk_mesh_destroy(&mesh);
     uk_roof_destroy(&roof);
     free(scene_file);
+    return status;
+}
+
+int uk_post_file_kind_of(const char *h5_path, uk_post_file_kind *kind)
+{
+    uk_h5io_reader *rd = NULL;
+    UK_CHECK(kind != NULL, UK_ERR_INPUT, "uk_post_file_kind_of: no output pointer");
+    int rc = uk_h5io_reader_open(h5_path, &rd);
+    if (rc == UK_OK) {
+        uk_h5io_reader_close(&rd);
+        *kind = UK_POST_RESULTS_FILE;
+        return UK_OK;
+    }
+    /* keep the results reader's message: it is the one to show if the file is neither */
+    char saved[1024];
+    snprintf(saved, sizeof saved, "%s", uk_error_message());
+    if (uk_h5io_case_read(h5_path, NULL, NULL, NULL, NULL) == UK_OK) {
+        uk_error_clear();
+        *kind = UK_POST_CASE_FILE;
+        return UK_OK;
+    }
+    return uk_error_set(rc, __FILE__, __LINE__, "%s", saved);
+}
+
+/* ---- results files ------------------------------------------------------------------- */
+
+typedef struct {
+    const char *path;
+    uk_h5io_reader *rd;
+    uk_mesh *mesh;
+    uk_roof *roof;
+    char *scene_text, *scene_file;
+    uk_scene *scene; /* NULL until needed (the probes and tracked points) */
+    size_t records;
+    double *t; /* [records] s */
+    uk_post_notify notify;
+    void *ctx;
+} post_ctx;
+
+static int has_series(const post_ctx *c, const char *name)
+{
+    size_t n = uk_h5io_reader_series_count(c->rd);
+    for (size_t i = 0; i < n; i++)
+        if (strcmp(uk_h5io_reader_series_name(c->rd, i), name) == 0) return 1;
+    return 0;
+}
+
+/* Series `name` must have per-record shape [d0] (d1 == 0) or [d0, d1]. */
+static int check_shape(const post_ctx *c, const char *name, size_t d0, size_t d1, const char *what)
+{
+    int rank = 0;
+    size_t dims[UK_H5IO_MAX_RANK] = {0};
+    UK_CALL(uk_h5io_reader_shape(c->rd, name, &rank, dims, NULL));
+    int want_rank = d1 ? 2 : 1;
+    char got[96] = "[", *p = got + 1;
+    for (int i = 0; i < rank; i++)
+        p += snprintf(p, sizeof got - (size_t)(p - got) - 2, "%s%zu", i ? ", " : "", dims[i]);
+    strcat(p, "]");
+    UK_CHECK(rank == want_rank && dims[0] == d0 && (!d1 || dims[1] == d1), UK_ERR_INPUT,
+             "%s: series '%s' has per-record shape %s, expected [%zu%s%s] (%s)", c->path, name, got, d0,
+             d1 ? ", " : "", d1 ? "3" : "", what);
+    return UK_OK;
+}
+
+static void notify(const post_ctx *c, const char *path, const char *fmt, ...)
+    __attribute__((format(printf, 3, 4)));
+static void notify(const post_ctx *c, const char *path, const char *fmt, ...)
+{
+    if (!c->notify) return;
+    char line[256];
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(line, sizeof line, fmt, ap);
+    va_end(ap);
+    c->notify(c->ctx, path, line);
+}
+
+static const char *base_name(const char *path)
+{
+    const char *s = strrchr(path, '/');
+    return s ? s + 1 : path;
+}
+
+/* Parse the scene stored in the results file (probes, tracked points, theory). */
+static int load_scene(post_ctx *c)
+{
+    if (c->scene) return UK_OK;
+    UK_CHECK(c->scene_text && *c->scene_text, UK_ERR_INPUT,
+             "%s: holds no scene text, so its probes and tracked points are unknown", c->path);
+    const char *name = c->scene_file && *c->scene_file ? c->scene_file : "scene.yaml";
+    char dir[PATH_MAX_LEN];
+    snprintf(dir, sizeof dir, "%s", name);
+    char *slash = strrchr(dir, '/');
+    if (slash)
+        *(slash == dir ? slash + 1 : slash) = '\0';
+    else
+        snprintf(dir, sizeof dir, ".");
+    int rc = uk_scene_load_text(c->scene_text, name, dir, &c->scene);
+    if (rc != UK_OK) return uk_error_prefix("%s: the scene stored in it", c->path);
+    return UK_OK;
+}
+
+/* DIR/wave_heights.csv and DIR/wave_heights.png. */
+static int wave_heights(post_ctx *c, const char *dir)
+{
+    int status = UK_OK;
+    const uk_scene *s = c->scene;
+    size_t K = s->output.n_probes, T = c->records, N = c->mesh->n_nodes;
+    uk_series_probes *probes = NULL;
+    double *xy = NULL, *nodes = NULL, *values = NULL, *z0 = NULL, *eta = NULL, *data = NULL, *theory = NULL;
+    const char **names = NULL;
+    const double **cols = NULL;
+    uk_plot_curve *curves = NULL;
+    char (*labels)[96] = NULL;
+    if (K == 0) return UK_OK;
+    if (!has_series(c, UK_RESULTS_NODES)) {
+        if (s->fluid == UK_FLUID_HYDROSTATIC) return UK_OK; /* no liquid computed: no waves */
+        return UK_ERROR(UK_ERR_INPUT,
+                        "%s: no series '" UK_RESULTS_NODES "' (surface node positions [N,3] m), needed for the "
+                        "wave heights at the scene's %zu probe%s",
+                        c->path, K, K == 1 ? "" : "s");
+    }
+    UK_CALL(check_shape(c, UK_RESULTS_NODES, N, 3, "N = mesh nodes"));
+    int use_eta = has_series(c, UK_RESULTS_ETA);
+    if (use_eta) UK_CALL(check_shape(c, UK_RESULTS_ETA, N, 0, "N = mesh nodes"));
+
+    UK_CHECK_GOTO((xy = malloc(2 * K * sizeof *xy)) && (names = calloc(K + 1, sizeof *names)) &&
+                      (nodes = malloc(3 * N * sizeof *nodes)) && (values = malloc(N * sizeof *values)) &&
+                      (z0 = malloc(N * sizeof *z0)) && (eta = malloc(K * sizeof *eta)) &&
+                      (data = malloc(K * T * sizeof *data)) && (cols = calloc(K + 1, sizeof *cols)),
+                  UK_ERR_NOMEM, "out of memory");
+    names[0] = "t";
+    cols[0] = c->t;
+    for (size_t i = 0; i < K; i++) {
+        xy[2 * i] = s->output.probes[i].x;
+        xy[2 * i + 1] = s->output.probes[i].y;
+        names[i + 1] = s->output.probes[i].name;
+        cols[i + 1] = data + i * T;
+    }
+    for (size_t v = 0; v < N; v++) z0[v] = c->mesh->nodes[3 * v + 2];
+    status = uk_series_probes_create(c->mesh, K, xy, names + 1, &probes);
+    if (status != UK_OK) {
+        uk_error_prefix("%s", c->path);
+        goto cleanup;
+    }
+    for (size_t k = 0; k < T; k++) {
+        UK_CALL_GOTO(uk_h5io_reader_read(c->rd, UK_RESULTS_NODES, k, nodes, 3 * N));
+        if (use_eta)
+            UK_CALL_GOTO(uk_h5io_reader_read(c->rd, UK_RESULTS_ETA, k, values, N));
+        else
+            for (size_t v = 0; v < N; v++) values[v] = nodes[3 * v + 2] - z0[v];
+        status = uk_series_probes_eval(probes, nodes, values, eta);
+        if (status != UK_OK) {
+            uk_error_prefix("%s: record %zu (t = %g s)", c->path, k, c->t[k]);
+            goto cleanup;
+        }
+        for (size_t i = 0; i < K; i++) data[i * T + k] = eta[i];
+    }
+    char path[PATH_MAX_LEN];
+    snprintf(path, sizeof path, "%s/wave_heights.csv", dir);
+    UK_CALL_GOTO(uk_csv_write(path, K + 1, names, T, cols));
+    size_t on_wall = 0;
+    for (size_t i = 0; i < K; i++) on_wall += uk_series_probes_where(probes, i, NULL) == UK_SERIES_EDGE;
+    notify(c, path, "%zu probe%s x %zu record%s, m (%zu on the wall, read at the contact line; from '%s')", K,
+           K == 1 ? "" : "s", T, T == 1 ? "" : "s", on_wall, use_eta ? UK_RESULTS_ETA : "z of " UK_RESULTS_NODES);
+
+    if (T < 2) goto cleanup; /* a plot needs two records */
+    int with_theory = uk_theory_applies(s) && s->excitation.type == UK_EXCITE_SINE;
+    size_t n_curves = K * (with_theory ? 2 : 1);
+    UK_CHECK_GOTO(curves = calloc(n_curves, sizeof *curves), UK_ERR_NOMEM, "out of memory");
+    UK_CHECK_GOTO(labels = calloc(n_curves, sizeof *labels), UK_ERR_NOMEM, "out of memory");
+    if (with_theory) UK_CHECK_GOTO(theory = malloc(K * T * sizeof *theory), UK_ERR_NOMEM, "out of memory");
+    size_t m = 0;
+    for (size_t i = 0; i < K; i++) {
+        snprintf(labels[m], sizeof labels[m], "%s (x %g, y %g m)", s->output.probes[i].name, s->output.probes[i].x,
+                 s->output.probes[i].y);
+        curves[m] = (uk_plot_curve){labels[m], data + i * T, (int)i, 0};
+        m++;
+        if (with_theory) {
+            status = uk_theory_elevation(s, s->output.probes[i].x, s->output.probes[i].y, THEORY_MODES, T, c->t,
+                                         theory + i * T);
+            if (status != UK_OK) {
+                uk_error_prefix("%s: linear theory for probe %s", c->path, s->output.probes[i].name);
+                goto cleanup;
+            }
+            snprintf(labels[m], sizeof labels[m], "%s: linear theory", s->output.probes[i].name);
+            curves[m] = (uk_plot_curve){labels[m], theory + i * T, (int)i, 1};
+            m++;
+        }
+    }
+    char title[256];
+    snprintf(title, sizeof title, "Wave heights: %.200s",
+             base_name(c->scene_file && *c->scene_file ? c->scene_file : c->path));
+    snprintf(path, sizeof path, "%s/wave_heights.png", dir);
+    status = uk_plot_lines(path, 1200, 700, title, "time t (s)", "elevation above the still level (m)", T, c->t,
+                           curves, n_curves);
+    if (status != UK_OK) goto cleanup;
+    notify(c, path, "%zu probe%s%s", K, K == 1 ? "" : "s", with_theory ? " with the linear theory (dashed)" : "");
+cleanup:
+    uk_series_probes_destroy(&probes);
+    free(xy);
+    free(names);
+    free(nodes);
+    free(values);
+    free(z0);
+    free(eta);
+    free(data);
+    free(cols);
+    free(curves);
+    free(labels);
+    free(theory);
+    return status;
+}
+
+/* DIR/roof_displacement.csv: t, NAME_dx, NAME_dy, NAME_dz per tracked point. */
+static int roof_displacement(post_ctx *c, const char *dir)
+{
+    int status = UK_OK;
+    const uk_scene *s = c->scene;
+    if (s->roof.type == UK_ROOF_NONE || s->roof.n_track == 0 || !c->roof || !has_series(c, UK_RESULTS_ROOF_POSITIONS))
+        return UK_OK;
+    size_t K = s->roof.n_track, T = c->records, P = c->roof->n;
+    UK_CALL(check_shape(c, UK_RESULTS_ROOF_POSITIONS, P, 3, "P = roof particles"));
+    size_t *idx = NULL;
+    double *pos = NULL, *data = NULL;
+    char (*labels)[80] = NULL;
+    const char **names = NULL;
+    const double **cols = NULL;
+    UK_CHECK_GOTO((idx = malloc(K * sizeof *idx)) && (pos = malloc(3 * P * sizeof *pos)) &&
+                      (data = malloc(3 * K * T * sizeof *data)) && (labels = calloc(3 * K, sizeof *labels)) &&
+                      (names = calloc(3 * K + 1, sizeof *names)) && (cols = calloc(3 * K + 1, sizeof *cols)),
+                  UK_ERR_NOMEM, "out of memory");
+    names[0] = "t";
+    cols[0] = c->t;
+    static const char *axis[3] = {"dx", "dy", "dz"};
+    for (size_t i = 0; i < K; i++) {
+        UK_CALL_GOTO(uk_series_track_nearest(c->roof, s->roof.track[i].x, s->roof.track[i].y, idx + i));
+        for (int d = 0; d < 3; d++) {
+            snprintf(labels[3 * i + d], sizeof labels[0], "%.60s_%s", s->roof.track[i].name, axis[d]);
+            names[1 + 3 * i + d] = labels[3 * i + d];
+            cols[1 + 3 * i + d] = data + (3 * i + d) * T;
+        }
+    }
+    for (size_t k = 0; k < T; k++) {
+        UK_CALL_GOTO(uk_h5io_reader_read(c->rd, UK_RESULTS_ROOF_POSITIONS, k, pos, 3 * P));
+        for (size_t i = 0; i < K; i++)
+            for (int d = 0; d < 3; d++)
+                data[(3 * i + d) * T + k] = pos[3 * idx[i] + d] - c->roof->positions[3 * idx[i] + d];
+    }
+    char path[PATH_MAX_LEN];
+    snprintf(path, sizeof path, "%s/roof_displacement.csv", dir);
+    UK_CALL_GOTO(uk_csv_write(path, 3 * K + 1, names, T, cols));
+    notify(c, path, "%zu tracked particle%s x %zu record%s, m", K, K == 1 ? "" : "s", T, T == 1 ? "" : "s");
+cleanup:
+    free(idx);
+    free(pos);
+    free(data);
+    free(labels);
+    free(names);
+    free(cols);
+    return status;
+}
+
+/* One point array of a VTK series, read from a results series when present. */
+typedef struct {
+    const char *series; /* results series name, NULL = computed */
+    const char *name;   /* VTK array name */
+    int components;
+    double *values;     /* [n][components], allocated once */
+} vtk_array;
+
+/* Digits of the numbered files: at least 4, enough for the last index. */
+static int index_width(size_t n)
+{
+    int w = 1;
+    for (size_t m = n > 0 ? n - 1 : 0; m >= 10; m /= 10) w++;
+    return w < 4 ? 4 : w;
+}
+
+static int remove_stale(const char *path)
+{
+    UK_CHECK(remove(path) == 0 || errno == ENOENT, UK_ERR_IO, "%s: cannot remove the old file: %s", path,
+             strerror(errno));
+    return UK_OK;
+}
+
+/* DIR/<stem>_NNNN.vtk for every record, then DIR/<stem>.vtk.series. */
+typedef int (*write_record_fn)(post_ctx *c, size_t k, const char *path, vtk_array *arrays, size_t n_arrays,
+                               double *work);
+
+static int write_series(post_ctx *c, const char *dir, const char *stem, vtk_array *arrays, size_t n_arrays,
+                        double *work, write_record_fn write_record)
+{
+    int status = UK_OK;
+    size_t T = c->records;
+    char (*files)[64] = NULL;
+    const char **names = NULL;
+    char series[PATH_MAX_LEN], path[PATH_MAX_LEN];
+    snprintf(series, sizeof series, "%s/%s.vtk.series", dir, stem);
+    UK_CALL(remove_stale(series)); /* a failure below must not leave an old series naming new files */
+    UK_CHECK_GOTO((files = calloc(T, sizeof *files)) && (names = calloc(T, sizeof *names)), UK_ERR_NOMEM,
+                  "out of memory");
+    int w = index_width(T);
+    for (size_t k = 0; k < T; k++) {
+        snprintf(files[k], sizeof files[k], "%s_%0*zu.vtk", stem, w, k);
+        names[k] = files[k];
+        snprintf(path, sizeof path, "%s/%s", dir, files[k]);
+        UK_CALL_GOTO(write_record(c, k, path, arrays, n_arrays, work));
+    }
+    UK_CALL_GOTO(uk_vtk_write_series(series, names, c->t, T));
+    char list[256] = "";
+    for (size_t a = 0; a < n_arrays; a++)
+        snprintf(list + strlen(list), sizeof list - strlen(list), "%s%s", a ? ", " : "", arrays[a].name);
+    notify(c, series, "%zu file%s %s .. %s, t = %g .. %g s, point data: %s", T, T == 1 ? "" : "s", files[0],
+           files[T - 1], c->t[0], c->t[T - 1], n_arrays ? list : "none");
+cleanup:
+    free(files);
+    free(names);
+    return status;
+}
+
+static int surface_record(post_ctx *c, size_t k, const char *path, vtk_array *arrays, size_t n_arrays, double *nodes)
+{
+    size_t N = c->mesh->n_nodes;
+    uk_vtk_field fields[8];
+    UK_CALL(uk_h5io_reader_read(c->rd, UK_RESULTS_NODES, k, nodes, 3 * N));
+    for (size_t a = 0; a < n_arrays; a++) {
+        UK_CALL(uk_h5io_reader_read(c->rd, arrays[a].series, k, arrays[a].values, (size_t)arrays[a].components * N));
+        fields[a] = (uk_vtk_field){arrays[a].name, arrays[a].components, arrays[a].values};
+    }
+    char title[256];
+    snprintf(title, sizeof title, "ukiyane liquid boundary at t = %.9g s of %.200s", c->t[k],
+             c->scene_file && *c->scene_file ? c->scene_file : c->path);
+    return uk_vtk_write_mesh(path, c->mesh, nodes, fields, n_arrays, NULL, 0, title);
+}
+
+static int roof_record(post_ctx *c, size_t k, const char *path, vtk_array *arrays, size_t n_arrays, double *pos)
+{
+    size_t P = c->roof->n;
+    uk_vtk_field fields[8];
+    UK_CALL(uk_h5io_reader_read(c->rd, UK_RESULTS_ROOF_POSITIONS, k, pos, 3 * P));
+    for (size_t a = 0; a < n_arrays; a++) {
+        if (arrays[a].series)
+            UK_CALL(uk_h5io_reader_read(c->rd, arrays[a].series, k, arrays[a].values, 3 * P));
+        else /* displacement from the initial roof */
+            for (size_t i = 0; i < 3 * P; i++) arrays[a].values[i] = pos[i] - c->roof->positions[i];
+        fields[a] = (uk_vtk_field){arrays[a].name, arrays[a].components, arrays[a].values};
+    }
+    char title[256];
+    snprintf(title, sizeof title, "ukiyane roof particles at t = %.9g s of %.200s", c->t[k],
+             c->scene_file && *c->scene_file ? c->scene_file : c->path);
+    return uk_vtk_write_particles(path, c->roof, pos, fields, n_arrays, NULL, title);
+}
+
+static int surface_vtk(post_ctx *c, const char *dir)
+{
+    int status = UK_OK;
+    size_t N = c->mesh->n_nodes;
+    vtk_array all[] = {{UK_RESULTS_PHI, "phi", 1, NULL},
+                       {UK_RESULTS_Q, "q", 1, NULL},
+                       {UK_RESULTS_ETA, "eta", 1, NULL},
+                       {UK_RESULTS_PRESSURE, "pressure", 1, NULL},
+                       {UK_RESULTS_VELOCITY, "velocity", 3, NULL}};
+    vtk_array arrays[5];
+    size_t n = 0;
+    double *nodes = NULL;
+    for (size_t a = 0; a < sizeof all / sizeof all[0]; a++)
+        if (has_series(c, all[a].series)) arrays[n++] = all[a];
+    if (!has_series(c, UK_RESULTS_NODES)) {
+        UK_CHECK(n == 0, UK_ERR_INPUT,
+                 "%s: has series '%s' but no '" UK_RESULTS_NODES "' (node positions [N,3] m), needed for the "
+                 "surface VTK series",
+                 c->path, arrays[0].series);
+        return UK_OK; /* no liquid in this run */
+    }
+    UK_CALL(check_shape(c, UK_RESULTS_NODES, N, 3, "N = mesh nodes"));
+    for (size_t a = 0; a < n; a++)
+        UK_CALL(check_shape(c, arrays[a].series, N, arrays[a].components == 3 ? 3 : 0, "N = mesh nodes"));
+    UK_CHECK_GOTO(nodes = malloc(3 * N * sizeof *nodes), UK_ERR_NOMEM, "out of memory");
+    for (size_t a = 0; a < n; a++)
+        UK_CHECK_GOTO(arrays[a].values = malloc((size_t)arrays[a].components * N * sizeof(double)), UK_ERR_NOMEM,
+                      "out of memory");
+    UK_CALL_GOTO(write_series(c, dir, "surface", arrays, n, nodes, surface_record));
+cleanup:
+    free(nodes);
+    for (size_t a = 0; a < n; a++) free(arrays[a].values);
+    return status;
+}
+
+static int roof_vtk(post_ctx *c, const char *dir)
+{
+    int status = UK_OK;
+    if (!c->roof || !has_series(c, UK_RESULTS_ROOF_POSITIONS)) return UK_OK;
+    size_t P = c->roof->n;
+    UK_CALL(check_shape(c, UK_RESULTS_ROOF_POSITIONS, P, 3, "P = roof particles"));
+    vtk_array all[] = {{NULL, "displacement", 3, NULL},
+                       {UK_RESULTS_ROOF_VELOCITIES, "velocity", 3, NULL},
+                       {UK_RESULTS_ROOF_FORCES, "force", 3, NULL},
+                       {UK_RESULTS_ROOF_ROTATIONS, "rotation", 3, NULL}};
+    vtk_array arrays[4];
+    size_t n = 0;
+    double *pos = NULL;
+    for (size_t a = 0; a < sizeof all / sizeof all[0]; a++)
+        if (!all[a].series || has_series(c, all[a].series)) arrays[n++] = all[a];
+    for (size_t a = 0; a < n; a++)
+        if (arrays[a].series) UK_CALL(check_shape(c, arrays[a].series, P, 3, "P = roof particles"));
+    UK_CHECK_GOTO(pos = malloc(3 * P * sizeof *pos), UK_ERR_NOMEM, "out of memory");
+    for (size_t a = 0; a < n; a++)
+        UK_CHECK_GOTO(arrays[a].values = malloc(3 * P * sizeof(double)), UK_ERR_NOMEM, "out of memory");
+    UK_CALL_GOTO(write_series(c, dir, "roof", arrays, n, pos, roof_record));
+cleanup:
+    free(pos);
+    for (size_t a = 0; a < n; a++) free(arrays[a].values);
+    return status;
+}
+
+int uk_post_results(const char *h5_path, const char *out_dir, const char *vtk_dir, uk_post_notify notify_fn,
+                    void *ctx)
+{
+    int status = UK_OK;
+    post_ctx c = {.path = h5_path, .notify = notify_fn, .ctx = ctx};
+    UK_CHECK(h5_path && *h5_path, UK_ERR_INPUT, "uk_post_results: no file name given");
+    UK_CALL_GOTO(uk_h5io_reader_open(h5_path, &c.rd));
+    UK_CALL_GOTO(uk_h5io_case_read(h5_path, &c.mesh, &c.roof, &c.scene_text, &c.scene_file));
+    c.records = uk_h5io_reader_records(c.rd);
+    UK_CHECK_GOTO(c.records > 0, UK_ERR_INPUT, "%s: has no complete time record yet (did the solve start?)",
+                  h5_path);
+    UK_CHECK_GOTO(c.t = malloc(c.records * sizeof *c.t), UK_ERR_NOMEM, "out of memory");
+    for (size_t k = 0; k < c.records; k++) UK_CALL_GOTO(uk_h5io_reader_time(c.rd, k, &c.t[k]));
+    if (out_dir) {
+        UK_CALL_GOTO(load_scene(&c));
+        UK_CALL_GOTO(uk_fs_mkdirs(out_dir));
+        UK_CALL_GOTO(wave_heights(&c, out_dir));
+        UK_CALL_GOTO(roof_displacement(&c, out_dir));
+    }
+    if (vtk_dir) {
+        UK_CALL_GOTO(uk_fs_mkdirs(vtk_dir));
+        UK_CALL_GOTO(surface_vtk(&c, vtk_dir));
+        UK_CALL_GOTO(roof_vtk(&c, vtk_dir));
+    }
+cleanup:
+    uk_h5io_reader_close(&c.rd);
+    uk_mesh_destroy(&c.mesh);
+    uk_roof_destroy(&c.roof);
+    uk_scene_destroy(&c.scene);
+    free(c.scene_text);
+    free(c.scene_file);
+    free(c.t);
     return status;
 }

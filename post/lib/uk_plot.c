@@ -1,0 +1,165 @@
+#include "uk_plot.h"
+
+#include <errno.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include <plplot.h>
+
+#include "uk_error.h"
+
+/* PLplot reports trouble through plabort (recoverable) and plexit (fatal;
+ * it calls exit() unless the exit handler returns non-zero).  Both handlers
+ * keep the first message; every stage checks it. */
+static int plot_failed;
+static char plot_message[256];
+
+static void keep_message(const char *msg)
+{
+    if (!plot_failed) snprintf(plot_message, sizeof plot_message, "%s", msg && *msg ? msg : "unknown error");
+    plot_failed = 1;
+}
+
+static void on_abort(const char *msg)
+{
+    keep_message(msg);
+}
+
+static int on_exit_request(const char *msg)
+{
+    keep_message(msg);
+    return 1; /* non-zero: PLplot returns instead of calling exit() */
+}
+
+/* Palette (cmap0): 0 background, 1 axes and text, 2.. curves. */
+static const PLINT pal_r[] = {255, 0, 31, 214, 44, 148, 255, 23, 140, 127};
+static const PLINT pal_g[] = {255, 0, 119, 39, 160, 103, 127, 190, 86, 127};
+static const PLINT pal_b[] = {255, 0, 180, 40, 44, 189, 14, 207, 75, 127};
+#define N_PALETTE ((int)(sizeof pal_r / sizeof pal_r[0]))
+#define N_CURVE_COLORS (N_PALETTE - 2)
+
+int uk_plot_lines(const char *path, int width, int height, const char *title, const char *xlabel,
+                  const char *ylabel, size_t n_points, const double *x, const uk_plot_curve *curves,
+                  size_t n_curves)
+{
+    int status = UK_OK, begun = 0;
+    PLINT old_stream = 0, stream = -1;
+    char *tmp = NULL;
+    PLINT *opt = NULL, *colors = NULL, *styles = NULL;
+    PLFLT *widths = NULL;
+    const char **texts = NULL;
+    UK_CHECK(path && *path && x && (n_curves == 0 || curves), UK_ERR_INPUT, "uk_plot_lines: missing argument");
+    UK_CHECK(n_points >= 2, UK_ERR_INPUT, "%s: a plot needs at least 2 points, got %zu", path, n_points);
+    UK_CHECK(n_curves >= 1, UK_ERR_INPUT, "%s: nothing to plot (no curves)", path);
+    UK_CHECK(width >= 100 && height >= 100 && width <= 10000 && height <= 10000, UK_ERR_INPUT,
+             "%s: plot size %dx%d pixels, expected 100..10000 each", path, width, height);
+    double ymin = INFINITY, ymax = -INFINITY;
+    for (size_t i = 0; i < n_points; i++) {
+        UK_CHECK(isfinite(x[i]), UK_ERR_NUMERIC, "%s: x[%zu] is not finite", path, i);
+        UK_CHECK(i == 0 || x[i] > x[i - 1], UK_ERR_INPUT, "%s: x must increase (x[%zu] = %g after %g)", path, i,
+                 x[i], x[i - 1]);
+    }
+    for (size_t c = 0; c < n_curves; c++) {
+        UK_CHECK(curves[c].y, UK_ERR_INPUT, "%s: curve %zu has no values", path, c);
+        for (size_t i = 0; i < n_points; i++) {
+            double v = curves[c].y[i];
+            UK_CHECK(isfinite(v), UK_ERR_NUMERIC, "%s: curve '%s' value %zu is not finite", path,
+                     curves[c].label ? curves[c].label : "", i);
+            if (v < ymin) ymin = v;
+            if (v > ymax) ymax = v;
+        }
+    }
+    double span = ymax - ymin, mid = 0.5 * (ymax + ymin);
+    if (!(span > 1e-12 * fmax(1.0, fabs(mid)))) span = fmax(1e-3, 0.1 * fabs(mid)); /* flat curves */
+    double lo = mid - 0.55 * span, hi = mid + 0.75 * span; /* room above for the legend */
+
+    size_t n = strlen(path) + 5;
+    UK_CHECK_GOTO(tmp = malloc(n), UK_ERR_NOMEM, "out of memory");
+    snprintf(tmp, n, "%s.tmp", path);
+    FILE *probe = fopen(tmp, "wb"); /* PLplot cannot report an unwritable file cleanly */
+    UK_CHECK_GOTO(probe != NULL, UK_ERR_IO, "%s: cannot create: %s", tmp, strerror(errno));
+    fclose(probe);
+
+    UK_CHECK_GOTO((opt = calloc(n_curves, sizeof *opt)) && (colors = calloc(n_curves, sizeof *colors)) &&
+                      (styles = calloc(n_curves, sizeof *styles)) && (widths = calloc(n_curves, sizeof *widths)) &&
+                      (texts = calloc(n_curves, sizeof *texts)),
+                  UK_ERR_NOMEM, "out of memory");
+
+    plot_failed = 0;
+    plot_message[0] = '\0';
+    plsexit(on_exit_request);
+    plsabort(on_abort);
+    plgstrm(&old_stream);
+    plmkstrm(&stream);
+    UK_CHECK_GOTO(stream >= 0 && !plot_failed, UK_ERR_LIB, "%s: PLplot: cannot create a plot stream (%s)", path,
+                  plot_failed ? plot_message : "no free stream");
+    plsdev("pngcairo");
+    plsfnam(tmp);
+    plspage(0.0, 0.0, width, height, 0, 0);
+    plscmap0(pal_r, pal_g, pal_b, N_PALETTE);
+    plinit();
+    begun = 1;
+    UK_CHECK_GOTO(!plot_failed, UK_ERR_LIB, "%s: PLplot: %s", path, plot_message);
+
+    plcol0(1);
+    plschr(0.0, 0.9);
+    plenv(x[0], x[n_points - 1], lo, hi, 0, 0);
+    pllab(xlabel ? xlabel : "", ylabel ? ylabel : "", title ? title : "");
+    for (size_t c = 0; c < n_curves; c++) {
+        int col = 2 + (curves[c].color % N_CURVE_COLORS + N_CURVE_COLORS) % N_CURVE_COLORS;
+        plcol0(col);
+        pllsty(curves[c].dashed ? 2 : 1);
+        plwidth(curves[c].dashed ? 1.5 : 2.0);
+        plline((PLINT)n_points, x, curves[c].y);
+        opt[c] = PL_LEGEND_LINE;
+        colors[c] = col;
+        styles[c] = curves[c].dashed ? 2 : 1;
+        widths[c] = curves[c].dashed ? 1.5 : 2.0;
+        texts[c] = curves[c].label ? curves[c].label : "";
+    }
+    pllsty(1);
+    plwidth(1.0);
+    plcol0(1);
+    PLFLT lw, lh;
+    PLINT text_colors[64];
+    for (int i = 0; i < 64; i++) text_colors[i] = 1;
+    PLINT n_legend = n_curves > 64 ? 64 : (PLINT)n_curves;
+    pllegend(&lw, &lh, PL_LEGEND_BACKGROUND | PL_LEGEND_BOUNDING_BOX, PL_POSITION_TOP | PL_POSITION_RIGHT | PL_POSITION_INSIDE,
+             0.02, 0.02, 0.08, 0, 1, 1, 0, 0, n_legend, opt, 1.0, 0.8, 2.0, 1.0, text_colors, texts, NULL, NULL,
+             NULL, NULL, colors, styles, widths, NULL, NULL, NULL, NULL);
+    UK_CHECK_GOTO(!plot_failed, UK_ERR_LIB, "%s: PLplot: %s", path, plot_message);
+    plend1();
+    begun = 0;
+    plsstrm(old_stream);
+    UK_CHECK_GOTO(!plot_failed, UK_ERR_LIB, "%s: PLplot: %s", path, plot_message);
+    FILE *f = fopen(tmp, "rb");
+    unsigned char sig[8] = {0};
+    size_t got = f ? fread(sig, 1, sizeof sig, f) : 0;
+    if (f) fclose(f);
+    UK_CHECK_GOTO(got == 8 && sig[0] == 0x89 && sig[1] == 'P', UK_ERR_LIB,
+                  "%s: PLplot's pngcairo device wrote no PNG (is plplot-driver-cairo installed?)", path);
+    UK_CHECK_GOTO(rename(tmp, path) == 0, UK_ERR_IO, "%s: cannot rename %s into place: %s", path, tmp,
+                  strerror(errno));
+    free(tmp);
+    tmp = NULL;
+cleanup:
+    if (begun) {
+        plend1();
+        plsstrm(old_stream);
+    } else if (stream >= 0 && status != UK_OK && stream != old_stream) {
+        plend1(); /* the stream was made but not initialised */
+        plsstrm(old_stream);
+    }
+    if (tmp) remove(tmp);
+    free(tmp);
+    free(opt);
+    free(colors);
+    free(styles);
+    free(widths);
+    free(texts);
+    plsexit(NULL);
+    plsabort(NULL);
+    return status;
+}
