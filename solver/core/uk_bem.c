@@ -14,10 +14,10 @@
 #define BEM_PI 3.14159265358979323846
 
 /* Distance/size thresholds of the regular rules (docs/bem.md, "Quadrature"). */
-#define RATIO_FAR 3.0   /* d/h >= this: far rule (degree 2 by default) */
-#define RATIO_MID 1.2   /* d/h >= this: degree 4 */
-#define RATIO_NEAR 0.5  /* d/h >= this: degree 8; below: subdivide */
-#define MAX_LEVEL 12    /* subdivision depth limit */
+#define RATIO_FAR 8
+#define RATIO_MID 4
+#define RATIO_NEAR 1.5
+#define MAX_LEVEL 24    /* subdivision depth limit (h / 2^24: points 1e-7 h off an element) */
 #define ROW_BLOCK 32    /* collocation rows per assembly task */
 
 /* ------------------------------------------------------------------ vectors */
