@@ -531,6 +531,37 @@ static void test_errors_and_breakage(void **state)
     assert_non_null(strstr(uk_error_message(), "roof.material.young"));
 }
 
+/* Scene -> params: walls from the tank, buoyancy only for fluid: hydrostatic. */
+static void test_params_from_scene(void **state)
+{
+    (void)state;
+    static uk_scene sc;
+    memset(&sc, 0, sizeof sc);
+    sc.gravity = 9.81;
+    sc.fluid = UK_FLUID_HYDROSTATIC;
+    sc.liquid.density = 998.0;
+    sc.tank.shape = UK_TANK_CYLINDER;
+    sc.tank.radius = 0.5;
+    sc.tank.liquid_depth = 0.6;
+    sc.roof.density = 950.0;
+    sc.roof.material.young = 1e9;
+    sc.roof.material.poisson = 0.3;
+    sc.roof.friction = 0.4;
+    uk_edem_params p;
+    assert_int_equal(uk_edem_params_from_scene(&sc, &p), UK_OK);
+    assert_int_equal(p.n_walls, 2);
+    assert_int_equal(p.walls[0].type, UK_EDEM_WALL_CYLINDER);
+    assert_true(p.walls[1].point[2] == -0.6 && p.walls[1].normal[2] == 1.0);
+    assert_true(p.liquid_density == 998.0 && p.friction == 0.4 && p.density == 950.0);
+    sc.fluid = UK_FLUID_BEM;
+    sc.tank.shape = UK_TANK_BOX;
+    sc.tank.length = 2.0;
+    sc.tank.width = 1.0;
+    assert_int_equal(uk_edem_params_from_scene(&sc, &p), UK_OK);
+    assert_int_equal(p.n_walls, 5);
+    assert_true(p.liquid_density == 0.0);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -542,6 +573,7 @@ int main(void)
         cmocka_unit_test(test_momentum),
         cmocka_unit_test(test_friction_incline),
         cmocka_unit_test(test_errors_and_breakage),
+        cmocka_unit_test(test_params_from_scene),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
