@@ -73,7 +73,7 @@ int uk_plot_lines(const char *path, int width, int height, const char *title, co
     }
     double span = ymax - ymin, mid = 0.5 * (ymax + ymin);
     if (!(span > 1e-12 * fmax(1.0, fabs(mid)))) span = fmax(1e-3, 0.1 * fabs(mid)); /* flat curves */
-    double lo = mid - 0.55 * span, hi = mid + 0.75 * span; /* room above for the legend */
+    double lo = mid - 0.55 * span, hi = mid + 0.55 * span;
 
     size_t n = strlen(path) + 5;
     UK_CHECK_GOTO(tmp = malloc(n), UK_ERR_NOMEM, "out of memory");
@@ -105,7 +105,10 @@ int uk_plot_lines(const char *path, int width, int height, const char *title, co
 
     plcol0(1);
     plschr(0.0, 0.9);
-    plenv(x[0], x[n_points - 1], lo, hi, 0, 0);
+    pladv(0);
+    plvpor(0.09, 0.70, 0.11, 0.90); /* the legend goes to the right of the axes */
+    plwind(x[0], x[n_points - 1], lo, hi);
+    plbox("bcnst", 0.0, 0, "bcnstv", 0.0, 0);
     pllab(xlabel ? xlabel : "", ylabel ? ylabel : "", title ? title : "");
     for (size_t c = 0; c < n_curves; c++) {
         int col = 2 + (curves[c].color % N_CURVE_COLORS + N_CURVE_COLORS) % N_CURVE_COLORS;
@@ -126,8 +129,8 @@ int uk_plot_lines(const char *path, int width, int height, const char *title, co
     PLINT text_colors[64];
     for (int i = 0; i < 64; i++) text_colors[i] = 1;
     PLINT n_legend = n_curves > 64 ? 64 : (PLINT)n_curves;
-    pllegend(&lw, &lh, PL_LEGEND_BACKGROUND | PL_LEGEND_BOUNDING_BOX, PL_POSITION_TOP | PL_POSITION_RIGHT | PL_POSITION_INSIDE,
-             0.02, 0.02, 0.08, 0, 1, 1, 0, 0, n_legend, opt, 1.0, 0.8, 2.0, 1.0, text_colors, texts, NULL, NULL,
+    pllegend(&lw, &lh, PL_LEGEND_BACKGROUND | PL_LEGEND_BOUNDING_BOX, PL_POSITION_RIGHT | PL_POSITION_OUTSIDE,
+             0.02, 0.0, 0.06, 0, 1, 1, 0, 0, n_legend, opt, 1.0, 0.8, 2.0, 0.0, text_colors, texts, NULL, NULL,
              NULL, NULL, colors, styles, widths, NULL, NULL, NULL, NULL);
     UK_CHECK_GOTO(!plot_failed, UK_ERR_LIB, "%s: PLplot: %s", path, plot_message);
     plend1();

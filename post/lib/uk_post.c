@@ -157,7 +157,8 @@ static int wave_heights(post_ctx *c, const char *dir)
     const uk_scene *s = c->scene;
     size_t K = s->output.n_probes, T = c->records, N = c->mesh->n_nodes;
     uk_series_probes *probes = NULL;
-    double *xy = NULL, *nodes = NULL, *values = NULL, *z0 = NULL, *eta = NULL, *data = NULL, *theory = NULL;
+    double *xy = NULL, *nodes = NULL, *values = NULL, *z0 = NULL, *eta = NULL, *data = NULL;
+    double *theory = NULL; /* plotted curves [n_curves][T]: probes (0..K-1), then the theory (K..2K-1) */
     const char **names = NULL;
     const double **cols = NULL;
     uk_plot_curve *curves = NULL;
@@ -209,32 +210,40 @@ static int wave_heights(post_ctx *c, const char *dir)
     char path[PATH_MAX_LEN];
     snprintf(path, sizeof path, "%s/wave_heights.csv", dir);
     UK_CALL_GOTO(uk_csv_write(path, K + 1, names, T, cols));
-    size_t on_wall = 0;
-    for (size_t i = 0; i < K; i++) on_wall += uk_series_probes_where(probes, i, NULL) == UK_SERIES_EDGE;
-    notify(c, path, "%zu probe%s x %zu record%s, m (%zu on the wall, read at the contact line; from '%s')", K,
-           K == 1 ? "" : "s", T, T == 1 ? "" : "s", on_wall, use_eta ? UK_RESULTS_ETA : "z of " UK_RESULTS_NODES);
+    notify(c, path, "%zu probe%s x %zu record%s, m, interpolated from '%s'", K, K == 1 ? "" : "s", T,
+           T == 1 ? "" : "s", use_eta ? UK_RESULTS_ETA : "z of " UK_RESULTS_NODES);
 
     if (T < 2) goto cleanup; /* a plot needs two records */
     int with_theory = uk_theory_applies(s) && s->excitation.type == UK_EXCITE_SINE;
     size_t n_curves = K * (with_theory ? 2 : 1);
-    UK_CHECK_GOTO(curves = calloc(n_curves, sizeof *curves), UK_ERR_NOMEM, "out of memory");
-    UK_CHECK_GOTO(labels = calloc(n_curves, sizeof *labels), UK_ERR_NOMEM, "out of memory");
-    if (with_theory) UK_CHECK_GOTO(theory = malloc(K * T * sizeof *theory), UK_ERR_NOMEM, "out of memory");
-    size_t m = 0;
-    for (size_t i = 0; i < K; i++) {
-        snprintf(labels[m], sizeof labels[m], "%s (x %g, y %g m)", s->output.probes[i].name, s->output.probes[i].x,
-                 s->output.probes[i].y);
-        curves[m] = (uk_plot_curve){labels[m], data + i * T, (int)i, 0};
-        m++;
+    UK_CHECK_GOTO((curves = calloc(n_curves, sizeof *curves)) && (labels = calloc(n_curves, sizeof *labels)) &&
+                      (theory = malloc(n_curves * T * sizeof *theory)),
+                  UK_ERR_NOMEM, "out of memory");
+    double peak = 0.0; /* m */
+    for (size_t i = 0; i < n_curves / (with_theory ? 2 : 1); i++) {
         if (with_theory) {
             status = uk_theory_elevation(s, s->output.probes[i].x, s->output.probes[i].y, THEORY_MODES, T, c->t,
-                                         theory + i * T);
+                                         theory + (K + i) * T);
             if (status != UK_OK) {
                 uk_error_prefix("%s: linear theory for probe %s", c->path, s->output.probes[i].name);
                 goto cleanup;
             }
+        }
+        memcpy(theory + i * T, data + i * T, T * sizeof *theory);
+    }
+    for (size_t j = 0; j < n_curves * T; j++) peak = fmax(peak, fabs(theory[j]));
+    /* lab-scale waves in mm, tank-scale in m (no "x10^-3" axis factor) */
+    double scale = peak < 0.1 ? 1e3 : 1.0;
+    for (size_t j = 0; j < n_curves * T; j++) theory[j] *= scale;
+    size_t m = 0;
+    for (size_t i = 0; i < K; i++) {
+        snprintf(labels[m], sizeof labels[m], "%s (x %g, y %g m)", s->output.probes[i].name, s->output.probes[i].x,
+                 s->output.probes[i].y);
+        curves[m] = (uk_plot_curve){labels[m], theory + i * T, (int)i, 0};
+        m++;
+        if (with_theory) {
             snprintf(labels[m], sizeof labels[m], "%s: linear theory", s->output.probes[i].name);
-            curves[m] = (uk_plot_curve){labels[m], theory + i * T, (int)i, 1};
+            curves[m] = (uk_plot_curve){labels[m], theory + (K + i) * T, (int)i, 1};
             m++;
         }
     }
@@ -242,10 +251,11 @@ static int wave_heights(post_ctx *c, const char *dir)
     snprintf(title, sizeof title, "Wave heights: %.200s",
              base_name(c->scene_file && *c->scene_file ? c->scene_file : c->path));
     snprintf(path, sizeof path, "%s/wave_heights.png", dir);
-    status = uk_plot_lines(path, 1200, 700, title, "time t (s)", "elevation above the still level (m)", T, c->t,
-                           curves, n_curves);
-    if (status != UK_OK) goto cleanup;
-    notify(c, path, "%zu probe%s%s", K, K == 1 ? "" : "s", with_theory ? " with the linear theory (dashed)" : "");
+    UK_CALL_GOTO(uk_plot_lines(path, 1200, 700, title, "time t (s)",
+                               scale == 1.0 ? "elevation above the still level (m)"
+                                            : "elevation above the still level (mm)",
+                               T, c->t, curves, n_curves));
+    notify(c, path, "%zu probe%s%s", K, K == 1 ? "" : "s", with_theory ? " and the linear theory (dashed)" : "");
 cleanup:
     uk_series_probes_destroy(&probes);
     free(xy);
