@@ -9,6 +9,8 @@ liquid:
   damping: 0.0             # mu in 1/s (the seed's linear damping term)
 mesh:
   size: 0.06               # m, target triangle edge
+  surface_size: 0.03       # m, finer on the free surface (docs/accuracy.md: the surface
+                           # sets the sloshing frequency error)
 excitation:
   type: sine               # none | sine | table
   axis: x

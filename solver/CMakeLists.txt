@@ -10,5 +10,5 @@ target_link_libraries(ukiyane
 target_include_directories(ukiyane PRIVATE ${HDF5_C_INCLUDE_DIRS})
 target_compile_definitions(ukiyane PRIVATE ${HDF5_C_DEFINITIONS})
 
-add_executable(ukiyane-solve ukiyane-solve.c)
+add_executable(ukiyane-solve ukiyane-solve.c solve_run.c)
 target_link_libraries(ukiyane-solve PRIVATE ukiyane ukmesher)

@@ -9,6 +9,7 @@
 #include "uk_mesher.h"
 #include "uk_scene.h"
 #include "uk_verify.h"
+#include "solve_run.h"
 
 static int mesh_scene(const struct uk_scene *scene, double scale, uk_mesh **out, double *seconds)
 {
@@ -64,6 +65,7 @@ static int cmd_verify(int argc, char **argv)
 int main(int argc, char **argv)
 {
     if (argc >= 2 && !strcmp(argv[1], "verify")) return cmd_verify(argc, argv);
+    if (argc >= 2 && !strcmp(argv[1], "run")) return solve_run_main(argc - 1, argv + 1);
     if (argc >= 2 && (!strcmp(argv[1], "--help") || !strcmp(argv[1], "-h"))) {
         usage(stdout);
         return 0;

@@ -1119,3 +1119,35 @@ int uk_bem_plan_solve(uk_bem_plan *P, double *phi, double *q)
     }
     return UK_OK;
 }
+
+int uk_bem_plan_solve_many(uk_bem_plan *P, size_t nrhs, double *phi, double *q)
+{
+    UK_CHECK(P && phi && q, UK_ERR_INPUT, "BEM solve: plan, phi or q is NULL");
+    UK_CHECK(!P->pure_neumann, UK_ERR_INPUT, "BEM solve_many: pure Neumann problems take one right-hand side at a time");
+    const uk_bem_nodes *nb = P->nodes;
+    const size_t n = nb->n, nk = (size_t)P->nk, nu = (size_t)P->nu;
+    if (nrhs == 0) return UK_OK;
+    double *Y = malloc(nk * nrhs * sizeof *Y), *X = malloc(nu * nrhs * sizeof *X);
+    if (!Y || !X) {
+        free(Y);
+        free(X);
+        return UK_ERROR(UK_ERR_NOMEM, "BEM solve_many: out of memory for %zu right-hand sides", nrhs);
+    }
+    for (size_t r = 0; r < nrhs; r++)
+        for (size_t k = 0; k < nk; k++)
+            Y[r * nk + k] = P->kkind[k] ? q[r * n + (size_t)P->ksrc[k]] : phi[r * n + (size_t)P->ksrc[k]];
+    /* X = B Y, then A X = B Y in one factorised solve (level-3 BLAS) */
+    uk_dense_gemm((int)nu, (int)nrhs, (int)nk, 1.0, P->B, (int)nu, Y, (int)nk, 0.0, X, (int)nu);
+    int status = uk_dense_lu_solve((int)nu, (int)nrhs, P->A, (int)nu, P->ipiv, X, (int)nu);
+    if (status == UK_OK) {
+        for (size_t r = 0; r < nrhs; r++)
+            for (size_t j = 0; j < n; j++) {
+                int32_t pv = P->phivar[j], qv = P->qvar[j];
+                phi[r * n + j] = pv >= 0 ? X[r * nu + (size_t)pv] : Y[r * nk + (size_t)(-1 - pv)];
+                q[r * n + j] = qv >= 0 ? X[r * nu + (size_t)qv] : Y[r * nk + (size_t)(-1 - qv)];
+            }
+    }
+    free(Y);
+    free(X);
+    return status;
+}

@@ -137,4 +137,10 @@ const uk_bem_stats *uk_bem_plan_stats(const uk_bem_plan *plan);
  * then holds too); the raw flux and the shift are in the stats.  No allocation. */
 int uk_bem_plan_solve(uk_bem_plan *plan, double *phi, double *q);
 
+/* The same for nrhs data sets at once (phi and q hold nrhs blocks of one
+ * entry per BEM node, block r at offset r * n): one level-3 solve, for
+ * tabulating responses at setup.  Allocates its workspace.  Not for pure
+ * Neumann problems. */
+int uk_bem_plan_solve_many(uk_bem_plan *plan, size_t nrhs, double *phi, double *q);
+
 #endif

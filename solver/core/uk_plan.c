@@ -1,0 +1,95 @@
+#include "uk_plan.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+#include "uk_error.h"
+#include "uk_theory.h"
+
+/* First sloshing period estimate, s: theory where it applies, otherwise the
+ * cylinder formula on the mesh's horizontal half-extent. */
+static double first_period(const uk_scene *s, const uk_mesh *mesh)
+{
+    double omega = 0.0;
+    if (s->tank.shape != UK_TANK_GEO && uk_theory_first_frequency(s, &omega) == UK_OK && omega > 0.0)
+        return 2.0 * M_PI / omega;
+    double half = s->tank.radius;
+    if (!(half > 0.0) && mesh) {
+        double lo = INFINITY, hi = -INFINITY;
+        for (size_t i = 0; i < mesh->n_nodes; i++) {
+            lo = fmin(lo, mesh->nodes[3 * i]);
+            hi = fmax(hi, mesh->nodes[3 * i]);
+        }
+        half = 0.5 * (hi - lo);
+    }
+    if (!(half > 0.0)) return 0.0;
+    double k = uk_theory_j1prime_root(1) / half;
+    return 2.0 * M_PI / sqrt(s->gravity * k * tanh(k * s->tank.liquid_depth));
+}
+
+int uk_plan_make(const uk_scene *s, const uk_mesh *mesh, const uk_roof *roof, uk_plan *p)
+{
+    memset(p, 0, sizeof *p);
+    p->liquid = s->fluid == UK_FLUID_BEM;
+    p->surface = s->free_surface;
+    p->roof = s->roof.type != UK_ROOF_NONE;
+    p->hydrostatic = p->roof && s->fluid == UK_FLUID_HYDROSTATIC;
+    p->excited = s->excitation.type != UK_EXCITE_NONE;
+    p->factor_once = p->liquid && p->surface == UK_SURFACE_LINEAR;
+    p->first_period = first_period(s, mesh);
+
+    if (p->roof) return UK_ERROR(UK_ERR_NOTIMPL, "%s: roof scenes are not implemented in ukiyane-solve yet", s->file);
+    if (p->surface == UK_SURFACE_NONLINEAR)
+        return UK_ERROR(UK_ERR_NOTIMPL, "%s: free_surface: nonlinear is not implemented yet (use linear)", s->file);
+
+    p->dt_from_scene = s->time.step > 0.0;
+    if (p->dt_from_scene) {
+        p->dt = s->time.step;
+    } else {
+        UK_CHECK(p->first_period > 0.0, UK_ERR_INPUT,
+                 "%s: time.step: cannot choose a default step for this tank; give time.step in s", s->file);
+        p->dt = p->first_period / 100.0;
+    }
+    p->n_steps = (size_t)ceil(s->time.end / p->dt - 1e-9);
+    double every = s->output.interval / p->dt;
+    p->output_every = every < 1.0 ? 1 : (size_t)floor(every + 0.5);
+    p->n_records = p->n_steps / p->output_every + 1;
+    return UK_OK;
+}
+
+void uk_plan_describe(const uk_plan *p, const uk_scene *s, const uk_mesh *mesh, char *buf, size_t len)
+{
+    size_t used = 0;
+#define ADD(...)                                                                       \
+    do {                                                                               \
+        if (used < len) used += (size_t)snprintf(buf + used, len - used, __VA_ARGS__); \
+    } while (0)
+    ADD("plan for %s:\n", s->file);
+    if (p->liquid) {
+        ADD("  liquid     BEM, %zu boundary nodes, %zu triangles\n", mesh->n_nodes, mesh->n_tris);
+        if (p->surface == UK_SURFACE_LINEAR)
+            ADD("  surface    linear: geometry fixed at the still level, matrix factored once,\n"
+                "             response to each surface node tabulated, RK4 with one product per stage\n");
+        else
+            ADD("  surface    nonlinear: Lagrangian surface nodes, matrix re-assembled each stage\n");
+    } else {
+        ADD("  liquid     %s (no BEM)\n", p->hydrostatic ? "hydrostatic stand-in" : "none");
+    }
+    ADD("  roof       %s\n", p->roof ? uk_roof_type_name(s->roof.type) : "none: no particle code runs");
+    if (p->excited)
+        ADD("  excitation %s along (%g, %g, %g)\n", s->excitation.type == UK_EXCITE_SINE ? "sine" : "table",
+            s->excitation.axis[0], s->excitation.axis[1], s->excitation.axis[2]);
+    else
+        ADD("  excitation none\n");
+    ADD("  damping    mu = %g 1/s\n", s->liquid.damping);
+    if (p->dt_from_scene)
+        ADD("  time       %zu steps of %g s (time.step)", p->n_steps, p->dt);
+    else
+        ADD("  time       %zu steps of %g s (default: 1/100 of the first period %.4g s)", p->n_steps, p->dt,
+            p->first_period);
+    if (p->first_period > 0.0) ADD(", %.0f steps per first period", p->first_period / p->dt);
+    ADD("\n  output     %zu records, every %zu steps (%g s)\n", p->n_records, p->output_every,
+        p->output_every * p->dt);
+#undef ADD
+}

@@ -1,0 +1,35 @@
+/* uk_plan — which stages a scene needs, decided once before the time loop
+ * ("plan once, execute many"), and the reasons, printed at the start of a run.
+ */
+#ifndef UK_PLAN_H
+#define UK_PLAN_H
+
+#include <stddef.h>
+
+#include "uk_mesh.h"
+#include "uk_roof.h"
+#include "uk_scene.h"
+
+typedef struct uk_plan {
+    int liquid;            /* the BEM liquid solver runs */
+    uk_surface_mode surface; /* linear: fixed geometry, factor once; nonlinear: moving nodes */
+    int factor_once;       /* the BEM matrix is factored once for the whole run */
+    int roof;              /* EDEM particles run */
+    int hydrostatic;       /* the roof floats on the hydrostatic stand-in */
+    int excited;           /* a(t) is not identically zero */
+    double dt;             /* s, liquid time step */
+    int dt_from_scene;     /* 1 when time.step was given */
+    double first_period;   /* s, estimate of the first sloshing period (0 if unknown) */
+    size_t n_steps;        /* steps to reach time.end */
+    size_t output_every;   /* steps between output records */
+    size_t n_records;      /* output records including t = 0 */
+} uk_plan;
+
+/* Decide the stages for scene + mesh (+ roof, may be NULL).  UK_ERR_NOTIMPL
+ * for combinations not implemented yet, naming them. */
+int uk_plan_make(const uk_scene *scene, const uk_mesh *mesh, const uk_roof *roof, uk_plan *plan);
+
+/* The plan as text, one stage per line with the reason (for the run's start). */
+void uk_plan_describe(const uk_plan *plan, const uk_scene *scene, const uk_mesh *mesh, char *buf, size_t len);
+
+#endif

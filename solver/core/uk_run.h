@@ -1,0 +1,35 @@
+/* uk_run — execute a plan: the time-step loop and its output records. */
+#ifndef UK_RUN_H
+#define UK_RUN_H
+
+#include <stddef.h>
+
+#include "uk_mesh.h"
+#include "uk_plan.h"
+#include "uk_roof.h"
+#include "uk_scene.h"
+
+typedef struct {
+    double wall_s;         /* s, whole run */
+    double setup_s;        /* s, assembly and factorisation */
+    size_t steps;
+    size_t records;
+    size_t factorizations;
+    size_t solves;         /* back-substitutions */
+    size_t products;       /* response-matrix products (linear mode) */
+    double max_abs_eta;    /* m, largest surface elevation seen at output records */
+    double volume_drift;   /* relative change of the liquid volume over the run */
+    double energy_first, energy_last; /* J, total energy at the first and last record */
+} uk_run_summary;
+
+/* Called after every step; `elapsed` is wall time since the loop began, s. */
+typedef void (*uk_run_progress)(double t, double t_end, size_t step, size_t n_steps, double elapsed, void *ctx);
+
+/* Run scene on mesh (roof may be NULL) as planned, writing the results file
+ * `results_path` (record by record, so a crash keeps what was written).
+ * case_path is recorded in the results file (may be NULL). */
+int uk_run_execute(const uk_scene *scene, const uk_mesh *mesh, const uk_roof *roof, const uk_plan *plan,
+                   const char *case_path, const char *results_path, uk_run_progress progress, void *ctx,
+                   uk_run_summary *summary);
+
+#endif

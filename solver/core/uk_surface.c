@@ -1,0 +1,325 @@
+#include "uk_surface.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "uk_bem.h"
+#include "uk_dense.h"
+#include "uk_error.h"
+
+struct uk_surface {
+    double g, rho, mu;
+    const uk_mesh *mesh;
+    uk_bem_plan *bem;
+    const uk_bem_nodes *nodes;
+    size_t n;          /* BEM nodes */
+    size_t ns;         /* surface BEM nodes */
+    int32_t *surf;     /* [ns] BEM node of each surface node */
+    double *xs;        /* [ns][3] m, still positions of the surface nodes */
+    double *eta, *phi; /* [ns] state */
+    double *k_eta[4], *k_phi[4], *tmp_eta, *tmp_phi; /* [ns] RK4 stages */
+    double *phi_all, *q_all; /* [n] BEM data and solution */
+    /* Linear mode: the BEM solution is linear in the surface potential, so it
+     * is tabulated once: column j is the solution (phi on Neumann nodes, q on
+     * Dirichlet nodes; n entries) for phi = 1 at surface node j.  Then every
+     * stage is a matrix-vector product instead of a back-substitution. */
+    double *response;  /* [ns][n] column-major */
+    double *dtn;       /* [ns][ns] column-major: its surface rows (Dirichlet-to-Neumann map), for the stages */
+    double *sol;       /* [n] response * phi */
+    double *phit_all, *qt_all; /* [n] the dphi/dt problem */
+    double volume0;    /* m^3, still liquid volume of the mesh */
+    /* fields on mesh nodes */
+    double *f_nodes, *f_phi, *f_q, *f_eta, *f_p, *f_vel, *f_wsum;
+    uk_surface_counters counters;
+};
+
+static void free_all(uk_surface *s)
+{
+    uk_bem_plan_destroy(&s->bem);
+    free(s->surf);
+    free(s->xs);
+    free(s->eta);
+    free(s->phi);
+    for (int k = 0; k < 4; k++) {
+        free(s->k_eta[k]);
+        free(s->k_phi[k]);
+    }
+    free(s->tmp_eta);
+    free(s->tmp_phi);
+    free(s->phi_all);
+    free(s->response);
+    free(s->dtn);
+    free(s->sol);
+    free(s->q_all);
+    free(s->phit_all);
+    free(s->qt_all);
+    free(s->f_nodes);
+    free(s->f_phi);
+    free(s->f_q);
+    free(s->f_eta);
+    free(s->f_p);
+    free(s->f_vel);
+    free(s->f_wsum);
+    free(s);
+}
+
+void uk_surface_destroy(uk_surface **s)
+{
+    if (!s || !*s) return;
+    free_all(*s);
+    *s = NULL;
+}
+
+int uk_surface_create(const uk_scene *scene, const uk_mesh *mesh, uk_surface **out)
+{
+    int status = UK_OK;
+    *out = NULL;
+    uk_surface *s = calloc(1, sizeof *s);
+    UK_CHECK(s, UK_ERR_NOMEM, "out of memory");
+    s->g = scene->gravity;
+    s->rho = scene->liquid.density;
+    s->mu = scene->liquid.damping;
+    s->mesh = mesh;
+
+    const uk_bc bc[UK_TAG_COUNT] = {[UK_TAG_WALL] = UK_BC_NEUMANN, [UK_TAG_BOTTOM] = UK_BC_NEUMANN,
+                                    [UK_TAG_SURFACE] = UK_BC_DIRICHLET, [UK_TAG_ROOF] = UK_BC_NEUMANN};
+    UK_CALL_GOTO(uk_bem_plan_create(mesh, bc, NULL, &s->bem));
+    s->nodes = uk_bem_plan_nodes(s->bem);
+    const uk_bem_stats *st = uk_bem_plan_stats(s->bem);
+    s->counters.factorizations = 1;
+    s->counters.assembly_s = st->assembly_s;
+    s->counters.factor_s = st->factor_s;
+    s->n = s->nodes->n;
+
+    for (size_t i = 0; i < s->n; i++)
+        if (s->nodes->dirichlet[i]) s->ns++;
+    UK_CHECK_GOTO(s->ns > 0, UK_ERR_INPUT, "the mesh has no free-surface triangles (tag surface)");
+    size_t ns = s->ns, n = s->n, N = mesh->n_nodes;
+#define ALLOC(p, count) UK_CHECK_GOTO(((p) = calloc((count), sizeof *(p))) != NULL, UK_ERR_NOMEM, "out of memory")
+    ALLOC(s->surf, ns);
+    ALLOC(s->xs, 3 * ns);
+    ALLOC(s->eta, ns);
+    ALLOC(s->phi, ns);
+    for (int k = 0; k < 4; k++) {
+        ALLOC(s->k_eta[k], ns);
+        ALLOC(s->k_phi[k], ns);
+    }
+    ALLOC(s->tmp_eta, ns);
+    ALLOC(s->tmp_phi, ns);
+    ALLOC(s->phi_all, n);
+    ALLOC(s->response, n * ns);
+    ALLOC(s->dtn, ns * ns);
+    ALLOC(s->sol, n);
+    ALLOC(s->q_all, n);
+    ALLOC(s->phit_all, n);
+    ALLOC(s->qt_all, n);
+    ALLOC(s->f_nodes, 3 * N);
+    ALLOC(s->f_phi, N);
+    ALLOC(s->f_q, N);
+    ALLOC(s->f_eta, N);
+    ALLOC(s->f_p, N);
+    ALLOC(s->f_vel, 3 * N);
+    ALLOC(s->f_wsum, N);
+#undef ALLOC
+    for (size_t i = 0, j = 0; i < n; i++)
+        if (s->nodes->dirichlet[i]) {
+            memcpy(&s->xs[3 * j], &s->nodes->x[3 * i], 3 * sizeof *s->xs);
+            s->surf[j++] = (int32_t)i;
+        }
+    {
+        /* unit surface potentials, all solved at once */
+        double *phi_blk = calloc(n * ns, sizeof *phi_blk), *q_blk = calloc(n * ns, sizeof *q_blk);
+        UK_CHECK_GOTO(phi_blk && q_blk, UK_ERR_NOMEM, "out of memory for the %zu x %zu response matrix", n, ns);
+        for (size_t j = 0; j < ns; j++) phi_blk[j * n + (size_t)s->surf[j]] = 1.0;
+        status = uk_bem_plan_solve_many(s->bem, ns, phi_blk, q_blk);
+        s->counters.solves += ns;
+        for (size_t j = 0; j < ns && status == UK_OK; j++) {
+            double *col = &s->response[j * n];
+            const double *pj = &phi_blk[j * n], *qj = &q_blk[j * n];
+            for (size_t i = 0; i < n; i++) col[i] = s->nodes->dirichlet[i] ? qj[i] : pj[i];
+            for (size_t i = 0; i < ns; i++) s->dtn[j * ns + i] = qj[s->surf[i]];
+        }
+        free(phi_blk);
+        free(q_blk);
+        if (status != UK_OK) goto cleanup;
+    }
+    uk_mesh_stats ms;
+    UK_CALL_GOTO(uk_mesh_stats_compute(mesh, &ms));
+    s->volume0 = ms.volume;
+    *out = s;
+    s = NULL;
+cleanup:
+    if (s) free_all(s);
+    return status;
+}
+
+int uk_surface_set_elevation(uk_surface *s, double (*eta)(double x, double y, void *ctx), void *ctx)
+{
+    for (size_t i = 0; i < s->ns; i++) {
+        s->eta[i] = eta(s->xs[3 * i], s->xs[3 * i + 1], ctx);
+        s->phi[i] = 0.0;
+    }
+    return UK_OK;
+}
+
+/* The BEM solution for surface potential phi: phi_all and q_all on every node
+ * (walls and bottom q = 0), one product with the response matrix. */
+static void solve_linear(uk_surface *s, const double *phi, double *phi_all, double *q_all)
+{
+    uk_dense_gemv((int)s->n, (int)s->ns, 1.0, s->response, (int)s->n, phi, 0.0, s->sol);
+    s->counters.products++;
+    for (size_t i = 0; i < s->n; i++) {
+        if (s->nodes->dirichlet[i]) {
+            q_all[i] = s->sol[i];
+        } else {
+            phi_all[i] = s->sol[i];
+            q_all[i] = 0.0;
+        }
+    }
+    for (size_t i = 0; i < s->ns; i++) phi_all[s->surf[i]] = phi[i];
+}
+
+/* dphi/dn on the surface for surface potential phi. */
+static void surface_flux(uk_surface *s, const double *phi, double *q_out)
+{
+    uk_dense_gemv((int)s->ns, (int)s->ns, 1.0, s->dtn, (int)s->ns, phi, 0.0, q_out);
+    s->counters.products++;
+}
+
+/* The dynamic condition: dphi/dt on the surface. */
+static void surface_phi_rate(const uk_surface *s, const double a[3], const double *eta, const double *phi,
+                             double *rate)
+{
+    const double ge = s->g + a[2];
+    for (size_t i = 0; i < s->ns; i++)
+        rate[i] = -ge * eta[i] - a[0] * s->xs[3 * i] - a[1] * s->xs[3 * i + 1] - s->mu * phi[i];
+}
+
+static int rates(uk_surface *s, double t, const uk_excite *ex, const double *eta, const double *phi,
+                 double *d_eta, double *d_phi)
+{
+    double a[3];
+    uk_excite_eval(ex, t, a);
+    surface_flux(s, phi, d_eta);
+    surface_phi_rate(s, a, eta, phi, d_phi);
+    return UK_OK;
+}
+
+int uk_surface_step(uk_surface *s, double t, double dt, const uk_excite *ex)
+{
+    static const double c[4] = {0.0, 0.5, 0.5, 1.0};
+    const size_t ns = s->ns;
+    for (int k = 0; k < 4; k++) {
+        const double *eta = s->eta, *phi = s->phi;
+        if (k > 0) {
+            for (size_t i = 0; i < ns; i++) {
+                s->tmp_eta[i] = s->eta[i] + c[k] * dt * s->k_eta[k - 1][i];
+                s->tmp_phi[i] = s->phi[i] + c[k] * dt * s->k_phi[k - 1][i];
+            }
+            eta = s->tmp_eta;
+            phi = s->tmp_phi;
+        }
+        UK_CALL(rates(s, t + c[k] * dt, ex, eta, phi, s->k_eta[k], s->k_phi[k]));
+    }
+    for (size_t i = 0; i < ns; i++) {
+        s->eta[i] += dt / 6.0 * (s->k_eta[0][i] + 2.0 * s->k_eta[1][i] + 2.0 * s->k_eta[2][i] + s->k_eta[3][i]);
+        s->phi[i] += dt / 6.0 * (s->k_phi[0][i] + 2.0 * s->k_phi[1][i] + 2.0 * s->k_phi[2][i] + s->k_phi[3][i]);
+    }
+    for (size_t i = 0; i < ns; i++)
+        UK_CHECK(isfinite(s->eta[i]) && isfinite(s->phi[i]), UK_ERR_NUMERIC,
+                 "the free surface became non-finite at t = %g s (time step %g s too large?)", t + dt, dt);
+    return UK_OK;
+}
+
+/* Per-triangle velocity grad(phi) = tangential gradient + q n, averaged on nodes by area. */
+static void nodal_velocity(uk_surface *s)
+{
+    const uk_mesh *m = s->mesh;
+    const uk_bem_nodes *bn = s->nodes;
+    memset(s->f_vel, 0, 3 * m->n_nodes * sizeof *s->f_vel);
+    memset(s->f_wsum, 0, m->n_nodes * sizeof *s->f_wsum);
+    for (size_t t = 0; t < m->n_tris; t++) {
+        const int32_t *v = &m->tris[3 * t];
+        double n[3], area;
+        uk_mesh_triangle_normal(m, t, n, &area);
+        if (area <= 0.0) continue;
+        double grad[3] = {0.0, 0.0, 0.0};
+        for (int k = 0; k < 3; k++) {
+            const double *p1 = &m->nodes[3 * (size_t)v[(k + 1) % 3]], *p2 = &m->nodes[3 * (size_t)v[(k + 2) % 3]];
+            double e[3] = {p2[0] - p1[0], p2[1] - p1[1], p2[2] - p1[2]};
+            double gN[3] = {n[1] * e[2] - n[2] * e[1], n[2] * e[0] - n[0] * e[2], n[0] * e[1] - n[1] * e[0]};
+            double f = s->phi_all[bn->tri_nodes[3 * t + k]];
+            for (int d = 0; d < 3; d++) grad[d] += f * gN[d] / (2.0 * area);
+        }
+        for (int k = 0; k < 3; k++) {
+            double q = s->q_all[bn->tri_nodes[3 * t + k]];
+            for (int d = 0; d < 3; d++) s->f_vel[3 * (size_t)v[k] + d] += area * (grad[d] + q * n[d]);
+            s->f_wsum[v[k]] += area;
+        }
+    }
+    for (size_t i = 0; i < m->n_nodes; i++)
+        if (s->f_wsum[i] > 0.0)
+            for (int d = 0; d < 3; d++) s->f_vel[3 * i + d] /= s->f_wsum[i];
+}
+
+int uk_surface_fields_at(uk_surface *s, double t, const uk_excite *ex, uk_surface_fields *out)
+{
+    const uk_bem_nodes *bn = s->nodes;
+    const uk_mesh *m = s->mesh;
+    double a[3];
+    uk_excite_eval(ex, t, a);
+
+    /* phi, q everywhere; then dphi/dt from the same matrix (rigid walls: d(dphi/dn)/dt = 0) */
+    solve_linear(s, s->phi, s->phi_all, s->q_all);
+    surface_phi_rate(s, a, s->eta, s->phi, s->tmp_phi);
+    solve_linear(s, s->tmp_phi, s->phit_all, s->qt_all);
+
+    memcpy(s->f_nodes, m->nodes, 3 * m->n_nodes * sizeof *s->f_nodes);
+    memset(s->f_eta, 0, m->n_nodes * sizeof *s->f_eta);
+    for (size_t i = 0; i < bn->n; i++) {
+        size_t mn = (size_t)bn->mesh_node[i];
+        if (i == (size_t)bn->first_copy[mn]) {
+            s->f_phi[mn] = s->phi_all[i];
+            s->f_q[mn] = s->q_all[i];
+        }
+        if (bn->dirichlet[i]) s->f_q[mn] = s->q_all[i]; /* the surface copy's flux */
+    }
+    for (size_t i = 0; i < s->ns; i++) {
+        size_t mn = (size_t)bn->mesh_node[s->surf[i]];
+        s->f_eta[mn] = s->eta[i];
+        s->f_nodes[3 * mn + 2] = m->nodes[3 * mn + 2] + s->eta[i];
+    }
+    /* gauge pressure from the linearised Bernoulli equation (tank frame) */
+    for (size_t mn = 0; mn < m->n_nodes; mn++) {
+        const double *x = &s->f_nodes[3 * mn];
+        double phit = s->phit_all[bn->first_copy[mn]];
+        s->f_p[mn] = -s->rho * (phit + (s->g + a[2]) * x[2] + a[0] * x[0] + a[1] * x[1] + s->mu * s->f_phi[mn]);
+    }
+    nodal_velocity(s);
+
+    double ke = 0.0, pe = 0.0, dv = 0.0;
+    for (size_t i = 0; i < bn->n; i++) ke += s->phi_all[i] * s->q_all[i] * bn->weight[i];
+    for (size_t i = 0; i < s->ns; i++) {
+        double w = bn->weight[s->surf[i]];
+        pe += s->eta[i] * s->eta[i] * w;
+        dv += s->eta[i] * w;
+    }
+    out->nodes = s->f_nodes;
+    out->phi = s->f_phi;
+    out->q = s->f_q;
+    out->eta = s->f_eta;
+    out->pressure = s->f_p;
+    out->velocity = s->f_vel;
+    out->energy[0] = 0.5 * s->rho * ke;
+    out->energy[1] = 0.5 * s->rho * s->g * pe;
+    out->energy[2] = out->energy[0] + out->energy[1];
+    out->volume = s->volume0 + dv;
+    return UK_OK;
+}
+
+size_t uk_surface_count(const uk_surface *s) { return s->ns; }
+const double *uk_surface_elevation(const uk_surface *s) { return s->eta; }
+const uk_surface_counters *uk_surface_counters_get(const uk_surface *s) { return &s->counters; }
+
+const double *uk_surface_positions(const uk_surface *s) { return s->xs; }

@@ -1,0 +1,121 @@
+/* ukiyane-solve run CASE.h5 -o RESULTS.h5 — the time-step loop of a meshed scene. */
+#include "solve_run.h"
+
+#include <getopt.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include "uk_error.h"
+#include "uk_fs.h"
+#include "uk_h5io.h"
+#include "uk_mesh.h"
+#include "uk_plan.h"
+#include "uk_roof.h"
+#include "uk_run.h"
+#include "uk_scene.h"
+
+static const char *usage =
+    "usage: ukiyane-solve run CASE.h5 -o RESULTS.h5 [--quiet]\n"
+    "  Runs the scene stored in the case file (from ukiyane-mesh) and writes the\n"
+    "  results file record by record (as RESULTS.h5.part until the run ends).\n";
+
+typedef struct {
+    int tty;
+    double last_print;
+} progress_state;
+
+static void show_progress(double t, double t_end, size_t step, size_t n_steps, double elapsed, void *ctx)
+{
+    progress_state *ps = ctx;
+    if (elapsed - ps->last_print < 0.25 && step != n_steps) return;
+    ps->last_print = elapsed;
+    double rate = elapsed > 0 ? step / elapsed : 0.0;
+    double eta = rate > 0 ? (n_steps - step) / rate : 0.0;
+    fprintf(stderr, "\r  t = %.3f / %.3f s   %5.1f %%   %.0f steps/s   ETA %.0f s   ", t, t_end,
+            100.0 * step / n_steps, rate, eta);
+    if (step == n_steps) fputc('\n', stderr);
+    fflush(stderr);
+}
+
+static char *folder_of(const char *path)
+{
+    const char *slash = strrchr(path, '/');
+    return slash ? strndup(path, (size_t)(slash - path)) : strdup(".");
+}
+
+int solve_run_main(int argc, char **argv)
+{
+    static const struct option options[] = {{"output", required_argument, NULL, 'o'},
+                                            {"quiet", no_argument, NULL, 'q'},
+                                            {"help", no_argument, NULL, 'h'},
+                                            {NULL, 0, NULL, 0}};
+    const char *out = NULL;
+    int quiet = 0, c;
+    optind = 1;
+    while ((c = getopt_long(argc, argv, "o:qh", options, NULL)) != -1) {
+        switch (c) {
+        case 'o': out = optarg; break;
+        case 'q': quiet = 1; break;
+        case 'h': fputs(usage, stdout); return 0;
+        default: fputs(usage, stderr); return 2;
+        }
+    }
+    if (optind != argc - 1 || !out) {
+        fprintf(stderr, "ukiyane-solve: run: %s\n%s", out ? "expected one case file" : "missing -o RESULTS.h5", usage);
+        return 2;
+    }
+    const char *case_path = argv[optind];
+    int status = UK_OK;
+    uk_mesh *mesh = NULL;
+    uk_roof *roof = NULL;
+    uk_scene *scene = NULL;
+    char *text = NULL, *scene_file = NULL, *dir = NULL, *part = NULL;
+    uk_plan plan;
+    uk_run_summary sum;
+
+    UK_CALL_GOTO(uk_h5io_case_read(case_path, &mesh, &roof, &text, &scene_file));
+    dir = folder_of(scene_file);
+    UK_CHECK_GOTO(dir, UK_ERR_NOMEM, "out of memory");
+    UK_CALL_GOTO(uk_scene_load_text(text, scene_file, dir, &scene));
+    UK_CALL_GOTO(uk_plan_make(scene, mesh, roof, &plan));
+    if (!quiet) {
+        char buf[4096];
+        uk_plan_describe(&plan, scene, mesh, buf, sizeof buf);
+        fputs(buf, stdout);
+        fflush(stdout);
+    }
+    UK_CALL_GOTO(uk_fs_mkdirs_for(out));
+    size_t n = strlen(out) + 6;
+    part = malloc(n);
+    UK_CHECK_GOTO(part, UK_ERR_NOMEM, "out of memory");
+    snprintf(part, n, "%s.part", out);
+    progress_state ps = {isatty(STDERR_FILENO), -1.0};
+    status = uk_run_execute(scene, mesh, roof, &plan, case_path, part,
+                            (!quiet && ps.tty) ? show_progress : NULL, &ps, &sum);
+    if (status != UK_OK) {
+        uk_error_prefix("run stopped after %zu of %zu steps (records so far kept in %s)", sum.steps, plan.n_steps,
+                        part);
+        goto cleanup;
+    }
+    UK_CHECK_GOTO(rename(part, out) == 0, UK_ERR_IO, "%s: cannot rename the results into place", out);
+    if (!quiet) {
+        printf("summary: %zu steps, %zu records in %.2f s wall (setup %.2f s: assembly and factorisation)\n", sum.steps,
+               sum.records, sum.wall_s, sum.setup_s);
+        printf("         %zu factorisation%s, %zu back-substitutions, %zu response products;\n", sum.factorizations,
+               sum.factorizations == 1 ? "" : "s", sum.solves, sum.products);
+        printf("         max |eta| %.4g m; volume drift %.2e;\n", sum.max_abs_eta, sum.volume_drift);
+        printf("         energy %.6g J -> %.6g J; written %s\n", sum.energy_first, sum.energy_last, out);
+    }
+cleanup:
+    if (status != UK_OK) fprintf(stderr, "ukiyane-solve: %s\n", uk_error_message());
+    uk_scene_destroy(&scene);
+    uk_mesh_destroy(&mesh);
+    uk_roof_destroy(&roof);
+    free(text);
+    free(scene_file);
+    free(dir);
+    free(part);
+    return status == UK_OK ? 0 : 1;
+}
