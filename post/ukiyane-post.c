@@ -4,6 +4,7 @@
 #include <stdlib.h>
 
 #include "uk_error.h"
+#include "uk_h5io.h"
 #include "uk_post.h"
 
 static const char *usage =
@@ -57,10 +58,11 @@ int main(int argc, char **argv)
         return 0;
     }
     if (out_dir) {
-        fprintf(stderr,
-                "ukiyane-post: %s is a case file (from ukiyane-mesh); --out (CSV series, plots) needs a results "
-                "file from ukiyane-solve\n",
-                h5);
+        /* the results reader says why this is not a results file (a case file, or no /results) */
+        uk_h5io_reader *rd = NULL;
+        if (uk_h5io_reader_open(h5, &rd) == UK_OK) uk_h5io_reader_close(&rd);
+        fprintf(stderr, "ukiyane-post: --out (CSV series, plots) needs a results file from ukiyane-solve: %s\n",
+                uk_error_message());
         return 1;
     }
     int n = 0;

@@ -704,7 +704,8 @@ static void test_program(void **state)
     assert_true(exists(mesh_vtk));
     snprintf(cmd, sizeof cmd, "%s %s --out %s 2>&1", bin, case_h5, out);
     assert_int_equal(uk_test_run(cmd, &text), 1);
-    assert_non_null(strstr(text, "case file"));
+    assert_non_null(strstr(text, "needs a results file"));
+    assert_non_null(strstr(text, "ukiyane-case"));
     free(text);
     snprintf(cmd, sizeof cmd, "%s %s/none.h5 --out %s 2>&1", bin, dir, out);
     assert_int_equal(uk_test_run(cmd, &text), 1);
