@@ -51,7 +51,7 @@ static void test_seed_validation_values(void **state)
     assert_int_equal(s->tank.shape, UK_TANK_CYLINDER);
     assert_true(s->tank.radius == 0.5 && s->tank.liquid_depth == 0.6 && s->tank.height == 1.0);
     assert_true(s->liquid.density == 1000.0 && s->liquid.damping == 0.0);
-    assert_true(s->mesh.size == 0.06 && s->mesh.surface_size == 0.06); /* surface size defaults to size */
+    assert_true(s->mesh.size == 0.06 && s->mesh.surface_size == 0.03);
     assert_int_equal(s->excitation.type, UK_EXCITE_SINE);
     assert_true(s->excitation.axis[0] == 1.0 && s->excitation.axis[1] == 0.0 && s->excitation.axis[2] == 0.0);
     assert_true(s->excitation.amplitude == 0.050522 && s->excitation.frequency == 0.875);
@@ -77,11 +77,29 @@ static void test_defaults(void **state)
     assert_int_equal(uk_scene_load_text(base_scene, "mem.yaml", ".", &s), UK_OK);
     assert_true(s->liquid.density == 1000.0);
     assert_true(fabs(s->mesh.size - 0.5 / 8.0) < 1e-15);
+    assert_true(s->mesh.surface_size == s->mesh.size); /* surface size defaults to size */
     assert_int_equal(s->excitation.type, UK_EXCITE_NONE);
     assert_int_equal(s->fluid, UK_FLUID_BEM);
     assert_int_equal(s->coupling, UK_COUPLING_IMPLICIT);
     assert_true(s->output.interval > 0.0);
     uk_scene_destroy(&s);
+}
+
+static void test_roof_defaults(void **state)
+{
+    (void)state;
+    char text[2048];
+    snprintf(text, sizeof text, "%sroof: {type: plate, particle_radius: 0.02, density: 950, friction: 0.5}\n", base_scene);
+    uk_scene *s = NULL;
+    assert_int_equal(uk_scene_load_text(text, "mem.yaml", ".", &s), UK_OK);
+    assert_int_equal(s->roof.type, UK_ROOF_PLATE);
+    assert_int_equal(s->roof.layers, 1);
+    assert_true(s->roof.friction == 0.5 && s->roof.contact_damping_ratio == 0.2 && s->roof.damping_ratio == 0.0);
+    assert_true(s->roof.material.young == 2.06e11 && s->roof.material.poisson == 0.3);
+    uk_scene_destroy(&s);
+    snprintf(text, sizeof text, "%sroof: {type: plate, particle_radius: 0.02, density: 950, friction: -1}\n", base_scene);
+    assert_int_equal(uk_scene_load_text(text, "mem.yaml", ".", &s), UK_ERR_INPUT);
+    assert_non_null(strstr(uk_error_message(), "roof.friction: expected a non-negative Coulomb friction coefficient, got -1"));
 }
 
 static void test_axis_vector(void **state)
@@ -227,6 +245,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_example_scenes_load), cmocka_unit_test(test_seed_validation_values),
         cmocka_unit_test(test_defaults),            cmocka_unit_test(test_axis_vector),
+        cmocka_unit_test(test_roof_defaults),
         cmocka_unit_test(test_wrong_type),          cmocka_unit_test(test_unknown_key),
         cmocka_unit_test(test_missing_key),         cmocka_unit_test(test_out_of_range),
         cmocka_unit_test(test_inconsistent_geometry), cmocka_unit_test(test_missing_geo_file),

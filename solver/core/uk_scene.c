@@ -71,6 +71,13 @@ static const key_description descriptions[] = {
     {"roof.track[].name", "a name (letters, digits, _ or -)"},
     {"roof.track[].x", "a coordinate in m"},
     {"roof.track[].y", "a coordinate in m"},
+    {"roof.damping_ratio", "a non-negative damping ratio of the pore springs"},
+    {"roof.contact_damping_ratio", "a non-negative damping ratio of the contact springs"},
+    {"roof.friction", "a non-negative Coulomb friction coefficient"},
+    {"roof.bond_gap", "a non-negative gap in m (0 = 0.1 particle radius)"},
+    {"roof.break_strain", "a non-negative strain (0 = pore springs never break)"},
+    {"roof.break_force", "a non-negative force in N (0 = no force limit)"},
+    {"roof.time_step", "a non-negative time step in s (0 = half the stability limit)"},
 };
 
 /* "output.probes[3].x" -> "output.probes[].x" */
@@ -373,6 +380,13 @@ static int validate_roof(uk_scene *s)
     UK_CALL(expect(s, "roof.material.poisson", r->material.poisson >= 0.0 && r->material.poisson < 0.5,
                    r->material.poisson));
     UK_CALL(expect_nonnegative(s, "roof.material.thickness", r->material.thickness));
+    if (!present(s, "roof.contact_damping_ratio")) r->contact_damping_ratio = 0.2;
+    if (!present(s, "roof.friction")) r->friction = 0.3;
+    static const char *nonneg[] = {"roof.damping_ratio", "roof.contact_damping_ratio", "roof.friction",
+                                   "roof.bond_gap", "roof.break_strain", "roof.break_force", "roof.time_step"};
+    const double values[] = {r->damping_ratio, r->contact_damping_ratio, r->friction, r->bond_gap,
+                             r->break_strain, r->break_force, r->time_step};
+    for (size_t k = 0; k < sizeof values / sizeof values[0]; k++) UK_CALL(expect_nonnegative(s, nonneg[k], values[k]));
 
     double hx, hy;
     if (s->tank.shape == UK_TANK_GEO && s->tank.radius <= 0.0)

@@ -275,6 +275,13 @@ static const cyaml_schema_field_t roof_fields[] = {
                                &load_schema, 0, CYAML_UNLIMITED),
     CYAML_FIELD_SEQUENCE_COUNT("track", CYAML_FLAG_POINTER | OPT, uk_roof_settings, track, n_track,
                                &probe_schema, 0, CYAML_UNLIMITED),
+    CYAML_FIELD_FLOAT("damping_ratio", OPT, uk_roof_settings, damping_ratio),
+    CYAML_FIELD_FLOAT("contact_damping_ratio", OPT, uk_roof_settings, contact_damping_ratio),
+    CYAML_FIELD_FLOAT("friction", OPT, uk_roof_settings, friction),
+    CYAML_FIELD_FLOAT("bond_gap", OPT, uk_roof_settings, bond_gap),
+    CYAML_FIELD_FLOAT("break_strain", OPT, uk_roof_settings, break_strain),
+    CYAML_FIELD_FLOAT("break_force", OPT, uk_roof_settings, break_force),
+    CYAML_FIELD_FLOAT("time_step", OPT, uk_roof_settings, time_step),
     CYAML_FIELD_END};
 
 static const cyaml_schema_field_t scene_fields[] = {
