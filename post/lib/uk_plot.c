@@ -33,12 +33,30 @@ static int on_exit_request(const char *msg)
     return 1; /* non-zero: PLplot returns instead of calling exit() */
 }
 
-/* Palette (cmap0): 0 background, 1 axes and text, 2.. curves. */
-static const PLINT pal_r[] = {255, 0, 31, 214, 44, 148, 255, 23, 140, 127};
-static const PLINT pal_g[] = {255, 0, 119, 39, 160, 103, 127, 190, 86, 127};
-static const PLINT pal_b[] = {255, 0, 180, 40, 44, 189, 14, 207, 75, 127};
-#define N_PALETTE ((int)(sizeof pal_r / sizeof pal_r[0]))
-#define N_CURVE_COLORS (N_PALETTE - 2)
+/* Palette (cmap0): 0 background, 1 axes and text, then N_CURVE_COLORS curve
+ * colours, then the same colours darkened (dashed curves, drawn on top of the
+ * solid ones so that a theory curve stays visible where it matches the data). */
+static const int base_rgb[][3] = {{31, 119, 180}, {214, 39, 40}, {44, 160, 44}, {148, 103, 189},
+                                  {255, 127, 14}, {23, 190, 207}, {140, 86, 75}, {127, 127, 127}};
+#define N_CURVE_COLORS ((int)(sizeof base_rgb / sizeof base_rgb[0]))
+#define N_PALETTE (2 + 2 * N_CURVE_COLORS)
+#define DARKEN 0.55
+
+static void set_palette(void)
+{
+    PLINT r[N_PALETTE], g[N_PALETTE], b[N_PALETTE];
+    r[0] = g[0] = b[0] = 255;
+    r[1] = g[1] = b[1] = 0;
+    for (int i = 0; i < N_CURVE_COLORS; i++) {
+        r[2 + i] = base_rgb[i][0];
+        g[2 + i] = base_rgb[i][1];
+        b[2 + i] = base_rgb[i][2];
+        r[2 + N_CURVE_COLORS + i] = (PLINT)(DARKEN * base_rgb[i][0]);
+        g[2 + N_CURVE_COLORS + i] = (PLINT)(DARKEN * base_rgb[i][1]);
+        b[2 + N_CURVE_COLORS + i] = (PLINT)(DARKEN * base_rgb[i][2]);
+    }
+    plscmap0(r, g, b, N_PALETTE);
+}
 
 int uk_plot_lines(const char *path, int width, int height, const char *title, const char *xlabel,
                   const char *ylabel, size_t n_points, const double *x, const uk_plot_curve *curves,
@@ -98,7 +116,7 @@ int uk_plot_lines(const char *path, int width, int height, const char *title, co
     plsdev("pngcairo");
     plsfnam(tmp);
     plspage(0.0, 0.0, width, height, 0, 0);
-    plscmap0(pal_r, pal_g, pal_b, N_PALETTE);
+    set_palette();
     plinit();
     begun = 1;
     UK_CHECK_GOTO(!plot_failed, UK_ERR_LIB, "%s: PLplot: %s", path, plot_message);
@@ -110,18 +128,22 @@ int uk_plot_lines(const char *path, int width, int height, const char *title, co
     plwind(x[0], x[n_points - 1], lo, hi);
     plbox("bcnst", 0.0, 0, "bcnstv", 0.0, 0);
     pllab(xlabel ? xlabel : "", ylabel ? ylabel : "", title ? title : "");
-    for (size_t c = 0; c < n_curves; c++) {
-        int col = 2 + (curves[c].color % N_CURVE_COLORS + N_CURVE_COLORS) % N_CURVE_COLORS;
-        plcol0(col);
-        pllsty(curves[c].dashed ? 2 : 1);
-        plwidth(curves[c].dashed ? 1.5 : 2.0);
-        plline((PLINT)n_points, x, curves[c].y);
-        opt[c] = PL_LEGEND_LINE;
-        colors[c] = col;
-        styles[c] = curves[c].dashed ? 2 : 1;
-        widths[c] = curves[c].dashed ? 1.5 : 2.0;
-        texts[c] = curves[c].label ? curves[c].label : "";
-    }
+    for (int pass = 0; pass < 2; pass++) /* solid curves first, dashed on top */
+        for (size_t c = 0; c < n_curves; c++) {
+            int dashed = curves[c].dashed != 0;
+            if (dashed != pass) continue;
+            int col = 2 + (curves[c].color % N_CURVE_COLORS + N_CURVE_COLORS) % N_CURVE_COLORS +
+                      (dashed ? N_CURVE_COLORS : 0);
+            plcol0(col);
+            pllsty(dashed ? 2 : 1);
+            plwidth(dashed ? 1.5 : 2.5);
+            plline((PLINT)n_points, x, curves[c].y);
+            opt[c] = PL_LEGEND_LINE;
+            colors[c] = col;
+            styles[c] = dashed ? 2 : 1;
+            widths[c] = dashed ? 1.5 : 2.5;
+            texts[c] = curves[c].label ? curves[c].label : "";
+        }
     pllsty(1);
     plwidth(1.0);
     plcol0(1);
