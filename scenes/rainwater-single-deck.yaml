@@ -8,16 +8,17 @@ tank:
   liquid_depth: 0.5
   height: 1.0
 time:
-  end: 2.0                 # s, long enough for the deck to settle
+  end: 0.4                 # s, long enough for the damped roof to settle
 output:
-  interval: 0.05
+  interval: 0.02
 roof:
   type: single-deck
-  particle_radius: 0.01    # m
+  particle_radius: 0.025   # m
   density: 1500.0          # kg/m^3, equivalent: a particle's mass stands for the thin
                            # deck plate and the hollow pontoon it represents, not solid steel
   layers: 3                # pontoon layers
-  pontoon_width: 0.08      # m
+  pontoon_width: 0.1       # m
+  mass_damping: 35.0       # 1/s, about 0.7 of critical for the roof's heave: settles to the static state
   lattice: square
   rim_gap: 0.02            # m
   material: {young: 2.06e11, poisson: 0.3, thickness: 0.005}

@@ -101,11 +101,17 @@ int solve_run_main(int argc, char **argv)
     }
     UK_CHECK_GOTO(rename(part, out) == 0, UK_ERR_IO, "%s: cannot rename the results into place", out);
     if (!quiet) {
-        printf("summary: %zu steps, %zu records in %.2f s wall (setup %.2f s: assembly and factorisation)\n", sum.steps,
-               sum.records, sum.wall_s, sum.setup_s);
-        printf("         %zu factorisation%s, %zu back-substitutions, %zu response products;\n", sum.factorizations,
-               sum.factorizations == 1 ? "" : "s", sum.solves, sum.products);
-        printf("         max |eta| %.4g m; volume drift %.2e;\n", sum.max_abs_eta, sum.volume_drift);
+        printf("summary: %zu steps, %zu records in %.2f s wall (setup %.2f s)\n", sum.steps, sum.records, sum.wall_s,
+               sum.setup_s);
+        if (plan.liquid) {
+            printf("         %zu factorisation%s, %zu back-substitutions, %zu response products;\n",
+                   sum.factorizations, sum.factorizations == 1 ? "" : "s", sum.solves, sum.products);
+            printf("         max |eta| %.4g m; volume drift %.2e;\n", sum.max_abs_eta, sum.volume_drift);
+        } else {
+            printf("         %.3g particle-steps/s; largest vertical roof displacement %.4g m; %zu pore springs broken\n",
+                   sum.wall_s > 0 ? (double)plan.n_particles * sum.steps / sum.wall_s : 0.0, sum.max_abs_eta,
+                   sum.broken_bonds);
+        }
         printf("         energy %.6g J -> %.6g J; written %s\n", sum.energy_first, sum.energy_last, out);
     }
 cleanup:

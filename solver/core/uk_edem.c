@@ -42,6 +42,7 @@ int uk_edem_params_from_scene(const uk_scene *scene, uk_edem_params *p)
     p->bond_gap = rs->bond_gap;
     p->break_strain = rs->break_strain;
     p->break_force = rs->break_force;
+    p->mass_damping = rs->mass_damping;
     p->gravity = scene->gravity;
     p->liquid_density = scene->fluid == UK_FLUID_HYDROSTATIC ? scene->liquid.density : 0.0;
     p->liquid_level = 0.0;

@@ -4,6 +4,7 @@
 #include <stdio.h>
 #include <string.h>
 
+#include "uk_edem.h"
 #include "uk_error.h"
 #include "uk_theory.h"
 
@@ -28,6 +29,36 @@ static double first_period(const uk_scene *s, const uk_mesh *mesh)
     return 2.0 * M_PI / sqrt(s->gravity * k * tanh(k * s->tank.liquid_depth));
 }
 
+/* Steps and output records for a run at step dt. */
+static int plan_steps(const uk_scene *s, uk_plan *p, double dt)
+{
+    p->dt = dt;
+    p->n_steps = (size_t)ceil(s->time.end / dt - 1e-9);
+    double every = s->output.interval / dt;
+    p->output_every = every < 1.0 ? 1 : (size_t)floor(every + 0.5);
+    p->n_records = p->n_steps / p->output_every + 1 + (p->n_steps % p->output_every != 0);
+    return UK_OK;
+}
+
+/* The roof's own step: roof.time_step or half the stability limit. */
+static int plan_roof(const uk_scene *s, const uk_roof *roof, uk_plan *p)
+{
+    uk_edem_params params;
+    uk_edem *sys = NULL;
+    UK_CALL(uk_edem_params_from_scene(s, &params));
+    UK_CALL(uk_edem_create(roof, &params, &sys));
+    p->n_particles = uk_edem_count(sys);
+    p->n_bonds = uk_edem_bond_count(sys);
+    p->roof_dt_crit = uk_edem_critical_dt(sys);
+    uk_edem_destroy(&sys);
+    p->roof_dt_from_scene = s->roof.time_step > 0.0;
+    p->roof_dt = p->roof_dt_from_scene ? s->roof.time_step : 0.5 * p->roof_dt_crit;
+    if (p->roof_dt > p->roof_dt_crit)
+        return uk_scene_error(s, "roof.time_step", "%g s is above the roof's stability limit %.4g s "
+                              "(stiffest spring and smallest particle); use at most that", p->roof_dt, p->roof_dt_crit);
+    return UK_OK;
+}
+
 int uk_plan_make(const uk_scene *s, const uk_mesh *mesh, const uk_roof *roof, uk_plan *p)
 {
     memset(p, 0, sizeof *p);
@@ -39,7 +70,14 @@ int uk_plan_make(const uk_scene *s, const uk_mesh *mesh, const uk_roof *roof, uk
     p->factor_once = p->liquid && p->surface == UK_SURFACE_LINEAR;
     p->first_period = first_period(s, mesh);
 
-    if (p->roof) return UK_ERROR(UK_ERR_NOTIMPL, "%s: roof scenes are not implemented in ukiyane-solve yet", s->file);
+    if (p->roof) {
+        UK_CHECK(roof, UK_ERR_INPUT, "%s: the scene has a roof but the case file has no particles", s->file);
+        UK_CALL(plan_roof(s, roof, p));
+    }
+    if (p->roof && !p->hydrostatic)
+        return UK_ERROR(UK_ERR_NOTIMPL, "%s: the coupled liquid-roof solver is not implemented yet "
+                        "(fluid: hydrostatic runs the roof on its hydrostatic stand-in)", s->file);
+    if (p->hydrostatic) return plan_steps(s, p, p->roof_dt);
     if (p->surface == UK_SURFACE_NONLINEAR)
         return UK_ERROR(UK_ERR_NOTIMPL, "%s: free_surface: nonlinear is not implemented yet (use linear)", s->file);
 
@@ -51,11 +89,7 @@ int uk_plan_make(const uk_scene *s, const uk_mesh *mesh, const uk_roof *roof, uk
                  "%s: time.step: cannot choose a default step for this tank; give time.step in s", s->file);
         p->dt = p->first_period / 100.0;
     }
-    p->n_steps = (size_t)ceil(s->time.end / p->dt - 1e-9);
-    double every = s->output.interval / p->dt;
-    p->output_every = every < 1.0 ? 1 : (size_t)floor(every + 0.5);
-    p->n_records = p->n_steps / p->output_every + 1;
-    return UK_OK;
+    return plan_steps(s, p, p->dt);
 }
 
 void uk_plan_describe(const uk_plan *p, const uk_scene *s, const uk_mesh *mesh, char *buf, size_t len)
@@ -76,19 +110,26 @@ void uk_plan_describe(const uk_plan *p, const uk_scene *s, const uk_mesh *mesh, 
     } else {
         ADD("  liquid     %s (no BEM)\n", p->hydrostatic ? "hydrostatic stand-in" : "none");
     }
-    ADD("  roof       %s\n", p->roof ? uk_roof_type_name(s->roof.type) : "none: no particle code runs");
+    if (p->roof)
+        ADD("  roof       EDEM %s: %zu particles, %zu pore springs; step %.4g s = %.2f of the limit %.4g s%s\n",
+            uk_roof_type_name(s->roof.type), p->n_particles, p->n_bonds, p->roof_dt, p->roof_dt / p->roof_dt_crit,
+            p->roof_dt_crit, p->roof_dt_from_scene ? " (roof.time_step)" : " (default: half the limit)");
+    else
+        ADD("  roof       none: no particle code runs\n");
     if (p->excited)
         ADD("  excitation %s along (%g, %g, %g)\n", s->excitation.type == UK_EXCITE_SINE ? "sine" : "table",
             s->excitation.axis[0], s->excitation.axis[1], s->excitation.axis[2]);
     else
         ADD("  excitation none\n");
     ADD("  damping    mu = %g 1/s\n", s->liquid.damping);
-    if (p->dt_from_scene)
+    if (p->hydrostatic)
+        ADD("  time       %zu roof steps of %.4g s", p->n_steps, p->dt);
+    else if (p->dt_from_scene)
         ADD("  time       %zu steps of %g s (time.step)", p->n_steps, p->dt);
     else
         ADD("  time       %zu steps of %g s (default: 1/100 of the first period %.4g s)", p->n_steps, p->dt,
             p->first_period);
-    if (p->first_period > 0.0) ADD(", %.0f steps per first period", p->first_period / p->dt);
+    if (p->first_period > 0.0 && !p->hydrostatic) ADD(", %.0f steps per first period", p->first_period / p->dt);
     ADD("\n  output     %zu records, every %zu steps (%g s)\n", p->n_records, p->output_every,
         p->output_every * p->dt);
 #undef ADD

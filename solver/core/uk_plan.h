@@ -23,6 +23,11 @@ typedef struct uk_plan {
     size_t n_steps;        /* steps to reach time.end */
     size_t output_every;   /* steps between output records */
     size_t n_records;      /* output records including t = 0 */
+    /* roof (when roof = 1) */
+    size_t n_particles, n_bonds;
+    double roof_dt;        /* s, EDEM step */
+    double roof_dt_crit;   /* s, EDEM stability limit */
+    int roof_dt_from_scene;
 } uk_plan;
 
 /* Decide the stages for scene + mesh (+ roof, may be NULL).  UK_ERR_NOTIMPL

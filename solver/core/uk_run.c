@@ -48,6 +48,8 @@ int uk_run_execute(const uk_scene *scene, const uk_mesh *mesh, const uk_roof *ro
     uk_surface *surf = NULL;
     uk_h5io_results *res = NULL;
     memset(sum, 0, sizeof *sum);
+    if (plan->hydrostatic)
+        return uk_run_hydrostatic(scene, mesh, roof, plan, case_path, results_path, progress, ctx, sum);
     double t0 = now_s();
     UK_CHECK(plan->liquid && !plan->roof, UK_ERR_NOTIMPL, "only liquid scenes without a roof run yet");
 

@@ -20,6 +20,7 @@ typedef struct {
     double max_abs_eta;    /* m, largest surface elevation seen at output records */
     double volume_drift;   /* relative change of the liquid volume over the run */
     double energy_first, energy_last; /* J, total energy at the first and last record */
+    size_t broken_bonds;   /* pore springs broken during the run (roof) */
 } uk_run_summary;
 
 /* Called after every step; `elapsed` is wall time since the loop began, s. */
@@ -31,5 +32,12 @@ typedef void (*uk_run_progress)(double t, double t_end, size_t step, size_t n_st
 int uk_run_execute(const uk_scene *scene, const uk_mesh *mesh, const uk_roof *roof, const uk_plan *plan,
                    const char *case_path, const char *results_path, uk_run_progress progress, void *ctx,
                    uk_run_summary *summary);
+
+/* The roof-only run on the hydrostatic stand-in (called by uk_run_execute
+ * when plan->hydrostatic); max_abs_eta then holds the largest vertical
+ * particle displacement, m. */
+int uk_run_hydrostatic(const uk_scene *scene, const uk_mesh *mesh, const uk_roof *roof, const uk_plan *plan,
+                       const char *case_path, const char *results_path, uk_run_progress progress, void *ctx,
+                       uk_run_summary *summary);
 
 #endif

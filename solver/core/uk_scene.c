@@ -78,6 +78,7 @@ static const key_description descriptions[] = {
     {"roof.break_strain", "a non-negative strain (0 = pore springs never break)"},
     {"roof.break_force", "a non-negative force in N (0 = no force limit)"},
     {"roof.time_step", "a non-negative time step in s (0 = half the stability limit)"},
+    {"roof.mass_damping", "a non-negative damping rate in 1/s"},
 };
 
 /* "output.probes[3].x" -> "output.probes[].x" */
@@ -383,9 +384,10 @@ static int validate_roof(uk_scene *s)
     if (!present(s, "roof.contact_damping_ratio")) r->contact_damping_ratio = 0.2;
     if (!present(s, "roof.friction")) r->friction = 0.3;
     static const char *nonneg[] = {"roof.damping_ratio", "roof.contact_damping_ratio", "roof.friction",
-                                   "roof.bond_gap", "roof.break_strain", "roof.break_force", "roof.time_step"};
+                                   "roof.bond_gap", "roof.break_strain", "roof.break_force", "roof.time_step",
+                                   "roof.mass_damping"};
     const double values[] = {r->damping_ratio, r->contact_damping_ratio, r->friction, r->bond_gap,
-                             r->break_strain, r->break_force, r->time_step};
+                             r->break_strain, r->break_force, r->time_step, r->mass_damping};
     for (size_t k = 0; k < sizeof values / sizeof values[0]; k++) UK_CALL(expect_nonnegative(s, nonneg[k], values[k]));
 
     double hx, hy;

@@ -100,6 +100,7 @@ typedef struct {
     double break_strain;          /* roof.break_strain: -, pore-spring tensile strain limit (0 = off) */
     double break_force;           /* roof.break_force: N, pore-spring force limit (0 = off) */
     double time_step;             /* roof.time_step: s, EDEM step (0 = 0.5 of the stability limit) */
+    double mass_damping;          /* roof.mass_damping: 1/s, global damping -c m v to settle static load cases (0 = off) */
 } uk_roof_settings;
 
 /* Location of a key in the scene file (1-based; 0 when unknown). */

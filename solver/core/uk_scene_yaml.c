@@ -282,6 +282,7 @@ static const cyaml_schema_field_t roof_fields[] = {
     CYAML_FIELD_FLOAT("break_strain", OPT, uk_roof_settings, break_strain),
     CYAML_FIELD_FLOAT("break_force", OPT, uk_roof_settings, break_force),
     CYAML_FIELD_FLOAT("time_step", OPT, uk_roof_settings, time_step),
+    CYAML_FIELD_FLOAT("mass_damping", OPT, uk_roof_settings, mass_damping),
     CYAML_FIELD_END};
 
 static const cyaml_schema_field_t scene_fields[] = {
