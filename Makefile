@@ -37,10 +37,13 @@ build: deps $(BUILD)/CMakeCache.txt
 test: build
 	cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
 
-# The demo: the seed floating-roof scene through the whole pipeline as far as
-# it is implemented, ending with VTK files to open in ParaView.
+# The demo: the thesis's linear-theory check end to end (wave heights against
+# theory: CSV, PNG, VTK series), then the thesis's floating-roof scene meshed
+# and packed (VTK of the boundary and the particles).
 demo: build
+	$(MAKE) --no-print-directory run SCENE=scenes/seed-validation.yaml OUT=out/seed-validation
 	$(MAKE) --no-print-directory mesh SCENE=scenes/seed-floating-roof.yaml OUT=out/seed-floating-roof
+	@echo "demo: see out/seed-validation/wave_heights.png and open out/*/vtk/*.vtk or *.vtk.series in ParaView"
 
 # ---- the pipeline ---------------------------------------------------------
 # The binaries are order-only prerequisites: `make build` runs first, and a

@@ -1,0 +1,58 @@
+#!/usr/bin/env bash
+# The whole pipeline on short scenes: ukiyane-mesh -> ukiyane-solve run ->
+# ukiyane-post, for a liquid scene and a roof-only scene; bad input to the
+# solver fails with one line and leaves no results file.
+set -uo pipefail
+bin="${UK_BIN_DIR:?UK_BIN_DIR not set}"
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+passed=0 failed=0
+ok()  { passed=$((passed + 1)); }
+bad() { failed=$((failed + 1)); echo "FAIL: $*"; }
+check() { if eval "$1"; then ok; else bad "$2"; fi; }
+
+# liquid: the seed validation scene, 1 s, coarse mesh
+sed -e 's/  end: 10.0 .*/  end: 1.0/' -e 's/  surface_size: 0.03 .*/  surface_size: 0.06/' \
+    scenes/seed-validation.yaml > "$tmp/liquid.yaml"
+"$bin/ukiyane-mesh" "$tmp/liquid.yaml" -o "$tmp/l/mesh.h5" -q 2> "$tmp/err" || bad "mesh: $(cat "$tmp/err")"
+"$bin/ukiyane-solve" run "$tmp/l/mesh.h5" -o "$tmp/l/results.h5" > "$tmp/l/solve.log" 2> "$tmp/err" \
+  || bad "solve: $(cat "$tmp/err")"
+check 'grep -q "^plan for" "$tmp/l/solve.log"' "the solver prints its plan first"
+check 'grep -q "factored once" "$tmp/l/solve.log"' "a linear scene factors its matrix once"
+check 'grep -q "no particle code runs" "$tmp/l/solve.log"' "a scene without a roof runs no particle code"
+check 'grep -q "^summary: 100 steps, 51 records" "$tmp/l/solve.log"' "summary: $(grep summary "$tmp/l/solve.log")"
+check '[ -s "$tmp/l/results.h5" ] && [ ! -e "$tmp/l/results.h5.part" ]' "results.h5 in place"
+"$bin/ukiyane-post" "$tmp/l/results.h5" --out "$tmp/l" --vtk "$tmp/l/vtk" -q 2> "$tmp/err" || bad "post: $(cat "$tmp/err")"
+check '[ "$(head -1 "$tmp/l/wave_heights.csv")" = "t,right,left" ]' "wave_heights.csv header"
+check '[ "$(wc -l < "$tmp/l/wave_heights.csv")" -eq 52 ]' "wave_heights.csv: 51 records"
+check '[ "$(head -c 4 "$tmp/l/wave_heights.png" | od -An -c | tr -d " ")" = "211PNG" ]' "wave_heights.png is a PNG"
+check '[ -s "$tmp/l/vtk/surface.vtk.series" ] && [ -s "$tmp/l/vtk/surface_0050.vtk" ]' "surface VTK series"
+# the wave at the right wall goes down first when the tank accelerates towards +x
+check 'awk -F, "NR==3 {exit !(\$2 < 0 && \$3 > 0)}" "$tmp/l/wave_heights.csv"' "right wall moves down first"
+
+# roof only on the hydrostatic stand-in: a few hundred steps
+sed -e 's/  end: 0.4 .*/  end: 2.0e-4/' -e 's/  interval: 0.02/  interval: 5.0e-5/' \
+    scenes/rainwater-single-deck.yaml > "$tmp/roof.yaml"
+"$bin/ukiyane-mesh" "$tmp/roof.yaml" -o "$tmp/r/mesh.h5" -q 2> "$tmp/err" || bad "roof mesh: $(cat "$tmp/err")"
+"$bin/ukiyane-solve" run "$tmp/r/mesh.h5" -o "$tmp/r/results.h5" > "$tmp/r/solve.log" 2> "$tmp/err" \
+  || bad "roof solve: $(cat "$tmp/err")"
+check 'grep -q "roof       EDEM single-deck" "$tmp/r/solve.log"' "roof plan line"
+check 'grep -q "hydrostatic stand-in (no BEM)" "$tmp/r/solve.log"' "hydrostatic scene runs no BEM"
+"$bin/ukiyane-post" "$tmp/r/results.h5" --out "$tmp/r" --vtk "$tmp/r/vtk" -q 2> "$tmp/err" || bad "roof post: $(cat "$tmp/err")"
+check '[ "$(head -1 "$tmp/r/roof_displacement.csv")" = "t,center_dx,center_dy,center_dz,rim_dx,rim_dy,rim_dz" ]' \
+  "roof_displacement.csv header: $(head -1 "$tmp/r/roof_displacement.csv" 2>/dev/null)"
+check '[ -s "$tmp/r/vtk/roof.vtk.series" ]' "roof VTK series"
+
+# errors: not a case file; a time step above the roof's limit
+echo "not hdf5" > "$tmp/bad.h5"
+"$bin/ukiyane-solve" run "$tmp/bad.h5" -o "$tmp/bad/results.h5" > /dev/null 2> "$tmp/err"
+check '[ $? -eq 1 ]' "bad case file: exit 1"
+check '[ "$(wc -l < "$tmp/err")" -eq 1 ] && [ ! -e "$tmp/bad/results.h5" ]' "bad case file: one line, no output: $(cat "$tmp/err")"
+sed -e 's/  mass_damping: 35.0 .*/  time_step: 1.0e-3/' scenes/rainwater-single-deck.yaml > "$tmp/dt.yaml"
+"$bin/ukiyane-mesh" "$tmp/dt.yaml" -o "$tmp/dt/mesh.h5" -q
+"$bin/ukiyane-solve" run "$tmp/dt/mesh.h5" -o "$tmp/dt/results.h5" > /dev/null 2> "$tmp/err"
+check 'grep -q "roof.time_step: 0.001 s is above the roof.s stability limit" "$tmp/err"' "dt limit message: $(cat "$tmp/err")"
+check '[ ! -e "$tmp/dt/results.h5" ]' "no results after a refused time step"
+
+echo "$passed passed, $failed failed"
+[ $failed -eq 0 ]
