@@ -64,6 +64,13 @@ static double first_mode(double x, double y, void *ctx)
     return r > 0 ? m->amp * j1(m->k * r) / j1(uk_theory_j1prime_root(1)) * x / r : 0.0;
 }
 
+static double box_mode(double x, double y, void *ctx)
+{
+    mode_shape *m = ctx;
+    (void)y;
+    return m->amp * sin(m->k * x);
+}
+
 static const char *cylinder =
     "tank: {shape: cylinder, radius: 0.5, liquid_depth: 0.6, height: 1.0}\n"
     "mesh: {size: %g}\n"
@@ -120,16 +127,169 @@ static double free_decay(fixture *f, double dt, int periods, double *amp_first, 
 static void test_free_decay_frequency(void **state)
 {
     (void)state;
+    /* the shipped validation scene's resolution, without its excitation */
+    uk_scene *seed = NULL;
+    assert_int_equal(uk_scene_load("scenes/seed-validation.yaml", &seed), UK_OK);
     char text[1024];
-    snprintf(text, sizeof text, cylinder, 0.06, 0.0, 0.01);
+    snprintf(text, sizeof text,
+             "tank: {shape: cylinder, radius: 0.5, liquid_depth: 0.6, height: 1.0}\n"
+             "mesh: {size: %.17g, surface_size: %.17g}\ntime: {end: 10, step: %.17g}\n",
+             seed->mesh.size, seed->mesh.surface_size, seed->time.step);
+    uk_scene_destroy(&seed);
     fixture f;
     setup(&f, text);
     double w1;
     uk_theory_first_frequency(f.scene, &w1);
-    double w = free_decay(&f, 0.01, 10, NULL, NULL, 0.0);
-    printf("  free decay: omega %.6f rad/s, theory %.6f, error %+.3f %%\n", w, w1, 100 * (w - w1) / w1);
-    assert_true(fabs(w - w1) / w1 < 0.005);
+    double w = free_decay(&f, f.scene->time.step, 10, NULL, NULL, 0.0);
+    printf("  free decay: omega %.6f rad/s, theory %.6f, error %+.4f %%\n", w, w1, 100 * (w - w1) / w1);
+    /* the target: within 0.1 % of omega_1 at the shipped default resolution */
+    assert_true(fabs(w - w1) / w1 < 0.001);
     teardown(&f);
+}
+
+static void test_energy_100_periods(void **state)
+{
+    (void)state;
+    char text[1024];
+    snprintf(text, sizeof text, cylinder, 0.1, 0.0, 0.01);
+    fixture f;
+    setup(&f, text);
+    mode_shape m = {0.002, uk_theory_j1prime_root(1) / 0.5};
+    uk_surface_set_elevation(f.surf, first_mode, &m);
+    double w1;
+    uk_theory_first_frequency(f.scene, &w1);
+    size_t n = (size_t)(100 * 2 * M_PI / w1 / 0.01);
+    uk_surface_fields fl;
+    assert_int_equal(uk_surface_fields_at(f.surf, 0.0, f.ex, &fl), UK_OK);
+    double e0 = fl.energy[2], worst = 0.0;
+    for (size_t k = 0; k < n; k++) {
+        assert_int_equal(uk_surface_step(f.surf, 0.01 * k, 0.01, f.ex), UK_OK);
+        if (k % 50 == 49) {
+            assert_int_equal(uk_surface_fields_at(f.surf, 0.01 * (k + 1), f.ex, &fl), UK_OK);
+            worst = fmax(worst, fabs(fl.energy[2] - e0) / e0);
+        }
+    }
+    printf("  100 periods: largest energy change %.3f %%\n", 100 * worst);
+    /* the bound for undamped linear sloshing: 0.5 % */
+    assert_true(worst <= 0.005);
+    teardown(&f);
+}
+
+static void test_damping_decay(void **state)
+{
+    (void)state;
+    const double mu = 0.2;
+    char text[1024];
+    snprintf(text, sizeof text, cylinder, 0.1, mu, 0.01);
+    fixture f;
+    setup(&f, text);
+    double first[2], last[2];
+    free_decay(&f, 0.01, 10, first, last, mu);
+    double measured = last[0] / first[0], expected = exp(-mu * (last[1] - first[1]) / 2.0);
+    printf("  damping: amplitude ratio %.5f, e^(-mu t/2) %.5f\n", measured, expected);
+    /* the bound: decay as e^(-mu t/2) within 2 % */
+    assert_true(fabs(measured - expected) / expected < 0.02);
+    teardown(&f);
+}
+
+static void test_seed_validation_forced(void **state)
+{
+    (void)state;
+    /* the shipped scene at its default resolution, 0-5 s */
+    fixture f;
+    uk_scene *s = NULL;
+    assert_int_equal(uk_scene_load("scenes/seed-validation.yaml", &s), UK_OK);
+    setup(&f, s->text);
+    uk_scene_destroy(&s);
+    const double dt = f.scene->time.step;
+    const size_t n = (size_t)(5.0 / dt + 0.5) + 1;
+    double *t = malloc(n * sizeof *t), *y = malloc(n * sizeof *y), *th = malloc(n * sizeof *th);
+    for (size_t k = 0; k < n; k++) {
+        t[k] = k * dt;
+        y[k] = uk_surface_elevation(f.surf)[f.probe];
+        if (k + 1 < n) assert_int_equal(uk_surface_step(f.surf, t[k], dt, f.ex), UK_OK);
+    }
+    assert_int_equal(uk_theory_elevation(f.scene, 0.5, 0.0, 20, n, t, th), UK_OK);
+    double peak = 0.0, err = 0.0;
+    for (size_t k = 0; k < n; k++) {
+        peak = fmax(peak, fabs(th[k]));
+        err = fmax(err, fabs(y[k] - th[k]));
+    }
+    printf("  seed validation 0-5 s: max |eta - theory| = %.3f %% of the peak %.4f m\n", 100 * err / peak, peak);
+    /* the target over 0-5 s: 1.5 % of the theory's peak */
+    assert_true(err <= 0.015 * peak);
+    free(t);
+    free(y);
+    free(th);
+    teardown(&f);
+}
+
+static void test_box_frequency(void **state)
+{
+    (void)state;
+    fixture f;
+    setup(&f, "tank: {shape: box, length: 1.0, width: 0.4, liquid_depth: 0.5, height: 0.8}\n"
+              "mesh: {size: 0.05}\ntime: {end: 10, step: 0.01}\n");
+    /* first x mode of a box: eta = A sin(pi x / L) (odd, cos(pi (x + L/2)/L) up to sign) */
+    mode_shape m = {0.001, M_PI / 1.0};
+    uk_surface_set_elevation(f.surf, box_mode, &m);
+    double w1;
+    uk_theory_first_frequency(f.scene, &w1);
+    size_t n = (size_t)(8 * 2 * M_PI / w1 / 0.01) + 1;
+    double *t = malloc(n * sizeof *t), *y = malloc(n * sizeof *y);
+    for (size_t k = 0; k < n; k++) {
+        t[k] = k * 0.01;
+        y[k] = uk_surface_elevation(f.surf)[f.probe];
+        if (k + 1 < n) assert_int_equal(uk_surface_step(f.surf, t[k], 0.01, f.ex), UK_OK);
+    }
+    double w;
+    assert_int_equal(uk_signal_frequency(t, y, n, &w), UK_OK);
+    printf("  box: omega %.5f rad/s, theory %.5f, error %+.3f %%\n", w, w1, 100 * (w - w1) / w1);
+    /* box faces are flat: no chordal error, a 0.05 m mesh is within 0.3 % */
+    assert_true(fabs(w - w1) / w1 < 0.003);
+    free(t);
+    free(y);
+    teardown(&f);
+}
+
+/* Vertical excitation at twice the first frequency (Mathieu): with
+ * eta'' + mu eta' + w^2 (1 + eps sin 2wt) eta = 0 the first tongue grows at
+ * eps w / 4 against the damping's mu / 2, so it grows only for eps > 2 mu / w. */
+static double parametric_growth(double ratio)
+{
+    const double mu = 0.1;
+    char text[1024];
+    double w1 = sqrt(9.81 * 3.682368 * tanh(3.682368 * 0.6));
+    double eps = ratio * 2.0 * mu / w1;
+    snprintf(text, sizeof text,
+             "tank: {shape: cylinder, radius: 0.5, liquid_depth: 0.6, height: 1.0}\nmesh: {size: 0.1}\n"
+             "liquid: {damping: %g}\nexcitation: {type: sine, axis: z, amplitude: %.9g, frequency: %.9g}\n"
+             "time: {end: 30, step: 0.01}\n", mu, eps * 9.81, 2.0 * w1 / (2 * M_PI));
+    fixture f;
+    setup(&f, text);
+    mode_shape m = {0.001, uk_theory_j1prime_root(1) / 0.5};
+    uk_surface_set_elevation(f.surf, first_mode, &m);
+    double early = 0.0, late = 0.0;
+    for (int k = 0; k < 3000; k++) {
+        assert_int_equal(uk_surface_step(f.surf, 0.01 * k, 0.01, f.ex), UK_OK);
+        double e = fabs(uk_surface_elevation(f.surf)[f.probe]);
+        if (k < 300) early = fmax(early, e);
+        if (k >= 2700) late = fmax(late, e);
+    }
+    teardown(&f);
+    return late / early;
+}
+
+static void test_parametric_threshold(void **state)
+{
+    (void)state;
+    double below = parametric_growth(0.5), above = parametric_growth(2.0);
+    printf("  parametric 2 w1: amplitude ratio over 27 s: %.3g at half the threshold, %.3g at twice it\n", below,
+           above);
+    /* below: net decay at rate mu/2 - eps w/4 = mu/4 -> e^(-0.025 * 27) = 0.51; above: growth e^(+0.05 * 27) = 3.9;
+       allow a factor 1.5 either way for the numerical frequency's detuning */
+    assert_true(below < 0.8);
+    assert_true(above > 2.0);
 }
 
 int main(void)
@@ -137,6 +297,11 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_rest_stays_at_rest),
         cmocka_unit_test(test_free_decay_frequency),
+        cmocka_unit_test(test_energy_100_periods),
+        cmocka_unit_test(test_damping_decay),
+        cmocka_unit_test(test_seed_validation_forced),
+        cmocka_unit_test(test_box_frequency),
+        cmocka_unit_test(test_parametric_threshold),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
