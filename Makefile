@@ -75,6 +75,8 @@ bench: build
 	bash bench/run.sh $(BUILD)
 
 accuracy: build
+	cmake --build $(BUILD) -j $(JOBS) --target accuracy
+	bash bench/sloshing/accuracy.sh $(BUILD)
 	bash bench/accuracy.sh $(BUILD)
 
 clean:

@@ -8,7 +8,7 @@ build="${1:-build}"
 exe="$build/bin/ukiyane-solve"
 scene="${UK_ACCURACY_SCENE:-scenes/seed-validation.yaml}"
 refine="${UK_ACCURACY_REFINE:-3}"
-out=docs/accuracy.md
+out=docs/bem-accuracy.md
 tmp="$(mktemp)"
 "$exe" verify "$scene" --refine "$refine" > "$tmp"
 {

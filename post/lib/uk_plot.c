@@ -62,36 +62,72 @@ int uk_plot_lines(const char *path, int width, int height, const char *title, co
                   const char *ylabel, size_t n_points, const double *x, const uk_plot_curve *curves,
                   size_t n_curves)
 {
+    UK_CHECK(path && *path && x && (n_curves == 0 || curves), UK_ERR_INPUT, "uk_plot_lines: missing argument");
+    UK_CHECK(n_curves >= 1, UK_ERR_INPUT, "%s: nothing to plot (no curves)", path);
+    for (size_t i = 1; i < n_points; i++)
+        UK_CHECK(!isfinite(x[i]) || !isfinite(x[i - 1]) || x[i] > x[i - 1], UK_ERR_INPUT,
+                 "%s: x must increase (x[%zu] = %g after %g)", path, i, x[i], x[i - 1]);
+    uk_plot_series *series = calloc(n_curves, sizeof *series);
+    UK_CHECK(series, UK_ERR_NOMEM, "out of memory");
+    for (size_t c = 0; c < n_curves; c++)
+        series[c] = (uk_plot_series){curves[c].label, n_points, x, curves[c].y, curves[c].color, curves[c].dashed, 0};
+    int status = uk_plot_series_png(path, width, height, title, xlabel, ylabel, NULL, series, n_curves);
+    free(series);
+    return status;
+}
+
+/* axis value as plotted: log10 on a log axis */
+static double axis_value(double v, int log_axis) { return log_axis ? log10(v) : v; }
+
+int uk_plot_series_png(const char *path, int width, int height, const char *title, const char *xlabel,
+                       const char *ylabel, const uk_plot_axes *axes, const uk_plot_series *curves, size_t n_curves)
+{
     int status = UK_OK, begun = 0;
     PLINT old_stream = 0, stream = -1;
     char *tmp = NULL;
     PLINT *opt = NULL, *colors = NULL, *styles = NULL;
     PLFLT *widths = NULL;
     const char **texts = NULL;
-    UK_CHECK(path && *path && x && (n_curves == 0 || curves), UK_ERR_INPUT, "uk_plot_lines: missing argument");
-    UK_CHECK(n_points >= 2, UK_ERR_INPUT, "%s: a plot needs at least 2 points, got %zu", path, n_points);
+    double *px = NULL, *py = NULL;
+    const int log_x = axes && axes->log_x, log_y = axes && axes->log_y;
+    UK_CHECK(path && *path && (n_curves == 0 || curves), UK_ERR_INPUT, "uk_plot: missing argument");
     UK_CHECK(n_curves >= 1, UK_ERR_INPUT, "%s: nothing to plot (no curves)", path);
     UK_CHECK(width >= 100 && height >= 100 && width <= 10000 && height <= 10000, UK_ERR_INPUT,
              "%s: plot size %dx%d pixels, expected 100..10000 each", path, width, height);
-    double ymin = INFINITY, ymax = -INFINITY;
-    for (size_t i = 0; i < n_points; i++) {
-        UK_CHECK(isfinite(x[i]), UK_ERR_NUMERIC, "%s: x[%zu] is not finite", path, i);
-        UK_CHECK(i == 0 || x[i] > x[i - 1], UK_ERR_INPUT, "%s: x must increase (x[%zu] = %g after %g)", path, i,
-                 x[i], x[i - 1]);
-    }
+    double xmin = INFINITY, xmax = -INFINITY, ymin = INFINITY, ymax = -INFINITY;
+    size_t longest = 0;
     for (size_t c = 0; c < n_curves; c++) {
-        UK_CHECK(curves[c].y, UK_ERR_INPUT, "%s: curve %zu has no values", path, c);
-        for (size_t i = 0; i < n_points; i++) {
-            double v = curves[c].y[i];
-            UK_CHECK(isfinite(v), UK_ERR_NUMERIC, "%s: curve '%s' value %zu is not finite", path,
-                     curves[c].label ? curves[c].label : "", i);
-            if (v < ymin) ymin = v;
-            if (v > ymax) ymax = v;
+        const uk_plot_series *cv = &curves[c];
+        UK_CHECK(cv->x && cv->y, UK_ERR_INPUT, "%s: curve %zu has no values", path, c);
+        UK_CHECK(cv->n >= (cv->points ? 1u : 2u), UK_ERR_INPUT, "%s: a plot needs at least 2 points, got %zu", path,
+                 cv->n);
+        if (cv->n > longest) longest = cv->n;
+        for (size_t i = 0; i < cv->n; i++) {
+            double xv = cv->x[i], yv = cv->y[i];
+            UK_CHECK(isfinite(xv), UK_ERR_NUMERIC, "%s: x[%zu] is not finite", path, i);
+            UK_CHECK(isfinite(yv), UK_ERR_NUMERIC, "%s: curve '%s' value %zu is not finite", path,
+                     cv->label ? cv->label : "", i);
+            UK_CHECK((!log_x || xv > 0) && (!log_y || yv > 0), UK_ERR_INPUT,
+                     "%s: curve '%s' value %zu is not positive on a log axis", path, cv->label ? cv->label : "", i);
+            xv = axis_value(xv, log_x);
+            yv = axis_value(yv, log_y);
+            xmin = fmin(xmin, xv);
+            xmax = fmax(xmax, xv);
+            ymin = fmin(ymin, yv);
+            ymax = fmax(ymax, yv);
         }
     }
     double span = ymax - ymin, mid = 0.5 * (ymax + ymin);
     if (!(span > 1e-12 * fmax(1.0, fabs(mid)))) span = fmax(1e-3, 0.1 * fabs(mid)); /* flat curves */
     double lo = mid - 0.55 * span, hi = mid + 0.55 * span;
+    if (!(xmax > xmin)) {
+        xmin -= 0.5;
+        xmax += 0.5;
+    } else if (log_x) {
+        double pad = 0.05 * (xmax - xmin);
+        xmin -= pad;
+        xmax += pad;
+    }
 
     size_t n = strlen(path) + 5;
     UK_CHECK_GOTO(tmp = malloc(n), UK_ERR_NOMEM, "out of memory");
@@ -102,7 +138,8 @@ int uk_plot_lines(const char *path, int width, int height, const char *title, co
 
     UK_CHECK_GOTO((opt = calloc(n_curves, sizeof *opt)) && (colors = calloc(n_curves, sizeof *colors)) &&
                       (styles = calloc(n_curves, sizeof *styles)) && (widths = calloc(n_curves, sizeof *widths)) &&
-                      (texts = calloc(n_curves, sizeof *texts)),
+                      (texts = calloc(n_curves, sizeof *texts)) && (px = calloc(longest, sizeof *px)) &&
+                      (py = calloc(longest, sizeof *py)),
                   UK_ERR_NOMEM, "out of memory");
 
     plot_failed = 0;
@@ -125,24 +162,33 @@ int uk_plot_lines(const char *path, int width, int height, const char *title, co
     plschr(0.0, 0.9);
     pladv(0);
     plvpor(0.09, 0.70, 0.11, 0.90); /* the legend goes to the right of the axes */
-    plwind(x[0], x[n_points - 1], lo, hi);
-    plbox("bcnst", 0.0, 0, "bcnstv", 0.0, 0);
+    plwind(xmin, xmax, lo, hi);
+    plbox(log_x ? "bcnstl" : "bcnst", 0.0, 0, log_y ? "bcnstvl" : "bcnstv", 0.0, 0);
     pllab(xlabel ? xlabel : "", ylabel ? ylabel : "", title ? title : "");
     for (int pass = 0; pass < 2; pass++) /* solid curves first, dashed on top */
         for (size_t c = 0; c < n_curves; c++) {
-            int dashed = curves[c].dashed != 0;
+            const uk_plot_series *cv = &curves[c];
+            int dashed = cv->dashed != 0;
             if (dashed != pass) continue;
-            int col = 2 + (curves[c].color % N_CURVE_COLORS + N_CURVE_COLORS) % N_CURVE_COLORS +
+            int col = 2 + (cv->color % N_CURVE_COLORS + N_CURVE_COLORS) % N_CURVE_COLORS +
                       (dashed ? N_CURVE_COLORS : 0);
+            for (size_t i = 0; i < cv->n; i++) {
+                px[i] = axis_value(cv->x[i], log_x);
+                py[i] = axis_value(cv->y[i], log_y);
+            }
             plcol0(col);
             pllsty(dashed ? 2 : 1);
             plwidth(dashed ? 1.5 : 2.5);
-            plline((PLINT)n_points, x, curves[c].y);
+            if (cv->n >= 2) plline((PLINT)cv->n, px, py);
+            if (cv->points) {
+                plssym(0.0, 1.2);
+                plpoin((PLINT)cv->n, px, py, 17);
+            }
             opt[c] = PL_LEGEND_LINE;
             colors[c] = col;
             styles[c] = dashed ? 2 : 1;
             widths[c] = dashed ? 1.5 : 2.5;
-            texts[c] = curves[c].label ? curves[c].label : "";
+            texts[c] = cv->label ? cv->label : "";
         }
     pllsty(1);
     plwidth(1.0);
@@ -184,6 +230,8 @@ cleanup:
     free(styles);
     free(widths);
     free(texts);
+    free(px);
+    free(py);
     plsexit(NULL);
     plsabort(NULL);
     return status;

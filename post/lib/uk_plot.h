@@ -27,4 +27,24 @@ int uk_plot_lines(const char *path, int width, int height, const char *title, co
                   const char *ylabel, size_t n_points, const double *x, const uk_plot_curve *curves,
                   size_t n_curves);
 
+/* A curve with its own x: n points, drawn as a line (n >= 2) and, when
+ * points != 0, as markers. */
+typedef struct {
+    const char *label;
+    size_t n;
+    const double *x, *y;
+    int color;  /* palette index 0..7 */
+    int dashed; /* 0 = solid, 1 = dashed */
+    int points; /* 1 = mark each point */
+} uk_plot_series;
+
+typedef struct {
+    int log_x, log_y; /* 1 = logarithmic axis (values must be positive) */
+} uk_plot_axes;
+
+/* The general form of uk_plot_lines: curves with their own x, optional log
+ * axes (axes may be NULL: both linear). */
+int uk_plot_series_png(const char *path, int width, int height, const char *title, const char *xlabel,
+                       const char *ylabel, const uk_plot_axes *axes, const uk_plot_series *curves, size_t n_curves);
+
 #endif
