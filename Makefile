@@ -73,6 +73,9 @@ run: mesh $(OUT)/post.done
 bench: build
 	cmake --build $(BUILD) -j $(JOBS) --target bench
 	bash bench/run.sh $(BUILD)
+	$(BUILD)/bin/bench_edem $(BUILD)/performance-edem.md
+	{ echo; cat $(BUILD)/performance-edem.md; } >> docs/performance.md
+	@echo "appended the EDEM throughput to docs/performance.md"
 
 accuracy: build
 	cmake --build $(BUILD) -j $(JOBS) --target accuracy
