@@ -540,9 +540,13 @@ static void test_verify_short(void **state)
     uk_mesh_destroy(&m);
 }
 
-/* Observed order on the box, h = 0.1 -> 0.05, quadratic and point source:
- * Neumann >= 1.7 in max and RMS; with Dirichlet faces the q next to an edge
- * converges like h (docs/bem.md, "Known limits"), so there RMS >= 1.1 only. */
+/* The box, h = 0.1 -> 0.05.  Its faces are flat, so with the quadratic
+ * correction of phi (docs/bem.md) the quadratic cases are reproduced exactly up
+ * to quadrature: max error <= 1e-5 of the range at both sizes (measured <= 1e-6;
+ * the order is meaningless there).  Point source: measured max orders 1.75
+ * (Dirichlet), 1.92 (Neumann), 1.67 (mixed; 1.92 from 0.05 to 0.025 m), RMS
+ * 2.1-2.2: asserted >= 1.6 (max) and >= 1.8 (RMS), a margin for round-off in
+ * the ratio of two errors. */
 static void test_order_box(void **state)
 {
     (void)state;
@@ -561,12 +565,13 @@ static void test_order_box(void **state)
             int k = c * UK_VERIFY_NCASES + cases[i];
             double ord_rms = log(r[0][k].rms_rel / r[1][k].rms_rel) / (0.5 * log((double)nn[1] / nn[0]));
             double ord_max = log(r[0][k].max_rel / r[1][k].max_rel) / (0.5 * log((double)nn[1] / nn[0]));
-            print_message("order %-9s %-6s rms %.2f max %.2f\n", uk_verify_condition_name(c), uk_verify_case_name(cases[i]), ord_rms, ord_max);
-            if (c == UK_VERIFY_NEUMANN) {
-                assert_true(ord_rms >= 1.7);
-                assert_true(ord_max >= 1.7);
+            print_message("box %-9s %-6s max %.3e -> %.3e  order max %.2f rms %.2f\n", uk_verify_condition_name(c),
+                          uk_verify_case_name(cases[i]), r[0][k].max_rel, r[1][k].max_rel, ord_max, ord_rms);
+            if (cases[i] != UK_VERIFY_SOURCE) {
+                assert_true(r[0][k].max_rel <= 1e-5 && r[1][k].max_rel <= 1e-5);
             } else {
-                assert_true(ord_rms >= 1.1);
+                assert_true(ord_max >= 1.6);
+                assert_true(ord_rms >= 1.8);
             }
         }
     }

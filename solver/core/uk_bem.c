@@ -109,7 +109,7 @@ static void g_vertex(const double *v0, const double *v1, const double *v2, doubl
  * (vertex i of the sub-triangle = sum_k lsub[i][k] * parent vertex k). */
 static void integrate_rule(const double *p, const double *const V[3], const double *n, double As,
                            const double lsub[3][3], const uk_quad_rule *rule, double g[3],
-                           double h[3])
+                           double h[3], double hb[3])
 {
     for (int q = 0; q < rule->n; q++) {
         const double *m = rule->l[q];
@@ -121,6 +121,11 @@ static void integrate_rule(const double *p, const double *const V[3], const doub
         double wg = rule->w[q] * As * ir;
         double wh = -wg * v_dot(R, n) * ir * ir;
         for (int k = 0; k < 3; k++) { g[k] += L[k] * wg; h[k] += L[k] * wh; }
+        if (hb) {
+            hb[0] += L[0] * L[1] * wh;
+            hb[1] += L[1] * L[2] * wh;
+            hb[2] += L[2] * L[0] * wh;
+        }
     }
 }
 
@@ -138,11 +143,14 @@ static void tri_geometry(const double *a, const double *b, const double *c, doub
     *hmax = sqrt(m > l3 ? m : l3);
 }
 
-/* Adaptive regular/near-singular integration for p off the triangle. */
-static void element_regular(const double *p, const double *a, const double *b, const double *c,
-                            const double *n, double A, double hmax, int far_degree, double g[3],
-                            double h[3])
+/* Adaptive regular/near-singular integration for p off the triangle.  hb (may
+ * be NULL) receives the edge-bubble moments int N_k N_k+1 d(1/r)/dn dA for the
+ * edges (0,1), (1,2), (2,0).  Returns distance / longest edge of the whole triangle. */
+static double element_regular(const double *p, const double *a, const double *b, const double *c,
+                              const double *n, double A, double hmax, int far_degree, double g[3],
+                              double h[3], double hb[3])
 {
+    double ratio0 = -1.0;
     uk_quad_rule rfar, r4, r8;
     uk_quad_triangle(far_degree, &rfar);
     uk_quad_triangle(4, &r4);
@@ -154,6 +162,7 @@ static void element_regular(const double *p, const double *a, const double *b, c
     stack[0].l[0][0] = stack[0].l[1][1] = stack[0].l[2][2] = 1.0;
     top = 1;
     for (int k = 0; k < 3; k++) g[k] = h[k] = 0.0;
+    if (hb) hb[0] = hb[1] = hb[2] = 0.0;
     while (top > 0) {
         top--;
         double l[3][3];
@@ -164,12 +173,13 @@ static void element_regular(const double *p, const double *a, const double *b, c
             for (int d = 0; d < 3; d++) y[i][d] = l[i][0] * a[d] + l[i][1] * b[d] + l[i][2] * c[d];
         double hs = ldexp(hmax, -level), As = ldexp(A, -2 * level);
         double ratio = sqrt(tri_dist2(p, y[0], y[1], y[2])) / hs;
+        if (level == 0) ratio0 = ratio;
         const uk_quad_rule *rule = NULL;
         if (ratio >= RATIO_FAR) rule = &rfar;
         else if (ratio >= RATIO_MID) rule = &r4;
         else if (ratio >= RATIO_NEAR || level >= MAX_LEVEL) rule = &r8;
         if (rule) {
-            integrate_rule(p, V, n, As, (const double(*)[3])l, rule, g, h);
+            integrate_rule(p, V, n, As, (const double(*)[3])l, rule, g, h, hb);
             continue;
         }
         /* split into four at the edge midpoints */
@@ -186,6 +196,7 @@ static void element_regular(const double *p, const double *a, const double *b, c
             top++;
         }
     }
+    return ratio0;
 }
 
 void uk_bem_element(const double p[3], const double a[3], const double b[3], const double c[3],
@@ -203,7 +214,7 @@ void uk_bem_element(const double p[3], const double a[3], const double b[3], con
         }
         return;
     }
-    element_regular(p, a, b, c, n, A, hmax, far_degree, g, h);
+    element_regular(p, a, b, c, n, A, hmax, far_degree, g, h, NULL);
 }
 
 void uk_bem_element_inside(const double p[3], const double a[3], const double b[3],
@@ -317,6 +328,7 @@ void uk_bem_nodes_destroy(uk_bem_nodes **nodes)
     free(b->dirichlet); free(b->first_copy); free(b->n_copies); free(b->tri_nodes);
     free(b->coll_x); free(b->rel_a); free(b->rel_b); free(b->rel_cq); free(b->rel_start);
     free(b->rel_node); free(b->rel_coef);
+    free(b->quad_start); free(b->quad_node); free(b->quad_coef);
     free(b);
     *nodes = NULL;
 }
@@ -414,6 +426,69 @@ static int fit_gradient(const uk_mesh *mesh, int32_t m, const double *nf, const 
                     "(gradient fit is singular)", (int)m);
 }
 
+/* Second differences of phi along the three edges of triangle t from a
+ * weighted least-squares quadratic in the triangle's plane through the stencil
+ * nodes: d2_k = sum_i coef[3 i + k] phi_i.  All zero when the fit is singular
+ * (e.g. a face one element wide): the element then keeps the linear phi. */
+static void fit_second_differences(const uk_mesh *mesh, int32_t t, const int32_t *nodes, int k,
+                                   double *coef)
+{
+    const int32_t *tv = mesh->tris + 3 * (size_t)t;
+    const double *V[3] = {mesh->nodes + 3 * (size_t)tv[0], mesh->nodes + 3 * (size_t)tv[1],
+                          mesh->nodes + 3 * (size_t)tv[2]};
+    double nf[3], A, hmax, s[3], tt[3], xc[3], ref[3] = {1, 0, 0};
+    tri_geometry(V[0], V[1], V[2], nf, &A, &hmax);
+    for (int i = 0; i < 3 * k; i++) coef[i] = 0.0;
+    if (k < 6) return;
+    if (fabs(nf[0]) > 0.8) { ref[0] = 0; ref[1] = 1; }
+    v_cross(nf, ref, s);
+    double ls = v_norm(s);
+    for (int d = 0; d < 3; d++) s[d] /= ls;
+    v_cross(nf, s, tt);
+    for (int d = 0; d < 3; d++) xc[d] = (V[0][d] + V[1][d] + V[2][d]) / 3.0;
+    double hs = 0.0;
+    for (int i = 0; i < k; i++) {
+        double r[3];
+        v_sub(mesh->nodes + 3 * (size_t)nodes[i], xc, r);
+        hs = fmax(hs, v_norm(r));
+    }
+    double N[36] = {0};
+    for (int i = 0; i < k; i++) {
+        double r[3], bf[6];
+        v_sub(mesh->nodes + 3 * (size_t)nodes[i], xc, r);
+        double u = v_dot(r, s) / hs, v = v_dot(r, tt) / hs;
+        bf[0] = 1; bf[1] = u; bf[2] = v; bf[3] = u * u; bf[4] = u * v; bf[5] = v * v;
+        double wt = fit_weight(u, v);
+        for (int a = 0; a < 6; a++)
+            for (int c = 0; c < 6; c++) N[a * 6 + c] += wt * bf[a] * bf[c];
+    }
+    /* z_e = N^-1 (2 eu^2, 2 eu ev, 2 ev^2 in the quadratic slots): d2_e = sum_i w_i bf_i . z_e */
+    double z[3][6];
+    for (int e = 0; e < 3; e++) {
+        double ed[3], M[36];
+        v_sub(V[(e + 1) % 3], V[e], ed);
+        double eu = v_dot(ed, s) / hs, ev = v_dot(ed, tt) / hs;
+        memset(z[e], 0, sizeof z[e]);
+        z[e][3] = 2.0 * eu * eu;
+        z[e][4] = 2.0 * eu * ev;
+        z[e][5] = 2.0 * ev * ev;
+        memcpy(M, N, sizeof M);
+        if (!small_solve(6, M, z[e], 1e-8)) return;
+    }
+    for (int i = 0; i < k; i++) {
+        double r[3], bf[6];
+        v_sub(mesh->nodes + 3 * (size_t)nodes[i], xc, r);
+        double u = v_dot(r, s) / hs, v = v_dot(r, tt) / hs;
+        bf[0] = 1; bf[1] = u; bf[2] = v; bf[3] = u * u; bf[4] = u * v; bf[5] = v * v;
+        double wt = fit_weight(u, v);
+        for (int e = 0; e < 3; e++) {
+            double c = 0.0;
+            for (int a = 0; a < 6; a++) c += bf[a] * z[e][a];
+            coef[3 * i + e] = wt * c;
+        }
+    }
+}
+
 int uk_bem_nodes_update(uk_bem_nodes *b, const uk_mesh *mesh)
 {
     UK_CHECK(b && mesh && mesh->n_nodes == b->n_mesh_nodes && mesh->n_tris == b->n_tris,
@@ -465,6 +540,11 @@ int uk_bem_nodes_update(uk_bem_nodes *b, const uk_mesh *mesh)
                                  side ? -scale : scale, b->rel_coef + s0));
         }
     }
+    if (b->quad_start)
+        for (size_t t = 0; t < b->n_tris; t++)
+            fit_second_differences(mesh, (int32_t)t, b->quad_node + b->quad_start[t],
+                                   b->quad_start[t + 1] - b->quad_start[t],
+                                   b->quad_coef + 3 * (size_t)b->quad_start[t]);
     return UK_OK;
 }
 
@@ -658,6 +738,44 @@ int uk_bem_nodes_create(const uk_mesh *mesh, const uk_bc bc[UK_TAG_COUNT],
         if (status != UK_OK) goto cleanup;
         UK_CHECK_GOTO(b->rel_coef = malloc((used + 1) * sizeof(double)), UK_ERR_NOMEM, "BEM nodes: out of memory");
     }
+    {
+        /* quadratic-correction stencils: the nodes of the triangles around the
+         * corners of t whose normals are within the corner angle of t's */
+        size_t cap = 16 * nt + 16, used = 0;
+        int32_t *mark = NULL;
+        UK_CHECK_GOTO((b->quad_start = malloc((nt + 1) * sizeof(int32_t))) &&
+                      (b->quad_node = malloc(cap * sizeof(int32_t))) && (mark = malloc(nn * sizeof *mark)),
+                      UK_ERR_NOMEM, "BEM nodes: out of memory");
+        for (size_t i = 0; i < nn; i++) mark[i] = -1;
+        for (size_t t = 0; t < nt && status == UK_OK; t++) {
+            const int32_t *tv = mesh->tris + 3 * t;
+            double nt_[3], A, hm;
+            tri_geometry(mesh->nodes + 3 * tv[0], mesh->nodes + 3 * tv[1], mesh->nodes + 3 * tv[2], nt_, &A, &hm);
+            b->quad_start[t] = (int32_t)used;
+            for (int c = 0; c < 3 && status == UK_OK; c++)
+                for (int w = adj_start[tv[c]]; w < adj_start[tv[c] + 1]; w++) {
+                    const int32_t *wv = mesh->tris + 3 * adj[w];
+                    double nw[3];
+                    tri_geometry(mesh->nodes + 3 * wv[0], mesh->nodes + 3 * wv[1], mesh->nodes + 3 * wv[2], nw, &A, &hm);
+                    if (v_dot(nw, nt_) < cos_thr) continue;
+                    for (int k = 0; k < 3; k++) {
+                        if (mark[wv[k]] == (int32_t)t) continue;
+                        mark[wv[k]] = (int32_t)t;
+                        if (used == cap) {
+                            int32_t *nr = realloc(b->quad_node, 2 * cap * sizeof *nr);
+                            if (!nr) { status = UK_ERROR(UK_ERR_NOMEM, "BEM nodes: out of memory"); break; }
+                            b->quad_node = nr;
+                            cap *= 2;
+                        }
+                        b->quad_node[used++] = wv[k];
+                    }
+                }
+        }
+        free(mark);
+        if (status != UK_OK) goto cleanup;
+        b->quad_start[nt] = (int32_t)used;
+        UK_CHECK_GOTO(b->quad_coef = malloc((3 * used + 1) * sizeof(double)), UK_ERR_NOMEM, "BEM nodes: out of memory");
+    }
     UK_CALL_GOTO(uk_bem_nodes_update(b, mesh));
     *out = b;
     b = NULL;
@@ -750,7 +868,11 @@ static inline void drop_add(uk_bem_plan *P, int32_t var, double v)
     else P->drop_b[-1 - var] -= v;
 }
 
-static void assemble_block(const asm_ctx *cx, size_t i0, size_t nrow, double *gbuf, double *hbuf)
+/* One block of collocation rows i0 .. i0 + nrow - 1 into the column-major
+ * buffers gbuf, hbuf ([ncol][ROW_BLOCK]); tbuf ([3 n_tris][ROW_BLOCK]) holds the
+ * edge-bubble moments of every triangle for the quadratic correction. */
+static void assemble_block(const asm_ctx *cx, size_t i0, size_t nrow, double *gbuf, double *hbuf,
+                           double *tbuf)
 {
     const uk_bem_nodes *nb = cx->nodes;
     const size_t ncol = nb->n;
@@ -765,11 +887,12 @@ static void assemble_block(const asm_ctx *cx, size_t i0, size_t nrow, double *gb
         const int32_t *cols = nb->tri_nodes + 3 * t;
         double *g0 = gbuf + (size_t)cols[0] * B, *g1 = gbuf + (size_t)cols[1] * B, *g2 = gbuf + (size_t)cols[2] * B;
         double *h0 = hbuf + (size_t)cols[0] * B, *h1 = hbuf + (size_t)cols[1] * B, *h2 = hbuf + (size_t)cols[2] * B;
+        double *b0 = tbuf + 3 * t * B, *b1 = b0 + B, *b2 = b1 + B;
         const double far2 = (d->rc + ratio_far * d->hmax) * (d->rc + ratio_far * d->hmax);
         for (size_t ii = 0; ii < nrow; ii++) {
             const size_t i = i0 + ii;
             const double *p = nb->coll_x + 3 * i;
-            double g[3] = {0, 0, 0}, h[3] = {0, 0, 0};
+            double g[3] = {0, 0, 0}, h[3] = {0, 0, 0}, hb[3] = {0, 0, 0};
             double dc[3];
             v_sub(p, d->cen, dc);
             if (v_dot(dc, dc) > far2) {
@@ -782,6 +905,7 @@ static void assemble_block(const asm_ctx *cx, size_t i0, size_t nrow, double *gb
                     const double *L = rfar->l[q];
                     g[0] += L[0] * wg; g[1] += L[1] * wg; g[2] += L[2] * wg;
                     h[0] += L[0] * wh; h[1] += L[1] * wh; h[2] += L[2] * wh;
+                    hb[0] += L[0] * L[1] * wh; hb[1] += L[1] * L[2] * wh; hb[2] += L[2] * L[0] * wh;
                 }
             } else {
                 int vertex = -1;
@@ -793,18 +917,32 @@ static void assemble_block(const asm_ctx *cx, size_t i0, size_t nrow, double *gb
                     g_vertex(V[vertex], V[(vertex + 1) % 3], V[(vertex + 2) % 3], d->area, gg);
                     for (int k = 0; k < 3; k++) g[(vertex + k) % 3] = gg[k];
                 } else {
-                    element_regular(p, d->a, d->b, d->c, d->n, d->area, d->hmax, cx->far_degree, g, h);
+                    element_regular(p, d->a, d->b, d->c, d->n, d->area, d->hmax, cx->far_degree, g, h, hb);
                 }
             }
             g0[ii] += g[0]; g1[ii] += g[1]; g2[ii] += g[2];
             h0[ii] += h[0]; h1[ii] += h[1]; h2[ii] += h[2];
+            b0[ii] = hb[0]; b1[ii] = hb[1]; b2[ii] = hb[2];
         }
     }
-    /* rigid mode: alpha_i = -sum_j H_ij */
+    /* rigid mode: alpha_i = -sum_j H_ij (of the linear-element H) */
     double alpha[ROW_BLOCK];
     for (size_t ii = 0; ii < nrow; ii++) alpha[ii] = 0.0;
     for (size_t j = 0; j < ncol; j++)
         for (size_t ii = 0; ii < nrow; ii++) alpha[ii] -= hbuf[j * B + ii];
+    /* quadratic correction on every element: int (phi - linear phi) d(1/r)/dn
+     * = -1/2 sum_k d2_k hb_k, d2_k from the fitted stencils (sums to 0 for a
+     * constant phi, so alpha is not changed) */
+    for (size_t t = 0; t < nb->n_tris; t++) {
+        const double *restrict b0 = tbuf + 3 * t * B, *restrict b1 = b0 + B, *restrict b2 = b1 + B;
+        for (int32_t s = nb->quad_start[t]; s < nb->quad_start[t + 1]; s++) {
+            const double *cf = nb->quad_coef + 3 * (size_t)s;
+            const double c0 = -0.5 * cf[0], c1 = -0.5 * cf[1], c2 = -0.5 * cf[2];
+            double *restrict hc = hbuf + (size_t)nb->first_copy[nb->quad_node[s]] * B;
+#pragma omp simd
+            for (size_t ii = 0; ii < ROW_BLOCK; ii++) hc[ii] += c0 * b0[ii] + c1 * b1[ii] + c2 * b2[ii];
+        }
+    }
     if (cx->mode == SINK_MATRICES) {
         uk_bem_matrices *M = cx->M;
         for (size_t j = 0; j < ncol; j++) {
@@ -867,20 +1005,28 @@ static void assemble_edge_rows(const asm_ctx *cx)
     }
 }
 
+/* Doubles of assembly buffer per thread: G and H blocks, bubble moments. */
+static size_t bufs_per_thread(const uk_bem_nodes *nb)
+{
+    return (size_t)ROW_BLOCK * (2 * nb->n + 3 * nb->n_tris);
+}
+
 static void assemble(const asm_ctx *cx, double *bufs, int nthreads)
 {
     const size_t nrows = cx->nodes->n_mesh_nodes;
     const size_t nblocks = (nrows + ROW_BLOCK - 1) / ROW_BLOCK;
-    const size_t per = 2 * (size_t)ROW_BLOCK * cx->nodes->n;
+    const size_t per = bufs_per_thread(cx->nodes);
 #pragma omp parallel num_threads(nthreads)
     {
         double *gbuf = bufs + (size_t)omp_get_thread_num() * per;
         double *hbuf = gbuf + (size_t)ROW_BLOCK * cx->nodes->n;
+        double *tbuf = hbuf + (size_t)ROW_BLOCK * cx->nodes->n;
+        memset(tbuf, 0, 3 * cx->nodes->n_tris * ROW_BLOCK * sizeof(double));
 #pragma omp for schedule(dynamic, 1)
         for (size_t blk = 0; blk < nblocks; blk++) {
             size_t i0 = blk * ROW_BLOCK;
             size_t nrow = nrows - i0 < ROW_BLOCK ? nrows - i0 : ROW_BLOCK;
-            assemble_block(cx, i0, nrow, gbuf, hbuf);
+            assemble_block(cx, i0, nrow, gbuf, hbuf, tbuf);
         }
     }
     assemble_edge_rows(cx);
@@ -917,7 +1063,7 @@ int uk_bem_matrices_create(const uk_mesh *mesh, const uk_bem_nodes *nodes,
     UK_CALL(check_far_degree(opt.quad_far_degree, &cx.rfar));
     int nthreads = omp_get_max_threads();
     UK_CHECK_GOTO((M = calloc(1, sizeof *M)) && (td = malloc(mesh->n_tris * sizeof *td)) &&
-                  (bufs = malloc((size_t)nthreads * 2 * ROW_BLOCK * nodes->n * sizeof(double))),
+                  (bufs = malloc((size_t)nthreads * bufs_per_thread(nodes) * sizeof(double))),
                   UK_ERR_NOMEM, "BEM matrices: out of memory");
     M->n_rows = nodes->n_coll;
     M->n_cols = nodes->n;
@@ -1055,7 +1201,7 @@ int uk_bem_plan_create(const uk_mesh *mesh, const uk_bc bc[UK_TAG_COUNT],
                   (P->B = malloc((size_t)nu * (nk > 0 ? nk : 1) * sizeof(double))) &&
                   (P->ipiv = malloc((size_t)nu * sizeof(int))) && (P->y = malloc((size_t)(nk > 0 ? nk : 1) * sizeof(double))) &&
                   (P->x = malloc((size_t)nu * sizeof(double))) && (P->td = malloc(nb->n_tris * sizeof(tri_data))) &&
-                  (P->bufs = malloc((size_t)P->nthreads * 2 * ROW_BLOCK * n * sizeof(double))) &&
+                  (P->bufs = malloc((size_t)P->nthreads * bufs_per_thread(nb) * sizeof(double))) &&
                   (P->drop_a = malloc((size_t)(nu + 1) * sizeof(double))) &&
                   (P->drop_b = malloc((size_t)(nk + 1) * sizeof(double))) &&
                   (P->z = malloc((size_t)(nu + 1) * sizeof(double))),

@@ -64,6 +64,17 @@ typedef struct uk_bem_nodes {
     int32_t *rel_node;     /* stencil mesh nodes */
     double *rel_coef;      /* stencil coefficients, m (rows scaled by a local length) */
     size_t n_multiple;     /* mesh nodes with more than one copy */
+    /* Quadratic correction of the linear phi on elements near a collocation
+     * point (docs/bem.md, "Quadratic correction near the collocation point"):
+     * on triangle t, phi - (linear interpolant) = -1/2 sum_k d2_k N_k N_k+1,
+     * d2_k = e_k.Hess(phi).e_k the second difference along edge k (corners k,
+     * k+1), fitted as d2_k = sum_s quad_coef[3 s + k] phi(mesh node quad_node[s])
+     * over s in quad_start[t] .. quad_start[t + 1] - 1 (least-squares quadratic
+     * through the nodes of the triangles around t on the same smooth face;
+     * no entries where such a fit is singular).  Independent of the conditions. */
+    int32_t *quad_start;   /* [n_tris + 1] */
+    int32_t *quad_node;    /* stencil mesh nodes */
+    double *quad_coef;     /* [3 per stencil entry], dimensionless */
 } uk_bem_nodes;
 
 /* Check the mesh (closed, consistently oriented, no degenerate triangle) and
