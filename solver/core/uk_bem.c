@@ -1098,17 +1098,39 @@ void uk_bem_plan_destroy(uk_bem_plan **plan)
     *plan = NULL;
 }
 
-static int plan_factor(uk_bem_plan *P, const uk_mesh *mesh)
+/* Assemble A and B: from the influence integrals, or (M != NULL) by routing
+ * the collocation rows of precomputed matrices over the same node layout;
+ * then factor. */
+static int plan_factor_with(uk_bem_plan *P, const uk_mesh *mesh, const uk_bem_matrices *M)
 {
     asm_ctx cx = {SINK_PLAN, mesh, P->nodes, P->td, P->opt.quad_far_degree, {0}, NULL, P};
     UK_CALL(check_far_degree(P->opt.quad_far_degree, &cx.rfar));
     double t0 = omp_get_wtime();
-    tri_data_fill(mesh, &cx.rfar, P->td);
     memset(P->A, 0, (size_t)P->nu * P->nu * sizeof(double));
     memset(P->B, 0, (size_t)P->nu * P->nk * sizeof(double));
     memset(P->drop_a, 0, (size_t)(P->nu + 1) * sizeof(double));
     memset(P->drop_b, 0, (size_t)(P->nk + 1) * sizeof(double));
-    assemble(&cx, P->bufs, P->nthreads);
+    if (M) {
+        const uk_bem_nodes *nb = P->nodes;
+        for (size_t j = 0; j < nb->n; j++) {
+            const double *Hj = M->H + j * M->n_rows, *Gj = M->G + j * M->n_rows;
+            int32_t pv = P->phivar[j], qv = P->qvar[j];
+            for (size_t i = 0; i < nb->n_mesh_nodes; i++) {
+                int r = P->row_of[i];
+                if (r < 0) {
+                    drop_add(P, pv, Hj[i]);
+                    drop_add(P, qv, -Gj[i]);
+                } else {
+                    plan_add(P, r, pv, Hj[i]);
+                    plan_add(P, r, qv, -Gj[i]);
+                }
+            }
+        }
+        assemble_edge_rows(&cx);
+    } else {
+        tri_data_fill(mesh, &cx.rfar, P->td);
+        assemble(&cx, P->bufs, P->nthreads);
+    }
     double t1 = omp_get_wtime();
     P->stats.assembly_s = t1 - t0;
     double anorm = uk_dense_norm1(P->nu, P->nu, P->A, P->nu);
@@ -1136,8 +1158,37 @@ static int plan_factor(uk_bem_plan *P, const uk_mesh *mesh)
     return UK_OK;
 }
 
+static int plan_factor(uk_bem_plan *P, const uk_mesh *mesh) { return plan_factor_with(P, mesh, NULL); }
+
+int uk_bem_nodes_same_layout(const uk_bem_nodes *a, const uk_bem_nodes *b)
+{
+    if (!a || !b || a->n != b->n || a->n_mesh_nodes != b->n_mesh_nodes || a->n_tris != b->n_tris) return 0;
+    return !memcmp(a->tri_nodes, b->tri_nodes, 3 * a->n_tris * sizeof(int32_t)) &&
+           !memcmp(a->first_copy, b->first_copy, a->n_mesh_nodes * sizeof(int32_t));
+}
+
+static int plan_create_impl(const uk_mesh *mesh, const uk_bc bc[UK_TAG_COUNT],
+                            const uk_bem_options *opt_in, const uk_bem_nodes *Mnodes,
+                            const uk_bem_matrices *M, uk_bem_plan **out);
+
 int uk_bem_plan_create(const uk_mesh *mesh, const uk_bc bc[UK_TAG_COUNT],
                        const uk_bem_options *opt_in, uk_bem_plan **out)
+{
+    return plan_create_impl(mesh, bc, opt_in, NULL, NULL, out);
+}
+
+int uk_bem_plan_create_from_matrices(const uk_mesh *mesh, const uk_bc bc[UK_TAG_COUNT],
+                                     const uk_bem_options *opt, const uk_bem_nodes *Mnodes,
+                                     const uk_bem_matrices *M, uk_bem_plan **out)
+{
+    UK_CHECK(Mnodes && M && M->n_cols == Mnodes->n && M->n_rows == Mnodes->n_coll, UK_ERR_INPUT,
+             "BEM plan: the influence matrices do not match their BEM nodes");
+    return plan_create_impl(mesh, bc, opt, Mnodes, M, out);
+}
+
+static int plan_create_impl(const uk_mesh *mesh, const uk_bc bc[UK_TAG_COUNT],
+                            const uk_bem_options *opt_in, const uk_bem_nodes *Mnodes,
+                            const uk_bem_matrices *M, uk_bem_plan **out)
 {
     int status = UK_OK;
     uk_bem_plan *P = NULL;
@@ -1148,6 +1199,10 @@ int uk_bem_plan_create(const uk_mesh *mesh, const uk_bc bc[UK_TAG_COUNT],
     memcpy(P->bc, bc, sizeof P->bc);
     UK_CALL_GOTO(uk_bem_nodes_create(mesh, bc, &P->opt, &P->nodes));
     uk_bem_nodes *nb = P->nodes;
+    if (M)
+        UK_CHECK_GOTO(uk_bem_nodes_same_layout(nb, Mnodes), UK_ERR_INPUT,
+                      "BEM plan: these conditions split the mesh nodes differently from the nodes "
+                      "the influence matrices were assembled on (use uk_bem_plan_create)");
     const size_t n = nb->n, nc = nb->n_coll, nn = nb->n_mesh_nodes;
     P->pure_neumann = 1;
     for (size_t j = 0; j < n; j++)
@@ -1206,7 +1261,7 @@ int uk_bem_plan_create(const uk_mesh *mesh, const uk_bc bc[UK_TAG_COUNT],
                   (P->drop_b = malloc((size_t)(nk + 1) * sizeof(double))) &&
                   (P->z = malloc((size_t)(nu + 1) * sizeof(double))),
                   UK_ERR_NOMEM, "BEM plan: out of memory for a %d x %d system", nu, nu);
-    UK_CALL_GOTO(plan_factor(P, mesh));
+    UK_CALL_GOTO(plan_factor_with(P, mesh, M));
     *out = P;
     P = NULL;
 cleanup:

@@ -128,6 +128,18 @@ typedef struct uk_bem_plan uk_bem_plan;
  * The plan keeps a pointer to nothing of the mesh. */
 int uk_bem_plan_create(const uk_mesh *mesh, const uk_bc bc[UK_TAG_COUNT],
                        const uk_bem_options *opt, uk_bem_plan **out);
+/* 1 when two node sets of one mesh have the same copies (the same BEM node
+ * at every triangle corner), so that influence matrices carry over. */
+int uk_bem_nodes_same_layout(const uk_bem_nodes *a, const uk_bem_nodes *b);
+/* The same plan as uk_bem_plan_create, but A and B are taken from influence
+ * matrices M (uk_bem_matrices_create on the nodes Mnodes of the same mesh and
+ * options): only M's collocation rows are used, the plan adds its own edge rows.
+ * One assembly then serves any number of condition sets.  UK_ERR_INPUT when bc
+ * splits the nodes differently from Mnodes (uk_bem_nodes_same_layout).  The
+ * plan keeps no pointer to M; uk_bem_plan_update re-assembles from scratch. */
+int uk_bem_plan_create_from_matrices(const uk_mesh *mesh, const uk_bc bc[UK_TAG_COUNT],
+                                     const uk_bem_options *opt, const uk_bem_nodes *Mnodes,
+                                     const uk_bem_matrices *M, uk_bem_plan **out);
 /* Re-assemble and re-factor after the mesh's nodes moved (same triangles). */
 int uk_bem_plan_update(uk_bem_plan *plan, const uk_mesh *mesh);
 void uk_bem_plan_destroy(uk_bem_plan **plan);

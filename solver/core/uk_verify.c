@@ -2,8 +2,10 @@
 #include "uk_verify.h"
 
 #include <math.h>
+#include <omp.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
 #include "uk_error.h"
 #include "uk_scene.h"
@@ -73,7 +75,10 @@ void uk_verify_source_point(const uk_mesh *mesh, double x0[3])
     x0[2] = hi[2] + 0.25 * ext;
 }
 
+/* Solve the cases for one condition; with shared influence matrices (M on
+ * the nodes Mnodes) when the condition splits the nodes the same way. */
 static int solve_cases(const uk_mesh *mesh, uk_verify_condition cond, const uk_bem_options *opt,
+                       const uk_bem_nodes *Mnodes, const uk_bem_matrices *M, double M_seconds,
                        uk_verify_result *res /* [NCASES] */)
 {
     int status = UK_OK;
@@ -95,7 +100,15 @@ static int solve_cases(const uk_mesh *mesh, uk_verify_condition cond, const uk_b
         for (size_t t = 0; t < mesh->n_tris; t++) any |= mesh->tags[t] == UK_TAG_SURFACE;
         if (!any) return UK_OK;
     }
-    UK_CALL_GOTO(uk_bem_plan_create(mesh, bc, opt, &plan));
+    int shared = 0;
+    if (M) {
+        uk_bem_nodes *nc = NULL;
+        UK_CALL_GOTO(uk_bem_nodes_create(mesh, bc, opt, &nc));
+        shared = uk_bem_nodes_same_layout(nc, Mnodes);
+        uk_bem_nodes_destroy(&nc);
+    }
+    if (shared) UK_CALL_GOTO(uk_bem_plan_create_from_matrices(mesh, bc, opt, Mnodes, M, &plan));
+    else UK_CALL_GOTO(uk_bem_plan_create(mesh, bc, opt, &plan));
     const uk_bem_nodes *nb = uk_bem_plan_nodes(plan);
     const size_t n = nb->n;
     UK_CHECK_GOTO((phi = malloc(n * sizeof *phi)) && (q = malloc(n * sizeof *q)) &&
@@ -143,7 +156,8 @@ static int solve_cases(const uk_mesh *mesh, uk_verify_condition cond, const uk_b
         res[c].max_rel = emax;
         res[c].rms_rel = cnt ? sqrt(esum / cnt) : 0.0;
         res[c].nodes = n;
-        res[c].assembly_s = st->assembly_s;
+        res[c].assembly_s = shared ? M_seconds : st->assembly_s;
+        res[c].shared_assembly = shared;
         res[c].factor_s = st->factor_s;
         res[c].flux_rel = uk_bem_plan_pure_neumann(plan) && st->flux_scale > 0 ? fabs(st->flux) / st->flux_scale : 0.0;
     }
@@ -153,14 +167,47 @@ cleanup:
     return status;
 }
 
+/* Bytes of physical memory, 0 if unknown. */
+static double phys_bytes(void)
+{
+#if defined(_SC_PHYS_PAGES) && defined(_SC_PAGESIZE)
+    long pages = sysconf(_SC_PHYS_PAGES), size = sysconf(_SC_PAGESIZE);
+    if (pages > 0 && size > 0) return (double)pages * (double)size;
+#endif
+    return 0.0;
+}
+
 int uk_verify_mesh(const uk_mesh *mesh, const uk_bem_options *opt,
                    uk_verify_result results[UK_VERIFY_NCONDS * UK_VERIFY_NCASES])
 {
-    for (int cond = 0; cond < UK_VERIFY_NCONDS; cond++) {
-        int st = solve_cases(mesh, (uk_verify_condition)cond, opt, results + cond * UK_VERIFY_NCASES);
-        if (st != UK_OK) return uk_error_prefix("verify (%s)", uk_verify_condition_name((uk_verify_condition)cond));
+    int status = UK_OK;
+    uk_bem_nodes *nodes = NULL;
+    uk_bem_matrices *M = NULL;
+    double M_seconds = 0.0;
+    uk_bc bc[UK_TAG_COUNT];
+    for (int t = 0; t < UK_TAG_COUNT; t++) bc[t] = UK_BC_DIRICHLET;
+    /* One assembly of G and H for all conditions (the copies are usually the same:
+     * faces of different conditions meet at corners).  It needs the matrices and a
+     * plan at once, 4 N^2 doubles: skipped when that exceeds half the memory. */
+    UK_CALL(uk_bem_nodes_create(mesh, bc, opt, &nodes));
+    double need = 4.0 * (double)nodes->n * (double)nodes->n_coll * sizeof(double), have = phys_bytes();
+    if (have > 0 && need < 0.5 * have) {
+        double t0 = omp_get_wtime();
+        UK_CALL_GOTO(uk_bem_matrices_create(mesh, nodes, opt, &M));
+        M_seconds = omp_get_wtime() - t0;
     }
-    return UK_OK;
+    for (int cond = 0; cond < UK_VERIFY_NCONDS; cond++) {
+        int st = solve_cases(mesh, (uk_verify_condition)cond, opt, nodes, M, M_seconds,
+                             results + cond * UK_VERIFY_NCASES);
+        if (st != UK_OK) {
+            status = uk_error_prefix("verify (%s)", uk_verify_condition_name((uk_verify_condition)cond));
+            goto cleanup;
+        }
+    }
+cleanup:
+    uk_bem_matrices_destroy(&M);
+    uk_bem_nodes_destroy(&nodes);
+    return status;
 }
 
 /* ------------------------------------------------------- procedural meshes */
@@ -424,6 +471,8 @@ int uk_verify_scene(const char *scene_path, int refine, int csv, uk_verify_meshe
         } else {
             fprintf(out, "mesh %d: size scale %g, %zu mesh nodes, %zu triangles, mean edge %.4f m, meshed in %.2f s\n",
                     r + 1, scale, mesh->n_nodes, mesh->n_tris, mesh_size(mesh), mesh_s);
+            if (rr[0].shared_assembly)
+                fprintf(out, "  G and H assembled once for all conditions in %.2f s\n", rr[0].assembly_s);
             fprintf(out, "  %-10s %-7s %8s %12s %12s %10s %9s\n", "condition", "case", "nodes", "max_rel",
                     "rms_rel", "assembly_s", "factor_s");
             for (int k = 0; k < NR; k++) {

@@ -40,9 +40,10 @@ typedef struct {
     double max_rel;     /* max nodal error of the unknowns / range of the exact solution */
     double rms_rel;     /* RMS of the same */
     size_t nodes;       /* BEM nodes */
-    double assembly_s;  /* s, of the plan this condition uses */
+    double assembly_s;  /* s, of the G and H this condition uses (shared: the one assembly) */
     double factor_s;    /* s */
     double flux_rel;    /* pure Neumann: |int q| / int |q| of the exact data, before correction */
+    int shared_assembly;/* 1 when the G and H of one assembly served every condition */
 } uk_verify_result;
 
 const char *uk_verify_case_name(uk_verify_case c);
@@ -56,6 +57,9 @@ void uk_verify_exact(uk_verify_case c, const double x0[3], const double x[3], do
 void uk_verify_source_point(const uk_mesh *mesh, double x0[3]);
 
 /* Run every case and condition on one mesh: results[cond * UK_VERIFY_NCASES + case].
+ * G and H are assembled once and shared by the conditions whenever they split
+ * the nodes the same way and memory allows (4 N^2 doubles below half of RAM);
+ * otherwise each condition assembles its own plan.
  * The mesh needs at least one triangle tagged surface for the mixed condition
  * (otherwise those entries are skipped and have nodes = 0). */
 int uk_verify_mesh(const uk_mesh *mesh, const uk_bem_options *opt,
