@@ -594,6 +594,62 @@ static void test_verify_gmsh_cylinder(void **state)
     uk_scene_destroy(&s);
 }
 
+/* Max error of one condition over all cases. */
+static double worst(const uk_verify_result *r, int cond)
+{
+    double w = 0.0;
+    for (int c = 0; c < UK_VERIFY_NCASES; c++) w = fmax(w, r[cond * UK_VERIFY_NCASES + c].max_rel);
+    return w;
+}
+
+/* Short verify of a shipped scene meshed by gmsh at twice its size. */
+static void verify_scene_coarse(const char *path, double tol_neumann, double tol_all)
+{
+    uk_scene *s = NULL;
+    if (uk_scene_load(path, &s) != UK_OK) {
+        print_message("skipped: %s\n", uk_error_message());
+        skip();
+    }
+    uk_mesh *m = NULL;
+    uk_mesher_report rep;
+    uk_verify_result r[UK_VERIFY_NCONDS * UK_VERIFY_NCASES];
+    assert_int_equal(uk_mesher_build(s, NULL, 2.0, &m, &rep), UK_OK);
+    assert_int_equal(uk_verify_mesh(m, NULL, r), UK_OK);
+    for (int k = 0; k < UK_VERIFY_NCONDS * UK_VERIFY_NCASES; k++)
+        print_message("%s x2 %-9s %-6s nodes %zu max %.3e rms %.3e%s\n", path, uk_verify_condition_name(r[k].cond),
+                      uk_verify_case_name(r[k].fcase), r[k].nodes, r[k].max_rel, r[k].rms_rel,
+                      r[k].shared_assembly ? " (shared G, H)" : "");
+    assert_true(r[0].shared_assembly);
+    if (!(worst(r, UK_VERIFY_NEUMANN) <= tol_neumann)) fail_msg("%s: Neumann max error %.3e > %.3g", path, worst(r, UK_VERIFY_NEUMANN), tol_neumann);
+    for (int c = 0; c < UK_VERIFY_NCONDS; c++)
+        if (!(worst(r, c) <= tol_all)) fail_msg("%s: %s max error %.3e > %.3g", path, uk_verify_condition_name(c), worst(r, c), tol_all);
+    uk_mesh_destroy(&m);
+    uk_scene_destroy(&s);
+}
+
+/* Box tank and the two .geo shapes at twice their scene size (0.1 and 0.12 m),
+ * G and H shared by the three conditions.  Neumann cases within 2 %; every case
+ * within 5 %: the 2 % target is for the scene size, and at twice the size the
+ * measured worst cases are 2.3 % (box, Dirichlet source), 2.3 % (cone, Dirichlet
+ * source) and 2.0 % (baffle, Dirichlet source); docs/bem.md, "Verification". */
+static void test_verify_box_scene(void **state)
+{
+    (void)state;
+    verify_scene_coarse("scenes/box-tank.yaml", 0.02, 0.05);
+}
+
+static void test_verify_conical(void **state)
+{
+    (void)state;
+    verify_scene_coarse("scenes/conical-bottom.yaml", 0.02, 0.05);
+}
+
+static void test_verify_baffled(void **state)
+{
+    (void)state;
+    verify_scene_coarse("scenes/baffled.yaml", 0.02, 0.05);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -608,6 +664,9 @@ int main(void)
         cmocka_unit_test(test_verify_short),
         cmocka_unit_test(test_order_box),
         cmocka_unit_test(test_verify_gmsh_cylinder),
+        cmocka_unit_test(test_verify_box_scene),
+        cmocka_unit_test(test_verify_conical),
+        cmocka_unit_test(test_verify_baffled),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
