@@ -48,7 +48,7 @@ echo "not hdf5" > "$tmp/bad.h5"
 "$bin/ukiyane-solve" run "$tmp/bad.h5" -o "$tmp/bad/results.h5" > /dev/null 2> "$tmp/err"
 check '[ $? -eq 1 ]' "bad case file: exit 1"
 check '[ "$(wc -l < "$tmp/err")" -eq 1 ] && [ ! -e "$tmp/bad/results.h5" ]' "bad case file: one line, no output: $(cat "$tmp/err")"
-sed -e 's/  mass_damping: 35.0 .*/  time_step: 1.0e-3/' scenes/rainwater-single-deck.yaml > "$tmp/dt.yaml"
+sed -e 's/^  mass_damping: .*/  time_step: 1.0e-3/' scenes/rainwater-single-deck.yaml > "$tmp/dt.yaml"
 "$bin/ukiyane-mesh" "$tmp/dt.yaml" -o "$tmp/dt/mesh.h5" -q
 "$bin/ukiyane-solve" run "$tmp/dt/mesh.h5" -o "$tmp/dt/results.h5" > /dev/null 2> "$tmp/err"
 check 'grep -q "roof.time_step: 0.001 s is above the roof.s stability limit" "$tmp/err"' "dt limit message: $(cat "$tmp/err")"

@@ -292,6 +292,41 @@ static void test_parametric_threshold(void **state)
     assert_true(above > 2.0);
 }
 
+/* Run 3000 steps at dt = ratio x the stability limit from a small first-mode
+ * elevation; returns the largest |eta| seen (inf if it blew up). */
+static double run_at_limit(double ratio)
+{
+    char text[1024];
+    snprintf(text, sizeof text, cylinder, 0.1, 0.0, 0.01);
+    fixture f;
+    setup(&f, text);
+    double dt_max;
+    assert_int_equal(uk_surface_stable_dt(f.surf, &dt_max), UK_OK);
+    mode_shape m = {0.001, uk_theory_j1prime_root(1) / 0.5};
+    uk_surface_set_elevation(f.surf, first_mode, &m);
+    double worst = 0.0, dt = ratio * dt_max;
+    for (int k = 0; k < 3000 && isfinite(worst); k++) {
+        if (uk_surface_step(f.surf, k * dt, dt, f.ex) != UK_OK) {
+            worst = INFINITY;
+            break;
+        }
+        const double *eta = uk_surface_elevation(f.surf);
+        for (size_t i = 0; i < uk_surface_count(f.surf); i++) worst = fmax(worst, fabs(eta[i]));
+    }
+    printf("  dt = %.2f x limit (%.4g s): max |eta| %.3g m\n", ratio, dt_max, worst);
+    teardown(&f);
+    return worst;
+}
+
+static void test_dt_at_stability_limit(void **state)
+{
+    (void)state;
+    /* stable at 0.98 of the limit: RK4 damps slightly, so |eta| stays within the
+       initial 1 mm; at 1.1 of the limit the highest mode grows past 1 m */
+    assert_true(run_at_limit(0.98) <= 1.0e-3 * 1.01);
+    assert_true(!(run_at_limit(1.1) < 1.0));
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -302,6 +337,7 @@ int main(void)
         cmocka_unit_test(test_seed_validation_forced),
         cmocka_unit_test(test_box_frequency),
         cmocka_unit_test(test_parametric_threshold),
+        cmocka_unit_test(test_dt_at_stability_limit),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

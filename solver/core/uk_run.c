@@ -55,6 +55,12 @@ int uk_run_execute(const uk_scene *scene, const uk_mesh *mesh, const uk_roof *ro
 
     UK_CALL_GOTO(uk_excite_create(scene, &ex));
     UK_CALL_GOTO(uk_surface_create(scene, mesh, &surf));
+    UK_CALL_GOTO(uk_surface_stable_dt(surf, &sum->dt_limit));
+    if (plan->dt > sum->dt_limit) {
+        status = uk_scene_error(scene, "time.step", "%g s is above the stability limit %.4g s of RK4 on this mesh "
+                                "(its shortest surface wave); use at most that", plan->dt, sum->dt_limit);
+        goto cleanup;
+    }
     sum->setup_s = now_s() - t0;
 
     const size_t N = mesh->n_nodes;

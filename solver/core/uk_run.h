@@ -21,6 +21,7 @@ typedef struct {
     double volume_drift;   /* relative change of the liquid volume over the run */
     double energy_first, energy_last; /* J, total energy at the first and last record */
     size_t broken_bonds;   /* pore springs broken during the run (roof) */
+    double dt_limit;       /* s, stability limit of the liquid step (linear mode) */
 } uk_run_summary;
 
 /* Called after every step; `elapsed` is wall time since the loop began, s. */

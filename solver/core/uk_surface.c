@@ -318,6 +318,35 @@ int uk_surface_fields_at(uk_surface *s, double t, const uk_excite *ex, uk_surfac
     return UK_OK;
 }
 
+int uk_surface_stable_dt(uk_surface *s, double *dt_max)
+{
+    /* The linear system is eta'' = -g D eta: RK4 is stable for omega dt <= 2 sqrt(2)
+     * on the imaginary axis, omega_max^2 = g lambda_max(D).  lambda_max by power
+     * iteration on D (its spectrum is real and positive up to round-off). */
+    double *v = s->tmp_eta, *w = s->tmp_phi;
+    for (size_t i = 0; i < s->ns; i++) v[i] = 1.0 + 0.37 * sin(1.0 + 7.0 * i); /* not orthogonal to any mode */
+    double lambda = 0.0;
+    for (int it = 0; it < 200; it++) {
+        double nv = 0.0;
+        for (size_t i = 0; i < s->ns; i++) nv += v[i] * v[i];
+        nv = sqrt(nv);
+        for (size_t i = 0; i < s->ns; i++) v[i] /= nv;
+        uk_dense_gemv((int)s->ns, (int)s->ns, 1.0, s->dtn, (int)s->ns, v, 0.0, w);
+        double next = 0.0;
+        for (size_t i = 0; i < s->ns; i++) next += v[i] * w[i];
+        memcpy(v, w, s->ns * sizeof *v);
+        if (it > 10 && fabs(next - lambda) < 1e-6 * fabs(next)) {
+            lambda = next;
+            break;
+        }
+        lambda = next;
+    }
+    UK_CHECK(isfinite(lambda) && lambda > 0.0, UK_ERR_NUMERIC,
+             "the discrete Dirichlet-to-Neumann map has no positive dominant eigenvalue (%g): check the mesh", lambda);
+    *dt_max = 2.0 * sqrt(2.0) / sqrt(s->g * lambda);
+    return UK_OK;
+}
+
 size_t uk_surface_count(const uk_surface *s) { return s->ns; }
 const double *uk_surface_elevation(const uk_surface *s) { return s->eta; }
 const uk_surface_counters *uk_surface_counters_get(const uk_surface *s) { return &s->counters; }

@@ -57,6 +57,11 @@ int uk_surface_step(uk_surface *s, double t, double dt, const uk_excite *ex);
 /* Fields at time t (s).  Solves one more BVP for dphi/dt (pressure). */
 int uk_surface_fields_at(uk_surface *s, double t, const uk_excite *ex, uk_surface_fields *out);
 
+/* Largest stable RK4 step of the linear surface, s: 2 sqrt(2) / omega_max with
+ * omega_max^2 = g lambda_max of the Dirichlet-to-Neumann map.  Call before
+ * stepping (it uses the stage buffers). */
+int uk_surface_stable_dt(uk_surface *s, double *dt_max);
+
 /* Surface nodes (BEM Dirichlet copies) and their state, for tests. */
 size_t uk_surface_count(const uk_surface *s);
 const double *uk_surface_positions(const uk_surface *s); /* [n][3] still positions */
