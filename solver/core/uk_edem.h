@@ -125,6 +125,24 @@ void uk_edem_dt_report_get(const uk_edem *sys, uk_edem_dt_report *report);
  * message states the limit) and UK_ERR_NUMERIC on a non-finite state. */
 int uk_edem_step(uk_edem *sys, double dt, const double accel_base[3], const double *external_forces);
 
+/* Caller forces that depend on the state (the liquid coupling): called with
+ * the system after each force evaluation (uk_edem_forces holds the internal
+ * forces and loads at the current positions, uk_edem_velocities the
+ * velocities there, uk_edem_time the time) and the base acceleration; it
+ * fills external_forces [n][3] (N) for the following half kick. */
+typedef int (*uk_edem_force_fn)(void *ctx, const uk_edem *sys, const double accel_base[3], double *external_forces);
+
+/* uk_edem_step with state-dependent caller forces: fn refreshes
+ * external_forces after the step's force evaluation (so the second half kick
+ * and the next step's first half kick use forces of the new state) and, when
+ * refresh is non-zero or the forces are not yet valid, also before the first
+ * half kick.  external_forces is the caller's buffer, kept between steps. */
+int uk_edem_step_coupled(uk_edem *sys, double dt, const double accel_base[3], double *external_forces,
+                         uk_edem_force_fn fn, void *ctx, int refresh);
+
+/* Make uk_edem_forces valid at the current state (computes them if needed). */
+int uk_edem_refresh_forces(uk_edem *sys);
+
 /* Hold components of particle i at zero velocity (mask of UK_EDEM_FIX_*; 0 frees it). */
 int uk_edem_fix(uk_edem *sys, size_t i, unsigned mask);
 

@@ -329,7 +329,34 @@ static int kick(uk_edem *s, double h, const double *ab, const double *fext)
     return UK_OK;
 }
 
+static int step_impl(uk_edem *s, double dt, const double accel_base[3], double *external_forces,
+                     uk_edem_force_fn fn, void *ctx, int refresh);
+
 int uk_edem_step(uk_edem *s, double dt, const double accel_base[3], const double *external_forces)
+{
+    /* the forces are only read when no callback is given */
+    return step_impl(s, dt, accel_base, (double *)external_forces, NULL, NULL, 0);
+}
+
+int uk_edem_step_coupled(uk_edem *s, double dt, const double accel_base[3], double *external_forces,
+                         uk_edem_force_fn fn, void *ctx, int refresh)
+{
+    UK_CHECK(fn && external_forces, UK_ERR_INPUT, "edem: coupled step needs a force callback and its buffer");
+    return step_impl(s, dt, accel_base, external_forces, fn, ctx, refresh);
+}
+
+int uk_edem_refresh_forces(uk_edem *s)
+{
+    UK_CHECK(s, UK_ERR_INPUT, "edem: no system given");
+    if (!s->forces_valid) {
+        UK_CALL(uk_edem_impl_forces(s, 0.0));
+        s->forces_valid = 1;
+    }
+    return UK_OK;
+}
+
+static int step_impl(uk_edem *s, double dt, const double accel_base[3], double *external_forces,
+                     uk_edem_force_fn fn, void *ctx, int refresh)
 {
     UK_CHECK(s, UK_ERR_INPUT, "edem: no system given");
     UK_CHECK(dt > 0 && isfinite(dt), UK_ERR_INPUT, "edem: time step must be a positive number of seconds, got %g", dt);
@@ -342,7 +369,9 @@ int uk_edem_step(uk_edem *s, double dt, const double accel_base[3], const double
     if (!s->forces_valid) {
         UK_CALL(uk_edem_impl_forces(s, 0.0));
         s->forces_valid = 1;
+        refresh = 1;
     }
+    if (fn && refresh) UK_CALL(fn(ctx, s, ab, external_forces));
     UK_CALL(kick(s, 0.5 * dt, ab, external_forces));
 
     double worst = 0, work = 0;
@@ -363,7 +392,8 @@ int uk_edem_step(uk_edem *s, double dt, const double accel_base[3], const double
     s->external += work;
     if (s->need_rebuild || worst > 0.25 * s->skin * s->skin) UK_CALL(uk_edem_impl_neighbours(s));
     UK_CALL(uk_edem_impl_forces(s, dt));
-    UK_CALL(kick(s, 0.5 * dt, ab, external_forces));
     s->time += dt;
+    if (fn) UK_CALL(fn(ctx, s, ab, external_forces));
+    UK_CALL(kick(s, 0.5 * dt, ab, external_forces));
     return UK_OK;
 }

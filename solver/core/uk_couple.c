@@ -1,0 +1,623 @@
+/* uk_couple — setup: BEM responses, interpolation and force maps, the
+ * added-mass operator; queries.  The step and the fields are in
+ * uk_couple_step.c.  Scheme: docs/coupling.md. */
+#include "uk_couple_impl.h"
+
+#include <float.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#include "uk_dense.h"
+#include "uk_error.h"
+
+static double now_s(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+void uk_couple_options_default(const uk_scene *scene, uk_couple_options *opt)
+{
+    memset(opt, 0, sizeof *opt);
+    opt->scheme = scene ? scene->coupling : UK_COUPLING_IMPLICIT;
+    opt->roof_dt = 0.0;
+    opt->dt_safety = 0.5;
+    opt->wall_contact = 1;
+    opt->settle = 1;
+    opt->settle_time = 20.0;
+}
+
+static void free_all(uk_couple *c)
+{
+    uk_bem_plan_destroy(&c->bem);
+    uk_edem_destroy(&c->edem);
+    void *ptrs[] = {c->surf, c->rnode, c->rid, c->xs, c->xr, c->nr_normal, c->edge, c->tphi, c->tq, c->D, c->Q,
+                    c->P, c->Rr, c->compat, c->K, c->ipiv, c->T, c->bottom, c->share, c->x0, c->w_start,
+                    c->w_part, c->w_val, c->dep, c->tent, c->b_node, c->b_coef, c->b_normal, c->eta, c->phi, c->eta1, c->phi1,
+                    c->deta0, c->dphi0, c->deta1, c->dphi1, c->k_eta[0], c->k_eta[1], c->k_eta[2], c->k_eta[3],
+                    c->k_phi[0], c->k_phi[1], c->k_phi[2], c->k_phi[3], c->tmp_eta, c->tmp_phi, c->q0, c->qm,
+                    c->q1, c->q_prev_mid, c->qs_a, c->qs_b, c->qs_c, c->cb_eta, c->cb_phi, c->cb_phit, c->cb_q,
+                    c->cb_phir, c->cb_c, c->cb_b, c->cb_rhs, c->alpha, c->alpha_lag, c->pd, c->fext, c->ftot,
+                    c->acc_tmp, c->f_nodes, c->f_phi, c->f_q, c->f_eta, c->f_p, c->f_vel, c->f_wsum, c->phi_all,
+                    c->q_all, c->phit_all, c->nd_disp, c->nd_vel, c->t1, c->t2, c->unit_f};
+    for (size_t k = 0; k < sizeof ptrs / sizeof ptrs[0]; k++) free(ptrs[k]);
+    free(c);
+}
+
+void uk_couple_destroy(uk_couple **c)
+{
+    if (!c || !*c) return;
+    free_all(*c);
+    *c = NULL;
+}
+
+/* Particle -> node velocities, marker-particle style (Rider & Kothe 1995):
+ * each bottom particle deposits its velocity on the nodes of the roof-bottom
+ * triangle under it with its barycentric weights times its wetted share (the
+ * area weighting of the markers), normalised per node by the deposited area
+ * D_i; this is exactly the adjoint of the pressure map of seed eq. 21, so the
+ * power the liquid gives the roof equals the power the roof gives the liquid.
+ * Nodes no particle deposits on (the vertical roof edge, bare rim corners)
+ * take a tent-kernel average of the bottom particles within one lattice
+ * spacing (h grows until one is in reach) and give back their nodal force
+ * by the same weights (again adjoint); their D_i is the BEM node weight. */
+static int build_interpolation(uk_couple *c, double h0)
+{
+    const size_t nr = c->nr;
+    size_t cap = 16 * nr + 3 * c->nb + 16, used = 0;
+    UK_CHECK((c->w_start = calloc(nr + 1, sizeof *c->w_start)) != NULL && (c->dep = calloc(nr, sizeof *c->dep)) &&
+                 (c->tent = calloc(nr, sizeof *c->tent)),
+             UK_ERR_NOMEM, "couple: out of memory");
+    UK_CHECK((c->w_part = malloc(cap * sizeof *c->w_part)) && (c->w_val = malloc(cap * sizeof *c->w_val)),
+             UK_ERR_NOMEM, "couple: out of memory");
+    for (size_t b = 0; b < c->nb; b++)
+        for (int k = 0; k < 3; k++) c->dep[c->b_node[3 * b + k]] += c->b_coef[3 * b + k];
+    for (size_t i = 0; i < nr; i++) {
+        const double *x = &c->xr[3 * i];
+        const size_t start = used;
+        double sum = 0.0;
+        c->tent[i] = c->edge[i] || !(c->dep[i] > 1e-12 * c->footprint);
+        if (!c->tent[i]) {
+            for (size_t b = 0; b < c->nb; b++)
+                for (int k = 0; k < 3; k++) {
+                    if ((size_t)c->b_node[3 * b + k] != i || c->b_coef[3 * b + k] == 0.0) continue;
+                    if (used == cap) return UK_ERROR(UK_ERR_NUMERIC, "couple: interpolation table overflow");
+                    c->w_part[used] = c->bottom[b];
+                    c->w_val[used++] = c->b_coef[3 * b + k];
+                    sum += c->b_coef[3 * b + k];
+                }
+        } else {
+            double h = h0;
+            for (int attempt = 0; attempt < 40 && sum <= 0.0; attempt++, h *= 1.25) {
+                used = start;
+                sum = 0.0;
+                for (size_t b = 0; b < c->nb; b++) {
+                    const double *p = &c->x0[3 * (size_t)c->bottom[b]];
+                    const double wx = 1.0 - fabs(p[0] - x[0]) / h, wy = 1.0 - fabs(p[1] - x[1]) / h;
+                    if (wx <= 0.0 || wy <= 0.0) continue;
+                    if (used == cap) {
+                        cap *= 2;
+                        int32_t *np_ = realloc(c->w_part, cap * sizeof *np_);
+                        UK_CHECK(np_, UK_ERR_NOMEM, "couple: out of memory");
+                        c->w_part = np_;
+                        double *nv = realloc(c->w_val, cap * sizeof *nv);
+                        UK_CHECK(nv, UK_ERR_NOMEM, "couple: out of memory");
+                        c->w_val = nv;
+                    }
+                    c->w_part[used] = c->bottom[b];
+                    c->w_val[used++] = wx * wy;
+                    sum += wx * wy;
+                }
+            }
+            UK_CHECK(sum > 0.0, UK_ERR_INPUT, "couple: roof node %zu at (%g, %g, %g) m has no bottom particle near it",
+                     i, x[0], x[1], x[2]);
+            c->dep[i] = c->nodes->weight[c->rnode[i]];
+        }
+        for (size_t k = start; k < used; k++) c->w_val[k] /= sum;
+        c->w_start[i + 1] = used;
+    }
+    return UK_OK;
+}
+
+/* The roof block of the BEM map made reciprocal in the deposit weights
+ * (Green's identity: D Rr is symmetric in the continuum; collocation breaks it
+ * by a few per cent, which a large added mass turns into flutter):
+ * Rr <- D^-1 sym(D Rr). */
+static void symmetrize(uk_couple *c)
+{
+    const size_t nr = c->nr;
+    for (size_t j = 0; j < nr; j++)
+        for (size_t i = j + 1; i < nr; i++) {
+            const double a = c->dep[i] * c->Rr[j * nr + i], b = c->dep[j] * c->Rr[i * nr + j];
+            const double m = 0.5 * (a + b);
+            c->Rr[j * nr + i] = m / c->dep[i];
+            c->Rr[i * nr + j] = m / c->dep[j];
+        }
+    /* the surface-roof blocks: w_j Q_jk + D_k P_kj = 0 (same identity) */
+    const size_t ns = c->ns;
+    for (size_t j = 0; j < ns; j++) {
+        const double wj = c->nodes->weight[c->surf[j]];
+        for (size_t k = 0; k < nr; k++) {
+            const double x = 0.5 * (c->P[j * nr + k] - wj * c->Q[k * ns + j] / c->dep[k]);
+            c->P[j * nr + k] = x;
+            c->Q[k * ns + j] = -c->dep[k] * x / wj;
+        }
+    }
+    /* and the free surface's own block: w D symmetric */
+    for (size_t j = 0; j < ns; j++)
+        for (size_t i = j + 1; i < ns; i++) {
+            const double wi = c->nodes->weight[c->surf[i]], wj = c->nodes->weight[c->surf[j]];
+            const double m = 0.5 * (wi * c->D[j * ns + i] + wj * c->D[i * ns + j]);
+            c->D[j * ns + i] = m / wi;
+            c->D[i * ns + j] = m / wj;
+        }
+}
+
+/* Barycentric coordinates of (x, y) in the xy projection of triangle a b c. */
+static void bary2(const double *a, const double *b, const double *cc, double x, double y, double l[3])
+{
+    const double d = (b[0] - a[0]) * (cc[1] - a[1]) - (cc[0] - a[0]) * (b[1] - a[1]);
+    l[1] = ((x - a[0]) * (cc[1] - a[1]) - (cc[0] - a[0]) * (y - a[1])) / d;
+    l[2] = ((b[0] - a[0]) * (y - a[1]) - (x - a[0]) * (b[1] - a[1])) / d;
+    l[0] = 1.0 - l[1] - l[2];
+}
+
+/* The roof-bottom triangle under each bottom particle (seed eq. 21): its
+ * roof-node indices, barycentric weights times the particle's wetted share,
+ * and the triangle's unit normal (out of the liquid, into the roof). */
+static int build_pressure_map(uk_couple *c)
+{
+    const uk_mesh *m = c->mesh;
+    const uk_bem_nodes *bn = c->nodes;
+    UK_CHECK((c->b_node = malloc(3 * c->nb * sizeof *c->b_node)) &&
+                 (c->b_coef = malloc(3 * c->nb * sizeof *c->b_coef)) &&
+                 (c->b_normal = malloc(3 * c->nb * sizeof *c->b_normal)),
+             UK_ERR_NOMEM, "couple: out of memory");
+    for (size_t b = 0; b < c->nb; b++) {
+        const size_t p = (size_t)c->bottom[b];
+        const double x = c->x0[3 * p], y = c->x0[3 * p + 1];
+        double best = -DBL_MAX, lb[3] = {0, 0, 0}, nb_[3] = {0, 0, 1};
+        long tb = -1;
+        for (size_t t = 0; t < m->n_tris; t++) {
+            if (m->tags[t] != UK_TAG_ROOF) continue;
+            double n[3], area;
+            uk_mesh_triangle_normal(m, t, n, &area);
+            if (n[2] < 0.5 || area <= 0.0) continue; /* the bottom faces only */
+            const int32_t *v = &m->tris[3 * t];
+            double l[3];
+            bary2(&m->nodes[3 * (size_t)v[0]], &m->nodes[3 * (size_t)v[1]], &m->nodes[3 * (size_t)v[2]], x, y, l);
+            double mn = fmin(l[0], fmin(l[1], l[2]));
+            if (mn > best) {
+                best = mn;
+                tb = (long)t;
+                memcpy(lb, l, sizeof lb);
+                memcpy(nb_, n, sizeof nb_);
+            }
+            if (mn >= 0.0) break;
+        }
+        UK_CHECK(tb >= 0, UK_ERR_INPUT, "couple: the mesh has no roof-bottom triangles (tag roof facing up)");
+        if (best < 0.0) { /* outside every triangle (polygonal rim): clamp to the nearest one */
+            double s = 0.0;
+            for (int k = 0; k < 3; k++) {
+                lb[k] = fmax(lb[k], 0.0);
+                s += lb[k];
+            }
+            for (int k = 0; k < 3; k++) lb[k] /= s;
+        }
+        for (int k = 0; k < 3; k++) {
+            const int32_t bnode = bn->tri_nodes[3 * (size_t)tb + k];
+            UK_CHECK(c->rid[bnode] >= 0, UK_ERR_NUMERIC, "couple: roof triangle %ld has a non-roof BEM node", tb);
+            c->b_node[3 * b + k] = c->rid[bnode];
+            c->b_coef[3 * b + k] = lb[k] * c->share[p];
+            c->b_normal[3 * b + k] = nb_[k];
+        }
+    }
+    return UK_OK;
+}
+
+/* Tabulate the BEM responses: column j of tphi is the solution for phi = 1
+ * at surface node j (q = 0 on all Neumann nodes), column k of tq the
+ * solution for q = 1 at roof node k (phi = 0 on the surface); entries are phi
+ * on Neumann nodes and q on Dirichlet nodes. */
+static int tabulate(uk_couple *c)
+{
+    int status = UK_OK;
+    const size_t n = c->n, ns = c->ns, nr = c->nr, nrhs = ns + nr;
+    double *phi_blk = NULL, *q_blk = NULL;
+    UK_CHECK_GOTO((c->tphi = calloc(n * (ns > 0 ? ns : 1), sizeof *c->tphi)) &&
+                      (c->tq = calloc(n * nr, sizeof *c->tq)) && (c->compat = calloc(nr, sizeof *c->compat)),
+                  UK_ERR_NOMEM, "couple: out of memory for the %zu x %zu response tables", n, nrhs);
+    if (!c->pure) {
+        phi_blk = calloc(n * nrhs, sizeof *phi_blk);
+        q_blk = calloc(n * nrhs, sizeof *q_blk);
+        UK_CHECK_GOTO(phi_blk && q_blk, UK_ERR_NOMEM, "couple: out of memory for %zu right-hand sides", nrhs);
+        for (size_t j = 0; j < ns; j++) phi_blk[j * n + (size_t)c->surf[j]] = 1.0;
+        for (size_t k = 0; k < nr; k++) q_blk[(ns + k) * n + (size_t)c->rnode[k]] = 1.0;
+        UK_CALL_GOTO(uk_bem_plan_solve_many(c->bem, nrhs, phi_blk, q_blk));
+        c->counters.solves += nrhs;
+        for (size_t r = 0; r < nrhs; r++) {
+            double *col = r < ns ? &c->tphi[r * n] : &c->tq[(r - ns) * n];
+            const double *pj = &phi_blk[r * n], *qj = &q_blk[r * n];
+            for (size_t i = 0; i < n; i++) col[i] = c->nodes->dirichlet[i] ? qj[i] : pj[i];
+        }
+    } else {
+        /* full cover: one right-hand side at a time; the plan shifts q to the
+         * discrete compatibility, the shift per unit q is the constraint row */
+        phi_blk = calloc(n, sizeof *phi_blk);
+        q_blk = calloc(n, sizeof *q_blk);
+        UK_CHECK_GOTO(phi_blk && q_blk, UK_ERR_NOMEM, "couple: out of memory");
+        for (size_t k = 0; k < nr; k++) {
+            memset(phi_blk, 0, n * sizeof *phi_blk);
+            memset(q_blk, 0, n * sizeof *q_blk);
+            q_blk[c->rnode[k]] = 1.0;
+            UK_CALL_GOTO(uk_bem_plan_solve(c->bem, phi_blk, q_blk));
+            c->counters.solves++;
+            c->compat[k] = uk_bem_plan_stats(c->bem)->q_shift;
+            memcpy(&c->tq[k * n], phi_blk, n * sizeof *phi_blk);
+        }
+    }
+    UK_CHECK_GOTO((c->D = calloc(ns * ns + 1, sizeof *c->D)) && (c->Q = calloc(ns * nr + 1, sizeof *c->Q)) &&
+                      (c->P = calloc(nr * ns + 1, sizeof *c->P)) && (c->Rr = calloc(nr * nr, sizeof *c->Rr)),
+                  UK_ERR_NOMEM, "couple: out of memory");
+    for (size_t j = 0; j < ns; j++) {
+        for (size_t i = 0; i < ns; i++) c->D[j * ns + i] = c->tphi[j * n + (size_t)c->surf[i]];
+        for (size_t i = 0; i < nr; i++) c->P[j * nr + i] = c->tphi[j * n + (size_t)c->rnode[i]];
+    }
+    for (size_t k = 0; k < nr; k++) {
+        for (size_t i = 0; i < ns; i++) c->Q[k * ns + i] = c->tq[k * n + (size_t)c->surf[i]];
+        for (size_t i = 0; i < nr; i++) c->Rr[k * nr + i] = c->tq[k * n + (size_t)c->rnode[i]];
+    }
+cleanup:
+    free(phi_blk);
+    free(q_blk);
+    return status;
+}
+
+/* The added-mass system.  Roof-node normal accelerations alpha satisfy
+ *   alpha = N W M^-1 (F_rest + G p_d),  p_d = -rho (Rr alpha + c) + lambda,
+ * so (I + rho T Rr) alpha [- T 1 lambda] = N W M^-1 F_rest - rho T c with
+ * T = N W M^-1 G; full cover adds compat . alpha = 0 for lambda. */
+static int build_added_mass(uk_couple *c)
+{
+    const size_t nr = c->nr, na = nr + (size_t)c->pure;
+    UK_CHECK((c->T = calloc(nr * nr, sizeof *c->T)) && (c->K = calloc(na * na, sizeof *c->K)) &&
+                 (c->ipiv = calloc(na, sizeof *c->ipiv)) && (c->unit_f = calloc(nr, sizeof *c->unit_f)),
+             UK_ERR_NOMEM, "couple: out of memory for the %zu x %zu added-mass system", na, na);
+    double *pe = c->cb_rhs; /* nr scratch */
+    for (size_t j = 0; j < nr; j++) {
+        memset(pe, 0, nr * sizeof *pe);
+        pe[j] = 1.0;
+        uk_couple_impl_pressure_forces(c, pe, c->acc_tmp);
+        uk_couple_impl_node_accel(c, c->acc_tmp, &c->T[j * nr]);
+    }
+    /* T applied to a uniform pressure (the constraint force) */
+    for (size_t i = 0; i < nr; i++) pe[i] = 1.0;
+    uk_couple_impl_pressure_forces(c, pe, c->acc_tmp);
+    uk_couple_impl_node_accel(c, c->acc_tmp, c->unit_f);
+    /* K = I + rho T Rr */
+    double *TR = calloc(nr * nr, sizeof *TR);
+    UK_CHECK(TR, UK_ERR_NOMEM, "couple: out of memory");
+    uk_dense_gemm((int)nr, (int)nr, (int)nr, c->rho, c->T, (int)nr, c->Rr, (int)nr, 0.0, TR, (int)nr);
+    for (size_t j = 0; j < nr; j++) {
+        for (size_t i = 0; i < nr; i++) c->K[j * na + i] = TR[j * nr + i] + (i == j ? 1.0 : 0.0);
+    }
+    free(TR);
+    if (c->pure) {
+        double scale = 0.0;
+        for (size_t i = 0; i < nr; i++) scale = fmax(scale, fabs(c->compat[i]));
+        UK_CHECK(scale > 0.0, UK_ERR_NUMERIC, "couple: full-cover roof without a volume constraint row");
+        c->compat_scale = 1.0 / scale;
+        for (size_t i = 0; i < nr; i++) {
+            c->K[nr * na + i] = -c->unit_f[i];         /* lambda column */
+            c->K[i * na + nr] = c->compat[i] * c->compat_scale; /* constraint row */
+        }
+        c->K[nr * na + nr] = 0.0;
+    }
+    UK_CALL(uk_dense_lu_factor((int)na, c->K, (int)na, c->ipiv));
+    return UK_OK;
+}
+
+/* Bottom particles out of column balance (single-deck pontoon heavier than
+ * the deck): settle on the buoyancy with mass damping, no liquid motion. */
+static int settle(uk_couple *c, double t_max)
+{
+    uk_edem *e = c->edem;
+    UK_CALL(uk_edem_refresh_forces(e));
+    const size_t np = c->np;
+    const double *f = uk_edem_forces(e), *m = uk_edem_masses(e);
+    double res = 0.0, wmax = 0.0;
+    for (size_t i = 0; i < np; i++) {
+        res = fmax(res, sqrt(f[3 * i] * f[3 * i] + f[3 * i + 1] * f[3 * i + 1] + f[3 * i + 2] * f[3 * i + 2]));
+        wmax = fmax(wmax, m[i] * c->g);
+    }
+    c->counters.max_residual = res;
+    if (res <= 1e-6 * wmax) return UK_OK;
+    /* heave frequency on the buoyancy: omega^2 = rho g A / m_column */
+    const double omega = sqrt(c->rho * c->g * c->footprint / c->roof_mass);
+    const double dt = c->roof_dt;
+    double tt = 0.0;
+    const double cfast = 0.05 / dt < 4.0 * omega ? 0.05 / dt : 4.0 * omega;
+    int phase = 0;
+    while (tt < t_max) {
+        /* a strong damping first (column compression, bending), then one
+         * near critical for the heave and tilt on the buoyancy */
+        uk_edem_set_mass_damping(e, phase == 0 ? cfast : 1.2 * omega);
+        for (int k = 0; k < 200; k++) UK_CALL(uk_edem_step(e, dt, NULL, NULL));
+        tt += 200 * dt;
+        if (phase == 0 && tt > 3.0 / cfast) phase = 1;
+        const double *v = uk_edem_velocities(e);
+        double vmax = 0.0;
+        for (size_t i = 0; i < 3 * np; i++) vmax = fmax(vmax, fabs(v[i]));
+        f = uk_edem_forces(e);
+        res = 0.0;
+        for (size_t i = 0; i < np; i++)
+            res = fmax(res, sqrt(f[3 * i] * f[3 * i] + f[3 * i + 1] * f[3 * i + 1] + f[3 * i + 2] * f[3 * i + 2]));
+        if (phase == 1 && vmax < 1e-11 && res < 1e-9 * wmax) break;
+    }
+    uk_edem_set_mass_damping(e, 0.0);
+    /* start at rest in the settled shape */
+    for (size_t i = 0; i < np; i++) {
+        static const double z[3] = {0, 0, 0};
+        UK_CALL(uk_edem_set_velocity(e, i, z, z));
+    }
+    c->counters.settle_s = tt;
+    return UK_OK;
+}
+
+int uk_couple_create(const uk_scene *scene, const uk_mesh *mesh, const uk_roof *roof,
+                     const uk_couple_options *opt_in, uk_couple **out)
+{
+    int status = UK_OK;
+    uk_couple *c = NULL;
+    UK_CHECK(out, UK_ERR_INPUT, "couple: no output pointer");
+    *out = NULL;
+    UK_CHECK(scene && mesh && roof && roof->n > 0, UK_ERR_INPUT, "couple: needs a scene, a mesh and a packed roof");
+    UK_CHECK(scene->free_surface == UK_SURFACE_LINEAR, UK_ERR_NOTIMPL,
+             "%s: free_surface: nonlinear with a roof is not implemented yet (use linear)", scene->file ? scene->file : "scene");
+    const double t_start = now_s();
+    UK_CHECK((c = calloc(1, sizeof *c)) != NULL, UK_ERR_NOMEM, "couple: out of memory");
+    uk_couple_options_default(scene, &c->opt);
+    if (opt_in) c->opt = *opt_in;
+    c->g = scene->gravity;
+    c->rho = scene->liquid.density;
+    c->mu = scene->liquid.damping;
+    c->mesh = mesh;
+    c->draft = roof->draft;
+    c->footprint = roof->footprint_area;
+    c->roof_mass = roof->mass;
+
+    /* ---- liquid ---- */
+    const uk_bc bc[UK_TAG_COUNT] = {[UK_TAG_WALL] = UK_BC_NEUMANN, [UK_TAG_BOTTOM] = UK_BC_NEUMANN,
+                                    [UK_TAG_SURFACE] = UK_BC_DIRICHLET, [UK_TAG_ROOF] = UK_BC_NEUMANN};
+    UK_CALL_GOTO(uk_bem_plan_create(mesh, bc, NULL, &c->bem));
+    c->nodes = uk_bem_plan_nodes(c->bem);
+    c->counters.factorizations = 1;
+    c->counters.assembly_s = uk_bem_plan_stats(c->bem)->assembly_s;
+    c->counters.factor_s = uk_bem_plan_stats(c->bem)->factor_s;
+    c->pure = uk_bem_plan_pure_neumann(c->bem);
+    const uk_bem_nodes *bn = c->nodes;
+    c->n = bn->n;
+    for (size_t i = 0; i < c->n; i++) {
+        if (bn->dirichlet[i]) c->ns++;
+        else if (bn->tag[i] == UK_TAG_ROOF) c->nr++;
+    }
+    UK_CHECK_GOTO(c->nr > 0, UK_ERR_INPUT, "couple: the mesh has no roof-wetted triangles (tag roof); mesh it with the roof");
+    const size_t n = c->n, ns = c->ns, nr = c->nr, N = mesh->n_nodes;
+#define ALLOC(p, count) UK_CHECK_GOTO(((p) = calloc((count) > 0 ? (count) : 1, sizeof *(p))) != NULL, UK_ERR_NOMEM, "couple: out of memory")
+    ALLOC(c->surf, ns);
+    ALLOC(c->rnode, nr);
+    ALLOC(c->rid, n);
+    ALLOC(c->xs, 3 * ns);
+    ALLOC(c->xr, 3 * nr);
+    ALLOC(c->nr_normal, 3 * nr);
+    ALLOC(c->edge, nr);
+    for (size_t i = 0, js = 0, jr = 0; i < n; i++) {
+        c->rid[i] = -1;
+        if (bn->dirichlet[i]) {
+            memcpy(&c->xs[3 * js], &bn->x[3 * i], 3 * sizeof(double));
+            c->surf[js++] = (int32_t)i;
+        } else if (bn->tag[i] == UK_TAG_ROOF) {
+            memcpy(&c->xr[3 * jr], &bn->x[3 * i], 3 * sizeof(double));
+            memcpy(&c->nr_normal[3 * jr], &bn->normal[3 * i], 3 * sizeof(double));
+            c->edge[jr] = bn->normal[3 * i + 2] < 0.5;
+            c->rid[i] = (int32_t)jr;
+            c->rnode[jr++] = (int32_t)i;
+        }
+    }
+    {
+        const double t1 = now_s();
+        UK_CALL_GOTO(tabulate(c));
+        c->counters.tabulate_s = now_s() - t1;
+    }
+
+    /* ---- roof ---- */
+    c->np = roof->n;
+    const size_t np = c->np;
+    ALLOC(c->share, np);
+    ALLOC(c->x0, 3 * np);
+    for (size_t i = 0; i < np; i++)
+        if (roof->layer[i] == 0) c->nb++;
+    UK_CHECK_GOTO(c->nb > 0, UK_ERR_INPUT, "couple: the roof has no bottom-layer particles");
+    ALLOC(c->bottom, c->nb);
+    double rmax = 0.0;
+    for (size_t i = 0, b = 0; i < np; i++) {
+        rmax = fmax(rmax, roof->radii[i]);
+        if (roof->layer[i] == 0) {
+            c->bottom[b++] = (int32_t)i;
+            c->share[i] = roof->footprint_area / (double)c->nb;
+        }
+    }
+    {
+        uk_edem_params ep;
+        UK_CALL_GOTO(uk_edem_params_from_scene(scene, &ep));
+        ep.liquid_density = c->rho; /* hydrostatic part of the pressure on the bottom particles */
+        ep.liquid_level = 0.0;
+        ep.bottom_area = c->share;
+        if (!c->opt.wall_contact) ep.n_walls = 0;
+        UK_CALL_GOTO(uk_edem_create(roof, &ep, &c->edem));
+    }
+    c->counters.dt_crit = uk_edem_critical_dt(c->edem);
+    c->roof_dt = c->opt.roof_dt > 0.0            ? c->opt.roof_dt
+                 : scene->roof.time_step > 0.0 ? scene->roof.time_step
+                                                 : c->opt.dt_safety * c->counters.dt_crit;
+    UK_CHECK_GOTO(c->roof_dt <= c->counters.dt_crit, UK_ERR_INPUT,
+                  "roof.time_step: %g s is above the roof's stability limit %g s; use a step <= %g s", c->roof_dt,
+                  c->counters.dt_crit, c->counters.dt_crit);
+    c->counters.roof_dt = c->roof_dt;
+    memcpy(c->x0, roof->positions, 3 * np * sizeof(double));
+
+    /* ---- maps ---- */
+    ALLOC(c->cb_rhs, nr + 1);
+    ALLOC(c->acc_tmp, 3 * np);
+    UK_CALL_GOTO(build_pressure_map(c));
+    UK_CALL_GOTO(build_interpolation(c, 2.0 * rmax));
+    symmetrize(c);
+    UK_CALL_GOTO(build_added_mass(c));
+
+    /* ---- state and workspaces ---- */
+    ALLOC(c->eta, ns);
+    ALLOC(c->phi, ns);
+    ALLOC(c->eta1, ns);
+    ALLOC(c->phi1, ns);
+    ALLOC(c->deta0, ns);
+    ALLOC(c->dphi0, ns);
+    ALLOC(c->deta1, ns);
+    ALLOC(c->dphi1, ns);
+    for (int k = 0; k < 4; k++) {
+        ALLOC(c->k_eta[k], ns);
+        ALLOC(c->k_phi[k], ns);
+    }
+    ALLOC(c->tmp_eta, ns);
+    ALLOC(c->tmp_phi, ns);
+    ALLOC(c->q0, nr);
+    ALLOC(c->qm, nr);
+    ALLOC(c->q1, nr);
+    ALLOC(c->q_prev_mid, nr);
+    ALLOC(c->qs_a, nr);
+    ALLOC(c->qs_b, nr);
+    ALLOC(c->qs_c, nr);
+    ALLOC(c->cb_eta, ns);
+    ALLOC(c->cb_phi, ns);
+    ALLOC(c->cb_phit, ns);
+    ALLOC(c->cb_q, nr);
+    ALLOC(c->cb_phir, nr);
+    ALLOC(c->cb_c, nr);
+    ALLOC(c->cb_b, nr);
+    ALLOC(c->alpha, nr + 1);
+    ALLOC(c->alpha_lag, nr);
+    ALLOC(c->pd, nr);
+    ALLOC(c->fext, 3 * np);
+    ALLOC(c->ftot, 3 * np);
+    ALLOC(c->f_nodes, 3 * N);
+    ALLOC(c->f_phi, N);
+    ALLOC(c->f_q, N);
+    ALLOC(c->f_eta, N);
+    ALLOC(c->f_p, N);
+    ALLOC(c->f_vel, 3 * N);
+    ALLOC(c->f_wsum, N);
+    ALLOC(c->phi_all, n);
+    ALLOC(c->q_all, n);
+    ALLOC(c->phit_all, n);
+    ALLOC(c->nd_disp, 3 * nr);
+    ALLOC(c->nd_vel, nr);
+    ALLOC(c->t1, n > 3 * np ? n : 3 * np);
+    ALLOC(c->t2, n > 3 * np ? n : 3 * np);
+#undef ALLOC
+    {
+        uk_mesh_stats ms;
+        UK_CALL_GOTO(uk_mesh_stats_compute(mesh, &ms));
+        c->volume0 = ms.volume;
+    }
+    if (c->opt.settle) UK_CALL_GOTO(settle(c, c->opt.settle_time));
+    /* the reference shape of the coupled run (settled, at rest) */
+    memcpy(c->x0, uk_edem_positions(c->edem), 3 * np * sizeof(double));
+    c->edem_t0 = uk_edem_time(c->edem);
+    c->t_now = 0.0;
+    c->setup_s = now_s() - t_start;
+    *out = c;
+    c = NULL;
+cleanup:
+    if (c) free_all(c);
+    return status;
+}
+
+/* ---- queries ---- */
+
+const uk_edem *uk_couple_edem(const uk_couple *c) { return c->edem; }
+size_t uk_couple_roof_count(const uk_couple *c) { return c->np; }
+const double *uk_couple_roof_positions(const uk_couple *c) { return uk_edem_positions(c->edem); }
+const double *uk_couple_roof_velocities(const uk_couple *c) { return uk_edem_velocities(c->edem); }
+const double *uk_couple_roof_rotations(const uk_couple *c) { return uk_edem_rotations(c->edem); }
+const double *uk_couple_roof_forces(const uk_couple *c) { return c->ftot; }
+const double *uk_couple_roof_fluid_forces(const uk_couple *c) { return c->fext; }
+size_t uk_couple_bond_count(const uk_couple *c) { return uk_edem_bond_count(c->edem); }
+
+int uk_couple_bond_forces(const uk_couple *c, double *out)
+{
+    const double *x = uk_edem_positions(c->edem);
+    for (size_t k = 0; k < uk_edem_bond_count(c->edem); k++) {
+        size_t a, b;
+        double f[3];
+        int broken;
+        UK_CALL(uk_edem_bond(c->edem, k, &a, &b, f, &broken));
+        double d[3], l = 0.0;
+        for (int q = 0; q < 3; q++) {
+            d[q] = x[3 * b + q] - x[3 * a + q];
+            l += d[q] * d[q];
+        }
+        l = sqrt(l);
+        out[k] = broken || l <= 0.0 ? 0.0 : -(f[0] * d[0] + f[1] * d[1] + f[2] * d[2]) / l;
+    }
+    return UK_OK;
+}
+
+size_t uk_couple_surface_count(const uk_couple *c) { return c->ns; }
+const double *uk_couple_surface_positions(const uk_couple *c) { return c->xs; }
+const double *uk_couple_surface_elevation(const uk_couple *c) { return c->eta; }
+size_t uk_couple_roof_node_count(const uk_couple *c) { return c->nr; }
+const double *uk_couple_roof_node_positions(const uk_couple *c) { return c->xr; }
+const uk_couple_counters *uk_couple_counters_get(const uk_couple *c) { return &c->counters; }
+
+int uk_couple_roof_node_motion(uk_couple *c, double *displacement, double *velocity)
+{
+    const double *x = uk_edem_positions(c->edem), *v = uk_edem_velocities(c->edem);
+    for (size_t i = 0; i < c->nr; i++) {
+        const double *n = &c->nr_normal[3 * i];
+        double d = 0.0, u = 0.0;
+        for (size_t k = c->w_start[i]; k < c->w_start[i + 1]; k++) {
+            const size_t p = (size_t)c->w_part[k];
+            for (int q = 0; q < 3; q++) {
+                d += c->w_val[k] * n[q] * (x[3 * p + q] - c->x0[3 * p + q]);
+                u += c->w_val[k] * n[q] * v[3 * p + q];
+            }
+        }
+        if (displacement) displacement[i] = d;
+        if (velocity) velocity[i] = u;
+    }
+    return UK_OK;
+}
+
+double uk_couple_added_mass_ratio(uk_couple *c)
+{
+    /* power iteration on the explicit scheme's amplification rho T Rr */
+    const size_t nr = c->nr;
+    double *x = c->cb_b, *y = c->cb_c, lam = 0.0;
+    for (size_t i = 0; i < nr; i++) x[i] = 1.0 + 0.1 * sin((double)i);
+    for (int it = 0; it < 300; it++) {
+        uk_dense_gemv((int)nr, (int)nr, 1.0, c->Rr, (int)nr, x, 0.0, c->cb_rhs);
+        uk_dense_gemv((int)nr, (int)nr, c->rho, c->T, (int)nr, c->cb_rhs, 0.0, y);
+        double ny = 0.0, nx = 0.0;
+        for (size_t i = 0; i < nr; i++) {
+            ny += y[i] * y[i];
+            nx += x[i] * x[i];
+        }
+        lam = sqrt(ny / nx);
+        for (size_t i = 0; i < nr; i++) x[i] = y[i] / sqrt(ny);
+    }
+    memset(x, 0, nr * sizeof *x);
+    memset(y, 0, nr * sizeof *y);
+    return lam;
+}

@@ -1,0 +1,123 @@
+/* uk_couple — the coupled liquid-roof step: BEM liquid (linear free surface,
+ * geometry fixed) and EDEM roof acting on each other (docs/coupling.md).
+ *
+ * Liquid (tank frame, linear): free rim-gap surface (tag surface, Dirichlet)
+ *   d(eta)/dt = dphi/dn,  d(phi)/dt = -(g + a_z) eta - a_x x - a_y y - mu phi;
+ * wetted roof (tag roof: bottom at z = -draft and vertical edge, Neumann)
+ *   dphi/dn = n . u,  u = marker-particle interpolation (Rider & Kothe 1995)
+ *   of the bottom-layer particle velocities to the node.
+ * The BEM solution is linear in (phi on the surface, q on the roof): both
+ * response tables are computed once with the factored matrix.
+ *
+ * Pressure on the roof: p = rho (g + a_z)(draft - zeta) + p_d.  The
+ * hydrostatic part is the EDEM buoyancy on the bottom particles (their own
+ * heave zeta), so the packed roof is in equilibrium at t = 0 to round-off; the
+ * dynamic part p_d = -rho (dphi/dt + mu phi + a_x x + a_y y) at the roof nodes
+ * goes to each bottom particle by barycentric interpolation in the triangle
+ * under it (seed eq. 21) times its wetted-area share, along the triangle
+ * normal; the roof edge's nodal forces go to the particles by the transposed
+ * interpolation weights.
+ *
+ * Coupling: implicit (default) solves the roof-node normal accelerations and
+ * dphi/dt together at every roof force evaluation (the second BVP, tabulated:
+ * added-mass operator, one small LU factored at setup); explicit uses the
+ * previous evaluation's accelerations in dphi/dt (the seed's staggered loop,
+ * unstable when the added mass exceeds the roof's mass).  A roof covering the
+ * whole surface (rim gap 0) adds the volume constraint; its multiplier is
+ * the mean pressure.  Multi-rate: the roof sub-cycles at its own step inside
+ * each liquid step (predictor-corrector on the liquid, docs/coupling.md).
+ *
+ * SI units.  No allocation inside uk_couple_step / uk_couple_fields_at.
+ */
+#ifndef UK_COUPLE_H
+#define UK_COUPLE_H
+
+#include <stddef.h>
+
+#include "uk_edem.h"
+#include "uk_excite.h"
+#include "uk_mesh.h"
+#include "uk_roof.h"
+#include "uk_scene.h"
+#include "uk_surface.h"
+
+typedef struct uk_couple uk_couple;
+
+typedef struct {
+    uk_coupling scheme;    /* implicit (default) or explicit; from scene->coupling */
+    double roof_dt;        /* s, roof sub-step upper bound (0 = scene roof.time_step, else safety x dt_crit) */
+    double dt_safety;      /* -, fraction of the EDEM stability limit when roof_dt is 0 (default 0.5) */
+    int wall_contact;      /* 1 (default): roof-wall element springs (EDEM walls); 0: no walls */
+    int settle;            /* 1 (default): a roof not in static balance column by column (pontoon
+                              heavier than deck) is first settled on its hydrostatic support */
+    double settle_time;    /* s, longest settling (default 20 s of roof time) */
+} uk_couple_options;
+
+/* Defaults, with the scheme from the scene (scene may be NULL: implicit). */
+void uk_couple_options_default(const uk_scene *scene, uk_couple_options *opt);
+
+/* Counters for the run summary and the benchmarks. */
+typedef struct {
+    size_t factorizations;  /* BEM LU factorisations */
+    size_t solves;          /* BEM back-substitutions (tabulation) */
+    size_t liquid_steps;    /* uk_couple_step calls */
+    size_t roof_steps;      /* EDEM sub-steps */
+    size_t evaluations;     /* roof force evaluations (each one added-mass solve) */
+    double assembly_s, factor_s, tabulate_s; /* s, setup wall times */
+    double roof_dt;         /* s, last roof sub-step */
+    double dt_crit;         /* s, EDEM stability limit */
+    double settle_s;        /* s of roof time spent settling (0 = none needed) */
+    double max_residual;    /* N, largest static force imbalance on a particle at t = 0 */
+} uk_couple_counters;
+
+/* Build the coupled problem for scene + mesh (tags wall, bottom, surface,
+ * roof: the mesher's roof cut) + packed roof.  opt may be NULL (defaults).
+ * Starts at rest in static equilibrium. */
+int uk_couple_create(const uk_scene *scene, const uk_mesh *mesh, const uk_roof *roof,
+                     const uk_couple_options *opt, uk_couple **out);
+void uk_couple_destroy(uk_couple **c);
+
+/* Advance from t to t + dt (s, the liquid step) under the base acceleration
+ * ex; the roof sub-cycles inside.  No allocation. */
+int uk_couple_step(uk_couple *c, double t, double dt, const uk_excite *ex);
+
+/* Liquid fields on the mesh nodes at time t (arrays owned by c, valid until
+ * the next call): nodes moved (surface by eta, roof nodes by the roof's
+ * normal displacement), phi, q, eta (surface elevation; roof nodes: their
+ * displacement along z), gauge pressure (hydrostatic included), velocity,
+ * liquid energy (kinetic, surface potential, sum) and volume. */
+int uk_couple_fields_at(uk_couple *c, double t, const uk_excite *ex, uk_surface_fields *out);
+
+/* The roof. */
+const uk_edem *uk_couple_edem(const uk_couple *c);
+size_t uk_couple_roof_count(const uk_couple *c);
+const double *uk_couple_roof_positions(const uk_couple *c);  /* [P][3] m */
+const double *uk_couple_roof_velocities(const uk_couple *c); /* [P][3] m/s */
+const double *uk_couple_roof_rotations(const uk_couple *c);  /* [P][3] rad */
+/* [P][3] N: total force on each particle at the last evaluation (internal,
+ * loads, buoyancy, liquid; without the base-excitation body force). */
+const double *uk_couple_roof_forces(const uk_couple *c);
+/* [P][3] N: the liquid's dynamic pressure force alone. */
+const double *uk_couple_roof_fluid_forces(const uk_couple *c);
+size_t uk_couple_bond_count(const uk_couple *c);
+/* Normal force of every pore spring (N, tension > 0) into out[B]. */
+int uk_couple_bond_forces(const uk_couple *c, double *out);
+
+/* Free-surface (rim gap) nodes: count, still positions [n][3], elevation [n]. */
+size_t uk_couple_surface_count(const uk_couple *c);
+const double *uk_couple_surface_positions(const uk_couple *c);
+const double *uk_couple_surface_elevation(const uk_couple *c);
+/* Wetted roof BEM nodes: count, positions [n][3], normals [n][3], and their
+ * normal displacement (m) and normal velocity (m/s) from the roof now. */
+size_t uk_couple_roof_node_count(const uk_couple *c);
+const double *uk_couple_roof_node_positions(const uk_couple *c);
+int uk_couple_roof_node_motion(uk_couple *c, double *displacement, double *velocity);
+
+/* Largest eigenvalue modulus estimate of M^-1 M_a (roof-node added mass over
+ * bottom-particle mass along the normals), by power iteration; the explicit
+ * scheme needs it below 1. */
+double uk_couple_added_mass_ratio(uk_couple *c);
+
+const uk_couple_counters *uk_couple_counters_get(const uk_couple *c);
+
+#endif

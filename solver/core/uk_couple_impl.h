@@ -1,0 +1,82 @@
+/* uk_couple_impl — private layout shared by uk_couple.c and uk_couple_step.c. */
+#ifndef UK_COUPLE_IMPL_H
+#define UK_COUPLE_IMPL_H
+
+#include <stdint.h>
+
+#include "uk_bem.h"
+#include "uk_couple.h"
+
+struct uk_couple {
+    uk_couple_options opt;
+    double g, rho, mu;
+    double draft, footprint, roof_mass; /* m, m^2, kg */
+    const uk_mesh *mesh;
+    uk_bem_plan *bem;
+    const uk_bem_nodes *nodes;
+    size_t n, ns, nr;       /* BEM nodes, free-surface nodes, wetted roof nodes */
+    int pure;               /* full cover: pure Neumann, volume constraint */
+    int32_t *surf, *rnode;  /* [ns], [nr] BEM node of each */
+    int32_t *rid;           /* [n] roof index of a BEM node or -1 */
+    double *xs, *xr;        /* [ns][3], [nr][3] m */
+    double *nr_normal;      /* [nr][3] out of the liquid */
+    uint8_t *edge;          /* [nr] 1 on the roof's vertical edge */
+    /* response tables (column-major, entries: phi on Neumann, q on Dirichlet nodes) */
+    double *tphi;           /* [ns][n] for phi = 1 at a surface node */
+    double *tq;             /* [nr][n] for q = 1 at a roof node */
+    double *D, *Q;          /* ns x ns, ns x nr: surface q from surface phi, roof q */
+    double *P, *Rr;         /* nr x ns, nr x nr: roof phi from surface phi, roof q */
+    double *compat;         /* [nr] full cover: discrete flux of a unit roof q (constraint row) */
+    double compat_scale;
+    /* added mass */
+    double *T;              /* nr x nr: node normal accelerations from unit node pressures */
+    double *unit_f;         /* [nr] T applied to a uniform unit pressure */
+    double *K;              /* (nr + pure)^2 LU factors of the implicit system */
+    int *ipiv;
+    /* roof */
+    uk_edem *edem;
+    double roof_dt;
+    size_t np, nb;
+    int32_t *bottom;        /* [nb] bottom-layer particles */
+    double *share;          /* [np] m^2 wetted area share (bottom particles) */
+    double *x0;             /* [np][3] m reference (rest) positions */
+    size_t *w_start;        /* [nr + 1] interpolation rows */
+    int32_t *w_part;
+    double *w_val;
+    double *dep;            /* [nr] m^2 deposited area of a node (tent nodes: BEM weight) */
+    uint8_t *tent;          /* [nr] 1: tent-kernel row (edge, bare nodes); 0: deposit row */
+    int32_t *b_node;        /* [nb][3] roof nodes of the triangle under each bottom particle */
+    double *b_coef;         /* [nb][3] barycentric weight x share, m^2 */
+    double *b_normal;       /* [nb][3] triangle normal */
+    double edem_t0;         /* EDEM time at coupled t = 0 (after settling) */
+    /* liquid state and the multi-rate step */
+    double *eta, *phi;      /* [ns] at t_now */
+    double *eta1, *phi1, *deta0, *dphi0, *deta1, *dphi1; /* [ns] predicted end and rates (Hermite) */
+    double *k_eta[4], *k_phi[4], *tmp_eta, *tmp_phi;
+    double *q0, *qm, *q1, *q_prev_mid; /* [nr] roof-node normal velocities */
+    double *qs_a, *qs_b, *qs_c;        /* [nr] quadratic in s through 0, 1/2, 1 */
+    int have_history;
+    double t_now, step_t0, step_dt;
+    const uk_excite *ex;
+    /* roof force evaluation */
+    double *cb_eta, *cb_phi, *cb_phit, *cb_q, *cb_phir, *cb_c, *cb_b, *cb_rhs;
+    double *alpha, *alpha_lag, *pd; /* [nr(+1)] node normal accelerations, dynamic pressure */
+    double lambda;          /* Pa, full-cover mean-pressure multiplier */
+    double *fext, *ftot, *acc_tmp;  /* [np][3] */
+    /* fields */
+    double *f_nodes, *f_phi, *f_q, *f_eta, *f_p, *f_vel, *f_wsum;
+    double *phi_all, *q_all, *phit_all, *nd_disp, *nd_vel, *t1, *t2;
+    double volume0;
+    double setup_s;
+    uk_couple_counters counters;
+};
+
+/* Forces (N, [np][3], zero off the bottom layer) on the particles from node
+ * pressures p [nr]: barycentric under each bottom particle, edge nodes by the
+ * transposed interpolation. */
+void uk_couple_impl_pressure_forces(const uk_couple *c, const double *p, double *f);
+
+/* Roof-node normal accelerations alpha [nr] = N W M^-1 f for forces f [np][3]. */
+void uk_couple_impl_node_accel(const uk_couple *c, const double *f, double *alpha);
+
+#endif

@@ -1,0 +1,378 @@
+/* uk_couple — the roof force evaluation (added mass), the multi-rate step and
+ * the fields.  No allocation here.  Scheme: docs/coupling.md. */
+#include <math.h>
+#include <string.h>
+
+#include "uk_couple_impl.h"
+#include "uk_dense.h"
+#include "uk_error.h"
+
+void uk_couple_impl_pressure_forces(const uk_couple *c, const double *p, double *f)
+{
+    memset(f, 0, 3 * c->np * sizeof *f);
+    for (size_t b = 0; b < c->nb; b++) {
+        const size_t pi = (size_t)c->bottom[b];
+        double s = 0.0;
+        for (int k = 0; k < 3; k++) s += c->b_coef[3 * b + k] * p[c->b_node[3 * b + k]];
+        for (int d = 0; d < 3; d++) f[3 * pi + d] = s * c->b_normal[3 * b + d];
+    }
+    for (size_t i = 0; i < c->nr; i++) {
+        if (!c->tent[i]) continue;
+        const double fi = c->dep[i] * p[i];
+        const double *n = &c->nr_normal[3 * i];
+        for (size_t k = c->w_start[i]; k < c->w_start[i + 1]; k++) {
+            const size_t pp = (size_t)c->w_part[k];
+            for (int d = 0; d < 3; d++) f[3 * pp + d] += c->w_val[k] * fi * n[d];
+        }
+    }
+}
+
+void uk_couple_impl_node_accel(const uk_couple *c, const double *f, double *alpha)
+{
+    const double *m = uk_edem_masses(c->edem);
+    for (size_t i = 0; i < c->nr; i++) {
+        const double *n = &c->nr_normal[3 * i];
+        double a = 0.0;
+        for (size_t k = c->w_start[i]; k < c->w_start[i + 1]; k++) {
+            const size_t p = (size_t)c->w_part[k];
+            a += c->w_val[k] * (n[0] * f[3 * p] + n[1] * f[3 * p + 1] + n[2] * f[3 * p + 2]) / m[p];
+        }
+        alpha[i] = a;
+    }
+}
+
+/* Roof-node normal velocities q [nr] from the particle velocities. */
+static void node_velocity(const uk_couple *c, double *q)
+{
+    const double *v = uk_edem_velocities(c->edem);
+    for (size_t i = 0; i < c->nr; i++) {
+        const double *n = &c->nr_normal[3 * i];
+        double u = 0.0;
+        for (size_t k = c->w_start[i]; k < c->w_start[i + 1]; k++) {
+            const size_t p = (size_t)c->w_part[k];
+            u += c->w_val[k] * (n[0] * v[3 * p] + n[1] * v[3 * p + 1] + n[2] * v[3 * p + 2]);
+        }
+        q[i] = u;
+    }
+}
+
+/* d(phi)/dt on the free surface (dynamic condition). */
+static void surface_phi_rate(const uk_couple *c, const double a[3], const double *eta, const double *phi,
+                             double *rate)
+{
+    const double ge = c->g + a[2];
+    for (size_t i = 0; i < c->ns; i++)
+        rate[i] = -ge * eta[i] - a[0] * c->xs[3 * i] - a[1] * c->xs[3 * i + 1] - c->mu * phi[i];
+}
+
+/* The roof force evaluation: dynamic pressure on the wetted nodes with the
+ * roof-node accelerations solved together with dphi/dt (implicit) or taken
+ * from the previous evaluation (explicit); forces into fext. */
+static int force_cb(void *ctx, const uk_edem *sys, const double ab[3], double *fext)
+{
+    uk_couple *c = ctx;
+    const size_t ns = c->ns, nr = c->nr, np = c->np;
+    const double tau = uk_edem_time(sys) - c->edem_t0;
+    /* liquid state at tau: cubic Hermite over the current liquid step */
+    double s = c->step_dt > 0.0 ? (tau - c->step_t0) / c->step_dt : 0.0;
+    s = s < 0.0 ? 0.0 : s > 1.0 ? 1.0 : s;
+    const double h00 = (1.0 + 2.0 * s) * (1.0 - s) * (1.0 - s), h10 = s * (1.0 - s) * (1.0 - s) * c->step_dt;
+    const double h01 = s * s * (3.0 - 2.0 * s), h11 = s * s * (s - 1.0) * c->step_dt;
+    for (size_t i = 0; i < ns; i++) {
+        c->cb_eta[i] = h00 * c->eta[i] + h10 * c->deta0[i] + h01 * c->eta1[i] + h11 * c->deta1[i];
+        c->cb_phi[i] = h00 * c->phi[i] + h10 * c->dphi0[i] + h01 * c->phi1[i] + h11 * c->dphi1[i];
+    }
+    double a[3];
+    uk_excite_eval(c->ex, tau, a);
+    surface_phi_rate(c, a, c->cb_eta, c->cb_phi, c->cb_phit);
+    node_velocity(c, c->cb_q);
+    /* phi on the roof, then the known part of the node pressure */
+    uk_dense_gemv((int)nr, (int)nr, 1.0, c->Rr, (int)nr, c->cb_q, 0.0, c->cb_phir);
+    for (size_t i = 0; i < nr; i++)
+        c->cb_c[i] = a[0] * c->xr[3 * i] + a[1] * c->xr[3 * i + 1];
+    if (ns > 0) {
+        uk_dense_gemv((int)nr, (int)ns, 1.0, c->P, (int)nr, c->cb_phi, 1.0, c->cb_phir);
+        uk_dense_gemv((int)nr, (int)ns, 1.0, c->P, (int)nr, c->cb_phit, 1.0, c->cb_c);
+    }
+    for (size_t i = 0; i < nr; i++) c->cb_c[i] += c->mu * c->cb_phir[i];
+    /* node accelerations of the roof without the liquid's dynamic pressure */
+    const double *f = uk_edem_forces(sys), *m = uk_edem_masses(sys);
+    for (size_t p = 0; p < np; p++)
+        for (int d = 0; d < 3; d++) c->acc_tmp[3 * p + d] = f[3 * p + d] - m[p] * ab[d];
+    uk_couple_impl_node_accel(c, c->acc_tmp, c->cb_b);
+    c->lambda = 0.0;
+    if (c->opt.scheme == UK_COUPLING_IMPLICIT) {
+        uk_dense_gemv((int)nr, (int)nr, -c->rho, c->T, (int)nr, c->cb_c, 0.0, c->alpha);
+        for (size_t i = 0; i < nr; i++) c->alpha[i] += c->cb_b[i];
+        if (c->pure) c->alpha[nr] = 0.0;
+        UK_CALL(uk_dense_lu_solve((int)(nr + (size_t)c->pure), 1, c->K, (int)(nr + (size_t)c->pure), c->ipiv,
+                                  c->alpha, (int)(nr + (size_t)c->pure)));
+        if (c->pure) c->lambda = c->alpha[nr];
+    } else {
+        memcpy(c->alpha, c->alpha_lag, nr * sizeof *c->alpha);
+    }
+    /* p_d = -rho (Rr alpha + c) (+ lambda) */
+    uk_dense_gemv((int)nr, (int)nr, 1.0, c->Rr, (int)nr, c->alpha, 0.0, c->pd);
+    for (size_t i = 0; i < nr; i++) c->pd[i] = -c->rho * (c->pd[i] + c->cb_c[i]) + c->lambda;
+    uk_couple_impl_pressure_forces(c, c->pd, fext);
+    if (c->opt.scheme == UK_COUPLING_IMPLICIT) {
+        memcpy(c->alpha_lag, c->alpha, nr * sizeof *c->alpha);
+    } else {
+        /* the accelerations this force gives: next evaluation's lagged values */
+        uk_couple_impl_node_accel(c, fext, c->cb_rhs);
+        for (size_t i = 0; i < nr; i++) c->alpha_lag[i] = c->cb_b[i] + c->cb_rhs[i];
+        if (c->pure) {
+            /* mean pressure that keeps the volume: compat . alpha = 0 */
+            double num = 0.0, den = 0.0;
+            for (size_t i = 0; i < nr; i++) {
+                num += c->compat[i] * c->alpha_lag[i];
+                den += c->compat[i] * c->unit_f[i];
+            }
+            c->lambda = -num / den;
+            for (size_t i = 0; i < nr; i++) {
+                c->pd[i] += c->lambda;
+                c->alpha_lag[i] += c->lambda * c->unit_f[i];
+            }
+            uk_couple_impl_pressure_forces(c, c->pd, fext);
+        }
+    }
+    for (size_t k = 0; k < 3 * np; k++) c->ftot[k] = f[k] + fext[k];
+    c->counters.evaluations++;
+    return UK_OK;
+}
+
+/* Liquid rates for surface state (eta, phi) and roof-node velocities q. */
+static void liquid_rates(uk_couple *c, double t, const double *eta, const double *phi, const double *q,
+                         double *deta, double *dphi)
+{
+    double a[3];
+    uk_excite_eval(c->ex, t, a);
+    const int ns = (int)c->ns;
+    uk_dense_gemv(ns, ns, 1.0, c->D, ns, phi, 0.0, deta);
+    uk_dense_gemv(ns, (int)c->nr, 1.0, c->Q, ns, q, 1.0, deta);
+    surface_phi_rate(c, a, eta, phi, dphi);
+}
+
+/* Classical RK4 of the free surface from (eta, phi) over [t, t + dt] with the
+ * roof-node velocities q0, qm, q1 at t, t + dt/2, t + dt; the result into
+ * (eo, po); the first stage's rates stay in k_eta[0], k_phi[0]. */
+static void liquid_rk4(uk_couple *c, double t, double dt, const double *q0, const double *qm, const double *q1,
+                       double *eo, double *po)
+{
+    static const double cs[4] = {0.0, 0.5, 0.5, 1.0};
+    const size_t ns = c->ns;
+    for (int k = 0; k < 4; k++) {
+        const double *eta = c->eta, *phi = c->phi;
+        if (k > 0) {
+            for (size_t i = 0; i < ns; i++) {
+                c->tmp_eta[i] = c->eta[i] + cs[k] * dt * c->k_eta[k - 1][i];
+                c->tmp_phi[i] = c->phi[i] + cs[k] * dt * c->k_phi[k - 1][i];
+            }
+            eta = c->tmp_eta;
+            phi = c->tmp_phi;
+        }
+        liquid_rates(c, t + cs[k] * dt, eta, phi, k == 0 ? q0 : k == 3 ? q1 : qm, c->k_eta[k], c->k_phi[k]);
+    }
+    for (size_t i = 0; i < ns; i++) {
+        eo[i] = c->eta[i] + dt / 6.0 * (c->k_eta[0][i] + 2.0 * c->k_eta[1][i] + 2.0 * c->k_eta[2][i] + c->k_eta[3][i]);
+        po[i] = c->phi[i] + dt / 6.0 * (c->k_phi[0][i] + 2.0 * c->k_phi[1][i] + 2.0 * c->k_phi[2][i] + c->k_phi[3][i]);
+    }
+}
+
+int uk_couple_step(uk_couple *c, double t, double dt, const uk_excite *ex)
+{
+    UK_CHECK(c && ex, UK_ERR_INPUT, "couple step: no coupled system or excitation");
+    UK_CHECK(dt > 0.0 && isfinite(dt), UK_ERR_INPUT, "couple step: the liquid step must be > 0 s, got %g", dt);
+    c->ex = ex;
+    const size_t ns = c->ns, nr = c->nr;
+    size_t m = (size_t)ceil(dt / c->roof_dt - 1e-9);
+    if (m < 1) m = 1;
+    if (m > 1 && m % 2) m++;
+    const double h = dt / (double)m;
+    /* the EDEM clock and the liquid's agree at the step start */
+    c->edem_t0 = uk_edem_time(c->edem) - t;
+
+    /* predictor: roof-node velocities extrapolated linearly from the last step */
+    node_velocity(c, c->q0);
+    if (c->have_history) {
+        for (size_t i = 0; i < nr; i++) {
+            c->qm[i] = 2.0 * c->q0[i] - c->q_prev_mid[i];
+            c->q1[i] = 3.0 * c->q0[i] - 2.0 * c->q_prev_mid[i];
+        }
+    } else {
+        memcpy(c->qm, c->q0, nr * sizeof *c->qm);
+        memcpy(c->q1, c->q0, nr * sizeof *c->q1);
+    }
+    if (ns > 0) {
+        liquid_rk4(c, t, dt, c->q0, c->qm, c->q1, c->eta1, c->phi1);
+        memcpy(c->deta0, c->k_eta[0], ns * sizeof *c->deta0);
+        memcpy(c->dphi0, c->k_phi[0], ns * sizeof *c->dphi0);
+        liquid_rates(c, t + dt, c->eta1, c->phi1, c->q1, c->deta1, c->dphi1);
+    }
+    c->step_t0 = t;
+    c->step_dt = dt;
+
+    /* the roof sub-cycles, the liquid from the predictor's Hermite interpolant */
+    for (size_t k = 0; k < m; k++) {
+        double a[3];
+        uk_excite_eval(ex, t + ((double)k + 0.5) * h, a);
+        UK_CALL(uk_edem_step_coupled(c->edem, h, a, c->fext, force_cb, c, k == 0));
+        c->counters.roof_steps++;
+        if (m > 1 && k + 1 == m / 2) node_velocity(c, c->qs_b);
+    }
+    node_velocity(c, c->qs_c);
+    if (m == 1)
+        for (size_t i = 0; i < nr; i++) c->qs_b[i] = 0.5 * (c->q0[i] + c->qs_c[i]);
+
+    /* corrector: the surface again with the roof's actual velocities */
+    if (ns > 0) {
+        liquid_rk4(c, t, dt, c->q0, c->qs_b, c->qs_c, c->tmp_eta, c->tmp_phi);
+        memcpy(c->eta, c->tmp_eta, ns * sizeof *c->eta);
+        memcpy(c->phi, c->tmp_phi, ns * sizeof *c->phi);
+        /* the interpolant's start is now the corrected state */
+        memcpy(c->eta1, c->eta, ns * sizeof *c->eta);
+        memcpy(c->phi1, c->phi, ns * sizeof *c->phi);
+    }
+    memcpy(c->q_prev_mid, c->qs_b, nr * sizeof *c->q_prev_mid);
+    c->have_history = 1;
+    c->t_now = t + dt;
+    c->step_t0 = t + dt;
+    c->step_dt = 0.0; /* evaluations between steps see the state at t + dt */
+    c->counters.liquid_steps++;
+    c->counters.roof_dt = h;
+    for (size_t i = 0; i < ns; i++)
+        UK_CHECK(isfinite(c->eta[i]) && isfinite(c->phi[i]), UK_ERR_NUMERIC,
+                 "couple: the free surface became non-finite at t = %g s (liquid step %g s too large, or "
+                 "coupling: explicit with a light roof?)",
+                 t + dt, dt);
+    return UK_OK;
+}
+
+/* Per-triangle velocity grad(phi) = tangential gradient + q n, area-averaged on nodes. */
+static void nodal_velocity(uk_couple *c)
+{
+    const uk_mesh *m = c->mesh;
+    const uk_bem_nodes *bn = c->nodes;
+    memset(c->f_vel, 0, 3 * m->n_nodes * sizeof *c->f_vel);
+    memset(c->f_wsum, 0, m->n_nodes * sizeof *c->f_wsum);
+    for (size_t t = 0; t < m->n_tris; t++) {
+        const int32_t *v = &m->tris[3 * t];
+        double n[3], area;
+        uk_mesh_triangle_normal(m, t, n, &area);
+        if (area <= 0.0) continue;
+        double grad[3] = {0.0, 0.0, 0.0};
+        for (int k = 0; k < 3; k++) {
+            const double *p1 = &m->nodes[3 * (size_t)v[(k + 1) % 3]], *p2 = &m->nodes[3 * (size_t)v[(k + 2) % 3]];
+            const double e[3] = {p2[0] - p1[0], p2[1] - p1[1], p2[2] - p1[2]};
+            const double gN[3] = {n[1] * e[2] - n[2] * e[1], n[2] * e[0] - n[0] * e[2], n[0] * e[1] - n[1] * e[0]};
+            const double f = c->phi_all[bn->tri_nodes[3 * t + k]];
+            for (int d = 0; d < 3; d++) grad[d] += f * gN[d] / (2.0 * area);
+        }
+        for (int k = 0; k < 3; k++) {
+            const double q = c->q_all[bn->tri_nodes[3 * t + k]];
+            for (int d = 0; d < 3; d++) c->f_vel[3 * (size_t)v[k] + d] += area * (grad[d] + q * n[d]);
+            c->f_wsum[v[k]] += area;
+        }
+    }
+    for (size_t i = 0; i < m->n_nodes; i++)
+        if (c->f_wsum[i] > 0.0)
+            for (int d = 0; d < 3; d++) c->f_vel[3 * i + d] /= c->f_wsum[i];
+}
+
+/* All-node solution for surface data s [ns] and roof data r [nr]: phi and q. */
+static void solve_all(uk_couple *c, const double *sdat, const double *rdat, double *phi_all, double *q_all)
+{
+    const uk_bem_nodes *bn = c->nodes;
+    const int n = (int)c->n;
+    uk_dense_gemv(n, (int)c->nr, 1.0, c->tq, n, rdat, 0.0, c->t1);
+    if (c->ns > 0) uk_dense_gemv(n, (int)c->ns, 1.0, c->tphi, n, sdat, 1.0, c->t1);
+    for (size_t i = 0; i < c->n; i++) {
+        if (bn->dirichlet[i]) {
+            if (q_all) q_all[i] = c->t1[i];
+        } else {
+            phi_all[i] = c->t1[i];
+            if (q_all) q_all[i] = 0.0;
+        }
+    }
+    for (size_t i = 0; i < c->ns; i++) phi_all[c->surf[i]] = sdat[i];
+    if (q_all)
+        for (size_t i = 0; i < c->nr; i++) q_all[c->rnode[i]] = rdat[i];
+}
+
+int uk_couple_fields_at(uk_couple *c, double t, const uk_excite *ex, uk_surface_fields *out)
+{
+    const uk_bem_nodes *bn = c->nodes;
+    const uk_mesh *m = c->mesh;
+    const size_t N = m->n_nodes;
+    double a[3];
+    uk_excite_eval(ex, t, a);
+    node_velocity(c, c->cb_q);
+    solve_all(c, c->phi, c->cb_q, c->phi_all, c->q_all);
+    surface_phi_rate(c, a, c->eta, c->phi, c->cb_phit);
+    solve_all(c, c->cb_phit, c->alpha_lag, c->phit_all, NULL);
+    /* roof-node displacement vectors (interpolated) */
+    const double *x = uk_edem_positions(c->edem);
+    for (size_t i = 0; i < c->nr; i++) {
+        double u[3] = {0.0, 0.0, 0.0};
+        for (size_t k = c->w_start[i]; k < c->w_start[i + 1]; k++) {
+            const size_t p = (size_t)c->w_part[k];
+            for (int d = 0; d < 3; d++) u[d] += c->w_val[k] * (x[3 * p + d] - c->x0[3 * p + d]);
+        }
+        memcpy(&c->nd_disp[3 * i], u, sizeof u);
+    }
+    memcpy(c->f_nodes, m->nodes, 3 * N * sizeof *c->f_nodes);
+    memset(c->f_eta, 0, N * sizeof *c->f_eta);
+    for (size_t i = 0; i < bn->n; i++) {
+        const size_t mn = (size_t)bn->mesh_node[i];
+        if (i == (size_t)bn->first_copy[mn]) {
+            c->f_phi[mn] = c->phi_all[i];
+            c->f_q[mn] = c->q_all[i];
+        }
+        if (bn->dirichlet[i]) c->f_q[mn] = c->q_all[i];
+    }
+    for (size_t i = 0; i < c->nr; i++) {
+        const size_t mn = (size_t)bn->mesh_node[c->rnode[i]];
+        if ((size_t)c->rnode[i] != (size_t)bn->first_copy[mn] && bn->tag[bn->first_copy[mn]] == UK_TAG_ROOF) continue;
+        for (int d = 0; d < 3; d++) c->f_nodes[3 * mn + d] = m->nodes[3 * mn + d] + c->nd_disp[3 * i + d];
+        c->f_eta[mn] = c->nd_disp[3 * i + 2];
+    }
+    for (size_t i = 0; i < c->ns; i++) {
+        const size_t mn = (size_t)bn->mesh_node[c->surf[i]];
+        c->f_eta[mn] = c->eta[i];
+        c->f_nodes[3 * mn] = m->nodes[3 * mn];
+        c->f_nodes[3 * mn + 1] = m->nodes[3 * mn + 1];
+        c->f_nodes[3 * mn + 2] = m->nodes[3 * mn + 2] + c->eta[i];
+    }
+    for (size_t mn = 0; mn < N; mn++) {
+        const double *xn = &c->f_nodes[3 * mn];
+        const double phit = c->phit_all[bn->first_copy[mn]];
+        double p = -c->rho * (phit + (c->g + a[2]) * xn[2] + a[0] * xn[0] + a[1] * xn[1] + c->mu * c->f_phi[mn]);
+        int free_node = 0;
+        for (int32_t j = bn->first_copy[mn]; j < bn->first_copy[mn] + bn->n_copies[mn]; j++)
+            if (bn->dirichlet[j]) free_node = 1;
+        c->f_p[mn] = free_node ? 0.0 : p + c->lambda;
+    }
+    nodal_velocity(c);
+    double ke = 0.0, pe = 0.0, dv = 0.0;
+    for (size_t i = 0; i < bn->n; i++) ke += c->phi_all[i] * c->q_all[i] * bn->weight[i];
+    for (size_t i = 0; i < c->ns; i++) {
+        const double w = bn->weight[c->surf[i]];
+        pe += c->eta[i] * c->eta[i] * w;
+        dv += c->eta[i] * w;
+    }
+    for (size_t i = 0; i < c->nr; i++) {
+        const double *n = &c->nr_normal[3 * i], *u = &c->nd_disp[3 * i];
+        dv += (n[0] * u[0] + n[1] * u[1] + n[2] * u[2]) * bn->weight[c->rnode[i]];
+    }
+    out->nodes = c->f_nodes;
+    out->phi = c->f_phi;
+    out->q = c->f_q;
+    out->eta = c->f_eta;
+    out->pressure = c->f_p;
+    out->velocity = c->f_vel;
+    out->energy[0] = 0.5 * c->rho * ke;
+    out->energy[1] = 0.5 * c->rho * c->g * pe;
+    out->energy[2] = out->energy[0] + out->energy[1];
+    out->volume = c->volume0 + dv;
+    return UK_OK;
+}
