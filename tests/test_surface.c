@@ -327,6 +327,22 @@ static void test_dt_at_stability_limit(void **state)
     assert_true(!(run_at_limit(1.1) < 1.0));
 }
 
+static void test_shallow_tank(void **state)
+{
+    (void)state;
+    /* depth / R = 0.1: the first mode is nearly a shallow-water wave */
+    fixture f;
+    setup(&f, "tank: {shape: cylinder, radius: 0.5, liquid_depth: 0.05, height: 0.2}\n"
+              "mesh: {size: 0.025}\ntime: {end: 30, step: 0.02}\n");
+    double w1;
+    assert_int_equal(uk_theory_first_frequency(f.scene, &w1), UK_OK);
+    double w = free_decay(&f, 0.02, 5, NULL, NULL, 0.0);
+    printf("  shallow tank: omega %.5f rad/s, theory %.5f, error %+.3f %%\n", w, w1, 100 * (w - w1) / w1);
+    /* elements half the depth: allow 1 % */
+    assert_true(fabs(w - w1) / w1 < 0.01);
+    teardown(&f);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -338,6 +354,7 @@ int main(void)
         cmocka_unit_test(test_box_frequency),
         cmocka_unit_test(test_parametric_threshold),
         cmocka_unit_test(test_dt_at_stability_limit),
+        cmocka_unit_test(test_shallow_tank),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

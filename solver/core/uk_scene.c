@@ -452,7 +452,7 @@ static int validate(uk_scene *s)
     if (s->tank.shape == UK_TANK_BOX) smallest = fmin(smallest, fmin(s->tank.length, s->tank.width));
     if (s->mesh.size > smallest / 2.0)
         return uk_scene_error(s, "mesh.size", "%g m is too coarse for a tank whose smallest dimension is %g m "
-                              "(expected at most %g m)", s->mesh.size, smallest, smallest / 2.0);
+                              "(expected at most half of it, %g m)", s->mesh.size, smallest, smallest / 2.0);
 
     UK_CALL(validate_excitation(s));
 

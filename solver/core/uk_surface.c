@@ -342,7 +342,8 @@ int uk_surface_stable_dt(uk_surface *s, double *dt_max)
         lambda = next;
     }
     UK_CHECK(isfinite(lambda) && lambda > 0.0, UK_ERR_NUMERIC,
-             "the discrete Dirichlet-to-Neumann map has no positive dominant eigenvalue (%g): check the mesh", lambda);
+             "the discrete free-surface operator has an unstable mode (dominant eigenvalue %g 1/m < 0): the mesh "
+             "is too coarse for the liquid depth; reduce mesh.size", lambda);
     *dt_max = 2.0 * sqrt(2.0) / sqrt(s->g * lambda);
     return UK_OK;
 }
