@@ -255,6 +255,8 @@ static void apply_geometry(uk_mel *m, const double *X)
 
 /* ---- the BVP and the rates ---- */
 
+static void surface_quality(const uk_mel *m, double *min_angle_deg, double *min_nz);
+
 static int update_and_solve(uk_mel *m, const double *X, const double *P)
 {
     apply_geometry(m, X);
@@ -332,6 +334,16 @@ static int rates(uk_mel *m, double t, const uk_excite *ex, const double *X, cons
 {
     double a[3];
     uk_excite_eval(ex, t, a);
+    /* a stage geometry that folds or leaves the tank would only make the assembly crawl */
+    apply_geometry(m, X);
+    double amin, nzmin;
+    surface_quality(m, &amin, &nzmin);
+    UK_CHECK(nzmin > 0.0 && amin > 0.5, UK_ERR_NUMERIC,
+             "a stage of the nonlinear free surface tangled (smallest angle %.3g deg, smallest normal z %.3g); "
+             "reduce the time step or smooth more often", amin, nzmin);
+    for (size_t j = 0; j < m->ns; j++)
+        UK_CHECK(isfinite(X[3 * j + 2]) && X[3 * j + 2] > -m->depth, UK_ERR_NUMERIC,
+                 "surface node %zu reached the bottom (z = %g m)", j, X[3 * j + 2]);
     UK_CALL(update_and_solve(m, X, P));
     UK_CALL(surface_gradient(m, X, P));
     const double ge = m->g + a[2];
@@ -499,8 +511,9 @@ static int build_walls(uk_mel *m, const uk_mesh *mesh)
         UK_CHECK_GOTO(mesh->tags[t] != UK_TAG_ROOF, UK_ERR_NOTIMPL,
                       "free_surface: nonlinear: meshes with roof faces are not supported (triangle %zu)", t);
     const uint8_t WALL = 1u << UK_TAG_WALL, SURF = 1u << UK_TAG_SURFACE;
-    /* vertical walls only: wall nodes are moved along z */
-    for (size_t t = 0; t < mesh->n_tris; t++) {
+    /* vertical walls only: wall nodes are moved along z (cylinder and box walls are; a geo
+     * tank's wall triangles must be within ~6 degrees of vertical: faceting tolerance) */
+    for (size_t t = 0; t < mesh->n_tris && m->shape == UK_TANK_GEO; t++) {
         if (mesh->tags[t] != UK_TAG_WALL) continue;
         double n[3], area;
         uk_mesh_triangle_normal(mesh, t, n, &area);
