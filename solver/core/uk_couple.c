@@ -320,6 +320,61 @@ static int build_added_mass(uk_couple *c)
     return UK_OK;
 }
 
+/* Pre-compress the vertical pore springs of every particle column by the
+ * weight of the particles above it (the bottom particle carries the
+ * column on its buoyancy): the static state of a roof whose columns all
+ * float on their own share.  Exact for the layered plate. */
+static int precompress(uk_couple *c, const uk_roof *roof)
+{
+    uk_edem *e = c->edem;
+    const size_t np = c->np, nbond = uk_edem_bond_count(e);
+    const double *x = uk_edem_positions(e), *m = uk_edem_masses(e);
+    long *below = malloc(np * sizeof *below), *above = malloc(np * sizeof *above);
+    double *kn_below = malloc(np * sizeof *kn_below), *d0_below = malloc(np * sizeof *d0_below);
+    double *cum = malloc(np * sizeof *cum), *z = malloc(np * sizeof *z);
+    int status = UK_OK;
+    UK_CHECK_GOTO(below && above && kn_below && d0_below && cum && z, UK_ERR_NOMEM, "couple: out of memory");
+    for (size_t i = 0; i < np; i++) {
+        below[i] = above[i] = -1;
+        z[i] = x[3 * i + 2];
+    }
+    for (size_t k = 0; k < nbond; k++) {
+        size_t a, b;
+        int broken;
+        double kn;
+        UK_CALL_GOTO(uk_edem_bond(e, k, &a, &b, NULL, &broken));
+        UK_CALL_GOTO(uk_edem_bond_springs(e, k, &kn, NULL, NULL, NULL));
+        const double dx = x[3 * b] - x[3 * a], dy = x[3 * b + 1] - x[3 * a + 1], dz = x[3 * b + 2] - x[3 * a + 2];
+        const double d = sqrt(dx * dx + dy * dy + dz * dz);
+        if (broken || fabs(dz) < 0.9 * d) continue;
+        const size_t lo = dz > 0 ? a : b, hi = dz > 0 ? b : a;
+        below[hi] = (long)lo;
+        above[lo] = (long)hi;
+        kn_below[hi] = kn;
+        d0_below[hi] = d;
+    }
+    int top = 0;
+    for (size_t i = 0; i < np; i++) top = roof->layer[i] > top ? roof->layer[i] : top;
+    for (int l = top; l >= 0; l--) /* loads top-down */
+        for (size_t i = 0; i < np; i++)
+            if (roof->layer[i] == l) cum[i] = m[i] * c->g + (above[i] >= 0 ? cum[above[i]] : 0.0);
+    for (int l = 1; l <= top; l++) /* positions bottom-up */
+        for (size_t i = 0; i < np; i++)
+            if (roof->layer[i] == l && below[i] >= 0 && kn_below[i] > 0.0) {
+                z[i] = z[below[i]] + d0_below[i] - cum[i] / kn_below[i];
+                const double xi[3] = {x[3 * i], x[3 * i + 1], z[i]};
+                UK_CALL_GOTO(uk_edem_set_position(e, i, xi));
+            }
+cleanup:
+    free(below);
+    free(above);
+    free(kn_below);
+    free(d0_below);
+    free(cum);
+    free(z);
+    return status;
+}
+
 /* Bottom particles out of column balance (single-deck pontoon heavier than
  * the deck): settle on the buoyancy with mass damping, no liquid motion. */
 static int settle(uk_couple *c, double t_max)
@@ -531,6 +586,7 @@ int uk_couple_create(const uk_scene *scene, const uk_mesh *mesh, const uk_roof *
         UK_CALL_GOTO(uk_mesh_stats_compute(mesh, &ms));
         c->volume0 = ms.volume;
     }
+    UK_CALL_GOTO(precompress(c, roof));
     if (c->opt.settle) UK_CALL_GOTO(settle(c, c->opt.settle_time));
     /* the reference shape of the coupled run (settled, at rest) */
     memcpy(c->x0, uk_edem_positions(c->edem), 3 * np * sizeof(double));
@@ -545,6 +601,14 @@ cleanup:
 }
 
 /* ---- queries ---- */
+
+int uk_couple_set_roof_velocities(uk_couple *c, const double *v)
+{
+    UK_CHECK(c && v, UK_ERR_INPUT, "couple: no system or velocities given");
+    for (size_t i = 0; i < c->np; i++) UK_CALL(uk_edem_set_velocity(c->edem, i, &v[3 * i], NULL));
+    c->have_history = 0;
+    return UK_OK;
+}
 
 const uk_edem *uk_couple_edem(const uk_couple *c) { return c->edem; }
 size_t uk_couple_roof_count(const uk_couple *c) { return c->np; }

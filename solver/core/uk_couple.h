@@ -88,6 +88,10 @@ int uk_couple_step(uk_couple *c, double t, double dt, const uk_excite *ex);
  * liquid energy (kinetic, surface potential, sum) and volume. */
 int uk_couple_fields_at(uk_couple *c, double t, const uk_excite *ex, uk_surface_fields *out);
 
+/* Set the roof particles' velocities [P][3] (m/s), for free-vibration
+ * studies (the liquid stays as it is). */
+int uk_couple_set_roof_velocities(uk_couple *c, const double *v);
+
 /* The roof. */
 const uk_edem *uk_couple_edem(const uk_couple *c);
 size_t uk_couple_roof_count(const uk_couple *c);

@@ -508,6 +508,18 @@ int uk_edem_set_velocity(uk_edem *sys, size_t i, const double v[3], const double
     return UK_OK;
 }
 
+int uk_edem_set_position(uk_edem *sys, size_t i, const double x[3])
+{
+    UK_CHECK(i < sys->n, UK_ERR_INPUT, "edem: particle %zu out of range (n = %zu)", i, sys->n);
+    for (int d = 0; d < 3; d++) {
+        UK_CHECK(isfinite(x[d]), UK_ERR_INPUT, "edem: particle %zu position must be finite", i);
+        sys->x[3 * i + d] = x[d];
+    }
+    sys->forces_valid = 0;
+    sys->need_rebuild = 1;
+    return UK_OK;
+}
+
 int uk_edem_add_point_force(uk_edem *sys, size_t i, const double f[3])
 {
     UK_CHECK(i < sys->n, UK_ERR_INPUT, "edem: particle %zu out of range (n = %zu)", i, sys->n);

@@ -152,6 +152,10 @@ void uk_edem_set_mass_damping(uk_edem *sys, double c);
 /* Set one particle's velocity and angular velocity (m/s, rad/s; NULL keeps). */
 int uk_edem_set_velocity(uk_edem *sys, size_t i, const double v[3], const double w[3]);
 
+/* Move particle i to x (m), e.g. to pre-stress a static state; bonds keep
+ * their reference lengths. */
+int uk_edem_set_position(uk_edem *sys, size_t i, const double x[3]);
+
 /* Add a constant force (N) on particle i to the loads (on top of params.loads). */
 int uk_edem_add_point_force(uk_edem *sys, size_t i, const double f[3]);
 

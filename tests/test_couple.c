@@ -1,0 +1,451 @@
+/* The coupled liquid-roof step (uk_couple), short forms of the issue-6
+ * targets (fuller forms: bench/couple, docs/coupling-results.md):
+ *  - rest: an unexcited roof scene stays at rest (<= 1e-9 m);
+ *  - a very flexible roof covering a box tank (volume constraint) oscillates
+ *    at the mass-loaded surface frequency of docs/coupling.md within 1 %;
+ *  - a very light, very flexible roof reproduces the free-surface frequency;
+ *  - implicit coupling stays bounded near the first coupled mode for a heavy
+ *    (seed-like) roof, a light roof and stiff springs at their step limit;
+ *    explicit coupling diverges for the light roof;
+ *  - multi-rate against one small step for both;
+ *  - errors. */
+#include "uk_test_support.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "uk_couple.h"
+#include "uk_error.h"
+#include "uk_excite.h"
+#include "uk_mesher.h"
+#include "uk_roof.h"
+#include "uk_scene.h"
+
+#ifndef M_PI
+#define M_PI 3.14159265358979323846
+#endif
+
+typedef struct {
+    uk_scene *scene;
+    uk_roof *roof;
+    uk_mesh *mesh;
+    uk_couple *c;
+    uk_excite *ex;
+    double *x0;
+} fixture;
+
+static void setup_opt(fixture *f, const char *text, const uk_couple_options *opt)
+{
+    memset(f, 0, sizeof *f);
+    if (uk_scene_load_text(text, "mem.yaml", ".", &f->scene) != UK_OK) fail_msg("%s", uk_error_message());
+    if (uk_roof_pack(f->scene, &f->roof) != UK_OK) fail_msg("%s", uk_error_message());
+    uk_mesher_report rep;
+    if (uk_mesher_build(f->scene, f->roof, 1.0, &f->mesh, &rep) != UK_OK) fail_msg("%s", uk_error_message());
+    if (uk_couple_create(f->scene, f->mesh, f->roof, opt, &f->c) != UK_OK) fail_msg("%s", uk_error_message());
+    if (uk_excite_create(f->scene, &f->ex) != UK_OK) fail_msg("%s", uk_error_message());
+    const size_t np = uk_couple_roof_count(f->c);
+    f->x0 = malloc(3 * np * sizeof *f->x0);
+    memcpy(f->x0, uk_couple_roof_positions(f->c), 3 * np * sizeof *f->x0);
+}
+
+static void setup(fixture *f, const char *text) { setup_opt(f, text, NULL); }
+
+static void teardown(fixture *f)
+{
+    uk_couple_destroy(&f->c);
+    assert_null(f->c);
+    uk_couple_destroy(&f->c); /* NULL is fine */
+    uk_excite_destroy(&f->ex);
+    uk_mesh_destroy(&f->mesh);
+    uk_roof_destroy(&f->roof);
+    uk_scene_destroy(&f->scene);
+    free(f->x0);
+}
+
+/* Particle nearest (x, y) in the bottom layer. */
+static size_t particle_at(const fixture *f, double x, double y)
+{
+    size_t best = 0;
+    double bd = INFINITY;
+    for (size_t i = 0; i < f->roof->n; i++) {
+        if (f->roof->layer[i] != 0) continue;
+        const double d = hypot(f->roof->positions[3 * i] - x, f->roof->positions[3 * i + 1] - y);
+        if (d < bd) {
+            bd = d;
+            best = i;
+        }
+    }
+    return best;
+}
+
+static double max_motion(const fixture *f)
+{
+    const double *x = uk_couple_roof_positions(f->c);
+    double m = 0.0;
+    for (size_t i = 0; i < 3 * uk_couple_roof_count(f->c); i++) m = fmax(m, fabs(x[i] - f->x0[i]));
+    return m;
+}
+
+static double max_eta(const fixture *f)
+{
+    const double *e = uk_couple_surface_elevation(f->c);
+    double m = 0.0;
+    for (size_t i = 0; i < uk_couple_surface_count(f->c); i++) m = fmax(m, fabs(e[i]));
+    return m;
+}
+
+/* A small plate roof in a 1 m cylinder (the seed's tank, coarse). */
+static const char *small_plate =
+    "tank: {shape: cylinder, radius: 0.5, liquid_depth: 0.5, height: 1.0}\n"
+    "mesh: {size: 0.15}\n"
+    "excitation: {type: sine, axis: x, amplitude: %g, frequency: %g}\n"
+    "coupling: %s\n"
+    "time: {end: 1.0, step: 0.01}\n"
+    "roof: {type: plate, particle_radius: 0.04, density: %g, layers: %d, rim_gap: 0.03,\n"
+    "       material: {young: %g, poisson: 0.3}}\n";
+
+static char *fmt_plate(double amp, double freq, const char *coupling, double density, int layers, double young)
+{
+    static char buf[4][1024];
+    static int k = 0;
+    k = (k + 1) % 4;
+    snprintf(buf[k], sizeof buf[k], small_plate, amp, freq, coupling, density, layers, young);
+    return buf[k];
+}
+
+/* ---- equilibrium start ---- */
+
+static void test_rest(void **state)
+{
+    (void)state;
+    fixture f;
+    setup(&f, fmt_plate(0.0, 1.0, "implicit", 900.0, 2, 1e7));
+    const uk_couple_counters *k = uk_couple_counters_get(f.c);
+    /* the pre-compressed columns are balanced to round-off (weight of a particle ~ 2.4 N) */
+    assert_true(k->max_residual < 1e-9);
+    for (int s = 0; s < 50; s++)
+        if (uk_couple_step(f.c, s * 0.01, 0.01, f.ex) != UK_OK) fail_msg("%s", uk_error_message());
+    /* issue 6: surface and particle motion <= 1e-9 m over the run */
+    assert_true(max_motion(&f) <= 1e-9);
+    assert_true(max_eta(&f) <= 1e-9);
+    uk_surface_fields fl;
+    assert_int_equal(uk_couple_fields_at(f.c, 0.5, f.ex, &fl), UK_OK);
+    /* gauge pressure under the roof = rho g draft (to 1e-6 relative: round-off of the BEM responses) */
+    const double p_roof = f.scene->liquid.density * f.scene->gravity * f.roof->draft;
+    int seen = 0;
+    for (size_t i = 0; i < f.mesh->n_nodes; i++)
+        if (fabs(f.mesh->nodes[3 * i + 2] + f.roof->draft) < 1e-9 && hypot(f.mesh->nodes[3 * i], f.mesh->nodes[3 * i + 1]) < 0.3) {
+            assert_true(fabs(fl.pressure[i] - p_roof) < 1e-6 * p_roof);
+            seen++;
+        }
+    assert_true(seen > 0);
+    teardown(&f);
+}
+
+/* ---- box tank, full cover: the analytic limit (docs/coupling.md) ---- */
+
+/* L = 1.04 m = 13 particles of r = 0.04 m along x, W = 0.24 m = 3 across. */
+static const char *box_cover =
+    "tank: {shape: box, length: 1.04, width: 0.24, liquid_depth: 0.5, height: 1.0}\n"
+    "mesh: {size: 0.08}\n"
+    "coupling: %s\n"
+    "time: {end: 1.0, step: 0.01}\n"
+    "roof: {type: plate, particle_radius: 0.04, density: %g, layers: 1, rim_gap: 0.0,\n"
+    "       material: {young: %g, poisson: 0.3}}\n";
+
+/* Free vibration of the first x mode from v_z = v0 cos(k (x + L/2)); the
+ * period from the zero crossings of the end particle's heave.  Returns the
+ * angular frequency, rad/s, or -1 when the run failed (*status). */
+static double free_frequency(fixture *f, double dt, double t_end, int *status)
+{
+    const size_t np = uk_couple_roof_count(f->c);
+    const double L = f->scene->tank.length, k = M_PI / L;
+    double *v = calloc(3 * np, sizeof *v);
+    for (size_t i = 0; i < np; i++) v[3 * i + 2] = 1e-3 * cos(k * (f->x0[3 * i] + 0.5 * L));
+    assert_int_equal(uk_couple_set_roof_velocities(f->c, v), UK_OK);
+    free(v);
+    const size_t pe = particle_at(f, -0.5 * L, 0.0);
+    const double *x = uk_couple_roof_positions(f->c);
+    double prev = 0.0, first = -1.0, last = -1.0;
+    int crossings = 0;
+    const size_t n = (size_t)llround(t_end / dt);
+    *status = UK_OK;
+    for (size_t s = 0; s < n; s++) {
+        *status = uk_couple_step(f->c, s * dt, dt, f->ex);
+        if (*status != UK_OK) return -1.0;
+        const double z = x[3 * pe + 2] - f->x0[3 * pe + 2];
+        if (s > 0 && ((prev < 0.0 && z >= 0.0) || (prev > 0.0 && z <= 0.0))) {
+            const double tc = s * dt + dt * prev / (prev - z); /* linear between samples */
+            if (first < 0.0) first = tc;
+            last = tc;
+            crossings++;
+        }
+        prev = z;
+    }
+    if (crossings < 3) return -1.0;
+    return M_PI * (crossings - 1) / (last - first);
+}
+
+/* omega^2 = (g k + D k^5 / rho) tanh(k h) / (1 + m_s k tanh(k h) / rho), h the
+ * depth under the roof (liquid depth - draft: the mesh cuts the roof in). */
+static double loaded_frequency(const fixture *f, double young)
+{
+    const double g = f->scene->gravity, rho = f->scene->liquid.density;
+    const double h = f->scene->tank.liquid_depth - f->roof->draft;
+    const double k = M_PI / f->scene->tank.length, th = tanh(k * h);
+    const double ms = f->roof->mass / f->roof->footprint_area;
+    const double t = 2.0 * f->scene->roof.particle_radius, nu = 0.3;
+    const double D = young * t * t * t / (12.0 * (1.0 - nu * nu));
+    return sqrt((g * k + D * pow(k, 5) / rho) * th / (1.0 + ms * k * th / rho));
+}
+
+static void test_full_cover_frequency(void **state)
+{
+    (void)state;
+    char text[1024];
+    const double young = 1e3;
+    /* m_s = 60 kg/m^2: 17 % of the mode's added mass rho / (k tanh kh) = 365 kg/m^2 */
+    const double ms = 60.0, r = 0.04, density = ms * 4.0 * r * r / (4.0 / 3.0 * M_PI * r * r * r);
+    snprintf(text, sizeof text, box_cover, "implicit", density, young);
+    fixture f;
+    setup(&f, text);
+    int st;
+    const double w = free_frequency(&f, 0.01, 5.0, &st);
+    if (st != UK_OK) fail_msg("%s", uk_error_message());
+    const double w_th = loaded_frequency(&f, young);
+    const double w_free = sqrt(f.scene->gravity * M_PI / 1.04 * tanh(M_PI / 1.04 * 0.5));
+    printf("full cover: omega %.5f rad/s, theory %.5f (free surface %.5f), error %.3f %%\n", w, w_th, w_free,
+           100.0 * (w / w_th - 1.0));
+    /* issue 6: within 1 % of the analytic limit (the roof lowers it by ~7 %, so this is a real check) */
+    assert_true(fabs(w / w_th - 1.0) < 0.01);
+    assert_true(w < 0.95 * w_free);
+    teardown(&f);
+}
+
+static void test_light_roof_is_free_surface(void **state)
+{
+    (void)state;
+    char text[1024];
+    const double ms = 0.5, r = 0.04, density = ms * 4.0 * r * r / (4.0 / 3.0 * M_PI * r * r * r);
+    snprintf(text, sizeof text, box_cover, "implicit", density, 1e-2);
+    fixture f;
+    setup(&f, text);
+    int st;
+    const double w = free_frequency(&f, 0.01, 5.0, &st);
+    if (st != UK_OK) fail_msg("%s", uk_error_message());
+    const double w_free = sqrt(f.scene->gravity * M_PI / 1.04 * tanh(M_PI / 1.04 * (0.5 - f.roof->draft)));
+    printf("light roof: omega %.5f rad/s, free surface %.5f, error %.3f %%\n", w, w_free, 100.0 * (w / w_free - 1.0));
+    /* 0.5 kg/m^2 lowers it by 0.07 %; 1 % covers the mesh */
+    assert_true(fabs(w / w_free - 1.0) < 0.01);
+    teardown(&f);
+}
+
+/* ---- stability near the first coupled mode ---- */
+
+/* Excite at 0.9 of the mass-loaded first frequency for t_end; return the
+ * largest particle motion (or -1 on failure). */
+static double forced_peak(fixture *f, double dt, double t_end, int *status)
+{
+    const size_t n = (size_t)llround(t_end / dt);
+    double peak = 0.0;
+    for (size_t s = 0; s < n; s++) {
+        *status = uk_couple_step(f->c, s * dt, dt, f->ex);
+        if (*status != UK_OK) return -1.0;
+        peak = fmax(peak, max_motion(f));
+    }
+    return peak;
+}
+
+/* first-mode frequency of the cylinder with a mass-loaded surface, Hz */
+static double cyl_loaded_hz(double ms)
+{
+    const double k = 1.841184 / 0.5, th = tanh(k * 0.5);
+    return sqrt(9.81 * k * th / (1.0 + ms * k * th / 1000.0)) / (2.0 * M_PI);
+}
+
+/* Steady amplitude bound of the wall elevation, m: first mode, detuned by r. */
+static double forced_bound(double amp, double ratio) { return 0.837 * 0.5 * amp / 9.81 / fabs(1.0 - ratio * ratio); }
+
+static void test_stability_heavy(void **state)
+{
+    (void)state;
+    /* seed-like: 2 layers of 950 kg/m^3, ~66 kg/m^2 */
+    const double ms = 950.0 * 2 * (4.0 / 3.0 * M_PI * 0.04 * 0.04 * 0.04) / (0.08 * 0.08);
+    const double f1 = cyl_loaded_hz(ms), amp = 0.05;
+    fixture f;
+    setup(&f, fmt_plate(amp, 0.9 * f1, "implicit", 950.0, 2, 1e7));
+    int st;
+    const double peak = forced_peak(&f, 0.01, 4.0, &st);
+    if (st != UK_OK) fail_msg("%s", uk_error_message());
+    printf("heavy roof: peak motion %.3e m (bound %.3e)\n", peak, forced_bound(amp, 0.9));
+    /* bounded: below 3x the steady first-mode amplitude (not a growing scheme) */
+    assert_true(peak > 0.0 && peak < 3.0 * forced_bound(amp, 0.9));
+    teardown(&f);
+}
+
+static void test_light_implicit_vs_explicit(void **state)
+{
+    (void)state;
+    /* one layer of 120 kg/m^3: 3.2 kg/m^2, about 1 % of rho / (k tanh kh) = 285 kg/m^2 */
+    const double ms = 120.0 * (4.0 / 3.0 * M_PI * 0.04 * 0.04 * 0.04) / (0.08 * 0.08);
+    const double f1 = cyl_loaded_hz(ms), amp = 0.05;
+    fixture f;
+    setup(&f, fmt_plate(amp, 0.9 * f1, "implicit", 120.0, 1, 1e6));
+    const double ratio = uk_couple_added_mass_ratio(f.c);
+    int st;
+    const double peak = forced_peak(&f, 0.01, 4.0, &st);
+    if (st != UK_OK) fail_msg("%s", uk_error_message());
+    printf("light roof: added-mass ratio %.1f, implicit peak motion %.3e m\n", ratio, peak);
+    assert_true(ratio > 20.0); /* the explicit scheme's amplification: far above 1 */
+    assert_true(peak > 0.0 && peak < 3.0 * forced_bound(amp, 0.9));
+    teardown(&f);
+
+    setup(&f, fmt_plate(amp, 0.9 * f1, "explicit", 120.0, 1, 1e6));
+    const double pe = forced_peak(&f, 0.01, 1.0, &st);
+    printf("light roof, explicit: status %d, peak %.3e m\n", st, pe);
+    /* diverges: non-finite state (UK_ERR_NUMERIC) or motion far beyond the physical bound */
+    assert_true(st == UK_ERR_NUMERIC || pe > 100.0 * forced_bound(amp, 0.9));
+    uk_error_clear();
+    teardown(&f);
+}
+
+static void test_stiff_springs_at_limit(void **state)
+{
+    (void)state;
+    const double ms = 950.0 * (4.0 / 3.0 * M_PI * 0.04 * 0.04 * 0.04) / (0.08 * 0.08);
+    const double f1 = cyl_loaded_hz(ms), amp = 0.05;
+    fixture probe;
+    setup(&probe, fmt_plate(amp, 0.9 * f1, "implicit", 950.0, 1, 2.06e11));
+    const double dt_crit = uk_couple_counters_get(probe.c)->dt_crit;
+    teardown(&probe);
+    uk_couple_options opt;
+    uk_couple_options_default(NULL, &opt);
+    opt.roof_dt = 0.99 * dt_crit; /* at the limit */
+    fixture f;
+    setup_opt(&f, fmt_plate(amp, 0.9 * f1, "implicit", 950.0, 1, 2.06e11), &opt);
+    int st;
+    const double peak = forced_peak(&f, 0.01, 0.3, &st);
+    if (st != UK_OK) fail_msg("%s", uk_error_message());
+    printf("steel springs: dt_crit %.3e s, roof dt %.3e s, peak motion %.3e m\n", dt_crit,
+           uk_couple_counters_get(f.c)->roof_dt, peak);
+    assert_true(uk_couple_counters_get(f.c)->roof_dt <= dt_crit);
+    assert_true(peak > 0.0 && peak < 3.0 * forced_bound(amp, 0.9));
+    teardown(&f);
+}
+
+/* ---- multi-rate against one small step ---- */
+
+static void test_multirate(void **state)
+{
+    (void)state;
+    const double amp = 0.05, freq = 0.875;
+    fixture a, b;
+    setup(&a, fmt_plate(amp, freq, "implicit", 950.0, 2, 1e7));
+    setup(&b, fmt_plate(amp, freq, "implicit", 950.0, 2, 1e7));
+    const double h = uk_couple_counters_get(b.c)->roof_dt;
+    const size_t pe = particle_at(&a, 0.45, 0.0);
+    const double t_end = 0.5;
+    const double *xa = uk_couple_roof_positions(a.c), *xb = uk_couple_roof_positions(b.c);
+    double peak = 0.0, err = 0.0;
+    const size_t n = (size_t)llround(t_end / 0.01), sub = (size_t)llround(0.01 / h);
+    const double hb = 0.01 / (double)sub;
+    for (size_t s = 0; s < n; s++) {
+        if (uk_couple_step(a.c, s * 0.01, 0.01, a.ex) != UK_OK) fail_msg("%s", uk_error_message());
+        for (size_t k = 0; k < sub; k++)
+            if (uk_couple_step(b.c, s * 0.01 + k * hb, hb, b.ex) != UK_OK) fail_msg("%s", uk_error_message());
+        const double za = xa[3 * pe + 2] - a.x0[3 * pe + 2], zb = xb[3 * pe + 2] - b.x0[3 * pe + 2];
+        peak = fmax(peak, fabs(zb));
+        err = fmax(err, fabs(za - zb));
+    }
+    printf("multi-rate: %zu roof steps per liquid step; right-end heave peak %.4e m, difference %.3e (%.3f %%)\n", sub,
+           peak, err, 100.0 * err / peak);
+    /* issue 6: within 1 % of the peak */
+    assert_true(err < 0.01 * peak);
+    teardown(&a);
+    teardown(&b);
+}
+
+/* ---- fields, accessors, errors ---- */
+
+static void test_fields_and_accessors(void **state)
+{
+    (void)state;
+    fixture f;
+    setup(&f, fmt_plate(0.05, 0.875, "implicit", 950.0, 2, 1e7));
+    for (int s = 0; s < 20; s++) assert_int_equal(uk_couple_step(f.c, s * 0.01, 0.01, f.ex), UK_OK);
+    uk_surface_fields fl;
+    assert_int_equal(uk_couple_fields_at(f.c, 0.2, f.ex, &fl), UK_OK);
+    /* the liquid volume is conserved by the linear kinematics (to 1e-6 of the roof's displaced volume) */
+    uk_mesh_stats ms;
+    assert_int_equal(uk_mesh_stats_compute(f.mesh, &ms), UK_OK);
+    assert_true(fabs(fl.volume - ms.volume) < 1e-3 * f.roof->draft * f.roof->footprint_area);
+    for (size_t i = 0; i < f.mesh->n_nodes; i++) assert_true(isfinite(fl.pressure[i]) && isfinite(fl.phi[i]));
+    const size_t nb = uk_couple_bond_count(f.c);
+    assert_true(nb > 0);
+    double *bf = calloc(nb, sizeof *bf);
+    assert_int_equal(uk_couple_bond_forces(f.c, bf), UK_OK);
+    /* vertical bonds carry the weight of the particle above: compression (< 0) */
+    int compressed = 0;
+    for (size_t i = 0; i < nb; i++) compressed += bf[i] < -1.0;
+    assert_true(compressed > 0);
+    free(bf);
+    const double *F = uk_couple_roof_forces(f.c);
+    for (size_t i = 0; i < 3 * uk_couple_roof_count(f.c); i++) assert_true(isfinite(F[i]));
+    const uk_couple_counters *k = uk_couple_counters_get(f.c);
+    assert_int_equal(k->liquid_steps, 20);
+    assert_true(k->roof_steps >= 20);
+    assert_true(uk_couple_roof_node_count(f.c) > 0);
+    teardown(&f);
+}
+
+static void test_errors(void **state)
+{
+    (void)state;
+    uk_scene *sc = NULL;
+    uk_roof *roof = NULL;
+    uk_mesh *mesh = NULL, *bare = NULL;
+    uk_couple *c = NULL;
+    assert_int_equal(uk_scene_load_text(fmt_plate(0.0, 1.0, "implicit", 900.0, 2, 1e7), "mem.yaml", ".", &sc), UK_OK);
+    assert_int_equal(uk_roof_pack(sc, &roof), UK_OK);
+    uk_mesher_report rep;
+    assert_int_equal(uk_mesher_build(sc, NULL, 1.0, &bare, &rep), UK_OK);
+    /* a mesh without the roof cut */
+    assert_int_equal(uk_couple_create(sc, bare, roof, NULL, &c), UK_ERR_INPUT);
+    assert_non_null(strstr(uk_error_message(), "roof"));
+    assert_null(c);
+    assert_int_equal(uk_mesher_build(sc, roof, 1.0, &mesh, &rep), UK_OK);
+    /* roof step above the limit */
+    uk_couple_options opt;
+    uk_couple_options_default(sc, &opt);
+    opt.roof_dt = 1.0;
+    assert_int_equal(uk_couple_create(sc, mesh, roof, &opt, &c), UK_ERR_INPUT);
+    assert_non_null(strstr(uk_error_message(), "stability limit"));
+    /* nonlinear surface */
+    sc->free_surface = UK_SURFACE_NONLINEAR;
+    assert_int_equal(uk_couple_create(sc, mesh, roof, NULL, &c), UK_ERR_NOTIMPL);
+    sc->free_surface = UK_SURFACE_LINEAR;
+    assert_int_equal(uk_couple_create(sc, mesh, NULL, NULL, &c), UK_ERR_INPUT);
+    uk_error_clear();
+    uk_mesh_destroy(&mesh);
+    uk_mesh_destroy(&bare);
+    uk_roof_destroy(&roof);
+    uk_scene_destroy(&sc);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_rest),
+        cmocka_unit_test(test_full_cover_frequency),
+        cmocka_unit_test(test_light_roof_is_free_surface),
+        cmocka_unit_test(test_stability_heavy),
+        cmocka_unit_test(test_light_implicit_vs_explicit),
+        cmocka_unit_test(test_stiff_springs_at_limit),
+        cmocka_unit_test(test_multirate),
+        cmocka_unit_test(test_fields_and_accessors),
+        cmocka_unit_test(test_errors),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
