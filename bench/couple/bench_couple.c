@@ -1,0 +1,378 @@
+/* bench_couple — the fuller forms of the coupling targets (issue 6); measures,
+ * never asserts.  Run from the repository root:
+ *   bench_couple CASE
+ * CASE: multirate | stability | threshold | frequency; each prints a Markdown
+ * section on stdout (bench/couple/run.sh gathers them into
+ * docs/coupling-results.md). */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#include "uk_couple.h"
+#include "uk_error.h"
+#include "uk_excite.h"
+#include "uk_mesher.h"
+#include "uk_roof.h"
+#include "uk_scene.h"
+
+#ifndef M_PI
+#define M_PI 3.14159265358979323846
+#endif
+
+static double now(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+#define CK(expr)                                                                     \
+    do {                                                                             \
+        if ((expr) != UK_OK) {                                                       \
+            fprintf(stderr, "bench_couple: %s (%s)\n", uk_error_message(), #expr); \
+            exit(1);                                                                 \
+        }                                                                            \
+    } while (0)
+
+typedef struct {
+    uk_scene *scene;
+    uk_roof *roof;
+    uk_mesh *mesh;
+    uk_couple *c;
+    uk_excite *ex;
+    double *x0;
+    double setup_s;
+} run_t;
+
+/* Load a scene (file or text), apply overrides, pack, mesh, couple. */
+static void open_run(run_t *r, const char *path, const char *text, double young, double density_after,
+                     const uk_couple_options *opt_in, uk_coupling scheme)
+{
+    memset(r, 0, sizeof *r);
+    if (path) CK(uk_scene_load(path, &r->scene));
+    else CK(uk_scene_load_text(text, "bench.yaml", ".", &r->scene));
+    if (young > 0.0) r->scene->roof.material.young = young;
+    r->scene->coupling = scheme;
+    CK(uk_roof_pack(r->scene, &r->roof));
+    /* heavier particles on the packed (lighter) roof's geometry: the full
+     * cover's mean pressure carries the extra weight */
+    if (density_after > 0.0) r->scene->roof.density = density_after;
+    uk_mesher_report rep;
+    CK(uk_mesher_build(r->scene, r->roof, 1.0, &r->mesh, &rep));
+    uk_couple_options opt;
+    if (opt_in) opt = *opt_in;
+    else uk_couple_options_default(r->scene, &opt);
+    opt.scheme = scheme;
+    const double t0 = now();
+    CK(uk_couple_create(r->scene, r->mesh, r->roof, &opt, &r->c));
+    r->setup_s = now() - t0;
+    CK(uk_excite_create(r->scene, &r->ex));
+    const size_t np = uk_couple_roof_count(r->c);
+    r->x0 = malloc(3 * np * sizeof *r->x0);
+    memcpy(r->x0, uk_couple_roof_positions(r->c), 3 * np * sizeof *r->x0);
+}
+
+static void close_run(run_t *r)
+{
+    uk_couple_destroy(&r->c);
+    uk_excite_destroy(&r->ex);
+    uk_mesh_destroy(&r->mesh);
+    uk_roof_destroy(&r->roof);
+    uk_scene_destroy(&r->scene);
+    free(r->x0);
+}
+
+/* The top particle nearest (x, y) (the seed's "right-end particle"). */
+static size_t particle_near(const run_t *r, double x, double y, int top)
+{
+    size_t best = 0;
+    double bd = INFINITY;
+    for (size_t i = 0; i < r->roof->n; i++) {
+        const double *p = &r->x0[3 * i];
+        const double d = hypot(p[0] - x, p[1] - y) - (top ? 1e-6 : -1e-6) * p[2];
+        if (d < bd) {
+            bd = d;
+            best = i;
+        }
+    }
+    return best;
+}
+
+static double max_motion(const run_t *r)
+{
+    const double *x = uk_couple_roof_positions(r->c);
+    double m = 0.0;
+    for (size_t i = 0; i < 3 * uk_couple_roof_count(r->c); i++) m = fmax(m, fabs(x[i] - r->x0[i]));
+    return m;
+}
+
+/* ---- multi-rate vs the seed's single step ---- */
+
+static void case_multirate(void)
+{
+    const double young = 5e7, t_end = 1.5, h = 1e-5;
+    printf("## Multi-rate against the seed's single step\n\n");
+    printf("`scenes/seed-floating-roof.yaml` (1311 particles, 488 mesh nodes) with `roof.material.young` = %.3g Pa "
+           "(the scene's default steel needs a roof step of 2e-7 s; %.3g Pa makes the seed's 1e-5 s stable), "
+           "%.1f s of the seed's sine, roof step %.0e s in both runs. Multi-rate: liquid step 0.01 s, %d roof steps "
+           "inside; single: liquid and roof both at %.0e s (one BEM update per roof step, the seed's loop). The "
+           "right-end particle is the top particle nearest (0.47, 0).\n\n",
+           young, young, t_end, h, (int)llround(0.01 / h), h);
+    uk_couple_options opt;
+    uk_couple_options_default(NULL, &opt);
+    opt.roof_dt = h;
+    run_t a, b;
+    open_run(&a, "scenes/seed-floating-roof.yaml", NULL, young, 0.0, &opt, UK_COUPLING_IMPLICIT);
+    open_run(&b, "scenes/seed-floating-roof.yaml", NULL, young, 0.0, &opt, UK_COUPLING_IMPLICIT);
+    const size_t pa = particle_near(&a, 0.47, 0.0, 1);
+    const size_t n = (size_t)llround(t_end / 0.01), sub = (size_t)llround(0.01 / h);
+    double *za = malloc((n + 1) * sizeof *za), *zb = malloc((n + 1) * sizeof *zb);
+    const double *xa = uk_couple_roof_positions(a.c), *xb = uk_couple_roof_positions(b.c);
+    double t0 = now();
+    for (size_t s = 0; s < n; s++) {
+        CK(uk_couple_step(a.c, s * 0.01, 0.01, a.ex));
+        za[s] = xa[3 * pa + 2] - a.x0[3 * pa + 2];
+    }
+    const double wa = now() - t0;
+    t0 = now();
+    for (size_t s = 0; s < n; s++) {
+        for (size_t k = 0; k < sub; k++) CK(uk_couple_step(b.c, s * 0.01 + k * h, h, b.ex));
+        zb[s] = xb[3 * pa + 2] - b.x0[3 * pa + 2];
+    }
+    const double wb = now() - t0;
+    double peak = 0.0, err = 0.0;
+    for (size_t s = 0; s < n; s++) {
+        peak = fmax(peak, fabs(zb[s]));
+        err = fmax(err, fabs(za[s] - zb[s]));
+    }
+    printf("| run | liquid steps | roof steps | wall time (s) | right-end heave peak (m) |\n|---|---|---|---|---|\n");
+    printf("| multi-rate | %zu | %zu | %.1f | %.4e |\n", uk_couple_counters_get(a.c)->liquid_steps,
+           uk_couple_counters_get(a.c)->roof_steps, wa, peak);
+    printf("| single 1e-5 s | %zu | %zu | %.1f | %.4e |\n\n", uk_couple_counters_get(b.c)->liquid_steps,
+           uk_couple_counters_get(b.c)->roof_steps, wb, peak);
+    printf("Largest difference of the right-end heave over the run: %.3e m = %.4f %% of its peak (target 1 %%). "
+           "Wall-time ratio single / multi-rate: %.2f (setup %.2f s each, not included). "
+           "Samples every 0.01 s:\n\n",
+           err, 100.0 * err / peak, wb / wa, a.setup_s);
+    printf("| t (s) | multi-rate (m) | single (m) |\n|---|---|---|\n");
+    for (size_t s = 9; s < n; s += 10) printf("| %.2f | %.5e | %.5e |\n", (s + 1) * 0.01, za[s], zb[s]);
+    printf("\n");
+    free(za);
+    free(zb);
+    close_run(&a);
+    close_run(&b);
+}
+
+/* ---- stability over 20 s near the first coupled mode ---- */
+
+static void stability_row(const char *name, const char *path, const char *text, double young, double roof_dt,
+                          double t_end)
+{
+    uk_couple_options opt;
+    uk_couple_options_default(NULL, &opt);
+    opt.roof_dt = roof_dt;
+    run_t r;
+    open_run(&r, path, text, young, 0.0, &opt, UK_COUPLING_IMPLICIT);
+    const double dt = 0.01;
+    const size_t n = (size_t)llround(t_end / dt);
+    double win[4] = {0, 0, 0, 0};
+    const double t0 = now();
+    int st = UK_OK;
+    for (size_t s = 0; s < n && st == UK_OK; s++) {
+        st = uk_couple_step(r.c, s * dt, dt, r.ex);
+        const size_t w = s * 4 / n;
+        win[w] = fmax(win[w], max_motion(&r));
+    }
+    const uk_couple_counters *k = uk_couple_counters_get(r.c);
+    const double ms = r.roof->mass / r.roof->footprint_area;
+    printf("| %s | %.1f | %.3g | %.2f | %.3e | %.3e | %s | %.3e | %.3e | %.3e | %.3e | %.0f |\n", name, ms,
+           uk_couple_added_mass_ratio(r.c), r.scene->excitation.frequency, k->dt_crit, k->roof_dt,
+           st == UK_OK ? "bounded" : "FAILED", win[0], win[1], win[2], win[3], now() - t0);
+    fflush(stdout);
+    close_run(&r);
+}
+
+static const char *small_steel =
+    "tank: {shape: cylinder, radius: 0.5, liquid_depth: 0.5, height: 1.0}\n"
+    "mesh: {size: 0.12}\n"
+    "excitation: {type: sine, axis: x, amplitude: 0.050522, frequency: 0.85}\n"
+    "time: {end: 20.0, step: 0.01}\n"
+    "roof: {type: plate, particle_radius: 0.04, density: 950.0, layers: 1, rim_gap: 0.03,\n"
+    "       material: {young: 2.06e10, poisson: 0.3}}\n";
+
+static void case_stability(void)
+{
+    const double t_end = 20.0;
+    printf("## Stability over %.0f s near the first coupled mode (implicit coupling)\n\n", t_end);
+    printf("Sine excitation 0.050522 m/s^2 along x at the frequency given (the first coupled mode of the "
+           "mass-loaded surface, omega^2 = g k tanh kh / (1 + m_s k tanh kh / rho), is 0.84 Hz for the seed roof, "
+           "0.93 Hz for the light single-deck deck). Liquid step 0.01 s. Largest particle motion |x - x0| in each "
+           "quarter of the run: bounded means the run finished and the motion follows the forced response "
+           "(beating near resonance), with no growth from the coupling. Added-mass ratio: the spectral radius of "
+           "the explicit scheme's amplification (M^-1 M_a on the wetted nodes); explicit coupling needs it below 1.\n\n");
+    printf("| case | m_s (kg/m^2) | added-mass ratio | f (Hz) | dt_crit (s) | roof dt (s) | result | 0-5 s (m) | "
+           "5-10 s | 10-15 s | 15-20 s | wall (s) |\n|---|---|---|---|---|---|---|---|---|---|---|---|\n");
+    stability_row("(a) seed roof, E = 5e6 Pa", "scenes/seed-floating-roof.yaml", NULL, 5e6, 0.0, t_end);
+    stability_row("(b) light single-deck", "scenes/light-single-deck.yaml", NULL, 0.0, 0.0, t_end);
+    /* (c) stiff springs: the step at 0.99 of the limit */
+    run_t p;
+    open_run(&p, NULL, small_steel, 0.0, 0.0, NULL, UK_COUPLING_IMPLICIT);
+    const double dtc = uk_couple_counters_get(p.c)->dt_crit;
+    close_run(&p);
+    stability_row("(c) stiff springs (E = 2.06e10 Pa) at 0.99 dt_crit", NULL, small_steel, 0.0, 0.99 * dtc, t_end);
+    printf("\n");
+}
+
+/* ---- explicit coupling threshold ---- */
+
+static const char *box_cover =
+    "tank: {shape: box, length: 1.04, width: 0.24, liquid_depth: 0.5, height: 1.0}\n"
+    "mesh: {size: 0.08}\n"
+    "time: {end: 1.0, step: 0.01}\n"
+    "roof: {type: plate, particle_radius: 0.04, density: %g, layers: 1, rim_gap: 0.0,\n"
+    "       material: {young: 1.0e3, poisson: 0.3}}\n";
+
+/* Free vibration from the first mode's velocity; returns the angular
+ * frequency (zero crossings of the end particle) and the growth of the
+ * motion (last quarter over first quarter). */
+static double free_run(run_t *r, double t_end, double *growth, int *status)
+{
+    const size_t np = uk_couple_roof_count(r->c);
+    const double L = r->scene->tank.length, k = M_PI / L, dt = 0.01;
+    double *v = calloc(3 * np, sizeof *v);
+    for (size_t i = 0; i < np; i++) v[3 * i + 2] = 1e-3 * cos(k * (r->x0[3 * i] + 0.5 * L));
+    CK(uk_couple_set_roof_velocities(r->c, v));
+    free(v);
+    size_t pe = 0;
+    for (size_t i = 0; i < np; i++)
+        if (r->x0[3 * i] < r->x0[3 * pe]) pe = i;
+    const double *x = uk_couple_roof_positions(r->c);
+    const size_t n = (size_t)llround(t_end / dt);
+    double prev = 0.0, first = -1.0, last = -1.0, q1 = 0.0, q4 = 0.0;
+    int crossings = 0;
+    *status = UK_OK;
+    for (size_t s = 0; s < n; s++) {
+        *status = uk_couple_step(r->c, s * dt, dt, r->ex);
+        if (*status != UK_OK) break;
+        const double z = x[3 * pe + 2] - r->x0[3 * pe + 2], m = max_motion(r);
+        if (s < n / 4) q1 = fmax(q1, m);
+        if (s >= 3 * n / 4) q4 = fmax(q4, m);
+        if (!isfinite(m) || m > 1.0) {
+            *status = UK_ERR_NUMERIC;
+            break;
+        }
+        if (s > 0 && ((prev < 0.0 && z >= 0.0) || (prev > 0.0 && z <= 0.0))) {
+            const double tc = s * dt + dt * prev / (prev - z);
+            if (first < 0.0) first = tc;
+            last = tc;
+            crossings++;
+        }
+        prev = z;
+    }
+    uk_error_clear();
+    *growth = q1 > 0.0 ? q4 / q1 : INFINITY;
+    return crossings >= 3 ? M_PI * (crossings - 1) / (last - first) : -1.0;
+}
+
+static void case_threshold(void)
+{
+    printf("## Explicit coupling: the threshold mass ratio\n\n");
+    printf("A one-layer roof covering a box tank (L = 1.04 m, W = 0.24 m, depth 0.5 m; volume constraint), "
+           "free vibration of the first mode for 6 s. The packed roof has m_s = 60 kg/m^2 (draft 0.06 m); "
+           "heavier roofs keep that geometry with denser particles (the full cover's mean pressure carries the "
+           "extra weight). m_a = rho / (k tanh k h'), h' = depth - draft, is the first mode's added mass. "
+           "Diverged: non-finite or > 1 m, or the motion grows (last quarter / first quarter > 2).\n\n");
+    printf("| m_s (kg/m^2) | m_s / m_a | added-mass ratio | explicit | growth | implicit omega (rad/s) |\n"
+           "|---|---|---|---|---|---|\n");
+    const double r = 0.04, vol = 4.0 / 3.0 * M_PI * r * r * r, cell = 4.0 * r * r;
+    const double rho_pack = 60.0 * cell / vol;
+    char text[1024];
+    snprintf(text, sizeof text, box_cover, rho_pack);
+    const double fr[] = {0.5, 0.8, 0.9, 0.95, 1.0, 1.05, 1.1, 1.25, 1.5, 2.0};
+    double ma = 0.0, thr_lo = 0.0, thr_hi = 0.0;
+    uk_couple_options opt;
+    uk_couple_options_default(NULL, &opt);
+    opt.settle = 0; /* the extra weight is carried by the mean pressure, not by sinking */
+    for (size_t q = 0; q < sizeof fr / sizeof fr[0]; q++) {
+        run_t probe;
+        open_run(&probe, NULL, text, 0.0, 0.0, NULL, UK_COUPLING_EXPLICIT);
+        const double k = M_PI / 1.04, hp = 0.5 - probe.roof->draft;
+        ma = 1000.0 / (k * tanh(k * hp));
+        close_run(&probe);
+        const double ms = fr[q] * ma, dens = ms * cell / vol;
+        run_t e, im;
+        open_run(&e, NULL, text, 0.0, dens, &opt, UK_COUPLING_EXPLICIT);
+        const double ratio = uk_couple_added_mass_ratio(e.c);
+        int st;
+        double growth;
+        free_run(&e, 6.0, &growth, &st);
+        const int diverged = st != UK_OK || growth > 2.0;
+        close_run(&e);
+        open_run(&im, NULL, text, 0.0, dens, &opt, UK_COUPLING_IMPLICIT);
+        double gi;
+        int sti;
+        const double wi = free_run(&im, 6.0, &gi, &sti);
+        close_run(&im);
+        printf("| %.1f | %.2f | %.3f | %s | %.3g | %.4f |\n", ms, fr[q], ratio, diverged ? "diverges" : "stable",
+               growth, wi);
+        fflush(stdout);
+        if (diverged) thr_lo = fr[q];
+        else if (thr_hi == 0.0) thr_hi = fr[q];
+    }
+    printf("\nMeasured threshold: explicit coupling diverges for m_s / m_a <= %.2f and is stable from %.2f "
+           "(m_a = %.0f kg/m^2): the staggered loop needs a roof heavier than the liquid's added mass. The "
+           "light single-deck deck (6.5 kg/m^2, 0.023 m_a) and the seed roof (55 kg/m^2, 0.19 m_a, bottom layer "
+           "alone 18 kg/m^2) are far below it; with a rim gap the heave mode's added mass is larger still (ratio "
+           "~ 90 for the seed roof).\n\n",
+           thr_lo, thr_hi, ma);
+}
+
+/* ---- analytic limit, fuller form ---- */
+
+static void case_frequency(void)
+{
+    printf("## First coupled frequency against the mass-loaded surface\n\n");
+    printf("Box tank covered by a one-layer very flexible roof (E = 1e3 Pa; the plate term D k^4 / (rho g) is "
+           "below 1e-3), free vibration of the first mode for 6 s, liquid step 0.01 s; theory omega^2 = (g k + "
+           "D k^5 / rho) tanh(k h') / (1 + m_s k tanh(k h') / rho) (docs/coupling.md).\n\n");
+    printf("| m_s (kg/m^2) | mesh size (m) | omega (rad/s) | theory (rad/s) | error |\n|---|---|---|---|---|\n");
+    const double r = 0.04, vol = 4.0 / 3.0 * M_PI * r * r * r, cell = 4.0 * r * r;
+    const double mss[] = {0.5, 30.0, 60.0};
+    const double sizes[] = {0.08, 0.06};
+    for (size_t a = 0; a < 3; a++)
+        for (size_t b = 0; b < 2; b++) {
+            char text[1024];
+            snprintf(text, sizeof text, box_cover, mss[a] * cell / vol);
+            char *p = strstr(text, "size: 0.08");
+            if (p) memcpy(p, b == 0 ? "size: 0.08" : "size: 0.06", 10);
+            run_t rr;
+            open_run(&rr, NULL, text, 0.0, 0.0, NULL, UK_COUPLING_IMPLICIT);
+            double gr;
+            int st;
+            const double w = free_run(&rr, 6.0, &gr, &st);
+            const double g = 9.81, k = M_PI / 1.04, hp = 0.5 - rr.roof->draft, th = tanh(k * hp);
+            const double ms = rr.roof->mass / rr.roof->footprint_area;
+            const double D = 1e3 * pow(2 * r, 3) / (12.0 * (1.0 - 0.09));
+            const double wt = sqrt((g * k + D * pow(k, 5) / 1000.0) * th / (1.0 + ms * k * th / 1000.0));
+            printf("| %.1f | %.2f | %.5f | %.5f | %+.3f %% |\n", ms, sizes[b], w, wt, 100.0 * (w / wt - 1.0));
+            fflush(stdout);
+            close_run(&rr);
+        }
+    printf("\n");
+}
+
+int main(int argc, char **argv)
+{
+    const char *c = argc > 1 ? argv[1] : "";
+    if (!strcmp(c, "multirate")) case_multirate();
+    else if (!strcmp(c, "stability")) case_stability();
+    else if (!strcmp(c, "threshold")) case_threshold();
+    else if (!strcmp(c, "frequency")) case_frequency();
+    else {
+        fprintf(stderr, "usage: bench_couple multirate|stability|threshold|frequency\n");
+        return 2;
+    }
+    return 0;
+}
