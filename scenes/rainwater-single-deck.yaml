@@ -8,7 +8,7 @@ tank:
   liquid_depth: 0.5
   height: 1.0
 time:
-  end: 0.4                 # s, long enough for the damped roof to settle
+  end: 0.6                 # s, long enough for the damped roof to settle
 output:
   interval: 0.02
 roof:
@@ -16,9 +16,11 @@ roof:
   particle_radius: 0.025   # m
   density: 1500.0          # kg/m^3, equivalent: a particle's mass stands for the thin
                            # deck plate and the hollow pontoon it represents, not solid steel
-  layers: 3                # pontoon layers
+  layers: 6                # pontoon layers: 0.3 m of freeboard structure, so the roof
+                           # carries the rain (it sinks by 0.25 m; a 3-layer pontoon would go under)
   pontoon_width: 0.1       # m
-  mass_damping: 35.0       # 1/s, about 0.7 of critical for the roof's heave: settles to the static state
+  mass_damping: 15.0       # 1/s, about 0.7 of critical for the roof's heave (omega^2 = rho g / m_s,
+                           # m_s = 92 kg/m^2): settles to the static state within time.end
   lattice: square
   rim_gap: 0.02            # m
   material: {young: 2.06e11, poisson: 0.3, thickness: 0.005}

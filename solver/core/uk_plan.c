@@ -52,7 +52,13 @@ static int plan_roof(const uk_scene *s, const uk_roof *roof, uk_plan *p)
     p->roof_dt_crit = uk_edem_critical_dt(sys);
     uk_edem_destroy(&sys);
     p->roof_dt_from_scene = s->roof.time_step > 0.0;
-    p->roof_dt = p->roof_dt_from_scene ? s->roof.time_step : 0.5 * p->roof_dt_crit;
+    if (p->roof_dt_from_scene) {
+        p->roof_dt = s->roof.time_step;
+    } else {
+        /* half the limit, shortened so that the output interval is a whole number of steps */
+        double k = ceil(s->output.interval / (0.5 * p->roof_dt_crit));
+        p->roof_dt = s->output.interval / k;
+    }
     if (p->roof_dt > p->roof_dt_crit)
         return uk_scene_error(s, "roof.time_step", "%g s is above the roof's stability limit %.4g s "
                               "(stiffest spring and smallest particle); use at most that", p->roof_dt, p->roof_dt_crit);
@@ -113,7 +119,7 @@ void uk_plan_describe(const uk_plan *p, const uk_scene *s, const uk_mesh *mesh, 
     if (p->roof)
         ADD("  roof       EDEM %s: %zu particles, %zu pore springs; step %.4g s = %.2f of the limit %.4g s%s\n",
             uk_roof_type_name(s->roof.type), p->n_particles, p->n_bonds, p->roof_dt, p->roof_dt / p->roof_dt_crit,
-            p->roof_dt_crit, p->roof_dt_from_scene ? " (roof.time_step)" : " (default: half the limit)");
+            p->roof_dt_crit, p->roof_dt_from_scene ? " (roof.time_step)" : " (default: at most half the limit)");
     else
         ADD("  roof       none: no particle code runs\n");
     if (p->excited)
