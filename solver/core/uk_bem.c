@@ -80,6 +80,7 @@ void uk_bem_options_default(uk_bem_options *opt)
     opt->corner_angle_deg = 25.0;
     opt->fixed_node = -1;
     opt->quad_far_degree = 2;
+    opt->linear_flux = 0;
 }
 
 /* ------------------------------------------------------- element integrals */
@@ -329,6 +330,8 @@ void uk_bem_nodes_destroy(uk_bem_nodes **nodes)
     free(b->coll_x); free(b->rel_a); free(b->rel_b); free(b->rel_cq); free(b->rel_start);
     free(b->rel_node); free(b->rel_coef);
     free(b->quad_start); free(b->quad_node); free(b->quad_coef);
+    free(b->grad_start); free(b->grad_node); free(b->grad_coef); free(b->quad_curv);
+    free(b->grad_slope); free(b->rel_cqa);
     free(b);
     *nodes = NULL;
 }
@@ -373,10 +376,13 @@ static int small_solve(int k, double *m, double *rhs, double tol)
 static double fit_weight(double u, double v) { return 1.0 / (1.0 + 16.0 * (u * u + v * v)); }
 
 /* Surface gradient at mesh node m of the face with unit normal nf, from a
- * least-squares quadratic in the tangent plane through the stencil nodes:
- * coef[k] = factor * (d grad / d phi_k) . no. */
-static int fit_gradient(const uk_mesh *mesh, int32_t m, const double *nf, const int32_t *nodes,
-                        int k, const double *no, double factor, double *coef)
+ * weighted least-squares quadratic (linear when the quadratic is singular) in
+ * the tangent plane through the stencil nodes: for each of the ndir
+ * directions dirs[3 d ..], coef[stride i + d] = factor * (d grad / d phi_i) . dir_d.
+ * 0 when even the linear fit is singular. */
+static int fit_gradient_dirs(const uk_mesh *mesh, int32_t m, const double *nf, const int32_t *nodes,
+                             int k, const double *dirs, int ndir, int stride, double factor,
+                             double *coef)
 {
     double s[3], t[3], ref[3] = {1, 0, 0};
     if (fabs(nf[0]) > 0.8) { ref[0] = 0; ref[1] = 1; }
@@ -391,7 +397,7 @@ static int fit_gradient(const uk_mesh *mesh, int32_t m, const double *nf, const 
         v_sub(mesh->nodes + 3 * (size_t)nodes[i], xm, r);
         hs = fmax(hs, v_norm(r));
     }
-    UK_CHECK(hs > 0 && k >= 3, UK_ERR_INPUT, "BEM: too few nodes (%d) around mesh node %d for a gradient fit", k, (int)m);
+    if (!(hs > 0 && k >= 3)) return 0;
     for (int nb = 6; nb >= 3; nb -= 3) {
         double N[36] = {0}, y1[6] = {0}, y2[6] = {0};
         if (k < nb + 1 && nb == 6) continue;
@@ -409,7 +415,6 @@ static int fit_gradient(const uk_mesh *mesh, int32_t m, const double *nf, const 
         y1[1] = 1.0;
         y2[2] = 1.0;
         if (!small_solve(nb, N, y1, 1e-10) || !small_solve(nb, N2, y2, 1e-10)) continue;
-        double gs = v_dot(s, no), gt = v_dot(t, no);
         for (int i = 0; i < k; i++) {
             double r[3], bf[6];
             v_sub(mesh->nodes + 3 * (size_t)nodes[i], xm, r);
@@ -418,10 +423,19 @@ static int fit_gradient(const uk_mesh *mesh, int32_t m, const double *nf, const 
             double ds = 0, dt = 0;
             for (int a = 0; a < nb; a++) { ds += y1[a] * bf[a]; dt += y2[a] * bf[a]; }
             double wt = fit_weight(u, v);
-            coef[i] = factor * wt * (ds * gs + dt * gt) / hs;
+            for (int d = 0; d < ndir; d++)
+                coef[stride * i + d] = factor * wt * (ds * v_dot(s, dirs + 3 * d) + dt * v_dot(t, dirs + 3 * d)) / hs;
         }
-        return UK_OK;
+        return 1;
     }
+    return 0;
+}
+
+/* One component: coef[i] = factor * (d grad / d phi_i) . no (edge rows). */
+static int fit_gradient(const uk_mesh *mesh, int32_t m, const double *nf, const int32_t *nodes,
+                        int k, const double *no, double factor, double *coef)
+{
+    if (fit_gradient_dirs(mesh, m, nf, nodes, k, no, 1, 1, factor, coef)) return UK_OK;
     return UK_ERROR(UK_ERR_INPUT, "BEM: the nodes around mesh node %d do not span a face "
                     "(gradient fit is singular)", (int)m);
 }
@@ -431,7 +445,7 @@ static int fit_gradient(const uk_mesh *mesh, int32_t m, const double *nf, const 
  * nodes: d2_k = sum_i coef[3 i + k] phi_i.  All zero when the fit is singular
  * (e.g. a face one element wide): the element then keeps the linear phi. */
 static void fit_second_differences(const uk_mesh *mesh, int32_t t, const int32_t *nodes, int k,
-                                   double *coef)
+                                   double *coef, double *curv)
 {
     const int32_t *tv = mesh->tris + 3 * (size_t)t;
     const double *V[3] = {mesh->nodes + 3 * (size_t)tv[0], mesh->nodes + 3 * (size_t)tv[1],
@@ -439,6 +453,7 @@ static void fit_second_differences(const uk_mesh *mesh, int32_t t, const int32_t
     double nf[3], A, hmax, s[3], tt[3], xc[3], ref[3] = {1, 0, 0};
     tri_geometry(V[0], V[1], V[2], nf, &A, &hmax);
     for (int i = 0; i < 3 * k; i++) coef[i] = 0.0;
+    if (curv) curv[0] = curv[1] = curv[2] = 0.0;
     if (k < 6) return;
     if (fabs(nf[0]) > 0.8) { ref[0] = 0; ref[1] = 1; }
     v_cross(nf, ref, s);
@@ -481,10 +496,12 @@ static void fit_second_differences(const uk_mesh *mesh, int32_t t, const int32_t
         double u = v_dot(r, s) / hs, v = v_dot(r, tt) / hs;
         bf[0] = 1; bf[1] = u; bf[2] = v; bf[3] = u * u; bf[4] = u * v; bf[5] = v * v;
         double wt = fit_weight(u, v);
+        double w = v_dot(r, nf); /* the surface's offset from the triangle's plane, m */
         for (int e = 0; e < 3; e++) {
             double c = 0.0;
             for (int a = 0; a < 6; a++) c += bf[a] * z[e][a];
             coef[3 * i + e] = wt * c;
+            if (curv) curv[e] += wt * c * w;
         }
     }
 }
@@ -532,19 +549,53 @@ int uk_bem_nodes_update(uk_bem_nodes *b, const uk_mesh *mesh)
                  "BEM: the faces meeting at mesh node %d fold back onto each other (normals %.3g "
                  "degrees apart)", (int)b->mesh_node[ja], acos(fmax(-1.0, c)) * 180.0 / BEM_PI);
         double scale = sqrt(b->weight[ja] + b->weight[jb]); /* a local length, m */
-        b->rel_cq[r] = scale * (1.0 + c);
+        b->rel_cq[r] = b->rel_cqa[r] = scale * (1.0 + c);
         for (int side = 0; side < 2; side++) {
             int32_t s0 = b->rel_start[2 * r + side], s1 = b->rel_start[2 * r + side + 1];
             const double *nf = side ? nb : na, *no = side ? na : nb;
             UK_CALL(fit_gradient(mesh, b->mesh_node[ja], nf, b->rel_node + s0, s1 - s0, no,
                                  side ? -scale : scale, b->rel_coef + s0));
+            if (b->grad_slope) {
+                /* the fitted derivative contains q times the slope of the
+                 * stencil's surface against the copy's tangent plane (docs/bem.md) */
+                double sigma = 0.0, r0[3];
+                const double *xm = mesh->nodes + 3 * (size_t)b->mesh_node[ja];
+                for (int32_t k = s0; k < s1; k++) {
+                    v_sub(mesh->nodes + 3 * (size_t)b->rel_node[k], xm, r0);
+                    sigma += b->rel_coef[k] * v_dot(r0, nf);
+                }
+                if (side) b->rel_cq[r] += sigma;
+                else b->rel_cqa[r] -= sigma;
+            }
         }
     }
     if (b->quad_start)
         for (size_t t = 0; t < b->n_tris; t++)
             fit_second_differences(mesh, (int32_t)t, b->quad_node + b->quad_start[t],
                                    b->quad_start[t + 1] - b->quad_start[t],
-                                   b->quad_coef + 3 * (size_t)b->quad_start[t]);
+                                   b->quad_coef + 3 * (size_t)b->quad_start[t],
+                                   b->quad_curv ? b->quad_curv + 3 * t : NULL);
+    if (b->grad_start) {
+        static const double eye[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
+        for (size_t j = 0; j < b->n; j++) {
+            int32_t s0 = b->grad_start[j], s1 = b->grad_start[j + 1];
+            double *cf = b->grad_coef + 3 * (size_t)s0;
+            double *sl = b->grad_slope + 3 * j;
+            sl[0] = sl[1] = sl[2] = 0.0;
+            if (!fit_gradient_dirs(mesh, b->mesh_node[j], b->normal + 3 * j, b->grad_node + s0, s1 - s0,
+                                   eye, 3, 3, 1.0, cf)) {
+                for (int32_t i = 0; i < 3 * (s1 - s0); i++) cf[i] = 0.0; /* keep the linear q */
+                continue;
+            }
+            const double *xm = b->x + 3 * j;
+            for (int32_t i = s0; i < s1; i++) {
+                double r0[3];
+                v_sub(mesh->nodes + 3 * (size_t)b->grad_node[i], xm, r0);
+                double w = v_dot(r0, b->normal + 3 * j);
+                for (int d = 0; d < 3; d++) sl[d] += cf[3 * (i - s0) + d] * w;
+            }
+        }
+    }
     return UK_OK;
 }
 
@@ -663,6 +714,7 @@ int uk_bem_nodes_create(const uk_mesh *mesh, const uk_bc bc[UK_TAG_COUNT],
     UK_CHECK_GOTO((b->coll_x = malloc(3 * b->n_coll * sizeof(double))) &&
                   (b->rel_a = malloc((nrel + 1) * sizeof(int32_t))) && (b->rel_b = malloc((nrel + 1) * sizeof(int32_t))) &&
                   (b->rel_cq = malloc((nrel + 1) * sizeof(double))) &&
+                  (b->rel_cqa = malloc((nrel + 1) * sizeof(double))) &&
                   (b->rel_start = calloc(2 * nrel + 1, sizeof(int32_t))),
                   UK_ERR_NOMEM, "BEM nodes: out of memory");
     {
@@ -776,6 +828,70 @@ int uk_bem_nodes_create(const uk_mesh *mesh, const uk_bc bc[UK_TAG_COUNT],
         b->quad_start[nt] = (int32_t)used;
         UK_CHECK_GOTO(b->quad_coef = malloc((3 * used + 1) * sizeof(double)), UK_ERR_NOMEM, "BEM nodes: out of memory");
     }
+    if (!opt.linear_flux) {
+        /* per-copy surface-gradient stencils: the nodes of the copy's triangles
+         * (ring 1) and of the triangles around those nodes whose normals are
+         * within the corner angle of the copy's (ring 2), any condition (phi is
+         * continuous across a flat junction) */
+        size_t cap = 24 * nb + 16, used = 0;
+        int32_t *mark = NULL;
+        UK_CHECK_GOTO((b->grad_start = malloc((nb + 1) * sizeof(int32_t))) &&
+                      (b->grad_node = malloc(cap * sizeof(int32_t))) && (mark = malloc(nn * sizeof *mark)) &&
+                      (b->quad_curv = malloc(3 * nt * sizeof(double))) &&
+                      (b->grad_slope = malloc(3 * nb * sizeof(double))),
+                      UK_ERR_NOMEM, "BEM nodes: out of memory");
+        for (size_t i = 0; i < nn; i++) mark[i] = -1;
+        for (size_t i = 0; i < nn && status == UK_OK; i++) {
+            for (int gc = 0; gc < b->n_copies[i] && status == UK_OK; gc++) {
+                int32_t j = b->first_copy[i] + gc;
+                double nc[3] = {0, 0, 0};
+                for (int u = adj_start[i]; u < adj_start[i + 1]; u++) {
+                    if (grp[u] != gc) continue;
+                    double tn[3], A, hm;
+                    const int32_t *tv = mesh->tris + 3 * adj[u];
+                    tri_geometry(mesh->nodes + 3 * tv[0], mesh->nodes + 3 * tv[1], mesh->nodes + 3 * tv[2], tn, &A, &hm);
+                    for (int d = 0; d < 3; d++) nc[d] += tn[d];
+                }
+                double ln = v_norm(nc);
+                for (int d = 0; d < 3; d++) nc[d] /= ln;
+                b->grad_start[j] = (int32_t)used;
+                size_t ring1_end = used;
+                for (int pass = 0; pass < 2 && status == UK_OK; pass++) {
+                    ring1_end = used;
+                    size_t nsrc = pass == 0 ? 1 : ring1_end - (size_t)b->grad_start[j];
+                    for (size_t src = 0; src < nsrc && status == UK_OK; src++) {
+                        int32_t node = pass == 0 ? (int32_t)i : b->grad_node[b->grad_start[j] + src];
+                        for (int w = adj_start[node]; w < adj_start[node + 1] && status == UK_OK; w++) {
+                            int32_t t = adj[w];
+                            if (pass == 0 && grp[w] != gc) continue;
+                            if (pass == 1) {
+                                double tn[3], A, hm;
+                                const int32_t *tv = mesh->tris + 3 * t;
+                                tri_geometry(mesh->nodes + 3 * tv[0], mesh->nodes + 3 * tv[1], mesh->nodes + 3 * tv[2], tn, &A, &hm);
+                                if (v_dot(tn, nc) < cos_thr) continue;
+                            }
+                            for (int k = 0; k < 3; k++) {
+                                int32_t v = mesh->tris[3 * t + k];
+                                if (mark[v] == j) continue;
+                                mark[v] = j;
+                                if (used == cap) {
+                                    int32_t *nr = realloc(b->grad_node, 2 * cap * sizeof *nr);
+                                    if (!nr) { status = UK_ERROR(UK_ERR_NOMEM, "BEM nodes: out of memory"); break; }
+                                    b->grad_node = nr;
+                                    cap *= 2;
+                                }
+                                b->grad_node[used++] = v;
+                            }
+                        }
+                    }
+                }
+            }
+        }
+        free(mark);
+        if (status != UK_OK) goto cleanup;
+        b->grad_start[nb] = (int32_t)used;
+        UK_CHECK_GOTO(b->grad_coef = malloc((3 * used + 1) * sizeof(double)), UK_ERR_NOMEM, "BEM nodes: out of memory");
+    }
     UK_CALL_GOTO(uk_bem_nodes_update(b, mesh));
     *out = b;
     b = NULL;
@@ -872,13 +988,18 @@ static inline void drop_add(uk_bem_plan *P, int32_t var, double v)
  * buffers gbuf, hbuf ([ncol][ROW_BLOCK]); tbuf ([3 n_tris][ROW_BLOCK]) holds the
  * edge-bubble moments of every triangle for the quadratic correction. */
 static void assemble_block(const asm_ctx *cx, size_t i0, size_t nrow, double *gbuf, double *hbuf,
-                           double *tbuf)
+                           double *tbuf, double *gybuf, double *gzbuf)
 {
     const uk_bem_nodes *nb = cx->nodes;
     const size_t ncol = nb->n;
     const size_t B = ROW_BLOCK;
+    const int flux = nb->grad_start != NULL;
     memset(gbuf, 0, ncol * B * sizeof(double));
     memset(hbuf, 0, ncol * B * sizeof(double));
+    if (flux) {
+        memset(gybuf, 0, ncol * B * sizeof(double));
+        memset(gzbuf, 0, ncol * B * sizeof(double));
+    }
     const uk_quad_rule *rfar = &cx->rfar;
     const double ratio_far = RATIO_FAR;
     for (size_t t = 0; t < nb->n_tris; t++) {
@@ -920,7 +1041,16 @@ static void assemble_block(const asm_ctx *cx, size_t i0, size_t nrow, double *gb
                     element_regular(p, d->a, d->b, d->c, d->n, d->area, d->hmax, cx->far_degree, g, h, hb);
                 }
             }
-            g0[ii] += g[0]; g1[ii] += g[1]; g2[ii] += g[2];
+            if (flux) {
+                /* G-weighted facet normal per copy: sum_f g_f n_f (docs/bem.md, "Per-facet flux") */
+                const double nx = d->n[0], ny = d->n[1], nz = d->n[2];
+                const size_t c0 = (size_t)cols[0] * B + ii, c1 = (size_t)cols[1] * B + ii, c2 = (size_t)cols[2] * B + ii;
+                gbuf[c0] += g[0] * nx; gybuf[c0] += g[0] * ny; gzbuf[c0] += g[0] * nz;
+                gbuf[c1] += g[1] * nx; gybuf[c1] += g[1] * ny; gzbuf[c1] += g[1] * nz;
+                gbuf[c2] += g[2] * nx; gybuf[c2] += g[2] * ny; gzbuf[c2] += g[2] * nz;
+            } else {
+                g0[ii] += g[0]; g1[ii] += g[1]; g2[ii] += g[2];
+            }
             h0[ii] += h[0]; h1[ii] += h[1]; h2[ii] += h[2];
             b0[ii] = hb[0]; b1[ii] = hb[1]; b2[ii] = hb[2];
         }
@@ -941,6 +1071,43 @@ static void assemble_block(const asm_ctx *cx, size_t i0, size_t nrow, double *gb
             double *restrict hc = hbuf + (size_t)nb->first_copy[nb->quad_node[s]] * B;
 #pragma omp simd
             for (size_t ii = 0; ii < ROW_BLOCK; ii++) hc[ii] += c0 * b0[ii] + c1 * b1[ii] + c2 * b2[ii];
+        }
+    }
+    if (flux) {
+        /* per-facet flux: int q_f / r over the facets of copy j with
+         * q_f = q_j (n_j . n_f) + grad_s phi_j . n_f becomes
+         * q_j n_j . Gn_j + Gn_j . grad_s phi_j, Gn_j = sum_f g_f n_f */
+        for (size_t j = 0; j < ncol; j++) {
+            double *restrict gx = gbuf + j * B;
+            const double *restrict gy = gybuf + j * B, *restrict gz = gzbuf + j * B;
+            for (int32_t s = nb->grad_start[j]; s < nb->grad_start[j + 1]; s++) {
+                const double *cf = nb->grad_coef + 3 * (size_t)s;
+                const double c0 = cf[0], c1 = cf[1], c2 = cf[2];
+                double *restrict hc = hbuf + (size_t)nb->first_copy[nb->grad_node[s]] * B;
+#pragma omp simd
+                for (size_t ii = 0; ii < ROW_BLOCK; ii++) hc[ii] -= c0 * gx[ii] + c1 * gy[ii] + c2 * gz[ii];
+            }
+            const double *nj = nb->normal + 3 * j, *sj = nb->grad_slope + 3 * j;
+            const double n0 = nj[0] - sj[0], n1 = nj[1] - sj[1], n2 = nj[2] - sj[2];
+#pragma omp simd
+            for (size_t ii = 0; ii < ROW_BLOCK; ii++) gx[ii] = n0 * gx[ii] + n1 * gy[ii] + n2 * gz[ii];
+        }
+        /* curvature term of the quadratic correction: the fitted second
+         * differences contain g_n times those of the surface's offset from
+         * the facet, g_n = grad phi . n_f ~ mean over the corners of q_j (n_j . n_f) */
+        for (size_t t = 0; t < nb->n_tris; t++) {
+            const double *cv = nb->quad_curv + 3 * t;
+            if (cv[0] == 0.0 && cv[1] == 0.0 && cv[2] == 0.0) continue;
+            const double *restrict b0 = tbuf + 3 * t * B, *restrict b1 = b0 + B, *restrict b2 = b1 + B;
+            const double *nf = cx->td[t].n;
+            for (int k = 0; k < 3; k++) {
+                int32_t j = nb->tri_nodes[3 * t + k];
+                const double c = 0.5 / 3.0 * v_dot(nb->normal + 3 * (size_t)j, nf);
+                const double c0 = c * cv[0], c1 = c * cv[1], c2 = c * cv[2];
+                double *restrict gq = gbuf + (size_t)j * B;
+#pragma omp simd
+                for (size_t ii = 0; ii < ROW_BLOCK; ii++) gq[ii] -= c0 * b0[ii] + c1 * b1[ii] + c2 * b2[ii];
+            }
         }
     }
     if (cx->mode == SINK_MATRICES) {
@@ -978,7 +1145,7 @@ static void assemble_block(const asm_ctx *cx, size_t i0, size_t nrow, double *gb
     }
 }
 
-/* Edge rows: rel_cq (q_b - q_a) = sum coef phi, written as H phi - G q = 0. */
+/* Edge rows: rel_cq q_b - rel_cqa q_a = sum coef phi, written as H phi - G q = 0. */
 static void assemble_edge_rows(const asm_ctx *cx)
 {
     const uk_bem_nodes *nb = cx->nodes;
@@ -991,14 +1158,14 @@ static void assemble_edge_rows(const asm_ctx *cx)
             for (size_t j = 0; j < M->n_cols; j++) M->G[j * M->n_rows + i] = M->H[j * M->n_rows + i] = 0.0;
             M->alpha[i] = 0.0;
             M->G[(size_t)jb * M->n_rows + i] = nb->rel_cq[r];
-            M->G[(size_t)ja * M->n_rows + i] = -nb->rel_cq[r];
+            M->G[(size_t)ja * M->n_rows + i] = -nb->rel_cqa[r];
             for (int32_t k = s0; k < s1; k++)
                 M->H[(size_t)nb->first_copy[nb->rel_node[k]] * M->n_rows + i] += nb->rel_coef[k];
         } else {
             uk_bem_plan *P = cx->P;
             int row = P->row_of[i];
             plan_add(P, row, P->qvar[jb], -nb->rel_cq[r]);
-            plan_add(P, row, P->qvar[ja], nb->rel_cq[r]);
+            plan_add(P, row, P->qvar[ja], nb->rel_cqa[r]);
             for (int32_t k = s0; k < s1; k++)
                 plan_add(P, row, P->phivar[nb->first_copy[nb->rel_node[k]]], nb->rel_coef[k]);
         }
@@ -1008,7 +1175,7 @@ static void assemble_edge_rows(const asm_ctx *cx)
 /* Doubles of assembly buffer per thread: G and H blocks, bubble moments. */
 static size_t bufs_per_thread(const uk_bem_nodes *nb)
 {
-    return (size_t)ROW_BLOCK * (2 * nb->n + 3 * nb->n_tris);
+    return (size_t)ROW_BLOCK * ((nb->grad_start ? 4 : 2) * nb->n + 3 * nb->n_tris);
 }
 
 static void assemble(const asm_ctx *cx, double *bufs, int nthreads)
@@ -1021,12 +1188,14 @@ static void assemble(const asm_ctx *cx, double *bufs, int nthreads)
         double *gbuf = bufs + (size_t)omp_get_thread_num() * per;
         double *hbuf = gbuf + (size_t)ROW_BLOCK * cx->nodes->n;
         double *tbuf = hbuf + (size_t)ROW_BLOCK * cx->nodes->n;
+        double *gybuf = tbuf + (size_t)ROW_BLOCK * 3 * cx->nodes->n_tris;
+        double *gzbuf = gybuf + (size_t)ROW_BLOCK * cx->nodes->n;
         memset(tbuf, 0, 3 * cx->nodes->n_tris * ROW_BLOCK * sizeof(double));
 #pragma omp for schedule(dynamic, 1)
         for (size_t blk = 0; blk < nblocks; blk++) {
             size_t i0 = blk * ROW_BLOCK;
             size_t nrow = nrows - i0 < ROW_BLOCK ? nrows - i0 : ROW_BLOCK;
-            assemble_block(cx, i0, nrow, gbuf, hbuf, tbuf);
+            assemble_block(cx, i0, nrow, gbuf, hbuf, tbuf, gybuf, gzbuf);
         }
     }
     assemble_edge_rows(cx);

@@ -35,6 +35,9 @@ typedef struct {
     double corner_angle_deg; /* split nodes where face normals differ by more (default 25) */
     long fixed_node;         /* pure Neumann: BEM node with fixed phi (-1 = automatic: 0) */
     int quad_far_degree;     /* rule for far elements (default 2) */
+    int linear_flux;         /* 1: continuous linear q on every facet, without the
+                              * per-facet flux and curvature terms (for comparison;
+                              * default 0) */
 } uk_bem_options;
 
 void uk_bem_options_default(uk_bem_options *opt);
@@ -59,7 +62,7 @@ typedef struct uk_bem_nodes {
     double *coll_x;        /* [n_coll][3] m, where each row's equation lives */
     size_t n_rel;
     int32_t *rel_a, *rel_b;/* [n_rel] first Dirichlet copy and the extra copy */
-    double *rel_cq;        /* [n_rel] row reads rel_cq (q_b - q_a) = sum_k rel_coef_k phi_k */
+    double *rel_cq;        /* [n_rel] row reads rel_cq q_b - rel_cqa q_a = sum_k rel_coef_k phi_k */
     int32_t *rel_start;    /* [2 n_rel + 1] stencil of face a then face b of each row */
     int32_t *rel_node;     /* stencil mesh nodes */
     double *rel_coef;      /* stencil coefficients, m (rows scaled by a local length) */
@@ -75,6 +78,26 @@ typedef struct uk_bem_nodes {
     int32_t *quad_start;   /* [n_tris + 1] */
     int32_t *quad_node;    /* stencil mesh nodes */
     double *quad_coef;     /* [3 per stencil entry], dimensionless */
+    /* Per-facet flux (docs/bem.md, "Per-facet flux"): on triangle f the flux at
+     * its corner copy j is q_j (n_j . n_f) + grad_s phi_j . n_f, with the surface
+     * gradient grad_s phi_j = sum_s grad_coef[3 s .. 3 s + 2] phi(mesh node grad_node[s])
+     * over s in grad_start[j] .. grad_start[j + 1] - 1 (least-squares quadratic
+     * in the copy's tangent plane through two rings of nodes on its smooth face).
+     * NULL when opt.linear_flux. */
+    int32_t *grad_start;   /* [n + 1] */
+    int32_t *grad_node;    /* stencil mesh nodes */
+    double *grad_coef;     /* [3 per stencil entry], 1/m */
+    /* Curvature term of the quadratic correction: quad_curv[3 t + k] is the
+     * fitted second difference along edge k of the surface's offset from
+     * triangle t's plane (m^2, 0 on flat faces); NULL when opt.linear_flux. */
+    double *quad_curv;     /* [3 n_tris] */
+    /* The gradient fit applied to the stencil nodes' offsets from the copy's
+     * tangent plane (dimensionless, O(h) where the copy normal is tilted from
+     * the surface's, e.g. one-sided at a rim): the fitted tangential derivative
+     * then contains q_j times it, so grad_s phi_j = (the stencil sum) - q_j grad_slope_j.
+     * NULL when opt.linear_flux. */
+    double *grad_slope;    /* [n][3] */
+    double *rel_cqa;       /* [n_rel] coefficient of q_a in the edge rows (see rel_cq) */
 } uk_bem_nodes;
 
 /* Check the mesh (closed, consistently oriented, no degenerate triangle) and
