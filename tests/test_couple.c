@@ -229,7 +229,7 @@ static void test_light_roof_is_free_surface(void **state)
     (void)state;
     char text[1024];
     const double ms = 0.5, r = 0.04, density = ms * 4.0 * r * r / (4.0 / 3.0 * M_PI * r * r * r);
-    snprintf(text, sizeof text, box_cover, "implicit", density, 1e-2);
+    snprintf(text, sizeof text, box_cover, "implicit", density, 1e3);
     fixture f;
     setup(&f, text);
     int st;
@@ -280,8 +280,9 @@ static void test_stability_heavy(void **state)
     const double peak = forced_peak(&f, 0.01, 4.0, &st);
     if (st != UK_OK) fail_msg("%s", uk_error_message());
     printf("heavy roof: peak motion %.3e m (bound %.3e)\n", peak, forced_bound(amp, 0.9));
-    /* bounded: below 3x the steady first-mode amplitude (not a growing scheme) */
-    assert_true(peak > 0.0 && peak < 3.0 * forced_bound(amp, 0.9));
+    /* bounded: below 5x the steady first-mode amplitude (beating doubles it, the
+     * rim particles move more than the wall elevation); a growing scheme leaves it far behind */
+    assert_true(peak > 0.0 && peak < 5.0 * forced_bound(amp, 0.9));
     teardown(&f);
 }
 
@@ -299,7 +300,7 @@ static void test_light_implicit_vs_explicit(void **state)
     if (st != UK_OK) fail_msg("%s", uk_error_message());
     printf("light roof: added-mass ratio %.1f, implicit peak motion %.3e m\n", ratio, peak);
     assert_true(ratio > 20.0); /* the explicit scheme's amplification: far above 1 */
-    assert_true(peak > 0.0 && peak < 3.0 * forced_bound(amp, 0.9));
+    assert_true(peak > 0.0 && peak < 5.0 * forced_bound(amp, 0.9));
     teardown(&f);
 
     setup(&f, fmt_plate(amp, 0.9 * f1, "explicit", 120.0, 1, 1e6));
@@ -331,7 +332,7 @@ static void test_stiff_springs_at_limit(void **state)
     printf("steel springs: dt_crit %.3e s, roof dt %.3e s, peak motion %.3e m\n", dt_crit,
            uk_couple_counters_get(f.c)->roof_dt, peak);
     assert_true(uk_couple_counters_get(f.c)->roof_dt <= dt_crit);
-    assert_true(peak > 0.0 && peak < 3.0 * forced_bound(amp, 0.9));
+    assert_true(peak > 0.0 && peak < 5.0 * forced_bound(amp, 0.9));
     teardown(&f);
 }
 

@@ -36,7 +36,7 @@ static void free_all(uk_couple *c)
     uk_edem_destroy(&c->edem);
     void *ptrs[] = {c->surf, c->rnode, c->rid, c->xs, c->xr, c->nr_normal, c->edge, c->tphi, c->tq, c->D, c->Q,
                     c->P, c->Rr, c->compat, c->K, c->ipiv, c->T, c->bottom, c->share, c->x0, c->w_start,
-                    c->w_part, c->w_val, c->dep, c->tent, c->b_node, c->b_coef, c->b_normal, c->eta, c->phi, c->eta1, c->phi1,
+                    c->w_part, c->w_val, c->dep, c->tent, c->pscale, c->b_node, c->b_coef, c->b_normal, c->eta, c->phi, c->eta1, c->phi1,
                     c->deta0, c->dphi0, c->deta1, c->dphi1, c->k_eta[0], c->k_eta[1], c->k_eta[2], c->k_eta[3],
                     c->k_phi[0], c->k_phi[1], c->k_phi[2], c->k_phi[3], c->tmp_eta, c->tmp_phi, c->q0, c->qm,
                     c->q1, c->q_prev_mid, c->qs_a, c->qs_b, c->qs_c, c->cb_eta, c->cb_phi, c->cb_phit, c->cb_q,
@@ -69,7 +69,8 @@ static int build_interpolation(uk_couple *c, double h0)
     const size_t nr = c->nr;
     size_t cap = 16 * nr + 3 * c->nb + 16, used = 0;
     UK_CHECK((c->w_start = calloc(nr + 1, sizeof *c->w_start)) != NULL && (c->dep = calloc(nr, sizeof *c->dep)) &&
-                 (c->tent = calloc(nr, sizeof *c->tent)),
+                 (c->tent = calloc(nr, sizeof *c->tent)) &&
+                 (c->pscale = calloc(nr, sizeof *c->pscale)),
              UK_ERR_NOMEM, "couple: out of memory");
     UK_CHECK((c->w_part = malloc(cap * sizeof *c->w_part)) && (c->w_val = malloc(cap * sizeof *c->w_val)),
              UK_ERR_NOMEM, "couple: out of memory");
@@ -118,6 +119,7 @@ static int build_interpolation(uk_couple *c, double h0)
         }
         for (size_t k = start; k < used; k++) c->w_val[k] /= sum;
         c->w_start[i + 1] = used;
+        c->pscale[i] = c->tent[i] ? 1.0 : c->nodes->weight[c->rnode[i]] / c->dep[i];
     }
     return UK_OK;
 }
@@ -131,19 +133,21 @@ static void symmetrize(uk_couple *c)
     const size_t nr = c->nr;
     for (size_t j = 0; j < nr; j++)
         for (size_t i = j + 1; i < nr; i++) {
-            const double a = c->dep[i] * c->Rr[j * nr + i], b = c->dep[j] * c->Rr[i * nr + j];
+            const double wi = c->nodes->weight[c->rnode[i]], wj = c->nodes->weight[c->rnode[j]];
+            const double a = wi * c->Rr[j * nr + i], b = wj * c->Rr[i * nr + j];
             const double m = 0.5 * (a + b);
-            c->Rr[j * nr + i] = m / c->dep[i];
-            c->Rr[i * nr + j] = m / c->dep[j];
+            c->Rr[j * nr + i] = m / wi;
+            c->Rr[i * nr + j] = m / wj;
         }
     /* the surface-roof blocks: w_j Q_jk + D_k P_kj = 0 (same identity) */
     const size_t ns = c->ns;
     for (size_t j = 0; j < ns; j++) {
         const double wj = c->nodes->weight[c->surf[j]];
         for (size_t k = 0; k < nr; k++) {
-            const double x = 0.5 * (c->P[j * nr + k] - wj * c->Q[k * ns + j] / c->dep[k]);
+            const double wk = c->nodes->weight[c->rnode[k]];
+            const double x = 0.5 * (c->P[j * nr + k] - wj * c->Q[k * ns + j] / wk);
             c->P[j * nr + k] = x;
-            c->Q[k * ns + j] = -c->dep[k] * x / wj;
+            c->Q[k * ns + j] = -wk * x / wj;
         }
     }
     /* and the free surface's own block: w D symmetric */

@@ -44,6 +44,7 @@ struct uk_couple {
     int32_t *w_part;
     double *w_val;
     double *dep;            /* [nr] m^2 deposited area of a node (tent nodes: BEM weight) */
+    double *pscale;         /* [nr] w_i / D_i: deposit nodes' pressure scale (power = sum w p q) */
     uint8_t *tent;          /* [nr] 1: tent-kernel row (edge, bare nodes); 0: deposit row */
     int32_t *b_node;        /* [nb][3] roof nodes of the triangle under each bottom particle */
     double *b_coef;         /* [nb][3] barycentric weight x share, m^2 */

@@ -13,7 +13,10 @@ void uk_couple_impl_pressure_forces(const uk_couple *c, const double *p, double 
     for (size_t b = 0; b < c->nb; b++) {
         const size_t pi = (size_t)c->bottom[b];
         double s = 0.0;
-        for (int k = 0; k < 3; k++) s += c->b_coef[3 * b + k] * p[c->b_node[3 * b + k]];
+        for (int k = 0; k < 3; k++) {
+            const int32_t i = c->b_node[3 * b + k];
+            s += c->b_coef[3 * b + k] * p[i] * c->pscale[i];
+        }
         for (int d = 0; d < 3; d++) f[3 * pi + d] = s * c->b_normal[3 * b + d];
     }
     for (size_t i = 0; i < c->nr; i++) {
