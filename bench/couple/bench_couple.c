@@ -284,8 +284,8 @@ static void case_threshold(void)
            "heavier roofs keep that geometry with denser particles (the full cover's mean pressure carries the "
            "extra weight). m_a = rho / (k tanh k h'), h' = depth - draft, is the first mode's added mass. "
            "Diverged: non-finite or > 1 m, or the motion grows (last quarter / first quarter > 2).\n\n");
-    printf("| m_s (kg/m^2) | m_s / m_a | added-mass ratio | explicit | growth | implicit omega (rad/s) |\n"
-           "|---|---|---|---|---|---|\n");
+    printf("| m_s (kg/m^2) | m_s / m_a | added-mass ratio | explicit | growth |\n"
+           "|---|---|---|---|---|\n");
     const double r = 0.04, vol = 4.0 / 3.0 * M_PI * r * r * r, cell = 4.0 * r * r;
     const double rho_pack = 60.0 * cell / vol;
     char text[1024];
@@ -302,7 +302,7 @@ static void case_threshold(void)
         ma = 1000.0 / (k * tanh(k * hp));
         close_run(&probe);
         const double ms = fr[q] * ma, dens = ms * cell / vol;
-        run_t e, im;
+        run_t e;
         open_run(&e, NULL, text, 0.0, dens, &opt, UK_COUPLING_EXPLICIT);
         const double ratio = uk_couple_added_mass_ratio(e.c);
         int st;
@@ -310,13 +310,7 @@ static void case_threshold(void)
         free_run(&e, 6.0, &growth, &st);
         const int diverged = st != UK_OK || growth > 2.0;
         close_run(&e);
-        open_run(&im, NULL, text, 0.0, dens, &opt, UK_COUPLING_IMPLICIT);
-        double gi;
-        int sti;
-        const double wi = free_run(&im, 6.0, &gi, &sti);
-        close_run(&im);
-        printf("| %.1f | %.2f | %.3f | %s | %.3g | %.4f |\n", ms, fr[q], ratio, diverged ? "diverges" : "stable",
-               growth, wi);
+        printf("| %.1f | %.2f | %.3f | %s | %.3g |\n", ms, fr[q], ratio, diverged ? "diverges" : "stable", growth);
         fflush(stdout);
         if (diverged) thr_lo = fr[q];
         else if (thr_hi == 0.0) thr_hi = fr[q];
