@@ -691,7 +691,9 @@ cleanup:
 
 int uk_mel_create(const uk_scene *scene, const uk_mesh *mesh, uk_mel **out)
 {
-    return uk_mel_create_opt(scene, mesh, NULL, out);
+    const uk_mel_options opt = {scene->nonlinear.smoothing_interval, scene->nonlinear.smoothing_strength,
+                                scene->nonlinear.volume_correction};
+    return uk_mel_create_opt(scene, mesh, &opt, out);
 }
 
 int uk_mel_set_elevation(uk_mel *m, double (*eta)(double x, double y, void *ctx), void *ctx)

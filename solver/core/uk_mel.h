@@ -37,7 +37,7 @@
 
 typedef struct uk_mel uk_mel;
 
-/* Scheme settings (future scene section `nonlinear:`; defaults until then). */
+/* Scheme settings (the scene's `nonlinear:` section, docs/scenes.md). */
 typedef struct {
     int smoothing_interval;    /* steps between smoothings; 0 = never (default 10) */
     double smoothing_strength; /* 0..1, relaxation towards the fit (default 0.1) */
@@ -63,8 +63,8 @@ typedef struct {
 
 /* Build the nonlinear problem on a private copy of `mesh` (tags wall, bottom,
  * surface): assemble and factor the BEM system.  Rest: phi = 0, flat surface.
- * opt may be NULL (defaults).  uk_mel_create reads the defaults (the scene has
- * no `nonlinear:` section yet). */
+ * opt may be NULL (defaults).  uk_mel_create takes the options from the
+ * scene's `nonlinear:` section. */
 int uk_mel_create(const uk_scene *scene, const uk_mesh *mesh, uk_mel **out);
 int uk_mel_create_opt(const uk_scene *scene, const uk_mesh *mesh, const uk_mel_options *opt, uk_mel **out);
 void uk_mel_destroy(uk_mel **m);

@@ -84,8 +84,6 @@ int uk_plan_make(const uk_scene *s, const uk_mesh *mesh, const uk_roof *roof, uk
         return UK_ERROR(UK_ERR_NOTIMPL, "%s: the coupled liquid-roof solver is not implemented yet "
                         "(fluid: hydrostatic runs the roof on its hydrostatic stand-in)", s->file);
     if (p->hydrostatic) return plan_steps(s, p, p->roof_dt);
-    if (p->surface == UK_SURFACE_NONLINEAR)
-        return UK_ERROR(UK_ERR_NOTIMPL, "%s: free_surface: nonlinear is not implemented yet (use linear)", s->file);
 
     p->dt_from_scene = s->time.step > 0.0;
     if (p->dt_from_scene) {
@@ -112,7 +110,10 @@ void uk_plan_describe(const uk_plan *p, const uk_scene *s, const uk_mesh *mesh, 
             ADD("  surface    linear: geometry fixed at the still level, matrix factored once,\n"
                 "             response to each surface node tabulated, RK4 with one product per stage\n");
         else
-            ADD("  surface    nonlinear: Lagrangian surface nodes, matrix re-assembled each stage\n");
+            ADD("  surface    nonlinear (MEL): Lagrangian surface nodes, RK4, BEM re-assembled and re-factored\n"
+                "             each stage (4 per step), smoothing every %d steps (strength %g), volume correction %s\n",
+                s->nonlinear.smoothing_interval, s->nonlinear.smoothing_strength,
+                s->nonlinear.volume_correction ? "on" : "off");
     } else {
         ADD("  liquid     %s (no BEM)\n", p->hydrostatic ? "hydrostatic stand-in" : "none");
     }

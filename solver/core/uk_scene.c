@@ -79,6 +79,9 @@ static const key_description descriptions[] = {
     {"roof.break_force", "a non-negative force in N (0 = no force limit)"},
     {"roof.time_step", "a non-negative time step in s (0 = half the stability limit)"},
     {"roof.mass_damping", "a non-negative damping rate in 1/s"},
+    {"nonlinear.smoothing_interval", "a whole number of steps >= 0 (0 = never)"},
+    {"nonlinear.smoothing_strength", "a relaxation strength in [0, 1]"},
+    {"nonlinear.volume_correction", "true or false"},
 };
 
 /* "output.probes[3].x" -> "output.probes[].x" */
@@ -468,6 +471,16 @@ static int validate(uk_scene *s)
     UK_CALL(validate_points(s, "output.probes", s->output.probes, s->output.n_probes));
 
     UK_CALL(validate_roof(s));
+
+    uk_nonlinear_settings *nl = &s->nonlinear;
+    if (!present(s, "nonlinear.smoothing_interval")) nl->smoothing_interval = 10;
+    if (!present(s, "nonlinear.smoothing_strength")) nl->smoothing_strength = 0.1;
+    if (!present(s, "nonlinear.volume_correction")) nl->volume_correction = 1;
+    UK_CALL(expect(s, "nonlinear.smoothing_interval", nl->smoothing_interval >= 0, nl->smoothing_interval));
+    UK_CALL(expect(s, "nonlinear.smoothing_strength", nl->smoothing_strength >= 0.0 && nl->smoothing_strength <= 1.0,
+                   nl->smoothing_strength));
+    if (present(s, "nonlinear") && s->free_surface != UK_SURFACE_NONLINEAR)
+        return uk_scene_error(s, "nonlinear", "only used with free_surface: nonlinear");
     return UK_OK;
 }
 

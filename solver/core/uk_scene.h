@@ -103,6 +103,12 @@ typedef struct {
     double mass_damping;          /* roof.mass_damping: 1/s, global damping -c m v to settle static load cases (0 = off) */
 } uk_roof_settings;
 
+typedef struct {
+    int smoothing_interval;    /* steps between surface smoothings (0 = never) */
+    double smoothing_strength; /* 0..1, relaxation towards the local quadratic fit */
+    int volume_correction;     /* 1: keep the liquid volume by a uniform surface shift after each step */
+} uk_nonlinear_settings;
+
 /* Location of a key in the scene file (1-based; 0 when unknown). */
 typedef struct {
     char *path; /* dotted key path, e.g. "output.probes[1].x" */
@@ -125,6 +131,7 @@ typedef struct uk_scene {
     uk_time_settings time;
     uk_output_settings output;
     uk_roof_settings roof;
+    uk_nonlinear_settings nonlinear; /* free_surface: nonlinear only */
     uk_scene_location *locations; /* every key seen in the file */
     size_t n_locations;
 } uk_scene;

@@ -285,6 +285,12 @@ static const cyaml_schema_field_t roof_fields[] = {
     CYAML_FIELD_FLOAT("mass_damping", OPT, uk_roof_settings, mass_damping),
     CYAML_FIELD_END};
 
+static const cyaml_schema_field_t nonlinear_fields[] = {
+    CYAML_FIELD_INT("smoothing_interval", OPT, uk_nonlinear_settings, smoothing_interval),
+    CYAML_FIELD_FLOAT("smoothing_strength", OPT, uk_nonlinear_settings, smoothing_strength),
+    CYAML_FIELD_BOOL("volume_correction", OPT, uk_nonlinear_settings, volume_correction),
+    CYAML_FIELD_END};
+
 static const cyaml_schema_field_t scene_fields[] = {
     CYAML_FIELD_FLOAT("gravity", OPT, uk_scene, gravity),
     CYAML_FIELD_MAPPING("tank", CYAML_FLAG_DEFAULT, uk_scene, tank, tank_fields),
@@ -297,6 +303,7 @@ static const cyaml_schema_field_t scene_fields[] = {
     CYAML_FIELD_MAPPING("time", CYAML_FLAG_DEFAULT, uk_scene, time, time_fields),
     CYAML_FIELD_MAPPING("output", OPT, uk_scene, output, output_fields),
     CYAML_FIELD_MAPPING("roof", OPT, uk_scene, roof, roof_fields),
+    CYAML_FIELD_MAPPING("nonlinear", OPT, uk_scene, nonlinear, nonlinear_fields),
     CYAML_FIELD_END};
 
 static const cyaml_schema_value_t scene_schema = {CYAML_VALUE_MAPPING(CYAML_FLAG_POINTER, uk_scene, scene_fields)};
