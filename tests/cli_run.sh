@@ -31,7 +31,7 @@ check '[ -s "$tmp/l/vtk/surface.vtk.series" ] && [ -s "$tmp/l/vtk/surface_0050.v
 check 'awk -F, "NR==3 {exit !(\$2 < 0 && \$3 > 0)}" "$tmp/l/wave_heights.csv"' "right wall moves down first"
 
 # roof only on the hydrostatic stand-in: a few hundred steps
-sed -e 's/  end: 0.4 .*/  end: 2.0e-4/' -e 's/  interval: 0.02/  interval: 5.0e-5/' \
+sed -e 's/^  end: .*/  end: 2.0e-4/' -e 's/  interval: 0.02/  interval: 5.0e-5/' \
     scenes/rainwater-single-deck.yaml > "$tmp/roof.yaml"
 "$bin/ukiyane-mesh" "$tmp/roof.yaml" -o "$tmp/r/mesh.h5" -q 2> "$tmp/err" || bad "roof mesh: $(cat "$tmp/err")"
 "$bin/ukiyane-solve" run "$tmp/r/mesh.h5" -o "$tmp/r/results.h5" > "$tmp/r/solve.log" 2> "$tmp/err" \
