@@ -106,11 +106,31 @@ static void g_vertex(const double *v0, const double *v1, const double *v2, doubl
     g[2] = A * I1;
 }
 
+/* Edge-bubble moments of G for p at vertex v0: with N_0 = 1 - u, N_1 = u (1 - v),
+ * N_2 = u v in the Duffy map, gb = {int N_0 N_1 / r, int N_1 N_2 / r, int N_2 N_0 / r}
+ * = A {(I0 - I1) / 3, 2 (I1 - I2) / 3, I1 / 3}, I2 = int_0^1 v^2 dv / rho(v)
+ * = (2 rho(1) - 2 a I0 - 3 b I1) / (4 c) (docs/bem.md). */
+static void gb_vertex(const double *v0, const double *v1, const double *v2, double A, double gb[3])
+{
+    double e1[3], e2[3], w[3];
+    v_sub(v1, v0, e1); v_sub(v2, v1, e2); v_sub(v2, v0, w);
+    double a = v_dot(e1, e1), b = 2.0 * v_dot(e1, e2), c = v_dot(e2, e2);
+    double sc = sqrt(c), r0 = sqrt(a), r1 = v_norm(w);
+    double num = 2.0 * sc * r1 + 2.0 * c + b;
+    double den_alt = 2.0 * sc * r0 - b;
+    double I0 = (log(num) + log(den_alt) - log(16.0 * A * A)) / sc;
+    double I1 = (r1 - r0) / c - 0.5 * b / c * I0;
+    double I2 = (2.0 * r1 - 2.0 * a * I0 - 3.0 * b * I1) / (4.0 * c);
+    gb[0] = A * (I0 - I1) / 3.0;
+    gb[1] = 2.0 * A * (I1 - I2) / 3.0;
+    gb[2] = A * I1 / 3.0;
+}
+
 /* Regular rule on a sub-triangle given by parent barycentrics lsub[3][3]
  * (vertex i of the sub-triangle = sum_k lsub[i][k] * parent vertex k). */
 static void integrate_rule(const double *p, const double *const V[3], const double *n, double As,
                            const double lsub[3][3], const uk_quad_rule *rule, double g[3],
-                           double h[3], double hb[3])
+                           double h[3], double *hb)
 {
     for (int q = 0; q < rule->n; q++) {
         const double *m = rule->l[q];
@@ -123,9 +143,9 @@ static void integrate_rule(const double *p, const double *const V[3], const doub
         double wh = -wg * v_dot(R, n) * ir * ir;
         for (int k = 0; k < 3; k++) { g[k] += L[k] * wg; h[k] += L[k] * wh; }
         if (hb) {
-            hb[0] += L[0] * L[1] * wh;
-            hb[1] += L[1] * L[2] * wh;
-            hb[2] += L[2] * L[0] * wh;
+            const double b01 = L[0] * L[1], b12 = L[1] * L[2], b20 = L[2] * L[0];
+            hb[0] += b01 * wh; hb[1] += b12 * wh; hb[2] += b20 * wh;
+            hb[3] += b01 * wg; hb[4] += b12 * wg; hb[5] += b20 * wg;
         }
     }
 }
@@ -145,11 +165,11 @@ static void tri_geometry(const double *a, const double *b, const double *c, doub
 }
 
 /* Adaptive regular/near-singular integration for p off the triangle.  hb (may
- * be NULL) receives the edge-bubble moments int N_k N_k+1 d(1/r)/dn dA for the
- * edges (0,1), (1,2), (2,0).  Returns distance / longest edge of the whole triangle. */
+ * be NULL, else [6]) receives the edge-bubble moments int N_k N_k+1 d(1/r)/dn dA
+ * (hb[0..2]) and int N_k N_k+1 / r dA (hb[3..5]) for the edges (0,1), (1,2), (2,0).  Returns distance / longest edge of the whole triangle. */
 static double element_regular(const double *p, const double *a, const double *b, const double *c,
                               const double *n, double A, double hmax, int far_degree, double g[3],
-                              double h[3], double hb[3])
+                              double h[3], double *hb)
 {
     double ratio0 = -1.0;
     uk_quad_rule rfar, r4, r8;
@@ -163,7 +183,7 @@ static double element_regular(const double *p, const double *a, const double *b,
     stack[0].l[0][0] = stack[0].l[1][1] = stack[0].l[2][2] = 1.0;
     top = 1;
     for (int k = 0; k < 3; k++) g[k] = h[k] = 0.0;
-    if (hb) hb[0] = hb[1] = hb[2] = 0.0;
+    if (hb) hb[0] = hb[1] = hb[2] = hb[3] = hb[4] = hb[5] = 0.0;
     while (top > 0) {
         top--;
         double l[3][3];
@@ -331,7 +351,7 @@ void uk_bem_nodes_destroy(uk_bem_nodes **nodes)
     free(b->rel_node); free(b->rel_coef);
     free(b->quad_start); free(b->quad_node); free(b->quad_coef);
     free(b->grad_start); free(b->grad_node); free(b->grad_coef); free(b->quad_curv);
-    free(b->grad_slope); free(b->rel_cqa);
+    free(b->grad_slope); free(b->rel_cqa); free(b->quad_copy); free(b->quad_flat);
     free(b);
     *nodes = NULL;
 }
@@ -445,8 +465,9 @@ static int fit_gradient(const uk_mesh *mesh, int32_t m, const double *nf, const 
  * nodes: d2_k = sum_i coef[3 i + k] phi_i.  All zero when the fit is singular
  * (e.g. a face one element wide): the element then keeps the linear phi. */
 static void fit_second_differences(const uk_mesh *mesh, int32_t t, const int32_t *nodes, int k,
-                                   double *coef, double *curv)
+                                   double *coef, double *curv, uint8_t *flat)
 {
+    *flat = 0;
     const int32_t *tv = mesh->tris + 3 * (size_t)t;
     const double *V[3] = {mesh->nodes + 3 * (size_t)tv[0], mesh->nodes + 3 * (size_t)tv[1],
                           mesh->nodes + 3 * (size_t)tv[2]};
@@ -490,6 +511,7 @@ static void fit_second_differences(const uk_mesh *mesh, int32_t t, const int32_t
         memcpy(M, N, sizeof M);
         if (!small_solve(6, M, z[e], 1e-8)) return;
     }
+    *flat = 1;
     for (int i = 0; i < k; i++) {
         double r[3], bf[6];
         v_sub(mesh->nodes + 3 * (size_t)nodes[i], xc, r);
@@ -503,6 +525,7 @@ static void fit_second_differences(const uk_mesh *mesh, int32_t t, const int32_t
             coef[3 * i + e] = wt * c;
             if (curv) curv[e] += wt * c * w;
         }
+        if (fabs(w) > 1e-9 * hs) *flat = 0;
     }
 }
 
@@ -574,7 +597,7 @@ int uk_bem_nodes_update(uk_bem_nodes *b, const uk_mesh *mesh)
             fit_second_differences(mesh, (int32_t)t, b->quad_node + b->quad_start[t],
                                    b->quad_start[t + 1] - b->quad_start[t],
                                    b->quad_coef + 3 * (size_t)b->quad_start[t],
-                                   b->quad_curv ? b->quad_curv + 3 * t : NULL);
+                                   b->quad_curv ? b->quad_curv + 3 * t : NULL, b->quad_flat + t);
     if (b->grad_start) {
         static const double eye[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
         for (size_t j = 0; j < b->n; j++) {
@@ -796,7 +819,8 @@ int uk_bem_nodes_create(const uk_mesh *mesh, const uk_bc bc[UK_TAG_COUNT],
         size_t cap = 16 * nt + 16, used = 0;
         int32_t *mark = NULL;
         UK_CHECK_GOTO((b->quad_start = malloc((nt + 1) * sizeof(int32_t))) &&
-                      (b->quad_node = malloc(cap * sizeof(int32_t))) && (mark = malloc(nn * sizeof *mark)),
+                      (b->quad_node = malloc(cap * sizeof(int32_t))) && (b->quad_copy = malloc(cap * sizeof(int32_t))) &&
+                      (b->quad_flat = malloc(nt + 1)) && (mark = malloc(nn * sizeof *mark)),
                       UK_ERR_NOMEM, "BEM nodes: out of memory");
         for (size_t i = 0; i < nn; i++) mark[i] = -1;
         for (size_t t = 0; t < nt && status == UK_OK; t++) {
@@ -817,8 +841,12 @@ int uk_bem_nodes_create(const uk_mesh *mesh, const uk_bc bc[UK_TAG_COUNT],
                             int32_t *nr = realloc(b->quad_node, 2 * cap * sizeof *nr);
                             if (!nr) { status = UK_ERROR(UK_ERR_NOMEM, "BEM nodes: out of memory"); break; }
                             b->quad_node = nr;
+                            nr = realloc(b->quad_copy, 2 * cap * sizeof *nr);
+                            if (!nr) { status = UK_ERROR(UK_ERR_NOMEM, "BEM nodes: out of memory"); break; }
+                            b->quad_copy = nr;
                             cap *= 2;
                         }
+                        b->quad_copy[used] = b->tri_nodes[3 * (size_t)adj[w] + k];
                         b->quad_node[used++] = wv[k];
                     }
                 }
@@ -985,7 +1013,7 @@ static inline void drop_add(uk_bem_plan *P, int32_t var, double v)
 }
 
 /* One block of collocation rows i0 .. i0 + nrow - 1 into the column-major
- * buffers gbuf, hbuf ([ncol][ROW_BLOCK]); tbuf ([3 n_tris][ROW_BLOCK]) holds the
+ * buffers gbuf, hbuf ([ncol][ROW_BLOCK]); tbuf ([6 n_tris][ROW_BLOCK]) holds the
  * edge-bubble moments of every triangle for the quadratic correction. */
 static void assemble_block(const asm_ctx *cx, size_t i0, size_t nrow, double *gbuf, double *hbuf,
                            double *tbuf, double *gybuf, double *gzbuf)
@@ -1008,12 +1036,12 @@ static void assemble_block(const asm_ctx *cx, size_t i0, size_t nrow, double *gb
         const int32_t *cols = nb->tri_nodes + 3 * t;
         double *g0 = gbuf + (size_t)cols[0] * B, *g1 = gbuf + (size_t)cols[1] * B, *g2 = gbuf + (size_t)cols[2] * B;
         double *h0 = hbuf + (size_t)cols[0] * B, *h1 = hbuf + (size_t)cols[1] * B, *h2 = hbuf + (size_t)cols[2] * B;
-        double *b0 = tbuf + 3 * t * B, *b1 = b0 + B, *b2 = b1 + B;
+        double *b0 = tbuf + 6 * t * B, *b1 = b0 + B, *b2 = b1 + B, *b3 = b2 + B, *b4 = b3 + B, *b5 = b4 + B;
         const double far2 = (d->rc + ratio_far * d->hmax) * (d->rc + ratio_far * d->hmax);
         for (size_t ii = 0; ii < nrow; ii++) {
             const size_t i = i0 + ii;
             const double *p = nb->coll_x + 3 * i;
-            double g[3] = {0, 0, 0}, h[3] = {0, 0, 0}, hb[3] = {0, 0, 0};
+            double g[3] = {0, 0, 0}, h[3] = {0, 0, 0}, hb[6] = {0, 0, 0, 0, 0, 0};
             double dc[3];
             v_sub(p, d->cen, dc);
             if (v_dot(dc, dc) > far2) {
@@ -1026,7 +1054,9 @@ static void assemble_block(const asm_ctx *cx, size_t i0, size_t nrow, double *gb
                     const double *L = rfar->l[q];
                     g[0] += L[0] * wg; g[1] += L[1] * wg; g[2] += L[2] * wg;
                     h[0] += L[0] * wh; h[1] += L[1] * wh; h[2] += L[2] * wh;
-                    hb[0] += L[0] * L[1] * wh; hb[1] += L[1] * L[2] * wh; hb[2] += L[2] * L[0] * wh;
+                    const double b01 = L[0] * L[1], b12 = L[1] * L[2], b20 = L[2] * L[0];
+                    hb[0] += b01 * wh; hb[1] += b12 * wh; hb[2] += b20 * wh;
+                    hb[3] += b01 * wg; hb[4] += b12 * wg; hb[5] += b20 * wg;
                 }
             } else {
                 int vertex = -1;
@@ -1037,6 +1067,10 @@ static void assemble_block(const asm_ctx *cx, size_t i0, size_t nrow, double *gb
                     const double *V[3] = {d->a, d->b, d->c};
                     g_vertex(V[vertex], V[(vertex + 1) % 3], V[(vertex + 2) % 3], d->area, gg);
                     for (int k = 0; k < 3; k++) g[(vertex + k) % 3] = gg[k];
+                    if (flux) {
+                        gb_vertex(V[vertex], V[(vertex + 1) % 3], V[(vertex + 2) % 3], d->area, gg);
+                        for (int k = 0; k < 3; k++) hb[3 + (vertex + k) % 3] = gg[k];
+                    }
                 } else {
                     element_regular(p, d->a, d->b, d->c, d->n, d->area, d->hmax, cx->far_degree, g, h, hb);
                 }
@@ -1053,6 +1087,7 @@ static void assemble_block(const asm_ctx *cx, size_t i0, size_t nrow, double *gb
             }
             h0[ii] += h[0]; h1[ii] += h[1]; h2[ii] += h[2];
             b0[ii] = hb[0]; b1[ii] = hb[1]; b2[ii] = hb[2];
+            b3[ii] = hb[3]; b4[ii] = hb[4]; b5[ii] = hb[5];
         }
     }
     /* rigid mode: alpha_i = -sum_j H_ij (of the linear-element H) */
@@ -1064,7 +1099,7 @@ static void assemble_block(const asm_ctx *cx, size_t i0, size_t nrow, double *gb
      * = -1/2 sum_k d2_k hb_k, d2_k from the fitted stencils (sums to 0 for a
      * constant phi, so alpha is not changed) */
     for (size_t t = 0; t < nb->n_tris; t++) {
-        const double *restrict b0 = tbuf + 3 * t * B, *restrict b1 = b0 + B, *restrict b2 = b1 + B;
+        const double *restrict b0 = tbuf + 6 * t * B, *restrict b1 = b0 + B, *restrict b2 = b1 + B;
         for (int32_t s = nb->quad_start[t]; s < nb->quad_start[t + 1]; s++) {
             const double *cf = nb->quad_coef + 3 * (size_t)s;
             const double c0 = -0.5 * cf[0], c1 = -0.5 * cf[1], c2 = -0.5 * cf[2];
@@ -1098,7 +1133,7 @@ static void assemble_block(const asm_ctx *cx, size_t i0, size_t nrow, double *gb
         for (size_t t = 0; t < nb->n_tris; t++) {
             const double *cv = nb->quad_curv + 3 * t;
             if (cv[0] == 0.0 && cv[1] == 0.0 && cv[2] == 0.0) continue;
-            const double *restrict b0 = tbuf + 3 * t * B, *restrict b1 = b0 + B, *restrict b2 = b1 + B;
+            const double *restrict b0 = tbuf + 6 * t * B, *restrict b1 = b0 + B, *restrict b2 = b1 + B;
             const double *nf = cx->td[t].n;
             for (int k = 0; k < 3; k++) {
                 int32_t j = nb->tri_nodes[3 * t + k];
@@ -1107,6 +1142,20 @@ static void assemble_block(const asm_ctx *cx, size_t i0, size_t nrow, double *gb
                 double *restrict gq = gbuf + (size_t)j * B;
 #pragma omp simd
                 for (size_t ii = 0; ii < ROW_BLOCK; ii++) gq[ii] -= c0 * b0[ii] + c1 * b1[ii] + c2 * b2[ii];
+            }
+        }
+        /* quadratic correction of q: int (q - linear q) / r = -1/2 sum_k d2q_k
+         * int N_k N_k+1 / r, d2q_k from the same stencils applied to the nodal q
+         * of the copies on the triangle's face */
+        for (size_t t = 0; t < nb->n_tris; t++) {
+            if (!nb->quad_flat[t]) continue;
+            const double *restrict b3 = tbuf + (6 * t + 3) * B, *restrict b4 = b3 + B, *restrict b5 = b4 + B;
+            for (int32_t s = nb->quad_start[t]; s < nb->quad_start[t + 1]; s++) {
+                const double *cf = nb->quad_coef + 3 * (size_t)s;
+                const double c0 = -0.5 * cf[0], c1 = -0.5 * cf[1], c2 = -0.5 * cf[2];
+                double *restrict gq = gbuf + (size_t)nb->quad_copy[s] * B;
+#pragma omp simd
+                for (size_t ii = 0; ii < ROW_BLOCK; ii++) gq[ii] += c0 * b3[ii] + c1 * b4[ii] + c2 * b5[ii];
             }
         }
     }
@@ -1175,7 +1224,7 @@ static void assemble_edge_rows(const asm_ctx *cx)
 /* Doubles of assembly buffer per thread: G and H blocks, bubble moments. */
 static size_t bufs_per_thread(const uk_bem_nodes *nb)
 {
-    return (size_t)ROW_BLOCK * ((nb->grad_start ? 4 : 2) * nb->n + 3 * nb->n_tris);
+    return (size_t)ROW_BLOCK * ((nb->grad_start ? 4 : 2) * nb->n + 6 * nb->n_tris);
 }
 
 static void assemble(const asm_ctx *cx, double *bufs, int nthreads)
@@ -1188,9 +1237,9 @@ static void assemble(const asm_ctx *cx, double *bufs, int nthreads)
         double *gbuf = bufs + (size_t)omp_get_thread_num() * per;
         double *hbuf = gbuf + (size_t)ROW_BLOCK * cx->nodes->n;
         double *tbuf = hbuf + (size_t)ROW_BLOCK * cx->nodes->n;
-        double *gybuf = tbuf + (size_t)ROW_BLOCK * 3 * cx->nodes->n_tris;
+        double *gybuf = tbuf + (size_t)ROW_BLOCK * 6 * cx->nodes->n_tris;
         double *gzbuf = gybuf + (size_t)ROW_BLOCK * cx->nodes->n;
-        memset(tbuf, 0, 3 * cx->nodes->n_tris * ROW_BLOCK * sizeof(double));
+        memset(tbuf, 0, 6 * cx->nodes->n_tris * ROW_BLOCK * sizeof(double));
 #pragma omp for schedule(dynamic, 1)
         for (size_t blk = 0; blk < nblocks; blk++) {
             size_t i0 = blk * ROW_BLOCK;

@@ -98,6 +98,11 @@ typedef struct uk_bem_nodes {
      * NULL when opt.linear_flux. */
     double *grad_slope;    /* [n][3] */
     double *rel_cqa;       /* [n_rel] coefficient of q_a in the edge rows (see rel_cq) */
+    /* Quadratic correction of the linear q (unless opt.linear_flux): the same
+     * stencils and coefficients as quad_coef applied to the nodal q of the
+     * copies quad_copy[s] (the BEM node of quad_node[s] on the stencil's face). */
+    int32_t *quad_copy;    /* [per quad stencil entry] */
+    uint8_t *quad_flat;    /* [n_tris] 1 where the stencil is flat (q correction applied) */
 } uk_bem_nodes;
 
 /* Check the mesh (closed, consistently oriented, no degenerate triangle) and
