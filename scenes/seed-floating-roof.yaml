@@ -33,6 +33,10 @@ roof:
   layers: 3
   lattice: square          # square | hex
   rim_gap: 0.01            # m, roof edge to wall
+  # The thesis gives no stiffness for this roof.  Its step of 1e-5 s is stable
+  # only for E up to about 3.8e8 Pa (docs/theory.md, time step), so its roof was
+  # soft; 5e7 Pa (a soft polymer plate) keeps the 1.5 s run within minutes.
+  material: {young: 5.0e7, poisson: 0.3}
   track:
     - {name: right_end, x: 0.47, y: 0.0}
     - {name: center, x: 0.0, y: 0.0}

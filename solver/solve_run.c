@@ -106,8 +106,10 @@ int solve_run_main(int argc, char **argv)
         if (plan.liquid) {
             printf("         %zu factorisation%s, %zu back-substitutions, %zu response products;\n",
                    sum.factorizations, sum.factorizations == 1 ? "" : "s", sum.solves, sum.products);
-            printf("         time step %.3g of its stability limit %.4g s; max |eta| %.4g m; volume drift %.2e;\n",
-                   plan.dt / sum.dt_limit, sum.dt_limit, sum.max_abs_eta, sum.volume_drift);
+            if (sum.dt_limit > 0.0)
+                printf("         time step %.3g of its stability limit %.4g s;", plan.dt / sum.dt_limit, sum.dt_limit);
+            if (plan.roof) printf("         %zu roof sub-steps;", sum.roof_steps);
+            printf(" max |eta| %.4g m; volume drift %.2e;\n", sum.max_abs_eta, sum.volume_drift);
         } else {
             printf("         %.3g particle-steps/s; largest vertical roof displacement %.4g m; %zu pore springs broken\n",
                    sum.wall_s > 0 ? (double)plan.n_particles * sum.steps / sum.wall_s : 0.0, sum.max_abs_eta,

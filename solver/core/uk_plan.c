@@ -80,9 +80,6 @@ int uk_plan_make(const uk_scene *s, const uk_mesh *mesh, const uk_roof *roof, uk
         UK_CHECK(roof, UK_ERR_INPUT, "%s: the scene has a roof but the case file has no particles", s->file);
         UK_CALL(plan_roof(s, roof, p));
     }
-    if (p->roof && !p->hydrostatic)
-        return UK_ERROR(UK_ERR_NOTIMPL, "%s: the coupled liquid-roof solver is not implemented yet "
-                        "(fluid: hydrostatic runs the roof on its hydrostatic stand-in)", s->file);
     if (p->hydrostatic) return plan_steps(s, p, p->roof_dt);
 
     p->dt_from_scene = s->time.step > 0.0;
@@ -117,6 +114,11 @@ void uk_plan_describe(const uk_plan *p, const uk_scene *s, const uk_mesh *mesh, 
     } else {
         ADD("  liquid     %s (no BEM)\n", p->hydrostatic ? "hydrostatic stand-in" : "none");
     }
+    if (p->roof && !p->hydrostatic)
+        ADD("  coupling   %s: %s\n", s->coupling == UK_COUPLING_EXPLICIT ? "explicit" : "implicit",
+            s->coupling == UK_COUPLING_EXPLICIT
+                ? "pressure from the previous roof evaluation (the thesis's loop; unstable for light roofs)"
+                : "roof accelerations and dphi/dt solved together (added-mass operator), docs/coupling.md");
     if (p->roof)
         ADD("  roof       EDEM %s: %zu particles, %zu pore springs; step %.4g s = %.2f of the limit %.4g s%s\n",
             uk_roof_type_name(s->roof.type), p->n_particles, p->n_bonds, p->roof_dt, p->roof_dt / p->roof_dt_crit,
@@ -131,6 +133,9 @@ void uk_plan_describe(const uk_plan *p, const uk_scene *s, const uk_mesh *mesh, 
     ADD("  damping    mu = %g 1/s\n", s->liquid.damping);
     if (p->hydrostatic)
         ADD("  time       %zu roof steps of %.4g s", p->n_steps, p->dt);
+    else if (p->roof)
+        ADD("  time       %zu liquid steps of %g s, the roof sub-cycling at its own step inside each", p->n_steps,
+            p->dt);
     else if (p->dt_from_scene)
         ADD("  time       %zu steps of %g s (time.step)", p->n_steps, p->dt);
     else

@@ -21,7 +21,8 @@ typedef struct {
     double volume_drift;   /* relative change of the liquid volume over the run */
     double energy_first, energy_last; /* J, total energy at the first and last record */
     size_t broken_bonds;   /* pore springs broken during the run (roof) */
-    double dt_limit;       /* s, stability limit of the liquid step (linear mode) */
+    double dt_limit;       /* s, stability limit of the liquid step (0 = not computed) */
+    size_t roof_steps;     /* roof sub-steps (coupled runs) */
 } uk_run_summary;
 
 /* Called after every step; `elapsed` is wall time since the loop began, s. */
