@@ -37,13 +37,15 @@ build: deps $(BUILD)/CMakeCache.txt
 test: build
 	cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
 
-# The demo: the thesis's linear-theory check end to end (wave heights against
-# theory: CSV, PNG, VTK series), then the thesis's floating-roof scene meshed
-# and packed (VTK of the boundary and the particles).
+# The demo: the thesis's two scenes end to end.  The linear-theory check
+# (wave heights against theory: CSV, PNG, VTK series), then the floating roof
+# coupled with the liquid (profiles and the right-end particle's displacement,
+# the thesis's Figs. 7 and 8, plus VTK series of surface and particles).
 demo: build
 	$(MAKE) --no-print-directory run SCENE=scenes/seed-validation.yaml OUT=out/seed-validation
-	$(MAKE) --no-print-directory mesh SCENE=scenes/seed-floating-roof.yaml OUT=out/seed-floating-roof
-	@echo "demo: see out/seed-validation/wave_heights.png and open out/*/vtk/*.vtk or *.vtk.series in ParaView"
+	$(MAKE) --no-print-directory run SCENE=scenes/seed-floating-roof.yaml OUT=out/seed-floating-roof
+	@echo "demo: see out/seed-validation/wave_heights.png, out/seed-floating-roof/profiles.png and"
+	@echo "      roof_displacement.png; open out/*/vtk/*.vtk.series in ParaView"
 
 # ---- the pipeline ---------------------------------------------------------
 # The binaries are order-only prerequisites: `make build` runs first, and a

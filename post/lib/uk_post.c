@@ -283,6 +283,7 @@ static int roof_displacement(post_ctx *c, const char *dir)
     UK_CALL(check_shape(c, UK_RESULTS_ROOF_POSITIONS, P, 3, "P = roof particles"));
     size_t *idx = NULL;
     double *pos = NULL, *data = NULL;
+    uk_plot_curve *curves = NULL;
     char (*labels)[80] = NULL;
     const char **names = NULL;
     const double **cols = NULL;
@@ -311,13 +312,125 @@ static int roof_displacement(post_ctx *c, const char *dir)
     snprintf(path, sizeof path, "%s/roof_displacement.csv", dir);
     UK_CALL_GOTO(uk_csv_write(path, 3 * K + 1, names, T, cols));
     notify(c, path, "%zu tracked particle%s x %zu record%s, m", K, K == 1 ? "" : "s", T, T == 1 ? "" : "s");
+    if (T >= 2) {
+        /* the thesis's Fig. 8: displacement of the tracked particles over time, mm */
+        UK_CHECK_GOTO(curves = calloc(2 * K, sizeof *curves), UK_ERR_NOMEM, "out of memory");
+        for (size_t j = 0; j < 3 * K * T; j++) data[j] *= 1e3;
+        for (size_t i = 0; i < K; i++) {
+            curves[2 * i] = (uk_plot_curve){labels[3 * i + 2], data + (3 * i + 2) * T, (int)i, 0};
+            curves[2 * i + 1] = (uk_plot_curve){labels[3 * i], data + (3 * i) * T, (int)i, 1};
+        }
+        snprintf(path, sizeof path, "%s/roof_displacement.png", dir);
+        UK_CALL_GOTO(uk_plot_lines(path, 1200, 700, "Roof displacement of the tracked particles", "time t (s)",
+                                   "displacement (mm): dz solid, dx dashed", T, c->t, curves, 2 * K));
+        notify(c, path, "dz and dx of %zu tracked particle%s", K, K == 1 ? "" : "s");
+    }
 cleanup:
+    free(curves);
     free(idx);
     free(pos);
     free(data);
     free(labels);
     free(names);
     free(cols);
+    return status;
+}
+
+
+/* The record nearest time t. */
+static size_t record_near(const post_ctx *c, double t)
+{
+    size_t best = 0;
+    for (size_t k = 1; k < c->records; k++)
+        if (fabs(c->t[k] - t) < fabs(c->t[best] - t)) best = k;
+    return best;
+}
+
+enum { PROFILE_TIMES = 4, PROFILE_SAMPLES = 121 };
+
+/* DIR/profiles.png, the thesis's Fig. 7: the liquid surface (free rim gap and
+ * roof-wetted surface) and the roof's bottom-layer particles along the x axis
+ * (y = 0) at t = 0, 0.5, 1.0, 1.5 s (or four even times of a shorter run). */
+static int profiles(post_ctx *c, const char *dir)
+{
+    int status = UK_OK;
+    const uk_scene *s = c->scene;
+    if (!has_series(c, UK_RESULTS_ETA) || !has_series(c, UK_RESULTS_NODES) || c->records < 2) return UK_OK;
+    if (s->tank.shape == UK_TANK_GEO && !(s->tank.radius > 0)) return UK_OK; /* extent unknown */
+    const size_t N = c->mesh->n_nodes, P = c->roof ? c->roof->n : 0;
+    const int with_roof = P > 0 && has_series(c, UK_RESULTS_ROOF_POSITIONS);
+    const double half = s->tank.shape == UK_TANK_BOX ? 0.5 * s->tank.length : s->tank.radius;
+    uk_series_probes *probes = NULL;
+    double *xy = NULL, *nodes = NULL, *eta = NULL, *xs = NULL, *ys = NULL, *pos = NULL, *rx = NULL, *ry = NULL;
+    size_t *row = NULL, n_row = 0;
+    uk_plot_series curves[2 * PROFILE_TIMES];
+    char labels[2 * PROFILE_TIMES][64];
+    UK_CHECK_GOTO((xy = malloc(2 * PROFILE_SAMPLES * sizeof *xy)) && (nodes = malloc(3 * N * sizeof *nodes)) &&
+                      (eta = malloc(N * sizeof *eta)) && (xs = malloc(PROFILE_SAMPLES * sizeof *xs)) &&
+                      (ys = malloc(PROFILE_TIMES * PROFILE_SAMPLES * sizeof *ys)) &&
+                      (pos = malloc((3 * P + 1) * sizeof *pos)) && (row = malloc((P + 1) * sizeof *row)) &&
+                      (rx = malloc((P + 1) * sizeof *rx)) && (ry = malloc((PROFILE_TIMES * P + 1) * sizeof *ry)),
+                  UK_ERR_NOMEM, "out of memory");
+    for (size_t i = 0; i < PROFILE_SAMPLES; i++) {
+        xs[i] = -half + 2.0 * half * i / (PROFILE_SAMPLES - 1);
+        xy[2 * i] = xs[i];
+        xy[2 * i + 1] = 0.0;
+    }
+    UK_CALL_GOTO(uk_series_probes_create(c->mesh, PROFILE_SAMPLES, xy, NULL, &probes));
+    if (with_roof) {
+        /* the bottom-layer row on the x axis, sorted by x */
+        double r = c->roof->radii[0];
+        for (size_t i = 0; i < P; i++)
+            if (c->roof->layer[i] == 0 && fabs(c->roof->positions[3 * i + 1]) < 0.5 * r) row[n_row++] = i;
+        for (size_t i = 1; i < n_row; i++)
+            for (size_t j = i; j > 0 && c->roof->positions[3 * row[j]] < c->roof->positions[3 * row[j - 1]]; j--) {
+                size_t tmp = row[j];
+                row[j] = row[j - 1];
+                row[j - 1] = tmp;
+            }
+        for (size_t i = 0; i < n_row; i++) rx[i] = c->roof->positions[3 * row[i]];
+    }
+    const double t_end = c->t[c->records - 1];
+    size_t n_curves = 0;
+    for (int m = 0; m < PROFILE_TIMES; m++) {
+        double want = t_end >= 1.5 ? 0.5 * m : t_end * m / (PROFILE_TIMES - 1);
+        size_t k = record_near(c, want);
+        UK_CALL_GOTO(uk_h5io_reader_read(c->rd, UK_RESULTS_NODES, k, nodes, 3 * N));
+        UK_CALL_GOTO(uk_h5io_reader_read(c->rd, UK_RESULTS_ETA, k, eta, N));
+        double *y = ys + m * PROFILE_SAMPLES;
+        UK_CALL_GOTO(uk_series_probes_eval(probes, nodes, eta, y));
+        for (size_t i = 0; i < PROFILE_SAMPLES; i++) y[i] *= 1e3;
+        snprintf(labels[n_curves], sizeof labels[0], "liquid surface, t = %.2f s", c->t[k]);
+        curves[n_curves] = (uk_plot_series){labels[n_curves], PROFILE_SAMPLES, xs, y, m, 0, 0};
+        n_curves++;
+        if (with_roof && n_row >= 2) {
+            UK_CALL_GOTO(uk_h5io_reader_read(c->rd, UK_RESULTS_ROOF_POSITIONS, k, pos, 3 * P));
+            double *yr = ry + m * n_row;
+            for (size_t i = 0; i < n_row; i++)
+                yr[i] = 1e3 * (pos[3 * row[i] + 2] - c->roof->positions[3 * row[i] + 2]);
+            snprintf(labels[n_curves], sizeof labels[0], "roof bottom layer, t = %.2f s", c->t[k]);
+            curves[n_curves] = (uk_plot_series){labels[n_curves], n_row, rx, yr, m, 1, 1};
+            n_curves++;
+        }
+    }
+    char path[PATH_MAX_LEN];
+    snprintf(path, sizeof path, "%s/profiles.png", dir);
+    UK_CALL_GOTO(uk_plot_series_png(path, 1200, 700, "Profiles along the x axis (y = 0)", "x (m)",
+                                    with_roof ? "surface elevation and roof displacement dz (mm)"
+                                              : "surface elevation (mm)",
+                                    NULL, curves, n_curves));
+    notify(c, path, "%s at %d times", with_roof ? "surface and roof" : "surface", PROFILE_TIMES);
+cleanup:
+    uk_series_probes_destroy(&probes);
+    free(xy);
+    free(nodes);
+    free(eta);
+    free(xs);
+    free(ys);
+    free(pos);
+    free(row);
+    free(rx);
+    free(ry);
     return status;
 }
 
@@ -492,6 +605,7 @@ int uk_post_results(const char *h5_path, const char *out_dir, const char *vtk_di
         UK_CALL_GOTO(uk_fs_mkdirs(out_dir));
         UK_CALL_GOTO(wave_heights(&c, out_dir));
         UK_CALL_GOTO(roof_displacement(&c, out_dir));
+        UK_CALL_GOTO(profiles(&c, out_dir));
     }
     if (vtk_dir) {
         UK_CALL_GOTO(uk_fs_mkdirs(vtk_dir));
