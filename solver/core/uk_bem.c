@@ -81,6 +81,7 @@ void uk_bem_options_default(uk_bem_options *opt)
     opt->fixed_node = -1;
     opt->quad_far_degree = 2;
     opt->linear_flux = 0;
+    opt->q_correction = 0;
 }
 
 /* ------------------------------------------------------- element integrals */
@@ -467,6 +468,8 @@ static int fit_gradient(const uk_mesh *mesh, int32_t m, const double *nf, const 
 static void fit_second_differences(const uk_mesh *mesh, int32_t t, const int32_t *nodes, int k,
                                    double *coef, double *curv, uint8_t *flat)
 {
+    uint8_t flat_dummy;
+    if (!flat) flat = &flat_dummy;
     *flat = 0;
     const int32_t *tv = mesh->tris + 3 * (size_t)t;
     const double *V[3] = {mesh->nodes + 3 * (size_t)tv[0], mesh->nodes + 3 * (size_t)tv[1],
@@ -597,7 +600,8 @@ int uk_bem_nodes_update(uk_bem_nodes *b, const uk_mesh *mesh)
             fit_second_differences(mesh, (int32_t)t, b->quad_node + b->quad_start[t],
                                    b->quad_start[t + 1] - b->quad_start[t],
                                    b->quad_coef + 3 * (size_t)b->quad_start[t],
-                                   b->quad_curv ? b->quad_curv + 3 * t : NULL, b->quad_flat + t);
+                                   b->quad_curv ? b->quad_curv + 3 * t : NULL,
+                                   b->quad_flat ? b->quad_flat + t : NULL);
     if (b->grad_start) {
         static const double eye[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
         for (size_t j = 0; j < b->n; j++) {
@@ -820,7 +824,8 @@ int uk_bem_nodes_create(const uk_mesh *mesh, const uk_bc bc[UK_TAG_COUNT],
         int32_t *mark = NULL;
         UK_CHECK_GOTO((b->quad_start = malloc((nt + 1) * sizeof(int32_t))) &&
                       (b->quad_node = malloc(cap * sizeof(int32_t))) && (b->quad_copy = malloc(cap * sizeof(int32_t))) &&
-                      (b->quad_flat = malloc(nt + 1)) && (mark = malloc(nn * sizeof *mark)),
+                      (!opt.q_correction || opt.linear_flux || (b->quad_flat = malloc(nt + 1))) &&
+                      (mark = malloc(nn * sizeof *mark)),
                       UK_ERR_NOMEM, "BEM nodes: out of memory");
         for (size_t i = 0; i < nn; i++) mark[i] = -1;
         for (size_t t = 0; t < nt && status == UK_OK; t++) {
@@ -1067,7 +1072,7 @@ static void assemble_block(const asm_ctx *cx, size_t i0, size_t nrow, double *gb
                     const double *V[3] = {d->a, d->b, d->c};
                     g_vertex(V[vertex], V[(vertex + 1) % 3], V[(vertex + 2) % 3], d->area, gg);
                     for (int k = 0; k < 3; k++) g[(vertex + k) % 3] = gg[k];
-                    if (flux) {
+                    if (nb->quad_flat) {
                         gb_vertex(V[vertex], V[(vertex + 1) % 3], V[(vertex + 2) % 3], d->area, gg);
                         for (int k = 0; k < 3; k++) hb[3 + (vertex + k) % 3] = gg[k];
                     }
@@ -1147,7 +1152,7 @@ static void assemble_block(const asm_ctx *cx, size_t i0, size_t nrow, double *gb
         /* quadratic correction of q: int (q - linear q) / r = -1/2 sum_k d2q_k
          * int N_k N_k+1 / r, d2q_k from the same stencils applied to the nodal q
          * of the copies on the triangle's face */
-        for (size_t t = 0; t < nb->n_tris; t++) {
+        for (size_t t = 0; nb->quad_flat && t < nb->n_tris; t++) {
             if (!nb->quad_flat[t]) continue;
             const double *restrict b3 = tbuf + (6 * t + 3) * B, *restrict b4 = b3 + B, *restrict b5 = b4 + B;
             for (int32_t s = nb->quad_start[t]; s < nb->quad_start[t + 1]; s++) {

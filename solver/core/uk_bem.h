@@ -38,6 +38,9 @@ typedef struct {
     int linear_flux;         /* 1: continuous linear q on every facet, without the
                               * per-facet flux and curvature terms (for comparison;
                               * default 0) */
+    int q_correction;        /* 1: quadratic correction of q on flat faces (experimental,
+                              * default 0: a moving surface switches it on and off,
+                              * docs/bem.md) */
 } uk_bem_options;
 
 void uk_bem_options_default(uk_bem_options *opt);
@@ -102,7 +105,8 @@ typedef struct uk_bem_nodes {
      * stencils and coefficients as quad_coef applied to the nodal q of the
      * copies quad_copy[s] (the BEM node of quad_node[s] on the stencil's face). */
     int32_t *quad_copy;    /* [per quad stencil entry] */
-    uint8_t *quad_flat;    /* [n_tris] 1 where the stencil is flat (q correction applied) */
+    uint8_t *quad_flat;    /* [n_tris] 1 where the stencil is flat (q correction applied);
+                            * NULL unless opt.q_correction */
 } uk_bem_nodes;
 
 /* Check the mesh (closed, consistently oriented, no degenerate triangle) and
