@@ -43,6 +43,18 @@ check '[ "$(head -1 "$tmp/r/roof_displacement.csv")" = "t,center_dx,center_dy,ce
   "roof_displacement.csv header: $(head -1 "$tmp/r/roof_displacement.csv" 2>/dev/null)"
 check '[ -s "$tmp/r/vtk/roof.vtk.series" ]' "roof VTK series"
 
+# liquid and roof coupled: the thesis's roof scene for 0.05 s
+sed -e 's/^  end: .*/  end: 0.05/' -e 's/^  interval: .*/  interval: 0.01/' scenes/seed-floating-roof.yaml > "$tmp/coupled.yaml"
+"$bin/ukiyane-mesh" "$tmp/coupled.yaml" -o "$tmp/c/mesh.h5" -q 2> "$tmp/err" || bad "coupled mesh: $(cat "$tmp/err")"
+"$bin/ukiyane-solve" run "$tmp/c/mesh.h5" -o "$tmp/c/results.h5" > "$tmp/c/solve.log" 2> "$tmp/err" \
+  || bad "coupled solve: $(cat "$tmp/err")"
+check 'grep -q "coupling   implicit" "$tmp/c/solve.log"' "coupled plan line"
+"$bin/ukiyane-post" "$tmp/c/results.h5" --out "$tmp/c" -q 2> "$tmp/err" || bad "coupled post: $(cat "$tmp/err")"
+for f in profiles.png roof_displacement.png wave_heights.png; do
+  check '[ "$(head -c 4 "$tmp/c/$f" | od -An -c | tr -d " ")" = "211PNG" ]' "coupled: $f is a PNG"
+done
+check '[ "$(wc -l < "$tmp/c/roof_displacement.csv")" -eq 7 ]' "coupled: 6 records of the roof displacement"
+
 # errors: not a case file; a time step above the roof's limit
 echo "not hdf5" > "$tmp/bad.h5"
 "$bin/ukiyane-solve" run "$tmp/bad.h5" -o "$tmp/bad/results.h5" > /dev/null 2> "$tmp/err"
