@@ -6,6 +6,7 @@
 #include "uk_couple_impl.h"
 #include "uk_dense.h"
 #include "uk_error.h"
+#include "uk_field.h"
 
 void uk_couple_impl_pressure_forces(const uk_couple *c, const double *p, double *f)
 {
@@ -251,37 +252,6 @@ int uk_couple_step(uk_couple *c, double t, double dt, const uk_excite *ex)
     return UK_OK;
 }
 
-/* Per-triangle velocity grad(phi) = tangential gradient + q n, area-averaged on nodes. */
-static void nodal_velocity(uk_couple *c)
-{
-    const uk_mesh *m = c->mesh;
-    const uk_bem_nodes *bn = c->nodes;
-    memset(c->f_vel, 0, 3 * m->n_nodes * sizeof *c->f_vel);
-    memset(c->f_wsum, 0, m->n_nodes * sizeof *c->f_wsum);
-    for (size_t t = 0; t < m->n_tris; t++) {
-        const int32_t *v = &m->tris[3 * t];
-        double n[3], area;
-        uk_mesh_triangle_normal(m, t, n, &area);
-        if (area <= 0.0) continue;
-        double grad[3] = {0.0, 0.0, 0.0};
-        for (int k = 0; k < 3; k++) {
-            const double *p1 = &m->nodes[3 * (size_t)v[(k + 1) % 3]], *p2 = &m->nodes[3 * (size_t)v[(k + 2) % 3]];
-            const double e[3] = {p2[0] - p1[0], p2[1] - p1[1], p2[2] - p1[2]};
-            const double gN[3] = {n[1] * e[2] - n[2] * e[1], n[2] * e[0] - n[0] * e[2], n[0] * e[1] - n[1] * e[0]};
-            const double f = c->phi_all[bn->tri_nodes[3 * t + k]];
-            for (int d = 0; d < 3; d++) grad[d] += f * gN[d] / (2.0 * area);
-        }
-        for (int k = 0; k < 3; k++) {
-            const double q = c->q_all[bn->tri_nodes[3 * t + k]];
-            for (int d = 0; d < 3; d++) c->f_vel[3 * (size_t)v[k] + d] += area * (grad[d] + q * n[d]);
-            c->f_wsum[v[k]] += area;
-        }
-    }
-    for (size_t i = 0; i < m->n_nodes; i++)
-        if (c->f_wsum[i] > 0.0)
-            for (int d = 0; d < 3; d++) c->f_vel[3 * i + d] /= c->f_wsum[i];
-}
-
 /* All-node solution for surface data s [ns] and roof data r [nr]: phi and q. */
 static void solve_all(uk_couple *c, const double *sdat, const double *rdat, double *phi_all, double *q_all)
 {
@@ -355,7 +325,7 @@ int uk_couple_fields_at(uk_couple *c, double t, const uk_excite *ex, uk_surface_
             if (bn->dirichlet[j]) free_node = 1;
         c->f_p[mn] = free_node ? 0.0 : p + c->lambda;
     }
-    nodal_velocity(c);
+    uk_field_velocity(c->mesh, c->nodes, c->phi_all, c->q_all, c->f_vel, c->f_wsum);
     double ke = 0.0, pe = 0.0, dv = 0.0;
     for (size_t i = 0; i < bn->n; i++) ke += c->phi_all[i] * c->q_all[i] * bn->weight[i];
     for (size_t i = 0; i < c->ns; i++) {

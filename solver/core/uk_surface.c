@@ -7,6 +7,7 @@
 #include "uk_bem.h"
 #include "uk_dense.h"
 #include "uk_error.h"
+#include "uk_field.h"
 
 struct uk_surface {
     double g, rho, mu;
@@ -232,37 +233,6 @@ int uk_surface_step(uk_surface *s, double t, double dt, const uk_excite *ex)
     return UK_OK;
 }
 
-/* Per-triangle velocity grad(phi) = tangential gradient + q n, averaged on nodes by area. */
-static void nodal_velocity(uk_surface *s)
-{
-    const uk_mesh *m = s->mesh;
-    const uk_bem_nodes *bn = s->nodes;
-    memset(s->f_vel, 0, 3 * m->n_nodes * sizeof *s->f_vel);
-    memset(s->f_wsum, 0, m->n_nodes * sizeof *s->f_wsum);
-    for (size_t t = 0; t < m->n_tris; t++) {
-        const int32_t *v = &m->tris[3 * t];
-        double n[3], area;
-        uk_mesh_triangle_normal(m, t, n, &area);
-        if (area <= 0.0) continue;
-        double grad[3] = {0.0, 0.0, 0.0};
-        for (int k = 0; k < 3; k++) {
-            const double *p1 = &m->nodes[3 * (size_t)v[(k + 1) % 3]], *p2 = &m->nodes[3 * (size_t)v[(k + 2) % 3]];
-            double e[3] = {p2[0] - p1[0], p2[1] - p1[1], p2[2] - p1[2]};
-            double gN[3] = {n[1] * e[2] - n[2] * e[1], n[2] * e[0] - n[0] * e[2], n[0] * e[1] - n[1] * e[0]};
-            double f = s->phi_all[bn->tri_nodes[3 * t + k]];
-            for (int d = 0; d < 3; d++) grad[d] += f * gN[d] / (2.0 * area);
-        }
-        for (int k = 0; k < 3; k++) {
-            double q = s->q_all[bn->tri_nodes[3 * t + k]];
-            for (int d = 0; d < 3; d++) s->f_vel[3 * (size_t)v[k] + d] += area * (grad[d] + q * n[d]);
-            s->f_wsum[v[k]] += area;
-        }
-    }
-    for (size_t i = 0; i < m->n_nodes; i++)
-        if (s->f_wsum[i] > 0.0)
-            for (int d = 0; d < 3; d++) s->f_vel[3 * i + d] /= s->f_wsum[i];
-}
-
 int uk_surface_fields_at(uk_surface *s, double t, const uk_excite *ex, uk_surface_fields *out)
 {
     const uk_bem_nodes *bn = s->nodes;
@@ -296,7 +266,7 @@ int uk_surface_fields_at(uk_surface *s, double t, const uk_excite *ex, uk_surfac
         double phit = s->phit_all[bn->first_copy[mn]];
         s->f_p[mn] = -s->rho * (phit + (s->g + a[2]) * x[2] + a[0] * x[0] + a[1] * x[1] + s->mu * s->f_phi[mn]);
     }
-    nodal_velocity(s);
+    uk_field_velocity(s->mesh, s->nodes, s->phi_all, s->q_all, s->f_vel, s->f_wsum);
 
     double ke = 0.0, pe = 0.0, dv = 0.0;
     for (size_t i = 0; i < bn->n; i++) ke += s->phi_all[i] * s->q_all[i] * bn->weight[i];
