@@ -14,20 +14,6 @@
 #include "uk_mesh.h"
 #include "uk_roof.h"
 
-static char *join(const char *dir, const char *name)
-{
-    size_t n = strlen(dir) + strlen(name) + 2;
-    char *p = malloc(n);
-    assert_non_null(p);
-    snprintf(p, n, "%s/%s", dir, name);
-    return p;
-}
-
-static int exists(const char *path)
-{
-    struct stat st;
-    return stat(path, &st) == 0;
-}
 
 /* A tetrahedron, outward oriented, one triangle per tag. */
 static uk_mesh *tetra(void)
@@ -68,14 +54,14 @@ static void test_case_round_trip(void **state)
 {
     (void)state;
     char *dir = uk_test_tmpdir();
-    char *path = join(dir, "case.h5");
+    char *path = uk_test_join(dir, "case.h5");
     uk_mesh *m = tetra(), *m2 = NULL;
     uk_roof *r = small_roof(), *r2 = NULL;
     char *text = NULL, *name = NULL;
     assert_int_equal(uk_h5io_case_write(path, m, r, scene_text, "scenes/seed.yaml"), UK_OK);
-    assert_true(exists(path));
-    char *tmp = join(dir, "case.h5.tmp");
-    assert_false(exists(tmp));
+    assert_true(uk_test_exists(path));
+    char *tmp = uk_test_join(dir, "case.h5.tmp");
+    assert_false(uk_test_exists(tmp));
     assert_int_equal(uk_h5io_case_read(path, &m2, &r2, &text, &name), UK_OK);
     /* exact: float64 stored as float64 */
     assert_int_equal(m2->n_nodes, 4);
@@ -121,25 +107,25 @@ static void test_case_errors(void **state)
     char *dir = uk_test_tmpdir();
 
     /* a folder that does not exist: UK_ERR_IO and nothing written */
-    char *bad = join(dir, "no-such-folder/case.h5");
-    char *badtmp = join(dir, "no-such-folder/case.h5.tmp");
+    char *bad = uk_test_join(dir, "no-such-folder/case.h5");
+    char *badtmp = uk_test_join(dir, "no-such-folder/case.h5.tmp");
     uk_error_clear();
     assert_int_equal(uk_h5io_case_write(bad, m, NULL, "x", "x.yaml"), UK_ERR_IO);
     assert_non_null(strstr(uk_error_message(), "cannot create case file"));
-    assert_false(exists(bad));
-    assert_false(exists(badtmp));
+    assert_false(uk_test_exists(bad));
+    assert_false(uk_test_exists(badtmp));
 
     /* the target is a folder: the .tmp is written, the rename fails, the .tmp is removed */
-    char *sub = join(dir, "sub");
-    char *subtmp = join(dir, "sub.tmp");
+    char *sub = uk_test_join(dir, "sub");
+    char *subtmp = uk_test_join(dir, "sub.tmp");
     assert_int_equal(mkdir(sub, 0700), 0);
     assert_int_equal(uk_h5io_case_write(sub, m, NULL, "x", "x.yaml"), UK_ERR_IO);
     assert_non_null(strstr(uk_error_message(), "cannot move"));
-    assert_false(exists(subtmp));
+    assert_false(uk_test_exists(subtmp));
     rmdir(sub);
 
     /* missing file: UK_ERR_IO */
-    char *none = join(dir, "none.h5");
+    char *none = uk_test_join(dir, "none.h5");
     assert_int_equal(uk_h5io_case_read(none, &m2, NULL, NULL, NULL), UK_ERR_IO);
     assert_null(m2);
     assert_non_null(strstr(uk_error_message(), "none.h5"));
@@ -151,7 +137,7 @@ static void test_case_errors(void **state)
     if (!strstr(uk_error_message(), "not an HDF5 file")) fail_msg("message: %s", uk_error_message());
 
     /* a case file is not a results file */
-    char *c = join(dir, "case.h5");
+    char *c = uk_test_join(dir, "case.h5");
     assert_int_equal(uk_h5io_case_write(c, m, NULL, "x", "x.yaml"), UK_OK);
     uk_h5io_reader *rd = NULL;
     assert_int_equal(uk_h5io_reader_open(c, &rd), UK_ERR_INPUT);
@@ -238,7 +224,7 @@ static void test_results(void **state)
 {
     (void)state;
     char *dir = uk_test_tmpdir();
-    char *path = join(dir, "results.h5");
+    char *path = uk_test_join(dir, "results.h5");
     uk_mesh *m = tetra(), *m2 = NULL;
     uk_roof *r = small_roof(), *r2 = NULL;
     uk_h5io_results_info info = {m, r, scene_text, "scenes/seed.yaml", "build/seed.h5"};
@@ -274,9 +260,9 @@ static void test_results(void **state)
     bad[1].name = "a b";
     assert_int_equal(uk_h5io_results_create(path, NULL, bad, 2, &res), UK_ERR_INPUT);
     assert_null(res);
-    char *bad_path = join(dir, "no-such-folder/results.h5");
+    char *bad_path = uk_test_join(dir, "no-such-folder/results.h5");
     assert_int_equal(uk_h5io_results_create(bad_path, NULL, demo_series, 3, &res), UK_ERR_IO);
-    assert_false(exists(bad_path));
+    assert_false(uk_test_exists(bad_path));
 
     remove(path);
     rmdir(dir);
@@ -292,7 +278,7 @@ static void test_results_crash(void **state)
 {
     (void)state;
     char *dir = uk_test_tmpdir();
-    char *path = join(dir, "crash.h5");
+    char *path = uk_test_join(dir, "crash.h5");
     pid_t pid = fork();
     assert_true(pid >= 0);
     if (pid == 0) {

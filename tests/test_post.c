@@ -33,20 +33,6 @@ static double eta_of(double x, double y, double t)
     return 0.01 * x * sin(t) + 0.002 * y; /* m */
 }
 
-static char *join(const char *dir, const char *name)
-{
-    size_t n = strlen(dir) + strlen(name) + 2;
-    char *p = malloc(n);
-    assert_non_null(p);
-    snprintf(p, n, "%s/%s", dir, name);
-    return p;
-}
-
-static int exists(const char *path)
-{
-    struct stat st;
-    return stat(path, &st) == 0;
-}
 
 /* Remove a test's temp folder (and free its name). */
 static void remove_dir(char *dir)
@@ -426,7 +412,7 @@ static void test_track_nearest(void **state)
 static void test_plot(void **state)
 {
     (void)state;
-    char *dir = uk_test_tmpdir(), *png = join(dir, "p.png"), *tmp = join(dir, "p.png.tmp");
+    char *dir = uk_test_tmpdir(), *png = uk_test_join(dir, "p.png"), *tmp = uk_test_join(dir, "p.png.tmp");
     double x[50], y[50], z[50];
     for (int i = 0; i < 50; i++) {
         x[i] = 0.1 * i;
@@ -435,18 +421,18 @@ static void test_plot(void **state)
     }
     uk_plot_curve c[2] = {{"data", y, 0, 0}, {"theory", z, 0, 1}};
     assert_int_equal(uk_plot_lines(png, 640, 480, "t\u00e9st", "t (s)", "y (m)", 50, x, c, 2), UK_OK);
-    assert_true(exists(png));
-    assert_false(exists(tmp));
+    assert_true(uk_test_exists(png));
+    assert_false(uk_test_exists(tmp));
     /* twice in one process: PLplot streams are ended properly */
     assert_int_equal(uk_plot_lines(png, 640, 480, "again", "t (s)", "y (m)", 50, x, c, 1), UK_OK);
-    char *bad = join(dir, "no/such/dir/p.png");
+    char *bad = uk_test_join(dir, "no/such/dir/p.png");
     assert_int_equal(uk_plot_lines(bad, 640, 480, "x", "t", "y", 50, x, c, 2), UK_ERR_IO);
     assert_non_null(strstr(uk_error_message(), "cannot create"));
     y[7] = NAN;
-    char *png2 = join(dir, "q.png");
+    char *png2 = uk_test_join(dir, "q.png");
     assert_int_equal(uk_plot_lines(png2, 640, 480, "x", "t", "y", 50, x, c, 2), UK_ERR_NUMERIC);
     assert_non_null(strstr(uk_error_message(), "'data'"));
-    assert_false(exists(png2));
+    assert_false(uk_test_exists(png2));
     free(png2);
     free(bad);
     free(png);
@@ -461,15 +447,15 @@ static void test_post_box_results(void **state)
     (void)state;
     uk_scene *s = scene_of(box_text);
     uk_mesh *m = box_mesh(s);
-    char *dir = uk_test_tmpdir(), *h5 = join(dir, "results.h5"), *out = join(dir, "out"), *vtk = join(dir, "vtk");
+    char *dir = uk_test_tmpdir(), *h5 = uk_test_join(dir, "results.h5"), *out = uk_test_join(dir, "out"), *vtk = uk_test_join(dir, "vtk");
     write_results(h5, box_text, m, NULL, WITH_LIQUID | WITH_NODES);
     n_notes = 0;
     int rc = uk_post_results(h5, out, vtk, count_note, NULL);
     if (rc != UK_OK) fprintf(stderr, "post: %s\n", uk_error_message());
     assert_int_equal(rc, UK_OK);
-    assert_int_equal(n_notes, 3); /* csv, png, surface series (no roof) */
+    assert_int_equal(n_notes, 4); /* csv, png, profiles png, surface series (no roof) */
 
-    char *csv = join(out, "wave_heights.csv");
+    char *csv = uk_test_join(out, "wave_heights.csv");
     csv_table tab;
     read_csv(csv, &tab);
     assert_int_equal(tab.n_cols, 4);
@@ -485,7 +471,7 @@ static void test_post_box_results(void **state)
             assert_true(fabs(tab.v[k][1 + i] - eta_of(s->output.probes[i].x, s->output.probes[i].y, t)) <= 1e-12);
     }
 
-    char *png = join(out, "wave_heights.png");
+    char *png = uk_test_join(out, "wave_heights.png");
     FILE *f = fopen(png, "rb");
     assert_non_null(f);
     unsigned char sig[8] = {0};
@@ -493,11 +479,11 @@ static void test_post_box_results(void **state)
     fclose(f);
     static const unsigned char png_sig[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
     assert_memory_equal(sig, png_sig, 8);
-    char *tmp = join(out, "wave_heights.png.tmp");
-    assert_false(exists(tmp));
+    char *tmp = uk_test_join(out, "wave_heights.png.tmp");
+    assert_false(uk_test_exists(tmp));
 
     /* VTK: the whole boundary with the record's arrays; eta of node 0 at the last record */
-    char args[8192], *f0 = join(vtk, "surface_0000.vtk"), *f4 = join(vtk, "surface_0004.vtk");
+    char args[8192], *f0 = uk_test_join(vtk, "surface_0000.vtk"), *f4 = uk_test_join(vtk, "surface_0004.vtk");
     snprintf(args, sizeof args, "%s --points %zu --cells %zu --point-arrays phi,eta,pressure,velocity --cell-arrays tag",
              f0, m->n_nodes, m->n_tris);
     assert_int_equal(vtk_check(args), 0);
@@ -508,11 +494,11 @@ static void test_post_box_results(void **state)
     snprintf(args, sizeof args, "%s --points %zu --value eta:%zu:%.17g --value phi:%zu:%.17g", f4, m->n_nodes, v_surf,
              eta_of(x0, y0, t4), v_surf, x0 + 2.0 * y0 + t4);
     assert_int_equal(vtk_check(args), 0);
-    char *series = join(vtk, "surface.vtk.series");
+    char *series = uk_test_join(vtk, "surface.vtk.series");
     snprintf(args, sizeof args, "%s --files %d", series, N_RECORDS);
     assert_int_equal(vtk_check(args), 0);
-    char *roof_series = join(vtk, "roof.vtk.series");
-    assert_false(exists(roof_series));
+    char *roof_series = uk_test_join(vtk, "roof.vtk.series");
+    assert_false(uk_test_exists(roof_series));
 
     free(mark);
     free(roof_series);
@@ -538,16 +524,16 @@ static void test_post_roof_results(void **state)
     assert_int_equal(uk_roof_pack(s, &roof), UK_OK);
     assert_non_null(roof);
     uk_mesh *m = mesh_of(s, roof);
-    char *dir = uk_test_tmpdir(), *h5 = join(dir, "results.h5"), *out = join(dir, "out"), *vtk = join(dir, "vtk");
+    char *dir = uk_test_tmpdir(), *h5 = uk_test_join(dir, "results.h5"), *out = uk_test_join(dir, "out"), *vtk = uk_test_join(dir, "vtk");
     write_results(h5, roof_text, m, roof, WITH_LIQUID | WITH_NODES | WITH_ROOF);
     n_notes = 0;
     int rc = uk_post_results(h5, out, vtk, count_note, NULL);
     if (rc != UK_OK) fprintf(stderr, "post: %s\n", uk_error_message());
     assert_int_equal(rc, UK_OK);
-    assert_int_equal(n_notes, 5); /* 2 csv, png, 2 series */
+    assert_int_equal(n_notes, 7); /* 2 csv, 2 png of them, profiles png, 2 series */
 
     csv_table tab;
-    char *csv = join(out, "wave_heights.csv");
+    char *csv = uk_test_join(out, "wave_heights.csv");
     read_csv(csv, &tab);
     assert_int_equal(tab.n_rows, N_RECORDS);
     for (int k = 0; k < N_RECORDS; k++) {
@@ -559,7 +545,7 @@ static void test_post_roof_results(void **state)
         assert_true(fabs(tab.v[k][column(&tab, "right")] - eta_of(0.5, 0.0, t)) <= 0.0101 * 4e-3 + 1e-12);
     }
 
-    char *rcsv = join(out, "roof_displacement.csv");
+    char *rcsv = uk_test_join(out, "roof_displacement.csv");
     read_csv(rcsv, &tab);
     assert_int_equal(tab.n_cols, 7);
     assert_string_equal(tab.names[1], "centre_dx");
@@ -577,18 +563,18 @@ static void test_post_roof_results(void **state)
     /* the tracked particle is on top of its column */
     assert_int_equal(roof->layer[ic], roof->n_layers - 1);
 
-    char args[8192], *r0 = join(vtk, "roof_0002.vtk");
+    char args[8192], *r0 = uk_test_join(vtk, "roof_0002.vtk");
     snprintf(args, sizeof args,
              "%s --points %zu --point-arrays displacement,velocity,force,radius --value displacement:%zu:0.002", r0,
              roof->n, ic);
     assert_int_equal(vtk_check(args), 0);
-    char *rs = join(vtk, "roof.vtk.series"), *ss = join(vtk, "surface.vtk.series");
+    char *rs = uk_test_join(vtk, "roof.vtk.series"), *ss = uk_test_join(vtk, "surface.vtk.series");
     snprintf(args, sizeof args, "%s --files %d", rs, N_RECORDS);
     assert_int_equal(vtk_check(args), 0);
-    assert_true(exists(ss));
+    assert_true(uk_test_exists(ss));
 
     /* roof only (hydrostatic stand-in): no liquid series, so no surface outputs */
-    char *h5b = join(dir, "roof-only.h5"), *vtkb = join(dir, "vtk-b"), *outb = join(dir, "out-b");
+    char *h5b = uk_test_join(dir, "roof-only.h5"), *vtkb = uk_test_join(dir, "vtk-b"), *outb = uk_test_join(dir, "out-b");
     char text[4096];
     snprintf(text, sizeof text, "%sfluid: hydrostatic\n", roof_text);
     write_results(h5b, text, m, roof, WITH_ROOF);
@@ -597,10 +583,10 @@ static void test_post_roof_results(void **state)
     if (rc != UK_OK) fprintf(stderr, "post: %s\n", uk_error_message());
     assert_int_equal(rc, UK_OK);
     assert_int_equal(n_notes, 2); /* roof_displacement.csv, roof series */
-    char *wb = join(outb, "wave_heights.csv"), *sb = join(vtkb, "surface.vtk.series"), *rb = join(vtkb, "roof.vtk.series");
-    assert_false(exists(wb));
-    assert_false(exists(sb));
-    assert_true(exists(rb));
+    char *wb = uk_test_join(outb, "wave_heights.csv"), *sb = uk_test_join(vtkb, "surface.vtk.series"), *rb = uk_test_join(vtkb, "roof.vtk.series");
+    assert_false(uk_test_exists(wb));
+    assert_false(uk_test_exists(sb));
+    assert_true(uk_test_exists(rb));
 
     free(wb);
     free(sb);
@@ -628,18 +614,18 @@ static void test_post_missing_nodes(void **state)
     (void)state;
     uk_scene *s = scene_of(box_text);
     uk_mesh *m = box_mesh(s);
-    char *dir = uk_test_tmpdir(), *h5 = join(dir, "results.h5"), *out = join(dir, "out"), *vtk = join(dir, "vtk");
+    char *dir = uk_test_tmpdir(), *h5 = uk_test_join(dir, "results.h5"), *out = uk_test_join(dir, "out"), *vtk = uk_test_join(dir, "vtk");
     write_results(h5, box_text, m, NULL, WITH_LIQUID);
     assert_int_equal(uk_post_results(h5, out, NULL, NULL, NULL), UK_ERR_INPUT);
     assert_non_null(strstr(uk_error_message(), "no series 'nodes'"));
     assert_non_null(strstr(uk_error_message(), "results.h5"));
-    char *csv = join(out, "wave_heights.csv");
-    assert_false(exists(csv));
+    char *csv = uk_test_join(out, "wave_heights.csv");
+    assert_false(uk_test_exists(csv));
     assert_int_equal(uk_post_results(h5, NULL, vtk, NULL, NULL), UK_ERR_INPUT);
     assert_non_null(strstr(uk_error_message(), "'nodes'"));
-    char *series = join(vtk, "surface.vtk.series"), *f0 = join(vtk, "surface_0000.vtk");
-    assert_false(exists(series));
-    assert_false(exists(f0));
+    char *series = uk_test_join(vtk, "surface.vtk.series"), *f0 = uk_test_join(vtk, "surface_0000.vtk");
+    assert_false(uk_test_exists(series));
+    assert_false(uk_test_exists(f0));
 
     /* the program: one line, exit 1 */
     char *bin = uk_test_bin("ukiyane-post"), cmd[8192], *text = NULL;
@@ -667,16 +653,16 @@ static void test_post_vtk_failure_halfway(void **state)
     (void)state;
     uk_scene *s = scene_of(box_text);
     uk_mesh *m = box_mesh(s);
-    char *dir = uk_test_tmpdir(), *h5 = join(dir, "results.h5"), *vtk = join(dir, "vtk");
+    char *dir = uk_test_tmpdir(), *h5 = uk_test_join(dir, "results.h5"), *vtk = uk_test_join(dir, "vtk");
     write_results(h5, box_text, m, NULL, WITH_LIQUID | WITH_NODES);
     assert_int_equal(mkdir(vtk, 0777), 0);
-    char *series = join(vtk, "surface.vtk.series"), *blocker = join(vtk, "surface_0002.vtk"),
-         *inner = join(blocker, "x");
+    char *series = uk_test_join(vtk, "surface.vtk.series"), *blocker = uk_test_join(vtk, "surface_0002.vtk"),
+         *inner = uk_test_join(blocker, "x");
     free(uk_test_write_file(vtk, "surface.vtk.series", "{\"file-series-version\":\"1.0\",\"files\":[]}\n"));
     assert_int_equal(mkdir(blocker, 0777), 0); /* record 2 cannot be renamed into place */
     free(uk_test_write_file(blocker, "x", "x"));
     assert_int_not_equal(uk_post_results(h5, NULL, vtk, NULL, NULL), UK_OK);
-    assert_false(exists(series));
+    assert_false(uk_test_exists(series));
     remove(inner);
     remove(blocker);
     free(inner);
@@ -695,8 +681,8 @@ static void test_program(void **state)
     (void)state;
     uk_scene *s = scene_of(box_text);
     uk_mesh *m = box_mesh(s);
-    char *dir = uk_test_tmpdir(), *h5 = join(dir, "results.h5"), *out = join(dir, "out"), *vtk = join(dir, "vtk"),
-         *case_h5 = join(dir, "mesh.h5"), *cvtk = join(dir, "case-vtk");
+    char *dir = uk_test_tmpdir(), *h5 = uk_test_join(dir, "results.h5"), *out = uk_test_join(dir, "out"), *vtk = uk_test_join(dir, "vtk"),
+         *case_h5 = uk_test_join(dir, "mesh.h5"), *cvtk = uk_test_join(dir, "case-vtk");
     write_results(h5, box_text, m, NULL, WITH_LIQUID | WITH_NODES);
     assert_int_equal(uk_h5io_case_write(case_h5, m, NULL, box_text, "scenes/test-scene.yaml"), UK_OK);
     uk_post_file_kind kind = UK_POST_CASE_FILE;
@@ -712,7 +698,7 @@ static void test_program(void **state)
     assert_int_equal(rc, 0);
     int lines = 0;
     for (char *p = text; *p; p++) lines += *p == '\n';
-    assert_int_equal(lines, 3); /* one line per output */
+    assert_int_equal(lines, 4); /* one line per output: csv, png, profiles, series */
     assert_non_null(strstr(text, "wave_heights.csv"));
     assert_non_null(strstr(text, "surface.vtk.series"));
     free(text);
@@ -720,8 +706,8 @@ static void test_program(void **state)
     snprintf(cmd, sizeof cmd, "%s %s --vtk %s -q 2>&1", bin, case_h5, cvtk);
     assert_int_equal(uk_test_run(cmd, &text), 0);
     free(text);
-    char *mesh_vtk = join(cvtk, "mesh.vtk");
-    assert_true(exists(mesh_vtk));
+    char *mesh_vtk = uk_test_join(cvtk, "mesh.vtk");
+    assert_true(uk_test_exists(mesh_vtk));
     snprintf(cmd, sizeof cmd, "%s %s --out %s 2>&1", bin, case_h5, out);
     assert_int_equal(uk_test_run(cmd, &text), 1);
     assert_non_null(strstr(text, "needs a results file"));

@@ -16,20 +16,6 @@
 
 #define CHECKER "/usr/bin/python3 tests/support/vtk_check.py"
 
-static char *join(const char *dir, const char *name)
-{
-    size_t n = strlen(dir) + strlen(name) + 2;
-    char *p = malloc(n);
-    assert_non_null(p);
-    snprintf(p, n, "%s/%s", dir, name);
-    return p;
-}
-
-static int exists(const char *path)
-{
-    struct stat st;
-    return stat(path, &st) == 0;
-}
 
 /* Run the checker on `file` with `args`; fail with its output unless it exits 0. */
 static void vtk_check(const char *file, const char *args)
@@ -73,9 +59,9 @@ static void test_mesh(void **state)
     /* two scalars and two vectors: the second of each goes to a FIELD block */
     uk_vtk_field pf[4] = {{"phi", 1, phi}, {"velocity", 3, vel}, {"eta", 1, phi}, {"displacement", 3, vel}};
     uk_vtk_field cf[1] = {{"pressure", 1, p}};
-    char *path = join(dir, "mesh.vtk"), *tmp = join(dir, "mesh.vtk.tmp");
+    char *path = uk_test_join(dir, "mesh.vtk"), *tmp = uk_test_join(dir, "mesh.vtk.tmp");
     assert_int_equal(uk_vtk_write_mesh(path, m, NULL, pf, 4, cf, 1, "cube\nwith a newline"), UK_OK);
-    assert_false(exists(tmp));
+    assert_false(uk_test_exists(tmp));
     /* %.17g: 1/3 + 0.1 comes back bit for bit */
     char args[512];
     snprintf(args, sizeof args,
@@ -92,7 +78,7 @@ static void test_mesh(void **state)
     vtk_check(path, "--points 8 --cells 12 --cell-arrays tag");
 
     /* errors: nothing (not even the .tmp) is left behind */
-    char *bad = join(dir, "bad.vtk"), *badtmp = join(dir, "bad.vtk.tmp");
+    char *bad = uk_test_join(dir, "bad.vtk"), *badtmp = uk_test_join(dir, "bad.vtk.tmp");
     phi[3] = NAN;
     uk_error_clear();
     assert_int_equal(uk_vtk_write_mesh(bad, m, NULL, pf, 2, NULL, 0, NULL), UK_ERR_NUMERIC);
@@ -102,11 +88,11 @@ static void test_mesh(void **state)
     assert_int_equal(uk_vtk_write_mesh(bad, m, NULL, &spaced, 1, NULL, 0, NULL), UK_ERR_INPUT);
     uk_vtk_field taken = {"tag", 1, p};
     assert_int_equal(uk_vtk_write_mesh(bad, m, NULL, NULL, 0, &taken, 1, NULL), UK_ERR_INPUT);
-    char *nodir = join(dir, "no-such-folder/mesh.vtk");
+    char *nodir = uk_test_join(dir, "no-such-folder/mesh.vtk");
     assert_int_equal(uk_vtk_write_mesh(nodir, m, NULL, NULL, 0, NULL, 0, NULL), UK_ERR_IO);
-    assert_false(exists(bad));
-    assert_false(exists(badtmp));
-    assert_false(exists(nodir));
+    assert_false(uk_test_exists(bad));
+    assert_false(uk_test_exists(badtmp));
+    assert_false(uk_test_exists(nodir));
 
     remove(path);
     rmdir(dir);
@@ -135,7 +121,7 @@ static void test_particles(void **state)
     double v[15];
     for (int i = 0; i < 15; i++) v[i] = 0.01 * i;
     uk_vtk_field pf[1] = {{"velocity", 3, v}};
-    char *path = join(dir, "roof.vtk");
+    char *path = uk_test_join(dir, "roof.vtk");
     assert_int_equal(uk_vtk_write_particles(path, r, NULL, pf, 1, NULL, NULL), UK_OK);
     vtk_check(path, "--points 5 --cells 5 --cell-types 1 --point-arrays radius,layer,part,velocity "
                     "--cell-arrays cell_kind --value radius:2:0.02 --value layer:3:1");
@@ -153,7 +139,7 @@ static void test_particles(void **state)
     int32_t badpair[2] = {0, 5};
     uk_vtk_bonds badbonds = {badpair, 1, NULL, 0};
     assert_int_equal(uk_vtk_write_particles(path, r, NULL, NULL, 0, &badbonds, NULL), UK_ERR_INPUT);
-    assert_true(exists(path)); /* the earlier file stays untouched */
+    assert_true(uk_test_exists(path)); /* the earlier file stays untouched */
 
     remove(path);
     rmdir(dir);
@@ -170,11 +156,11 @@ static void test_series(void **state)
     const char *names[3] = {"surface_0000.vtk", "surface_0001.vtk", "surface_0002.vtk"};
     const double times[3] = {0.0, 0.5, 1.0};
     for (int k = 0; k < 3; k++) {
-        char *p = join(dir, names[k]);
+        char *p = uk_test_join(dir, names[k]);
         assert_int_equal(uk_vtk_write_mesh(p, m, NULL, NULL, 0, NULL, 0, NULL), UK_OK);
         free(p);
     }
-    char *series = join(dir, "surface.vtk.series");
+    char *series = uk_test_join(dir, "surface.vtk.series");
     assert_int_equal(uk_vtk_write_series(series, names, times, 3), UK_OK);
     vtk_check(series, "--files 3");
 
@@ -184,7 +170,7 @@ static void test_series(void **state)
     assert_int_equal(uk_test_run(cmd, &out), 1);
     assert_non_null(strstr(out, "vtk_check: FAIL"));
     free(out);
-    char *p0 = join(dir, names[0]);
+    char *p0 = uk_test_join(dir, names[0]);
     snprintf(cmd, sizeof cmd, CHECKER " '%s' --points 9 2>&1", p0);
     assert_int_equal(uk_test_run(cmd, &out), 1);
     assert_non_null(strstr(out, "8 points, expected 9"));
@@ -194,7 +180,7 @@ static void test_series(void **state)
     assert_int_equal(uk_vtk_write_series(series, names, badt, 1), UK_ERR_NUMERIC);
 
     for (int k = 0; k < 3; k++) {
-        char *p = join(dir, names[k]);
+        char *p = uk_test_join(dir, names[k]);
         remove(p);
         free(p);
     }

@@ -4,6 +4,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <math.h>
+#include <sys/stat.h>
 #include <sys/wait.h>
 
 char *uk_test_tmpdir(void)
@@ -55,4 +56,18 @@ char *uk_test_bin(const char *program)
 double uk_test_rel(double a, double b)
 {
     return b == 0.0 ? fabs(a - b) : fabs(a - b) / fabs(b);
+}
+
+char *uk_test_join(const char *dir, const char *name)
+{
+    size_t n = strlen(dir) + strlen(name) + 2;
+    char *p = malloc(n);
+    if (p) snprintf(p, n, "%s/%s", dir, name);
+    return p;
+}
+
+int uk_test_exists(const char *path)
+{
+    struct stat st;
+    return stat(path, &st) == 0;
 }

@@ -19,6 +19,12 @@ int uk_test_run(const char *command, char **output);
 /* Path of a program in the build's bin folder (malloc'ed). */
 char *uk_test_bin(const char *program);
 
+/* dir/name (malloc'ed). */
+char *uk_test_join(const char *dir, const char *name);
+
+/* 1 when path exists. */
+int uk_test_exists(const char *path);
+
 /* Relative difference |a-b|/|b| (or |a-b| when b == 0). */
 double uk_test_rel(double a, double b);
 
