@@ -582,7 +582,7 @@ static void test_post_roof_results(void **state)
     rc = uk_post_results(h5b, outb, vtkb, count_note, NULL);
     if (rc != UK_OK) fprintf(stderr, "post: %s\n", uk_error_message());
     assert_int_equal(rc, UK_OK);
-    assert_int_equal(n_notes, 2); /* roof_displacement.csv, roof series */
+    assert_int_equal(n_notes, 3); /* roof_displacement.csv and .png, roof series */
     char *wb = uk_test_join(outb, "wave_heights.csv"), *sb = uk_test_join(vtkb, "surface.vtk.series"), *rb = uk_test_join(vtkb, "roof.vtk.series");
     assert_false(uk_test_exists(wb));
     assert_false(uk_test_exists(sb));
