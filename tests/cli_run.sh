@@ -42,6 +42,8 @@ check 'grep -q "hydrostatic stand-in (no BEM)" "$tmp/r/solve.log"' "hydrostatic 
 check '[ "$(head -1 "$tmp/r/roof_displacement.csv")" = "t,center_dx,center_dy,center_dz,rim_dx,rim_dy,rim_dz" ]' \
   "roof_displacement.csv header: $(head -1 "$tmp/r/roof_displacement.csv" 2>/dev/null)"
 check '[ -s "$tmp/r/vtk/roof.vtk.series" ]' "roof VTK series"
+check '/usr/bin/python3 tests/support/vtk_check.py "$tmp/r/vtk/roof_0004.vtk" --cell-arrays bond_force,cell_kind --point-arrays displacement,velocity,force > /dev/null' \
+  "roof VTK: particles with displacement, velocity, force; bonds as line cells with their force"
 
 # liquid and roof coupled: the thesis's roof scene for 0.05 s
 sed -e 's/^  end: .*/  end: 0.05/' -e 's/^  interval: .*/  interval: 0.01/' scenes/seed-floating-roof.yaml > "$tmp/coupled.yaml"

@@ -8,6 +8,7 @@
 #include <string.h>
 
 #include "uk_csv.h"
+#include "uk_edem.h"
 #include "uk_error.h"
 #include "uk_fs.h"
 #include "uk_h5io.h"
@@ -83,6 +84,9 @@ typedef struct {
     uk_scene *scene; /* NULL until needed (the probes and tracked points) */
     size_t records;
     double *t; /* [records] s */
+    int32_t *bond_pairs; /* [n_bonds][2] particles of each pore spring (roof VTK), or NULL */
+    double *bond_force;  /* [n_bonds] N, one record */
+    size_t n_bonds;
     uk_post_notify notify;
     void *ctx;
 } post_ctx;
@@ -522,7 +526,42 @@ static int roof_record(post_ctx *c, size_t k, const char *path, vtk_array *array
     char title[256];
     snprintf(title, sizeof title, "ukiyane roof particles at t = %.9g s of %.200s", c->t[k],
              c->scene_file && *c->scene_file ? c->scene_file : c->path);
-    return uk_vtk_write_particles(path, c->roof, pos, fields, n_arrays, NULL, title);
+    uk_vtk_field bond_field = {"bond_force", 1, c->bond_force};
+    uk_vtk_bonds bonds = {c->bond_pairs, c->n_bonds, &bond_field, 1};
+    if (c->bond_pairs) UK_CALL(uk_h5io_reader_read(c->rd, UK_RESULTS_BOND_FORCES, k, c->bond_force, c->n_bonds));
+    return uk_vtk_write_particles(path, c->roof, pos, fields, n_arrays, c->bond_pairs ? &bonds : NULL, title);
+}
+
+/* The pore springs of the roof, in the solver's order: the results file keeps
+ * their forces, not their particles, so rebuild them as the solver did (same
+ * EDEM creation from the same roof and scene). */
+static int load_bonds(post_ctx *c)
+{
+    if (!has_series(c, UK_RESULTS_BOND_FORCES)) return UK_OK;
+    UK_CALL(load_scene(c));
+    uk_edem_params params;
+    uk_edem *sys = NULL;
+    UK_CALL(uk_edem_params_from_scene(c->scene, &params));
+    int status = uk_edem_create(c->roof, &params, &sys);
+    if (status != UK_OK) return uk_error_prefix("%s: rebuilding the roof's pore springs", c->path);
+    size_t B = uk_edem_bond_count(sys);
+    status = check_shape(c, UK_RESULTS_BOND_FORCES, B, 0, "B = pore springs of the roof");
+    if (status == UK_OK && B > 0) {
+        c->bond_pairs = malloc(2 * B * sizeof *c->bond_pairs);
+        c->bond_force = malloc(B * sizeof *c->bond_force);
+        if (!c->bond_pairs || !c->bond_force) status = UK_ERROR(UK_ERR_NOMEM, "out of memory");
+        for (size_t i = 0; i < B && status == UK_OK; i++) {
+            size_t a, b;
+            double f[3];
+            int broken;
+            status = uk_edem_bond(sys, i, &a, &b, f, &broken);
+            c->bond_pairs[2 * i] = (int32_t)a;
+            c->bond_pairs[2 * i + 1] = (int32_t)b;
+        }
+        c->n_bonds = B;
+    }
+    uk_edem_destroy(&sys);
+    return status;
 }
 
 static int surface_vtk(post_ctx *c, const char *dir)
@@ -580,6 +619,7 @@ static int roof_vtk(post_ctx *c, const char *dir)
     UK_CHECK_GOTO(pos = malloc(3 * P * sizeof *pos), UK_ERR_NOMEM, "out of memory");
     for (size_t a = 0; a < n; a++)
         UK_CHECK_GOTO(arrays[a].values = malloc(3 * P * sizeof(double)), UK_ERR_NOMEM, "out of memory");
+    UK_CALL_GOTO(load_bonds(c));
     UK_CALL_GOTO(write_series(c, dir, "roof", arrays, n, pos, roof_record));
 cleanup:
     free(pos);
@@ -620,5 +660,7 @@ cleanup:
     free(c.scene_text);
     free(c.scene_file);
     free(c.t);
+    free(c.bond_pairs);
+    free(c.bond_force);
     return status;
 }
