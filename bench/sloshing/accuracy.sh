@@ -15,8 +15,9 @@ trap 'rm -f "$table"' EXIT
   echo
   echo "The thesis's validation case (\`scenes/seed-validation.yaml\`: cylinder R = 0.5 m, depth"
   echo "0.6 m, a_x = 0.00515 g sin(2π 0.875 t), 10 s from rest) in linear mode at several mesh sizes"
-  echo "and time steps, against linear theory (modal sum of 20 modes, `solver/core/uk_theory.h`). Produced by"
-  echo "\`bench/sloshing/accuracy.sh\` on $(nproc) cores of $(grep -m1 'model name' /proc/cpuinfo | sed 's/.*: //'),"
+  echo "and time steps, against linear theory (modal sum of 20 modes, \`solver/core/uk_theory.h\`). Produced by"
+  echo "\`bench/sloshing/accuracy.sh\` on $(nproc --all) cores of $(grep -m1 'model name' /proc/cpuinfo | sed 's/.*: //')"
+  echo "with ${OMP_NUM_THREADS:-all} thread(s) (OMP_NUM_THREADS),"
   echo "$(date -u +%Y-%m-%d)."
   echo
   echo "- *max error*: max over the interval of |η − η_theory| at the right wall (x = R, y = 0),"
@@ -36,10 +37,10 @@ trap 'rm -f "$table"' EXIT
   echo "changes nothing measurable (RK4's phase error at ω₁Δt = 0.06 is ~1e-7), while doubling it is"
   echo "still accurate: the time step is not the limit."
   echo
-  echo "The frequency error is the sum of a positive part from the free surface's discretisation"
-  echo "and a smaller negative part from walls and bottom; they partly cancel at the recommended"
-  echo "sizes, which is why that row is better than its neighbours. A frequency error δ costs about"
-  echo "36·δ of the peak by t = 10 s on this near-resonant case."
+  echo "A frequency error δ costs about 36·δ of the peak by t = 10 s on this near-resonant case,"
+  echo "which is why the error over 0–10 s falls with the frequency error. Below the recommended"
+  echo "sizes the 0–10 s error stops falling (about 0.4 %) while the frequency error is already"
+  echo "below 0.01 %: what remains is not the mesh's, and is not investigated yet."
   echo
   echo "For scale (from the issue, not measured here): OpenFOAM's interFoam (VOF) on this machine took"
   echo "165 core-s for 15 % and 616 core-s for 9 % max error over 0–5 s on this very case."
