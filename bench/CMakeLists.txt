@@ -6,5 +6,6 @@ add_custom_target(bench DEPENDS uk-bench-bem ukiyane-solve)
 # Other measurement programs (each folder has its own CMakeLists.txt).
 add_subdirectory(edem)
 add_subdirectory(sloshing)
+add_subdirectory(nonlinear)
 add_dependencies(bench bench_edem)
 add_custom_target(accuracy DEPENDS uk-accuracy-sloshing ukiyane-solve)
