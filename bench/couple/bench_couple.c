@@ -47,8 +47,8 @@ typedef struct {
 } run_t;
 
 /* Load a scene (file or text), apply overrides, pack, mesh, couple. */
-static void open_run(run_t *r, const char *path, const char *text, double young, double density_after,
-                     const uk_couple_options *opt_in, uk_coupling scheme)
+static void open_run_scaled(run_t *r, const char *path, const char *text, double young, double density_after,
+                            const uk_couple_options *opt_in, uk_coupling scheme, double size_scale)
 {
     memset(r, 0, sizeof *r);
     if (path) CK(uk_scene_load(path, &r->scene));
@@ -60,7 +60,7 @@ static void open_run(run_t *r, const char *path, const char *text, double young,
      * cover's mean pressure carries the extra weight */
     if (density_after > 0.0) r->scene->roof.density = density_after;
     uk_mesher_report rep;
-    CK(uk_mesher_build(r->scene, r->roof, 1.0, &r->mesh, &rep));
+    CK(uk_mesher_build(r->scene, r->roof, size_scale, &r->mesh, &rep));
     uk_couple_options opt;
     if (opt_in) opt = *opt_in;
     else uk_couple_options_default(r->scene, &opt);
@@ -72,6 +72,12 @@ static void open_run(run_t *r, const char *path, const char *text, double young,
     const size_t np = uk_couple_roof_count(r->c);
     r->x0 = malloc(3 * np * sizeof *r->x0);
     memcpy(r->x0, uk_couple_roof_positions(r->c), 3 * np * sizeof *r->x0);
+}
+
+static void open_run(run_t *r, const char *path, const char *text, double young, double density_after,
+                     const uk_couple_options *opt_in, uk_coupling scheme)
+{
+    open_run_scaled(r, path, text, young, density_after, opt_in, scheme, 1.0);
 }
 
 static void close_run(run_t *r)
@@ -167,8 +173,11 @@ static void case_multirate(void)
 
 /* ---- stability over 20 s near the first coupled mode ---- */
 
+/* One row: runs to t_end or until wall_budget (s of wall time, 0 = none) is
+ * spent, and states the simulated time reached.  Largest particle motion in
+ * each 5 s window of simulated time. */
 static void stability_row(const char *name, const char *path, const char *text, double young, double roof_dt,
-                          double t_end)
+                          double t_end, double wall_budget)
 {
     uk_couple_options opt;
     uk_couple_options_default(NULL, &opt);
@@ -177,20 +186,36 @@ static void stability_row(const char *name, const char *path, const char *text, 
     open_run(&r, path, text, young, 0.0, &opt, UK_COUPLING_IMPLICIT);
     const double dt = 0.01;
     const size_t n = (size_t)llround(t_end / dt);
-    double win[4] = {0, 0, 0, 0};
+    double win[4] = {0, 0, 0, 0}, peak = 0.0;
     const double t0 = now();
     int st = UK_OK;
-    for (size_t s = 0; s < n && st == UK_OK; s++) {
+    size_t s = 0;
+    for (; s < n && st == UK_OK; s++) {
         st = uk_couple_step(r.c, s * dt, dt, r.ex);
-        const size_t w = s * 4 / n;
-        win[w] = fmax(win[w], max_motion(&r));
+        const double m = max_motion(&r);
+        if (!isfinite(m)) st = UK_ERR_NUMERIC;
+        size_t w = (size_t)(s * dt / 5.0);
+        if (w > 3) w = 3;
+        win[w] = fmax(win[w], m);
+        peak = fmax(peak, m);
+        if (wall_budget > 0.0 && now() - t0 > wall_budget) {
+            s++;
+            break;
+        }
     }
     const uk_couple_counters *k = uk_couple_counters_get(r.c);
-    const double ms = r.roof->mass / r.roof->footprint_area;
-    printf("| %s | %.1f | %.3g | %.2f | %.3e | %.3e | %s | %.3e | %.3e | %.3e | %.3e | %.0f |\n", name, ms,
-           uk_couple_added_mass_ratio(r.c), r.scene->excitation.frequency, k->dt_crit, k->roof_dt,
-           st == UK_OK ? "bounded" : "FAILED", win[0], win[1], win[2], win[3], now() - t0);
+    const double ms = r.roof->mass / r.roof->footprint_area, reached = s * dt;
+    char wins[4][32];
+    for (int w = 0; w < 4; w++) {
+        if (reached > 5.0 * w) snprintf(wins[w], sizeof wins[w], "%.3e", win[w]);
+        else snprintf(wins[w], sizeof wins[w], "-");
+    }
+    printf("| %s | %zu | %.1f | %.3g | %.2f | %.3e | %.3e | %s | %.2f | %.3e | %s | %s | %s | %s | %.0f |\n", name,
+           r.roof->n, ms, uk_couple_added_mass_ratio(r.c), r.scene->excitation.frequency, k->dt_crit, k->roof_dt,
+           st != UK_OK ? "FAILED" : (reached + 1e-9 < t_end ? "bounded (cut by wall budget)" : "bounded"), reached,
+           peak, wins[0], wins[1], wins[2], wins[3], now() - t0);
     fflush(stdout);
+    uk_error_clear();
     close_run(&r);
 }
 
@@ -202,27 +227,93 @@ static const char *small_steel =
     "roof: {type: plate, particle_radius: 0.04, density: 950.0, layers: 1, rim_gap: 0.03,\n"
     "       material: {young: 2.06e10, poisson: 0.3}}\n";
 
-static void case_stability(void)
+static void stability_header(double t_end)
 {
-    const double t_end = 20.0;
     printf("## Stability over %.0f s near the first coupled mode (implicit coupling)\n\n", t_end);
-    printf("Sine excitation 0.050522 m/s^2 along x at the frequency given (the first coupled mode of the "
-           "mass-loaded surface, omega^2 = g k tanh kh / (1 + m_s k tanh kh / rho), is 0.84 Hz for the seed roof, "
-           "0.93 Hz for the light single-deck deck). Liquid step 0.01 s. Largest particle motion |x - x0| in each "
-           "quarter of the run: bounded means the run finished and the motion follows the forced response "
-           "(beating near resonance), with no growth from the coupling. Added-mass ratio: the spectral radius of "
-           "the explicit scheme's amplification (M^-1 M_a on the wetted nodes); explicit coupling needs it below 1.\n\n");
-    printf("| case | m_s (kg/m^2) | added-mass ratio | f (Hz) | dt_crit (s) | roof dt (s) | result | 0-5 s (m) | "
-           "5-10 s | 10-15 s | 15-20 s | wall (s) |\n|---|---|---|---|---|---|---|---|---|---|---|---|\n");
-    stability_row("(a) seed roof, E = 5e6 Pa", "scenes/seed-floating-roof.yaml", NULL, 5e6, 0.0, t_end);
-    stability_row("(b) light single-deck", "scenes/light-single-deck.yaml", NULL, 0.0, 0.0, t_end);
-    /* (c) stiff springs: the step at 0.99 of the limit */
-    run_t p;
-    open_run(&p, NULL, small_steel, 0.0, 0.0, NULL, UK_COUPLING_IMPLICIT);
-    const double dtc = uk_couple_counters_get(p.c)->dt_crit;
-    close_run(&p);
-    stability_row("(c) stiff springs (E = 2.06e10 Pa) at 0.99 dt_crit", NULL, small_steel, 0.0, 0.99 * dtc, t_end);
-    printf("\n");
+    printf("Sine excitation 0.050522 m/s^2 along x at the frequency given (near the first coupled mode of the "
+           "mass-loaded surface, omega^2 = g k tanh kh / (1 + m_s k tanh kh / rho)). Liquid step 0.01 s; roof "
+           "step 0.5 dt_crit (the default) for (a) and (b), 0.99 dt_crit for (c). Peak = largest particle motion "
+           "|x - x0| over the run, then the largest in each 5 s window of simulated time: bounded means the run "
+           "stayed finite and the motion follows the forced response (beating near resonance) with no growth "
+           "from the coupling. A run cut by its wall budget states the simulated time reached. Added-mass "
+           "ratio: spectral radius of the explicit scheme's amplification (M^-1 M_a on the wetted nodes); "
+           "explicit coupling needs it below 1.\n\n");
+    printf("| case | particles | m_s (kg/m^2) | added-mass ratio | f (Hz) | dt_crit (s) | roof dt (s) | result | "
+           "simulated (s) | peak (m) | 0-5 s (m) | 5-10 s | 10-15 s | 15-20 s | wall (s) |\n"
+           "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
+}
+
+/* which: "a", "b", "c" or "all" */
+static void case_stability(const char *which, double t_end, double budget)
+{
+    const int all = !strcmp(which, "all");
+    if (all || !strcmp(which, "header")) stability_header(t_end);
+    if (all || !strcmp(which, "a"))
+        stability_row("(a) seed roof (scene, E = 5e7 Pa)", "scenes/seed-floating-roof.yaml", NULL, 0.0, 0.0, t_end,
+                      budget);
+    if (all || !strcmp(which, "b"))
+        stability_row("(b) light single-deck (scene)", "scenes/light-single-deck.yaml", NULL, 0.0, 0.0, t_end,
+                      budget);
+    if (all || !strcmp(which, "c")) {
+        /* (c) stiff springs: the step at 0.99 of the limit */
+        run_t p;
+        open_run(&p, NULL, small_steel, 0.0, 0.0, NULL, UK_COUPLING_IMPLICIT);
+        const double dtc = uk_couple_counters_get(p.c)->dt_crit;
+        close_run(&p);
+        stability_row("(c) stiff springs (E = 2.06e10 Pa, r = 0.04 m, 1 layer, mesh 0.12 m) at 0.99 dt_crit", NULL,
+                      small_steel, 0.0, 0.99 * dtc, t_end, budget);
+    }
+}
+
+/* ---- coupled accuracy against cost (make accuracy) ---- */
+
+/* The seed roof scene for 1.5 s at several liquid steps and mesh scales;
+ * right-end particle heave (top particle nearest (0.47, 0)) against the
+ * finest run (the last), sampled every 0.02 s. */
+static void case_accuracy(void)
+{
+    const double t_end = 1.5, ts = 0.02;
+    const struct {
+        double scale, dt;
+    } runs[] = {{1.0, 0.02}, {1.0, 0.01}, {0.8, 0.01}, {0.8, 0.005}};
+    const size_t nr = sizeof runs / sizeof runs[0], ns = (size_t)llround(t_end / ts);
+    double *z = calloc(nr * ns, sizeof *z), wall[8], size[8];
+    size_t nodes[8], parts[8];
+    for (size_t q = 0; q < nr; q++) {
+        run_t r;
+        const double t0 = now();
+        open_run_scaled(&r, "scenes/seed-floating-roof.yaml", NULL, 0.0, 0.0, NULL, UK_COUPLING_IMPLICIT,
+                        runs[q].scale);
+        const size_t pe = particle_near(&r, 0.47, 0.0, 1);
+        const double *x = uk_couple_roof_positions(r.c);
+        const size_t n = (size_t)llround(t_end / runs[q].dt), every = (size_t)llround(ts / runs[q].dt);
+        for (size_t s = 0; s < n; s++) {
+            CK(uk_couple_step(r.c, s * runs[q].dt, runs[q].dt, r.ex));
+            if ((s + 1) % every == 0) z[q * ns + (s + 1) / every - 1] = x[3 * pe + 2] - r.x0[3 * pe + 2];
+        }
+        wall[q] = now() - t0;
+        size[q] = r.scene->mesh.size * runs[q].scale;
+        nodes[q] = r.mesh->n_nodes;
+        parts[q] = r.roof->n;
+        fprintf(stderr, "bench_couple accuracy: run %zu done, %.1f s wall\n", q, wall[q]);
+        close_run(&r);
+    }
+    const double *zf = &z[(nr - 1) * ns];
+    double peak = 0.0;
+    for (size_t i = 0; i < ns; i++) peak = fmax(peak, fabs(zf[i]));
+    printf("| mesh size (m) | mesh nodes | particles | liquid dt (s) | error vs finest | wall time (s) |\n"
+           "|---|---|---|---|---|---|\n");
+    for (size_t q = 0; q < nr; q++) {
+        double e = 0.0;
+        for (size_t i = 0; i < ns; i++) e = fmax(e, fabs(z[q * ns + i] - zf[i]));
+        if (q + 1 < nr)
+            printf("| %.3g | %zu | %zu | %.3g | %.2f %% | %.1f |\n", size[q], nodes[q], parts[q], runs[q].dt,
+                   100.0 * e / peak, wall[q]);
+        else
+            printf("| %.3g | %zu | %zu | %.3g | (finest; peak %.4e m) | %.1f |\n", size[q], nodes[q], parts[q],
+                   runs[q].dt, peak, wall[q]);
+    }
+    free(z);
 }
 
 /* ---- explicit coupling threshold ---- */
@@ -361,11 +452,14 @@ int main(int argc, char **argv)
 {
     const char *c = argc > 1 ? argv[1] : "";
     if (!strcmp(c, "multirate")) case_multirate();
-    else if (!strcmp(c, "stability")) case_stability();
+    else if (!strcmp(c, "stability"))
+        case_stability(argc > 2 ? argv[2] : "all", argc > 3 ? atof(argv[3]) : 20.0, argc > 4 ? atof(argv[4]) : 0.0);
     else if (!strcmp(c, "threshold")) case_threshold();
     else if (!strcmp(c, "frequency")) case_frequency();
+    else if (!strcmp(c, "accuracy")) case_accuracy();
     else {
-        fprintf(stderr, "usage: bench_couple multirate|stability|threshold|frequency\n");
+        fprintf(stderr, "usage: bench_couple multirate | stability [a|b|c|header|all] [t_end_s] [wall_budget_s] | "
+                        "threshold | frequency | accuracy\n");
         return 2;
     }
     return 0;

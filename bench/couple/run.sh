@@ -6,10 +6,15 @@ bin=${1:-build/bin/bench_couple}
 out=${2:-docs/coupling-results.md}
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
-# two independent halves in parallel (2 cores)
+# UK_CPL_BUDGET: wall-time budget (s) per 20 s stability run, 0 = none; a cut
+# run states the simulated time it reached.
+budget=${UK_CPL_BUDGET:-0}
+# independent parts in parallel (2 cores)
 ( "$bin" threshold > "$tmp/1.md" && "$bin" frequency > "$tmp/2.md" && "$bin" multirate > "$tmp/3.md" ) &
-"$bin" stability > "$tmp/4.md"
+( "$bin" stability header 20 > "$tmp/4.md" && "$bin" stability a 20 "$budget" >> "$tmp/4.md" ) &
+( "$bin" stability b 20 "$budget" > "$tmp/5.md" && "$bin" stability c 20 "$budget" >> "$tmp/5.md" ) &
 wait
+cat "$tmp/5.md" >> "$tmp/4.md"; echo >> "$tmp/4.md"
 {
   echo "# Coupling results"
   echo
