@@ -36,6 +36,17 @@ int uk_edem_impl_neighbours(uk_edem *s)
     s->pair_start = ts;
     s->n_pairs_old = s->n_pairs;
 
+    /* cell indices are integers: a particle thrown far away (an unstable run)
+     * must stop the run here, not overflow them */
+    const double far = 1e12 * s->cell_size;
+    for (size_t i = 0; i < s->n; i++) {
+        const double *xi = &s->x[3 * i];
+        if (!(fabs(xi[0]) < far && fabs(xi[1]) < far && fabs(xi[2]) < far))
+            return UK_ERROR(UK_ERR_NUMERIC,
+                            "edem: roof particle %zu left the domain (at %g, %g, %g m, t = %g s): the roof motion "
+                            "became unstable (time step too large, or coupling: explicit with a light roof?)",
+                            i, xi[0], xi[1], xi[2], s->time);
+    }
     uk_edem_impl_hash_build(s, s->cell_size);
     size_t np = 0;
     for (size_t i = 0; i < s->n; i++) {
