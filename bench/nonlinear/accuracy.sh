@@ -12,7 +12,9 @@
 # 10 min on 2 idle cores, 15-20 when the machine is shared.  UK_MEL_RESONANCE=1
 # appends the long resonance run to the 0-10 s tables.  UK_MEL_TABLES=FILE takes
 # the tables from FILE (output of `uk-bench-mel FILE [quick]`, run separately)
-# instead of running; UK_MEL_ASSEMBLE_ONLY=1 only re-assembles the report.
+# instead of running (with UK_MEL_SERIES=PREFIX, the prefix that run was given,
+# the frequency fit is added from PREFIX0..4.csv); UK_MEL_ASSEMBLE_ONLY=1 only
+# re-assembles the report from the pieces.
 set -euo pipefail
 build="${1:-build}"
 exe="$build/bin/uk-bench-mel"
@@ -27,10 +29,23 @@ else
 fi
 if [ -z "${UK_MEL_ASSEMBLE_ONLY:-}" ]; then
 tmp="$(mktemp)"
+sdir="$(mktemp -d)"
+series="${UK_MEL_SERIES:-$sdir/run}"
 if [ -n "${UK_MEL_TABLES:-}" ]; then
   cp "$UK_MEL_TABLES" "$tmp"
 else
-  OMP_NUM_THREADS="${OMP_NUM_THREADS:-2}" OPENBLAS_NUM_THREADS=1 "$exe" "$tmp" ${UK_MEL_QUICK:+quick}
+  UK_MEL_SERIES="$series" OMP_NUM_THREADS="${OMP_NUM_THREADS:-2}" OPENBLAS_NUM_THREADS=1 "$exe" "$tmp" ${UK_MEL_QUICK:+quick}
+fi
+if [ -z "${UK_MEL_QUICK:-}" ] && [ -f "${series}0.csv" ]; then
+  {
+    echo
+    echo "Free-mode frequency fit (\`uk-bench-mel --fit\` on the series of runs 0-4): A(t) = a1 sin Wt + a2 cos Wt"
+    echo "+ b1 sin wt + b2 cos wt, W = Omega fixed, w fitted, separately to A_lin and A_nl of each run; b = free-mode"
+    echo "amplitude of the linear fit. The shift (w_nl - w_lin)/omega_1 is the amplitude-dependent (third-order)"
+    echo "frequency change averaged over 0-10 s; shift/(k1 b)^2 should be independent of amplitude and mesh."
+    echo
+    "$exe" --fit "${series}"[0-4].csv
+  } >> "$tmp"
 fi
 {
   echo "$heading"
@@ -41,7 +56,7 @@ fi
   echo
   cat "$tmp"
 } > "$table"
-rm -f "$tmp"
+rm -rf "$tmp" "$sdir"
 fi
 {
   cat bench/nonlinear/report-head.md

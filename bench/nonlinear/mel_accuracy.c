@@ -13,7 +13,9 @@
  *   uk-bench-mel --fit RUN.csv...
  * fits A(t) = a1 sin Wt + a2 cos Wt + b1 sin wt + b2 cos wt (W forcing, w
  * scanned) to A_lin and A_nl of each series and prints the free-mode
- * frequencies, their difference (the amplitude-dependent shift) and b.
+ * frequencies, their difference (the amplitude-dependent shift) and b, and
+ * the second-order coefficients mean S/(k1 A^2), S osc/(k1 A^2) averaged over
+ * the forcing periods from 2 T on (mean +- spread over the periods).
  */
 #include <math.h>
 #include <stdio.h>
@@ -560,7 +562,7 @@ static int fit_series(int nf, char **files)
 {
     const double k1 = 1.841184 / R, w1 = sqrt(G * k1 * tanh(k1 * H)), Om = 2 * M_PI * 0.875;
     printf("| series | w_lin rad/s | w_nl rad/s | (w_nl - w_lin)/omega_1 | b_lin m | k1 b | shift/(k1 b)^2 | "
-           "fit rms/peak lin, nl |\n|---|---:|---:|---:|---:|---:|---:|---:|\n");
+           "fit rms/peak lin, nl | mean S/(k1A^2) | S osc/(k1A^2) |\n|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
     for (int i = 0; i < nf; i++) {
         FILE *f = fopen(files[i], "r");
         if (!f) {
@@ -568,7 +570,8 @@ static int fit_series(int nf, char **files)
             return 1;
         }
         size_t cap = 4096, n = 0;
-        double *t = malloc(cap * sizeof *t), *al = malloc(cap * sizeof *al), *an = malloc(cap * sizeof *an);
+        double *t = malloc(cap * sizeof *t), *al = malloc(cap * sizeof *al), *an = malloc(cap * sizeof *an),
+               *sn = malloc(cap * sizeof *sn);
         char line[256];
         if (!fgets(line, sizeof line, f)) n = 0;
         double a, b, c, d;
@@ -576,6 +579,7 @@ static int fit_series(int nf, char **files)
             t[n] = a;
             al[n] = b;
             an[n] = c;
+            sn[n] = d;
             n++;
         }
         fclose(f);
@@ -583,12 +587,31 @@ static int fit_series(int nf, char **files)
         for (size_t k = 0; k < n; k++) pk = fmax(pk, fabs(al[k]));
         double wl = best_w(t, al, n, Om, cl, &rl), wn = best_w(t, an, n, Om, cn, &rn);
         double bl = hypot(cl[2], cl[3]), sh = (wn - wl) / w1;
+        /* second-order coefficients per forcing period (windows from 2 T on, after the start), mean and spread */
+        double r1s = 0, r1q = 0, r2s = 0, r2q = 0;
+        int nw = 0;
+        const double Tw = 2 * M_PI / Om;
+        for (int w = 2; (w + 1) * Tw <= t[n - 1] + 1e-9; w++) {
+            double sm = 0, smin = INFINITY, smax = -INFINITY, p = 0;
+            size_t cnt = 0;
+            for (size_t k = 0; k < n; k++)
+                if (t[k] >= w * Tw && t[k] < (w + 1) * Tw) sm += sn[k], cnt++, p = fmax(p, fabs(an[k]));
+            sm /= (double)cnt;
+            for (size_t k = 0; k < n; k++)
+                if (t[k] >= w * Tw && t[k] < (w + 1) * Tw) smin = fmin(smin, sn[k] - sm), smax = fmax(smax, sn[k] - sm);
+            double r1 = sm / (k1 * p * p), r2 = 0.5 * (smax - smin) / (k1 * p * p);
+            r1s += r1, r1q += r1 * r1, r2s += r2, r2q += r2 * r2, nw++;
+        }
+        r1s /= nw, r2s /= nw;
+        double r1d = sqrt(fmax(0, r1q / nw - r1s * r1s)), r2d = sqrt(fmax(0, r2q / nw - r2s * r2s));
         const char *base = strrchr(files[i], '/');
-        printf("| %s | %.5f | %.5f | %+.2e | %.4f | %.4f | %+.3f | %.2f %%, %.2f %% |\n", base ? base + 1 : files[i], wl,
-               wn, sh, bl, k1 * bl, sh / (k1 * bl * k1 * bl), 100 * rl / pk, 100 * rn / pk);
+        printf("| %s | %.5f | %.5f | %+.2e | %.4f | %.4f | %+.3f | %.2f %%, %.2f %% | %+.3f +- %.3f | %.3f +- %.3f |\n",
+               base ? base + 1 : files[i], wl, wn, sh, bl, k1 * bl, sh / (k1 * bl * k1 * bl), 100 * rl / pk,
+               100 * rn / pk, r1s, r1d, r2s, r2d);
         free(t);
         free(al);
         free(an);
+        free(sn);
     }
     return 0;
 }
