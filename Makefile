@@ -82,6 +82,7 @@ bench: build
 accuracy: build
 	cmake --build $(BUILD) -j $(JOBS) --target accuracy
 	bash bench/sloshing/accuracy.sh $(BUILD)
+	bash bench/nonlinear/accuracy.sh $(BUILD)
 	bash bench/couple/accuracy.sh $(BUILD)
 	bash bench/accuracy.sh $(BUILD)
 
