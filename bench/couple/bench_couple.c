@@ -275,7 +275,7 @@ static void case_accuracy(void)
     const double t_end = 1.5, ts = 0.02;
     const struct {
         double scale, dt;
-    } runs[] = {{1.0, 0.02}, {1.0, 0.01}, {0.8, 0.01}, {0.8, 0.005}};
+    } runs[] = {{1.0, 0.02}, {1.0, 0.01}, {0.8, 0.01}, {0.6, 0.01}};
     const size_t nr = sizeof runs / sizeof runs[0], ns = (size_t)llround(t_end / ts);
     double *z = calloc(nr * ns, sizeof *z), wall[8], size[8];
     size_t nodes[8], parts[8];
@@ -307,7 +307,7 @@ static void case_accuracy(void)
         double e = 0.0;
         for (size_t i = 0; i < ns; i++) e = fmax(e, fabs(z[q * ns + i] - zf[i]));
         if (q + 1 < nr)
-            printf("| %.3g | %zu | %zu | %.3g | %.2f %% | %.1f |\n", size[q], nodes[q], parts[q], runs[q].dt,
+            printf("| %.3g | %zu | %zu | %.3g | %.3f %% | %.1f |\n", size[q], nodes[q], parts[q], runs[q].dt,
                    100.0 * e / peak, wall[q]);
         else
             printf("| %.3g | %zu | %zu | %.3g | (finest; peak %.4e m) | %.1f |\n", size[q], nodes[q], parts[q],
