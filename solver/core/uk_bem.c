@@ -626,6 +626,64 @@ int uk_bem_nodes_update(uk_bem_nodes *b, const uk_mesh *mesh)
     return UK_OK;
 }
 
+/* Unit normal of copy gc of mesh node i: the sum of its triangles' normals. */
+static void copy_normal(const uk_mesh *mesh, const int32_t *adj_start, const int32_t *adj, const int32_t *grp, size_t i,
+                        int gc, double nc[3])
+{
+    nc[0] = nc[1] = nc[2] = 0.0;
+    for (int u = adj_start[i]; u < adj_start[i + 1]; u++) {
+        if (grp[u] != gc) continue;
+        double tn[3], A, hm;
+        const int32_t *tv = mesh->tris + 3 * adj[u];
+        tri_geometry(mesh->nodes + 3 * tv[0], mesh->nodes + 3 * tv[1], mesh->nodes + 3 * tv[2], tn, &A, &hm);
+        for (int d = 0; d < 3; d++) nc[d] += tn[d];
+    }
+    double ln = v_norm(nc);
+    for (int d = 0; d < 3; d++) nc[d] /= ln;
+}
+
+/* Two-ring stencil of copy gc of node i, appended to *list (grown as needed):
+ * ring 1 = the nodes of the copy's own triangles, ring 2 = the nodes of the
+ * triangles around ring-1 nodes whose normals are within the corner angle of
+ * nc (and, when bc is given, on Dirichlet faces).  mark[v] == stamp marks
+ * nodes already taken. */
+static int gather_two_rings(const uk_mesh *mesh, const int32_t *adj_start, const int32_t *adj, const int32_t *grp, size_t i,
+                            int gc, const double nc[3], double cos_thr, const uk_bc *bc, int32_t *mark, int32_t stamp,
+                            int32_t **list, size_t *used, size_t *cap)
+{
+    size_t ring1_start = *used;
+    for (int pass = 0; pass < 2; pass++) {
+        size_t ring1_end = *used, nsrc = pass == 0 ? 1 : ring1_end - ring1_start;
+        for (size_t src = 0; src < nsrc; src++) {
+            int32_t node = pass == 0 ? (int32_t)i : (*list)[ring1_start + src];
+            for (int w = adj_start[node]; w < adj_start[node + 1]; w++) {
+                int32_t t = adj[w];
+                if (pass == 0 && grp[w] != gc) continue;
+                if (pass == 1) {
+                    double tn[3], A, hm;
+                    const int32_t *tv = mesh->tris + 3 * t;
+                    if (bc && (mesh->tags ? bc[mesh->tags[t]] : bc[0]) != UK_BC_DIRICHLET) continue;
+                    tri_geometry(mesh->nodes + 3 * tv[0], mesh->nodes + 3 * tv[1], mesh->nodes + 3 * tv[2], tn, &A, &hm);
+                    if (v_dot(tn, nc) < cos_thr) continue;
+                }
+                for (int k = 0; k < 3; k++) {
+                    int32_t v = mesh->tris[3 * t + k];
+                    if (mark[v] == stamp) continue;
+                    mark[v] = stamp;
+                    if (*used == *cap) {
+                        int32_t *grown = realloc(*list, 2 * *cap * sizeof *grown);
+                        UK_CHECK(grown, UK_ERR_NOMEM, "BEM nodes: out of memory");
+                        *list = grown;
+                        *cap *= 2;
+                    }
+                    (*list)[(*used)++] = v;
+                }
+            }
+        }
+    }
+    return UK_OK;
+}
+
 int uk_bem_nodes_create(const uk_mesh *mesh, const uk_bc bc[UK_TAG_COUNT],
                         const uk_bem_options *opt_in, uk_bem_nodes **out)
 {
@@ -755,59 +813,21 @@ int uk_bem_nodes_create(const uk_mesh *mesh, const uk_bc bc[UK_TAG_COUNT],
         int stamp = 0;
         for (size_t i = 0; i < nn && status == UK_OK; i++) {
             int32_t firstd = -1;
-            for (int g = 0; g < b->n_copies[i]; g++) {
+            for (int g = 0; g < b->n_copies[i] && status == UK_OK; g++) {
                 int32_t j = b->first_copy[i] + g;
                 if (!b->dirichlet[j]) continue;
                 if (firstd < 0) { firstd = j; continue; }
                 b->rel_a[r] = firstd;
                 b->rel_b[r] = j;
-                for (int side = 0; side < 2; side++) {
+                for (int side = 0; side < 2 && status == UK_OK; side++) {
                     int32_t jc = side ? j : firstd;
                     int gc = jc - b->first_copy[i];
                     stamp++;
                     /* normal of the copy from its own triangles (update computes the final one) */
-                    double nc[3] = {0, 0, 0};
-                    for (int u = adj_start[i]; u < adj_start[i + 1]; u++) {
-                        if (grp[u] != gc) continue;
-                        double tn[3], A, hm;
-                        const int32_t *tv = mesh->tris + 3 * adj[u];
-                        tri_geometry(mesh->nodes + 3 * tv[0], mesh->nodes + 3 * tv[1], mesh->nodes + 3 * tv[2], tn, &A, &hm);
-                        for (int d = 0; d < 3; d++) nc[d] += tn[d];
-                    }
-                    double ln = v_norm(nc);
-                    for (int d = 0; d < 3; d++) nc[d] /= ln;
-                    size_t ring1_start = used, ring1_end;
-                    for (int pass = 0; pass < 2 && status == UK_OK; pass++) {
-                        ring1_end = used;
-                        size_t nsrc = pass == 0 ? 1 : ring1_end - ring1_start;
-                        for (size_t src = 0; src < nsrc && status == UK_OK; src++) {
-                            int32_t node = pass == 0 ? (int32_t)i : b->rel_node[ring1_start + src];
-                            for (int w = adj_start[node]; w < adj_start[node + 1]; w++) {
-                                int32_t t = adj[w];
-                                if (pass == 0 && grp[w] != gc) continue;
-                                if (pass == 1) {
-                                    double tn[3], A, hm;
-                                    const int32_t *tv = mesh->tris + 3 * t;
-                                    int bct = mesh->tags ? bc[mesh->tags[t]] : bc[0];
-                                    if (bct != UK_BC_DIRICHLET) continue;
-                                    tri_geometry(mesh->nodes + 3 * tv[0], mesh->nodes + 3 * tv[1], mesh->nodes + 3 * tv[2], tn, &A, &hm);
-                                    if (v_dot(tn, nc) < cos_thr) continue;
-                                }
-                                for (int k = 0; k < 3; k++) {
-                                    int32_t v = mesh->tris[3 * t + k];
-                                    if (mark[v] == stamp) continue;
-                                    mark[v] = stamp;
-                                    if (used == cap) {
-                                        int32_t *nr = realloc(b->rel_node, 2 * cap * sizeof *nr);
-                                        if (!nr) { status = UK_ERROR(UK_ERR_NOMEM, "BEM nodes: out of memory"); break; }
-                                        b->rel_node = nr;
-                                        cap *= 2;
-                                    }
-                                    b->rel_node[used++] = v;
-                                }
-                            }
-                        }
-                    }
+                    double nc[3];
+                    copy_normal(mesh, adj_start, adj, grp, i, gc, nc);
+                    status = gather_two_rings(mesh, adj_start, adj, grp, i, gc, nc, cos_thr, bc, mark, stamp,
+                                              &b->rel_node, &used, &cap);
                     b->rel_start[2 * r + side + 1] = (int32_t)used;
                 }
                 r++;
@@ -877,47 +897,11 @@ int uk_bem_nodes_create(const uk_mesh *mesh, const uk_bc bc[UK_TAG_COUNT],
         for (size_t i = 0; i < nn && status == UK_OK; i++) {
             for (int gc = 0; gc < b->n_copies[i] && status == UK_OK; gc++) {
                 int32_t j = b->first_copy[i] + gc;
-                double nc[3] = {0, 0, 0};
-                for (int u = adj_start[i]; u < adj_start[i + 1]; u++) {
-                    if (grp[u] != gc) continue;
-                    double tn[3], A, hm;
-                    const int32_t *tv = mesh->tris + 3 * adj[u];
-                    tri_geometry(mesh->nodes + 3 * tv[0], mesh->nodes + 3 * tv[1], mesh->nodes + 3 * tv[2], tn, &A, &hm);
-                    for (int d = 0; d < 3; d++) nc[d] += tn[d];
-                }
-                double ln = v_norm(nc);
-                for (int d = 0; d < 3; d++) nc[d] /= ln;
+                double nc[3];
+                copy_normal(mesh, adj_start, adj, grp, i, gc, nc);
                 b->grad_start[j] = (int32_t)used;
-                size_t ring1_end = used;
-                for (int pass = 0; pass < 2 && status == UK_OK; pass++) {
-                    ring1_end = used;
-                    size_t nsrc = pass == 0 ? 1 : ring1_end - (size_t)b->grad_start[j];
-                    for (size_t src = 0; src < nsrc && status == UK_OK; src++) {
-                        int32_t node = pass == 0 ? (int32_t)i : b->grad_node[b->grad_start[j] + src];
-                        for (int w = adj_start[node]; w < adj_start[node + 1] && status == UK_OK; w++) {
-                            int32_t t = adj[w];
-                            if (pass == 0 && grp[w] != gc) continue;
-                            if (pass == 1) {
-                                double tn[3], A, hm;
-                                const int32_t *tv = mesh->tris + 3 * t;
-                                tri_geometry(mesh->nodes + 3 * tv[0], mesh->nodes + 3 * tv[1], mesh->nodes + 3 * tv[2], tn, &A, &hm);
-                                if (v_dot(tn, nc) < cos_thr) continue;
-                            }
-                            for (int k = 0; k < 3; k++) {
-                                int32_t v = mesh->tris[3 * t + k];
-                                if (mark[v] == j) continue;
-                                mark[v] = j;
-                                if (used == cap) {
-                                    int32_t *nr = realloc(b->grad_node, 2 * cap * sizeof *nr);
-                                    if (!nr) { status = UK_ERROR(UK_ERR_NOMEM, "BEM nodes: out of memory"); break; }
-                                    b->grad_node = nr;
-                                    cap *= 2;
-                                }
-                                b->grad_node[used++] = v;
-                            }
-                        }
-                    }
-                }
+                status = gather_two_rings(mesh, adj_start, adj, grp, i, gc, nc, cos_thr, NULL, mark, j, &b->grad_node,
+                                          &used, &cap);
             }
         }
         free(mark);
