@@ -90,18 +90,30 @@ void uk_bem_options_default(uk_bem_options *opt)
  * Duffy map x = v0 + u e1 + u v e2 (e1 = v1 - v0, e2 = v2 - v1) turns
  * int N_k / r dA into A * {I0, I0 - I1, I1} with I0 = int_0^1 dv / rho(v),
  * I1 = int_0^1 v dv / rho(v), rho(v) = |e1 + v e2| (docs/bem.md). */
-static void g_vertex(const double *v0, const double *v1, const double *v2, double A, double g[3])
+/* The Duffy-map integrals shared by g_vertex and gb_vertex: rho(v)^2 = a + b v + c v^2,
+ * r1 = rho(1), I0 and I1 as above. */
+static void vertex_integrals(const double *v0, const double *v1, const double *v2, double A, double *a,
+                             double *b, double *c, double *r1, double *I0, double *I1)
 {
     double e1[3], e2[3], w[3];
     v_sub(v1, v0, e1); v_sub(v2, v1, e2); v_sub(v2, v0, w);
-    double a = v_dot(e1, e1), b = 2.0 * v_dot(e1, e2), c = v_dot(e2, e2);
-    double sc = sqrt(c), r0 = sqrt(a), r1 = v_norm(w);
+    *a = v_dot(e1, e1);
+    *b = 2.0 * v_dot(e1, e2);
+    *c = v_dot(e2, e2);
+    double sc = sqrt(*c), r0 = sqrt(*a);
+    *r1 = v_norm(w);
     /* I0 = [ln(2 sc rho + 2 c v + b)/sc]_0^1; the lower end is rewritten as
      * 16 A^2 / (2 sc r0 - b) to avoid cancellation at a small angle at v1. */
-    double num = 2.0 * sc * r1 + 2.0 * c + b;
-    double den_alt = 2.0 * sc * r0 - b;
-    double I0 = (log(num) + log(den_alt) - log(16.0 * A * A)) / sc;
-    double I1 = (r1 - r0) / c - 0.5 * b / c * I0;
+    double num = 2.0 * sc * *r1 + 2.0 * *c + *b;
+    double den_alt = 2.0 * sc * r0 - *b;
+    *I0 = (log(num) + log(den_alt) - log(16.0 * A * A)) / sc;
+    *I1 = (*r1 - r0) / *c - 0.5 * *b / *c * *I0;
+}
+
+static void g_vertex(const double *v0, const double *v1, const double *v2, double A, double g[3])
+{
+    double a, b, c, r1, I0, I1;
+    vertex_integrals(v0, v1, v2, A, &a, &b, &c, &r1, &I0, &I1);
     g[0] = A * I0;
     g[1] = A * (I0 - I1);
     g[2] = A * I1;
@@ -113,14 +125,8 @@ static void g_vertex(const double *v0, const double *v1, const double *v2, doubl
  * = (2 rho(1) - 2 a I0 - 3 b I1) / (4 c) (docs/bem.md). */
 static void gb_vertex(const double *v0, const double *v1, const double *v2, double A, double gb[3])
 {
-    double e1[3], e2[3], w[3];
-    v_sub(v1, v0, e1); v_sub(v2, v1, e2); v_sub(v2, v0, w);
-    double a = v_dot(e1, e1), b = 2.0 * v_dot(e1, e2), c = v_dot(e2, e2);
-    double sc = sqrt(c), r0 = sqrt(a), r1 = v_norm(w);
-    double num = 2.0 * sc * r1 + 2.0 * c + b;
-    double den_alt = 2.0 * sc * r0 - b;
-    double I0 = (log(num) + log(den_alt) - log(16.0 * A * A)) / sc;
-    double I1 = (r1 - r0) / c - 0.5 * b / c * I0;
+    double a, b, c, r1, I0, I1;
+    vertex_integrals(v0, v1, v2, A, &a, &b, &c, &r1, &I0, &I1);
     double I2 = (2.0 * r1 - 2.0 * a * I0 - 3.0 * b * I1) / (4.0 * c);
     gb[0] = A * (I0 - I1) / 3.0;
     gb[1] = 2.0 * A * (I1 - I2) / 3.0;
