@@ -4,6 +4,7 @@
  * (only draft is read), so this test depends on no other module.
  */
 #include <math.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -264,6 +265,54 @@ static void test_cylinder_roof(void **state)
         }
     }
     uk_mesh_destroy(&m);
+    free_scene(s);
+}
+
+/* mesh.gap_size: the seed roof's 1 cm rim gap meshed two elements across
+ * (nodes inside the strip, edges near gap_size), the rest as before. */
+static void test_gap_size(void **state)
+{
+    (void)state;
+    const double R = 0.5, gap = 0.01, d = 0.055, gs = 0.005;
+    uk_scene *s = make_cylinder(R, 0.5, 0.1);
+    s->roof.type = UK_ROOF_PLATE;
+    s->roof.rim_gap = gap;
+    uk_roof roof = make_roof(d);
+    uk_mesher_report rep;
+    uk_mesh *m0 = build_ok(s, &roof, 1.0, &rep);
+    s->mesh.gap_size = gs;
+    uk_mesh *m1 = build_ok(s, &roof, 1.0, &rep);
+    uk_mesh_stats st0, st1;
+    assert_closed(m0, &st0);
+    assert_closed(m1, &st1);
+    print_stats("cylinder + roof, gap_size 0.005", &st1, &rep, rep.exact_volume);
+    size_t inside = 0;
+    double longest = 0.0;
+    uint8_t *seen = calloc(m1->n_nodes, 1);
+    assert_non_null(seen);
+    for (size_t t = 0; t < m1->n_tris; ++t) {
+        if (m1->tags[t] != UK_TAG_SURFACE) continue;
+        for (int k = 0; k < 3; ++k) {
+            const int32_t i = m1->tris[3 * t + k], o = m1->tris[3 * t + (k + 1) % 3];
+            const double *x = m1->nodes + 3 * (size_t)i, *y = m1->nodes + 3 * (size_t)o;
+            longest = fmax(longest, sqrt(pow(x[0] - y[0], 2) + pow(x[1] - y[1], 2) + pow(x[2] - y[2], 2)));
+            const double r = hypot(x[0], x[1]);
+            if (!seen[i] && r > R - gap + 0.1 * gs && r < R - 0.1 * gs) inside++;
+            seen[i] = 1;
+        }
+    }
+    free(seen);
+    printf("  gap: %zu nodes inside the strip, longest surface edge %.4f m (without gap_size: %zu surface "
+           "triangles, with: %zu)\n", inside, longest, st0.n_tris_by_tag[UK_TAG_SURFACE],
+           st1.n_tris_by_tag[UK_TAG_SURFACE]);
+    /* two elements across: a row of nodes inside the strip, about one per gap_size along it */
+    assert_true(inside > 0.5 * 2 * PI * (R - 0.5 * gap) / gs);
+    assert_true(longest < 2.0 * gs);
+    /* the bottom, far from the gap, is untouched (< 1.2x its triangles) */
+    assert_true(st1.n_tris_by_tag[UK_TAG_BOTTOM] < 1.2 * st0.n_tris_by_tag[UK_TAG_BOTTOM]);
+    assert_true(st1.min_angle_deg > 15.0);
+    uk_mesh_destroy(&m0);
+    uk_mesh_destroy(&m1);
     free_scene(s);
 }
 
@@ -564,6 +613,7 @@ int main(void)
         cmocka_unit_test(test_box),
         cmocka_unit_test(test_cylinder_convergence),
         cmocka_unit_test(test_surface_size),
+        cmocka_unit_test(test_gap_size),
         cmocka_unit_test(test_cylinder_roof),
         cmocka_unit_test(test_box_roof),
         cmocka_unit_test(test_full_cover),

@@ -78,6 +78,7 @@ static void test_defaults(void **state)
     assert_true(s->liquid.density == 1000.0);
     assert_true(fabs(s->mesh.size - 0.5 / 8.0) < 1e-15);
     assert_true(s->mesh.surface_size == s->mesh.size); /* surface size defaults to size */
+    assert_true(s->mesh.gap_size == s->mesh.surface_size); /* and the rim gap's to the surface's */
     assert_int_equal(s->excitation.type, UK_EXCITE_NONE);
     assert_int_equal(s->fluid, UK_FLUID_BEM);
     assert_int_equal(s->coupling, UK_COUPLING_IMPLICIT);
@@ -170,6 +171,8 @@ static void test_out_of_range(void **state)
     expect_error(text, "bad.yaml:9:12: liquid.damping: expected a non-negative damping rate in 1/s, got -1");
     snprintf(text, sizeof text, "%sexcitation:\n  type: sine\n  amplitude: 1\n  frequency: 0\n", base_scene);
     expect_error(text, "excitation.frequency: expected a positive frequency in Hz, got 0");
+    snprintf(text, sizeof text, "%smesh:\n  gap_size: 0\n", base_scene);
+    expect_error(text, "bad.yaml:9:13: mesh.gap_size: expected a positive length in m, got 0");
 }
 
 static void test_inconsistent_geometry(void **state)

@@ -469,12 +469,59 @@ cleanup:
     return status;
 }
 
-/* Mesh sizes: uniform `size`, or `surface_size` at z = 0 blending to `size`
- * below it (a MathEval field of z), clipped to [min, max] of the two. */
-static int set_mesh_options(double size, double surface_size)
+/* Boundary curves of the horizontal faces at z = top (the liquid surface: with
+ * a roof, the rim gap's annulus between the wall and the roof edge). */
+static int top_face_curves(double top, double eps, int **curves, size_t *n)
 {
     int status = UK_OK;
+    int *surfs = NULL, *bnd = NULL;
+    size_t surfs_n = 0, bnd_n = 0, cap = 0;
+    *curves = NULL;
+    *n = 0;
+    GM("listing the surfaces", gmshModelGetEntities(&surfs, &surfs_n, 2, IERR));
+    for (size_t i = 0; i < surfs_n; i += 2) {
+        double x0, y0, z0, x1, y1, z1;
+        GM("reading a surface's bounding box",
+           gmshModelGetBoundingBox(2, surfs[i + 1], &x0, &y0, &z0, &x1, &y1, &z1, IERR));
+        if (fabs(z0 - top) > eps || fabs(z1 - top) > eps) continue;
+        GM("reading a surface's boundary",
+           gmshModelGetBoundary(surfs + i, 2, &bnd, &bnd_n, 0, 0, 0, IERR));
+        for (size_t j = 0; j < bnd_n; j += 2) {
+            if (*n == cap) {
+                cap = cap ? 2 * cap : 16;
+                int *grown = realloc(*curves, cap * sizeof *grown);
+                UK_CHECK_GOTO(grown != NULL, UK_ERR_NOMEM, "out of memory listing the rim-gap curves");
+                *curves = grown;
+            }
+            (*curves)[(*n)++] = abs(bnd[j + 1]);
+        }
+        gmshFree(bnd);
+        bnd = NULL;
+    }
+cleanup:
+    if (surfs) gmshFree(surfs);
+    if (bnd) gmshFree(bnd);
+    if (status != UK_OK) {
+        free(*curves);
+        *curves = NULL;
+        *n = 0;
+    }
+    return status;
+}
+
+/* Mesh sizes: uniform `size`; or `surface_size` at z = 0 blending to `size`
+ * below it (a MathEval field of z); and, with a rim gap of width gap_width > 0,
+ * `gap_size` within gap_width of the gap's boundary curves, growing with
+ * slope 1/2 beyond (a Threshold of a Distance field).  The smallest applies;
+ * sizes are clipped to [min, max] of the three. */
+static int set_mesh_options(double size, double surface_size, double gap_size, double gap_width)
+{
+    int status = UK_OK;
+    int *curves = NULL;
+    size_t curves_n = 0;
+    int use_gap = gap_width > 0 && gap_size < fmin(size, surface_size) * (1 - 1e-6);
     double lo = fmin(size, surface_size), hi = fmax(size, surface_size);
+    if (use_gap) lo = fmin(lo, gap_size);
     GM("setting Mesh.MeshSizeFromPoints", gmshOptionSetNumber("Mesh.MeshSizeFromPoints", 0, IERR));
     GM("setting Mesh.MeshSizeFromCurvature", gmshOptionSetNumber("Mesh.MeshSizeFromCurvature", 0, IERR));
     GM("setting Mesh.MeshSizeExtendFromBoundary",
@@ -486,18 +533,62 @@ static int set_mesh_options(double size, double surface_size)
     GM("setting Mesh.ElementOrder", gmshOptionSetNumber("Mesh.ElementOrder", 1, IERR));
     GM("setting Mesh.RecombineAll", gmshOptionSetNumber("Mesh.RecombineAll", 0, IERR));
     GM("setting Mesh.Smoothing", gmshOptionSetNumber("Mesh.Smoothing", 5, IERR));
-    if (hi - lo > 1e-6 * hi) {
+    int fields[2], nf = 0;
+    if (fabs(size - surface_size) > 1e-6 * hi) {
         char expr[256];
         /* Decay length: keeps the size gradient below about 1/2 and spans a few elements. */
-        double len = fmax(2.0 * (hi - lo), hi);
+        double len = fmax(2.0 * (hi - fmin(size, surface_size)), hi);
         snprintf(expr, sizeof expr, "%.17g + (%.17g) * (1 - Exp(z / %.17g))", surface_size,
                  size - surface_size, len);
-        int f = 0;
-        GM("adding the mesh size field", f = gmshModelMeshFieldAdd("MathEval", -1, IERR));
-        GM("setting the mesh size field", gmshModelMeshFieldSetString(f, "F", expr, IERR));
-        GM("setting the background mesh size field", gmshModelMeshFieldSetAsBackgroundMesh(f, IERR));
+        GM("adding the mesh size field", fields[nf] = gmshModelMeshFieldAdd("MathEval", -1, IERR));
+        GM("setting the mesh size field", gmshModelMeshFieldSetString(fields[nf], "F", expr, IERR));
+        ++nf;
+    }
+    if (use_gap) {
+        UK_CALL_GOTO(top_face_curves(0.0, 1e-6 * hi, &curves, &curves_n));
+        UK_CHECK_GOTO(curves_n > 0, UK_ERR_LIB, "mesher: found no liquid surface at z = 0 for mesh.gap_size");
+        double longest = 0;
+        for (size_t i = 0; i < curves_n; ++i) {
+            double x0, y0, z0, x1, y1, z1;
+            GM("reading a rim-gap curve's bounding box",
+               gmshModelGetBoundingBox(1, curves[i], &x0, &y0, &z0, &x1, &y1, &z1, IERR));
+            longest = fmax(longest, 4 * fmax(x1 - x0, y1 - y0)); /* >= the perimeter of a convex curve */
+        }
+        double *tags = malloc(curves_n * sizeof *tags);
+        UK_CHECK_GOTO(tags != NULL, UK_ERR_NOMEM, "out of memory setting the rim-gap size field");
+        for (size_t i = 0; i < curves_n; ++i) tags[i] = curves[i];
+        int dist = -1, thr = -1;
+        GM("adding the rim-gap distance field", dist = gmshModelMeshFieldAdd("Distance", -1, IERR));
+        int list_ierr = 0;
+        gmshModelMeshFieldSetNumbers(dist, "CurvesList", tags, curves_n, &list_ierr);
+        free(tags);
+        if (list_ierr) {
+            status = gmsh_fail("setting the rim-gap curves", list_ierr);
+            goto cleanup;
+        }
+        /* Samples a quarter of gap_size apart along the longest curve. */
+        GM("setting the rim-gap sampling",
+           gmshModelMeshFieldSetNumber(dist, "NumPointsPerCurve", ceil(longest / (0.25 * gap_size)), IERR));
+        GM("adding the rim-gap size field", thr = gmshModelMeshFieldAdd("Threshold", -1, IERR));
+        GM("setting the rim-gap size field", gmshModelMeshFieldSetNumber(thr, "InField", dist, IERR));
+        GM("setting the rim-gap size field", gmshModelMeshFieldSetNumber(thr, "SizeMin", gap_size, IERR));
+        GM("setting the rim-gap size field", gmshModelMeshFieldSetNumber(thr, "SizeMax", hi, IERR));
+        GM("setting the rim-gap size field", gmshModelMeshFieldSetNumber(thr, "DistMin", gap_width, IERR));
+        GM("setting the rim-gap size field",
+           gmshModelMeshFieldSetNumber(thr, "DistMax", gap_width + (hi - gap_size), IERR));
+        fields[nf++] = thr;
+    }
+    if (nf == 1) {
+        GM("setting the background mesh size field", gmshModelMeshFieldSetAsBackgroundMesh(fields[0], IERR));
+    } else if (nf == 2) {
+        int fmin_ = -1;
+        double list[2] = {fields[0], fields[1]};
+        GM("adding the smallest-size field", fmin_ = gmshModelMeshFieldAdd("Min", -1, IERR));
+        GM("setting the smallest-size field", gmshModelMeshFieldSetNumbers(fmin_, "FieldsList", list, 2, IERR));
+        GM("setting the background mesh size field", gmshModelMeshFieldSetAsBackgroundMesh(fmin_, IERR));
     }
 cleanup:
+    free(curves);
     return status;
 }
 
@@ -559,7 +650,9 @@ int uk_mesher_build(const uk_scene *scene, const uk_roof *roof, double size_scal
         GM("adding a model", gmshModelAdd("ukiyane", IERR));
         UK_CALL_GOTO(build_analytic(scene, &info));
     }
-    UK_CALL_GOTO(set_mesh_options(size, ssize));
+    double gap_width = info.has_roof && !info.full_cover ? scene->roof.rim_gap : 0.0;
+    double gsize = (scene->mesh.gap_size > 0 ? scene->mesh.gap_size : ssize / size_scale) * size_scale;
+    UK_CALL_GOTO(set_mesh_options(size, ssize, gsize, gap_width));
     GM("meshing the surfaces", gmshModelMeshGenerate(2, IERR));
 
     /* All nodes, indexed by gmsh tag. */

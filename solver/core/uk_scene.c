@@ -34,6 +34,7 @@ static const key_description descriptions[] = {
     {"liquid.damping", "a non-negative damping rate in 1/s"},
     {"mesh.size", "a positive length in m"},
     {"mesh.surface_size", "a positive length in m"},
+    {"mesh.gap_size", "a positive length in m"},
     {"excitation.type", "one of none, sine, table"},
     {"excitation.axis", "x, y, z or a vector [ax, ay, az]"},
     {"excitation.amplitude", "an acceleration in m/s^2"},
@@ -450,6 +451,8 @@ static int validate(uk_scene *s)
     UK_CALL(expect_positive(s, "mesh.size", s->mesh.size));
     if (!present(s, "mesh.surface_size")) s->mesh.surface_size = s->mesh.size;
     UK_CALL(expect_positive(s, "mesh.surface_size", s->mesh.surface_size));
+    if (!present(s, "mesh.gap_size")) s->mesh.gap_size = s->mesh.surface_size;
+    UK_CALL(expect_positive(s, "mesh.gap_size", s->mesh.gap_size));
     double smallest = s->tank.liquid_depth;
     if (s->tank.shape == UK_TANK_CYLINDER) smallest = fmin(smallest, 2.0 * s->tank.radius);
     if (s->tank.shape == UK_TANK_BOX) smallest = fmin(smallest, fmin(s->tank.length, s->tank.width));

@@ -39,6 +39,7 @@ typedef struct {
 typedef struct {
     double size;         /* m, target triangle edge */
     double surface_size; /* m, target edge on the liquid surface (= size if not given) */
+    double gap_size;     /* m, target edge in the roof's rim gap (= surface_size if not given) */
 } uk_mesh_settings;
 
 typedef struct {

@@ -218,6 +218,7 @@ static const cyaml_schema_field_t liquid_fields[] = {
 static const cyaml_schema_field_t mesh_fields[] = {
     CYAML_FIELD_FLOAT("size", OPT, uk_mesh_settings, size),
     CYAML_FIELD_FLOAT("surface_size", OPT, uk_mesh_settings, surface_size),
+    CYAML_FIELD_FLOAT("gap_size", OPT, uk_mesh_settings, gap_size),
     CYAML_FIELD_END};
 
 static const cyaml_schema_field_t excitation_fields[] = {
