@@ -622,6 +622,38 @@ static void test_order_box(void **state)
     }
 }
 
+/* Curved fits (docs/bem.md, "Curved faces: fits exact for quadratics in space"):
+ * on the procedural cylinder (0.12 m) the defaults (curved_fits = 3, curv_facet,
+ * edge_cubic) against all three off.  Measured ratios (defaults / off): linear
+ * cases 0.003-0.02 (now at the quadrature floor, asserted <= 1e-5), Dirichlet
+ * x^2 - z^2 and xy 0.30 and 0.27 (asserted <= 0.4), Neumann and mixed quadratic
+ * 0.03-0.09, point source 0.76 / 1.06 / 1.10 (Dirichlet / Neumann / mixed on this
+ * coarse mesh of 26 facets around; asserted <= 1.15). */
+static void test_curved_fits(void **state)
+{
+    (void)state;
+    uk_mesh *m = NULL;
+    uk_verify_result r[2][UK_VERIFY_NCONDS * UK_VERIFY_NCASES];
+    assert_int_equal(uk_verify_cylinder_mesh(0.5, 0.6, 0.12, &m), UK_OK);
+    for (int k = 0; k < 2; k++) {
+        uk_bem_options opt;
+        uk_bem_options_default(&opt);
+        if (k == 0) opt.curved_fits = opt.curv_facet = opt.edge_cubic = 0;
+        assert_int_equal(uk_verify_mesh(m, &opt, r[k]), UK_OK);
+    }
+    uk_mesh_destroy(&m);
+    for (int k = 0; k < UK_VERIFY_NCONDS * UK_VERIFY_NCASES; k++) {
+        const double ratio = r[1][k].max_rel / r[0][k].max_rel;
+        print_message("cylinder 0.12 %-9s %-6s max %.3e (fits off) -> %.3e (defaults), ratio %.3f\n",
+                      uk_verify_condition_name(r[0][k].cond), uk_verify_case_name(r[0][k].fcase), r[0][k].max_rel,
+                      r[1][k].max_rel, ratio);
+        if (r[1][k].fcase == UK_VERIFY_X || r[1][k].fcase == UK_VERIFY_Z) assert_true(r[1][k].max_rel <= 1e-5);
+        if (r[1][k].fcase == UK_VERIFY_SOURCE) assert_true(ratio <= 1.15);
+        if (r[1][k].cond == UK_VERIFY_DIRICHLET && (r[1][k].fcase == UK_VERIFY_X2_Z2 || r[1][k].fcase == UK_VERIFY_XY))
+            assert_true(ratio <= 0.4);
+    }
+}
+
 /* The gmsh cylinder of the seed scene at size 0.12 m (scale 2): within 5 % (as above). */
 static void test_verify_gmsh_cylinder(void **state)
 {
@@ -709,6 +741,7 @@ int main(void)
         cmocka_unit_test(test_bad_meshes),
         cmocka_unit_test(test_verify_short),
         cmocka_unit_test(test_order_box),
+        cmocka_unit_test(test_curved_fits),
         cmocka_unit_test(test_verify_gmsh_cylinder),
         cmocka_unit_test(test_verify_box_scene),
         cmocka_unit_test(test_verify_conical),

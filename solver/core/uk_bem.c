@@ -89,6 +89,9 @@ void uk_bem_options_default(uk_bem_options *opt)
     opt->linear_flux = 0;
     opt->q_correction = 0;
     opt->contact_rows = 0;
+    opt->curved_fits = 3;
+    opt->curv_facet = 1;
+    opt->edge_cubic = 1;
 }
 
 /* ------------------------------------------------------- element integrals */
@@ -366,7 +369,7 @@ void uk_bem_nodes_destroy(uk_bem_nodes **nodes)
     free(b->quad_start); free(b->quad_node); free(b->quad_coef);
     free(b->grad_start); free(b->grad_node); free(b->grad_coef); free(b->quad_curv);
     free(b->grad_slope); free(b->rel_cqa); free(b->quad_copy); free(b->quad_flat);
-    free(b->fit_off);
+    free(b->fit_off); free(b->fit_curved);
     free(b->cont_a); free(b->cont_b); free(b->cont_cq);
     free(b);
     *nodes = NULL;
@@ -411,14 +414,36 @@ static int small_solve(int k, double *m, double *rhs, double tol)
  * the fitted gradient (docs/bem.md, "Edges between Dirichlet faces"). */
 static double fit_weight(double u, double v) { return 1.0 / (1.0 + 16.0 * (u * u + v * v)); }
 
+/* Basis of the gradient fits at (u, v) in the tangent plane, w the scaled
+ * offset from it: mode 0 linear (3), 1 quadratic (6), 2 quadratic + u w, v w
+ * (8), 3 cubic (10), 4 cubic + u w, v w (12).  Returns the count. */
+static int fit_basis(int mode, double u, double v, double w, double *bf)
+{
+    bf[0] = 1; bf[1] = u; bf[2] = v;
+    if (mode == 0) return 3;
+    bf[3] = u * u; bf[4] = u * v; bf[5] = v * v;
+    if (mode == 1) return 6;
+    if (mode == 2) { bf[6] = u * w; bf[7] = v * w; return 8; }
+    bf[6] = u * u * u; bf[7] = u * u * v; bf[8] = u * v * v; bf[9] = v * v * v;
+    if (mode == 3) return 10;
+    bf[10] = u * w; bf[11] = v * w;
+    return 12;
+}
+
 /* Surface gradient at mesh node m of the face with unit normal nf, from a
  * weighted least-squares quadratic (linear when the quadratic is singular) in
  * the tangent plane through the stencil nodes: for each of the ndir
  * directions dirs[3 d ..], coef[stride i + d] = factor * (d grad / d phi_i) . dir_d.
- * 0 when even the linear fit is singular. */
+ * *curved (in/out): on a curved face (stencil offsets w from the tangent plane
+ * above 1e-5 of the stencil radius) the model also has the terms u w and v w, so
+ * that the fit is exact for any quadratic phi in space restricted to the
+ * surface (docs/bem.md, "Curved fits").  *curved < 0: decide (set to 1 when
+ * those terms were used, else 0); 0: never; 1: when the fit allows.  cubic: try
+ * a cubic model first (needs at least 16 stencil nodes; edge rows with three
+ * rings).  Returns 0 when even the linear fit is singular. */
 static int fit_gradient_dirs(const uk_mesh *mesh, int32_t m, const double *nf, const int32_t *nodes,
                              int k, const double *dirs, int ndir, int stride, double factor,
-                             double *coef)
+                             double *coef, int *curved, int cubic)
 {
     double s[3], t[3], ref[3] = {1, 0, 0};
     if (fabs(nf[0]) > 0.8) { ref[0] = 0; ref[1] = 1; }
@@ -427,51 +452,63 @@ static int fit_gradient_dirs(const uk_mesh *mesh, int32_t m, const double *nf, c
     for (int d = 0; d < 3; d++) s[d] /= ls;
     v_cross(nf, s, t);
     const double *xm = mesh->nodes + 3 * (size_t)m;
-    double hs = 0.0;
+    double hs = 0.0, wmax = 0.0;
     for (int i = 0; i < k; i++) {
         double r[3];
         v_sub(mesh->nodes + 3 * (size_t)nodes[i], xm, r);
         hs = fmax(hs, v_norm(r));
+        wmax = fmax(wmax, fabs(v_dot(r, nf)));
     }
     if (!(hs > 0 && k >= 3)) return 0;
-    for (int nb = 6; nb >= 3; nb -= 3) {
-        double N[36] = {0}, y1[6] = {0}, y2[6] = {0};
-        if (k < nb + 1 && nb == 6) continue;
+    wmax /= hs;
+    const int want_curved = curved && *curved != 0 && wmax > 1e-5;
+    int modes[5], nm = 0;
+    if (cubic && k >= 16) modes[nm++] = want_curved ? 4 : 3;
+    if (want_curved) modes[nm++] = 2;
+    modes[nm++] = 1;
+    modes[nm++] = 0;
+    for (int im = 0; im < nm; im++) {
+        const int mode = modes[im];
+        double N[144] = {0}, y1[12] = {0}, y2[12] = {0}, bf[12];
+        const int nb = fit_basis(mode, 0, 0, 0, bf);
+        if (k < nb + 1 && nb >= 6) continue;
         for (int i = 0; i < k; i++) {
-            double r[3], bf[6];
+            double r[3];
             v_sub(mesh->nodes + 3 * (size_t)nodes[i], xm, r);
             double u = v_dot(r, s) / hs, v = v_dot(r, t) / hs;
-            bf[0] = 1; bf[1] = u; bf[2] = v; bf[3] = u * u; bf[4] = u * v; bf[5] = v * v;
+            fit_basis(mode, u, v, v_dot(r, nf) / (hs * wmax), bf);
             double wt = fit_weight(u, v);
             for (int a = 0; a < nb; a++)
                 for (int c = 0; c < nb; c++) N[a * nb + c] += wt * bf[a] * bf[c];
         }
-        double N2[36];
+        double N2[144];
         memcpy(N2, N, sizeof N);
         y1[1] = 1.0;
         y2[2] = 1.0;
         if (!small_solve(nb, N, y1, 1e-10) || !small_solve(nb, N2, y2, 1e-10)) continue;
         for (int i = 0; i < k; i++) {
-            double r[3], bf[6];
+            double r[3];
             v_sub(mesh->nodes + 3 * (size_t)nodes[i], xm, r);
             double u = v_dot(r, s) / hs, v = v_dot(r, t) / hs;
-            bf[0] = 1; bf[1] = u; bf[2] = v; bf[3] = u * u; bf[4] = u * v; bf[5] = v * v;
+            fit_basis(mode, u, v, v_dot(r, nf) / (hs * wmax), bf);
             double ds = 0, dt = 0;
             for (int a = 0; a < nb; a++) { ds += y1[a] * bf[a]; dt += y2[a] * bf[a]; }
             double wt = fit_weight(u, v);
             for (int d = 0; d < ndir; d++)
                 coef[stride * i + d] = factor * wt * (ds * v_dot(s, dirs + 3 * d) + dt * v_dot(t, dirs + 3 * d)) / hs;
         }
+        if (curved && *curved < 0) *curved = mode == 2 || mode == 4;
         return 1;
     }
+    if (curved && *curved < 0) *curved = 0;
     return 0;
 }
 
 /* One component: coef[i] = factor * (d grad / d phi_i) . no (edge rows). */
 static int fit_gradient(const uk_mesh *mesh, int32_t m, const double *nf, const int32_t *nodes,
-                        int k, const double *no, double factor, double *coef)
+                        int k, const double *no, double factor, double *coef, int *curved, int cubic)
 {
-    if (fit_gradient_dirs(mesh, m, nf, nodes, k, no, 1, 1, factor, coef)) return UK_OK;
+    if (fit_gradient_dirs(mesh, m, nf, nodes, k, no, 1, 1, factor, coef, curved, cubic)) return UK_OK;
     return UK_ERROR(UK_ERR_INPUT, "BEM: the nodes around mesh node %d do not span a face "
                     "(gradient fit is singular)", (int)m);
 }
@@ -482,7 +519,7 @@ static int fit_gradient(const uk_mesh *mesh, int32_t m, const double *nf, const 
  * (e.g. a face one element wide): the element then keeps the linear phi.
  * Returns 1 when it fitted. */
 static int fit_second_differences(const uk_mesh *mesh, int32_t t, const int32_t *nodes, int k,
-                                  double *coef, double *curv, uint8_t *flat)
+                                  double *coef, double *curv, uint8_t *flat, int *curved)
 {
     uint8_t flat_dummy;
     if (!flat) flat = &flat_dummy;
@@ -501,46 +538,59 @@ static int fit_second_differences(const uk_mesh *mesh, int32_t t, const int32_t 
     for (int d = 0; d < 3; d++) s[d] /= ls;
     v_cross(nf, s, tt);
     for (int d = 0; d < 3; d++) xc[d] = (V[0][d] + V[1][d] + V[2][d]) / 3.0;
-    double hs = 0.0;
+    double hs = 0.0, wmax = 0.0;
     for (int i = 0; i < k; i++) {
         double r[3];
         v_sub(mesh->nodes + 3 * (size_t)nodes[i], xc, r);
         hs = fmax(hs, v_norm(r));
+        wmax = fmax(wmax, fabs(v_dot(r, nf)));
     }
-    double N[36] = {0};
-    for (int i = 0; i < k; i++) {
-        double r[3], bf[6];
-        v_sub(mesh->nodes + 3 * (size_t)nodes[i], xc, r);
-        double u = v_dot(r, s) / hs, v = v_dot(r, tt) / hs;
-        bf[0] = 1; bf[1] = u; bf[2] = v; bf[3] = u * u; bf[4] = u * v; bf[5] = v * v;
-        double wt = fit_weight(u, v);
-        for (int a = 0; a < 6; a++)
-            for (int c = 0; c < 6; c++) N[a * 6 + c] += wt * bf[a] * bf[c];
+    wmax /= hs;
+    /* curved faces (*curved != 0): the terms u w, v w, w^2 too, so that the fit
+     * is exact for any quadratic in space restricted to the surface */
+    int nbf = curved && *curved != 0 && wmax > 1e-5 && k >= 10 ? 9 : 6;
+    double z[3][9];
+    for (;; nbf = 6) {
+        double N[81] = {0};
+        for (int i = 0; i < k; i++) {
+            double r[3], bf[9];
+            v_sub(mesh->nodes + 3 * (size_t)nodes[i], xc, r);
+            double u = v_dot(r, s) / hs, v = v_dot(r, tt) / hs, w = v_dot(r, nf) / (hs * wmax);
+            bf[0] = 1; bf[1] = u; bf[2] = v; bf[3] = u * u; bf[4] = u * v; bf[5] = v * v;
+            bf[6] = u * w; bf[7] = v * w; bf[8] = w * w;
+            double wt = fit_weight(u, v);
+            for (int a = 0; a < nbf; a++)
+                for (int c = 0; c < nbf; c++) N[a * nbf + c] += wt * bf[a] * bf[c];
+        }
+        /* z_e = N^-1 (2 eu^2, 2 eu ev, 2 ev^2 in the quadratic slots): d2_e = sum_i w_i bf_i . z_e */
+        int ok = 1;
+        for (int e = 0; e < 3 && ok; e++) {
+            double ed[3], M[81];
+            v_sub(V[(e + 1) % 3], V[e], ed);
+            double eu = v_dot(ed, s) / hs, ev = v_dot(ed, tt) / hs;
+            memset(z[e], 0, sizeof z[e]);
+            z[e][3] = 2.0 * eu * eu;
+            z[e][4] = 2.0 * eu * ev;
+            z[e][5] = 2.0 * ev * ev;
+            memcpy(M, N, sizeof M);
+            ok = small_solve(nbf, M, z[e], 1e-8);
+        }
+        if (ok) break;
+        if (nbf == 6) { if (curved && *curved < 0) *curved = 0; return 0; }
     }
-    /* z_e = N^-1 (2 eu^2, 2 eu ev, 2 ev^2 in the quadratic slots): d2_e = sum_i w_i bf_i . z_e */
-    double z[3][6];
-    for (int e = 0; e < 3; e++) {
-        double ed[3], M[36];
-        v_sub(V[(e + 1) % 3], V[e], ed);
-        double eu = v_dot(ed, s) / hs, ev = v_dot(ed, tt) / hs;
-        memset(z[e], 0, sizeof z[e]);
-        z[e][3] = 2.0 * eu * eu;
-        z[e][4] = 2.0 * eu * ev;
-        z[e][5] = 2.0 * ev * ev;
-        memcpy(M, N, sizeof M);
-        if (!small_solve(6, M, z[e], 1e-8)) return 0;
-    }
+    if (curved && *curved < 0) *curved = nbf == 9;
     *flat = 1;
     for (int i = 0; i < k; i++) {
-        double r[3], bf[6];
+        double r[3], bf[9];
         v_sub(mesh->nodes + 3 * (size_t)nodes[i], xc, r);
-        double u = v_dot(r, s) / hs, v = v_dot(r, tt) / hs;
+        double u = v_dot(r, s) / hs, v = v_dot(r, tt) / hs, wn = v_dot(r, nf) / (hs * wmax);
         bf[0] = 1; bf[1] = u; bf[2] = v; bf[3] = u * u; bf[4] = u * v; bf[5] = v * v;
+        bf[6] = u * wn; bf[7] = v * wn; bf[8] = wn * wn;
         double wt = fit_weight(u, v);
         double w = v_dot(r, nf); /* the surface's offset from the triangle's plane, m */
         for (int e = 0; e < 3; e++) {
             double c = 0.0;
-            for (int a = 0; a < 6; a++) c += bf[a] * z[e][a];
+            for (int a = 0; a < nbf; a++) c += bf[a] * z[e][a];
             coef[3 * i + e] = wt * c;
             if (curv) curv[e] += wt * c * w;
         }
@@ -596,8 +646,12 @@ int uk_bem_nodes_update(uk_bem_nodes *b, const uk_mesh *mesh)
         for (int side = 0; side < 2; side++) {
             int32_t s0 = b->rel_start[2 * r + side], s1 = b->rel_start[2 * r + side + 1];
             const double *nf = side ? nb : na, *no = side ? na : nb;
+            int curved = 0;
+            uint8_t *fc = b->fit_curved ? b->fit_curved + b->n + 2 * r + side : NULL;
+            if (fc && b->curved_fits >= 1) curved = b->fits_decided ? *fc : -1;
             UK_CALL(fit_gradient(mesh, b->mesh_node[ja], nf, b->rel_node + s0, s1 - s0, no,
-                                 side ? -scale : scale, b->rel_coef + s0));
+                                 side ? -scale : scale, b->rel_coef + s0, &curved, b->edge_cubic));
+            if (fc && !b->fits_decided) *fc = (uint8_t)(curved > 0);
             if (b->grad_slope) {
                 /* the fitted derivative contains q times the slope of the
                  * stencil's surface against the copy's tangent plane (docs/bem.md) */
@@ -615,11 +669,15 @@ int uk_bem_nodes_update(uk_bem_nodes *b, const uk_mesh *mesh)
     if (b->quad_start)
         for (size_t t = 0; t < b->n_tris; t++) {
             if (b->fits_decided && b->fit_off[t]) continue; /* stays linear (zeros from creation) */
+            int curved = 0;
+            uint8_t *fc = b->fit_curved ? b->fit_curved + b->n + 2 * b->n_rel + t : NULL;
+            if (fc && b->curved_fits >= 3) curved = b->fits_decided ? *fc : -1;
             int ok = fit_second_differences(mesh, (int32_t)t, b->quad_node + b->quad_start[t],
                                             b->quad_start[t + 1] - b->quad_start[t],
                                             b->quad_coef + 3 * (size_t)b->quad_start[t],
                                             b->quad_curv ? b->quad_curv + 3 * t : NULL,
-                                            b->quad_flat ? b->quad_flat + t : NULL);
+                                            b->quad_flat ? b->quad_flat + t : NULL, &curved);
+            if (fc && !b->fits_decided) *fc = (uint8_t)(curved > 0);
             if (!b->fits_decided) b->fit_off[t] = !ok;
         }
     if (b->grad_start) {
@@ -630,14 +688,19 @@ int uk_bem_nodes_update(uk_bem_nodes *b, const uk_mesh *mesh)
             double *sl = b->grad_slope + 3 * j;
             sl[0] = sl[1] = sl[2] = 0.0;
             uint8_t *off = b->fit_off + b->n_tris + j;
+            int curved = 0;
+            if (b->fit_curved && b->curved_fits >= 2) curved = b->fits_decided ? b->fit_curved[j] : -1;
             if ((b->fits_decided && *off) ||
                 !fit_gradient_dirs(mesh, b->mesh_node[j], b->normal + 3 * j, b->grad_node + s0, s1 - s0,
-                                   eye, 3, 3, 1.0, cf)) {
+                                   eye, 3, 3, 1.0, cf, &curved, 0)) {
                 for (int32_t i = 0; i < 3 * (s1 - s0); i++) cf[i] = 0.0; /* keep the linear q */
                 if (!b->fits_decided) *off = 1;
                 continue;
             }
-            if (!b->fits_decided) *off = 0;
+            if (!b->fits_decided) {
+                *off = 0;
+                if (b->fit_curved) b->fit_curved[j] = (uint8_t)(curved > 0);
+            }
             const double *xm = b->x + 3 * j;
             for (int32_t i = s0; i < s1; i++) {
                 double r0[3];
@@ -695,17 +758,17 @@ static void copy_normal(const uk_mesh *mesh, const int32_t *adj_start, const int
  * nodes already taken. */
 static int gather_two_rings(const uk_mesh *mesh, const int32_t *adj_start, const int32_t *adj, const int32_t *grp, size_t i,
                             int gc, const double nc[3], double cos_thr, const uk_bc *bc, int32_t *mark, int32_t stamp,
-                            int32_t **list, size_t *used, size_t *cap)
+                            int32_t **list, size_t *used, size_t *cap, int nrings)
 {
-    size_t ring1_start = *used;
-    for (int pass = 0; pass < 2; pass++) {
-        size_t ring1_end = *used, nsrc = pass == 0 ? 1 : ring1_end - ring1_start;
+    size_t prev_start = *used;
+    for (int pass = 0; pass < nrings; pass++) {
+        size_t prev_end = *used, nsrc = pass == 0 ? 1 : prev_end - prev_start;
         for (size_t src = 0; src < nsrc; src++) {
-            int32_t node = pass == 0 ? (int32_t)i : (*list)[ring1_start + src];
+            int32_t node = pass == 0 ? (int32_t)i : (*list)[prev_start + src];
             for (int w = adj_start[node]; w < adj_start[node + 1]; w++) {
                 int32_t t = adj[w];
                 if (pass == 0 && grp[w] != gc) continue;
-                if (pass == 1) {
+                if (pass >= 1) {
                     double tn[3], A, hm;
                     const int32_t *tv = mesh->tris + 3 * t;
                     if (bc && (mesh->tags ? bc[mesh->tags[t]] : bc[0]) != UK_BC_DIRICHLET) continue;
@@ -726,6 +789,7 @@ static int gather_two_rings(const uk_mesh *mesh, const int32_t *adj_start, const
                 }
             }
         }
+        if (pass >= 1) prev_start = prev_end; /* the next ring grows from this pass's nodes */
     }
     return UK_OK;
 }
@@ -873,7 +937,7 @@ int uk_bem_nodes_create(const uk_mesh *mesh, const uk_bc bc[UK_TAG_COUNT],
                     double nc[3];
                     copy_normal(mesh, adj_start, adj, grp, i, gc, nc);
                     status = gather_two_rings(mesh, adj_start, adj, grp, i, gc, nc, cos_thr, bc, mark, stamp,
-                                              &b->rel_node, &used, &cap);
+                                              &b->rel_node, &used, &cap, opt.edge_cubic ? 3 : 2);
                     b->rel_start[2 * r + side + 1] = (int32_t)used;
                 }
                 r++;
@@ -947,7 +1011,7 @@ int uk_bem_nodes_create(const uk_mesh *mesh, const uk_bc bc[UK_TAG_COUNT],
                 copy_normal(mesh, adj_start, adj, grp, i, gc, nc);
                 b->grad_start[j] = (int32_t)used;
                 status = gather_two_rings(mesh, adj_start, adj, grp, i, gc, nc, cos_thr, NULL, mark, j, &b->grad_node,
-                                          &used, &cap);
+                                          &used, &cap, 2);
             }
         }
         free(mark);
@@ -962,6 +1026,11 @@ int uk_bem_nodes_create(const uk_mesh *mesh, const uk_bc bc[UK_TAG_COUNT],
         }
     }
     UK_CHECK_GOTO(b->fit_off = calloc(nt + nb + 1, 1), UK_ERR_NOMEM, "BEM nodes: out of memory");
+    b->curved_fits = opt.curved_fits;
+    b->curv_facet = opt.curv_facet;
+    b->edge_cubic = opt.edge_cubic;
+    if (opt.curved_fits > 0)
+        UK_CHECK_GOTO(b->fit_curved = calloc(nb + 2 * b->n_rel + nt + 1, 1), UK_ERR_NOMEM, "BEM nodes: out of memory");
     UK_CALL_GOTO(uk_bem_nodes_update(b, mesh));
     b->fits_decided = 1;
     *out = b;
@@ -1263,6 +1332,27 @@ static void assemble_block(const asm_ctx *cx, size_t i0, size_t nrow, double *gb
             if (cv[0] == 0.0 && cv[1] == 0.0 && cv[2] == 0.0) continue;
             const double *restrict b0 = tbuf + 6 * t * B, *restrict b1 = b0 + B, *restrict b2 = b1 + B;
             const double *nf = cx->td[t].n;
+            if (nb->curv_facet) {
+                /* g_n from the per-facet flux at the corners, q_j (n_j - S_j) . n_f
+                 * + (fitted grad_s phi_j) . n_f: exact for linear phi (docs/bem.md) */
+                double bt[ROW_BLOCK];
+#pragma omp simd
+                for (size_t ii = 0; ii < ROW_BLOCK; ii++) bt[ii] = (0.5 / 3.0) * (cv[0] * b0[ii] + cv[1] * b1[ii] + cv[2] * b2[ii]);
+                for (int k = 0; k < 3; k++) {
+                    int32_t j = nb->tri_nodes[3 * t + k];
+                    const double c = v_dot(nb->normal + 3 * (size_t)j, nf) - v_dot(nb->grad_slope + 3 * (size_t)j, nf);
+                    double *restrict gq = gbuf + (size_t)j * B;
+#pragma omp simd
+                    for (size_t ii = 0; ii < ROW_BLOCK; ii++) gq[ii] -= c * bt[ii];
+                    for (int32_t s = nb->grad_start[j]; s < nb->grad_start[j + 1]; s++) {
+                        const double cs = v_dot(nb->grad_coef + 3 * (size_t)s, nf);
+                        double *restrict hc = hbuf + (size_t)nb->first_copy[nb->grad_node[s]] * B;
+#pragma omp simd
+                        for (size_t ii = 0; ii < ROW_BLOCK; ii++) hc[ii] += cs * bt[ii];
+                    }
+                }
+                continue;
+            }
             for (int k = 0; k < 3; k++) {
                 int32_t j = nb->tri_nodes[3 * t + k];
                 const double c = 0.5 / 3.0 * v_dot(nb->normal + 3 * (size_t)j, nf);

@@ -43,6 +43,17 @@ typedef struct {
                               * edge (the contact line), the Dirichlet copy's q comes from
                               * the Neumann face's fitted gradient instead of the collocation
                               * (docs/bem.md, "Contact rows"); 0 (default): collocation */
+    int curved_fits;         /* least-squares fits on curved faces with the extra terms
+                              * u w, v w (and w^2 for the second differences; w: offset
+                              * from the tangent plane), exact for any quadratic phi in
+                              * space (docs/bem.md, "Curved fits"): 0 never, 1 in the
+                              * edge rows, 2 also the per-facet flux gradients, 3 (default)
+                              * also the quadratic correction; flat faces never */
+    int curv_facet;          /* curvature term of the quadratic correction with g_n from the
+                              * per-facet flux at the corners (1, default: exact for linear
+                              * phi on any polyhedron) or from q_j (n_j . n_f) only (0) */
+    int edge_cubic;          /* 1 (default): the edge rows' gradient fits through three rings of nodes,
+                              * cubic where possible; 0: two rings, quadratic (docs/bem.md) */
     int q_correction;        /* 1: quadratic correction of q on flat faces (experimental,
                               * default 0: a moving surface switches it on and off,
                               * docs/bem.md) */
@@ -120,6 +131,14 @@ typedef struct uk_bem_nodes {
      * would jump as the nodes move a few micrometres (docs/coupling.md). */
     uint8_t *fit_off;      /* [n_tris + n] */
     int fits_decided;      /* 0 while uk_bem_nodes_create runs its first update */
+    /* Curved fits (opt.curved_fits): fit_curved[j] for copy j's gradient fit,
+     * fit_curved[n + 2 r + side] for the two fits of edge row r; 1 where the
+     * fit has the u w, v w terms, decided on the creation mesh like fit_off.
+     * NULL when opt.curved_fits = 0. */
+    int curved_fits;
+    uint8_t *fit_curved;
+    int curv_facet;        /* opt.curv_facet */
+    int edge_cubic;        /* opt.edge_cubic (the edge-row stencils have three rings) */
     /* Contact rows (opt.contact_rows): at mesh node i with a Dirichlet copy a and
      * a Neumann copy b = cont_b[i] on faces at an angle, the collocation row is
      * replaced by q_a - cont_cq[i] q_b - sum_s (grad_coef_b[s] . n_a) phi_s = 0

@@ -87,6 +87,7 @@ static int solve_cases(const uk_mesh *mesh, uk_verify_condition cond, const uk_b
     uk_bem_plan *plan = NULL;
     double *phi = NULL, *q = NULL, *ephi = NULL, *eq = NULL;
     uint8_t *phi_unknown = NULL;
+    FILE *dump = NULL;
     uk_bc bc[UK_TAG_COUNT];
     for (int t = 0; t < UK_TAG_COUNT; t++) {
         bc[t] = cond == UK_VERIFY_DIRICHLET ? UK_BC_DIRICHLET : UK_BC_NEUMANN;
@@ -159,6 +160,8 @@ static int solve_cases(const uk_mesh *mesh, uk_verify_condition cond, const uk_b
             flux_rel[c] = pn && st->flux_scale > 0 ? fabs(st->flux) / st->flux_scale : 0.0;
         }
     }
+    const char *dump_path = getenv("UK_VERIFY_DUMP");
+    if (dump_path && dump_path[0]) dump = fopen(dump_path, "a");
     for (int c = 0; c < NC; c++) {
         const double *ep = ephi + c * n, *e_q = eq + c * n, *ph = phi + c * n, *qq = q + c * n;
         double emax = 0.0, esum = 0.0;
@@ -176,6 +179,20 @@ static int solve_cases(const uk_mesh *mesh, uk_verify_condition cond, const uk_b
                 esum += e * e; cnt++;
             }
         }
+        if (dump) {
+            /* UK_VERIFY_DUMP=file (diagnosis): one line per unknown, appended: condition,
+             * case, BEM nodes, node, position, normal, copies, Dirichlet, relative error */
+            for (size_t j = 0; j < n; j++) {
+                double e = -1.0;
+                if (phi_unknown[j]) e = fabs(ph[j] - ep[j]) / prange[c];
+                else if (nb->dirichlet[j]) e = fabs(qq[j] - e_q[j]) / qrange[c];
+                if (e < 0) continue;
+                const double *xj = nb->x + 3 * j, *nj = nb->normal + 3 * j;
+                fprintf(dump, "%s %s %zu %zu %.6f %.6f %.6f %.4f %.4f %.4f %d %d %.4e\n",
+                        uk_verify_condition_name(cond), uk_verify_case_name((uk_verify_case)c), n, j, xj[0], xj[1],
+                        xj[2], nj[0], nj[1], nj[2], (int)nb->n_copies[nb->mesh_node[j]], (int)nb->dirichlet[j], e);
+            }
+        }
         res[c].max_rel = emax;
         res[c].rms_rel = cnt ? sqrt(esum / cnt) : 0.0;
         res[c].nodes = n;
@@ -190,6 +207,7 @@ static int solve_cases(const uk_mesh *mesh, uk_verify_condition cond, const uk_b
         res[c].flux_rel = flux_rel[c];
     }
 cleanup:
+    if (dump) fclose(dump);
     uk_bem_plan_destroy(&plan);
     free(phi); free(q); free(ephi); free(eq); free(phi_unknown);
     return status;
@@ -540,7 +558,15 @@ int uk_verify_scene(const char *scene_path, int refine, int csv, uk_verify_meshe
         UK_CHECK_GOTO(!(mp.available > 0 && mp.needed > mp.available), UK_ERR_NOMEM,
                       "verify: mesh %d (%zu mesh nodes) needs %.1f GB of memory, %.1f GB are available", r + 1,
                       mesh->n_nodes, mp.needed * 1e-9, mp.available * 1e-9);
-        UK_CALL_GOTO(uk_verify_mesh(mesh, NULL, res + (size_t)r * NR));
+        uk_bem_options vopt;
+        uk_bem_options_default(&vopt);
+        const char *cf = getenv("UK_VERIFY_CURVED_FITS"); /* diagnosis: opt.curved_fits */
+        if (cf && cf[0]) vopt.curved_fits = atoi(cf);
+        const char *cvf = getenv("UK_VERIFY_CURV_FACET"); /* diagnosis: opt.curv_facet */
+        if (cvf && cvf[0]) vopt.curv_facet = atoi(cvf);
+        const char *ecf = getenv("UK_VERIFY_EDGE_CUBIC"); /* diagnosis: opt.edge_cubic */
+        if (ecf && ecf[0]) vopt.edge_cubic = atoi(ecf);
+        UK_CALL_GOTO(uk_verify_mesh(mesh, &vopt, res + (size_t)r * NR));
         const uk_verify_result *rr = res + (size_t)r * NR;
         if (csv) {
             for (int k = 0; k < NR; k++) {
