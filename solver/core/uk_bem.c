@@ -441,6 +441,68 @@ static int fit_basis(int mode, double u, double v, double w, double *bf)
  * those terms were used, else 0); 0: never; 1: when the fit allows.  cubic: try
  * a cubic model first (needs at least 16 stencil nodes; edge rows with three
  * rings).  Returns 0 when even the linear fit is singular. */
+/* One gradient fit of the given basis mode in the tangent frame (s, t, nf) at xm
+ * (stencil radius hs, offsets scaled by wmax): 0 when singular; else 1, the
+ * weights of the s and t derivatives per node in ds[i], dt[i] (times hs), and
+ * *amp = sum_i |ds_i| + |dt_i|, the factor by which the fit amplifies noise in
+ * the data (the same for any mesh scale). */
+static int fit_gradient_mode(const uk_mesh *mesh, const double *xm, const double *s, const double *t,
+                             const double *nf, double hs, double wmax, const int32_t *nodes, int k, int mode,
+                             double *ds, double *dt, double *amp)
+{
+    double N[144] = {0}, y1[12] = {0}, y2[12] = {0}, bf[12];
+    const int nb = fit_basis(mode, 0, 0, 0, bf);
+    if (k < nb + 1 && nb >= 6) return 0;
+    for (int i = 0; i < k; i++) {
+        double r[3];
+        v_sub(mesh->nodes + 3 * (size_t)nodes[i], xm, r);
+        double u = v_dot(r, s) / hs, v = v_dot(r, t) / hs;
+        fit_basis(mode, u, v, v_dot(r, nf) / (hs * wmax), bf);
+        double wt = fit_weight(u, v);
+        for (int a = 0; a < nb; a++)
+            for (int c = 0; c < nb; c++) N[a * nb + c] += wt * bf[a] * bf[c];
+    }
+    double N2[144];
+    memcpy(N2, N, sizeof N);
+    y1[1] = 1.0;
+    y2[2] = 1.0;
+    if (!small_solve(nb, N, y1, 1e-10) || !small_solve(nb, N2, y2, 1e-10)) return 0;
+    *amp = 0.0;
+    for (int i = 0; i < k; i++) {
+        double r[3];
+        v_sub(mesh->nodes + 3 * (size_t)nodes[i], xm, r);
+        double u = v_dot(r, s) / hs, v = v_dot(r, t) / hs;
+        fit_basis(mode, u, v, v_dot(r, nf) / (hs * wmax), bf);
+        double a1 = 0, a2 = 0;
+        for (int a = 0; a < nb; a++) { a1 += y1[a] * bf[a]; a2 += y2[a] * bf[a]; }
+        double wt = fit_weight(u, v);
+        ds[i] = wt * a1;
+        dt[i] = wt * a2;
+        *amp += fabs(ds[i]) + fabs(dt[i]);
+    }
+    return 1;
+}
+
+/* Noise amplification a richer fit (curved terms, cubic) may have against the
+ * quadratic one; above it the quadratic fit is kept (a face one or two elements
+ * wide, e.g. the 2 cm baffle rim, leaves the richer fit nearly singular).  The
+ * verify results on the cone and baffled scenes are the same for any bound from
+ * 5 to 20 (docs/bem.md, "Curved faces"); with 2 some good cubic fits are lost. */
+#define FIT_AMP_MAX 10.0
+
+/* Surface gradient at mesh node m of the face with unit normal nf, from a
+ * weighted least-squares quadratic (linear when the quadratic is singular) in
+ * the tangent plane through the stencil nodes: for each of the ndir
+ * directions dirs[3 d ..], coef[stride i + d] = factor * (d grad / d phi_i) . dir_d.
+ * *curved (in/out): on a curved face (stencil offsets w from the tangent plane
+ * above 1e-5 of the stencil radius) the model also has the terms u w and v w, so
+ * that the fit is exact for any quadratic phi in space restricted to the
+ * surface (docs/bem.md, "Curved faces").  *curved < 0: decide (set to 1 when
+ * those terms were used, else 0); 0: never; 1: when the fit allows.  cubic: try
+ * a cubic model first (needs at least 16 stencil nodes; edge rows with three
+ * rings).  A richer model is used only when it amplifies noise at most
+ * FIT_AMP_MAX times as much as the quadratic.  Returns 0 when even the linear
+ * fit is singular. */
 static int fit_gradient_dirs(const uk_mesh *mesh, int32_t m, const double *nf, const int32_t *nodes,
                              int k, const double *dirs, int ndir, int stride, double factor,
                              double *coef, int *curved, int cubic)
@@ -462,46 +524,43 @@ static int fit_gradient_dirs(const uk_mesh *mesh, int32_t m, const double *nf, c
     if (!(hs > 0 && k >= 3)) return 0;
     wmax /= hs;
     const int want_curved = curved && *curved != 0 && wmax > 1e-5;
-    int modes[5], nm = 0;
-    if (cubic && k >= 16) modes[nm++] = want_curved ? 4 : 3;
-    if (want_curved) modes[nm++] = 2;
-    modes[nm++] = 1;
-    modes[nm++] = 0;
-    for (int im = 0; im < nm; im++) {
-        const int mode = modes[im];
-        double N[144] = {0}, y1[12] = {0}, y2[12] = {0}, bf[12];
-        const int nb = fit_basis(mode, 0, 0, 0, bf);
-        if (k < nb + 1 && nb >= 6) continue;
-        for (int i = 0; i < k; i++) {
-            double r[3];
-            v_sub(mesh->nodes + 3 * (size_t)nodes[i], xm, r);
-            double u = v_dot(r, s) / hs, v = v_dot(r, t) / hs;
-            fit_basis(mode, u, v, v_dot(r, nf) / (hs * wmax), bf);
-            double wt = fit_weight(u, v);
-            for (int a = 0; a < nb; a++)
-                for (int c = 0; c < nb; c++) N[a * nb + c] += wt * bf[a] * bf[c];
+    double *ds = malloc(2 * (size_t)k * sizeof *ds), *dt = ds ? ds + k : NULL;
+    if (!ds) return 0;
+    /* the base: quadratic, else linear */
+    double amp0 = 0.0;
+    int mode = 1;
+    if (!fit_gradient_mode(mesh, xm, s, t, nf, hs, wmax, nodes, k, 1, ds, dt, &amp0)) {
+        mode = 0;
+        if (!fit_gradient_mode(mesh, xm, s, t, nf, hs, wmax, nodes, k, 0, ds, dt, &amp0)) {
+            free(ds);
+            if (curved && *curved < 0) *curved = 0;
+            return 0;
         }
-        double N2[144];
-        memcpy(N2, N, sizeof N);
-        y1[1] = 1.0;
-        y2[2] = 1.0;
-        if (!small_solve(nb, N, y1, 1e-10) || !small_solve(nb, N2, y2, 1e-10)) continue;
-        for (int i = 0; i < k; i++) {
-            double r[3];
-            v_sub(mesh->nodes + 3 * (size_t)nodes[i], xm, r);
-            double u = v_dot(r, s) / hs, v = v_dot(r, t) / hs;
-            fit_basis(mode, u, v, v_dot(r, nf) / (hs * wmax), bf);
-            double ds = 0, dt = 0;
-            for (int a = 0; a < nb; a++) { ds += y1[a] * bf[a]; dt += y2[a] * bf[a]; }
-            double wt = fit_weight(u, v);
-            for (int d = 0; d < ndir; d++)
-                coef[stride * i + d] = factor * wt * (ds * v_dot(s, dirs + 3 * d) + dt * v_dot(t, dirs + 3 * d)) / hs;
-        }
-        if (curved && *curved < 0) *curved = mode == 2 || mode == 4;
-        return 1;
     }
-    if (curved && *curved < 0) *curved = 0;
-    return 0;
+    if (mode == 1) {
+        int cand[2], nc = 0;
+        if (cubic && k >= 16) cand[nc++] = want_curved ? 4 : 3;
+        if (want_curved) cand[nc++] = 2;
+        for (int ic = 0; ic < nc; ic++) {
+            double amp = 0.0;
+            double *ds2 = malloc(2 * (size_t)k * sizeof *ds2);
+            if (!ds2) break;
+            if (fit_gradient_mode(mesh, xm, s, t, nf, hs, wmax, nodes, k, cand[ic], ds2, ds2 + k, &amp) &&
+                amp <= FIT_AMP_MAX * amp0) {
+                memcpy(ds, ds2, 2 * (size_t)k * sizeof *ds);
+                mode = cand[ic];
+                free(ds2);
+                break;
+            }
+            free(ds2);
+        }
+    }
+    for (int i = 0; i < k; i++)
+        for (int d = 0; d < ndir; d++)
+            coef[stride * i + d] = factor * (ds[i] * v_dot(s, dirs + 3 * d) + dt[i] * v_dot(t, dirs + 3 * d)) / hs;
+    free(ds);
+    if (curved && *curved < 0) *curved = mode == 2 || mode == 4;
+    return 1;
 }
 
 /* One component: coef[i] = factor * (d grad / d phi_i) . no (edge rows). */
