@@ -12,8 +12,11 @@
 
 #include "uk_error.h"
 #include "uk_excite.h"
+#include "uk_bem.h"
 #include "uk_mel.h"
+#include "uk_mel_geom.h"
 #include "uk_mesher.h"
+#include "uk_roof.h"
 #include "uk_scene.h"
 #include "uk_surface.h"
 #include "uk_theory.h"
@@ -332,6 +335,76 @@ static void test_dt_at_stability_limit(void **state)
     assert_true(f2 || above > 0.02);
 }
 
+/* The surface fits on a strip one element across (the seed roof's 1 cm rim
+ * gap meshed at gap_size 0.01 m: every node has only the gap's two rows in
+ * its stencil).  Linear data: the tangential gradient exact.  Noise: the
+ * gradient's gain |grad| h / eps stays O(1) (measured 1.41); the full
+ * quadratic fit, which such a stencil determines only through the rows'
+ * curvature, amplified it 69-fold and fed the sawtooth that blew the gap up
+ * in 0.37 s (docs/coupling.md section 7). */
+static void test_strip_fit_noise(void **state)
+{
+    (void)state;
+    static const char *text =
+        "tank: {shape: cylinder, radius: 0.5, liquid_depth: 0.5, height: 1.0}\n"
+        "mesh: {size: 0.1, gap_size: 0.01}\n"
+        "free_surface: nonlinear\n"
+        "time: {end: 1.0, step: 0.01}\n"
+        "roof: {type: plate, particle_radius: 0.02, density: 950.0, layers: 3, rim_gap: 0.01,\n"
+        "       material: {young: 5.0e7, poisson: 0.3}}\n";
+    uk_scene *scene = NULL;
+    uk_roof *roof = NULL;
+    uk_mesh *mesh = NULL;
+    uk_bem_nodes *bn = NULL;
+    uk_mesher_report rep;
+    if (uk_scene_load_text(text, "mem.yaml", ".", &scene) != UK_OK) fail_msg("%s", uk_error_message());
+    if (uk_roof_pack(scene, &roof) != UK_OK) fail_msg("%s", uk_error_message());
+    if (uk_mesher_build(scene, roof, 1.0, &mesh, &rep) != UK_OK) fail_msg("%s", uk_error_message());
+    uk_bc bc[UK_TAG_COUNT] = {UK_BC_NEUMANN};
+    bc[UK_TAG_SURFACE] = UK_BC_DIRICHLET;
+    if (uk_bem_nodes_create(mesh, bc, NULL, &bn) != UK_OK) fail_msg("%s", uk_error_message());
+    uk_mel_geom g;
+    memset(&g, 0, sizeof g);
+    if (uk_mel_geom_init(&g, scene, mesh, bn, 1) != UK_OK) fail_msg("%s", uk_error_message());
+    const size_t ns = g.ns;
+    double *pos = malloc(3 * ns * sizeof *pos), *f = malloc(ns * sizeof *f);
+    assert_non_null(pos);
+    assert_non_null(f);
+    for (size_t j = 0; j < ns; j++) memcpy(&pos[3 * j], &mesh->nodes[3 * (size_t)g.smesh[j]], 3 * sizeof(double));
+    const double a[3] = {0.3, -0.7, 0.2}, eps = 1e-6;
+    double lin_err = 0.0, gain = 0.0;
+    unsigned seed = 12345u;
+    for (size_t j = 0; j < ns; j++) f[j] = a[0] * pos[3 * j] + a[1] * pos[3 * j + 1] + a[2] * pos[3 * j + 2];
+    for (size_t j = 0; j < ns; j++) {
+        const double *n = &bn->normal[3 * (size_t)g.surf[j]];
+        double gr[2], s[3], t[3];
+        if (uk_mel_geom_fit_node(&g, j, pos, n, f, 0, gr, s, t) != UK_OK) fail_msg("%s", uk_error_message());
+        double es = a[0] * s[0] + a[1] * s[1] + a[2] * s[2], et = a[0] * t[0] + a[1] * t[1] + a[2] * t[2];
+        lin_err = fmax(lin_err, hypot(gr[0] - es, gr[1] - et));
+    }
+    for (size_t j = 0; j < ns; j++) {
+        seed = seed * 1103515245u + 12345u;
+        f[j] = eps * (((seed >> 8) & 0xffff) / 32767.5 - 1.0);
+    }
+    for (size_t j = 0; j < ns; j++) {
+        const double *n = &bn->normal[3 * (size_t)g.surf[j]];
+        double gr[2], s[3], t[3];
+        if (uk_mel_geom_fit_node(&g, j, pos, n, f, 0, gr, s, t) != UK_OK) fail_msg("%s", uk_error_message());
+        gain = fmax(gain, hypot(gr[0], gr[1]) * g.h[j] / eps);
+    }
+    printf("rim-gap strip (%zu surface nodes, %zu triangles): linear data, gradient error %.2e; "
+           "noise gain %.2f\n", ns, mesh->n_tris, lin_err, gain);
+    assert_true(lin_err < 1e-9);
+    assert_true(gain < 5.0);
+    free(pos);
+    free(f);
+    uk_mel_geom_free(&g);
+    uk_bem_nodes_destroy(&bn);
+    uk_mesh_destroy(&mesh);
+    uk_roof_destroy(&roof);
+    uk_scene_destroy(&scene);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -341,6 +414,7 @@ int main(void)
         cmocka_unit_test_setup_teardown(test_parametric_threshold, timer_start, timer_stop),
         cmocka_unit_test_setup_teardown(test_shallow_tank, timer_start, timer_stop),
         cmocka_unit_test_setup_teardown(test_dt_at_stability_limit, timer_start, timer_stop),
+        cmocka_unit_test_setup_teardown(test_strip_fit_noise, timer_start, timer_stop),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

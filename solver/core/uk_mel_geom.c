@@ -6,6 +6,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "uk_dense.h"
 #include "uk_error.h"
 
 static inline double dot3(const double *a, const double *b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
@@ -66,64 +67,116 @@ static void tangent_frame(const double *n, double *s, double *t)
     cross3(n, s, t);
 }
 
+/* Smallest eigenvalue, relative to the largest, of a fit's scaled normal
+ * matrix for the fit to be trusted.  Measured spectra (docs/coupling.md
+ * section 7): two-ring stencils of a free surface >= 7e-3; a rim gap one
+ * element across <= 1.5e-4 (its nodes lie on two rows, so v^2 - c v is
+ * determined only by the rows' curvature). */
+#define UK_MEL_FIT_RCOND 1e-3
+
 static double fit_weight(double u, double v) { return 1.0 / (1.0 + u * u + v * v); }
 
-/* Quadratic least-squares fit in the tangent plane of surface node j (normal
- * n) over its stencil, positions pos ([ns][3]).
- * mode 0: gradient of f (f at the node held fixed): out[0..1] = df/du, df/dv (1/m).
+/* Terms of a fit in the tangent frame: bit 0 the constant, then u, v, u^2, uv, v^2. */
+enum { FIT_C = 1, FIT_LIN = 6, FIT_UU = 8, FIT_UV = 16, FIT_VV = 32 };
+
+/* Weighted least squares of f (or of the normal offset) over node j's stencil
+ * with the given terms in frame (s, t), u and v in units of the node's
+ * edge length; the coefficients into y (in term order), the normal matrix's eigenvalue ratio into *rc when rc is given.
+ * Returns 0 when the system is singular. */
+static int fit_terms(const uk_mel_geom *g, size_t j, const double *pos, const double *n, const double *f, int mode,
+                     int terms, const double *s, const double *t, double *y, double *rc)
+{
+    const double *pj = &pos[3 * j];
+    const double hs = g->h[j], fj = f ? f[j] : 0.0;
+    const int32_t a = g->st_start[j], b = g->st_start[j + 1];
+    int np = 0;
+    for (int k = 0; k < 6; k++) np += (terms >> k) & 1;
+    if (b - a < np + 1 - (mode == 1)) return 0;
+    double M[36] = {0};
+    for (int p = 0; p < np; p++) y[p] = 0.0;
+    for (int32_t k = a - (mode == 1); k < b; k++) {
+        double r[3] = {0, 0, 0}, fk;
+        if (k >= a) {
+            const int32_t i = g->st_node[k];
+            for (int d = 0; d < 3; d++) r[d] = pos[3 * (size_t)i + d] - pj[d];
+            fk = f ? f[i] : dot3(r, n);
+        } else {
+            fk = fj; /* the node itself (mode 1) */
+        }
+        const double u = dot3(r, s) / hs, v = dot3(r, t) / hs, wt = fit_weight(u, v);
+        const double all[6] = {1.0, u, v, u * u, u * v, v * v};
+        double bf[6];
+        int c = 0;
+        for (int q = 0; q < 6; q++)
+            if ((terms >> q) & 1) bf[c++] = all[q];
+        const double rhs = mode == 1 ? fk : fk - fj;
+        for (int p = 0; p < np; p++) {
+            y[p] += wt * bf[p] * rhs;
+            for (int q = 0; q < np; q++) M[p * np + q] += wt * bf[p] * bf[q];
+        }
+    }
+    if (rc) {
+        double A[36], ev[6], work[64];
+        memcpy(A, M, sizeof A);
+        if (uk_dense_sym_eig(np, A, np, ev, work, 64) != UK_OK) return 0;
+        *rc = ev[np - 1] > 0.0 ? ev[0] / ev[np - 1] : 0.0;
+    }
+    return small_solve(np, M, y);
+}
+
+/* Principal frame of node j's stencil in the tangent plane: s along the
+ * direction of the largest weighted spread (along a strip), t = n x s. */
+static void principal_frame(const uk_mel_geom *g, size_t j, const double *pos, const double *n, double *s, double *t)
+{
+    double s0[3], t0[3], suu = 0.0, suv = 0.0, svv = 0.0;
+    tangent_frame(n, s0, t0);
+    const double *pj = &pos[3 * j];
+    for (int32_t k = g->st_start[j]; k < g->st_start[j + 1]; k++) {
+        double r[3];
+        for (int d = 0; d < 3; d++) r[d] = pos[3 * (size_t)g->st_node[k] + d] - pj[d];
+        const double u = dot3(r, s0) / g->h[j], v = dot3(r, t0) / g->h[j], wt = fit_weight(u, v);
+        suu += wt * u * u;
+        suv += wt * u * v;
+        svv += wt * v * v;
+    }
+    const double th = 0.5 * atan2(2.0 * suv, suu - svv), c = cos(th), sn = sin(th);
+    for (int d = 0; d < 3; d++) s[d] = c * s0[d] + sn * t0[d];
+    cross3(n, s, t);
+}
+
+/* Least-squares fit in the tangent plane of surface node j (normal n) over
+ * its stencil, positions pos ([ns][3]): the full quadratic where the stencil
+ * determines it; else, in the stencil's principal frame, the quadratic terms
+ * across it dropped one by one (v^2, then uv), then a linear fit.
+ * mode 0: gradient of f (f at the node held fixed): out[0..1] = df/ds, df/dt (1/m).
  * mode 1: fitted value at the node (constant free, the node itself in the fit):
  *         out[0] = value of f; f = NULL means the normal offset (p_k - p_j).n. */
 int uk_mel_geom_fit_node(const uk_mel_geom *g, size_t j, const double *pos, const double *n, const double *f, int mode,
-                    double *out, double *s, double *t)
+                         double *out, double *s, double *t)
 {
+    static const int reduced[3] = {FIT_LIN | FIT_UU | FIT_UV, FIT_LIN | FIT_UU, FIT_LIN};
+    const int c = mode == 1 ? FIT_C : 0;
+    double y[6], rc = 0.0;
     tangent_frame(n, s, t);
-    const double *pj = &pos[3 * j];
-    const double hs = g->h[j];
-    const int32_t a = g->st_start[j], b = g->st_start[j + 1];
-    const double fj = f ? f[j] : 0.0;
-    for (int nb = 5; nb >= 2; nb -= 3) { /* quadratic, else linear */
-        int np = nb + (mode == 1);
-        double M[36] = {0}, y[6] = {0};
-        if (b - a < nb + 1) continue;
-        for (int32_t k = a - (mode == 1); k < b; k++) {
-            double bf[6], r[3] = {0, 0, 0}, fk, wt = 1.0;
-            if (k >= a) {
-                int32_t i = g->st_node[k];
-                for (int d = 0; d < 3; d++) r[d] = pos[3 * (size_t)i + d] - pj[d];
-                fk = f ? f[i] : dot3(r, n);
-            } else {
-                fk = fj; /* the node itself (mode 1) */
-            }
-            double u = dot3(r, s) / hs, v = dot3(r, t) / hs;
-            wt = fit_weight(u, v);
-            int c = 0;
-            if (mode == 1) bf[c++] = 1.0;
-            bf[c++] = u;
-            bf[c++] = v;
-            if (nb == 5) {
-                bf[c++] = u * u;
-                bf[c++] = u * v;
-                bf[c++] = v * v;
-            }
-            double rhs = mode == 1 ? fk : fk - fj;
-            for (int p = 0; p < np; p++) {
-                y[p] += wt * bf[p] * rhs;
-                for (int q = 0; q < np; q++) M[p * np + q] += wt * bf[p] * bf[q];
-            }
-        }
-        if (!small_solve(np, M, y)) continue;
-        if (mode == 0) {
-            out[0] = y[0] / hs;
-            out[1] = y[1] / hs;
-        } else {
-            out[0] = y[0];
-        }
-        return UK_OK;
+    int ok = fit_terms(g, j, pos, n, f, mode, c | FIT_LIN | FIT_UU | FIT_UV | FIT_VV, s, t, y, &rc) &&
+             rc >= UK_MEL_FIT_RCOND;
+    if (!ok) {
+        principal_frame(g, j, pos, n, s, t);
+        for (int r = 0; r < 3 && !ok; r++)
+            ok = fit_terms(g, j, pos, n, f, mode, c | reduced[r], s, t, y, r < 2 ? &rc : NULL) &&
+                 (r == 2 || rc >= UK_MEL_FIT_RCOND);
     }
-    return UK_ERROR(UK_ERR_NUMERIC, "nonlinear surface: the neighbours of surface node %zu do not span a plane "
-                    "(least-squares fit singular)", j);
+    if (!ok)
+        return UK_ERROR(UK_ERR_NUMERIC, "nonlinear surface: the neighbours of surface node %zu do not span a plane "
+                        "(least-squares fit singular)", j);
+    if (mode == 0) {
+        out[0] = y[0] / g->h[j];
+        out[1] = y[1] / g->h[j];
+    } else {
+        out[0] = y[0];
+    }
+    return UK_OK;
 }
-
 
 /* Put contact-line positions back onto the analytic wall (cylinder, box). */
 void uk_mel_geom_project_contact(const uk_mel_geom *g, double *X)

@@ -476,8 +476,12 @@ static int validate(uk_scene *s)
     UK_CALL(validate_roof(s));
 
     uk_nonlinear_settings *nl = &s->nonlinear;
-    if (!present(s, "nonlinear.smoothing_interval")) nl->smoothing_interval = 10;
-    if (!present(s, "nonlinear.smoothing_strength")) nl->smoothing_strength = 0.1;
+    /* A roof's rim gap is a strip a few elements across, where the Lagrangian
+     * surface's sawtooth grows within tenths of a second unless smoothed every
+     * step (docs/coupling.md section 7). */
+    const int roofed = s->roof.type != UK_ROOF_NONE;
+    if (!present(s, "nonlinear.smoothing_interval")) nl->smoothing_interval = roofed ? 1 : 10;
+    if (!present(s, "nonlinear.smoothing_strength")) nl->smoothing_strength = roofed ? 0.2 : 0.1;
     if (!present(s, "nonlinear.volume_correction")) nl->volume_correction = 1;
     UK_CALL(expect(s, "nonlinear.smoothing_interval", nl->smoothing_interval >= 0, nl->smoothing_interval));
     UK_CALL(expect(s, "nonlinear.smoothing_strength", nl->smoothing_strength >= 0.0 && nl->smoothing_strength <= 1.0,
