@@ -91,7 +91,7 @@ void uk_bem_options_default(uk_bem_options *opt)
     opt->contact_rows = 0;
     opt->curved_fits = 3;
     opt->curv_facet = 1;
-    opt->edge_cubic = 1;
+    opt->edge_cubic = 0;
 }
 
 /* ------------------------------------------------------- element integrals */
@@ -369,7 +369,7 @@ void uk_bem_nodes_destroy(uk_bem_nodes **nodes)
     free(b->quad_start); free(b->quad_node); free(b->quad_coef);
     free(b->grad_start); free(b->grad_node); free(b->grad_coef); free(b->quad_curv);
     free(b->grad_slope); free(b->rel_cqa); free(b->quad_copy); free(b->quad_flat);
-    free(b->fit_off); free(b->fit_curved);
+    free(b->fit_off); free(b->fit_curved); free(b->rel_k2);
     free(b->cont_a); free(b->cont_b); free(b->cont_cq);
     free(b);
     *nodes = NULL;
@@ -498,14 +498,15 @@ static int fit_gradient_mode(const uk_mesh *mesh, const double *xm, const double
  * above 1e-5 of the stencil radius) the model also has the terms u w and v w, so
  * that the fit is exact for any quadratic phi in space restricted to the
  * surface (docs/bem.md, "Curved faces").  *curved < 0: decide (set to 1 when
- * those terms were used, else 0); 0: never; 1: when the fit allows.  cubic: try
- * a cubic model first (needs at least 16 stencil nodes; edge rows with three
- * rings).  A richer model is used only when it amplifies noise at most
+ * those terms were used, else 0); 0: never; 1: when the fit allows.  k2 > 0:
+ * the stencil has three rings, the first two being nodes[0 .. k2 - 1]; a cubic
+ * model through all k nodes is tried (at least 16), the quadratic ones use the
+ * two rings only.  A richer model is used only when it amplifies noise at most
  * FIT_AMP_MAX times as much as the quadratic.  Returns 0 when even the linear
  * fit is singular. */
 static int fit_gradient_dirs(const uk_mesh *mesh, int32_t m, const double *nf, const int32_t *nodes,
                              int k, const double *dirs, int ndir, int stride, double factor,
-                             double *coef, int *curved, int cubic)
+                             double *coef, int *curved, int k2, int *mode_out)
 {
     double s[3], t[3], ref[3] = {1, 0, 0};
     if (fabs(nf[0]) > 0.8) { ref[0] = 0; ref[1] = 1; }
@@ -524,14 +525,17 @@ static int fit_gradient_dirs(const uk_mesh *mesh, int32_t m, const double *nf, c
     if (!(hs > 0 && k >= 3)) return 0;
     wmax /= hs;
     const int want_curved = curved && *curved != 0 && wmax > 1e-5;
-    double *ds = malloc(2 * (size_t)k * sizeof *ds), *dt = ds ? ds + k : NULL;
+    double *ds = calloc(2 * (size_t)k, sizeof *ds), *dt = ds ? ds + k : NULL;
     if (!ds) return 0;
+    const int allow_cubic = k2 > 0;
+    if (k2 < 0) k2 = -k2;
+    const int kq = k2 > 0 && k2 < k ? k2 : k; /* the quadratic fits: two rings */
     /* the base: quadratic, else linear */
     double amp0 = 0.0;
     int mode = 1;
-    if (!fit_gradient_mode(mesh, xm, s, t, nf, hs, wmax, nodes, k, 1, ds, dt, &amp0)) {
+    if (!fit_gradient_mode(mesh, xm, s, t, nf, hs, wmax, nodes, kq, 1, ds, dt, &amp0)) {
         mode = 0;
-        if (!fit_gradient_mode(mesh, xm, s, t, nf, hs, wmax, nodes, k, 0, ds, dt, &amp0)) {
+        if (!fit_gradient_mode(mesh, xm, s, t, nf, hs, wmax, nodes, kq, 0, ds, dt, &amp0)) {
             free(ds);
             if (curved && *curved < 0) *curved = 0;
             return 0;
@@ -539,13 +543,14 @@ static int fit_gradient_dirs(const uk_mesh *mesh, int32_t m, const double *nf, c
     }
     if (mode == 1) {
         int cand[2], nc = 0;
-        if (cubic && k >= 16) cand[nc++] = want_curved ? 4 : 3;
+        if (allow_cubic && k >= 16) cand[nc++] = want_curved ? 4 : 3;
         if (want_curved) cand[nc++] = 2;
         for (int ic = 0; ic < nc; ic++) {
             double amp = 0.0;
-            double *ds2 = malloc(2 * (size_t)k * sizeof *ds2);
+            double *ds2 = calloc(2 * (size_t)k, sizeof *ds2);
             if (!ds2) break;
-            if (fit_gradient_mode(mesh, xm, s, t, nf, hs, wmax, nodes, k, cand[ic], ds2, ds2 + k, &amp) &&
+            const int kc = cand[ic] >= 3 ? k : kq;
+            if (fit_gradient_mode(mesh, xm, s, t, nf, hs, wmax, nodes, kc, cand[ic], ds2, ds2 + k, &amp) &&
                 amp <= FIT_AMP_MAX * amp0) {
                 memcpy(ds, ds2, 2 * (size_t)k * sizeof *ds);
                 mode = cand[ic];
@@ -560,14 +565,16 @@ static int fit_gradient_dirs(const uk_mesh *mesh, int32_t m, const double *nf, c
             coef[stride * i + d] = factor * (ds[i] * v_dot(s, dirs + 3 * d) + dt[i] * v_dot(t, dirs + 3 * d)) / hs;
     free(ds);
     if (curved && *curved < 0) *curved = mode == 2 || mode == 4;
+    if (mode_out) *mode_out = mode;
     return 1;
 }
 
 /* One component: coef[i] = factor * (d grad / d phi_i) . no (edge rows). */
 static int fit_gradient(const uk_mesh *mesh, int32_t m, const double *nf, const int32_t *nodes,
-                        int k, const double *no, double factor, double *coef, int *curved, int cubic)
+                        int k, const double *no, double factor, double *coef, int *curved, int k2,
+                        int *mode)
 {
-    if (fit_gradient_dirs(mesh, m, nf, nodes, k, no, 1, 1, factor, coef, curved, cubic)) return UK_OK;
+    if (fit_gradient_dirs(mesh, m, nf, nodes, k, no, 1, 1, factor, coef, curved, k2, mode)) return UK_OK;
     return UK_ERROR(UK_ERR_INPUT, "BEM: the nodes around mesh node %d do not span a face "
                     "(gradient fit is singular)", (int)m);
 }
@@ -702,15 +709,27 @@ int uk_bem_nodes_update(uk_bem_nodes *b, const uk_mesh *mesh)
                  "degrees apart)", (int)b->mesh_node[ja], acos(fmax(-1.0, c)) * 180.0 / BEM_PI);
         double scale = sqrt(b->weight[ja] + b->weight[jb]); /* a local length, m */
         b->rel_cq[r] = b->rel_cqa[r] = scale * (1.0 + c);
+        /* cubic edge fits on both sides or on neither (one side's cubic against
+         * the other's quadratic made the 2 cm baffle rim worse, docs/bem.md) */
+        int modes[2] = {3, 3};
+        for (int attempt = 0; attempt < 2; attempt++) {
+            if (attempt == 1 && (!b->rel_k2 || (modes[0] >= 3 && modes[1] >= 3))) break;
+            for (int side = 0; side < 2; side++) {
+                int32_t s0 = b->rel_start[2 * r + side], s1 = b->rel_start[2 * r + side + 1];
+                const double *nf = side ? nb : na, *no = side ? na : nb;
+                int curved = 0;
+                uint8_t *fc = b->fit_curved ? b->fit_curved + b->n + 2 * r + side : NULL;
+                if (fc && b->curved_fits >= 1) curved = b->fits_decided ? *fc : -1;
+                int k2 = b->rel_k2 ? b->rel_k2[2 * r + side] : 0;
+                UK_CALL(fit_gradient(mesh, b->mesh_node[ja], nf, b->rel_node + s0, s1 - s0, no,
+                                     side ? -scale : scale, b->rel_coef + s0, &curved, attempt ? -k2 : k2,
+                                     &modes[side]));
+                if (fc && !b->fits_decided) *fc = (uint8_t)(curved > 0);
+            }
+        }
         for (int side = 0; side < 2; side++) {
             int32_t s0 = b->rel_start[2 * r + side], s1 = b->rel_start[2 * r + side + 1];
-            const double *nf = side ? nb : na, *no = side ? na : nb;
-            int curved = 0;
-            uint8_t *fc = b->fit_curved ? b->fit_curved + b->n + 2 * r + side : NULL;
-            if (fc && b->curved_fits >= 1) curved = b->fits_decided ? *fc : -1;
-            UK_CALL(fit_gradient(mesh, b->mesh_node[ja], nf, b->rel_node + s0, s1 - s0, no,
-                                 side ? -scale : scale, b->rel_coef + s0, &curved, b->edge_cubic));
-            if (fc && !b->fits_decided) *fc = (uint8_t)(curved > 0);
+            const double *nf = side ? nb : na;
             if (b->grad_slope) {
                 /* the fitted derivative contains q times the slope of the
                  * stencil's surface against the copy's tangent plane (docs/bem.md) */
@@ -751,7 +770,7 @@ int uk_bem_nodes_update(uk_bem_nodes *b, const uk_mesh *mesh)
             if (b->fit_curved && b->curved_fits >= 2) curved = b->fits_decided ? b->fit_curved[j] : -1;
             if ((b->fits_decided && *off) ||
                 !fit_gradient_dirs(mesh, b->mesh_node[j], b->normal + 3 * j, b->grad_node + s0, s1 - s0,
-                                   eye, 3, 3, 1.0, cf, &curved, 0)) {
+                                   eye, 3, 3, 1.0, cf, &curved, 0, NULL)) {
                 for (int32_t i = 0; i < 3 * (s1 - s0); i++) cf[i] = 0.0; /* keep the linear q */
                 if (!b->fits_decided) *off = 1;
                 continue;
@@ -817,7 +836,7 @@ static void copy_normal(const uk_mesh *mesh, const int32_t *adj_start, const int
  * nodes already taken. */
 static int gather_two_rings(const uk_mesh *mesh, const int32_t *adj_start, const int32_t *adj, const int32_t *grp, size_t i,
                             int gc, const double nc[3], double cos_thr, const uk_bc *bc, int32_t *mark, int32_t stamp,
-                            int32_t **list, size_t *used, size_t *cap, int nrings)
+                            int32_t **list, size_t *used, size_t *cap, int nrings, size_t *n2)
 {
     size_t prev_start = *used;
     for (int pass = 0; pass < nrings; pass++) {
@@ -848,6 +867,7 @@ static int gather_two_rings(const uk_mesh *mesh, const int32_t *adj_start, const
                 }
             }
         }
+        if (pass == 1 && n2) *n2 = *used - prev_start; /* nodes of the first two rings */
         if (pass >= 1) prev_start = prev_end; /* the next ring grows from this pass's nodes */
     }
     return UK_OK;
@@ -969,7 +989,8 @@ int uk_bem_nodes_create(const uk_mesh *mesh, const uk_bc bc[UK_TAG_COUNT],
                   (b->rel_a = malloc((nrel + 1) * sizeof(int32_t))) && (b->rel_b = malloc((nrel + 1) * sizeof(int32_t))) &&
                   (b->rel_cq = malloc((nrel + 1) * sizeof(double))) &&
                   (b->rel_cqa = malloc((nrel + 1) * sizeof(double))) &&
-                  (b->rel_start = calloc(2 * nrel + 1, sizeof(int32_t))),
+                  (b->rel_start = calloc(2 * nrel + 1, sizeof(int32_t))) &&
+                  (!opt.edge_cubic || (b->rel_k2 = calloc(2 * nrel + 1, sizeof(int32_t)))),
                   UK_ERR_NOMEM, "BEM nodes: out of memory");
     {
         /* stencils: mesh nodes of the copy's triangles and of the triangles around
@@ -995,8 +1016,11 @@ int uk_bem_nodes_create(const uk_mesh *mesh, const uk_bc bc[UK_TAG_COUNT],
                     /* normal of the copy from its own triangles (update computes the final one) */
                     double nc[3];
                     copy_normal(mesh, adj_start, adj, grp, i, gc, nc);
+                    size_t first = used, n2 = 0;
                     status = gather_two_rings(mesh, adj_start, adj, grp, i, gc, nc, cos_thr, bc, mark, stamp,
-                                              &b->rel_node, &used, &cap, opt.edge_cubic ? 3 : 2);
+                                              &b->rel_node, &used, &cap, opt.edge_cubic ? 3 : 2, &n2);
+                    if (b->rel_k2) b->rel_k2[2 * r + side] = (int32_t)n2;
+                    (void)first;
                     b->rel_start[2 * r + side + 1] = (int32_t)used;
                 }
                 r++;
@@ -1070,7 +1094,7 @@ int uk_bem_nodes_create(const uk_mesh *mesh, const uk_bc bc[UK_TAG_COUNT],
                 copy_normal(mesh, adj_start, adj, grp, i, gc, nc);
                 b->grad_start[j] = (int32_t)used;
                 status = gather_two_rings(mesh, adj_start, adj, grp, i, gc, nc, cos_thr, NULL, mark, j, &b->grad_node,
-                                          &used, &cap, 2);
+                                          &used, &cap, 2, NULL);
             }
         }
         free(mark);

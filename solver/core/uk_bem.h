@@ -52,8 +52,10 @@ typedef struct {
     int curv_facet;          /* curvature term of the quadratic correction with g_n from the
                               * per-facet flux at the corners (1, default: exact for linear
                               * phi on any polyhedron) or from q_j (n_j . n_f) only (0) */
-    int edge_cubic;          /* 1 (default): the edge rows' gradient fits through three rings of nodes,
-                              * cubic where possible; 0: two rings, quadratic (docs/bem.md) */
+    int edge_cubic;          /* 1: the edge rows' gradient fits through three rings of nodes,
+                              * cubic where possible (better point-source orders on the box
+                              * and cone, but the 2 cm baffle rim at 0.06 m goes from 1.7 % to
+                              * 2.8 %); 0 (default): two rings, quadratic (docs/bem.md) */
     int q_correction;        /* 1: quadratic correction of q on flat faces (experimental,
                               * default 0: a moving surface switches it on and off,
                               * docs/bem.md) */
@@ -139,6 +141,8 @@ typedef struct uk_bem_nodes {
     uint8_t *fit_curved;
     int curv_facet;        /* opt.curv_facet */
     int edge_cubic;        /* opt.edge_cubic (the edge-row stencils have three rings) */
+    int32_t *rel_k2;       /* [2 n_rel] nodes of the first two rings of each edge-row stencil
+                            * side (the quadratic fits use those); NULL unless edge_cubic */
     /* Contact rows (opt.contact_rows): at mesh node i with a Dirichlet copy a and
      * a Neumann copy b = cont_b[i] on faces at an angle, the collocation row is
      * replaced by q_a - cont_cq[i] q_b - sum_s (grad_coef_b[s] . n_a) phi_s = 0
