@@ -626,9 +626,10 @@ static void test_order_box(void **state)
  * on the procedural cylinder (0.12 m) the defaults (curved_fits = 3, curv_facet;
  * edge_cubic is off by default) against all three off.  Measured ratios (defaults / off): linear
  * cases 0.003-0.02 (now at the quadrature floor, asserted <= 1e-5), Dirichlet
- * x^2 - z^2 and xy 0.30 and 0.27 (asserted <= 0.4), Neumann and mixed quadratic
- * 0.03-0.09, point source 0.76 / 1.06 / 1.10 (Dirichlet / Neumann / mixed on this
- * coarse mesh of 26 facets around; asserted <= 1.15). */
+ * x^2 - z^2 and xy 0.074 and 0.064 (asserted <= 0.4, which edge_cubic = 1 also
+ * meets: 0.30, 0.27), Neumann and mixed quadratic 0.03-0.09, point source 0.72 /
+ * 1.06 / 1.10 (Dirichlet / Neumann / mixed on this coarse mesh of 26 facets
+ * around; asserted <= 1.15). */
 static void test_curved_fits(void **state)
 {
     (void)state;
