@@ -525,8 +525,14 @@ static int fit_gradient_dirs(const uk_mesh *mesh, int32_t m, const double *nf, c
     if (!(hs > 0 && k >= 3)) return 0;
     wmax /= hs;
     const int want_curved = curved && *curved != 0 && wmax > 1e-5;
-    double *ds = calloc(2 * (size_t)k, sizeof *ds), *dt = ds ? ds + k : NULL;
+    /* workspaces on the stack for the usual stencils (no allocation when moved
+     * meshes are updated in a time loop) */
+    enum { FIT_STACK = 128 };
+    double ds_stack[2 * FIT_STACK], ds2_stack[2 * FIT_STACK];
+    double *ds = k <= FIT_STACK ? ds_stack : malloc(2 * (size_t)k * sizeof *ds);
     if (!ds) return 0;
+    memset(ds, 0, 2 * (size_t)k * sizeof *ds);
+    double *dt = ds + k;
     const int allow_cubic = k2 > 0;
     if (k2 < 0) k2 = -k2;
     const int kq = k2 > 0 && k2 < k ? k2 : k; /* the quadratic fits: two rings */
@@ -536,7 +542,7 @@ static int fit_gradient_dirs(const uk_mesh *mesh, int32_t m, const double *nf, c
     if (!fit_gradient_mode(mesh, xm, s, t, nf, hs, wmax, nodes, kq, 1, ds, dt, &amp0)) {
         mode = 0;
         if (!fit_gradient_mode(mesh, xm, s, t, nf, hs, wmax, nodes, kq, 0, ds, dt, &amp0)) {
-            free(ds);
+            if (ds != ds_stack) free(ds);
             if (curved && *curved < 0) *curved = 0;
             return 0;
         }
@@ -547,23 +553,24 @@ static int fit_gradient_dirs(const uk_mesh *mesh, int32_t m, const double *nf, c
         if (want_curved) cand[nc++] = 2;
         for (int ic = 0; ic < nc; ic++) {
             double amp = 0.0;
-            double *ds2 = calloc(2 * (size_t)k, sizeof *ds2);
+            double *ds2 = k <= FIT_STACK ? ds2_stack : malloc(2 * (size_t)k * sizeof *ds2);
             if (!ds2) break;
+            memset(ds2, 0, 2 * (size_t)k * sizeof *ds2);
             const int kc = cand[ic] >= 3 ? k : kq;
             if (fit_gradient_mode(mesh, xm, s, t, nf, hs, wmax, nodes, kc, cand[ic], ds2, ds2 + k, &amp) &&
                 amp <= FIT_AMP_MAX * amp0) {
                 memcpy(ds, ds2, 2 * (size_t)k * sizeof *ds);
                 mode = cand[ic];
-                free(ds2);
+                if (ds2 != ds2_stack) free(ds2);
                 break;
             }
-            free(ds2);
+            if (ds2 != ds2_stack) free(ds2);
         }
     }
     for (int i = 0; i < k; i++)
         for (int d = 0; d < ndir; d++)
             coef[stride * i + d] = factor * (ds[i] * v_dot(s, dirs + 3 * d) + dt[i] * v_dot(t, dirs + 3 * d)) / hs;
-    free(ds);
+    if (ds != ds_stack) free(ds);
     if (curved && *curved < 0) *curved = mode == 2 || mode == 4;
     if (mode_out) *mode_out = mode;
     return 1;
