@@ -586,6 +586,18 @@ static int fit_gradient(const uk_mesh *mesh, int32_t m, const double *nf, const 
                     "(gradient fit is singular)", (int)m);
 }
 
+/* Basis of the second-difference fits at offset r from the triangle's centre
+ * (frame s, tt, normal nf; lengths in hs, the normal offset in hs wmax):
+ * 1, u, v, u^2, uv, v^2, u w, v w, w^2; returns the point's weight. */
+static double second_difference_basis(const double r[3], const double s[3], const double tt[3], const double nf[3],
+                                      double hs, double wmax, double bf[9])
+{
+    const double u = v_dot(r, s) / hs, v = v_dot(r, tt) / hs, w = v_dot(r, nf) / (hs * wmax);
+    bf[0] = 1; bf[1] = u; bf[2] = v; bf[3] = u * u; bf[4] = u * v; bf[5] = v * v;
+    bf[6] = u * w; bf[7] = v * w; bf[8] = w * w;
+    return fit_weight(u, v);
+}
+
 /* Second differences of phi along the three edges of triangle t from a
  * weighted least-squares quadratic in the triangle's plane through the stencil
  * nodes: d2_k = sum_i coef[3 i + k] phi_i.  All zero when the fit is singular
@@ -628,10 +640,7 @@ static int fit_second_differences(const uk_mesh *mesh, int32_t t, const int32_t 
         for (int i = 0; i < k; i++) {
             double r[3], bf[9];
             v_sub(mesh->nodes + 3 * (size_t)nodes[i], xc, r);
-            double u = v_dot(r, s) / hs, v = v_dot(r, tt) / hs, w = v_dot(r, nf) / (hs * wmax);
-            bf[0] = 1; bf[1] = u; bf[2] = v; bf[3] = u * u; bf[4] = u * v; bf[5] = v * v;
-            bf[6] = u * w; bf[7] = v * w; bf[8] = w * w;
-            double wt = fit_weight(u, v);
+            const double wt = second_difference_basis(r, s, tt, nf, hs, wmax, bf);
             for (int a = 0; a < nbf; a++)
                 for (int c = 0; c < nbf; c++) N[a * nbf + c] += wt * bf[a] * bf[c];
         }
@@ -656,10 +665,7 @@ static int fit_second_differences(const uk_mesh *mesh, int32_t t, const int32_t 
     for (int i = 0; i < k; i++) {
         double r[3], bf[9];
         v_sub(mesh->nodes + 3 * (size_t)nodes[i], xc, r);
-        double u = v_dot(r, s) / hs, v = v_dot(r, tt) / hs, wn = v_dot(r, nf) / (hs * wmax);
-        bf[0] = 1; bf[1] = u; bf[2] = v; bf[3] = u * u; bf[4] = u * v; bf[5] = v * v;
-        bf[6] = u * wn; bf[7] = v * wn; bf[8] = wn * wn;
-        double wt = fit_weight(u, v);
+        const double wt = second_difference_basis(r, s, tt, nf, hs, wmax, bf);
         double w = v_dot(r, nf); /* the surface's offset from the triangle's plane, m */
         for (int e = 0; e < 3; e++) {
             double c = 0.0;
