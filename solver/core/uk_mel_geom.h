@@ -81,8 +81,10 @@ typedef struct {
 int uk_mel_geom_init(uk_mel_geom *g, const uk_scene *scene, uk_mesh *mesh, const uk_bem_nodes *bn, int allow_roof);
 void uk_mel_geom_free(uk_mel_geom *g);
 
-/* Quadratic least-squares fit in the tangent plane of surface node j (normal
- * n) over its stencil, positions pos ([ns][3]).
+/* Least-squares fit in the tangent plane of surface node j (normal n) over
+ * its stencil, positions pos ([ns][3]): quadratic where the stencil determines
+ * it, else (a strip a few elements across) without the quadratic terms across
+ * the stencil's principal direction, else linear.
  * mode 0: gradient of f (f at the node held fixed): out[0..1] = df/du, df/dv (1/m).
  * mode 1: fitted value at the node (constant free): out[0]; f = NULL means
  *         the normal offset (p_k - p_j).n.  s, t get the tangent frame. */
