@@ -161,7 +161,10 @@ static int solve_cases(const uk_mesh *mesh, uk_verify_condition cond, const uk_b
         }
     }
     const char *dump_path = getenv("UK_VERIFY_DUMP");
-    if (dump_path && dump_path[0]) dump = fopen(dump_path, "a");
+    if (dump_path && dump_path[0]) {
+        dump = fopen(dump_path, "a");
+        UK_CHECK_GOTO(dump != NULL, UK_ERR_IO, "verify: UK_VERIFY_DUMP: cannot open '%s' for appending", dump_path);
+    }
     for (int c = 0; c < NC; c++) {
         const double *ep = ephi + c * n, *e_q = eq + c * n, *ph = phi + c * n, *qq = q + c * n;
         double emax = 0.0, esum = 0.0;
@@ -523,6 +526,19 @@ static double mesh_size(const uk_mesh *m)
     return m->n_tris ? s / m->n_tris : 0.0;
 }
 
+/* An integer option from the environment variable name, if set. */
+static int env_option(const char *name, int *value)
+{
+    const char *text = getenv(name);
+    if (!text || !text[0]) return UK_OK;
+    char *end = NULL;
+    long v = strtol(text, &end, 10);
+    UK_CHECK(*end == '\0' && v >= 0 && v <= 1000, UK_ERR_INPUT,
+             "verify: environment variable %s: expected a whole number >= 0, got \"%s\"", name, text);
+    *value = (int)v;
+    return UK_OK;
+}
+
 int uk_verify_scene(const char *scene_path, int refine, int csv, uk_verify_mesher mesher,
                     FILE *out)
 {
@@ -560,12 +576,10 @@ int uk_verify_scene(const char *scene_path, int refine, int csv, uk_verify_meshe
                       mesh->n_nodes, mp.needed * 1e-9, mp.available * 1e-9);
         uk_bem_options vopt;
         uk_bem_options_default(&vopt);
-        const char *cf = getenv("UK_VERIFY_CURVED_FITS"); /* diagnosis: opt.curved_fits */
-        if (cf && cf[0]) vopt.curved_fits = atoi(cf);
-        const char *cvf = getenv("UK_VERIFY_CURV_FACET"); /* diagnosis: opt.curv_facet */
-        if (cvf && cvf[0]) vopt.curv_facet = atoi(cvf);
-        const char *ecf = getenv("UK_VERIFY_EDGE_CUBIC"); /* diagnosis: opt.edge_cubic */
-        if (ecf && ecf[0]) vopt.edge_cubic = atoi(ecf);
+        /* diagnosis overrides of the fit options (docs/bem.md) */
+        UK_CALL_GOTO(env_option("UK_VERIFY_CURVED_FITS", &vopt.curved_fits));
+        UK_CALL_GOTO(env_option("UK_VERIFY_CURV_FACET", &vopt.curv_facet));
+        UK_CALL_GOTO(env_option("UK_VERIFY_EDGE_CUBIC", &vopt.edge_cubic));
         UK_CALL_GOTO(uk_verify_mesh(mesh, &vopt, res + (size_t)r * NR));
         const uk_verify_result *rr = res + (size_t)r * NR;
         if (csv) {
