@@ -588,10 +588,10 @@ static void test_verify_short(void **state)
 /* The box, h = 0.1 -> 0.05.  Its faces are flat, so with the quadratic
  * correction of phi (docs/bem.md) the quadratic cases are reproduced exactly up
  * to quadrature: max error <= 1e-5 of the range at both sizes (measured <= 1e-6;
- * the order is meaningless there).  Point source: measured max orders 1.75
- * (Dirichlet), 1.92 (Neumann), 1.67 (mixed; 1.92 from 0.05 to 0.025 m), RMS
- * 2.1-2.2: asserted >= 1.6 (max) and >= 1.8 (RMS), a margin for round-off in
- * the ratio of two errors. */
+ * the order is meaningless there).  Point source, with the cubic edge rows and
+ * the q correction of Neumann data: measured max orders 2.28 (Dirichlet), 3.48
+ * (Neumann), 1.96 (mixed), RMS 2.43 / 4.25 / 2.35 (before them: 1.75, 1.92,
+ * 1.67; RMS 2.1-2.2): asserted max >= 2.0, 3.0, 1.8 and RMS >= 2.0. */
 static void test_order_box(void **state)
 {
     (void)state;
@@ -615,21 +615,21 @@ static void test_order_box(void **state)
             if (cases[i] != UK_VERIFY_SOURCE) {
                 assert_true(r[0][k].max_rel <= 1e-5 && r[1][k].max_rel <= 1e-5);
             } else {
-                assert_true(ord_max >= 1.6);
-                assert_true(ord_rms >= 1.8);
+                assert_true(ord_max >= (c == UK_VERIFY_NEUMANN ? 3.0 : c == UK_VERIFY_MIXED ? 1.8 : 2.0));
+                assert_true(ord_rms >= 2.0);
             }
         }
     }
 }
 
 /* Curved fits (docs/bem.md, "Curved faces: fits exact for quadratics in space"):
- * on the procedural cylinder (0.12 m) the defaults (curved_fits = 3, curv_facet;
- * edge_cubic is off by default) against all three off.  Measured ratios (defaults / off): linear
- * cases 0.003-0.02 (now at the quadrature floor, asserted <= 1e-5), Dirichlet
- * x^2 - z^2 and xy 0.074 and 0.064 (asserted <= 0.4, which edge_cubic = 1 also
- * meets: 0.30, 0.27), Neumann and mixed quadratic 0.03-0.09, point source 0.72 /
- * 1.06 / 1.10 (Dirichlet / Neumann / mixed on this coarse mesh of 26 facets
- * around; asserted <= 1.15). */
+ * on the procedural cylinder (0.12 m) the defaults (curved_fits = 3, curv_facet,
+ * edge_cubic, q_correction = 1) against all four off.  Measured ratios (defaults /
+ * off): linear cases 0.003-0.02 (now at the quadrature floor, asserted <= 1e-5),
+ * Dirichlet x^2 - z^2 and xy 0.30 and 0.27 (0.074 and 0.064 with two-ring edge
+ * rows; asserted <= 0.4), Neumann and mixed quadratic 0.03-0.09, point source
+ * 0.76 / 0.68 / 1.10 (Dirichlet / Neumann / mixed on this coarse mesh of 26
+ * facets around; asserted <= 1.15). */
 static void test_curved_fits(void **state)
 {
     (void)state;
@@ -639,7 +639,7 @@ static void test_curved_fits(void **state)
     for (int k = 0; k < 2; k++) {
         uk_bem_options opt;
         uk_bem_options_default(&opt);
-        if (k == 0) opt.curved_fits = opt.curv_facet = opt.edge_cubic = 0;
+        if (k == 0) opt.curved_fits = opt.curv_facet = opt.edge_cubic = opt.q_correction = 0;
         assert_int_equal(uk_verify_mesh(m, &opt, r[k]), UK_OK);
     }
     uk_mesh_destroy(&m);
@@ -653,6 +653,103 @@ static void test_curved_fits(void **state)
         if (r[1][k].cond == UK_VERIFY_DIRICHLET && (r[1][k].fcase == UK_VERIFY_X2_Z2 || r[1][k].fcase == UK_VERIFY_XY))
             assert_true(ratio <= 0.4);
     }
+}
+
+/* The q correction's edge bubbles are part of the flux the BEM represents: on a
+ * closed Neumann box with the exact q of the harmonic quartic X^4 - 6 X^2 Z^2 + Z^4
+ * (X = x - 0.2, Z = z + 0.1; for cubic phi the linear q's errors cancel over a
+ * closed surface), uk_bem_flux is far closer to the exact zero with them than
+ * the linear q alone (measured: see the printed line; asserted 10 times). */
+static void test_q_correction_flux(void **state)
+{
+    (void)state;
+    uk_mesh *m = NULL;
+    assert_int_equal(uk_verify_box_mesh(1.0, 0.8, 0.6, 0.1, &m), UK_OK);
+    uk_bc bc[UK_TAG_COUNT] = {UK_BC_NEUMANN, UK_BC_NEUMANN, UK_BC_NEUMANN, UK_BC_NEUMANN};
+    double rel[2];
+    for (int level = 0; level < 2; level++) {
+        uk_bem_options opt;
+        uk_bem_options_default(&opt);
+        opt.q_correction = level;
+        uk_bem_nodes *nb = NULL;
+        assert_int_equal(uk_bem_nodes_create(m, bc, &opt, &nb), UK_OK);
+        double *q = malloc(nb->n * sizeof *q);
+        for (size_t j = 0; j < nb->n; j++) {
+            const double *x = nb->x + 3 * j, *n = nb->normal + 3 * j;
+            const double X = x[0] - 0.2, Z = x[2] + 0.1;
+            const double g[3] = {4 * X * X * X - 12 * X * Z * Z, 0.0, -12 * X * X * Z + 4 * Z * Z * Z};
+            q[j] = dot3(g, n);
+        }
+        double flux, scale;
+        assert_int_equal(uk_bem_flux(nb, m, q, -1, &flux, &scale), UK_OK);
+        rel[level] = fabs(flux) / scale;
+        free(q);
+        uk_bem_nodes_destroy(&nb);
+    }
+    print_message("closed box, q of a harmonic quartic: |int q| / int |q| = %.2e (linear q), %.2e (q correction)\n",
+                  rel[0], rel[1]);
+    assert_true(rel[1] <= 0.1 * rel[0]);
+    uk_mesh_destroy(&m);
+}
+
+/* The q correction's levels on the procedural cylinder (0.12 m): linear data
+ * stay at the quadrature floor at every level (the curved-face terms of levels 2
+ * and 3 are exact for linear phi on any faceted surface), and the Neumann point
+ * source improves with each level that reaches more of the boundary (measured
+ * max errors, levels 0-3: 1.49e-2, 9.55e-3, 5.23e-3, 5.23e-3; asserted: level 2
+ * at most 0.6 of level 0). */
+static void test_q_correction_levels(void **state)
+{
+    (void)state;
+    uk_mesh *m = NULL;
+    uk_verify_result r[4][UK_VERIFY_NCONDS * UK_VERIFY_NCASES];
+    assert_int_equal(uk_verify_cylinder_mesh(0.5, 0.6, 0.12, &m), UK_OK);
+    for (int level = 0; level < 4; level++) {
+        uk_bem_options opt;
+        uk_bem_options_default(&opt);
+        opt.q_correction = level;
+        assert_int_equal(uk_verify_mesh(m, &opt, r[level]), UK_OK);
+    }
+    uk_mesh_destroy(&m);
+    for (int k = 0; k < UK_VERIFY_NCONDS * UK_VERIFY_NCASES; k++) {
+        print_message("cylinder 0.12 %-9s %-6s q correction 0..3: %.3e %.3e %.3e %.3e\n",
+                      uk_verify_condition_name(r[0][k].cond), uk_verify_case_name(r[0][k].fcase), r[0][k].max_rel,
+                      r[1][k].max_rel, r[2][k].max_rel, r[3][k].max_rel);
+        for (int level = 0; level < 4; level++)
+            if (r[level][k].fcase == UK_VERIFY_X || r[level][k].fcase == UK_VERIFY_Z)
+                assert_true(r[level][k].max_rel <= 1e-5);
+    }
+    const int ns = UK_VERIFY_NEUMANN * UK_VERIFY_NCASES + UK_VERIFY_SOURCE;
+    assert_true(r[2][ns].max_rel <= 0.6 * r[0][ns].max_rel);
+}
+
+/* The second-difference fits keep the curved terms only where they amplify
+ * noise at most FIT_AMP_MAX times as much as the plain quadratic: on the
+ * baffled tank's wall at half its scene size some nine-term fits were nearly
+ * dependent (coefficients up to 1.8e3, a patch of 20-fold errors in the
+ * Neumann source); asserted: every coefficient below 50 (measured 11). */
+static void test_second_difference_guard(void **state)
+{
+    (void)state;
+    uk_scene *s = NULL;
+    if (uk_scene_load("scenes/baffled.yaml", &s) != UK_OK) {
+        print_message("skipped: %s\n", uk_error_message());
+        skip();
+    }
+    uk_mesh *m = NULL;
+    uk_mesher_report rep;
+    assert_int_equal(uk_mesher_build(s, NULL, 0.5, &m, &rep), UK_OK);
+    uk_bc bc[UK_TAG_COUNT] = {UK_BC_DIRICHLET, UK_BC_DIRICHLET, UK_BC_DIRICHLET, UK_BC_DIRICHLET};
+    uk_bem_nodes *nb = NULL;
+    assert_int_equal(uk_bem_nodes_create(m, bc, NULL, &nb), UK_OK);
+    double cmax = 0.0;
+    for (int32_t k = 0; k < 3 * nb->quad_start[nb->n_tris]; k++) cmax = fmax(cmax, fabs(nb->quad_coef[k]));
+    print_message("baffled tank, scale 0.5 (%zu nodes): largest second-difference coefficient %.1f\n", m->n_nodes,
+                  cmax);
+    assert_true(cmax <= 50.0);
+    uk_bem_nodes_destroy(&nb);
+    uk_mesh_destroy(&m);
+    uk_scene_destroy(&s);
 }
 
 /* The gmsh cylinder of the seed scene at size 0.12 m (scale 2): within 5 % (as above). */
@@ -743,6 +840,9 @@ int main(void)
         cmocka_unit_test(test_verify_short),
         cmocka_unit_test(test_order_box),
         cmocka_unit_test(test_curved_fits),
+        cmocka_unit_test(test_q_correction_flux),
+        cmocka_unit_test(test_q_correction_levels),
+        cmocka_unit_test(test_second_difference_guard),
         cmocka_unit_test(test_verify_gmsh_cylinder),
         cmocka_unit_test(test_verify_box_scene),
         cmocka_unit_test(test_verify_conical),

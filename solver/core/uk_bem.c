@@ -87,11 +87,11 @@ void uk_bem_options_default(uk_bem_options *opt)
     opt->fixed_node = -1;
     opt->quad_far_degree = 4;
     opt->linear_flux = 0;
-    opt->q_correction = 0;
+    opt->q_correction = 1;
     opt->contact_rows = 0;
     opt->curved_fits = 3;
     opt->curv_facet = 1;
-    opt->edge_cubic = 0;
+    opt->edge_cubic = 1;
 }
 
 /* ------------------------------------------------------- element integrals */
@@ -368,7 +368,7 @@ void uk_bem_nodes_destroy(uk_bem_nodes **nodes)
     free(b->rel_node); free(b->rel_coef);
     free(b->quad_start); free(b->quad_node); free(b->quad_coef);
     free(b->grad_start); free(b->grad_node); free(b->grad_coef); free(b->quad_curv);
-    free(b->grad_slope); free(b->rel_cqa); free(b->quad_copy); free(b->quad_flat);
+    free(b->grad_slope); free(b->rel_cqa); free(b->quad_copy); free(b->quad_qmap); free(b->quad_q);
     free(b->fit_off); free(b->fit_curved); free(b->rel_k2);
     free(b->cont_a); free(b->cont_b); free(b->cont_cq);
     free(b);
@@ -515,15 +515,26 @@ static int fit_gradient_dirs(const uk_mesh *mesh, int32_t m, const double *nf, c
     for (int d = 0; d < 3; d++) s[d] /= ls;
     v_cross(nf, s, t);
     const double *xm = mesh->nodes + 3 * (size_t)m;
-    double hs = 0.0, wmax = 0.0;
+    const int allow_cubic = k2 > 0;
+    if (k2 < 0) k2 = -k2;
+    const int kq = k2 > 0 && k2 < k ? k2 : k; /* the quadratic fits: two rings */
+    /* stencil radius and largest offset from the plane, of the two rings (hs,
+     * wmax) and of all k nodes (hc, wc): the quadratic fits see exactly what
+     * they see without the third ring, weights included */
+    double hs = 0.0, wmax = 0.0, hc = 0.0, wc = 0.0;
     for (int i = 0; i < k; i++) {
         double r[3];
         v_sub(mesh->nodes + 3 * (size_t)nodes[i], xm, r);
-        hs = fmax(hs, v_norm(r));
-        wmax = fmax(wmax, fabs(v_dot(r, nf)));
+        if (i < kq) {
+            hs = fmax(hs, v_norm(r));
+            wmax = fmax(wmax, fabs(v_dot(r, nf)));
+        }
+        hc = fmax(hc, v_norm(r));
+        wc = fmax(wc, fabs(v_dot(r, nf)));
     }
     if (!(hs > 0 && k >= 3)) return 0;
     wmax /= hs;
+    wc /= hc;
     const int want_curved = curved && *curved != 0 && wmax > 1e-5;
     /* workspaces on the stack for the usual stencils (no allocation when moved
      * meshes are updated in a time loop) */
@@ -533,9 +544,6 @@ static int fit_gradient_dirs(const uk_mesh *mesh, int32_t m, const double *nf, c
     if (!ds) return 0;
     memset(ds, 0, 2 * (size_t)k * sizeof *ds);
     double *dt = ds + k;
-    const int allow_cubic = k2 > 0;
-    if (k2 < 0) k2 = -k2;
-    const int kq = k2 > 0 && k2 < k ? k2 : k; /* the quadratic fits: two rings */
     /* the base: quadratic, else linear */
     double amp0 = 0.0;
     int mode = 1;
@@ -556,10 +564,12 @@ static int fit_gradient_dirs(const uk_mesh *mesh, int32_t m, const double *nf, c
             double *ds2 = k <= FIT_STACK ? ds2_stack : malloc(2 * (size_t)k * sizeof *ds2);
             if (!ds2) break;
             memset(ds2, 0, 2 * (size_t)k * sizeof *ds2);
-            const int kc = cand[ic] >= 3 ? k : kq;
-            if (fit_gradient_mode(mesh, xm, s, t, nf, hs, wmax, nodes, kc, cand[ic], ds2, ds2 + k, &amp) &&
-                amp <= FIT_AMP_MAX * amp0) {
-                memcpy(ds, ds2, 2 * (size_t)k * sizeof *ds);
+            const int cubic = cand[ic] >= 3;
+            if (fit_gradient_mode(mesh, xm, s, t, nf, cubic ? hc : hs, cubic ? wc : wmax, nodes, cubic ? k : kq,
+                                  cand[ic], ds2, ds2 + k, &amp) &&
+                amp * (cubic ? hs / hc : 1.0) <= FIT_AMP_MAX * amp0) {
+                /* the weights per unit length (ds, dt are scaled by the fit's radius) */
+                for (int i = 0; i < 2 * k; i++) ds[i] = ds2[i] * (cubic ? hs / hc : 1.0);
                 mode = cand[ic];
                 if (ds2 != ds2_stack) free(ds2);
                 break;
@@ -603,12 +613,57 @@ static double second_difference_basis(const double r[3], const double s[3], cons
  * nodes: d2_k = sum_i coef[3 i + k] phi_i.  All zero when the fit is singular
  * (e.g. a face one element wide): the element then keeps the linear phi.
  * Returns 1 when it fitted. */
-static int fit_second_differences(const uk_mesh *mesh, int32_t t, const int32_t *nodes, int k,
-                                  double *coef, double *curv, uint8_t *flat, int *curved)
+/* z_e = N^-1 (2 eu^2, 2 eu ev, 2 ev^2 in the quadratic slots) for the nbf-term
+ * basis, so that d2_e = sum_i w_i bf_i . z_e; 0 when N is singular. */
+static int second_difference_solve(const uk_mesh *mesh, const double *const V[3], const int32_t *nodes, int k,
+                                   const double xc[3], const double s[3], const double tt[3], const double nf[3],
+                                   double hs, double wmax, int nbf, double z[3][9])
 {
-    uint8_t flat_dummy;
-    if (!flat) flat = &flat_dummy;
-    *flat = 0;
+    double N[81] = {0};
+    for (int i = 0; i < k; i++) {
+        double r[3], bf[9];
+        v_sub(mesh->nodes + 3 * (size_t)nodes[i], xc, r);
+        const double wt = second_difference_basis(r, s, tt, nf, hs, wmax, bf);
+        for (int a = 0; a < nbf; a++)
+            for (int c = 0; c < nbf; c++) N[a * nbf + c] += wt * bf[a] * bf[c];
+    }
+    for (int e = 0; e < 3; e++) {
+        double ed[3], M[81];
+        v_sub(V[(e + 1) % 3], V[e], ed);
+        double eu = v_dot(ed, s) / hs, ev = v_dot(ed, tt) / hs;
+        memset(z[e], 0, sizeof z[e]);
+        z[e][3] = 2.0 * eu * eu;
+        z[e][4] = 2.0 * eu * ev;
+        z[e][5] = 2.0 * ev * ev;
+        memcpy(M, N, sizeof M);
+        if (!small_solve(nbf, M, z[e], 1e-8)) return 0;
+    }
+    return 1;
+}
+
+/* Noise amplification of a second-difference fit: sum over nodes and edges of
+ * the coefficients' magnitudes. */
+static double second_difference_amp(const uk_mesh *mesh, const int32_t *nodes, int k, const double xc[3],
+                                    const double s[3], const double tt[3], const double nf[3], double hs,
+                                    double wmax, int nbf, double z[3][9])
+{
+    double amp = 0.0;
+    for (int i = 0; i < k; i++) {
+        double r[3], bf[9];
+        v_sub(mesh->nodes + 3 * (size_t)nodes[i], xc, r);
+        const double wt = second_difference_basis(r, s, tt, nf, hs, wmax, bf);
+        for (int e = 0; e < 3; e++) {
+            double c = 0.0;
+            for (int a = 0; a < nbf; a++) c += bf[a] * z[e][a];
+            amp += fabs(wt * c);
+        }
+    }
+    return amp;
+}
+
+static int fit_second_differences(const uk_mesh *mesh, int32_t t, const int32_t *nodes, int k,
+                                  double *coef, double *curv, int *curved)
+{
     const int32_t *tv = mesh->tris + 3 * (size_t)t;
     const double *V[3] = {mesh->nodes + 3 * (size_t)tv[0], mesh->nodes + 3 * (size_t)tv[1],
                           mesh->nodes + 3 * (size_t)tv[2]};
@@ -635,33 +690,25 @@ static int fit_second_differences(const uk_mesh *mesh, int32_t t, const int32_t 
      * is exact for any quadratic in space restricted to the surface */
     int nbf = curved && *curved != 0 && wmax > 1e-5 && k >= 10 ? 9 : 6;
     double z[3][9];
-    for (;; nbf = 6) {
-        double N[81] = {0};
-        for (int i = 0; i < k; i++) {
-            double r[3], bf[9];
-            v_sub(mesh->nodes + 3 * (size_t)nodes[i], xc, r);
-            const double wt = second_difference_basis(r, s, tt, nf, hs, wmax, bf);
-            for (int a = 0; a < nbf; a++)
-                for (int c = 0; c < nbf; c++) N[a * nbf + c] += wt * bf[a] * bf[c];
+    if (!second_difference_solve(mesh, V, nodes, k, xc, s, tt, nf, hs, wmax, nbf, z)) {
+        if (nbf == 6 || !second_difference_solve(mesh, V, nodes, k, xc, s, tt, nf, hs, wmax, nbf = 6, z)) {
+            if (curved && *curved < 0) *curved = 0;
+            return 0;
         }
-        /* z_e = N^-1 (2 eu^2, 2 eu ev, 2 ev^2 in the quadratic slots): d2_e = sum_i w_i bf_i . z_e */
-        int ok = 1;
-        for (int e = 0; e < 3 && ok; e++) {
-            double ed[3], M[81];
-            v_sub(V[(e + 1) % 3], V[e], ed);
-            double eu = v_dot(ed, s) / hs, ev = v_dot(ed, tt) / hs;
-            memset(z[e], 0, sizeof z[e]);
-            z[e][3] = 2.0 * eu * eu;
-            z[e][4] = 2.0 * eu * ev;
-            z[e][5] = 2.0 * ev * ev;
-            memcpy(M, N, sizeof M);
-            ok = small_solve(nbf, M, z[e], 1e-8);
+    } else if (nbf == 9 && curved && *curved < 0) {
+        /* noise guard when deciding: keep the curved terms only if they amplify
+         * noise at most FIT_AMP_MAX times as much as the plain quadratic (on
+         * some structured wall patches the nine terms are nearly dependent:
+         * coefficients of 1e3) */
+        double z6[3][9];
+        if (second_difference_solve(mesh, V, nodes, k, xc, s, tt, nf, hs, wmax, 6, z6) &&
+            second_difference_amp(mesh, nodes, k, xc, s, tt, nf, hs, wmax, 9, z) >
+                FIT_AMP_MAX * second_difference_amp(mesh, nodes, k, xc, s, tt, nf, hs, wmax, 6, z6)) {
+            nbf = 6;
+            memcpy(z, z6, sizeof z);
         }
-        if (ok) break;
-        if (nbf == 6) { if (curved && *curved < 0) *curved = 0; return 0; }
     }
     if (curved && *curved < 0) *curved = nbf == 9;
-    *flat = 1;
     for (int i = 0; i < k; i++) {
         double r[3], bf[9];
         v_sub(mesh->nodes + 3 * (size_t)nodes[i], xc, r);
@@ -673,9 +720,79 @@ static int fit_second_differences(const uk_mesh *mesh, int32_t t, const int32_t 
             coef[3 * i + e] = wt * c;
             if (curv) curv[e] += wt * c * w;
         }
-        if (fabs(w) > 1e-9 * hs) *flat = 0;
     }
     return 1;
+}
+
+/* The quadratic correction of q on triangle t (docs/bem.md, "Quadratic
+ * correction of q"): what is interpolated on facet f is the flux
+ * psi = grad phi . n_f.  With m_i = n_i - n_f (copy normals) the stencil's
+ * values are exactly psi_i = q_i - grad phi (x_i) . m_i, and with
+ * grad phi (x_i) = g + H r_i (r_i = x_i - x_c, x_c the centroid)
+ *   sum_i c_ie psi_i = sum_i c_ie q_i - g . D_e - H : W_e,
+ * D_e = sum_i c_ie n_i, W_e = sum_i c_ie r_i m_i^T (in-plane block), while the
+ * fit of psi on a curved stencil is its in-plane second difference plus
+ * psi_n curv_e = -tr(Hs) curv_e (curv_e = the fit of the offsets).  So
+ *   d2psi_e = sum_i c_ie q_i - g . D_e + (tr(Hs) curv_e - Hs : W_e),
+ * the last term = A_e . d2 with Hs (the in-plane Hessian) rebuilt from d2, the
+ * spatial second differences of phi along the edges that the phi correction
+ * uses.  g is the mean of the corners' gradients (assembly): exact for linear
+ * phi on any faceted surface.  map: A (3 x 3, row e), then D (3 x 3); zero on
+ * flat faces and where the fit is off (curv NULL). */
+static void q_correction_map(const uk_bem_nodes *b, const uk_mesh *mesh, int32_t t, const double curv[3],
+                             double map[18])
+{
+    double *A = map, *D = map + 9;
+    for (int i = 0; i < 18; i++) map[i] = 0.0;
+    if (!curv) return;
+    const int32_t *tv = mesh->tris + 3 * (size_t)t;
+    const double *V[3] = {mesh->nodes + 3 * (size_t)tv[0], mesh->nodes + 3 * (size_t)tv[1],
+                          mesh->nodes + 3 * (size_t)tv[2]};
+    double nf[3], area, hmax, s[3], tt[3], xc[3], ref[3] = {1, 0, 0};
+    tri_geometry(V[0], V[1], V[2], nf, &area, &hmax);
+    if (fabs(nf[0]) > 0.8) { ref[0] = 0; ref[1] = 1; }
+    v_cross(nf, ref, s);
+    double ls = v_norm(s);
+    for (int d = 0; d < 3; d++) s[d] /= ls;
+    v_cross(nf, s, tt);
+    for (int d = 0; d < 3; d++) xc[d] = (V[0][d] + V[1][d] + V[2][d]) / 3.0;
+    double W[3][4] = {{0}}; /* per edge: uu, uv, vu, vv */
+    /* flat (to round-off) faces keep a zero map */
+    int any = fmax(fabs(curv[0]), fmax(fabs(curv[1]), fabs(curv[2]))) > 1e-9 * hmax;
+    for (int32_t si = b->quad_start[t]; si < b->quad_start[t + 1]; si++) {
+        const double *ni = b->normal + 3 * (size_t)b->quad_copy[si];
+        double r[3], m[3];
+        v_sub(mesh->nodes + 3 * (size_t)b->quad_node[si], xc, r);
+        v_sub(ni, nf, m);
+        const double ru = v_dot(r, s), rv = v_dot(r, tt), mu = v_dot(m, s), mv = v_dot(m, tt);
+        any |= fabs(mu) > 1e-9 || fabs(mv) > 1e-9;
+        for (int e = 0; e < 3; e++) {
+            const double c = b->quad_coef[3 * (size_t)si + e];
+            for (int d = 0; d < 3; d++) D[3 * e + d] += c * ni[d];
+            W[e][0] += c * ru * mu; W[e][1] += c * ru * mv; W[e][2] += c * rv * mu; W[e][3] += c * rv * mv;
+        }
+    }
+    if (!any) { for (int i = 0; i < 9; i++) D[i] = 0.0; return; }
+    /* d2_e = M_e . (Haa, Hab, Hbb), M_e = (eu^2, 2 eu ev, ev^2) in units of hmax */
+    double M[9], Minv[9];
+    for (int e = 0; e < 3; e++) {
+        double ed[3];
+        v_sub(V[(e + 1) % 3], V[e], ed);
+        const double eu = v_dot(ed, s) / hmax, ev = v_dot(ed, tt) / hmax;
+        M[3 * e] = eu * eu; M[3 * e + 1] = 2.0 * eu * ev; M[3 * e + 2] = ev * ev;
+    }
+    for (int c = 0; c < 3; c++) {
+        double col[3] = {c == 0, c == 1, c == 2}, Mc[9];
+        memcpy(Mc, M, sizeof Mc);
+        if (!small_solve(3, Mc, col, 1e-12)) { for (int i = 0; i < 18; i++) map[i] = 0.0; return; }
+        for (int r = 0; r < 3; r++) Minv[3 * r + c] = col[r];
+    }
+    for (int e = 0; e < 3; e++) {
+        /* row e acting on (Haa, Hab, Hbb) in metres; Hs = Minv d2 / hmax^2 */
+        const double R[3] = {curv[e] - W[e][0], -(W[e][1] + W[e][2]), curv[e] - W[e][3]};
+        for (int k = 0; k < 3; k++)
+            A[3 * e + k] = (R[0] * Minv[k] + R[1] * Minv[3 + k] + R[2] * Minv[6 + k]) / (hmax * hmax);
+    }
 }
 
 int uk_bem_nodes_update(uk_bem_nodes *b, const uk_mesh *mesh)
@@ -766,8 +883,8 @@ int uk_bem_nodes_update(uk_bem_nodes *b, const uk_mesh *mesh)
             int ok = fit_second_differences(mesh, (int32_t)t, b->quad_node + b->quad_start[t],
                                             b->quad_start[t + 1] - b->quad_start[t],
                                             b->quad_coef + 3 * (size_t)b->quad_start[t],
-                                            b->quad_curv ? b->quad_curv + 3 * t : NULL,
-                                            b->quad_flat ? b->quad_flat + t : NULL, &curved);
+                                            b->quad_curv ? b->quad_curv + 3 * t : NULL, &curved);
+            if (b->quad_qmap) q_correction_map(b, mesh, (int32_t)t, ok ? b->quad_curv + 3 * t : NULL, b->quad_qmap + 18 * t);
             if (fc && !b->fits_decided) *fc = (uint8_t)(curved > 0);
             if (!b->fits_decided) b->fit_off[t] = !ok;
         }
@@ -1050,7 +1167,8 @@ int uk_bem_nodes_create(const uk_mesh *mesh, const uk_bc bc[UK_TAG_COUNT],
         int32_t *mark = NULL;
         UK_CHECK_GOTO((b->quad_start = malloc((nt + 1) * sizeof(int32_t))) &&
                       (b->quad_node = malloc(cap * sizeof(int32_t))) && (b->quad_copy = malloc(cap * sizeof(int32_t))) &&
-                      (!opt.q_correction || opt.linear_flux || (b->quad_flat = malloc(nt + 1))) &&
+                      (!opt.q_correction || opt.linear_flux ||
+                       ((b->quad_qmap = calloc(18 * nt + 1, sizeof(double))) && (b->quad_q = calloc(nt + 1, 1)))) &&
                       (mark = malloc(nn * sizeof *mark)),
                       UK_ERR_NOMEM, "BEM nodes: out of memory");
         for (size_t i = 0; i < nn; i++) mark[i] = -1;
@@ -1085,6 +1203,17 @@ int uk_bem_nodes_create(const uk_mesh *mesh, const uk_bc bc[UK_TAG_COUNT],
         free(mark);
         if (status != UK_OK) goto cleanup;
         b->quad_start[nt] = (int32_t)used;
+        /* where the q correction applies (docs/bem.md, "Quadratic correction of
+         * q"): never on the roof (its q is the structure's velocity, whose power
+         * the coupling takes with the nodal weights); at levels 1 and 2 only
+         * where q is given on the whole stencil (Neumann data; level 1 also
+         * drops curved faces, below), at level 3 everywhere */
+        for (size_t t = 0; b->quad_q && t < nt; t++) {
+            b->quad_q[t] = !(mesh->tags && mesh->tags[t] == UK_TAG_ROOF);
+            if (opt.q_correction <= 2)
+                for (int32_t s = b->quad_start[t]; s < b->quad_start[t + 1]; s++)
+                    if (b->dirichlet[b->quad_copy[s]]) b->quad_q[t] = 0;
+        }
         UK_CHECK_GOTO(b->quad_coef = malloc((3 * used + 1) * sizeof(double)), UK_ERR_NOMEM, "BEM nodes: out of memory");
     }
     if (!opt.linear_flux) {
@@ -1128,6 +1257,12 @@ int uk_bem_nodes_create(const uk_mesh *mesh, const uk_bc bc[UK_TAG_COUNT],
     if (opt.curved_fits > 0)
         UK_CHECK_GOTO(b->fit_curved = calloc(nb + 2 * b->n_rel + nt + 1, 1), UK_ERR_NOMEM, "BEM nodes: out of memory");
     UK_CALL_GOTO(uk_bem_nodes_update(b, mesh));
+    for (size_t t = 0; opt.q_correction == 1 && b->quad_q && t < nt; t++) {
+        /* level 1: flat faces only (the curved-face terms of the creation mesh are zero) */
+        int curved = 0;
+        for (int k = 0; k < 18; k++) curved |= b->quad_qmap[18 * t + k] != 0.0;
+        if (curved) b->quad_q[t] = 0;
+    }
     b->fits_decided = 1;
     *out = b;
     b = NULL;
@@ -1350,7 +1485,7 @@ static void assemble_block(const asm_ctx *cx, size_t i0, size_t nrow, double *gb
                 const double *V[3] = {d->a, d->b, d->c};
                 g_vertex(V[vertex], V[(vertex + 1) % 3], V[(vertex + 2) % 3], d->area, gg);
                 for (int k = 0; k < 3; k++) g[(vertex + k) % 3] = gg[k];
-                if (nb->quad_flat) {
+                if (nb->quad_qmap) {
                     gb_vertex(V[vertex], V[(vertex + 1) % 3], V[(vertex + 2) % 3], d->area, gg);
                     for (int k = 0; k < 3; k++) hb[3 + (vertex + k) % 3] = gg[k];
                 }
@@ -1388,6 +1523,22 @@ static void assemble_block(const asm_ctx *cx, size_t i0, size_t nrow, double *gb
     for (size_t ii = 0; ii < nrow; ii++) alpha[ii] = 0.0;
     for (size_t j = 0; j < ncol; j++)
         for (size_t ii = 0; ii < nrow; ii++) alpha[ii] -= hbuf[j * B + ii];
+    /* the q correction's phi part on curved faces: the second differences of
+     * phi also weigh the G bubbles, hb_k - sum_e A_ek gb_e (q_correction_map) */
+    for (size_t t = 0; nb->quad_qmap && t < nb->n_tris; t++) {
+        if (!nb->quad_q[t]) continue;
+        const double *A = nb->quad_qmap + 18 * t;
+        int any = 0;
+        for (int k = 0; k < 9; k++) any |= A[k] != 0.0;
+        if (!any) continue;
+        double *restrict hb = tbuf + 6 * t * B;
+        const double *restrict gb = hb + 3 * B;
+        for (int k = 0; k < 3; k++) {
+            const double a0 = A[k], a1 = A[3 + k], a2 = A[6 + k];
+#pragma omp simd
+            for (size_t ii = 0; ii < ROW_BLOCK; ii++) hb[k * B + ii] -= a0 * gb[ii] + a1 * gb[B + ii] + a2 * gb[2 * B + ii];
+        }
+    }
     /* quadratic correction on every element: int (phi - linear phi) d(1/r)/dn
      * = -1/2 sum_k d2_k hb_k, d2_k from the fitted stencils (sums to 0 for a
      * constant phi, so alpha is not changed) */
@@ -1458,12 +1609,34 @@ static void assemble_block(const asm_ctx *cx, size_t i0, size_t nrow, double *gb
                 for (size_t ii = 0; ii < ROW_BLOCK; ii++) gq[ii] -= c0 * b0[ii] + c1 * b1[ii] + c2 * b2[ii];
             }
         }
-        /* quadratic correction of q: int (q - linear q) / r = -1/2 sum_k d2q_k
-         * int N_k N_k+1 / r, d2q_k from the same stencils applied to the nodal q
-         * of the copies on the triangle's face */
-        for (size_t t = 0; nb->quad_flat && t < nb->n_tris; t++) {
-            if (!nb->quad_flat[t]) continue;
+        /* quadratic correction of q: int (q_f - linear q_f) / r = -1/2 sum_k
+         * d2q_k int N_k N_k+1 / r, d2q_k from the same stencils applied to
+         * q_i (n_i . n_f) of the copies on the triangle's face (the phi part on
+         * curved faces went into the H bubbles above, q_correction_map) */
+        for (size_t t = 0; nb->quad_qmap && t < nb->n_tris; t++) {
+            if (!nb->quad_q[t]) continue;
             const double *restrict b3 = tbuf + (6 * t + 3) * B, *restrict b4 = b3 + B, *restrict b5 = b4 + B;
+            const double *D = nb->quad_qmap + 18 * t + 9;
+            int curved = 0;
+            for (int k = 0; k < 9; k++) curved |= D[k] != 0.0;
+            for (int k = 0; curved && k < 3; k++) {
+                /* -g . D_e with g the mean of the corners' gradients q_j (n_j - S_j)
+                 * + fitted grad_s phi_j: q to G, the fits' phi to H (sign flipped) */
+                int32_t j = nb->tri_nodes[3 * t + k];
+                double nj[3];
+                for (int d = 0; d < 3; d++) nj[d] = nb->normal[3 * (size_t)j + d] - nb->grad_slope[3 * (size_t)j + d];
+                const double c0 = v_dot(nj, D) / 6.0, c1 = v_dot(nj, D + 3) / 6.0, c2 = v_dot(nj, D + 6) / 6.0;
+                double *restrict gq = gbuf + (size_t)j * B;
+#pragma omp simd
+                for (size_t ii = 0; ii < ROW_BLOCK; ii++) gq[ii] += c0 * b3[ii] + c1 * b4[ii] + c2 * b5[ii];
+                for (int32_t sg = nb->grad_start[j]; sg < nb->grad_start[j + 1]; sg++) {
+                    const double *cg = nb->grad_coef + 3 * (size_t)sg;
+                    const double h0 = -v_dot(cg, D) / 6.0, h1 = -v_dot(cg, D + 3) / 6.0, h2 = -v_dot(cg, D + 6) / 6.0;
+                    double *restrict hc = hbuf + (size_t)nb->first_copy[nb->grad_node[sg]] * B;
+#pragma omp simd
+                    for (size_t ii = 0; ii < ROW_BLOCK; ii++) hc[ii] += h0 * b3[ii] + h1 * b4[ii] + h2 * b5[ii];
+                }
+            }
             for (int32_t s = nb->quad_start[t]; s < nb->quad_start[t + 1]; s++) {
                 const double *cf = nb->quad_coef + 3 * (size_t)s;
                 const double c0 = -0.5 * cf[0], c1 = -0.5 * cf[1], c2 = -0.5 * cf[2];
@@ -1729,6 +1902,7 @@ static int plan_factor(uk_bem_plan *P, const uk_mesh *mesh) { return plan_factor
 int uk_bem_nodes_same_layout(const uk_bem_nodes *a, const uk_bem_nodes *b)
 {
     if (!a || !b || a->n != b->n || a->n_mesh_nodes != b->n_mesh_nodes || a->n_tris != b->n_tris) return 0;
+    if (!a->quad_q != !b->quad_q || (a->quad_q && memcmp(a->quad_q, b->quad_q, a->n_tris))) return 0;
     return !memcmp(a->tri_nodes, b->tri_nodes, 3 * a->n_tris * sizeof(int32_t)) &&
            !memcmp(a->first_copy, b->first_copy, a->n_mesh_nodes * sizeof(int32_t));
 }
@@ -1941,6 +2115,31 @@ const uk_bem_nodes *uk_bem_plan_nodes(const uk_bem_plan *plan) { return plan->no
 int uk_bem_plan_pure_neumann(const uk_bem_plan *plan) { return plan->pure_neumann; }
 long uk_bem_plan_fixed_node(const uk_bem_plan *plan) { return plan->fixed_node; }
 const uk_bem_stats *uk_bem_plan_stats(const uk_bem_plan *plan) { return &plan->stats; }
+
+int uk_bem_flux(const uk_bem_nodes *b, const uk_mesh *mesh, const double *q, int tag, double *flux, double *scale)
+{
+    UK_CHECK(b && mesh && q && mesh->n_tris == b->n_tris, UK_ERR_INPUT, "BEM flux: nodes, mesh or q missing");
+    double fl = 0.0, sc = 0.0;
+    for (size_t t = 0; t < b->n_tris; t++) {
+        if (tag >= 0 && (!mesh->tags || mesh->tags[t] != tag)) continue;
+        const int32_t *tv = mesh->tris + 3 * t, *tc = b->tri_nodes + 3 * t;
+        double n[3], A, hm;
+        tri_geometry(mesh->nodes + 3 * (size_t)tv[0], mesh->nodes + 3 * (size_t)tv[1], mesh->nodes + 3 * (size_t)tv[2],
+                     n, &A, &hm);
+        for (int k = 0; k < 3; k++) {
+            fl += A / 3.0 * q[tc[k]];
+            sc += A / 3.0 * fabs(q[tc[k]]);
+        }
+        /* the q correction's bubbles: int N_k N_k+1 = A / 12 each */
+        for (int32_t s = b->quad_q && b->quad_q[t] ? b->quad_start[t] : 0; b->quad_q && b->quad_q[t] && s < b->quad_start[t + 1]; s++) {
+            const double *cf = b->quad_coef + 3 * (size_t)s;
+            fl -= A / 24.0 * (cf[0] + cf[1] + cf[2]) * q[b->quad_copy[s]];
+        }
+    }
+    if (flux) *flux = fl;
+    if (scale) *scale = sc;
+    return UK_OK;
+}
 
 int uk_bem_plan_solve(uk_bem_plan *P, double *phi, double *q)
 {

@@ -52,13 +52,13 @@ typedef struct {
     int curv_facet;          /* curvature term of the quadratic correction with g_n from the
                               * per-facet flux at the corners (1, default: exact for linear
                               * phi on any polyhedron) or from q_j (n_j . n_f) only (0) */
-    int edge_cubic;          /* 1: the edge rows' gradient fits through three rings of nodes,
-                              * cubic where possible (better point-source orders on the box
-                              * and cone, but the 2 cm baffle rim at 0.06 m goes from 1.7 % to
-                              * 2.8 %); 0 (default): two rings, quadratic (docs/bem.md) */
-    int q_correction;        /* 1: quadratic correction of q on flat faces (experimental,
-                              * default 0: a moving surface switches it on and off,
-                              * docs/bem.md) */
+    int edge_cubic;          /* 1 (default): the edge rows' gradient fits through three rings
+                              * of nodes, cubic where that amplifies noise at most 10 times
+                              * as much as the quadratic; 0: two rings, quadratic (docs/bem.md) */
+    int q_correction;        /* quadratic correction of the interpolated flux (docs/bem.md,
+                              * "Quadratic correction of q"), never on the roof: 0 off,
+                              * 1 (default) flat faces where q is given (Neumann data),
+                              * 2 also curved faces, 3 also where q is unknown */
 } uk_bem_options;
 
 void uk_bem_options_default(uk_bem_options *opt);
@@ -123,8 +123,9 @@ typedef struct uk_bem_nodes {
      * stencils and coefficients as quad_coef applied to the nodal q of the
      * copies quad_copy[s] (the BEM node of quad_node[s] on the stencil's face). */
     int32_t *quad_copy;    /* [per quad stencil entry] */
-    uint8_t *quad_flat;    /* [n_tris] 1 where the stencil is flat (q correction applied);
-                            * NULL unless opt.q_correction */
+    uint8_t *quad_q;       /* [n_tris] 1 where the q correction is applied; NULL unless opt.q_correction */
+    double *quad_qmap;     /* [n_tris][18] the q correction's terms on curved faces
+                            * (q_correction_map; zero on flat ones); NULL unless opt.q_correction */
     /* Which fits are off: fit_off[t] for triangle t's quadratic correction,
      * fit_off[n_tris + j] for copy j's gradient fit; 1 where the fit was
      * singular on the mesh the nodes were created on (e.g. a roof edge one
@@ -207,6 +208,11 @@ typedef struct uk_bem_plan uk_bem_plan;
  * The plan keeps a pointer to nothing of the mesh. */
 int uk_bem_plan_create(const uk_mesh *mesh, const uk_bc bc[UK_TAG_COUNT],
                        const uk_bem_options *opt, uk_bem_plan **out);
+/* Integral of q over the triangles of the tag (all for tag < 0) as the BEM
+ * represents it: linear q plus the q correction's edge bubbles (their nodal-q
+ * part; the curved-face terms, zero on flat faces, are left out).  *scale =
+ * the integral of |linear q|. */
+int uk_bem_flux(const uk_bem_nodes *b, const uk_mesh *mesh, const double *q, int tag, double *flux, double *scale);
 /* 1 when two node sets of one mesh have the same copies (the same BEM node
  * at every triangle corner), so that influence matrices carry over. */
 int uk_bem_nodes_same_layout(const uk_bem_nodes *a, const uk_bem_nodes *b);

@@ -89,14 +89,7 @@ static int update_and_solve(uk_mel *m, const double *X, const double *P)
         if (bn->dirichlet[i]) m->phi_all[i] = P[m->geo.mesh2surf[bn->mesh_node[i]]];
     UK_CALL(uk_bem_plan_solve(m->bem, m->phi_all, m->q_all));
     m->counters.solves++;
-    double fl = 0.0, fs = 0.0;
-    for (size_t j = 0; j < m->ns; j++) {
-        double w = bn->weight[m->geo.surf[j]], q = m->q_all[m->geo.surf[j]];
-        fl += w * q;
-        fs += w * fabs(q);
-    }
-    m->flux = fl;
-    m->flux_scale = fs;
+    UK_CALL(uk_bem_flux(bn, m->mesh, m->q_all, UK_TAG_SURFACE, &m->flux, &m->flux_scale));
     return UK_OK;
 }
 

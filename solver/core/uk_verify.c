@@ -580,6 +580,7 @@ int uk_verify_scene(const char *scene_path, int refine, int csv, uk_verify_meshe
         UK_CALL_GOTO(env_option("UK_VERIFY_CURVED_FITS", &vopt.curved_fits));
         UK_CALL_GOTO(env_option("UK_VERIFY_CURV_FACET", &vopt.curv_facet));
         UK_CALL_GOTO(env_option("UK_VERIFY_EDGE_CUBIC", &vopt.edge_cubic));
+        UK_CALL_GOTO(env_option("UK_VERIFY_Q_CORRECTION", &vopt.q_correction));
         UK_CALL_GOTO(uk_verify_mesh(mesh, &vopt, res + (size_t)r * NR));
         const uk_verify_result *rr = res + (size_t)r * NR;
         if (csv) {
@@ -589,8 +590,15 @@ int uk_verify_scene(const char *scene_path, int refine, int csv, uk_verify_meshe
                         uk_verify_condition_name(rr[k].cond), rr[k].max_rel, rr[k].rms_rel, rr[k].nodes);
             }
         } else {
-            if (rr[0].shared_assembly)
-                fprintf(out, "  G and H assembled once for all conditions in %.2f s\n", rr[0].assembly_s);
+            if (rr[0].shared_assembly) {
+                /* conditions whose nodes differ (the q correction of Neumann data)
+                 * assemble their own */
+                fprintf(out, "  G and H assembled once in %.2f s, shared by", rr[0].assembly_s);
+                for (int c = 0; c < UK_VERIFY_NCONDS; c++)
+                    if (rr[c * UK_VERIFY_NCASES].shared_assembly)
+                        fprintf(out, " %s", uk_verify_condition_name((uk_verify_condition)c));
+                fprintf(out, "\n");
+            }
             if (rr[0].direct)
                 fprintf(out, "  assembled per condition; factor_s = single-precision LU and refinement (dsgesv)\n");
             fprintf(out, "  %-10s %-7s %8s %12s %12s %10s %9s  %s\n", "condition", "case", "nodes", "max_rel",
