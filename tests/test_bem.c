@@ -624,12 +624,13 @@ static void test_order_box(void **state)
 
 /* Curved fits (docs/bem.md, "Curved faces: fits exact for quadratics in space"):
  * on the procedural cylinder (0.12 m) the defaults (curved_fits = 3, curv_facet,
- * edge_cubic, q_correction = 1) against all four off.  Measured ratios (defaults /
+ * edge_cubic, q_correction = 2) against all four off.  Measured ratios (defaults /
  * off): linear cases 0.003-0.02 (now at the quadrature floor, asserted <= 1e-5),
  * Dirichlet x^2 - z^2 and xy 0.30 and 0.27 (0.074 and 0.064 with two-ring edge
- * rows; asserted <= 0.4), Neumann and mixed quadratic 0.03-0.09, point source
- * 0.76 / 0.68 / 1.10 (Dirichlet / Neumann / mixed on this coarse mesh of 26
- * facets around; asserted <= 1.15). */
+ * rows; asserted <= 0.4), Neumann and mixed quadratic 0.03-0.12, point source
+ * 0.76 / 0.37 / 0.72 (Dirichlet / Neumann / mixed on this coarse mesh of 26
+ * facets around; asserted <= 0.85; 1.06-1.10 for Neumann and mixed before the q
+ * correction). */
 static void test_curved_fits(void **state)
 {
     (void)state;
@@ -649,7 +650,7 @@ static void test_curved_fits(void **state)
                       uk_verify_condition_name(r[0][k].cond), uk_verify_case_name(r[0][k].fcase), r[0][k].max_rel,
                       r[1][k].max_rel, ratio);
         if (r[1][k].fcase == UK_VERIFY_X || r[1][k].fcase == UK_VERIFY_Z) assert_true(r[1][k].max_rel <= 1e-5);
-        if (r[1][k].fcase == UK_VERIFY_SOURCE) assert_true(ratio <= 1.15);
+        if (r[1][k].fcase == UK_VERIFY_SOURCE) assert_true(ratio <= 0.85);
         if (r[1][k].cond == UK_VERIFY_DIRICHLET && (r[1][k].fcase == UK_VERIFY_X2_Z2 || r[1][k].fcase == UK_VERIFY_XY))
             assert_true(ratio <= 0.4);
     }

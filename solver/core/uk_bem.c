@@ -87,11 +87,23 @@ void uk_bem_options_default(uk_bem_options *opt)
     opt->fixed_node = -1;
     opt->quad_far_degree = 4;
     opt->linear_flux = 0;
-    opt->q_correction = 1;
+    opt->q_correction = 2;
     opt->contact_rows = 0;
     opt->curved_fits = 3;
     opt->curv_facet = 1;
     opt->edge_cubic = 1;
+}
+
+int uk_bem_options_env(uk_bem_options *opt)
+{
+    const char *text = getenv("UK_BEM_Q_CORRECTION");
+    if (!text || !text[0]) return UK_OK;
+    char *end = NULL;
+    long v = strtol(text, &end, 10);
+    UK_CHECK(*end == '\0' && v >= 0 && v <= 3, UK_ERR_INPUT,
+             "environment variable UK_BEM_Q_CORRECTION: expected 0, 1, 2 or 3, got \"%s\"", text);
+    opt->q_correction = (int)v;
+    return UK_OK;
 }
 
 /* ------------------------------------------------------- element integrals */
@@ -409,6 +421,17 @@ static int small_solve(int k, double *m, double *rhs, double tol)
     return 1;
 }
 
+/* An orthonormal frame (s, t) of the plane normal to the unit vector n. */
+static void tangent_frame(const double n[3], double s[3], double t[3])
+{
+    double ref[3] = {1, 0, 0};
+    if (fabs(n[0]) > 0.8) { ref[0] = 0; ref[1] = 1; }
+    v_cross(n, ref, s);
+    const double ls = v_norm(s);
+    for (int d = 0; d < 3; d++) s[d] /= ls;
+    v_cross(n, s, t);
+}
+
 /* Least-squares weight of a stencil node at (u, v) (scaled by the stencil
  * radius): favours the first ring, which shrinks the O(h^2) error constant of
  * the fitted gradient (docs/bem.md, "Edges between Dirichlet faces"). */
@@ -508,12 +531,8 @@ static int fit_gradient_dirs(const uk_mesh *mesh, int32_t m, const double *nf, c
                              int k, const double *dirs, int ndir, int stride, double factor,
                              double *coef, int *curved, int k2, int *mode_out)
 {
-    double s[3], t[3], ref[3] = {1, 0, 0};
-    if (fabs(nf[0]) > 0.8) { ref[0] = 0; ref[1] = 1; }
-    v_cross(nf, ref, s);
-    double ls = v_norm(s);
-    for (int d = 0; d < 3; d++) s[d] /= ls;
-    v_cross(nf, s, t);
+    double s[3], t[3];
+    tangent_frame(nf, s, t);
     const double *xm = mesh->nodes + 3 * (size_t)m;
     const int allow_cubic = k2 > 0;
     if (k2 < 0) k2 = -k2;
@@ -667,16 +686,12 @@ static int fit_second_differences(const uk_mesh *mesh, int32_t t, const int32_t 
     const int32_t *tv = mesh->tris + 3 * (size_t)t;
     const double *V[3] = {mesh->nodes + 3 * (size_t)tv[0], mesh->nodes + 3 * (size_t)tv[1],
                           mesh->nodes + 3 * (size_t)tv[2]};
-    double nf[3], A, hmax, s[3], tt[3], xc[3], ref[3] = {1, 0, 0};
+    double nf[3], A, hmax, s[3], tt[3], xc[3];
     tri_geometry(V[0], V[1], V[2], nf, &A, &hmax);
     for (int i = 0; i < 3 * k; i++) coef[i] = 0.0;
     if (curv) curv[0] = curv[1] = curv[2] = 0.0;
     if (k < 6) return 0;
-    if (fabs(nf[0]) > 0.8) { ref[0] = 0; ref[1] = 1; }
-    v_cross(nf, ref, s);
-    double ls = v_norm(s);
-    for (int d = 0; d < 3; d++) s[d] /= ls;
-    v_cross(nf, s, tt);
+    tangent_frame(nf, s, tt);
     for (int d = 0; d < 3; d++) xc[d] = (V[0][d] + V[1][d] + V[2][d]) / 3.0;
     double hs = 0.0, wmax = 0.0;
     for (int i = 0; i < k; i++) {
@@ -748,13 +763,9 @@ static void q_correction_map(const uk_bem_nodes *b, const uk_mesh *mesh, int32_t
     const int32_t *tv = mesh->tris + 3 * (size_t)t;
     const double *V[3] = {mesh->nodes + 3 * (size_t)tv[0], mesh->nodes + 3 * (size_t)tv[1],
                           mesh->nodes + 3 * (size_t)tv[2]};
-    double nf[3], area, hmax, s[3], tt[3], xc[3], ref[3] = {1, 0, 0};
+    double nf[3], area, hmax, s[3], tt[3], xc[3];
     tri_geometry(V[0], V[1], V[2], nf, &area, &hmax);
-    if (fabs(nf[0]) > 0.8) { ref[0] = 0; ref[1] = 1; }
-    v_cross(nf, ref, s);
-    double ls = v_norm(s);
-    for (int d = 0; d < 3; d++) s[d] /= ls;
-    v_cross(nf, s, tt);
+    tangent_frame(nf, s, tt);
     for (int d = 0; d < 3; d++) xc[d] = (V[0][d] + V[1][d] + V[2][d]) / 3.0;
     double W[3][4] = {{0}}; /* per edge: uu, uv, vu, vv */
     /* flat (to round-off) faces keep a zero map */
@@ -1941,7 +1952,11 @@ static int plan_create_impl(const uk_mesh *mesh, const uk_bc bc[UK_TAG_COUNT],
     UK_CHECK(out != NULL && bc != NULL, UK_ERR_INPUT, "BEM plan: out or bc is NULL");
     *out = NULL;
     UK_CHECK_GOTO(P = calloc(1, sizeof *P), UK_ERR_NOMEM, "BEM plan: out of memory");
-    if (opt_in) P->opt = *opt_in; else uk_bem_options_default(&P->opt);
+    if (opt_in) P->opt = *opt_in;
+    else {
+        uk_bem_options_default(&P->opt);
+        UK_CALL_GOTO(uk_bem_options_env(&P->opt));
+    }
     memcpy(P->bc, bc, sizeof P->bc);
     UK_CALL_GOTO(uk_bem_nodes_create(mesh, bc, &P->opt, &P->nodes));
     uk_bem_nodes *nb = P->nodes;

@@ -57,11 +57,15 @@ typedef struct {
                               * as much as the quadratic; 0: two rings, quadratic (docs/bem.md) */
     int q_correction;        /* quadratic correction of the interpolated flux (docs/bem.md,
                               * "Quadratic correction of q"), never on the roof: 0 off,
-                              * 1 (default) flat faces where q is given (Neumann data),
-                              * 2 also curved faces, 3 also where q is unknown */
+                              * 1 flat faces where q is given (Neumann data), 2 (default)
+                              * also curved faces, 3 also where q is unknown */
 } uk_bem_options;
 
 void uk_bem_options_default(uk_bem_options *opt);
+/* Diagnosis override from the environment: UK_BEM_Q_CORRECTION = 0..3 sets
+ * q_correction (applied to plans created with default options, and by verify);
+ * a bad value is an error. */
+int uk_bem_options_env(uk_bem_options *opt);
 
 /* The BEM node set built from a mesh and a condition per tag. */
 typedef struct uk_bem_nodes {

@@ -580,7 +580,7 @@ int uk_verify_scene(const char *scene_path, int refine, int csv, uk_verify_meshe
         UK_CALL_GOTO(env_option("UK_VERIFY_CURVED_FITS", &vopt.curved_fits));
         UK_CALL_GOTO(env_option("UK_VERIFY_CURV_FACET", &vopt.curv_facet));
         UK_CALL_GOTO(env_option("UK_VERIFY_EDGE_CUBIC", &vopt.edge_cubic));
-        UK_CALL_GOTO(env_option("UK_VERIFY_Q_CORRECTION", &vopt.q_correction));
+        UK_CALL_GOTO(uk_bem_options_env(&vopt));
         UK_CALL_GOTO(uk_verify_mesh(mesh, &vopt, res + (size_t)r * NR));
         const uk_verify_result *rr = res + (size_t)r * NR;
         if (csv) {
@@ -623,6 +623,8 @@ int uk_verify_scene(const char *scene_path, int refine, int csv, uk_verify_meshe
         fprintf(out, "observed order (h ~ N^-1/2; from max and RMS errors):\n");
         fprintf(out, "  %-10s %-7s", "condition", "case");
         for (int r = 1; r < refine; r++) fprintf(out, "   max %d->%d  rms %d->%d", r, r + 1, r, r + 1);
+        /* over all the halvings: the target of the first against the last mesh */
+        if (refine > 2) fprintf(out, "   max 1->%d (BEM nodes)", refine);
         fprintf(out, "\n");
         for (int k = 0; k < NR; k++) {
             if (!res[k].nodes) continue;
@@ -631,6 +633,10 @@ int uk_verify_scene(const char *scene_path, int refine, int csv, uk_verify_meshe
                 const uk_verify_result *a = res + (size_t)(r - 1) * NR + k, *b = res + (size_t)r * NR + k;
                 double lr = 0.5 * log((double)nnodes[r] / nnodes[r - 1]);
                 fprintf(out, "   %8.2f  %8.2f", log(a->max_rel / b->max_rel) / lr, log(a->rms_rel / b->rms_rel) / lr);
+            }
+            if (refine > 2) {
+                const uk_verify_result *a = res + k, *b = res + (size_t)(refine - 1) * NR + k;
+                fprintf(out, "   %18.2f", log(a->max_rel / b->max_rel) / (0.5 * log((double)b->nodes / a->nodes)));
             }
             fprintf(out, "\n");
         }
