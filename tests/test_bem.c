@@ -724,6 +724,22 @@ static void test_q_correction_levels(void **state)
     assert_true(r[2][ns].max_rel <= 0.6 * r[0][ns].max_rel);
 }
 
+/* The gmsh mesh of a shipped scene at a size scale (the test is skipped when the
+ * scene cannot be read, e.g. run from outside the repository). */
+static uk_mesh *scene_mesh(const char *path, double scale)
+{
+    uk_scene *s = NULL;
+    if (uk_scene_load(path, &s) != UK_OK) {
+        print_message("skipped: %s\n", uk_error_message());
+        skip();
+    }
+    uk_mesh *m = NULL;
+    uk_mesher_report rep;
+    assert_int_equal(uk_mesher_build(s, NULL, scale, &m, &rep), UK_OK);
+    uk_scene_destroy(&s);
+    return m;
+}
+
 /* The second-difference fits keep the curved terms only where they amplify
  * noise at most FIT_AMP_MAX times as much as the plain quadratic: on the
  * baffled tank's wall at half its scene size some nine-term fits were nearly
@@ -732,14 +748,7 @@ static void test_q_correction_levels(void **state)
 static void test_second_difference_guard(void **state)
 {
     (void)state;
-    uk_scene *s = NULL;
-    if (uk_scene_load("scenes/baffled.yaml", &s) != UK_OK) {
-        print_message("skipped: %s\n", uk_error_message());
-        skip();
-    }
-    uk_mesh *m = NULL;
-    uk_mesher_report rep;
-    assert_int_equal(uk_mesher_build(s, NULL, 0.5, &m, &rep), UK_OK);
+    uk_mesh *m = scene_mesh("scenes/baffled.yaml", 0.5);
     uk_bc bc[UK_TAG_COUNT] = {UK_BC_DIRICHLET, UK_BC_DIRICHLET, UK_BC_DIRICHLET, UK_BC_DIRICHLET};
     uk_bem_nodes *nb = NULL;
     assert_int_equal(uk_bem_nodes_create(m, bc, NULL, &nb), UK_OK);
@@ -750,24 +759,15 @@ static void test_second_difference_guard(void **state)
     assert_true(cmax <= 50.0);
     uk_bem_nodes_destroy(&nb);
     uk_mesh_destroy(&m);
-    uk_scene_destroy(&s);
 }
 
 /* The gmsh cylinder of the seed scene at size 0.12 m (scale 2): within 5 % (as above). */
 static void test_verify_gmsh_cylinder(void **state)
 {
     (void)state;
-    uk_scene *s = NULL;
-    if (uk_scene_load("scenes/seed-validation.yaml", &s) != UK_OK) {
-        print_message("skipped: %s\n", uk_error_message());
-        skip();
-    }
-    uk_mesh *m = NULL;
-    uk_mesher_report rep;
-    assert_int_equal(uk_mesher_build(s, NULL, 2.0, &m, &rep), UK_OK);
+    uk_mesh *m = scene_mesh("scenes/seed-validation.yaml", 2.0);
     check_verify(m, "gmsh cylinder 0.12", 0.05);
     uk_mesh_destroy(&m);
-    uk_scene_destroy(&s);
 }
 
 /* Max error of one condition over all cases. */
@@ -781,15 +781,8 @@ static double worst(const uk_verify_result *r, int cond)
 /* Short verify of a shipped scene meshed by gmsh at twice its size. */
 static void verify_scene_coarse(const char *path, double tol_neumann, double tol_all)
 {
-    uk_scene *s = NULL;
-    if (uk_scene_load(path, &s) != UK_OK) {
-        print_message("skipped: %s\n", uk_error_message());
-        skip();
-    }
-    uk_mesh *m = NULL;
-    uk_mesher_report rep;
+    uk_mesh *m = scene_mesh(path, 2.0);
     uk_verify_result r[UK_VERIFY_NCONDS * UK_VERIFY_NCASES];
-    assert_int_equal(uk_mesher_build(s, NULL, 2.0, &m, &rep), UK_OK);
     assert_int_equal(uk_verify_mesh(m, NULL, r), UK_OK);
     for (int k = 0; k < UK_VERIFY_NCONDS * UK_VERIFY_NCASES; k++)
         print_message("%s x2 %-9s %-6s nodes %zu max %.3e rms %.3e%s\n", path, uk_verify_condition_name(r[k].cond),
@@ -800,11 +793,10 @@ static void verify_scene_coarse(const char *path, double tol_neumann, double tol
     for (int c = 0; c < UK_VERIFY_NCONDS; c++)
         if (!(worst(r, c) <= tol_all)) fail_msg("%s: %s max error %.3e > %.3g", path, uk_verify_condition_name(c), worst(r, c), tol_all);
     uk_mesh_destroy(&m);
-    uk_scene_destroy(&s);
 }
 
 /* Box tank and the two .geo shapes at twice their scene size (0.1 and 0.12 m),
- * G and H shared by the three conditions.  Neumann cases within 2 %; every case
+ * G and H shared by the conditions whose nodes match (Dirichlet at least).  Neumann cases within 2 %; every case
  * within 5 %: the 2 % target is for the scene size, and at twice the size the
  * measured worst cases are 2.3 % (box, Dirichlet source), 2.3 % (cone, Dirichlet
  * source) and 2.0 % (baffle, Dirichlet source); docs/bem.md, "Verification". */
