@@ -627,11 +627,6 @@ static double second_difference_basis(const double r[3], const double s[3], cons
     return fit_weight(u, v);
 }
 
-/* Second differences of phi along the three edges of triangle t from a
- * weighted least-squares quadratic in the triangle's plane through the stencil
- * nodes: d2_k = sum_i coef[3 i + k] phi_i.  All zero when the fit is singular
- * (e.g. a face one element wide): the element then keeps the linear phi.
- * Returns 1 when it fitted. */
 /* z_e = N^-1 (2 eu^2, 2 eu ev, 2 ev^2 in the quadratic slots) for the nbf-term
  * basis, so that d2_e = sum_i w_i bf_i . z_e; 0 when N is singular. */
 static int second_difference_solve(const uk_mesh *mesh, const double *const V[3], const int32_t *nodes, int k,
@@ -660,26 +655,37 @@ static int second_difference_solve(const uk_mesh *mesh, const double *const V[3]
     return 1;
 }
 
-/* Noise amplification of a second-difference fit: sum over nodes and edges of
- * the coefficients' magnitudes. */
-static double second_difference_amp(const uk_mesh *mesh, const int32_t *nodes, int k, const double xc[3],
-                                    const double s[3], const double tt[3], const double nf[3], double hs,
-                                    double wmax, int nbf, double z[3][9])
+/* The fit's coefficients for the nbf-term solution z: coef[3 i + e] (d2_e =
+ * sum_i coef phi_i) and, when curv is given, the second differences of the
+ * stencil's offsets from the plane, curv[e] (m).  Returns the fit's noise
+ * amplification, the sum of the coefficients' magnitudes. */
+static double second_difference_coefs(const uk_mesh *mesh, const int32_t *nodes, int k, const double xc[3],
+                                      const double s[3], const double tt[3], const double nf[3], double hs,
+                                      double wmax, int nbf, double z[3][9], double *coef, double *curv)
 {
     double amp = 0.0;
+    if (curv) curv[0] = curv[1] = curv[2] = 0.0;
     for (int i = 0; i < k; i++) {
         double r[3], bf[9];
         v_sub(mesh->nodes + 3 * (size_t)nodes[i], xc, r);
         const double wt = second_difference_basis(r, s, tt, nf, hs, wmax, bf);
+        const double w = v_dot(r, nf); /* the surface's offset from the triangle's plane, m */
         for (int e = 0; e < 3; e++) {
             double c = 0.0;
             for (int a = 0; a < nbf; a++) c += bf[a] * z[e][a];
+            coef[3 * i + e] = wt * c;
+            if (curv) curv[e] += wt * c * w;
             amp += fabs(wt * c);
         }
     }
     return amp;
 }
 
+/* Second differences of phi along the three edges of triangle t from a
+ * weighted least-squares quadratic in the triangle's plane through the stencil
+ * nodes: d2_k = sum_i coef[3 i + k] phi_i.  All zero when the fit is singular
+ * (e.g. a face one element wide): the element then keeps the linear phi.
+ * Returns 1 when it fitted. */
 static int fit_second_differences(const uk_mesh *mesh, int32_t t, const int32_t *nodes, int k,
                                   double *coef, double *curv, int *curved)
 {
@@ -710,32 +716,21 @@ static int fit_second_differences(const uk_mesh *mesh, int32_t t, const int32_t 
             if (curved && *curved < 0) *curved = 0;
             return 0;
         }
-    } else if (nbf == 9 && curved && *curved < 0) {
+    }
+    const double amp = second_difference_coefs(mesh, nodes, k, xc, s, tt, nf, hs, wmax, nbf, z, coef, curv);
+    if (nbf == 9 && curved && *curved < 0) {
         /* noise guard when deciding: keep the curved terms only if they amplify
          * noise at most FIT_AMP_MAX times as much as the plain quadratic (on
          * some structured wall patches the nine terms are nearly dependent:
          * coefficients of 1e3) */
         double z6[3][9];
         if (second_difference_solve(mesh, V, nodes, k, xc, s, tt, nf, hs, wmax, 6, z6) &&
-            second_difference_amp(mesh, nodes, k, xc, s, tt, nf, hs, wmax, 9, z) >
-                FIT_AMP_MAX * second_difference_amp(mesh, nodes, k, xc, s, tt, nf, hs, wmax, 6, z6)) {
-            nbf = 6;
-            memcpy(z, z6, sizeof z);
-        }
+            amp > FIT_AMP_MAX * second_difference_coefs(mesh, nodes, k, xc, s, tt, nf, hs, wmax, 6, z6, coef, curv))
+            nbf = 6; /* coef and curv hold the plain fit */
+        else
+            second_difference_coefs(mesh, nodes, k, xc, s, tt, nf, hs, wmax, 9, z, coef, curv);
     }
     if (curved && *curved < 0) *curved = nbf == 9;
-    for (int i = 0; i < k; i++) {
-        double r[3], bf[9];
-        v_sub(mesh->nodes + 3 * (size_t)nodes[i], xc, r);
-        const double wt = second_difference_basis(r, s, tt, nf, hs, wmax, bf);
-        double w = v_dot(r, nf); /* the surface's offset from the triangle's plane, m */
-        for (int e = 0; e < 3; e++) {
-            double c = 0.0;
-            for (int a = 0; a < nbf; a++) c += bf[a] * z[e][a];
-            coef[3 * i + e] = wt * c;
-            if (curv) curv[e] += wt * c * w;
-        }
-    }
     return 1;
 }
 
