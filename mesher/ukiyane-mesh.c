@@ -12,6 +12,7 @@
 #include "uk_mesh.h"
 #include "uk_mesher.h"
 #include "uk_roof.h"
+#include "uk_roof_pack.h"
 #include "uk_scene.h"
 
 static const char *usage =

@@ -1,8 +1,16 @@
-# The core library: every module of the design (scene, plan, mesh, bem, ...).
-# Sources are picked up by pattern so that a new module is one .c/.h pair.
-file(GLOB UK_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/core/*.c)
+# The core library: one folder per role of a time step (docs/conventions.md
+# has the layout and which folder may include which).  Sources are picked up
+# by pattern so that a new module is one .c/.h pair in its folder.
+set(UK_CORE_FOLDERS base input case io bem liquid roof couple run)
+set(UK_CORE_SOURCES)
+set(UK_CORE_INCLUDES)
+foreach(folder ${UK_CORE_FOLDERS})
+  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/core/${folder}/*.c)
+  list(APPEND UK_CORE_SOURCES ${sources})
+  list(APPEND UK_CORE_INCLUDES ${CMAKE_CURRENT_SOURCE_DIR}/core/${folder})
+endforeach()
 add_library(ukiyane STATIC ${UK_CORE_SOURCES})
-target_include_directories(ukiyane PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/core)
+target_include_directories(ukiyane PUBLIC ${UK_CORE_INCLUDES})
 target_link_libraries(ukiyane
   PUBLIC uk_build_flags m
   PRIVATE PkgConfig::CYAML PkgConfig::YAML PkgConfig::LAPACKE PkgConfig::OPENBLAS
@@ -10,5 +18,12 @@ target_link_libraries(ukiyane
 target_include_directories(ukiyane PRIVATE ${HDF5_C_INCLUDE_DIRS})
 target_compile_definitions(ukiyane PRIVATE ${HDF5_C_DEFINITIONS})
 
+# BEM verification on exact harmonic solutions: a driver of its own, outside
+# the core library (it meshes scenes at several sizes through the mesher).
+file(GLOB UK_VERIFY_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/verify/*.c)
+add_library(ukverify STATIC ${UK_VERIFY_SOURCES})
+target_include_directories(ukverify PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/verify)
+target_link_libraries(ukverify PUBLIC ukiyane PRIVATE OpenMP::OpenMP_C)
+
 add_executable(ukiyane-solve ukiyane-solve.c solve_run.c)
-target_link_libraries(ukiyane-solve PRIVATE ukiyane ukmesher)
+target_link_libraries(ukiyane-solve PRIVATE ukverify ukmesher ukiyane)

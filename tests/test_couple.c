@@ -25,6 +25,7 @@
 #include "uk_excite.h"
 #include "uk_mesher.h"
 #include "uk_roof.h"
+#include "uk_roof_pack.h"
 #include "uk_scene.h"
 
 #ifndef M_PI

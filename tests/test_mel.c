@@ -17,6 +17,7 @@
 #include "uk_mel_geom.h"
 #include "uk_mesher.h"
 #include "uk_roof.h"
+#include "uk_roof_pack.h"
 #include "uk_scene.h"
 #include "uk_surface.h"
 #include "uk_theory.h"

@@ -23,6 +23,7 @@
 #include "uk_post.h"
 #include "uk_results.h"
 #include "uk_roof.h"
+#include "uk_roof_pack.h"
 #include "uk_scene.h"
 #include "uk_series.h"
 

@@ -8,6 +8,7 @@
 
 #include "uk_error.h"
 #include "uk_roof.h"
+#include "uk_roof_pack.h"
 #include "uk_scene.h"
 
 #define PI 3.14159265358979323846

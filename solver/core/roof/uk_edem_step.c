@@ -6,14 +6,8 @@
 #include <string.h>
 
 #include "uk_error.h"
+#include "uk_vec.h"
 
-static double dot3(const double *a, const double *b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
-static void cross3(const double *a, const double *b, double *c)
-{
-    c[0] = a[1] * b[2] - a[2] * b[1];
-    c[1] = a[2] * b[0] - a[0] * b[2];
-    c[2] = a[0] * b[1] - a[1] * b[0];
-}
 
 /* ---- neighbour list ---- */
 
@@ -64,7 +58,7 @@ int uk_edem_impl_neighbours(uk_edem *s)
                         double d[3];
                         for (int k = 0; k < 3; k++) d[k] = s->x[3 * j + k] - s->x[3 * i + k];
                         const double reach = s->r[i] + s->r[j] + s->skin;
-                        if (dot3(d, d) > reach * reach) continue;
+                        if (uk_vec_dot(d, d) > reach * reach) continue;
                         if (bonded(s, i, j)) continue;
                         if (np == s->cap_pairs)
                             return UK_ERROR(UK_ERR_NUMERIC,
@@ -96,9 +90,9 @@ int uk_edem_impl_neighbours(uk_edem *s)
  * magnitude) and add the increment -k vt dt. */
 static void shear_update(double *fs, const double *n, const double *vt, double k, double dt)
 {
-    const double fn = dot3(fs, n);
+    const double fn = uk_vec_dot(fs, n);
     if (fn != 0.0) {
-        const double f2 = dot3(fs, fs);
+        const double f2 = uk_vec_dot(fs, fs);
         for (int d = 0; d < 3; d++) fs[d] -= fn * n[d];
         const double g2 = f2 - fn * fn;
         if (g2 > 0 && fn * fn > 1e-14 * f2) {
@@ -136,7 +130,7 @@ int uk_edem_impl_forces(uk_edem *s, double dt)
                 f[d] -= cm * v[d];
                 t[d] -= ci * w[d];
             }
-            power += cm * dot3(v, v) + ci * dot3(w, w);
+            power += cm * uk_vec_dot(v, v) + ci * uk_vec_dot(w, w);
         }
     }
 
@@ -147,16 +141,16 @@ int uk_edem_impl_forces(uk_edem *s, double dt)
         const size_t i = (size_t)b->a, j = (size_t)b->b;
         double d[3], nrm[3];
         for (int k = 0; k < 3; k++) d[k] = s->x[3 * j + k] - s->x[3 * i + k];
-        const double dist = sqrt(dot3(d, d));
+        const double dist = sqrt(uk_vec_dot(d, d));
         for (int k = 0; k < 3; k++) nrm[k] = d[k] / dist;
         const double ai = dist * s->r[i] / (s->r[i] + s->r[j]), aj = dist - ai;
         /* contact-point velocities */
         double arm_i[3], arm_j[3], wi[3], wj[3], vrel[3];
         for (int k = 0; k < 3; k++) { arm_i[k] = ai * nrm[k]; arm_j[k] = -aj * nrm[k]; }
-        cross3(s->w + 3 * i, arm_i, wi);
-        cross3(s->w + 3 * j, arm_j, wj);
+        uk_vec_cross(s->w + 3 * i, arm_i, wi);
+        uk_vec_cross(s->w + 3 * j, arm_j, wj);
         for (int k = 0; k < 3; k++) vrel[k] = (s->v[3 * j + k] + wj[k]) - (s->v[3 * i + k] + wi[k]);
-        const double vn = dot3(vrel, nrm);
+        const double vn = uk_vec_dot(vrel, nrm);
         double vt[3];
         for (int k = 0; k < 3; k++) vt[k] = vrel[k] - vn * nrm[k];
         shear_update(b->fs, nrm, vt, b->ks, dt);
@@ -164,7 +158,7 @@ int uk_edem_impl_forces(uk_edem *s, double dt)
         double fsp[3];
         for (int k = 0; k < 3; k++) fsp[k] = -b->kn * dn * nrm[k] + b->fs[k];
         if ((s->break_strain > 0 && dn > s->break_strain * b->d0) ||
-            (s->break_force > 0 && dot3(fsp, fsp) > s->break_force * s->break_force)) {
+            (s->break_force > 0 && uk_vec_dot(fsp, fsp) > s->break_force * s->break_force)) {
             b->broken = 1;
             s->n_broken++;
             s->need_rebuild = 1;
@@ -173,24 +167,24 @@ int uk_edem_impl_forces(uk_edem *s, double dt)
         }
         double F[3];
         for (int k = 0; k < 3; k++) F[k] = fsp[k] - b->cn * vn * nrm[k] - b->cs * vt[k];
-        power += b->cn * vn * vn + b->cs * dot3(vt, vt);
+        power += b->cn * vn * vn + b->cs * uk_vec_dot(vt, vt);
         memcpy(b->f, F, sizeof b->f);
         double ti[3], tj[3];
-        cross3(arm_j, F, tj);        /* torque on j: (c - x_j) x F */
-        cross3(arm_i, F, ti);        /* torque on i: (c - x_i) x (-F) = -(arm_i x F) */
+        uk_vec_cross(arm_j, F, tj);        /* torque on j: (c - x_j) x F */
+        uk_vec_cross(arm_i, F, ti);        /* torque on i: (c - x_i) x (-F) = -(arm_i x F) */
         /* bending and twisting springs on the relative rotation */
         double dphi[3], dw[3];
         for (int k = 0; k < 3; k++) {
             dphi[k] = s->phi[3 * j + k] - s->phi[3 * i + k];
             dw[k] = s->w[3 * j + k] - s->w[3 * i + k];
         }
-        const double pn = dot3(dphi, nrm), wn = dot3(dw, nrm);
+        const double pn = uk_vec_dot(dphi, nrm), wn = uk_vec_dot(dw, nrm);
         double M[3];
         for (int k = 0; k < 3; k++) {
             const double pb = dphi[k] - pn * nrm[k], wb = dw[k] - wn * nrm[k];
             M[k] = -b->kb * pb - b->kt * pn * nrm[k] - b->cb * wb - b->ct * wn * nrm[k];
         }
-        power += b->cb * (dot3(dw, dw) - wn * wn) + b->ct * wn * wn;
+        power += b->cb * (uk_vec_dot(dw, dw) - wn * wn) + b->ct * wn * wn;
         for (int k = 0; k < 3; k++) {
             s->f[3 * j + k] += F[k];
             s->f[3 * i + k] -= F[k];
@@ -206,7 +200,7 @@ int uk_edem_impl_forces(uk_edem *s, double dt)
         const size_t i = (size_t)p->a, j = (size_t)p->b;
         double d[3], nrm[3];
         for (int k = 0; k < 3; k++) d[k] = s->x[3 * j + k] - s->x[3 * i + k];
-        const double dist = sqrt(dot3(d, d));
+        const double dist = sqrt(uk_vec_dot(d, d));
         const double ov = s->r[i] + s->r[j] - dist;
         if (ov <= 0 || dist <= 0) {
             p->touching = 0;
@@ -219,10 +213,10 @@ int uk_edem_impl_forces(uk_edem *s, double dt)
         const double ai = s->r[i] - 0.5 * ov, aj = s->r[j] - 0.5 * ov;
         double arm_i[3], arm_j[3], wi[3], wj[3], vrel[3], vt[3];
         for (int k = 0; k < 3; k++) { arm_i[k] = ai * nrm[k]; arm_j[k] = -aj * nrm[k]; }
-        cross3(s->w + 3 * i, arm_i, wi);
-        cross3(s->w + 3 * j, arm_j, wj);
+        uk_vec_cross(s->w + 3 * i, arm_i, wi);
+        uk_vec_cross(s->w + 3 * j, arm_j, wj);
         for (int k = 0; k < 3; k++) vrel[k] = (s->v[3 * j + k] + wj[k]) - (s->v[3 * i + k] + wi[k]);
-        const double vn = dot3(vrel, nrm);
+        const double vn = uk_vec_dot(vrel, nrm);
         for (int k = 0; k < 3; k++) vt[k] = vrel[k] - vn * nrm[k];
         const double me = s->m[i] * s->m[j] / (s->m[i] + s->m[j]);
         const double cn = 2.0 * s->zeta_c * sqrt(me * s->kn_c), cs = 2.0 * s->zeta_c * sqrt(me * s->ks_c);
@@ -231,19 +225,19 @@ int uk_edem_impl_forces(uk_edem *s, double dt)
         else power += cn * vn * vn;
         shear_update(p->fs, nrm, vt, s->ks_c, dt);
         double ft[3];
-        const double fs2 = dot3(p->fs, p->fs), lim = s->mu * fn;
+        const double fs2 = uk_vec_dot(p->fs, p->fs), lim = s->mu * fn;
         if (fs2 > lim * lim) {
             const double sc = fs2 > 0 ? lim / sqrt(fs2) : 0;
             slip += 0.5 * fs2 * (1.0 - sc * sc) / s->ks_c;
             for (int k = 0; k < 3; k++) { p->fs[k] *= sc; ft[k] = p->fs[k]; }
         } else {
             for (int k = 0; k < 3; k++) ft[k] = p->fs[k] - cs * vt[k];
-            power += cs * dot3(vt, vt);
+            power += cs * uk_vec_dot(vt, vt);
         }
         double F[3], ti[3], tj[3];
         for (int k = 0; k < 3; k++) F[k] = fn * nrm[k] + ft[k];
-        cross3(arm_j, F, tj);
-        cross3(arm_i, F, ti);
+        uk_vec_cross(arm_j, F, tj);
+        uk_vec_cross(arm_i, F, ti);
         for (int k = 0; k < 3; k++) {
             s->f[3 * j + k] += F[k];
             s->f[3 * i + k] -= F[k];
@@ -262,7 +256,7 @@ int uk_edem_impl_forces(uk_edem *s, double dt)
             double gap, nrm[3];
             if (wl->type == UK_EDEM_WALL_PLANE) {
                 double dx[3] = {x[0] - wl->point[0], x[1] - wl->point[1], x[2] - wl->point[2]};
-                gap = dot3(dx, wl->normal);
+                gap = uk_vec_dot(dx, wl->normal);
                 memcpy(nrm, wl->normal, sizeof nrm);
             } else {
                 const double rho = sqrt(x[0] * x[0] + x[1] * x[1]);
@@ -281,9 +275,9 @@ int uk_edem_impl_forces(uk_edem *s, double dt)
             touching++;
             double arm[3], wa[3], vc[3], vt[3];
             for (int k = 0; k < 3; k++) arm[k] = -gap * nrm[k];
-            cross3(s->w + 3 * i, arm, wa);
+            uk_vec_cross(s->w + 3 * i, arm, wa);
             for (int k = 0; k < 3; k++) vc[k] = s->v[3 * i + k] + wa[k];
-            const double vn = dot3(vc, nrm);
+            const double vn = uk_vec_dot(vc, nrm);
             for (int k = 0; k < 3; k++) vt[k] = vc[k] - vn * nrm[k];
             const double cn = 2.0 * s->zeta_c * sqrt(s->m[i] * s->kn_c), cs = 2.0 * s->zeta_c * sqrt(s->m[i] * s->ks_c);
             double fn = s->kn_c * ov - cn * vn;
@@ -291,18 +285,18 @@ int uk_edem_impl_forces(uk_edem *s, double dt)
             else power += cn * vn * vn;
             shear_update(fs, nrm, vt, s->ks_c, dt);
             double ft[3];
-            const double fs2 = dot3(fs, fs), lim = s->mu * fn;
+            const double fs2 = uk_vec_dot(fs, fs), lim = s->mu * fn;
             if (fs2 > lim * lim) {
                 const double sc = fs2 > 0 ? lim / sqrt(fs2) : 0;
                 slip += 0.5 * fs2 * (1.0 - sc * sc) / s->ks_c;
                 for (int k = 0; k < 3; k++) { fs[k] *= sc; ft[k] = fs[k]; }
             } else {
                 for (int k = 0; k < 3; k++) ft[k] = fs[k] - cs * vt[k];
-                power += cs * dot3(vt, vt);
+                power += cs * uk_vec_dot(vt, vt);
             }
             double F[3], tq[3];
             for (int k = 0; k < 3; k++) F[k] = fn * nrm[k] + ft[k];
-            cross3(arm, F, tq);
+            uk_vec_cross(arm, F, tq);
             for (int k = 0; k < 3; k++) {
                 s->f[3 * i + k] += F[k];
                 s->t[3 * i + k] += tq[k];

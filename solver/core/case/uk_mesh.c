@@ -10,6 +10,7 @@
 #include <string.h>
 
 #include "uk_error.h"
+#include "uk_vec.h"
 
 int uk_mesh_create(size_t n_nodes, size_t n_tris, uk_mesh **out)
 {
@@ -57,21 +58,8 @@ const char *uk_tag_name(uk_tag tag)
     }
 }
 
-static void sub3(const double *a, const double *b, double *out)
-{
-    out[0] = a[0] - b[0];
-    out[1] = a[1] - b[1];
-    out[2] = a[2] - b[2];
-}
 
-static void cross3(const double *a, const double *b, double *out)
-{
-    out[0] = a[1] * b[2] - a[2] * b[1];
-    out[1] = a[2] * b[0] - a[0] * b[2];
-    out[2] = a[0] * b[1] - a[1] * b[0];
-}
 
-static double dot3(const double *a, const double *b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
 
 void uk_mesh_triangle_normal(const uk_mesh *mesh, size_t t, double normal[3], double *area)
 {
@@ -80,10 +68,10 @@ void uk_mesh_triangle_normal(const uk_mesh *mesh, size_t t, double normal[3], do
     const double *b = mesh->nodes + 3 * (size_t)tri[1];
     const double *c = mesh->nodes + 3 * (size_t)tri[2];
     double ab[3], ac[3], n[3];
-    sub3(b, a, ab);
-    sub3(c, a, ac);
-    cross3(ab, ac, n);
-    double len = sqrt(dot3(n, n));
+    uk_vec_sub(b, a, ab);
+    uk_vec_sub(c, a, ac);
+    uk_vec_cross(ab, ac, n);
+    double len = sqrt(uk_vec_dot(n, n));
     if (area) *area = 0.5 * len;
     if (normal) {
         if (len > 0) {
@@ -198,18 +186,18 @@ static int edge_topology(const uk_mesh *mesh, uk_mesh_edge_report *rep)
 static int triangle_degenerate(const double *a, const double *b, const double *c, double *min_angle)
 {
     double ab[3], bc[3], ca[3], n[3];
-    sub3(b, a, ab);
-    sub3(c, b, bc);
-    sub3(a, c, ca);
-    cross3(ab, bc, n);
-    double twice_area = sqrt(dot3(n, n));
-    double l2 = fmax(dot3(ab, ab), fmax(dot3(bc, bc), dot3(ca, ca)));
+    uk_vec_sub(b, a, ab);
+    uk_vec_sub(c, b, bc);
+    uk_vec_sub(a, c, ca);
+    uk_vec_cross(ab, bc, n);
+    double twice_area = sqrt(uk_vec_dot(n, n));
+    double l2 = fmax(uk_vec_dot(ab, ab), fmax(uk_vec_dot(bc, bc), uk_vec_dot(ca, ca)));
     /* Interior angles by atan2(|u x v|, u . v): accurate also for slivers. */
     double ang = 180.0;
     const double *u[3] = {ab, bc, ca};
     for (int k = 0; k < 3; ++k) {
         const double *p = u[k], *q = u[(k + 2) % 3]; /* edges leaving and entering a corner */
-        double d = -dot3(p, q);
+        double d = -uk_vec_dot(p, q);
         double x = atan2(twice_area, d) * (180.0 / 3.14159265358979323846);
         if (x < ang) ang = x;
     }
@@ -232,8 +220,8 @@ int uk_mesh_stats_compute(const uk_mesh *mesh, uk_mesh_stats *stats)
         const double *b = mesh->nodes + 3 * (size_t)tri[1];
         const double *c = mesh->nodes + 3 * (size_t)tri[2];
         double bc[3], area, ang;
-        cross3(b, c, bc);
-        vol += dot3(a, bc);
+        uk_vec_cross(b, c, bc);
+        vol += uk_vec_dot(a, bc);
         uk_mesh_triangle_normal(mesh, t, NULL, &area);
         stats->n_tris_by_tag[mesh->tags[t]]++;
         stats->area_by_tag[mesh->tags[t]] += area;

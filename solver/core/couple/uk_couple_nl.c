@@ -23,8 +23,8 @@
 #include "uk_dense.h"
 #include "uk_error.h"
 #include "uk_field.h"
+#include "uk_vec.h"
 
-static inline double dot3(const double *a, const double *b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
 
 /* Block B (k x k, column-major) whose W B is symmetric (weights w at BEM
  * nodes idx): negative eigenvalues of W^1/2 B W^-1/2 set to 0.  A, ev, work
@@ -230,12 +230,12 @@ int uk_couple_nl_setup(uk_couple *c, const uk_scene *scene)
 /* 1/2 |grad phi|^2 at the roof nodes for surface phi P and roof velocities U. */
 static void roof_kinetic(uk_couple *c, const double *P, const double *U, double *kr)
 {
-    for (size_t i = 0; i < c->nr; i++) c->qv[i] = dot3(&U[3 * i], &c->nr_normal[3 * i]);
+    for (size_t i = 0; i < c->nr; i++) c->qv[i] = uk_vec_dot(&U[3 * i], &c->nr_normal[3 * i]);
     uk_couple_impl_solve_all(c, P, c->qv, c->phi_all, c->q_all);
     uk_field_velocity(c->mesh, c->nodes, c->phi_all, c->q_all, c->nl_vel, c->nl_wsum);
     for (size_t i = 0; i < c->nr; i++) {
         const double *v = &c->nl_vel[3 * (size_t)c->nodes->mesh_node[c->rnode[i]]];
-        kr[i] = 0.5 * dot3(v, v);
+        kr[i] = 0.5 * uk_vec_dot(v, v);
     }
 }
 
@@ -247,7 +247,7 @@ static int nl_rates(uk_couple *c, double t, const double *Y, const double *U, do
     const double *X = Y, *P = Y + 3 * ns;
     double *dX = dY, *dP = dY + 3 * ns, a[3];
     uk_excite_eval(c->ex, t, a);
-    for (size_t i = 0; i < nr; i++) c->qv[i] = dot3(&U[3 * i], &c->nr_normal[3 * i]);
+    for (size_t i = 0; i < nr; i++) c->qv[i] = uk_vec_dot(&U[3 * i], &c->nr_normal[3 * i]);
     uk_dense_gemv((int)ns, (int)ns, 1.0, c->D, (int)ns, P, 0.0, c->t2);
     uk_dense_gemv((int)ns, (int)nr, 1.0, c->Q, (int)ns, c->qv, 1.0, c->t2);
     for (size_t j = 0; j < ns; j++) c->q_all[c->surf[j]] = c->t2[j];
@@ -263,8 +263,8 @@ static int nl_rates(uk_couple *c, double t, const double *Y, const double *U, do
             v[1] = u[1];
         }
         memcpy(&dX[3 * j], v, sizeof v);
-        dP[j] = dot3(v, gr) - 0.5 * dot3(gr, gr) - ge * x[2] - a[0] * x[0] - a[1] * x[1] - c->mu * P[j];
-        if (ks) ks[j] = 0.5 * dot3(gr, gr);
+        dP[j] = uk_vec_dot(v, gr) - 0.5 * uk_vec_dot(gr, gr) - ge * x[2] - a[0] * x[0] - a[1] * x[1] - c->mu * P[j];
+        if (ks) ks[j] = 0.5 * uk_vec_dot(gr, gr);
     }
     return UK_OK;
 }
@@ -392,12 +392,12 @@ int uk_couple_nl_fields_at(uk_couple *c, double t, const uk_excite *ex, uk_surfa
     uk_excite_eval(ex, t, a);
     const double ge = c->g + a[2];
     roof_velocities(c, c->U0);
-    for (size_t i = 0; i < c->nr; i++) c->cb_q[i] = dot3(&c->U0[3 * i], &c->nr_normal[3 * i]);
+    for (size_t i = 0; i < c->nr; i++) c->cb_q[i] = uk_vec_dot(&c->U0[3 * i], &c->nr_normal[3 * i]);
     uk_couple_impl_solve_all(c, P, c->cb_q, c->phi_all, c->q_all);
     UK_CALL(uk_mel_geom_gradient(&c->geo, X, P, c->q_all, c->grad));
     for (size_t j = 0; j < ns; j++) {
         const double *x = &X[3 * j], *gr = &c->grad[3 * j];
-        c->cb_phit[j] = -0.5 * dot3(gr, gr) - ge * x[2] - a[0] * x[0] - a[1] * x[1] - c->mu * P[j];
+        c->cb_phit[j] = -0.5 * uk_vec_dot(gr, gr) - ge * x[2] - a[0] * x[0] - a[1] * x[1] - c->mu * P[j];
     }
     uk_couple_impl_solve_all(c, c->cb_phit, c->alpha_lag, c->phit_all, NULL);
     uk_field_velocity(m, bn, c->phi_all, c->q_all, c->f_vel, c->f_wsum);
@@ -408,7 +408,7 @@ int uk_couple_nl_fields_at(uk_couple *c, double t, const uk_excite *ex, uk_surfa
         const double *xn = &m->nodes[3 * mn], *v = &c->f_vel[3 * mn];
         c->f_eta[mn] = c->node_row[mn] >= 0 ? xn[2] - c->mesh0[3 * mn + 2] : 0.0;
         const double phit = c->phit_all[bn->first_copy[mn]];
-        c->f_p[mn] = -c->rho * (phit + 0.5 * dot3(v, v) + ge * xn[2] + a[0] * xn[0] + a[1] * xn[1] + c->mu * c->f_phi[mn]);
+        c->f_p[mn] = -c->rho * (phit + 0.5 * uk_vec_dot(v, v) + ge * xn[2] + a[0] * xn[0] + a[1] * xn[1] + c->mu * c->f_phi[mn]);
     }
     for (size_t j = 0; j < ns; j++) {
         const size_t mn = (size_t)c->geo.smesh[j];

@@ -1,6 +1,6 @@
-/* uk_roof — the packed roof: layered rigid spheres.
+/* uk_roof — the packed roof: layered rigid spheres (the case file's /roof).
  *
- * Packing rule (docs/theory.md): particles of radius r sit on a square or
+ * Packing rule (mesher/lib/uk_roof_pack.c, docs/theory.md): particles of radius r sit on a square or
  * hexagonal lattice of spacing 2r (touching neighbours), layers stacked
  * directly above each other at 2r; a particle is kept when it lies wholly
  * inside the roof footprint (the tank cross-section shrunk by the rim gap).
@@ -12,8 +12,6 @@
 
 #include <stddef.h>
 #include <stdint.h>
-
-#include "uk_scene.h"
 
 typedef enum { UK_PART_DECK = 0, UK_PART_PONTOON = 1, UK_PART_TOP_DECK = 2 } uk_roof_part;
 
@@ -29,16 +27,9 @@ typedef struct uk_roof {
     int n_layers;      /* layers in the packing */
 } uk_roof;
 
-/* Pack the scene's roof.  *out is NULL when the scene has no roof section. */
-int uk_roof_pack(const uk_scene *scene, uk_roof **out);
-
 /* Allocate an empty roof for n particles. */
 int uk_roof_create(size_t n, uk_roof **out);
 void uk_roof_destroy(uk_roof **roof);
-
-/* Half-size of the roof footprint: its radius for a cylinder tank; for a box
- * the half-length along x and half-width along y. */
-void uk_roof_footprint(const uk_scene *scene, double *half_x, double *half_y);
 
 /* Particles in layer `layer` (for reports and tests). */
 size_t uk_roof_count_layer(const uk_roof *roof, int layer);

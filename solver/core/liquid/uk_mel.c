@@ -7,6 +7,7 @@
 #include "uk_bem.h"
 #include "uk_error.h"
 #include "uk_mel_geom.h"
+#include "uk_vec.h"
 
 struct uk_mel {
     double g, rho, mu, depth;
@@ -33,13 +34,6 @@ struct uk_mel {
     uk_surface_counters counters;
 };
 
-static inline double dot3(const double *a, const double *b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
-static inline void cross3(const double *a, const double *b, double *r)
-{
-    r[0] = a[1] * b[2] - a[2] * b[1];
-    r[1] = a[2] * b[0] - a[0] * b[2];
-    r[2] = a[0] * b[1] - a[1] * b[0];
-}
 
 void uk_mel_options_default(uk_mel_options *opt)
 {
@@ -116,7 +110,7 @@ static int rates(uk_mel *m, double t, const uk_excite *ex, const double *X, cons
         double v[3] = {gr[0], gr[1], gr[2]};
         if (m->geo.cl_of[j] >= 0) uk_mel_geom_wall_project(&m->geo, (size_t)m->geo.cl_of[j], v);
         memcpy(&dX[3 * j], v, sizeof v);
-        dP[j] = dot3(v, gr) - 0.5 * dot3(gr, gr) - ge * x[2] - a[0] * x[0] - a[1] * x[1] - m->mu * P[j];
+        dP[j] = uk_vec_dot(v, gr) - 0.5 * uk_vec_dot(gr, gr) - ge * x[2] - a[0] * x[0] - a[1] * x[1] - m->mu * P[j];
     }
     return UK_OK;
 }
@@ -272,7 +266,7 @@ static void element_velocity(uk_mel *m)
         for (int k = 0; k < 3; k++) {
             const double *p1 = &me->nodes[3 * (size_t)v[(k + 1) % 3]], *p2 = &me->nodes[3 * (size_t)v[(k + 2) % 3]];
             double e[3] = {p2[0] - p1[0], p2[1] - p1[1], p2[2] - p1[2]}, gN[3];
-            cross3(n, e, gN);
+            uk_vec_cross(n, e, gN);
             double f = m->phi_all[bn->tri_nodes[3 * t + k]];
             for (int d = 0; d < 3; d++) grad[d] += f * gN[d] / (2.0 * area);
         }
@@ -307,7 +301,7 @@ int uk_mel_fields_at(uk_mel *m, double t, const uk_excite *ex, uk_surface_fields
         if (bn->dirichlet[i]) {
             int32_t j = m->geo.mesh2surf[bn->mesh_node[i]];
             const double *x = &m->X[3 * (size_t)j], *gr = &m->grad[3 * (size_t)j];
-            m->phit_all[i] = -0.5 * dot3(gr, gr) - ge * x[2] - a[0] * x[0] - a[1] * x[1] - m->mu * m->P[j];
+            m->phit_all[i] = -0.5 * uk_vec_dot(gr, gr) - ge * x[2] - a[0] * x[0] - a[1] * x[1] - m->mu * m->P[j];
         }
     UK_CALL(uk_bem_plan_solve(m->bem, m->phit_all, m->qt_all));
     m->counters.solves++;
@@ -324,7 +318,7 @@ int uk_mel_fields_at(uk_mel *m, double t, const uk_excite *ex, uk_surface_fields
     for (size_t mn = 0; mn < me->n_nodes; mn++) {
         const double *x = &me->nodes[3 * mn], *v = &m->f_vel[3 * mn];
         double phit = m->phit_all[bn->first_copy[mn]];
-        m->f_p[mn] = -m->rho * (phit + 0.5 * dot3(v, v) + ge * x[2] + a[0] * x[0] + a[1] * x[1] + m->mu * m->f_phi[mn]);
+        m->f_p[mn] = -m->rho * (phit + 0.5 * uk_vec_dot(v, v) + ge * x[2] + a[0] * x[0] + a[1] * x[1] + m->mu * m->f_phi[mn]);
     }
     for (size_t j = 0; j < m->ns; j++) {
         size_t mn = (size_t)m->geo.smesh[j];

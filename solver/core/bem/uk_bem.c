@@ -11,6 +11,7 @@
 #include "uk_dense.h"
 #include "uk_error.h"
 #include "uk_quad.h"
+#include "uk_vec.h"
 
 #define BEM_PI 3.14159265358979323846
 
@@ -26,59 +27,41 @@ static double ratio_far_of(int far_degree) { return far_degree >= 4 ? RATIO_MID 
 #define MAX_LEVEL 24    /* subdivision depth limit (h / 2^24: points 1e-7 h off an element) */
 #define ROW_BLOCK 32    /* collocation rows per assembly task */
 
-/* ------------------------------------------------------------------ vectors */
-
-static inline void v_sub(const double *a, const double *b, double *r)
-{
-    r[0] = a[0] - b[0]; r[1] = a[1] - b[1]; r[2] = a[2] - b[2];
-}
-static inline double v_dot(const double *a, const double *b)
-{
-    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
-}
-static inline void v_cross(const double *a, const double *b, double *r)
-{
-    r[0] = a[1] * b[2] - a[2] * b[1];
-    r[1] = a[2] * b[0] - a[0] * b[2];
-    r[2] = a[0] * b[1] - a[1] * b[0];
-}
-static inline double v_norm(const double *a) { return sqrt(v_dot(a, a)); }
-
 /* Squared distance from p to triangle abc (Ericson, Real-Time Collision Detection, 5.1.5). */
 static double tri_dist2(const double *p, const double *a, const double *b, const double *c)
 {
     double ab[3], ac[3], ap[3], bp[3], cp[3], q[3];
-    v_sub(b, a, ab); v_sub(c, a, ac); v_sub(p, a, ap);
-    double d1 = v_dot(ab, ap), d2 = v_dot(ac, ap);
-    if (d1 <= 0 && d2 <= 0) return v_dot(ap, ap);
-    v_sub(p, b, bp);
-    double d3 = v_dot(ab, bp), d4 = v_dot(ac, bp);
-    if (d3 >= 0 && d4 <= d3) return v_dot(bp, bp);
+    uk_vec_sub(b, a, ab); uk_vec_sub(c, a, ac); uk_vec_sub(p, a, ap);
+    double d1 = uk_vec_dot(ab, ap), d2 = uk_vec_dot(ac, ap);
+    if (d1 <= 0 && d2 <= 0) return uk_vec_dot(ap, ap);
+    uk_vec_sub(p, b, bp);
+    double d3 = uk_vec_dot(ab, bp), d4 = uk_vec_dot(ac, bp);
+    if (d3 >= 0 && d4 <= d3) return uk_vec_dot(bp, bp);
     double vc = d1 * d4 - d3 * d2;
     if (vc <= 0 && d1 >= 0 && d3 <= 0) {
         double v = d1 / (d1 - d3);
         for (int k = 0; k < 3; k++) q[k] = ap[k] - v * ab[k];
-        return v_dot(q, q);
+        return uk_vec_dot(q, q);
     }
-    v_sub(p, c, cp);
-    double d5 = v_dot(ab, cp), d6 = v_dot(ac, cp);
-    if (d6 >= 0 && d5 <= d6) return v_dot(cp, cp);
+    uk_vec_sub(p, c, cp);
+    double d5 = uk_vec_dot(ab, cp), d6 = uk_vec_dot(ac, cp);
+    if (d6 >= 0 && d5 <= d6) return uk_vec_dot(cp, cp);
     double vb = d5 * d2 - d1 * d6;
     if (vb <= 0 && d2 >= 0 && d6 <= 0) {
         double w = d2 / (d2 - d6);
         for (int k = 0; k < 3; k++) q[k] = ap[k] - w * ac[k];
-        return v_dot(q, q);
+        return uk_vec_dot(q, q);
     }
     double va = d3 * d6 - d5 * d4;
     if (va <= 0 && (d4 - d3) >= 0 && (d5 - d6) >= 0) {
         double w = (d4 - d3) / ((d4 - d3) + (d5 - d6));
         for (int k = 0; k < 3; k++) q[k] = bp[k] - w * (c[k] - b[k]);
-        return v_dot(q, q);
+        return uk_vec_dot(q, q);
     }
     double den = 1.0 / (va + vb + vc);
     double v = vb * den, w = vc * den;
     for (int k = 0; k < 3; k++) q[k] = ap[k] - v * ab[k] - w * ac[k];
-    return v_dot(q, q);
+    return uk_vec_dot(q, q);
 }
 
 void uk_bem_options_default(uk_bem_options *opt)
@@ -118,12 +101,12 @@ static void vertex_integrals(const double *v0, const double *v1, const double *v
                              double *b, double *c, double *r1, double *I0, double *I1)
 {
     double e1[3], e2[3], w[3];
-    v_sub(v1, v0, e1); v_sub(v2, v1, e2); v_sub(v2, v0, w);
-    *a = v_dot(e1, e1);
-    *b = 2.0 * v_dot(e1, e2);
-    *c = v_dot(e2, e2);
+    uk_vec_sub(v1, v0, e1); uk_vec_sub(v2, v1, e2); uk_vec_sub(v2, v0, w);
+    *a = uk_vec_dot(e1, e1);
+    *b = 2.0 * uk_vec_dot(e1, e2);
+    *c = uk_vec_dot(e2, e2);
     double sc = sqrt(*c), r0 = sqrt(*a);
-    *r1 = v_norm(w);
+    *r1 = uk_vec_norm(w);
     /* I0 = [ln(2 sc rho + 2 c v + b)/sc]_0^1; the lower end is rewritten as
      * 16 A^2 / (2 sc r0 - b) to avoid cancellation at a small angle at v1. */
     double num = 2.0 * sc * *r1 + 2.0 * *c + *b;
@@ -166,10 +149,10 @@ static void integrate_rule(const double *p, const double *const V[3], const doub
         double L[3], y[3], R[3];
         for (int k = 0; k < 3; k++) L[k] = m[0] * lsub[0][k] + m[1] * lsub[1][k] + m[2] * lsub[2][k];
         for (int d = 0; d < 3; d++) y[d] = L[0] * V[0][d] + L[1] * V[1][d] + L[2] * V[2][d];
-        v_sub(y, p, R);
-        double ir = 1.0 / v_norm(R);
+        uk_vec_sub(y, p, R);
+        double ir = 1.0 / uk_vec_norm(R);
         double wg = rule->w[q] * As * ir;
-        double wh = -wg * v_dot(R, n) * ir * ir;
+        double wh = -wg * uk_vec_dot(R, n) * ir * ir;
         for (int k = 0; k < 3; k++) { g[k] += L[k] * wg; h[k] += L[k] * wh; }
         if (hb) {
             const double b01 = L[0] * L[1], b12 = L[1] * L[2], b20 = L[2] * L[0];
@@ -183,12 +166,12 @@ static void tri_geometry(const double *a, const double *b, const double *c, doub
                          double *area, double *hmax)
 {
     double e1[3], e2[3], e3[3];
-    v_sub(b, a, e1); v_sub(c, a, e2); v_sub(c, b, e3);
-    v_cross(e1, e2, n);
-    double nn = v_norm(n);
+    uk_vec_sub(b, a, e1); uk_vec_sub(c, a, e2); uk_vec_sub(c, b, e3);
+    uk_vec_cross(e1, e2, n);
+    double nn = uk_vec_norm(n);
     *area = 0.5 * nn;
     for (int k = 0; k < 3; k++) n[k] /= nn;
-    double l1 = v_dot(e1, e1), l2 = v_dot(e2, e2), l3 = v_dot(e3, e3);
+    double l1 = uk_vec_dot(e1, e1), l2 = uk_vec_dot(e2, e2), l3 = uk_vec_dot(e3, e3);
     double m = l1 > l2 ? l1 : l2;
     *hmax = sqrt(m > l3 ? m : l3);
 }
@@ -330,8 +313,8 @@ static int check_mesh(const uk_mesh *mesh)
                  "BEM mesh: triangle %zu (nodes %d, %d, %d) is degenerate: area %.3g m^2 for "
                  "longest edge %.3g m", t, (int)tv[0], (int)tv[1], (int)tv[2], A, hmax);
         double bc[3];
-        v_cross(b, c, bc);
-        vol += v_dot(a, bc) / 6.0;
+        uk_vec_cross(b, c, bc);
+        vol += uk_vec_dot(a, bc) / 6.0;
     }
     UK_CHECK_GOTO(e = malloc(3 * nt * sizeof *e), UK_ERR_NOMEM, "BEM mesh check: out of memory");
     for (size_t t = 0; t < nt; t++) {
@@ -426,10 +409,10 @@ static void tangent_frame(const double n[3], double s[3], double t[3])
 {
     double ref[3] = {1, 0, 0};
     if (fabs(n[0]) > 0.8) { ref[0] = 0; ref[1] = 1; }
-    v_cross(n, ref, s);
-    const double ls = v_norm(s);
+    uk_vec_cross(n, ref, s);
+    const double ls = uk_vec_norm(s);
     for (int d = 0; d < 3; d++) s[d] /= ls;
-    v_cross(n, s, t);
+    uk_vec_cross(n, s, t);
 }
 
 /* Least-squares weight of a stencil node at (u, v) (scaled by the stencil
@@ -478,9 +461,9 @@ static int fit_gradient_mode(const uk_mesh *mesh, const double *xm, const double
     if (k < nb + 1 && nb >= 6) return 0;
     for (int i = 0; i < k; i++) {
         double r[3];
-        v_sub(mesh->nodes + 3 * (size_t)nodes[i], xm, r);
-        double u = v_dot(r, s) / hs, v = v_dot(r, t) / hs;
-        fit_basis(mode, u, v, v_dot(r, nf) / (hs * wmax), bf);
+        uk_vec_sub(mesh->nodes + 3 * (size_t)nodes[i], xm, r);
+        double u = uk_vec_dot(r, s) / hs, v = uk_vec_dot(r, t) / hs;
+        fit_basis(mode, u, v, uk_vec_dot(r, nf) / (hs * wmax), bf);
         double wt = fit_weight(u, v);
         for (int a = 0; a < nb; a++)
             for (int c = 0; c < nb; c++) N[a * nb + c] += wt * bf[a] * bf[c];
@@ -493,9 +476,9 @@ static int fit_gradient_mode(const uk_mesh *mesh, const double *xm, const double
     *amp = 0.0;
     for (int i = 0; i < k; i++) {
         double r[3];
-        v_sub(mesh->nodes + 3 * (size_t)nodes[i], xm, r);
-        double u = v_dot(r, s) / hs, v = v_dot(r, t) / hs;
-        fit_basis(mode, u, v, v_dot(r, nf) / (hs * wmax), bf);
+        uk_vec_sub(mesh->nodes + 3 * (size_t)nodes[i], xm, r);
+        double u = uk_vec_dot(r, s) / hs, v = uk_vec_dot(r, t) / hs;
+        fit_basis(mode, u, v, uk_vec_dot(r, nf) / (hs * wmax), bf);
         double a1 = 0, a2 = 0;
         for (int a = 0; a < nb; a++) { a1 += y1[a] * bf[a]; a2 += y2[a] * bf[a]; }
         double wt = fit_weight(u, v);
@@ -543,13 +526,13 @@ static int fit_gradient_dirs(const uk_mesh *mesh, int32_t m, const double *nf, c
     double hs = 0.0, wmax = 0.0, hc = 0.0, wc = 0.0;
     for (int i = 0; i < k; i++) {
         double r[3];
-        v_sub(mesh->nodes + 3 * (size_t)nodes[i], xm, r);
+        uk_vec_sub(mesh->nodes + 3 * (size_t)nodes[i], xm, r);
         if (i < kq) {
-            hs = fmax(hs, v_norm(r));
-            wmax = fmax(wmax, fabs(v_dot(r, nf)));
+            hs = fmax(hs, uk_vec_norm(r));
+            wmax = fmax(wmax, fabs(uk_vec_dot(r, nf)));
         }
-        hc = fmax(hc, v_norm(r));
-        wc = fmax(wc, fabs(v_dot(r, nf)));
+        hc = fmax(hc, uk_vec_norm(r));
+        wc = fmax(wc, fabs(uk_vec_dot(r, nf)));
     }
     if (!(hs > 0 && k >= 3)) return 0;
     wmax /= hs;
@@ -598,7 +581,7 @@ static int fit_gradient_dirs(const uk_mesh *mesh, int32_t m, const double *nf, c
     }
     for (int i = 0; i < k; i++)
         for (int d = 0; d < ndir; d++)
-            coef[stride * i + d] = factor * (ds[i] * v_dot(s, dirs + 3 * d) + dt[i] * v_dot(t, dirs + 3 * d)) / hs;
+            coef[stride * i + d] = factor * (ds[i] * uk_vec_dot(s, dirs + 3 * d) + dt[i] * uk_vec_dot(t, dirs + 3 * d)) / hs;
     if (ds != ds_stack) free(ds);
     if (curved && *curved < 0) *curved = mode == 2 || mode == 4;
     if (mode_out) *mode_out = mode;
@@ -621,7 +604,7 @@ static int fit_gradient(const uk_mesh *mesh, int32_t m, const double *nf, const 
 static double second_difference_basis(const double r[3], const double s[3], const double tt[3], const double nf[3],
                                       double hs, double wmax, double bf[9])
 {
-    const double u = v_dot(r, s) / hs, v = v_dot(r, tt) / hs, w = v_dot(r, nf) / (hs * wmax);
+    const double u = uk_vec_dot(r, s) / hs, v = uk_vec_dot(r, tt) / hs, w = uk_vec_dot(r, nf) / (hs * wmax);
     bf[0] = 1; bf[1] = u; bf[2] = v; bf[3] = u * u; bf[4] = u * v; bf[5] = v * v;
     bf[6] = u * w; bf[7] = v * w; bf[8] = w * w;
     return fit_weight(u, v);
@@ -636,15 +619,15 @@ static int second_difference_solve(const uk_mesh *mesh, const double *const V[3]
     double N[81] = {0};
     for (int i = 0; i < k; i++) {
         double r[3], bf[9];
-        v_sub(mesh->nodes + 3 * (size_t)nodes[i], xc, r);
+        uk_vec_sub(mesh->nodes + 3 * (size_t)nodes[i], xc, r);
         const double wt = second_difference_basis(r, s, tt, nf, hs, wmax, bf);
         for (int a = 0; a < nbf; a++)
             for (int c = 0; c < nbf; c++) N[a * nbf + c] += wt * bf[a] * bf[c];
     }
     for (int e = 0; e < 3; e++) {
         double ed[3], M[81];
-        v_sub(V[(e + 1) % 3], V[e], ed);
-        double eu = v_dot(ed, s) / hs, ev = v_dot(ed, tt) / hs;
+        uk_vec_sub(V[(e + 1) % 3], V[e], ed);
+        double eu = uk_vec_dot(ed, s) / hs, ev = uk_vec_dot(ed, tt) / hs;
         memset(z[e], 0, sizeof z[e]);
         z[e][3] = 2.0 * eu * eu;
         z[e][4] = 2.0 * eu * ev;
@@ -667,9 +650,9 @@ static double second_difference_coefs(const uk_mesh *mesh, const int32_t *nodes,
     if (curv) curv[0] = curv[1] = curv[2] = 0.0;
     for (int i = 0; i < k; i++) {
         double r[3], bf[9];
-        v_sub(mesh->nodes + 3 * (size_t)nodes[i], xc, r);
+        uk_vec_sub(mesh->nodes + 3 * (size_t)nodes[i], xc, r);
         const double wt = second_difference_basis(r, s, tt, nf, hs, wmax, bf);
-        const double w = v_dot(r, nf); /* the surface's offset from the triangle's plane, m */
+        const double w = uk_vec_dot(r, nf); /* the surface's offset from the triangle's plane, m */
         for (int e = 0; e < 3; e++) {
             double c = 0.0;
             for (int a = 0; a < nbf; a++) c += bf[a] * z[e][a];
@@ -702,9 +685,9 @@ static int fit_second_differences(const uk_mesh *mesh, int32_t t, const int32_t 
     double hs = 0.0, wmax = 0.0;
     for (int i = 0; i < k; i++) {
         double r[3];
-        v_sub(mesh->nodes + 3 * (size_t)nodes[i], xc, r);
-        hs = fmax(hs, v_norm(r));
-        wmax = fmax(wmax, fabs(v_dot(r, nf)));
+        uk_vec_sub(mesh->nodes + 3 * (size_t)nodes[i], xc, r);
+        hs = fmax(hs, uk_vec_norm(r));
+        wmax = fmax(wmax, fabs(uk_vec_dot(r, nf)));
     }
     wmax /= hs;
     /* curved faces (*curved != 0): the terms u w, v w, w^2 too, so that the fit
@@ -768,9 +751,9 @@ static void q_correction_map(const uk_bem_nodes *b, const uk_mesh *mesh, int32_t
     for (int32_t si = b->quad_start[t]; si < b->quad_start[t + 1]; si++) {
         const double *ni = b->normal + 3 * (size_t)b->quad_copy[si];
         double r[3], m[3];
-        v_sub(mesh->nodes + 3 * (size_t)b->quad_node[si], xc, r);
-        v_sub(ni, nf, m);
-        const double ru = v_dot(r, s), rv = v_dot(r, tt), mu = v_dot(m, s), mv = v_dot(m, tt);
+        uk_vec_sub(mesh->nodes + 3 * (size_t)b->quad_node[si], xc, r);
+        uk_vec_sub(ni, nf, m);
+        const double ru = uk_vec_dot(r, s), rv = uk_vec_dot(r, tt), mu = uk_vec_dot(m, s), mv = uk_vec_dot(m, tt);
         any |= fabs(mu) > 1e-9 || fabs(mv) > 1e-9;
         for (int e = 0; e < 3; e++) {
             const double c = b->quad_coef[3 * (size_t)si + e];
@@ -783,8 +766,8 @@ static void q_correction_map(const uk_bem_nodes *b, const uk_mesh *mesh, int32_t
     double M[9], Minv[9];
     for (int e = 0; e < 3; e++) {
         double ed[3];
-        v_sub(V[(e + 1) % 3], V[e], ed);
-        const double eu = v_dot(ed, s) / hmax, ev = v_dot(ed, tt) / hmax;
+        uk_vec_sub(V[(e + 1) % 3], V[e], ed);
+        const double eu = uk_vec_dot(ed, s) / hmax, ev = uk_vec_dot(ed, tt) / hmax;
         M[3 * e] = eu * eu; M[3 * e + 1] = 2.0 * eu * ev; M[3 * e + 2] = ev * ev;
     }
     for (int c = 0; c < 3; c++) {
@@ -821,9 +804,9 @@ int uk_bem_nodes_update(uk_bem_nodes *b, const uk_mesh *mesh)
                  "BEM: triangle %zu became degenerate (area %.3g m^2)", t, A);
         for (int k = 0; k < 3; k++) {
             double e1[3], e2[3];
-            v_sub(V[(k + 1) % 3], V[k], e1);
-            v_sub(V[(k + 2) % 3], V[k], e2);
-            double cosang = v_dot(e1, e2) / (v_norm(e1) * v_norm(e2));
+            uk_vec_sub(V[(k + 1) % 3], V[k], e1);
+            uk_vec_sub(V[(k + 2) % 3], V[k], e2);
+            double cosang = uk_vec_dot(e1, e2) / (uk_vec_norm(e1) * uk_vec_norm(e2));
             double ang = acos(cosang < -1 ? -1 : cosang > 1 ? 1 : cosang);
             int32_t j = b->tri_nodes[3 * t + k];
             for (int d = 0; d < 3; d++) b->normal[3 * j + d] += ang * n[d];
@@ -831,7 +814,7 @@ int uk_bem_nodes_update(uk_bem_nodes *b, const uk_mesh *mesh)
         }
     }
     for (size_t j = 0; j < b->n; j++) {
-        double nn = v_norm(b->normal + 3 * j);
+        double nn = uk_vec_norm(b->normal + 3 * j);
         for (int d = 0; d < 3; d++) b->normal[3 * j + d] /= nn;
     }
     for (size_t i = 0; i < b->n_mesh_nodes; i++) memcpy(b->coll_x + 3 * i, mesh->nodes + 3 * i, 3 * sizeof(double));
@@ -839,7 +822,7 @@ int uk_bem_nodes_update(uk_bem_nodes *b, const uk_mesh *mesh)
         int32_t ja = b->rel_a[r], jb = b->rel_b[r];
         memcpy(b->coll_x + 3 * (b->n_mesh_nodes + r), b->x + 3 * ja, 3 * sizeof(double));
         const double *na = b->normal + 3 * ja, *nb = b->normal + 3 * jb;
-        double c = v_dot(na, nb);
+        double c = uk_vec_dot(na, nb);
         UK_CHECK(1.0 + c > 1e-3, UK_ERR_INPUT,
                  "BEM: the faces meeting at mesh node %d fold back onto each other (normals %.3g "
                  "degrees apart)", (int)b->mesh_node[ja], acos(fmax(-1.0, c)) * 180.0 / BEM_PI);
@@ -872,8 +855,8 @@ int uk_bem_nodes_update(uk_bem_nodes *b, const uk_mesh *mesh)
                 double sigma = 0.0, r0[3];
                 const double *xm = mesh->nodes + 3 * (size_t)b->mesh_node[ja];
                 for (int32_t k = s0; k < s1; k++) {
-                    v_sub(mesh->nodes + 3 * (size_t)b->rel_node[k], xm, r0);
-                    sigma += b->rel_coef[k] * v_dot(r0, nf);
+                    uk_vec_sub(mesh->nodes + 3 * (size_t)b->rel_node[k], xm, r0);
+                    sigma += b->rel_coef[k] * uk_vec_dot(r0, nf);
                 }
                 if (side) b->rel_cq[r] += sigma;
                 else b->rel_cqa[r] -= sigma;
@@ -918,8 +901,8 @@ int uk_bem_nodes_update(uk_bem_nodes *b, const uk_mesh *mesh)
             const double *xm = b->x + 3 * j;
             for (int32_t i = s0; i < s1; i++) {
                 double r0[3];
-                v_sub(mesh->nodes + 3 * (size_t)b->grad_node[i], xm, r0);
-                double w = v_dot(r0, b->normal + 3 * j);
+                uk_vec_sub(mesh->nodes + 3 * (size_t)b->grad_node[i], xm, r0);
+                double w = uk_vec_dot(r0, b->normal + 3 * j);
                 for (int d = 0; d < 3; d++) sl[d] += cf[3 * (i - s0) + d] * w;
             }
         }
@@ -935,7 +918,7 @@ int uk_bem_nodes_update(uk_bem_nodes *b, const uk_mesh *mesh)
                 if (b->dirichlet[j]) { nd++; if (ja < 0) ja = j; }
             if (nd != 1) continue;
             for (int32_t j = c0; j < c0 + b->n_copies[i] && jb < 0; j++) {
-                if (b->dirichlet[j] || v_dot(b->normal + 3 * j, b->normal + 3 * ja) >= b->cont_cos) continue;
+                if (b->dirichlet[j] || uk_vec_dot(b->normal + 3 * j, b->normal + 3 * ja) >= b->cont_cos) continue;
                 int any = 0;
                 for (int32_t k = 3 * b->grad_start[j]; k < 3 * b->grad_start[j + 1]; k++) any |= b->grad_coef[k] != 0.0;
                 if (any) jb = j;
@@ -943,7 +926,7 @@ int uk_bem_nodes_update(uk_bem_nodes *b, const uk_mesh *mesh)
             if (jb < 0) continue;
             b->cont_a[i] = ja;
             b->cont_b[i] = jb;
-            b->cont_cq[i] = v_dot(b->normal + 3 * jb, b->normal + 3 * ja) - v_dot(b->grad_slope + 3 * jb, b->normal + 3 * ja);
+            b->cont_cq[i] = uk_vec_dot(b->normal + 3 * jb, b->normal + 3 * ja) - uk_vec_dot(b->grad_slope + 3 * jb, b->normal + 3 * ja);
         }
     }
     return UK_OK;
@@ -961,7 +944,7 @@ static void copy_normal(const uk_mesh *mesh, const int32_t *adj_start, const int
         tri_geometry(mesh->nodes + 3 * tv[0], mesh->nodes + 3 * tv[1], mesh->nodes + 3 * tv[2], tn, &A, &hm);
         for (int d = 0; d < 3; d++) nc[d] += tn[d];
     }
-    double ln = v_norm(nc);
+    double ln = uk_vec_norm(nc);
     for (int d = 0; d < 3; d++) nc[d] /= ln;
 }
 
@@ -987,7 +970,7 @@ static int gather_two_rings(const uk_mesh *mesh, const int32_t *adj_start, const
                     const int32_t *tv = mesh->tris + 3 * t;
                     if (bc && (mesh->tags ? bc[mesh->tags[t]] : bc[0]) != UK_BC_DIRICHLET) continue;
                     tri_geometry(mesh->nodes + 3 * tv[0], mesh->nodes + 3 * tv[1], mesh->nodes + 3 * tv[2], tn, &A, &hm);
-                    if (v_dot(tn, nc) < cos_thr) continue;
+                    if (uk_vec_dot(tn, nc) < cos_thr) continue;
                 }
                 for (int k = 0; k < 3; k++) {
                     int32_t v = mesh->tris[3 * t + k];
@@ -1071,7 +1054,7 @@ int uk_bem_nodes_create(const uk_mesh *mesh, const uk_bc bc[UK_TAG_COUNT],
                 if (bcu != bcw) continue;
                 double nw[3];
                 tri_geometry(mesh->nodes + 3 * vw[0], mesh->nodes + 3 * vw[1], mesh->nodes + 3 * vw[2], nw, &A, &hm);
-                if (v_dot(nu, nw) < cos_thr) continue;
+                if (uk_vec_dot(nu, nw) < cos_thr) continue;
                 int ru = find_root(parent + s, u), rw = find_root(parent + s, w);
                 if (ru != rw) parent[s + (ru > rw ? ru : rw)] = ru < rw ? ru : rw;
             }
@@ -1188,7 +1171,7 @@ int uk_bem_nodes_create(const uk_mesh *mesh, const uk_bc bc[UK_TAG_COUNT],
                     const int32_t *wv = mesh->tris + 3 * adj[w];
                     double nw[3];
                     tri_geometry(mesh->nodes + 3 * wv[0], mesh->nodes + 3 * wv[1], mesh->nodes + 3 * wv[2], nw, &A, &hm);
-                    if (v_dot(nw, nt_) < cos_thr) continue;
+                    if (uk_vec_dot(nw, nt_) < cos_thr) continue;
                     for (int k = 0; k < 3; k++) {
                         if (mark[wv[k]] == (int32_t)t) continue;
                         mark[wv[k]] = (int32_t)t;
@@ -1300,8 +1283,8 @@ static void tri_data_fill(const uk_mesh *mesh, const uk_quad_rule *rfar, tri_dat
         const double *V[3] = {d->a, d->b, d->c};
         for (int v = 0; v < 3; v++) {
             double r[3];
-            v_sub(V[v], d->cen, r);
-            double l = v_norm(r);
+            uk_vec_sub(V[v], d->cen, r);
+            double l = uk_vec_norm(r);
             if (l > d->rc) d->rc = l;
         }
         for (int q = 0; q < rfar->n; q++)
@@ -1593,12 +1576,12 @@ static void assemble_block(const asm_ctx *cx, size_t i0, size_t nrow, double *gb
                 for (size_t ii = 0; ii < ROW_BLOCK; ii++) bt[ii] = (0.5 / 3.0) * (cv[0] * b0[ii] + cv[1] * b1[ii] + cv[2] * b2[ii]);
                 for (int k = 0; k < 3; k++) {
                     int32_t j = nb->tri_nodes[3 * t + k];
-                    const double c = v_dot(nb->normal + 3 * (size_t)j, nf) - v_dot(nb->grad_slope + 3 * (size_t)j, nf);
+                    const double c = uk_vec_dot(nb->normal + 3 * (size_t)j, nf) - uk_vec_dot(nb->grad_slope + 3 * (size_t)j, nf);
                     double *restrict gq = gbuf + (size_t)j * B;
 #pragma omp simd
                     for (size_t ii = 0; ii < ROW_BLOCK; ii++) gq[ii] -= c * bt[ii];
                     for (int32_t s = nb->grad_start[j]; s < nb->grad_start[j + 1]; s++) {
-                        const double cs = v_dot(nb->grad_coef + 3 * (size_t)s, nf);
+                        const double cs = uk_vec_dot(nb->grad_coef + 3 * (size_t)s, nf);
                         double *restrict hc = hbuf + (size_t)nb->first_copy[nb->grad_node[s]] * B;
 #pragma omp simd
                         for (size_t ii = 0; ii < ROW_BLOCK; ii++) hc[ii] += cs * bt[ii];
@@ -1608,7 +1591,7 @@ static void assemble_block(const asm_ctx *cx, size_t i0, size_t nrow, double *gb
             }
             for (int k = 0; k < 3; k++) {
                 int32_t j = nb->tri_nodes[3 * t + k];
-                const double c = 0.5 / 3.0 * v_dot(nb->normal + 3 * (size_t)j, nf);
+                const double c = 0.5 / 3.0 * uk_vec_dot(nb->normal + 3 * (size_t)j, nf);
                 const double c0 = c * cv[0], c1 = c * cv[1], c2 = c * cv[2];
                 double *restrict gq = gbuf + (size_t)j * B;
 #pragma omp simd
@@ -1631,13 +1614,13 @@ static void assemble_block(const asm_ctx *cx, size_t i0, size_t nrow, double *gb
                 int32_t j = nb->tri_nodes[3 * t + k];
                 double nj[3];
                 for (int d = 0; d < 3; d++) nj[d] = nb->normal[3 * (size_t)j + d] - nb->grad_slope[3 * (size_t)j + d];
-                const double c0 = v_dot(nj, D) / 6.0, c1 = v_dot(nj, D + 3) / 6.0, c2 = v_dot(nj, D + 6) / 6.0;
+                const double c0 = uk_vec_dot(nj, D) / 6.0, c1 = uk_vec_dot(nj, D + 3) / 6.0, c2 = uk_vec_dot(nj, D + 6) / 6.0;
                 double *restrict gq = gbuf + (size_t)j * B;
 #pragma omp simd
                 for (size_t ii = 0; ii < ROW_BLOCK; ii++) gq[ii] += c0 * b3[ii] + c1 * b4[ii] + c2 * b5[ii];
                 for (int32_t sg = nb->grad_start[j]; sg < nb->grad_start[j + 1]; sg++) {
                     const double *cg = nb->grad_coef + 3 * (size_t)sg;
-                    const double h0 = -v_dot(cg, D) / 6.0, h1 = -v_dot(cg, D + 3) / 6.0, h2 = -v_dot(cg, D + 6) / 6.0;
+                    const double h0 = -uk_vec_dot(cg, D) / 6.0, h1 = -uk_vec_dot(cg, D + 3) / 6.0, h2 = -uk_vec_dot(cg, D + 6) / 6.0;
                     double *restrict hc = hbuf + (size_t)nb->first_copy[nb->grad_node[sg]] * B;
 #pragma omp simd
                     for (size_t ii = 0; ii < ROW_BLOCK; ii++) hc[ii] += h0 * b3[ii] + h1 * b4[ii] + h2 * b5[ii];
@@ -1707,7 +1690,7 @@ static void assemble_edge_rows(const asm_ctx *cx)
             M->G[(size_t)ja * M->n_rows + i] = -L;
             M->G[(size_t)jb * M->n_rows + i] = L * nb->cont_cq[i];
             for (int32_t s = nb->grad_start[jb]; s < nb->grad_start[jb + 1]; s++)
-                M->H[(size_t)nb->first_copy[nb->grad_node[s]] * M->n_rows + i] -= L * v_dot(nb->grad_coef + 3 * (size_t)s, na);
+                M->H[(size_t)nb->first_copy[nb->grad_node[s]] * M->n_rows + i] -= L * uk_vec_dot(nb->grad_coef + 3 * (size_t)s, na);
         } else {
             uk_bem_plan *P = cx->P;
             int row = P->row_of[i];
@@ -1715,7 +1698,7 @@ static void assemble_edge_rows(const asm_ctx *cx)
             plan_add(P, row, P->qvar[ja], L);
             plan_add(P, row, P->qvar[jb], -L * nb->cont_cq[i]);
             for (int32_t s = nb->grad_start[jb]; s < nb->grad_start[jb + 1]; s++)
-                plan_add(P, row, P->phivar[nb->first_copy[nb->grad_node[s]]], -L * v_dot(nb->grad_coef + 3 * (size_t)s, na));
+                plan_add(P, row, P->phivar[nb->first_copy[nb->grad_node[s]]], -L * uk_vec_dot(nb->grad_coef + 3 * (size_t)s, na));
         }
     }
     for (size_t r = 0; r < nb->n_rel; r++) {

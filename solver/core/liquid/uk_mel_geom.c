@@ -8,14 +8,8 @@
 
 #include "uk_dense.h"
 #include "uk_error.h"
+#include "uk_vec.h"
 
-static inline double dot3(const double *a, const double *b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
-static inline void cross3(const double *a, const double *b, double *r)
-{
-    r[0] = a[1] * b[2] - a[2] * b[1];
-    r[1] = a[2] * b[0] - a[0] * b[2];
-    r[2] = a[0] * b[1] - a[1] * b[0];
-}
 
 /* ---- least-squares fits ---- */
 
@@ -61,10 +55,10 @@ static void tangent_frame(const double *n, double *s, double *t)
         ref[0] = 0;
         ref[1] = 1;
     }
-    cross3(n, ref, s);
-    double ls = sqrt(dot3(s, s));
+    uk_vec_cross(n, ref, s);
+    double ls = sqrt(uk_vec_dot(s, s));
     for (int d = 0; d < 3; d++) s[d] /= ls;
-    cross3(n, s, t);
+    uk_vec_cross(n, s, t);
 }
 
 /* Smallest eigenvalue, relative to the largest, of a fit's scaled normal
@@ -99,11 +93,11 @@ static int fit_terms(const uk_mel_geom *g, size_t j, const double *pos, const do
         if (k >= a) {
             const int32_t i = g->st_node[k];
             for (int d = 0; d < 3; d++) r[d] = pos[3 * (size_t)i + d] - pj[d];
-            fk = f ? f[i] : dot3(r, n);
+            fk = f ? f[i] : uk_vec_dot(r, n);
         } else {
             fk = fj; /* the node itself (mode 1) */
         }
-        const double u = dot3(r, s) / hs, v = dot3(r, t) / hs, wt = fit_weight(u, v);
+        const double u = uk_vec_dot(r, s) / hs, v = uk_vec_dot(r, t) / hs, wt = fit_weight(u, v);
         const double all[6] = {1.0, u, v, u * u, u * v, v * v};
         double bf[6];
         int c = 0;
@@ -134,14 +128,14 @@ static void principal_frame(const uk_mel_geom *g, size_t j, const double *pos, c
     for (int32_t k = g->st_start[j]; k < g->st_start[j + 1]; k++) {
         double r[3];
         for (int d = 0; d < 3; d++) r[d] = pos[3 * (size_t)g->st_node[k] + d] - pj[d];
-        const double u = dot3(r, s0) / g->h[j], v = dot3(r, t0) / g->h[j], wt = fit_weight(u, v);
+        const double u = uk_vec_dot(r, s0) / g->h[j], v = uk_vec_dot(r, t0) / g->h[j], wt = fit_weight(u, v);
         suu += wt * u * u;
         suv += wt * u * v;
         svv += wt * v * v;
     }
     const double th = 0.5 * atan2(2.0 * suv, suu - svv), c = cos(th), sn = sin(th);
     for (int d = 0; d < 3; d++) s[d] = c * s0[d] + sn * t0[d];
-    cross3(n, s, t);
+    uk_vec_cross(n, s, t);
 }
 
 /* Least-squares fit in the tangent plane of surface node j (normal n) over
@@ -274,16 +268,16 @@ void uk_mel_geom_wall_project(const uk_mel_geom *g, size_t c, double *v)
             nw[1] = x[1];
         }
         for (int b = 0; b < nb; b++) {
-            double p = dot3(nw, basis[b]);
+            double p = uk_vec_dot(nw, basis[b]);
             for (int d = 0; d < 3; d++) nw[d] -= p * basis[b][d];
         }
-        double l = sqrt(dot3(nw, nw));
+        double l = sqrt(uk_vec_dot(nw, nw));
         if (!(l > 1e-8)) continue;
         for (int d = 0; d < 3; d++) basis[nb][d] = nw[d] / l;
         nb++;
     }
     for (int b = 0; b < nb; b++) {
-        double p = dot3(v, basis[b]);
+        double p = uk_vec_dot(v, basis[b]);
         for (int d = 0; d < 3; d++) v[d] -= p * basis[b][d];
     }
 }
@@ -302,8 +296,8 @@ void uk_mel_geom_quality(const uk_mel_geom *g, double *min_angle_deg, double *mi
             e1[d] = p[1][d] - p[0][d];
             e2[d] = p[2][d] - p[0][d];
         }
-        cross3(e1, e2, n);
-        double ln = sqrt(dot3(n, n));
+        uk_vec_cross(e1, e2, n);
+        double ln = sqrt(uk_vec_dot(n, n));
         nzmin = fmin(nzmin, ln > 0 ? n[2] / ln : -1.0);
         for (int k = 0; k < 3; k++) {
             double a[3], b[3];
@@ -311,7 +305,7 @@ void uk_mel_geom_quality(const uk_mel_geom *g, double *min_angle_deg, double *mi
                 a[d] = p[(k + 1) % 3][d] - p[k][d];
                 b[d] = p[(k + 2) % 3][d] - p[k][d];
             }
-            double c = dot3(a, b) / sqrt(dot3(a, a) * dot3(b, b));
+            double c = uk_vec_dot(a, b) / sqrt(uk_vec_dot(a, a) * uk_vec_dot(b, b));
             amin = fmin(amin, acos(fmax(-1.0, fmin(1.0, c))) * 180.0 / M_PI);
         }
     }
@@ -325,8 +319,8 @@ double uk_mel_geom_volume(const uk_mesh *me)
     for (size_t t = 0; t < me->n_tris; t++) {
         const int32_t *i = &me->tris[3 * t];
         double c[3];
-        cross3(&me->nodes[3 * (size_t)i[1]], &me->nodes[3 * (size_t)i[2]], c);
-        v += dot3(&me->nodes[3 * (size_t)i[0]], c) / 6.0;
+        uk_vec_cross(&me->nodes[3 * (size_t)i[1]], &me->nodes[3 * (size_t)i[2]], c);
+        v += uk_vec_dot(&me->nodes[3 * (size_t)i[0]], c) / 6.0;
     }
     return v;
 }
@@ -339,7 +333,7 @@ double uk_mel_geom_zmoment(const uk_mesh *me)
         const int32_t *i = &me->tris[3 * t];
         const double *a = &me->nodes[3 * (size_t)i[0]], *b = &me->nodes[3 * (size_t)i[1]], *c = &me->nodes[3 * (size_t)i[2]];
         double e1[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]}, e2[3] = {c[0] - a[0], c[1] - a[1], c[2] - a[2]}, n[3];
-        cross3(e1, e2, n); /* |n| = 2 area */
+        uk_vec_cross(e1, e2, n); /* |n| = 2 area */
         double z2 = (a[2] * a[2] + b[2] * b[2] + c[2] * c[2] + a[2] * b[2] + b[2] * c[2] + c[2] * a[2]) / 6.0;
         s += 0.5 * z2 * 0.5 * n[2];
     }
@@ -646,14 +640,14 @@ void uk_mel_geom_normals(uk_mel_geom *g)
             const double *p0 = &me->nodes[3 * (size_t)v[k]], *p1 = &me->nodes[3 * (size_t)v[(k + 1) % 3]],
                          *p2 = &me->nodes[3 * (size_t)v[(k + 2) % 3]];
             double e1[3] = {p1[0] - p0[0], p1[1] - p0[1], p1[2] - p0[2]}, e2[3] = {p2[0] - p0[0], p2[1] - p0[1], p2[2] - p0[2]};
-            double c = dot3(e1, e2) / sqrt(dot3(e1, e1) * dot3(e2, e2));
+            double c = uk_vec_dot(e1, e2) / sqrt(uk_vec_dot(e1, e1) * uk_vec_dot(e2, e2));
             double ang = acos(fmax(-1.0, fmin(1.0, c)));
             double *o = &g->nrm[3 * (size_t)g->mesh2surf[v[k]]];
             for (int d = 0; d < 3; d++) o[d] += ang * n[d];
         }
     }
     for (size_t j = 0; j < g->ns; j++) {
-        double *o = &g->nrm[3 * j], l = sqrt(dot3(o, o));
+        double *o = &g->nrm[3 * j], l = sqrt(uk_vec_dot(o, o));
         for (int d = 0; d < 3; d++) o[d] /= l;
     }
 }

@@ -1,5 +1,5 @@
-/* uk_roof — packing the floating roof from layered spheres (docs/packing.md). */
-#include "uk_roof.h"
+/* uk_roof_pack — packing the floating roof from layered spheres (docs/packing.md). */
+#include "uk_roof_pack.h"
 
 #include <math.h>
 #include <stdarg.h>
@@ -30,42 +30,6 @@ static int roof_error(const uk_scene *scene, const char *key, const char *fmt, .
     return uk_scene_error(scene, key, "%s", msg);
 }
 
-int uk_roof_create(size_t n, uk_roof **out)
-{
-    int status = UK_OK;
-    uk_roof *r = NULL;
-    UK_CHECK(out != NULL, UK_ERR_INPUT, "uk_roof_create: no output pointer");
-    *out = NULL;
-    UK_CHECK_GOTO(r = calloc(1, sizeof *r), UK_ERR_NOMEM, "out of memory allocating a roof");
-    size_t m = n > 0 ? n : 1; /* never malloc(0): a valid empty roof still owns arrays */
-    UK_CHECK_GOTO(r->positions = calloc(3 * m, sizeof *r->positions), UK_ERR_NOMEM,
-                  "out of memory allocating %zu roof particles", n);
-    UK_CHECK_GOTO(r->radii = calloc(m, sizeof *r->radii), UK_ERR_NOMEM,
-                  "out of memory allocating %zu roof particles", n);
-    UK_CHECK_GOTO(r->layer = calloc(m, sizeof *r->layer), UK_ERR_NOMEM,
-                  "out of memory allocating %zu roof particles", n);
-    UK_CHECK_GOTO(r->part = calloc(m, sizeof *r->part), UK_ERR_NOMEM,
-                  "out of memory allocating %zu roof particles", n);
-    r->n = n;
-    *out = r;
-    r = NULL;
-cleanup:
-    uk_roof_destroy(&r);
-    return status;
-}
-
-void uk_roof_destroy(uk_roof **roof)
-{
-    if (!roof || !*roof) return;
-    uk_roof *r = *roof;
-    free(r->positions);
-    free(r->radii);
-    free(r->layer);
-    free(r->part);
-    free(r);
-    *roof = NULL;
-}
-
 /* Footprint shape: a box tank gives a rectangle, every other shape a circle. */
 static int footprint_is_rect(const uk_scene *scene)
 {
@@ -89,15 +53,6 @@ void uk_roof_footprint(const uk_scene *scene, double *half_x, double *half_y)
     }
     if (half_x) *half_x = hx;
     if (half_y) *half_y = hy;
-}
-
-size_t uk_roof_count_layer(const uk_roof *roof, int layer)
-{
-    size_t c = 0;
-    if (!roof) return 0;
-    for (size_t i = 0; i < roof->n; i++)
-        if (roof->layer[i] == layer) c++;
-    return c;
 }
 
 /* One lattice site of a layer: its centre and whether it lies in the pontoon ring. */

@@ -11,10 +11,10 @@
 #include <string.h>
 
 #include "uk_error.h"
+#include "uk_vec.h"
 
 #define SQ(a) ((a) * (a))
 
-static double dot3(const double *a, const double *b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
 
 void uk_edem_params_default(uk_edem_params *p)
 {
@@ -250,7 +250,7 @@ int uk_edem_create(const uk_roof *roof, const uk_edem_params *params, uk_edem **
                             if (cj[0] != cx || cj[1] != cy || cj[2] != cz) continue;
                             double d[3];
                             for (int k = 0; k < 3; k++) d[k] = s->x[3 * j + k] - s->x[3 * i + k];
-                            const double dist = sqrt(dot3(d, d));
+                            const double dist = sqrt(uk_vec_dot(d, d));
                             if (dist > s->r[i] + s->r[j] + gap) continue;
                             UK_CHECK_GOTO(dist > 0.5 * (s->r[i] + s->r[j]), UK_ERR_INPUT,
                                           "edem: particles %zu and %zu overlap by more than half their radii "
@@ -390,7 +390,7 @@ int uk_edem_create(const uk_roof *roof, const uk_edem_params *params, uk_edem **
     for (int k = 0; k < s->n_walls; k++) {
         s->walls[k] = params->walls[k];
         if (s->walls[k].type == UK_EDEM_WALL_PLANE) {
-            const double nn = sqrt(dot3(s->walls[k].normal, s->walls[k].normal));
+            const double nn = sqrt(uk_vec_dot(s->walls[k].normal, s->walls[k].normal));
             UK_CHECK_GOTO(nn > 0, UK_ERR_INPUT, "edem: wall %d has a zero normal", k);
             for (int d = 0; d < 3; d++) s->walls[k].normal[d] /= nn;
         } else {
@@ -570,10 +570,10 @@ void uk_edem_energy_get(const uk_edem *s, uk_edem_energy *e)
     memset(e, 0, sizeof *e);
     for (size_t i = 0; i < s->n; i++) {
         const double *v = s->v + 3 * i, *w = s->w + 3 * i, *x = s->x + 3 * i;
-        e->kinetic += 0.5 * s->m[i] * dot3(v, v);
-        e->rotational += 0.5 * s->I[i] * dot3(w, w);
+        e->kinetic += 0.5 * s->m[i] * uk_vec_dot(v, v);
+        e->rotational += 0.5 * s->I[i] * uk_vec_dot(w, w);
         e->gravity += s->m[i] * s->gravity * x[2];
-        e->load -= dot3(s->f_load + 3 * i, x);
+        e->load -= uk_vec_dot(s->f_load + 3 * i, x);
         if (s->area_bottom[i] > 0 && s->rho_liquid > 0) {
             const double depth = s->level - (x[2] - s->r[i]);
             if (depth > 0) e->buoyancy += 0.5 * s->rho_liquid * s->gravity * s->area_bottom[i] * depth * depth;
@@ -587,22 +587,22 @@ void uk_edem_energy_get(const uk_edem *s, uk_edem_energy *e)
             d[k] = s->x[3 * bd->b + k] - s->x[3 * bd->a + k];
             dphi[k] = s->phi[3 * bd->b + k] - s->phi[3 * bd->a + k];
         }
-        const double dist = sqrt(dot3(d, d));
+        const double dist = sqrt(uk_vec_dot(d, d));
         const double dn = dist - bd->d0;
         double n[3] = {d[0] / dist, d[1] / dist, d[2] / dist};
-        const double pn = dot3(dphi, n);
-        const double pb2 = dot3(dphi, dphi) - pn * pn;
+        const double pn = uk_vec_dot(dphi, n);
+        const double pb2 = uk_vec_dot(dphi, dphi) - pn * pn;
         e->spring += 0.5 * bd->kn * dn * dn + 0.5 * bd->kb * pb2 + 0.5 * bd->kt * pn * pn;
-        if (bd->ks > 0) e->spring += 0.5 * dot3(bd->fs, bd->fs) / bd->ks;
+        if (bd->ks > 0) e->spring += 0.5 * uk_vec_dot(bd->fs, bd->fs) / bd->ks;
     }
     for (size_t q = 0; q < s->n_pairs; q++) {
         const uk_edem_pair_t *p = &s->pairs[q];
         if (!p->touching) continue;
         double d[3];
         for (int k = 0; k < 3; k++) d[k] = s->x[3 * p->b + k] - s->x[3 * p->a + k];
-        const double ov = s->r[p->a] + s->r[p->b] - sqrt(dot3(d, d));
+        const double ov = s->r[p->a] + s->r[p->b] - sqrt(uk_vec_dot(d, d));
         if (ov > 0) e->contact += 0.5 * s->kn_c * ov * ov;
-        if (s->ks_c > 0) e->contact += 0.5 * dot3(p->fs, p->fs) / s->ks_c;
+        if (s->ks_c > 0) e->contact += 0.5 * uk_vec_dot(p->fs, p->fs) / s->ks_c;
     }
     for (size_t i = 0; i < s->n; i++)
         for (int k = 0; k < s->n_walls; k++) {
@@ -611,14 +611,14 @@ void uk_edem_energy_get(const uk_edem *s, uk_edem_energy *e)
             double gap;
             if (wl->type == UK_EDEM_WALL_PLANE) {
                 double dx[3] = {x[0] - wl->point[0], x[1] - wl->point[1], x[2] - wl->point[2]};
-                gap = dot3(dx, wl->normal);
+                gap = uk_vec_dot(dx, wl->normal);
             } else {
                 gap = wl->radius - sqrt(x[0] * x[0] + x[1] * x[1]);
             }
             const double ov = s->r[i] - gap;
             if (ov > 0) e->contact += 0.5 * s->kn_c * ov * ov;
             const double *fs = s->wall_fs + 3 * ((size_t)k + (size_t)s->n_walls * i);
-            if (s->ks_c > 0) e->contact += 0.5 * dot3(fs, fs) / s->ks_c;
+            if (s->ks_c > 0) e->contact += 0.5 * uk_vec_dot(fs, fs) / s->ks_c;
         }
     e->total = e->kinetic + e->rotational + e->spring + e->contact + e->gravity + e->buoyancy + e->load;
     e->dissipated = s->dissipated;
