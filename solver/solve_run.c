@@ -72,7 +72,7 @@ int solve_run_main(int argc, char **argv)
     uk_roof *roof = NULL;
     uk_scene *scene = NULL;
     char *text = NULL, *scene_file = NULL, *dir = NULL, *part = NULL;
-    uk_plan plan;
+    uk_plan plan = {0};
     uk_run_summary sum;
 
     UK_CALL_GOTO(uk_h5io_case_read(case_path, &mesh, &roof, &text, &scene_file));
@@ -108,7 +108,7 @@ int solve_run_main(int argc, char **argv)
                    sum.factorizations, sum.factorizations == 1 ? "" : "s", sum.solves, sum.products);
             if (sum.dt_limit > 0.0)
                 printf("         time step %.3g of its stability limit %.4g s;", plan.dt / sum.dt_limit, sum.dt_limit);
-            if (plan.roof) printf("         %zu roof sub-steps;", sum.roof_steps);
+            if (plan.roof) printf("         %zu roof sub-steps of %.4g s;", sum.roof_steps, sum.roof_dt);
             printf(" max |eta| %.4g m; volume drift %.2e;\n", sum.max_abs_eta, sum.volume_drift);
         } else {
             printf("         %.3g particle-steps/s; largest vertical roof displacement %.4g m; %zu pore springs broken\n",
@@ -119,6 +119,7 @@ int solve_run_main(int argc, char **argv)
     }
 cleanup:
     if (status != UK_OK) fprintf(stderr, "ukiyane-solve: %s\n", uk_error_message());
+    uk_plan_release(&plan);
     uk_scene_destroy(&scene);
     uk_mesh_destroy(&mesh);
     uk_roof_destroy(&roof);

@@ -21,6 +21,7 @@
 #include <string.h>
 
 #include "uk_couple.h"
+#include "uk_setup.h"
 #include "uk_error.h"
 #include "uk_excite.h"
 #include "uk_mesher.h"
@@ -48,7 +49,7 @@ static void setup_opt(fixture *f, const char *text, const uk_couple_options *opt
     if (uk_roof_pack(f->scene, &f->roof) != UK_OK) fail_msg("%s", uk_error_message());
     uk_mesher_report rep;
     if (uk_mesher_build(f->scene, f->roof, 1.0, &f->mesh, &rep) != UK_OK) fail_msg("%s", uk_error_message());
-    if (uk_couple_create(f->scene, f->mesh, f->roof, opt, &f->c) != UK_OK) fail_msg("%s", uk_error_message());
+    if (uk_setup_couple(f->scene, f->mesh, f->roof, opt, &f->c) != UK_OK) fail_msg("%s", uk_error_message());
     if (uk_excite_create(f->scene, &f->ex) != UK_OK) fail_msg("%s", uk_error_message());
     const size_t np = uk_couple_roof_count(f->c);
     f->x0 = malloc(3 * np * sizeof *f->x0);
@@ -418,7 +419,7 @@ static void test_errors(void **state)
     uk_mesher_report rep;
     assert_int_equal(uk_mesher_build(sc, NULL, 1.0, &bare, &rep), UK_OK);
     /* a mesh without the roof cut */
-    assert_int_equal(uk_couple_create(sc, bare, roof, NULL, &c), UK_ERR_INPUT);
+    assert_int_equal(uk_setup_couple(sc, bare, roof, NULL, &c), UK_ERR_INPUT);
     assert_non_null(strstr(uk_error_message(), "roof"));
     assert_null(c);
     assert_int_equal(uk_mesher_build(sc, roof, 1.0, &mesh, &rep), UK_OK);
@@ -426,9 +427,9 @@ static void test_errors(void **state)
     uk_couple_options opt;
     uk_couple_options_default(sc, &opt);
     opt.roof_dt = 1.0;
-    assert_int_equal(uk_couple_create(sc, mesh, roof, &opt, &c), UK_ERR_INPUT);
+    assert_int_equal(uk_setup_couple(sc, mesh, roof, &opt, &c), UK_ERR_INPUT);
     assert_non_null(strstr(uk_error_message(), "stability limit"));
-    assert_int_equal(uk_couple_create(sc, mesh, NULL, NULL, &c), UK_ERR_INPUT);
+    assert_int_equal(uk_setup_couple(sc, mesh, NULL, NULL, &c), UK_ERR_INPUT);
     uk_error_clear();
     uk_mesh_destroy(&mesh);
     uk_mesh_destroy(&bare);
@@ -567,7 +568,7 @@ static void test_nl_errors(void **state)
     assert_int_equal(uk_roof_pack(sc, &roof), UK_OK);
     uk_mesher_report rep;
     assert_int_equal(uk_mesher_build(sc, roof, 1.0, &mesh, &rep), UK_OK);
-    assert_int_equal(uk_couple_create(sc, mesh, roof, NULL, &c), UK_ERR_NOTIMPL);
+    assert_int_equal(uk_setup_couple(sc, mesh, roof, NULL, &c), UK_ERR_NOTIMPL);
     assert_non_null(strstr(uk_error_message(), "rim gap"));
     assert_null(c);
     uk_error_clear();

@@ -11,6 +11,7 @@
 #include <time.h>
 
 #include "uk_couple.h"
+#include "uk_setup.h"
 #include "uk_error.h"
 #include "uk_excite.h"
 #include "uk_mesher.h"
@@ -67,7 +68,7 @@ static void open_run_scaled(run_t *r, const char *path, const char *text, double
     else uk_couple_options_default(r->scene, &opt);
     opt.scheme = scheme;
     const double t0 = now();
-    CK(uk_couple_create(r->scene, r->mesh, r->roof, &opt, &r->c));
+    CK(uk_setup_couple(r->scene, r->mesh, r->roof, &opt, &r->c));
     r->setup_s = now() - t0;
     CK(uk_excite_create(r->scene, &r->ex));
     const size_t np = uk_couple_roof_count(r->c);

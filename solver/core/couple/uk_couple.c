@@ -11,12 +11,21 @@
 
 #include "uk_dense.h"
 #include "uk_error.h"
+#include "uk_rk4.h"
 
 static double now_s(void)
 {
     struct timespec ts;
     clock_gettime(CLOCK_MONOTONIC, &ts);
     return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+size_t uk_couple_substeps(double dt, double roof_dt_max)
+{
+    size_t m = (size_t)ceil(dt / roof_dt_max - 1e-9);
+    if (m < 1) m = 1;
+    if (m > 1 && m % 2) m++; /* even: the predictor samples the roof at mid-step */
+    return m;
 }
 
 void uk_couple_options_default(const uk_scene *scene, uk_couple_options *opt)
@@ -33,13 +42,12 @@ void uk_couple_options_default(const uk_scene *scene, uk_couple_options *opt)
 static void free_all(uk_couple *c)
 {
     uk_bem_plan_destroy(&c->bem);
-    uk_edem_destroy(&c->edem);
+    uk_roof_model_destroy(&c->roof);
+    uk_rk4_destroy(&c->rk);
     void *ptrs[] = {c->surf, c->rnode, c->rid, c->xs, c->xr, c->nr_normal, c->edge, c->tphi, c->tq, c->D, c->Q,
                     c->P, c->Rr, c->compat, c->K, c->ipiv, c->T, c->bottom, c->share, c->x0, c->w_start,
-                    c->w_part, c->w_val, c->dep, c->tent, c->pscale, c->b_node, c->b_coef, c->b_normal, c->eta, c->phi, c->eta1, c->phi1,
-                    c->deta0, c->dphi0, c->deta1, c->dphi1, c->k_eta[0], c->k_eta[1], c->k_eta[2], c->k_eta[3],
-                    c->k_phi[0], c->k_phi[1], c->k_phi[2], c->k_phi[3], c->tmp_eta, c->tmp_phi, c->q0, c->qm,
-                    c->q1, c->q_prev_mid, c->qs_a, c->qs_b, c->qs_c, c->cb_eta, c->cb_phi, c->cb_phit, c->cb_q,
+                    c->w_part, c->w_val, c->dep, c->tent, c->pscale, c->b_node, c->b_coef, c->b_normal, c->y, c->y1, c->dy0, c->dy1,
+                    c->ycorr, c->q0, c->qm, c->q1, c->q_prev_mid, c->qs_a, c->qs_b, c->qs_c, c->cb_y, c->cb_phit, c->cb_q,
                     c->cb_phir, c->cb_c, c->cb_b, c->cb_rhs, c->alpha, c->alpha_lag, c->pd, c->fext, c->ftot,
                     c->acc_tmp, c->f_nodes, c->f_phi, c->f_q, c->f_eta, c->f_p, c->f_vel, c->f_wsum, c->phi_all,
                     c->q_all, c->phit_all, c->nd_disp, c->nd_vel, c->t1, c->t2, c->unit_f, c->tab_phi,
@@ -338,118 +346,23 @@ static int build_added_mass(uk_couple *c)
     return UK_OK;
 }
 
-/* Pre-compress the vertical pore springs of every particle column by the
- * weight of the particles above it (the bottom particle carries the
- * column on its buoyancy): the static state of a roof whose columns all
- * float on their own share.  Exact for the layered plate. */
-static int precompress(uk_couple *c, const uk_roof *roof)
-{
-    uk_edem *e = c->edem;
-    const size_t np = c->np, nbond = uk_edem_bond_count(e);
-    const double *x = uk_edem_positions(e), *m = uk_edem_masses(e);
-    long *below = malloc(np * sizeof *below), *above = malloc(np * sizeof *above);
-    double *kn_below = malloc(np * sizeof *kn_below), *d0_below = malloc(np * sizeof *d0_below);
-    double *cum = malloc(np * sizeof *cum), *z = malloc(np * sizeof *z);
-    int status = UK_OK;
-    UK_CHECK_GOTO(below && above && kn_below && d0_below && cum && z, UK_ERR_NOMEM, "couple: out of memory");
-    for (size_t i = 0; i < np; i++) {
-        below[i] = above[i] = -1;
-        z[i] = x[3 * i + 2];
-    }
-    for (size_t k = 0; k < nbond; k++) {
-        size_t a, b;
-        int broken;
-        double kn;
-        UK_CALL_GOTO(uk_edem_bond(e, k, &a, &b, NULL, &broken));
-        UK_CALL_GOTO(uk_edem_bond_springs(e, k, &kn, NULL, NULL, NULL));
-        const double dx = x[3 * b] - x[3 * a], dy = x[3 * b + 1] - x[3 * a + 1], dz = x[3 * b + 2] - x[3 * a + 2];
-        const double d = sqrt(dx * dx + dy * dy + dz * dz);
-        if (broken || fabs(dz) < 0.9 * d) continue;
-        const size_t lo = dz > 0 ? a : b, hi = dz > 0 ? b : a;
-        below[hi] = (long)lo;
-        above[lo] = (long)hi;
-        kn_below[hi] = kn;
-        d0_below[hi] = d;
-    }
-    int top = 0;
-    for (size_t i = 0; i < np; i++) top = roof->layer[i] > top ? roof->layer[i] : top;
-    for (int l = top; l >= 0; l--) /* loads top-down */
-        for (size_t i = 0; i < np; i++)
-            if (roof->layer[i] == l) cum[i] = m[i] * c->g + (above[i] >= 0 ? cum[above[i]] : 0.0);
-    for (int l = 1; l <= top; l++) /* positions bottom-up */
-        for (size_t i = 0; i < np; i++)
-            if (roof->layer[i] == l && below[i] >= 0 && kn_below[i] > 0.0) {
-                z[i] = z[below[i]] + d0_below[i] - cum[i] / kn_below[i];
-                const double xi[3] = {x[3 * i], x[3 * i + 1], z[i]};
-                UK_CALL_GOTO(uk_edem_set_position(e, i, xi));
-            }
-cleanup:
-    free(below);
-    free(above);
-    free(kn_below);
-    free(d0_below);
-    free(cum);
-    free(z);
-    return status;
-}
-
-/* Bottom particles out of column balance (single-deck pontoon heavier than
- * the deck): settle on the buoyancy with mass damping, no liquid motion. */
-static int settle(uk_couple *c, double t_max)
-{
-    uk_edem *e = c->edem;
-    UK_CALL(uk_edem_refresh_forces(e));
-    const size_t np = c->np;
-    const double *f = uk_edem_forces(e), *m = uk_edem_masses(e);
-    double res = 0.0, wmax = 0.0;
-    for (size_t i = 0; i < np; i++) {
-        res = fmax(res, sqrt(f[3 * i] * f[3 * i] + f[3 * i + 1] * f[3 * i + 1] + f[3 * i + 2] * f[3 * i + 2]));
-        wmax = fmax(wmax, m[i] * c->g);
-    }
-    c->counters.max_residual = res;
-    if (res <= 1e-6 * wmax) return UK_OK;
-    /* heave frequency on the buoyancy: omega^2 = rho g A / m_column */
-    const double omega = sqrt(c->rho * c->g * c->footprint / c->roof_mass);
-    const double dt = c->roof_dt;
-    double tt = 0.0;
-    const double cfast = 0.05 / dt < 4.0 * omega ? 0.05 / dt : 4.0 * omega;
-    int phase = 0;
-    while (tt < t_max) {
-        /* a strong damping first (column compression, bending), then one
-         * near critical for the heave and tilt on the buoyancy */
-        uk_edem_set_mass_damping(e, phase == 0 ? cfast : 1.2 * omega);
-        for (int k = 0; k < 200; k++) UK_CALL(uk_edem_step(e, dt, NULL, NULL));
-        tt += 200 * dt;
-        if (phase == 0 && tt > 3.0 / cfast) phase = 1;
-        const double *v = uk_edem_velocities(e);
-        double vmax = 0.0;
-        for (size_t i = 0; i < 3 * np; i++) vmax = fmax(vmax, fabs(v[i]));
-        f = uk_edem_forces(e);
-        res = 0.0;
-        for (size_t i = 0; i < np; i++)
-            res = fmax(res, sqrt(f[3 * i] * f[3 * i] + f[3 * i + 1] * f[3 * i + 1] + f[3 * i + 2] * f[3 * i + 2]));
-        if (phase == 1 && vmax < 1e-11 && res < 1e-9 * wmax) break;
-    }
-    uk_edem_set_mass_damping(e, 0.0);
-    /* start at rest in the settled shape */
-    for (size_t i = 0; i < np; i++) {
-        static const double z[3] = {0, 0, 0};
-        UK_CALL(uk_edem_set_velocity(e, i, z, z));
-    }
-    c->counters.settle_s = tt;
-    return UK_OK;
-}
-
-int uk_couple_create(const uk_scene *scene, const uk_mesh *mesh, const uk_roof *roof,
+int uk_couple_create(const uk_scene *scene, const uk_mesh *mesh, const uk_roof *roof, uk_roof_model *model,
                      const uk_couple_options *opt_in, uk_couple **out)
 {
     int status = UK_OK;
     uk_couple *c = NULL;
     UK_CHECK(out, UK_ERR_INPUT, "couple: no output pointer");
     *out = NULL;
-    UK_CHECK(scene && mesh && roof && roof->n > 0, UK_ERR_INPUT, "couple: needs a scene, a mesh and a packed roof");
+    if (!(scene && mesh && roof && roof->n > 0 && model)) {
+        uk_roof_model_destroy(&model);
+        return UK_ERROR(UK_ERR_INPUT, "couple: needs a scene, a mesh, a packed roof and its model");
+    }
     const double t_start = now_s();
-    UK_CHECK((c = calloc(1, sizeof *c)) != NULL, UK_ERR_NOMEM, "couple: out of memory");
+    if (!(c = calloc(1, sizeof *c))) {
+        uk_roof_model_destroy(&model);
+        return UK_ERROR(UK_ERR_NOMEM, "couple: out of memory");
+    }
+    c->roof = model;
     uk_couple_options_default(scene, &c->opt);
     if (opt_in) c->opt = *opt_in;
     c->g = scene->gravity;
@@ -533,16 +446,9 @@ int uk_couple_create(const uk_scene *scene, const uk_mesh *mesh, const uk_roof *
             c->share[i] = roof->footprint_area / (double)c->nb;
         }
     }
-    {
-        uk_edem_params ep;
-        UK_CALL_GOTO(uk_edem_params_from_scene(scene, &ep));
-        ep.liquid_density = c->rho; /* hydrostatic part of the pressure on the bottom particles */
-        ep.liquid_level = 0.0;
-        ep.bottom_area = c->share;
-        if (!c->opt.wall_contact) ep.n_walls = 0;
-        UK_CALL_GOTO(uk_edem_create(roof, &ep, &c->edem));
-    }
-    c->counters.dt_crit = uk_edem_critical_dt(c->edem);
+    UK_CHECK_GOTO(uk_roof_model_count(c->roof) == np, UK_ERR_INPUT, "couple: the roof model has %zu particles, the packed roof %zu",
+                  uk_roof_model_count(c->roof), np);
+    c->counters.dt_crit = c->roof->ops->critical_dt(c->roof->impl);
     c->roof_dt = c->opt.roof_dt > 0.0            ? c->opt.roof_dt
                  : scene->roof.time_step > 0.0 ? scene->roof.time_step
                                                  : c->opt.dt_safety * c->counters.dt_crit;
@@ -561,20 +467,14 @@ int uk_couple_create(const uk_scene *scene, const uk_mesh *mesh, const uk_roof *
     UK_CALL_GOTO(build_added_mass(c));
 
     /* ---- state and workspaces ---- */
-    ALLOC(c->eta, ns);
-    ALLOC(c->phi, ns);
-    ALLOC(c->eta1, ns);
-    ALLOC(c->phi1, ns);
-    ALLOC(c->deta0, ns);
-    ALLOC(c->dphi0, ns);
-    ALLOC(c->deta1, ns);
-    ALLOC(c->dphi1, ns);
-    for (int k = 0; k < 4; k++) {
-        ALLOC(c->k_eta[k], ns);
-        ALLOC(c->k_phi[k], ns);
-    }
-    ALLOC(c->tmp_eta, ns);
-    ALLOC(c->tmp_phi, ns);
+    ALLOC(c->y, 2 * ns);
+    ALLOC(c->y1, 2 * ns);
+    ALLOC(c->dy0, 2 * ns);
+    ALLOC(c->dy1, 2 * ns);
+    ALLOC(c->ycorr, 2 * ns);
+    c->eta = c->y;
+    c->phi = c->y + ns;
+    UK_CALL_GOTO(uk_rk4_create(2 * ns, &c->rk));
     ALLOC(c->q0, nr);
     ALLOC(c->qm, nr);
     ALLOC(c->q1, nr);
@@ -582,8 +482,9 @@ int uk_couple_create(const uk_scene *scene, const uk_mesh *mesh, const uk_roof *
     ALLOC(c->qs_a, nr);
     ALLOC(c->qs_b, nr);
     ALLOC(c->qs_c, nr);
-    ALLOC(c->cb_eta, ns);
-    ALLOC(c->cb_phi, ns);
+    ALLOC(c->cb_y, 2 * ns);
+    c->cb_eta = c->cb_y;
+    c->cb_phi = c->cb_y + ns;
     ALLOC(c->cb_phit, ns);
     ALLOC(c->cb_q, nr);
     ALLOC(c->cb_phir, nr);
@@ -614,11 +515,16 @@ int uk_couple_create(const uk_scene *scene, const uk_mesh *mesh, const uk_roof *
         UK_CALL_GOTO(uk_mesh_stats_compute(mesh, &ms));
         c->volume0 = ms.volume;
     }
-    UK_CALL_GOTO(precompress(c, roof));
-    if (c->opt.settle) UK_CALL_GOTO(settle(c, c->opt.settle_time));
+    {
+        uk_roof_equilibrium eq;
+        UK_CALL_GOTO(c->roof->ops->equilibrate(c->roof->impl, roof, c->g, c->rho, c->roof_dt, c->opt.settle_time,
+                                               c->opt.settle, &eq));
+        c->counters.max_residual = eq.max_residual;
+        c->counters.settle_s = eq.settle_s;
+    }
     /* the reference shape of the coupled run (settled, at rest) */
-    memcpy(c->x0, uk_edem_positions(c->edem), 3 * np * sizeof(double));
-    c->edem_t0 = uk_edem_time(c->edem);
+    memcpy(c->x0, uk_roof_model_positions(c->roof), 3 * np * sizeof(double));
+    c->edem_t0 = uk_roof_model_time(c->roof);
     c->t_now = 0.0;
     if (c->nl) UK_CALL_GOTO(uk_couple_nl_setup(c, scene));
     c->setup_s = now_s() - t_start;
@@ -655,64 +561,29 @@ int uk_couple_impl_tables(uk_couple *c)
 int uk_couple_set_roof_velocities(uk_couple *c, const double *v)
 {
     UK_CHECK(c && v, UK_ERR_INPUT, "couple: no system or velocities given");
-    for (size_t i = 0; i < c->np; i++) UK_CALL(uk_edem_set_velocity(c->edem, i, &v[3 * i], NULL));
+    for (size_t i = 0; i < c->np; i++) UK_CALL(c->roof->ops->set_velocity(c->roof->impl, i, &v[3 * i]));
     c->have_history = 0;
     return UK_OK;
 }
 
-const uk_edem *uk_couple_edem(const uk_couple *c) { return c->edem; }
 size_t uk_couple_roof_count(const uk_couple *c) { return c->np; }
-const double *uk_couple_roof_positions(const uk_couple *c) { return uk_edem_positions(c->edem); }
-const double *uk_couple_roof_velocities(const uk_couple *c) { return uk_edem_velocities(c->edem); }
-const double *uk_couple_roof_rotations(const uk_couple *c) { return uk_edem_rotations(c->edem); }
+const uk_roof_model *uk_couple_roof_model(const uk_couple *c) { return c->roof; }
+const double *uk_couple_roof_positions(const uk_couple *c) { return uk_roof_model_positions(c->roof); }
+const double *uk_couple_roof_velocities(const uk_couple *c) { return uk_roof_model_velocities(c->roof); }
+const double *uk_couple_roof_rotations(const uk_couple *c) { return uk_roof_model_rotations(c->roof); }
 const double *uk_couple_roof_forces(const uk_couple *c) { return c->ftot; }
-const double *uk_couple_roof_fluid_forces(const uk_couple *c) { return c->fext; }
-size_t uk_couple_bond_count(const uk_couple *c) { return uk_edem_bond_count(c->edem); }
+size_t uk_couple_bond_count(const uk_couple *c) { return uk_roof_model_bond_count(c->roof); }
 
 int uk_couple_bond_forces(const uk_couple *c, double *out)
 {
-    const double *x = uk_edem_positions(c->edem);
-    for (size_t k = 0; k < uk_edem_bond_count(c->edem); k++) {
-        size_t a, b;
-        double f[3];
-        int broken;
-        UK_CALL(uk_edem_bond(c->edem, k, &a, &b, f, &broken));
-        double d[3], l = 0.0;
-        for (int q = 0; q < 3; q++) {
-            d[q] = x[3 * b + q] - x[3 * a + q];
-            l += d[q] * d[q];
-        }
-        l = sqrt(l);
-        out[k] = broken || l <= 0.0 ? 0.0 : -(f[0] * d[0] + f[1] * d[1] + f[2] * d[2]) / l;
-    }
+    c->roof->ops->bond_forces(c->roof->impl, out);
     return UK_OK;
 }
 
 size_t uk_couple_surface_count(const uk_couple *c) { return c->ns; }
-const double *uk_couple_surface_positions(const uk_couple *c) { return c->xs; }
 const double *uk_couple_surface_elevation(const uk_couple *c) { return c->eta; }
 size_t uk_couple_roof_node_count(const uk_couple *c) { return c->nr; }
-const double *uk_couple_roof_node_positions(const uk_couple *c) { return c->xr; }
 const uk_couple_counters *uk_couple_counters_get(const uk_couple *c) { return &c->counters; }
-
-int uk_couple_roof_node_motion(uk_couple *c, double *displacement, double *velocity)
-{
-    const double *x = uk_edem_positions(c->edem), *v = uk_edem_velocities(c->edem);
-    for (size_t i = 0; i < c->nr; i++) {
-        const double *n = &c->nr_normal[3 * i];
-        double d = 0.0, u = 0.0;
-        for (size_t k = c->w_start[i]; k < c->w_start[i + 1]; k++) {
-            const size_t p = (size_t)c->w_part[k];
-            for (int q = 0; q < 3; q++) {
-                d += c->w_val[k] * n[q] * (x[3 * p + q] - c->x0[3 * p + q]);
-                u += c->w_val[k] * n[q] * v[3 * p + q];
-            }
-        }
-        if (displacement) displacement[i] = d;
-        if (velocity) velocity[i] = u;
-    }
-    return UK_OK;
-}
 
 double uk_couple_added_mass_ratio(uk_couple *c)
 {

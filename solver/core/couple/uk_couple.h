@@ -38,10 +38,10 @@
 
 #include <stddef.h>
 
-#include "uk_edem.h"
 #include "uk_excite.h"
 #include "uk_mesh.h"
 #include "uk_roof.h"
+#include "uk_roof_model.h"
 #include "uk_scene.h"
 #include "uk_surface.h"
 
@@ -56,6 +56,10 @@ typedef struct {
                               heavier than deck) is first settled on its hydrostatic support */
     double settle_time;    /* s, longest settling (default 20 s of roof time) */
 } uk_couple_options;
+
+/* Roof sub-steps per liquid step dt with sub-steps of at most roof_dt_max:
+ * the one rule the plan prints and the step uses (even when more than one). */
+size_t uk_couple_substeps(double dt, double roof_dt_max);
 
 /* Defaults, with the scheme from the scene (scene may be NULL: implicit). */
 void uk_couple_options_default(const uk_scene *scene, uk_couple_options *opt);
@@ -77,9 +81,12 @@ typedef struct {
 } uk_couple_counters;
 
 /* Build the coupled problem for scene + mesh (tags wall, bottom, surface,
- * roof: the mesher's roof cut) + packed roof.  opt may be NULL (defaults).
- * Starts at rest in static equilibrium. */
-int uk_couple_create(const uk_scene *scene, const uk_mesh *mesh, const uk_roof *roof,
+ * roof: the mesher's roof cut) + packed roof, with `model` the roof's model
+ * built for it (taken: destroyed with the coupler, also on failure; its
+ * particles are the packed roof's, its buoyancy the liquid's hydrostatic
+ * part).  opt may be NULL (defaults).  Starts at rest in static equilibrium
+ * (the model's equilibrate). */
+int uk_couple_create(const uk_scene *scene, const uk_mesh *mesh, const uk_roof *roof, uk_roof_model *model,
                      const uk_couple_options *opt, uk_couple **out);
 void uk_couple_destroy(uk_couple **c);
 
@@ -102,7 +109,7 @@ int uk_couple_fields_at(uk_couple *c, double t, const uk_excite *ex, uk_surface_
 int uk_couple_set_roof_velocities(uk_couple *c, const double *v);
 
 /* The roof. */
-const uk_edem *uk_couple_edem(const uk_couple *c);
+const uk_roof_model *uk_couple_roof_model(const uk_couple *c);
 size_t uk_couple_roof_count(const uk_couple *c);
 const double *uk_couple_roof_positions(const uk_couple *c);  /* [P][3] m */
 const double *uk_couple_roof_velocities(const uk_couple *c); /* [P][3] m/s */
@@ -110,21 +117,15 @@ const double *uk_couple_roof_rotations(const uk_couple *c);  /* [P][3] rad */
 /* [P][3] N: total force on each particle at the last evaluation (internal,
  * loads, buoyancy, liquid; without the base-excitation body force). */
 const double *uk_couple_roof_forces(const uk_couple *c);
-/* [P][3] N: the liquid's dynamic pressure force alone. */
-const double *uk_couple_roof_fluid_forces(const uk_couple *c);
 size_t uk_couple_bond_count(const uk_couple *c);
 /* Normal force of every pore spring (N, tension > 0) into out[B]. */
 int uk_couple_bond_forces(const uk_couple *c, double *out);
 
-/* Free-surface (rim gap) nodes: count, still positions [n][3], elevation [n]. */
+/* Free-surface (rim gap) nodes: count, elevation [n] (m). */
 size_t uk_couple_surface_count(const uk_couple *c);
-const double *uk_couple_surface_positions(const uk_couple *c);
 const double *uk_couple_surface_elevation(const uk_couple *c);
-/* Wetted roof BEM nodes: count, positions [n][3], normals [n][3], and their
- * normal displacement (m) and normal velocity (m/s) from the roof now. */
+/* Wetted roof BEM nodes. */
 size_t uk_couple_roof_node_count(const uk_couple *c);
-const double *uk_couple_roof_node_positions(const uk_couple *c);
-int uk_couple_roof_node_motion(uk_couple *c, double *displacement, double *velocity);
 
 /* Largest eigenvalue modulus estimate of M^-1 M_a (roof-node added mass over
  * bottom-particle mass along the normals), by power iteration; the explicit

@@ -35,7 +35,7 @@ struct uk_couple {
     double *K;              /* (nr + pure)^2 LU factors of the implicit system */
     int *ipiv;
     /* roof */
-    uk_edem *edem;
+    uk_roof_model *roof;    /* owned */
     double roof_dt;
     size_t np, nb;
     int32_t *bottom;        /* [nb] bottom-layer particles */
@@ -52,15 +52,18 @@ struct uk_couple {
     double *b_normal;       /* [nb][3] triangle normal */
     double edem_t0;         /* EDEM time at coupled t = 0 (after settling) */
     /* liquid state and the multi-rate step */
-    double *eta, *phi;      /* [ns] at t_now */
-    double *eta1, *phi1, *deta0, *dphi0, *deta1, *dphi1; /* [ns] predicted end and rates (Hermite) */
-    double *k_eta[4], *k_phi[4], *tmp_eta, *tmp_phi;
+    double *y;              /* [2 ns] (eta, phi) at t_now */
+    double *y1, *dy0, *dy1; /* [2 ns] predicted end and the rates at both ends (Hermite) */
+    double *ycorr;          /* [2 ns] the corrector's result */
+    double *eta, *phi;      /* [ns] views into y */
+    struct uk_rk4 *rk;      /* the linear surface's stepper [2 ns] */
     double *q0, *qm, *q1, *q_prev_mid; /* [nr] roof-node normal velocities */
     double *qs_a, *qs_b, *qs_c;        /* [nr] quadratic in s through 0, 1/2, 1 */
     int have_history;
     double t_now, step_t0, step_dt;
     const uk_excite *ex;
     /* roof force evaluation */
+    double *cb_y;           /* [2 ns] (eta, phi) interpolated at an evaluation; cb_eta, cb_phi view it */
     double *cb_eta, *cb_phi, *cb_phit, *cb_q, *cb_phir, *cb_c, *cb_b, *cb_rhs;
     double *alpha, *alpha_lag, *pd; /* [nr(+1)] node normal accelerations, dynamic pressure */
     double lambda;          /* Pa, full-cover mean-pressure multiplier */
@@ -90,7 +93,8 @@ struct uk_couple {
     double vol_corr;          /* m^3, sum of the corrections applied */
     double zmom0;             /* m^4, int z dV at rest */
     size_t nl_smoothings;
-    double *Y, *Y1, *dY0, *dY1, *kY[4], *tY, *cbY, *Yc; /* [4 ns]: X [ns][3] then phi [ns] */
+    double *Y, *Y1, *dY0, *dY1, *cbY, *Yc; /* [4 ns]: X [ns][3] then phi [ns] */
+    struct uk_rk4 *nl_rk;     /* the nonlinear surface's stepper [4 ns] */
     double *U0, *Um, *U1, *U_prev_mid, *Us_b, *Us_c;   /* [nr][3] roof-node velocity vectors */
     double *qv;               /* [nr] normal velocities (scratch) */
     double *grad;             /* [ns][3] grad phi on the surface */
@@ -113,8 +117,8 @@ void uk_couple_impl_pressure_forces(const uk_couple *c, const double *p, double 
 /* Roof-node normal accelerations alpha [nr] = N W M^-1 f for forces f [np][3]. */
 void uk_couple_impl_node_accel(const uk_couple *c, const double *f, double *alpha);
 
-/* The roof force evaluation (uk_edem_step_coupled's callback; ctx = c). */
-int uk_couple_impl_force_cb(void *ctx, const uk_edem *sys, const double ab[3], double *fext);
+/* The roof force evaluation (the roof step's force callback; ctx = c). */
+int uk_couple_impl_force_cb(void *ctx, const uk_roof_model *roof, const double ab[3], double *fext);
 
 /* phi and q of the mesh nodes (f_phi, f_q) from the BEM nodes' phi_all, q_all:
  * a node's first copy, and q from its Dirichlet copy where it has one. */

@@ -23,6 +23,7 @@
 #include "uk_dense.h"
 #include "uk_error.h"
 #include "uk_field.h"
+#include "uk_rk4.h"
 #include "uk_vec.h"
 
 
@@ -80,8 +81,8 @@ int uk_couple_nl_positive_roof(uk_couple *c)
 void uk_couple_nl_free(uk_couple *c)
 {
     uk_mel_geom_free(&c->geo);
-    void *p[] = {c->mesh0, c->node_row, c->edge_row, c->Y, c->Y1, c->dY0, c->dY1, c->kY[0], c->kY[1], c->kY[2],
-                 c->kY[3], c->tY, c->cbY, c->Yc, c->U0, c->Um, c->U1, c->U_prev_mid, c->Us_b, c->Us_c, c->qv,
+    uk_rk4_destroy(&c->nl_rk);
+    void *p[] = {c->mesh0, c->node_row, c->edge_row, c->Y, c->Y1, c->dY0, c->dY1, c->cbY, c->Yc, c->U0, c->Um, c->U1, c->U_prev_mid, c->Us_b, c->Us_c, c->qv,
                  c->grad, c->Ks0, c->Ks1, c->Kr0, c->Kr1, c->nl_vel, c->nl_wsum, c->eig_a, c->eig_w, c->eig_work};
     for (size_t k = 0; k < sizeof p / sizeof *p; k++) free(p[k]);
     uk_mesh_destroy(&c->own_mesh);
@@ -99,7 +100,7 @@ static void row_vec(const uk_couple *c, size_t i, const double *x, const double 
 
 static void roof_velocities(const uk_couple *c, double *U)
 {
-    const double *v = uk_edem_velocities(c->edem);
+    const double *v = uk_roof_model_velocities(c->roof);
     for (size_t i = 0; i < c->nr; i++) row_vec(c, i, v, NULL, &U[3 * i]);
 }
 
@@ -107,7 +108,7 @@ static void roof_velocities(const uk_couple *c, double *U)
  * (wall and edge nodes by their height fractions). */
 static void nl_geometry(uk_couple *c, const double *Y)
 {
-    const double *x = uk_edem_positions(c->edem);
+    const double *x = uk_roof_model_positions(c->roof);
     double *nodes = c->own_mesh->nodes, d[3];
     for (size_t mn = 0; mn < c->own_mesh->n_nodes; mn++) {
         if (c->node_row[mn] < 0) continue;
@@ -124,7 +125,7 @@ static void nl_geometry(uk_couple *c, const double *Y)
 /* Roof contact nodes back onto the roof edge (horizontally), wall contact nodes onto the wall. */
 static void nl_reproject(uk_couple *c, double *X)
 {
-    const double *x = uk_edem_positions(c->edem);
+    const double *x = uk_roof_model_positions(c->roof);
     for (size_t k = 0; k < c->geo.jl.n; k++) {
         const size_t j = (size_t)c->geo.jl.node[k];
         double d[3];
@@ -183,8 +184,7 @@ int uk_couple_nl_setup(uk_couple *c, const uk_scene *scene)
     ALLOC(c->Y1, 4 * ns);
     ALLOC(c->dY0, 4 * ns);
     ALLOC(c->dY1, 4 * ns);
-    for (int k = 0; k < 4; k++) ALLOC(c->kY[k], 4 * ns);
-    ALLOC(c->tY, 4 * ns);
+    UK_CALL(uk_rk4_create(4 * ns, &c->nl_rk));
     ALLOC(c->cbY, 4 * ns);
     ALLOC(c->Yc, 4 * ns);
     ALLOC(c->U0, 3 * nr);
@@ -269,25 +269,26 @@ static int nl_rates(uk_couple *c, double t, const double *Y, const double *U, do
     return UK_OK;
 }
 
-/* Classical RK4 of the surface from c->Y over [t, t + dt] with roof-node
- * velocities U0, Um, U1 at t, t + dt/2, t + dt; result into Yo; the first
- * stage's rates stay in kY[0] and its kinetic term in Ks0. */
+/* RK4 of the surface from c->Y over [t, t + dt] with roof-node velocities
+ * U0, Um, U1 at t, t + dt/2, t + dt; result into Yo; the first stage's rates
+ * stay in the stepper and its kinetic term in Ks0. */
+typedef struct {
+    uk_couple *c;
+    const double *U[4]; /* roof-node velocities of each stage */
+} nl_rk_ctx;
+
+static int nl_stage_rates(void *ctx, int stage, double t, const double *y, double *dydt)
+{
+    nl_rk_ctx *rc = ctx;
+    return nl_rates(rc->c, t, y, rc->U[stage], dydt, stage == 0 ? rc->c->Ks0 : NULL);
+}
+
+static void nl_constrain(void *ctx, double *y) { uk_mel_geom_project_contact(&((nl_rk_ctx *)ctx)->c->geo, y); }
+
 static int nl_rk4(uk_couple *c, double t, double dt, const double *U0, const double *Um, const double *U1, double *Yo)
 {
-    static const double cs[4] = {0.0, 0.5, 0.5, 1.0};
-    const size_t n4 = 4 * c->ns;
-    for (int k = 0; k < 4; k++) {
-        const double *Y = c->Y;
-        if (k > 0) {
-            for (size_t i = 0; i < n4; i++) c->tY[i] = c->Y[i] + cs[k] * dt * c->kY[k - 1][i];
-            uk_mel_geom_project_contact(&c->geo, c->tY);
-            Y = c->tY;
-        }
-        UK_CALL(nl_rates(c, t + cs[k] * dt, Y, k == 0 ? U0 : k == 3 ? U1 : Um, c->kY[k], k == 0 ? c->Ks0 : NULL));
-    }
-    for (size_t i = 0; i < n4; i++)
-        Yo[i] = c->Y[i] + dt / 6.0 * (c->kY[0][i] + 2.0 * c->kY[1][i] + 2.0 * c->kY[2][i] + c->kY[3][i]);
-    return UK_OK;
+    nl_rk_ctx rc = {c, {U0, Um, Um, U1}};
+    return uk_rk4_step(c->nl_rk, t, dt, c->Y, Yo, nl_stage_rates, nl_constrain, &rc);
 }
 
 void uk_couple_nl_surface_at(uk_couple *c, double s, const double a[3], double *phi, double *phit, double *kr)
@@ -313,11 +314,9 @@ int uk_couple_nl_step(uk_couple *c, double t, double dt, const uk_excite *ex)
 {
     c->ex = ex;
     const size_t ns = c->ns, nr = c->nr, n4 = 4 * ns;
-    size_t m = (size_t)ceil(dt / c->roof_dt - 1e-9);
-    if (m < 1) m = 1;
-    if (m > 1 && m % 2) m++;
+    const size_t m = uk_couple_substeps(dt, c->roof_dt);
     const double h = dt / (double)m;
-    c->edem_t0 = uk_edem_time(c->edem) - t;
+    c->edem_t0 = uk_roof_model_time(c->roof) - t;
     c->t_now = t;
     UK_CALL(nl_prepare(c)); /* geometry and tables at t */
 
@@ -329,7 +328,7 @@ int uk_couple_nl_step(uk_couple *c, double t, double dt, const uk_excite *ex)
     }
     int st = nl_rk4(c, t, dt, c->U0, c->Um, c->U1, c->Y1);
     if (st == UK_OK) {
-        memcpy(c->dY0, c->kY[0], n4 * sizeof *c->dY0);
+        memcpy(c->dY0, uk_rk4_stage_rates(c->nl_rk, 0), n4 * sizeof *c->dY0);
         st = nl_rates(c, t + dt, c->Y1, c->U1, c->dY1, c->Ks1);
     }
     if (st != UK_OK) {

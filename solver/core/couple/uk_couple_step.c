@@ -7,6 +7,7 @@
 #include "uk_dense.h"
 #include "uk_error.h"
 #include "uk_field.h"
+#include "uk_rk4.h"
 
 void uk_couple_impl_pressure_forces(const uk_couple *c, const double *p, double *f)
 {
@@ -33,7 +34,7 @@ void uk_couple_impl_pressure_forces(const uk_couple *c, const double *p, double 
 
 void uk_couple_impl_node_accel(const uk_couple *c, const double *f, double *alpha)
 {
-    const double *m = uk_edem_masses(c->edem);
+    const double *m = uk_roof_model_masses(c->roof);
     for (size_t i = 0; i < c->nr; i++) {
         const double *n = &c->nr_normal[3 * i];
         double a = 0.0;
@@ -48,7 +49,7 @@ void uk_couple_impl_node_accel(const uk_couple *c, const double *f, double *alph
 /* Roof-node normal velocities q [nr] from the particle velocities. */
 static void node_velocity(const uk_couple *c, double *q)
 {
-    const double *v = uk_edem_velocities(c->edem);
+    const double *v = uk_roof_model_velocities(c->roof);
     for (size_t i = 0; i < c->nr; i++) {
         const double *n = &c->nr_normal[3 * i];
         double u = 0.0;
@@ -72,11 +73,11 @@ static void surface_phi_rate(const uk_couple *c, const double a[3], const double
 /* The roof force evaluation: dynamic pressure on the wetted nodes with the
  * roof-node accelerations solved together with dphi/dt (implicit) or taken
  * from the previous evaluation (explicit); forces into fext. */
-int uk_couple_impl_force_cb(void *ctx, const uk_edem *sys, const double ab[3], double *fext)
+int uk_couple_impl_force_cb(void *ctx, const uk_roof_model *roof, const double ab[3], double *fext)
 {
     uk_couple *c = ctx;
     const size_t ns = c->ns, nr = c->nr, np = c->np;
-    const double tau = uk_edem_time(sys) - c->edem_t0;
+    const double tau = uk_roof_model_time(roof) - c->edem_t0;
     /* liquid state at tau: cubic Hermite over the current liquid step */
     double s = c->step_dt > 0.0 ? (tau - c->step_t0) / c->step_dt : 0.0;
     s = s < 0.0 ? 0.0 : s > 1.0 ? 1.0 : s;
@@ -94,10 +95,7 @@ int uk_couple_impl_force_cb(void *ctx, const uk_edem *sys, const double ab[3], d
     }
     const double h00 = (1.0 + 2.0 * s) * (1.0 - s) * (1.0 - s), h10 = s * (1.0 - s) * (1.0 - s) * c->step_dt;
     const double h01 = s * s * (3.0 - 2.0 * s), h11 = s * s * (s - 1.0) * c->step_dt;
-    for (size_t i = 0; i < ns; i++) {
-        c->cb_eta[i] = h00 * c->eta[i] + h10 * c->deta0[i] + h01 * c->eta1[i] + h11 * c->deta1[i];
-        c->cb_phi[i] = h00 * c->phi[i] + h10 * c->dphi0[i] + h01 * c->phi1[i] + h11 * c->dphi1[i];
-    }
+    for (size_t i = 0; i < 2 * ns; i++) c->cb_y[i] = h00 * c->y[i] + h10 * c->dy0[i] + h01 * c->y1[i] + h11 * c->dy1[i];
     surface_phi_rate(c, a, c->cb_eta, c->cb_phi, c->cb_phit);
     node_velocity(c, c->cb_q);
     /* phi on the roof, then the known part of the node pressure */
@@ -111,7 +109,7 @@ int uk_couple_impl_force_cb(void *ctx, const uk_edem *sys, const double ab[3], d
 known:
     for (size_t i = 0; i < nr; i++) c->cb_c[i] += c->mu * c->cb_phir[i];
     /* node accelerations of the roof without the liquid's dynamic pressure */
-    const double *f = uk_edem_forces(sys), *m = uk_edem_masses(sys);
+    const double *f = uk_roof_model_forces(roof), *m = uk_roof_model_masses(roof);
     for (size_t p = 0; p < np; p++)
         for (int d = 0; d < 3; d++) c->acc_tmp[3 * p + d] = f[3 * p + d] - m[p] * ab[d];
     uk_couple_impl_node_accel(c, c->acc_tmp, c->cb_b);
@@ -175,7 +173,7 @@ int uk_couple_impl_subcycle(uk_couple *c, const uk_excite *ex, double t, double 
     for (size_t k = 0; k < m; k++) {
         double a[3];
         uk_excite_eval(ex, t + ((double)k + 0.5) * h, a);
-        UK_CALL(uk_edem_step_coupled(c->edem, h, a, c->fext, uk_couple_impl_force_cb, c, k == 0));
+        UK_CALL(c->roof->ops->step(c->roof->impl, h, a, c->fext, uk_couple_impl_force_cb, c, c->roof, k == 0));
         c->counters.roof_steps++;
         if (m > 1 && k + 1 == m / 2) sample(c, mid);
     }
@@ -197,30 +195,27 @@ static void liquid_rates(uk_couple *c, double t, const double *eta, const double
     surface_phi_rate(c, a, eta, phi, dphi);
 }
 
-/* Classical RK4 of the free surface from (eta, phi) over [t, t + dt] with the
- * roof-node velocities q0, qm, q1 at t, t + dt/2, t + dt; the result into
- * (eo, po); the first stage's rates stay in k_eta[0], k_phi[0]. */
-static void liquid_rk4(uk_couple *c, double t, double dt, const double *q0, const double *qm, const double *q1,
-                       double *eo, double *po)
+/* RK4 of the free surface from c->y = (eta, phi) over [t, t + dt] with the
+ * roof-node velocities q0, qm, q1 at t, t + dt/2, t + dt; the result into yo;
+ * the first stage's rates stay in the stepper. */
+typedef struct {
+    uk_couple *c;
+    const double *q[4]; /* roof-node velocities of each stage */
+} liquid_rk_ctx;
+
+static int liquid_stage_rates(void *ctx, int stage, double t, const double *y, double *dydt)
 {
-    static const double cs[4] = {0.0, 0.5, 0.5, 1.0};
-    const size_t ns = c->ns;
-    for (int k = 0; k < 4; k++) {
-        const double *eta = c->eta, *phi = c->phi;
-        if (k > 0) {
-            for (size_t i = 0; i < ns; i++) {
-                c->tmp_eta[i] = c->eta[i] + cs[k] * dt * c->k_eta[k - 1][i];
-                c->tmp_phi[i] = c->phi[i] + cs[k] * dt * c->k_phi[k - 1][i];
-            }
-            eta = c->tmp_eta;
-            phi = c->tmp_phi;
-        }
-        liquid_rates(c, t + cs[k] * dt, eta, phi, k == 0 ? q0 : k == 3 ? q1 : qm, c->k_eta[k], c->k_phi[k]);
-    }
-    for (size_t i = 0; i < ns; i++) {
-        eo[i] = c->eta[i] + dt / 6.0 * (c->k_eta[0][i] + 2.0 * c->k_eta[1][i] + 2.0 * c->k_eta[2][i] + c->k_eta[3][i]);
-        po[i] = c->phi[i] + dt / 6.0 * (c->k_phi[0][i] + 2.0 * c->k_phi[1][i] + 2.0 * c->k_phi[2][i] + c->k_phi[3][i]);
-    }
+    liquid_rk_ctx *rc = ctx;
+    const size_t ns = rc->c->ns;
+    liquid_rates(rc->c, t, y, y + ns, rc->q[stage], dydt, dydt + ns);
+    return UK_OK;
+}
+
+static int liquid_rk4(uk_couple *c, double t, double dt, const double *q0, const double *qm, const double *q1,
+                      double *yo)
+{
+    liquid_rk_ctx rc = {c, {q0, qm, qm, q1}};
+    return uk_rk4_step(c->rk, t, dt, c->y, yo, liquid_stage_rates, NULL, &rc);
 }
 
 int uk_couple_step(uk_couple *c, double t, double dt, const uk_excite *ex)
@@ -230,12 +225,10 @@ int uk_couple_step(uk_couple *c, double t, double dt, const uk_excite *ex)
     if (c->nl) return uk_couple_nl_step(c, t, dt, ex);
     c->ex = ex;
     const size_t ns = c->ns, nr = c->nr;
-    size_t m = (size_t)ceil(dt / c->roof_dt - 1e-9);
-    if (m < 1) m = 1;
-    if (m > 1 && m % 2) m++;
+    const size_t m = uk_couple_substeps(dt, c->roof_dt);
     const double h = dt / (double)m;
     /* the EDEM clock and the liquid's agree at the step start */
-    c->edem_t0 = uk_edem_time(c->edem) - t;
+    c->edem_t0 = uk_roof_model_time(c->roof) - t;
 
     /* predictor: roof-node velocities extrapolated linearly from the last step */
     node_velocity(c, c->q0);
@@ -249,10 +242,9 @@ int uk_couple_step(uk_couple *c, double t, double dt, const uk_excite *ex)
         memcpy(c->q1, c->q0, nr * sizeof *c->q1);
     }
     if (ns > 0) {
-        liquid_rk4(c, t, dt, c->q0, c->qm, c->q1, c->eta1, c->phi1);
-        memcpy(c->deta0, c->k_eta[0], ns * sizeof *c->deta0);
-        memcpy(c->dphi0, c->k_phi[0], ns * sizeof *c->dphi0);
-        liquid_rates(c, t + dt, c->eta1, c->phi1, c->q1, c->deta1, c->dphi1);
+        UK_CALL(liquid_rk4(c, t, dt, c->q0, c->qm, c->q1, c->y1));
+        memcpy(c->dy0, uk_rk4_stage_rates(c->rk, 0), 2 * ns * sizeof *c->dy0);
+        liquid_rates(c, t + dt, c->y1, c->y1 + ns, c->q1, c->dy1, c->dy1 + ns);
     }
     c->step_t0 = t;
     c->step_dt = dt;
@@ -262,12 +254,10 @@ int uk_couple_step(uk_couple *c, double t, double dt, const uk_excite *ex)
 
     /* corrector: the surface again with the roof's actual velocities */
     if (ns > 0) {
-        liquid_rk4(c, t, dt, c->q0, c->qs_b, c->qs_c, c->tmp_eta, c->tmp_phi);
-        memcpy(c->eta, c->tmp_eta, ns * sizeof *c->eta);
-        memcpy(c->phi, c->tmp_phi, ns * sizeof *c->phi);
+        UK_CALL(liquid_rk4(c, t, dt, c->q0, c->qs_b, c->qs_c, c->ycorr));
+        memcpy(c->y, c->ycorr, 2 * ns * sizeof *c->y);
         /* the interpolant's start is now the corrected state */
-        memcpy(c->eta1, c->eta, ns * sizeof *c->eta);
-        memcpy(c->phi1, c->phi, ns * sizeof *c->phi);
+        memcpy(c->y1, c->y, 2 * ns * sizeof *c->y);
     }
     memcpy(c->q_prev_mid, c->qs_b, nr * sizeof *c->q_prev_mid);
     c->have_history = 1;
@@ -317,7 +307,7 @@ int uk_couple_fields_at(uk_couple *c, double t, const uk_excite *ex, uk_surface_
     surface_phi_rate(c, a, c->eta, c->phi, c->cb_phit);
     uk_couple_impl_solve_all(c, c->cb_phit, c->alpha_lag, c->phit_all, NULL);
     /* roof-node displacement vectors (interpolated) */
-    const double *x = uk_edem_positions(c->edem);
+    const double *x = uk_roof_model_positions(c->roof);
     for (size_t i = 0; i < c->nr; i++) {
         double u[3] = {0.0, 0.0, 0.0};
         for (size_t k = c->w_start[i]; k < c->w_start[i + 1]; k++) {

@@ -7,6 +7,7 @@
 #include "uk_bem.h"
 #include "uk_error.h"
 #include "uk_mel_geom.h"
+#include "uk_rk4.h"
 #include "uk_vec.h"
 
 struct uk_mel {
@@ -18,8 +19,9 @@ struct uk_mel {
     uk_mel_geom geo;           /* surface maps, stencils, contact line, wall nodes */
     size_t n, N, ns;           /* BEM nodes, mesh nodes, surface nodes */
     /* state and RK4 */
-    double *X, *P;             /* [ns][3], [ns] */
-    double *kX[4], *kP[4], *tX, *tP;
+    double *Y;                 /* [4 ns] state: positions X [ns][3], then phi P [ns] */
+    double *X, *P;             /* views into Y */
+    uk_rk4 *rk;
     double *eta;               /* [ns] z of the state */
     /* BEM and derived workspaces */
     double *phi_all, *q_all;   /* [n] */
@@ -47,13 +49,10 @@ static void free_all(uk_mel *m)
     uk_mel_geom_free(&m->geo);
     uk_bem_plan_destroy(&m->bem);
     uk_mesh_destroy(&m->mesh);
-    double *d[] = {m->X, m->P, m->tX, m->tP, m->eta, m->phi_all, m->q_all, m->grad, m->pw_v, m->pw_w,
+    uk_rk4_destroy(&m->rk);
+    double *d[] = {m->Y, m->eta, m->phi_all, m->q_all, m->grad, m->pw_v, m->pw_w,
                    m->phit_all, m->qt_all, m->f_nodes, m->f_phi, m->f_q, m->f_eta, m->f_p, m->f_vel, m->f_wsum};
     for (size_t k = 0; k < sizeof d / sizeof *d; k++) free(d[k]);
-    for (int k = 0; k < 4; k++) {
-        free(m->kX[k]);
-        free(m->kP[k]);
-    }
     free(m);
 }
 
@@ -153,14 +152,10 @@ int uk_mel_create_opt(const uk_scene *scene, const uk_mesh *mesh, const uk_mel_o
     m->ns = m->geo.ns;
     const size_t n = m->n, N = m->N, ns = m->ns;
 #define ALLOC(p, count) UK_CHECK_GOTO(((p) = calloc((count), sizeof *(p))) != NULL, UK_ERR_NOMEM, "out of memory")
-    ALLOC(m->X, 3 * ns);
-    ALLOC(m->P, ns);
-    ALLOC(m->tX, 3 * ns);
-    ALLOC(m->tP, ns);
-    for (int k = 0; k < 4; k++) {
-        ALLOC(m->kX[k], 3 * ns);
-        ALLOC(m->kP[k], ns);
-    }
+    ALLOC(m->Y, 4 * ns);
+    m->X = m->Y;
+    m->P = m->Y + 3 * ns;
+    UK_CALL_GOTO(uk_rk4_create(4 * ns, &m->rk));
     ALLOC(m->eta, ns);
     ALLOC(m->phi_all, n);
     ALLOC(m->q_all, n);
@@ -208,26 +203,29 @@ int uk_mel_set_elevation(uk_mel *m, double (*eta)(double x, double y, void *ctx)
     return UK_OK;
 }
 
+/* RK4 callbacks over Y = (X, P); the step's start time names a failing stage. */
+typedef struct {
+    uk_mel *m;
+    const uk_excite *ex;
+    double t_step;
+} rk_ctx;
+
+static int rk_rates(void *ctx, int stage, double t, const double *y, double *dydt)
+{
+    rk_ctx *rc = ctx;
+    const size_t ns = rc->m->ns;
+    int st = rates(rc->m, t, rc->ex, y, y + 3 * ns, dydt, dydt + 3 * ns);
+    UK_CHECK(st == UK_OK, st, "nonlinear surface at t = %g s (stage %d): %s", rc->t_step, stage + 1, uk_error_message());
+    return UK_OK;
+}
+
+static void rk_constrain(void *ctx, double *y) { uk_mel_geom_project_contact(&((rk_ctx *)ctx)->m->geo, y); }
+
 int uk_mel_step(uk_mel *m, double t, double dt, const uk_excite *ex)
 {
-    static const double c[4] = {0.0, 0.5, 0.5, 1.0};
     const size_t ns = m->ns;
-    for (int k = 0; k < 4; k++) {
-        const double *X = m->X, *P = m->P;
-        if (k > 0) {
-            for (size_t i = 0; i < 3 * ns; i++) m->tX[i] = m->X[i] + c[k] * dt * m->kX[k - 1][i];
-            for (size_t i = 0; i < ns; i++) m->tP[i] = m->P[i] + c[k] * dt * m->kP[k - 1][i];
-            uk_mel_geom_project_contact(&m->geo, m->tX);
-            X = m->tX;
-            P = m->tP;
-        }
-        int st = rates(m, t + c[k] * dt, ex, X, P, m->kX[k], m->kP[k]);
-        UK_CHECK(st == UK_OK, st, "nonlinear surface at t = %g s (stage %d): %s", t, k + 1, uk_error_message());
-    }
-    for (size_t i = 0; i < 3 * ns; i++)
-        m->X[i] += dt / 6.0 * (m->kX[0][i] + 2.0 * m->kX[1][i] + 2.0 * m->kX[2][i] + m->kX[3][i]);
-    for (size_t i = 0; i < ns; i++)
-        m->P[i] += dt / 6.0 * (m->kP[0][i] + 2.0 * m->kP[1][i] + 2.0 * m->kP[2][i] + m->kP[3][i]);
+    rk_ctx rc = {m, ex, t};
+    UK_CALL(uk_rk4_step(m->rk, t, dt, m->Y, m->Y, rk_rates, rk_constrain, &rc));
     uk_mel_geom_project_contact(&m->geo, m->X);
     m->steps++;
     if (m->opt.smoothing_interval > 0 && m->opt.smoothing_strength > 0.0 && m->steps % (size_t)m->opt.smoothing_interval == 0) {

@@ -8,6 +8,7 @@
 #include "uk_dense.h"
 #include "uk_error.h"
 #include "uk_field.h"
+#include "uk_rk4.h"
 
 struct uk_surface {
     double g, rho, mu;
@@ -18,8 +19,9 @@ struct uk_surface {
     size_t ns;         /* surface BEM nodes */
     int32_t *surf;     /* [ns] BEM node of each surface node */
     double *xs;        /* [ns][3] m, still positions of the surface nodes */
-    double *eta, *phi; /* [ns] state */
-    double *k_eta[4], *k_phi[4], *tmp_eta, *tmp_phi; /* [ns] RK4 stages */
+    double *y;         /* [2 ns] state: eta [ns] then phi [ns] */
+    double *eta, *phi; /* views into y */
+    uk_rk4 *rk;
     double *phi_all, *q_all; /* [n] BEM data and solution */
     /* Linear mode: the BEM solution is linear in the surface potential, so it
      * is tabulated once: column j is the solution (phi on Neumann nodes, q on
@@ -40,14 +42,8 @@ static void free_all(uk_surface *s)
     uk_bem_plan_destroy(&s->bem);
     free(s->surf);
     free(s->xs);
-    free(s->eta);
-    free(s->phi);
-    for (int k = 0; k < 4; k++) {
-        free(s->k_eta[k]);
-        free(s->k_phi[k]);
-    }
-    free(s->tmp_eta);
-    free(s->tmp_phi);
+    free(s->y);
+    uk_rk4_destroy(&s->rk);
     free(s->phi_all);
     free(s->response);
     free(s->dtn);
@@ -100,14 +96,10 @@ int uk_surface_create(const uk_scene *scene, const uk_mesh *mesh, uk_surface **o
 #define ALLOC(p, count) UK_CHECK_GOTO(((p) = calloc((count), sizeof *(p))) != NULL, UK_ERR_NOMEM, "out of memory")
     ALLOC(s->surf, ns);
     ALLOC(s->xs, 3 * ns);
-    ALLOC(s->eta, ns);
-    ALLOC(s->phi, ns);
-    for (int k = 0; k < 4; k++) {
-        ALLOC(s->k_eta[k], ns);
-        ALLOC(s->k_phi[k], ns);
-    }
-    ALLOC(s->tmp_eta, ns);
-    ALLOC(s->tmp_phi, ns);
+    ALLOC(s->y, 2 * ns);
+    s->eta = s->y;
+    s->phi = s->y + ns;
+    UK_CALL_GOTO(uk_rk4_create(2 * ns, &s->rk));
     ALLOC(s->phi_all, n);
     ALLOC(s->response, n * ns);
     ALLOC(s->dtn, ns * ns);
@@ -197,36 +189,28 @@ static void surface_phi_rate(const uk_surface *s, const double a[3], const doubl
         rate[i] = -ge * eta[i] - a[0] * s->xs[3 * i] - a[1] * s->xs[3 * i + 1] - s->mu * phi[i];
 }
 
-static int rates(uk_surface *s, double t, const uk_excite *ex, const double *eta, const double *phi,
-                 double *d_eta, double *d_phi)
+/* RK4 rates of y = (eta, phi): the kinematic and dynamic conditions. */
+typedef struct {
+    uk_surface *s;
+    const uk_excite *ex;
+} rates_ctx;
+
+static int rates(void *ctx, int stage, double t, const double *y, double *dydt)
 {
+    rates_ctx *rc = ctx;
+    uk_surface *s = rc->s;
     double a[3];
-    uk_excite_eval(ex, t, a);
-    surface_flux(s, phi, d_eta);
-    surface_phi_rate(s, a, eta, phi, d_phi);
+    uk_excite_eval(rc->ex, t, a);
+    surface_flux(s, y + s->ns, dydt);
+    surface_phi_rate(s, a, y, y + s->ns, dydt + s->ns);
     return UK_OK;
 }
 
 int uk_surface_step(uk_surface *s, double t, double dt, const uk_excite *ex)
 {
-    static const double c[4] = {0.0, 0.5, 0.5, 1.0};
     const size_t ns = s->ns;
-    for (int k = 0; k < 4; k++) {
-        const double *eta = s->eta, *phi = s->phi;
-        if (k > 0) {
-            for (size_t i = 0; i < ns; i++) {
-                s->tmp_eta[i] = s->eta[i] + c[k] * dt * s->k_eta[k - 1][i];
-                s->tmp_phi[i] = s->phi[i] + c[k] * dt * s->k_phi[k - 1][i];
-            }
-            eta = s->tmp_eta;
-            phi = s->tmp_phi;
-        }
-        UK_CALL(rates(s, t + c[k] * dt, ex, eta, phi, s->k_eta[k], s->k_phi[k]));
-    }
-    for (size_t i = 0; i < ns; i++) {
-        s->eta[i] += dt / 6.0 * (s->k_eta[0][i] + 2.0 * s->k_eta[1][i] + 2.0 * s->k_eta[2][i] + s->k_eta[3][i]);
-        s->phi[i] += dt / 6.0 * (s->k_phi[0][i] + 2.0 * s->k_phi[1][i] + 2.0 * s->k_phi[2][i] + s->k_phi[3][i]);
-    }
+    rates_ctx rc = {s, ex};
+    UK_CALL(uk_rk4_step(s->rk, t, dt, s->y, s->y, rates, NULL, &rc));
     for (size_t i = 0; i < ns; i++)
         UK_CHECK(isfinite(s->eta[i]) && isfinite(s->phi[i]), UK_ERR_NUMERIC,
                  "the free surface became non-finite at t = %g s (time step %g s too large?)", t + dt, dt);
@@ -242,8 +226,9 @@ int uk_surface_fields_at(uk_surface *s, double t, const uk_excite *ex, uk_surfac
 
     /* phi, q everywhere; then dphi/dt from the same matrix (rigid walls: d(dphi/dn)/dt = 0) */
     solve_linear(s, s->phi, s->phi_all, s->q_all);
-    surface_phi_rate(s, a, s->eta, s->phi, s->tmp_phi);
-    solve_linear(s, s->tmp_phi, s->phit_all, s->qt_all);
+    double *phi_rate = uk_rk4_scratch(s->rk);
+    surface_phi_rate(s, a, s->eta, s->phi, phi_rate);
+    solve_linear(s, phi_rate, s->phit_all, s->qt_all);
 
     memcpy(s->f_nodes, m->nodes, 3 * m->n_nodes * sizeof *s->f_nodes);
     memset(s->f_eta, 0, m->n_nodes * sizeof *s->f_eta);
@@ -293,7 +278,7 @@ int uk_surface_stable_dt(uk_surface *s, double *dt_max)
     /* The linear system is eta'' = -g D eta: RK4 is stable for omega dt <= 2 sqrt(2)
      * on the imaginary axis, omega_max^2 = g lambda_max(D).  lambda_max by power
      * iteration on D (its spectrum is real and positive up to round-off). */
-    double *v = s->tmp_eta, *w = s->tmp_phi;
+    double *v = uk_rk4_scratch(s->rk), *w = v + s->ns;
     for (size_t i = 0; i < s->ns; i++) v[i] = 1.0 + 0.37 * sin(1.0 + 7.0 * i); /* not orthogonal to any mode */
     double lambda = 0.0;
     for (int it = 0; it < 200; it++) {

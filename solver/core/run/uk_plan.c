@@ -6,6 +6,8 @@
 
 #include "uk_edem.h"
 #include "uk_error.h"
+#include "uk_roof_edem.h"
+#include "uk_setup.h"
 #include "uk_theory.h"
 
 /* First sloshing period estimate, s: theory where it applies, otherwise the
@@ -40,34 +42,74 @@ static int plan_steps(const uk_scene *s, uk_plan *p, double dt)
     return UK_OK;
 }
 
-/* The roof's own step: roof.time_step or half the stability limit. */
-static int plan_roof(const uk_scene *s, const uk_roof *roof, uk_plan *p)
+/* The roof model, built once, and its stability limit. */
+static int plan_roof_model(const uk_scene *s, const uk_roof *roof, uk_plan *p)
 {
-    uk_edem_params params;
-    uk_edem *sys = NULL;
-    UK_CALL(uk_edem_params_from_scene(s, &params));
-    UK_CALL(uk_edem_create(roof, &params, &sys));
-    p->n_particles = uk_edem_count(sys);
-    p->n_bonds = uk_edem_bond_count(sys);
-    p->roof_dt_crit = uk_edem_critical_dt(sys);
-    uk_edem_destroy(&sys);
-    p->roof_dt_from_scene = s->roof.time_step > 0.0;
-    if (p->roof_dt_from_scene) {
-        p->roof_dt = s->roof.time_step;
-    } else {
-        /* half the limit, shortened so that the output interval is a whole number of steps */
-        double k = ceil(s->output.interval / (0.5 * p->roof_dt_crit));
-        p->roof_dt = s->output.interval / k;
+    uk_couple_options_default(s, &p->couple);
+    UK_CALL(uk_setup_roof_model(s, roof, p->couple.wall_contact, &p->roof_model));
+    const uk_roof_model *m = p->roof_model;
+    p->n_particles = uk_roof_model_count(m);
+    p->n_bonds = uk_roof_model_bond_count(m);
+    p->roof_dt_crit = m->ops->critical_dt(m->impl);
+    const uk_edem *sys = uk_roof_edem_system(m);
+    if (sys) {
+        uk_edem_dt_report rep;
+        uk_edem_dt_report_get(sys, &rep);
+        p->roof_dt_particle = rep.particle;
+        p->roof_dt_rotation = rep.dt_rotation < rep.dt_translation;
     }
-    if (p->roof_dt > p->roof_dt_crit)
-        return uk_scene_error(s, "roof.time_step", "%g s is above the roof's stability limit %.4g s "
-                              "(stiffest spring and smallest particle); use at most that", p->roof_dt, p->roof_dt_crit);
+    p->roof_dt_from_scene = s->roof.time_step > 0.0;
     return UK_OK;
 }
 
-int uk_plan_make(const uk_scene *s, const uk_mesh *mesh, const uk_roof *roof, uk_plan *p)
+static int roof_step_above_limit(const uk_scene *s, const uk_plan *p, double dt)
 {
-    memset(p, 0, sizeof *p);
+    return uk_scene_error(s, "roof.time_step", "%g s is above the roof's stability limit %.4g s "
+                          "(stiffest spring and smallest particle); use at most that", dt, p->roof_dt_crit);
+}
+
+/* The roof alone: roof.time_step or half the limit, shortened so that the
+ * output interval is a whole number of steps. */
+static int plan_roof_alone(const uk_scene *s, uk_plan *p)
+{
+    if (p->roof_dt_from_scene) {
+        p->roof_dt = s->roof.time_step;
+    } else {
+        double k = ceil(s->output.interval / (0.5 * p->roof_dt_crit));
+        p->roof_dt = s->output.interval / k;
+    }
+    if (p->roof_dt > p->roof_dt_crit) return roof_step_above_limit(s, p, p->roof_dt);
+    p->roof_substeps = 1;
+    p->roof_dt_max = p->roof_dt;
+    return plan_steps(s, p, p->roof_dt);
+}
+
+/* The roof inside each liquid step: sub-steps of at most roof.time_step (or
+ * the coupling's fraction of the limit), an even number of them. */
+static int plan_roof_substeps(const uk_scene *s, uk_plan *p)
+{
+    p->roof_dt_max = p->roof_dt_from_scene ? s->roof.time_step : p->couple.dt_safety * p->roof_dt_crit;
+    if (p->roof_dt_max > p->roof_dt_crit) return roof_step_above_limit(s, p, p->roof_dt_max);
+    p->couple.roof_dt = p->roof_dt_max;
+    p->roof_substeps = uk_couple_substeps(p->dt, p->roof_dt_max);
+    p->roof_dt = p->dt / (double)p->roof_substeps;
+    return UK_OK;
+}
+
+uk_roof_model *uk_plan_take_roof(uk_plan *p)
+{
+    uk_roof_model *m = p->roof_model;
+    p->roof_model = NULL;
+    return m;
+}
+
+void uk_plan_release(uk_plan *p)
+{
+    if (p) uk_roof_model_destroy(&p->roof_model);
+}
+
+static int plan_make(const uk_scene *s, const uk_mesh *mesh, const uk_roof *roof, uk_plan *p)
+{
     p->liquid = s->fluid == UK_FLUID_BEM;
     p->surface = s->free_surface;
     p->roof = s->roof.type != UK_ROOF_NONE;
@@ -78,9 +120,9 @@ int uk_plan_make(const uk_scene *s, const uk_mesh *mesh, const uk_roof *roof, uk
 
     if (p->roof) {
         UK_CHECK(roof, UK_ERR_INPUT, "%s: the scene has a roof but the case file has no particles", s->file);
-        UK_CALL(plan_roof(s, roof, p));
+        UK_CALL(plan_roof_model(s, roof, p));
     }
-    if (p->hydrostatic) return plan_steps(s, p, p->roof_dt);
+    if (p->hydrostatic) return plan_roof_alone(s, p);
 
     p->dt_from_scene = s->time.step > 0.0;
     if (p->dt_from_scene) {
@@ -90,7 +132,16 @@ int uk_plan_make(const uk_scene *s, const uk_mesh *mesh, const uk_roof *roof, uk
                  "%s: time.step: cannot choose a default step for this tank; give time.step in s", s->file);
         p->dt = p->first_period / 100.0;
     }
+    if (p->roof) UK_CALL(plan_roof_substeps(s, p));
     return plan_steps(s, p, p->dt);
+}
+
+int uk_plan_make(const uk_scene *s, const uk_mesh *mesh, const uk_roof *roof, uk_plan *p)
+{
+    memset(p, 0, sizeof *p);
+    int status = plan_make(s, mesh, roof, p);
+    if (status != UK_OK) uk_plan_release(p);
+    return status;
 }
 
 void uk_plan_describe(const uk_plan *p, const uk_scene *s, const uk_mesh *mesh, char *buf, size_t len)
@@ -125,12 +176,20 @@ void uk_plan_describe(const uk_plan *p, const uk_scene *s, const uk_mesh *mesh, 
             s->coupling == UK_COUPLING_EXPLICIT
                 ? "pressure from the previous roof evaluation (the thesis's loop; unstable for light roofs)"
                 : "roof accelerations and dphi/dt solved together (added-mass operator), docs/coupling.md");
-    if (p->roof)
-        ADD("  roof       EDEM %s: %zu particles, %zu pore springs; step %.4g s = %.2f of the limit %.4g s%s\n",
-            uk_roof_type_name(s->roof.type), p->n_particles, p->n_bonds, p->roof_dt, p->roof_dt / p->roof_dt_crit,
-            p->roof_dt_crit, p->roof_dt_from_scene ? " (roof.time_step)" : " (default: at most half the limit)");
-    else
+    if (p->roof) {
+        ADD("  roof       %s %s: %zu particles, %zu pore springs; stability limit %.4g s (particle %zu, %s)\n",
+            p->roof_model ? p->roof_model->ops->name : "EDEM", uk_roof_type_name(s->roof.type), p->n_particles,
+            p->n_bonds, p->roof_dt_crit, p->roof_dt_particle, p->roof_dt_rotation ? "rotation" : "translation");
+        if (p->hydrostatic)
+            ADD("             step %.4g s = %.2f of the limit%s\n", p->roof_dt, p->roof_dt / p->roof_dt_crit,
+                p->roof_dt_from_scene ? " (roof.time_step)" : " (default: at most half the limit)");
+        else
+            ADD("             %zu sub-step%s of %.4g s = %.2f of the limit in each liquid step (at most %.4g s%s)\n",
+                p->roof_substeps, p->roof_substeps == 1 ? "" : "s", p->roof_dt, p->roof_dt / p->roof_dt_crit,
+                p->roof_dt_max, p->roof_dt_from_scene ? ", roof.time_step" : " by default");
+    } else {
         ADD("  roof       none: no particle code runs\n");
+    }
     if (p->excited)
         ADD("  excitation %s along (%g, %g, %g)\n", s->excitation.type == UK_EXCITE_SINE ? "sine" : "table",
             s->excitation.axis[0], s->excitation.axis[1], s->excitation.axis[2]);

@@ -1,13 +1,18 @@
-/* uk_plan — which stages a scene needs, decided once before the time loop
- * ("plan once, execute many"), and the reasons, printed at the start of a run.
+/* uk_plan — the planner: which stages a scene needs and every setting they
+ * run with, decided once before the time loop ("plan once, execute many"),
+ * and the reasons, printed at the start of a run.  What it prints is what
+ * runs: the run takes its steps, its coupling options and its roof model
+ * from the plan.
  */
 #ifndef UK_PLAN_H
 #define UK_PLAN_H
 
 #include <stddef.h>
 
+#include "uk_couple.h"
 #include "uk_mesh.h"
 #include "uk_roof.h"
+#include "uk_roof_model.h"
 #include "uk_scene.h"
 
 typedef struct uk_plan {
@@ -25,14 +30,27 @@ typedef struct uk_plan {
     size_t n_records;      /* output records including t = 0 */
     /* roof (when roof = 1) */
     size_t n_particles, n_bonds;
-    double roof_dt;        /* s, EDEM step */
+    double roof_dt;        /* s, the step the roof takes: dt / roof_substeps with the liquid, dt alone */
+    size_t roof_substeps;  /* roof steps per liquid step (1 on the hydrostatic stand-in) */
+    double roof_dt_max;    /* s, with the liquid: the sub-step bound (roof.time_step or a fraction of the limit) */
     double roof_dt_crit;   /* s, EDEM stability limit */
+    size_t roof_dt_particle; /* the particle that sets the limit */
+    int roof_dt_rotation;  /* 1 when its rotation sets it, 0 its translation */
     int roof_dt_from_scene;
+    uk_couple_options couple; /* the coupling's settings (liquid with roof) */
+    uk_roof_model *roof_model; /* built once here; the run takes it (uk_plan_take_roof) */
 } uk_plan;
 
-/* Decide the stages for scene + mesh (+ roof, may be NULL).  UK_ERR_NOTIMPL
- * for combinations not implemented yet, naming them. */
+/* Decide the stages for scene + mesh (+ roof, may be NULL) and build the
+ * roof model.  UK_ERR_NOTIMPL for combinations not implemented yet, naming
+ * them.  Release with uk_plan_release. */
 int uk_plan_make(const uk_scene *scene, const uk_mesh *mesh, const uk_roof *roof, uk_plan *plan);
+
+/* Hand the roof model over to the caller (NULL when there is none or it was taken). */
+uk_roof_model *uk_plan_take_roof(uk_plan *plan);
+
+/* Free what the plan still owns (its roof model unless taken). */
+void uk_plan_release(uk_plan *plan);
 
 /* The plan as text, one stage per line with the reason (for the run's start). */
 void uk_plan_describe(const uk_plan *plan, const uk_scene *scene, const uk_mesh *mesh, char *buf, size_t len);

@@ -5,13 +5,12 @@
 #include <string.h>
 #include <time.h>
 
-#include "uk_couple.h"
+#include "uk_coupler.h"
 #include "uk_error.h"
 #include "uk_excite.h"
-#include "uk_h5io.h"
-#include "uk_mel.h"
-#include "uk_results.h"
-#include "uk_surface.h"
+#include "uk_liquid.h"
+#include "uk_record.h"
+#include "uk_setup.h"
 
 static double now_s(void)
 {
@@ -20,140 +19,78 @@ static double now_s(void)
     return ts.tv_sec + 1e-9 * ts.tv_nsec;
 }
 
-/* The liquid the plan asked for: linear surface, nonlinear (MEL) surface, or
- * the liquid coupled with the roof (uk_couple: linear or nonlinear surface).  One switch per operation keeps
- * the loop below the same for all three. */
-typedef enum { MODEL_LINEAR, MODEL_NONLINEAR, MODEL_COUPLED } model_kind;
-
-typedef struct {
-    model_kind kind;
-    uk_surface *surf;
-    uk_mel *mel;
-    uk_couple *couple;
-} liquid_model;
-
-static int model_create(liquid_model *m, const uk_scene *scene, const uk_mesh *mesh, const uk_roof *roof,
-                        const uk_plan *plan, double *dt_limit)
+/* The liquid model the plan asked for (no roof on it). */
+static int liquid_create(const uk_scene *scene, const uk_mesh *mesh, const uk_plan *plan, uk_liquid **out)
 {
-    memset(m, 0, sizeof *m);
-    *dt_limit = 0.0;
-    if (plan->roof) {
-        m->kind = MODEL_COUPLED;
-        return uk_couple_create(scene, mesh, roof, NULL, &m->couple);
-    }
     if (plan->surface == UK_SURFACE_NONLINEAR) {
-        m->kind = MODEL_NONLINEAR;
-        UK_CALL(uk_mel_create(scene, mesh, &m->mel));
-        return uk_mel_stable_dt(m->mel, 0.0, dt_limit);
+        uk_mel *mel = NULL;
+        UK_CALL(uk_mel_create(scene, mesh, &mel));
+        return uk_liquid_nonlinear(mel, out);
     }
-    m->kind = MODEL_LINEAR;
-    UK_CALL(uk_surface_create(scene, mesh, &m->surf));
-    return uk_surface_stable_dt(m->surf, dt_limit);
+    uk_surface *surf = NULL;
+    UK_CALL(uk_surface_create(scene, mesh, &surf));
+    return uk_liquid_linear(surf, out);
 }
 
-static void model_destroy(liquid_model *m)
+/* The coupler of the plan's composition, with the plan's roof model; the
+ * liquid's RK4 stability limit into *dt_limit (0 when not computed). */
+static int coupler_create(const uk_scene *scene, const uk_mesh *mesh, const uk_roof *roof, uk_plan *plan,
+                          uk_coupler **out, double *dt_limit)
 {
-    uk_surface_destroy(&m->surf);
-    uk_mel_destroy(&m->mel);
-    uk_couple_destroy(&m->couple);
+    *dt_limit = 0.0;
+    if (plan->hydrostatic) return uk_coupler_roof(uk_plan_take_roof(plan), out);
+    if (plan->roof) {
+        uk_couple *couple = NULL;
+        UK_CALL(uk_couple_create(scene, mesh, roof, uk_plan_take_roof(plan), &plan->couple, &couple));
+        return uk_coupler_added_mass(couple, out);
+    }
+    uk_liquid *liquid = NULL;
+    UK_CALL(liquid_create(scene, mesh, plan, &liquid));
+    UK_CALL(uk_coupler_liquid(liquid, out));
+    return liquid->ops->stable_dt(liquid->impl, dt_limit);
 }
 
-static int model_step(liquid_model *m, double t, double dt, const uk_excite *ex)
+static void summary_counters(const uk_coupler *cp, uk_run_summary *sum)
 {
-    switch (m->kind) {
-    case MODEL_NONLINEAR: return uk_mel_step(m->mel, t, dt, ex);
-    case MODEL_COUPLED: return uk_couple_step(m->couple, t, dt, ex);
-    default: return uk_surface_step(m->surf, t, dt, ex);
-    }
+    if (!cp) return;
+    uk_coupler_counters c;
+    uk_coupler_counters_get(cp, &c);
+    sum->factorizations = c.factorizations;
+    sum->solves = c.solves;
+    sum->products = c.products;
+    sum->roof_steps = c.roof_steps;
+    sum->roof_dt = c.roof_dt;
 }
 
-static int model_fields(liquid_model *m, double t, const uk_excite *ex, uk_surface_fields *f)
+/* The roof alone: its largest vertical displacement from the packed roof at
+ * the end, and a state that must still be finite. */
+static int roof_alone_summary(const uk_coupler *cp, const uk_roof *roof, uk_run_summary *sum)
 {
-    switch (m->kind) {
-    case MODEL_NONLINEAR: return uk_mel_fields_at(m->mel, t, ex, f);
-    case MODEL_COUPLED: return uk_couple_fields_at(m->couple, t, ex, f);
-    default: return uk_surface_fields_at(m->surf, t, ex, f);
+    const uk_roof_model *m = uk_coupler_roof_model(cp);
+    const double *x = uk_roof_model_positions(m);
+    for (size_t i = 0; i < uk_roof_model_count(m); i++) {
+        double dz = x[3 * i + 2] - roof->positions[3 * i + 2];
+        sum->max_abs_eta = fmax(sum->max_abs_eta, fabs(dz));
+        UK_CHECK(isfinite(dz), UK_ERR_NUMERIC, "the roof became non-finite (particle %zu)", i);
     }
-}
-
-/* Largest |eta| over the free-surface nodes now, m. */
-static double model_max_eta(const liquid_model *m)
-{
-    size_t n;
-    const double *eta;
-    switch (m->kind) {
-    case MODEL_NONLINEAR: n = uk_mel_count(m->mel); eta = uk_mel_elevation(m->mel); break;
-    case MODEL_COUPLED: n = uk_couple_surface_count(m->couple); eta = uk_couple_surface_elevation(m->couple); break;
-    default: n = uk_surface_count(m->surf); eta = uk_surface_elevation(m->surf); break;
-    }
-    double worst = 0.0;
-    for (size_t i = 0; i < n; i++) worst = fmax(worst, fabs(eta[i]));
-    return worst;
-}
-
-static void model_counters(const liquid_model *m, uk_run_summary *sum)
-{
-    if (m->kind == MODEL_COUPLED) {
-        if (!m->couple) return;
-        const uk_couple_counters *c = uk_couple_counters_get(m->couple);
-        sum->factorizations = c->factorizations;
-        sum->solves = c->solves;
-        sum->roof_steps = c->roof_steps;
-        return;
-    }
-    if (!m->surf && !m->mel) return;
-    const uk_surface_counters *c = m->mel ? uk_mel_counters_get(m->mel) : uk_surface_counters_get(m->surf);
-    sum->factorizations = c->factorizations;
-    sum->solves = c->solves;
-    sum->products = c->products;
-}
-
-enum { S_NODES, S_PHI, S_Q, S_ETA, S_P, S_VEL, S_ENERGY, S_VOLUME, S_ACC, S_LIQUID };
-enum { R_POS = S_LIQUID, R_VEL, R_ROT, R_FORCE, R_BOND, S_ALL };
-
-/* One output record at time t; *volume gets the liquid volume, m^3. */
-static int write_record(uk_h5io_results *res, liquid_model *m, const uk_excite *ex, double t, double *bond_f,
-                        uk_run_summary *sum, double *volume)
-{
-    uk_surface_fields f;
-    UK_CALL(model_fields(m, t, ex, &f));
-    double acc[3];
-    uk_excite_eval(ex, t, acc);
-    const double *data[S_ALL] = {f.nodes, f.phi, f.q, f.eta, f.pressure, f.velocity, f.energy, &f.volume, acc};
-    if (m->kind == MODEL_COUPLED) {
-        UK_CALL(uk_couple_bond_forces(m->couple, bond_f));
-        data[R_POS] = uk_couple_roof_positions(m->couple);
-        data[R_VEL] = uk_couple_roof_velocities(m->couple);
-        data[R_ROT] = uk_couple_roof_rotations(m->couple);
-        data[R_FORCE] = uk_couple_roof_forces(m->couple);
-        data[R_BOND] = bond_f;
-    }
-    UK_CALL(uk_h5io_results_append(res, t, data));
-    sum->max_abs_eta = fmax(sum->max_abs_eta, model_max_eta(m));
-    if (sum->records == 0) sum->energy_first = f.energy[2];
-    sum->energy_last = f.energy[2];
-    sum->records++;
-    *volume = f.volume;
     return UK_OK;
 }
 
-int uk_run_execute(const uk_scene *scene, const uk_mesh *mesh, const uk_roof *roof, const uk_plan *plan,
+int uk_run_execute(const uk_scene *scene, const uk_mesh *mesh, const uk_roof *roof, uk_plan *plan,
                    const char *case_path, const char *results_path, uk_run_progress progress, void *ctx,
                    uk_run_summary *sum)
 {
     int status = UK_OK;
     uk_excite *ex = NULL;
-    liquid_model model = {0};
-    uk_h5io_results *res = NULL;
-    double *bond_f = NULL;
+    uk_coupler *cp = NULL;
+    uk_record *rec = NULL;
     memset(sum, 0, sizeof *sum);
-    if (plan->hydrostatic)
-        return uk_run_hydrostatic(scene, mesh, roof, plan, case_path, results_path, progress, ctx, sum);
     double t0 = now_s();
-    UK_CHECK(plan->liquid, UK_ERR_NOTIMPL, "%s: nothing to run (no liquid and no roof)", scene->file);
+    UK_CHECK(plan->liquid || plan->hydrostatic, UK_ERR_NOTIMPL, "%s: nothing to run (no liquid and no roof)",
+             scene->file);
 
     UK_CALL_GOTO(uk_excite_create(scene, &ex));
-    UK_CALL_GOTO(model_create(&model, scene, mesh, roof, plan, &sum->dt_limit));
+    UK_CALL_GOTO(coupler_create(scene, mesh, roof, plan, &cp, &sum->dt_limit));
     if (sum->dt_limit > 0.0 && plan->dt > sum->dt_limit) {
         status = uk_scene_error(scene, "time.step", "%g s is above the stability limit %.4g s of RK4 on this mesh "
                                 "(its shortest surface wave); use at most that", plan->dt, sum->dt_limit);
@@ -161,49 +98,34 @@ int uk_run_execute(const uk_scene *scene, const uk_mesh *mesh, const uk_roof *ro
     }
     sum->setup_s = now_s() - t0;
 
-    const size_t N = mesh->n_nodes;
-    const size_t P = model.couple ? uk_couple_roof_count(model.couple) : 0;
-    const size_t B = model.couple ? uk_couple_bond_count(model.couple) : 0;
-    bond_f = calloc(B ? B : 1, sizeof *bond_f);
-    UK_CHECK_GOTO(bond_f, UK_ERR_NOMEM, "out of memory");
-    const uk_h5io_series series[S_ALL] = {
-        [S_NODES] = {UK_RESULTS_NODES, 2, {N, 3}, "m", "boundary node positions"},
-        [S_PHI] = {UK_RESULTS_PHI, 1, {N}, "m^2/s", "velocity potential, tank frame"},
-        [S_Q] = {UK_RESULTS_Q, 1, {N}, "m/s", "normal derivative of phi, outward"},
-        [S_ETA] = {UK_RESULTS_ETA, 1, {N}, "m", "elevation above the still level"},
-        [S_P] = {UK_RESULTS_PRESSURE, 1, {N}, "Pa", "gauge pressure"},
-        [S_VEL] = {UK_RESULTS_VELOCITY, 2, {N, 3}, "m/s", "liquid velocity, tank frame"},
-        [S_ENERGY] = {UK_RESULTS_ENERGY, 1, {3}, "J", "kinetic, potential, total energy"},
-        [S_VOLUME] = {UK_RESULTS_VOLUME, 0, {0}, "m^3", "liquid volume"},
-        [S_ACC] = {UK_RESULTS_ACCELERATION, 1, {3}, "m/s^2", "base acceleration"},
-        [R_POS] = {UK_RESULTS_ROOF_POSITIONS, 2, {P, 3}, "m", "particle positions"},
-        [R_VEL] = {UK_RESULTS_ROOF_VELOCITIES, 2, {P, 3}, "m/s", "particle velocities"},
-        [R_ROT] = {UK_RESULTS_ROOF_ROTATIONS, 2, {P, 3}, "rad", "particle rotation vectors"},
-        [R_FORCE] = {UK_RESULTS_ROOF_FORCES, 2, {P, 3}, "N", "total force on each particle"},
-        [R_BOND] = {UK_RESULTS_BOND_FORCES, 1, {B}, "N", "pore-spring normal force, tension > 0"},
-    };
     const uk_h5io_results_info info = {mesh, roof, scene->text, scene->file, case_path};
-    UK_CALL_GOTO(uk_h5io_results_create(results_path, &info, series, model.couple ? S_ALL : S_LIQUID, &res));
-
+    UK_CALL_GOTO(uk_record_create(results_path, &info, cp, &rec));
     double volume0 = 0.0, volume_last = 0.0;
-    UK_CALL_GOTO(write_record(res, &model, ex, 0.0, bond_f, sum, &volume0));
+    UK_CALL_GOTO(uk_record_write(rec, cp, ex, 0.0, sum, &volume0));
     double loop0 = now_s();
     for (size_t step = 1; step <= plan->n_steps; step++) {
         double t = (step - 1) * plan->dt;
-        UK_CALL_GOTO(model_step(&model, t, plan->dt, ex));
+        UK_CALL_GOTO(uk_coupler_step(cp, t, plan->dt, ex));
         sum->steps = step;
         if (step % plan->output_every == 0 || step == plan->n_steps)
-            UK_CALL_GOTO(write_record(res, &model, ex, step * plan->dt, bond_f, sum, &volume_last));
+            UK_CALL_GOTO(uk_record_write(rec, cp, ex, step * plan->dt, sum, &volume_last));
         if (progress) progress(step * plan->dt, plan->n_steps * plan->dt, step, plan->n_steps, now_s() - loop0, ctx);
     }
-    sum->volume_drift = (volume_last - volume0) / volume0;
-    UK_CALL_GOTO(uk_h5io_results_close(&res));
+    if (uk_coupler_has_liquid(cp)) {
+        sum->volume_drift = (volume_last - volume0) / volume0;
+    } else {
+        UK_CALL_GOTO(roof_alone_summary(cp, roof, sum));
+    }
+    if (uk_coupler_roof_model(cp)) {
+        const uk_roof_model *m = uk_coupler_roof_model(cp);
+        sum->broken_bonds = m->ops->broken_count(m->impl);
+    }
+    UK_CALL_GOTO(uk_record_close(&rec));
 cleanup:
-    model_counters(&model, sum);
-    uk_h5io_results_close(&res);
-    model_destroy(&model);
+    summary_counters(cp, sum);
+    uk_record_destroy(&rec);
+    uk_coupler_destroy(&cp);
     uk_excite_destroy(&ex);
-    free(bond_f);
     sum->wall_s = now_s() - t0;
     return status;
 }

@@ -1,4 +1,5 @@
-/* uk_run — execute a plan: the time-step loop and its output records. */
+/* uk_run — execute a plan: the one time-step loop of every scene and its
+ * output records (uk_record), over the coupler the plan composes. */
 #ifndef UK_RUN_H
 #define UK_RUN_H
 
@@ -22,7 +23,8 @@ typedef struct {
     double energy_first, energy_last; /* J, total energy at the first and last record */
     size_t broken_bonds;   /* pore springs broken during the run (roof) */
     double dt_limit;       /* s, stability limit of the liquid step (0 = not computed) */
-    size_t roof_steps;     /* roof sub-steps (coupled runs) */
+    size_t roof_steps;     /* roof sub-steps (liquid with roof) */
+    double roof_dt;        /* s, the roof sub-step the run used (liquid with roof) */
 } uk_run_summary;
 
 /* Called after every step; `elapsed` is wall time since the loop began, s. */
@@ -30,16 +32,11 @@ typedef void (*uk_run_progress)(double t, double t_end, size_t step, size_t n_st
 
 /* Run scene on mesh (roof may be NULL) as planned, writing the results file
  * `results_path` (record by record, so a crash keeps what was written).
- * case_path is recorded in the results file (may be NULL). */
-int uk_run_execute(const uk_scene *scene, const uk_mesh *mesh, const uk_roof *roof, const uk_plan *plan,
+ * The run takes the plan's roof model.  case_path is recorded in the
+ * results file (may be NULL).  A roof alone (on the hydrostatic stand-in):
+ * max_abs_eta holds the largest vertical particle displacement at the end. */
+int uk_run_execute(const uk_scene *scene, const uk_mesh *mesh, const uk_roof *roof, uk_plan *plan,
                    const char *case_path, const char *results_path, uk_run_progress progress, void *ctx,
                    uk_run_summary *summary);
-
-/* The roof-only run on the hydrostatic stand-in (called by uk_run_execute
- * when plan->hydrostatic); max_abs_eta then holds the largest vertical
- * particle displacement, m. */
-int uk_run_hydrostatic(const uk_scene *scene, const uk_mesh *mesh, const uk_roof *roof, const uk_plan *plan,
-                       const char *case_path, const char *results_path, uk_run_progress progress, void *ctx,
-                       uk_run_summary *summary);
 
 #endif

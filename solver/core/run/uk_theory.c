@@ -5,6 +5,7 @@
 
 #include "uk_error.h"
 #include "uk_excite.h"
+#include "uk_rk4.h"
 
 /* J1'(x) = J0(x) - J1(x)/x;  J1''(x) = -J1'(x)/x - (1 - 1/x^2) J1(x) */
 static double j1p(double x) { return j0(x) - j1(x) / x; }
@@ -74,19 +75,42 @@ int uk_theory_first_frequency(const uk_scene *s, double *omega)
     return UK_OK;
 }
 
-/* Each mode obeys y'' + mu y' + w^2 y = c s(t), integrated by RK4. */
+/* Each mode obeys y'' + mu y' + w^2 y = c s(t): the rates of the state
+ * (y, y') of every mode, for the RK4 stepper. */
+typedef struct {
+    const mode *modes;
+    int n_modes;
+    const uk_excite *ex;
+    double g, mu, axis[2];
+} modal_ctx;
+
+static int modal_rates(void *ctx, int stage, double t, const double *y, double *dydt)
+{
+    const modal_ctx *mc = ctx;
+    const double f = uk_excite_signal(mc->ex, t);
+    for (int i = 0; i < 2 * mc->n_modes; i++) {
+        const mode *m = &mc->modes[i];
+        const double c = -(m->omega * m->omega / mc->g) * m->b * mc->axis[i < mc->n_modes ? 0 : 1];
+        const double w2 = m->omega * m->omega;
+        dydt[2 * i] = y[2 * i + 1];
+        dydt[2 * i + 1] = c * f - mc->mu * y[2 * i + 1] - w2 * y[2 * i];
+    }
+    return UK_OK;
+}
+
 int uk_theory_elevation(const uk_scene *s, double x, double y, int n_modes, size_t n, const double *t, double *eta)
 {
     int status = UK_OK;
     uk_excite *ex = NULL;
+    uk_rk4 *rk = NULL;
     mode *modes = calloc(2 * (size_t)n_modes, sizeof *modes);
     double *state = calloc(4 * (size_t)n_modes, sizeof *state); /* y, y' per mode per direction */
     UK_CHECK_GOTO(modes && state, UK_ERR_NOMEM, "out of memory");
     UK_CALL_GOTO(build_modes(s, x, y, n_modes, modes, modes + n_modes));
     UK_CALL_GOTO(uk_excite_create(s, &ex));
+    UK_CALL_GOTO(uk_rk4_create(4 * (size_t)n_modes, &rk));
 
-    const double g = s->gravity, mu = s->liquid.damping;
-    const double axis[2] = {s->excitation.axis[0], s->excitation.axis[1]};
+    modal_ctx mc = {modes, n_modes, ex, s->gravity, s->liquid.damping, {s->excitation.axis[0], s->excitation.axis[1]}};
     double wmax = 0.0;
     for (int i = 0; i < 2 * n_modes; i++) wmax = fmax(wmax, modes[i].omega);
     const double hmax = 2.0 * M_PI / wmax / 400.0;
@@ -96,22 +120,7 @@ int uk_theory_elevation(const uk_scene *s, double x, double y, int n_modes, size
         UK_CHECK_GOTO(t[k] >= now, UK_ERR_INPUT, "theory times must increase");
         while (now < t[k]) {
             double h = fmin(hmax, t[k] - now);
-            double s0 = uk_excite_signal(ex, now), s1 = uk_excite_signal(ex, now + 0.5 * h),
-                   s2 = uk_excite_signal(ex, now + h);
-            for (int i = 0; i < 2 * n_modes; i++) {
-                const mode *m = &modes[i];
-                double c = -(m->omega * m->omega / g) * m->b * axis[i < n_modes ? 0 : 1];
-                double w2 = m->omega * m->omega;
-                double *yv = &state[2 * i];
-#define ACC(yy, vv, ff) (c * (ff) - mu * (vv) - w2 * (yy))
-                double k1y = yv[1], k1v = ACC(yv[0], yv[1], s0);
-                double k2y = yv[1] + 0.5 * h * k1v, k2v = ACC(yv[0] + 0.5 * h * k1y, yv[1] + 0.5 * h * k1v, s1);
-                double k3y = yv[1] + 0.5 * h * k2v, k3v = ACC(yv[0] + 0.5 * h * k2y, yv[1] + 0.5 * h * k2v, s1);
-                double k4y = yv[1] + h * k3v, k4v = ACC(yv[0] + h * k3y, yv[1] + h * k3v, s2);
-#undef ACC
-                yv[0] += h / 6.0 * (k1y + 2 * k2y + 2 * k3y + k4y);
-                yv[1] += h / 6.0 * (k1v + 2 * k2v + 2 * k3v + k4v);
-            }
+            UK_CALL_GOTO(uk_rk4_step(rk, now, h, state, state, modal_rates, NULL, &mc));
             now += h;
         }
         double e = 0.0;
@@ -119,6 +128,7 @@ int uk_theory_elevation(const uk_scene *s, double x, double y, int n_modes, size
         eta[k] = e;
     }
 cleanup:
+    uk_rk4_destroy(&rk);
     uk_excite_destroy(&ex);
     free(modes);
     free(state);

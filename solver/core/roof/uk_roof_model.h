@@ -1,0 +1,75 @@
+/* uk_roof_model — a roof behind one ops table: what the coupler and the
+ * record writer need of a roof, whatever model stands behind it (the EDEM
+ * particles today; room for a linearised modal roof).
+ *
+ * The state is a set of rigid bodies (particles): positions, velocities,
+ * rotation vectors, masses, and the forces of the model at its last state.
+ * Bonds are the model's internal springs, reported by their normal force
+ * (tension > 0).  Frame: the tank frame, z up, z = 0 the still level.  SI units.
+ */
+#ifndef UK_ROOF_MODEL_H
+#define UK_ROOF_MODEL_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#include "uk_roof.h"
+
+typedef struct uk_roof_model uk_roof_model;
+
+/* State-dependent caller forces (the liquid's pressure): called after each
+ * force evaluation of the model with the base acceleration; fills
+ * external_forces [n][3] (N) for what follows of the step. */
+typedef int (*uk_roof_force_fn)(void *ctx, const uk_roof_model *roof, const double accel_base[3],
+                                double *external_forces);
+
+/* How the roof was brought to rest at t = 0 (uk_roof_model_equilibrate). */
+typedef struct {
+    double max_residual; /* N, largest static force imbalance on a particle before settling */
+    double settle_s;     /* s of roof time spent settling (0 = none needed) */
+} uk_roof_equilibrium;
+
+typedef struct {
+    const char *name; /* for the plan: "EDEM" */
+    size_t (*count)(const void *impl);
+    double (*time)(const void *impl); /* s, sum of the steps taken */
+    const double *(*masses)(const void *impl);     /* [n] kg */
+    const double *(*positions)(const void *impl);  /* [n][3] m */
+    const double *(*velocities)(const void *impl); /* [n][3] m/s */
+    const double *(*rotations)(const void *impl);  /* [n][3] rad */
+    const double *(*forces)(const void *impl);     /* [n][3] N, internal + loads at the last state */
+    /* Advance by dt under base acceleration a (m/s^2).  fn == NULL: no caller
+     * forces.  Otherwise external_forces is the caller's buffer, kept between
+     * steps and refreshed by fn (also before the step when refresh != 0). */
+    int (*step)(void *impl, double dt, const double a[3], double *external_forces, uk_roof_force_fn fn, void *ctx,
+                const uk_roof_model *self, int refresh);
+    int (*set_velocity)(void *impl, size_t i, const double v[3]);
+    /* Static balance on a hydrostatic support before the coupled start. */
+    int (*equilibrate)(void *impl, const uk_roof *roof, double gravity, double liquid_density, double dt,
+                       double t_max, int settle, uk_roof_equilibrium *report);
+    size_t (*bond_count)(const void *impl);
+    size_t (*broken_count)(const void *impl);
+    void (*bond_forces)(const void *impl, double *out); /* [B] N, tension > 0, broken 0 */
+    void (*energy)(const void *impl, double out[3]);    /* J: kinetic, potential, total */
+    double (*critical_dt)(const void *impl);            /* s, stability limit of the explicit step */
+    void (*destroy)(void *impl);
+} uk_roof_ops;
+
+struct uk_roof_model {
+    const uk_roof_ops *ops;
+    void *impl;
+};
+
+void uk_roof_model_destroy(uk_roof_model **roof);
+
+/* Thin accessors (one line each: the ops table is the contract). */
+static inline size_t uk_roof_model_count(const uk_roof_model *r) { return r->ops->count(r->impl); }
+static inline double uk_roof_model_time(const uk_roof_model *r) { return r->ops->time(r->impl); }
+static inline const double *uk_roof_model_masses(const uk_roof_model *r) { return r->ops->masses(r->impl); }
+static inline const double *uk_roof_model_positions(const uk_roof_model *r) { return r->ops->positions(r->impl); }
+static inline const double *uk_roof_model_velocities(const uk_roof_model *r) { return r->ops->velocities(r->impl); }
+static inline const double *uk_roof_model_rotations(const uk_roof_model *r) { return r->ops->rotations(r->impl); }
+static inline const double *uk_roof_model_forces(const uk_roof_model *r) { return r->ops->forces(r->impl); }
+static inline size_t uk_roof_model_bond_count(const uk_roof_model *r) { return r->ops->bond_count(r->impl); }
+
+#endif

@@ -1,0 +1,27 @@
+/* uk_record — the one record writer: what a run writes at each output time,
+ * for every composition of the coupler (liquid fields, roof state, both). */
+#ifndef UK_RECORD_H
+#define UK_RECORD_H
+
+#include "uk_coupler.h"
+#include "uk_excite.h"
+#include "uk_h5io.h"
+#include "uk_run.h"
+
+typedef struct uk_record uk_record;
+
+/* Create the results file `path` (case info) with the series the coupler's
+ * composition writes. */
+int uk_record_create(const char *path, const uk_h5io_results_info *info, const uk_coupler *cp, uk_record **out);
+
+/* One record at time t: fields, roof state, energy, acceleration; updates the
+ * summary (records, energy, max |eta|) and *volume (m^3, 0 without a liquid). */
+int uk_record_write(uk_record *rec, uk_coupler *cp, const uk_excite *ex, double t, uk_run_summary *sum,
+                    double *volume);
+
+/* Close the file (an error when the last flush fails); destroy accepts a
+ * record that failed half-way. */
+int uk_record_close(uk_record **rec);
+void uk_record_destroy(uk_record **rec);
+
+#endif
