@@ -36,25 +36,10 @@ int uk_error_prefix(const char *fmt, ...)
 
 const char *uk_error_message(void) { return error_message; }
 const char *uk_error_origin(void) { return error_origin; }
-int uk_error_code(void) { return error_code; }
 
 void uk_error_clear(void)
 {
     error_message[0] = '\0';
     error_origin[0] = '\0';
     error_code = UK_OK;
-}
-
-const char *uk_status_name(int code)
-{
-    switch (code) {
-    case UK_OK: return "ok";
-    case UK_ERR_INPUT: return "input";
-    case UK_ERR_IO: return "io";
-    case UK_ERR_NOMEM: return "memory";
-    case UK_ERR_NUMERIC: return "numeric";
-    case UK_ERR_LIB: return "library";
-    case UK_ERR_NOTIMPL: return "not implemented";
-    default: return "unknown";
-    }
 }

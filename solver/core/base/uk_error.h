@@ -45,14 +45,8 @@ const char *uk_error_message(void);
 /* The C source location of the recorded error ("file.c:123"), for debugging. */
 const char *uk_error_origin(void);
 
-/* The recorded status code (UK_OK if none). */
-int uk_error_code(void);
-
 /* Forget the recorded error. */
 void uk_error_clear(void);
-
-/* Short name of a status code ("input", "io", ...). */
-const char *uk_status_name(int code);
 
 #define UK_ERROR(code, ...) uk_error_set((code), __FILE__, __LINE__, __VA_ARGS__)
 

@@ -569,8 +569,6 @@ int uk_couple_set_roof_velocities(uk_couple *c, const double *v)
 size_t uk_couple_roof_count(const uk_couple *c) { return c->np; }
 const uk_roof_model *uk_couple_roof_model(const uk_couple *c) { return c->roof; }
 const double *uk_couple_roof_positions(const uk_couple *c) { return uk_roof_model_positions(c->roof); }
-const double *uk_couple_roof_velocities(const uk_couple *c) { return uk_roof_model_velocities(c->roof); }
-const double *uk_couple_roof_rotations(const uk_couple *c) { return uk_roof_model_rotations(c->roof); }
 const double *uk_couple_roof_forces(const uk_couple *c) { return c->ftot; }
 size_t uk_couple_bond_count(const uk_couple *c) { return uk_roof_model_bond_count(c->roof); }
 

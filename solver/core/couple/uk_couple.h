@@ -112,8 +112,6 @@ int uk_couple_set_roof_velocities(uk_couple *c, const double *v);
 const uk_roof_model *uk_couple_roof_model(const uk_couple *c);
 size_t uk_couple_roof_count(const uk_couple *c);
 const double *uk_couple_roof_positions(const uk_couple *c);  /* [P][3] m */
-const double *uk_couple_roof_velocities(const uk_couple *c); /* [P][3] m/s */
-const double *uk_couple_roof_rotations(const uk_couple *c);  /* [P][3] rad */
 /* [P][3] N: total force on each particle at the last evaluation (internal,
  * loads, buoyancy, liquid; without the base-excitation body force). */
 const double *uk_couple_roof_forces(const uk_couple *c);

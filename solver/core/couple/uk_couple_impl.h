@@ -6,7 +6,6 @@
 
 #include "uk_bem.h"
 #include "uk_couple.h"
-#include "uk_mel_geom.h"
 
 struct uk_couple {
     uk_couple_options opt;
@@ -78,35 +77,10 @@ struct uk_couple {
     double *tab_phi, *tab_q;  /* [ns + nr][n] right-hand sides */
     double *TR;               /* nr x nr */
     int32_t *b_tri;           /* [nb] roof-bottom triangle under each bottom particle */
-    /* ---- nonlinear surface mode (uk_couple_nl.c) ---- */
+    /* ---- nonlinear surface mode ---- */
     int nl;                   /* 1: free_surface nonlinear (nodes move, tables rebuilt each step) */
-    int nl_valid;             /* 1: mesh, BEM factors and tables are at the current state */
     uk_mesh *own_mesh;        /* the moved copy (c->mesh points to it) */
-    double *mesh0;            /* [N][3] still node positions */
-    uk_mel_geom geo;          /* rim-gap surface kinematics (shared with uk_mel) */
-    int32_t *node_row;        /* [N] roof row whose displacement moves the mesh node, or -1 */
-    int32_t *edge_row;        /* [n_edge] roof row of each edge-column node */
-    double zroof0;            /* m, still z of the roof bottom */
-    int smooth_every;         /* steps between smoothings (0 = never) */
-    double smooth_s;          /* smoothing strength */
-    int vol_corr_on;          /* 1: volume correction after each step */
-    double vol_corr;          /* m^3, sum of the corrections applied */
-    double zmom0;             /* m^4, int z dV at rest */
-    size_t nl_smoothings;
-    double *Y, *Y1, *dY0, *dY1, *cbY, *Yc; /* [4 ns]: X [ns][3] then phi [ns] */
-    struct uk_rk4 *nl_rk;     /* the nonlinear surface's stepper [4 ns] */
-    double *U0, *Um, *U1, *U_prev_mid, *Us_b, *Us_c;   /* [nr][3] roof-node velocity vectors */
-    double *qv;               /* [nr] normal velocities (scratch) */
-    double *grad;             /* [ns][3] grad phi on the surface */
-    double *Ks0, *Ks1, *Kr0, *Kr1; /* [ns], [nr] 1/2 |grad phi|^2 at the step's ends */
-    double *nl_vel, *nl_wsum; /* [N][3], [N] nodal velocity scratch */
-    double *eig_a, *eig_w, *eig_work; /* nr x nr, nr, lwork: the roof block's eigen-decomposition */
-    int eig_lwork;
-    double rcond0;            /* BEM condition estimate at rest */
-    size_t clipped;           /* eigenvalues clipped at the last rebuild */
-    double clipped_max;       /* largest |negative eigenvalue| / largest eigenvalue clipped so far */
-    size_t clipped_d;         /* the same for the surface block D */
-    double clipped_d_max;
+    struct uk_couple_nl *nls; /* its state (uk_couple_nl.c), NULL in the linear mode */
 };
 
 /* Forces (N, [np][3], zero off the bottom layer) on the particles from node

@@ -601,15 +601,6 @@ void uk_scene_destroy(uk_scene **scene)
     *scene = NULL;
 }
 
-double uk_scene_tank_area(const uk_scene *s)
-{
-    switch (s->tank.shape) {
-    case UK_TANK_CYLINDER: return M_PI * s->tank.radius * s->tank.radius;
-    case UK_TANK_BOX: return s->tank.length * s->tank.width;
-    default: return 0.0;
-    }
-}
-
 const char *uk_tank_shape_name(uk_tank_shape s)
 {
     static const char *names[] = {"cylinder", "box", "geo"};

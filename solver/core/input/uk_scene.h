@@ -156,8 +156,6 @@ int uk_scene_error(const uk_scene *scene, const char *path, const char *fmt, ...
 /* The location of key `path`, or NULL if it is not in the file. */
 const uk_scene_location *uk_scene_where(const uk_scene *scene, const char *path);
 
-/* Free-surface area of the still liquid in m^2 (tank cross-section), 0 for geo tanks. */
-double uk_scene_tank_area(const uk_scene *scene);
 
 /* Names for messages and plans. */
 const char *uk_tank_shape_name(uk_tank_shape s);

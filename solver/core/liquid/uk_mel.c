@@ -339,9 +339,7 @@ int uk_mel_fields_at(uk_mel *m, double t, const uk_excite *ex, uk_surface_fields
 }
 
 size_t uk_mel_count(const uk_mel *m) { return m->ns; }
-const double *uk_mel_positions(const uk_mel *m) { return m->X; }
 const double *uk_mel_elevation(const uk_mel *m) { return m->eta; }
-const double *uk_mel_still_positions(const uk_mel *m) { return m->geo.x0; }
 const uk_surface_counters *uk_mel_counters_get(const uk_mel *m) { return &m->counters; }
 
 double uk_mel_wall_elevation(const uk_mel *m, double theta)

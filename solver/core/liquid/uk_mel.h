@@ -81,12 +81,9 @@ int uk_mel_step(uk_mel *m, double t, double dt, const uk_excite *ex);
  * surface, pressure from a second BVP for phi_t, velocity, energy, volume). */
 int uk_mel_fields_at(uk_mel *m, double t, const uk_excite *ex, uk_surface_fields *out);
 
-/* Surface nodes: count, current positions [n][3] (m), elevation z [n] (m),
- * still positions [n][3]. */
+/* Surface nodes: count, elevation z [n] (m). */
 size_t uk_mel_count(const uk_mel *m);
-const double *uk_mel_positions(const uk_mel *m);
 const double *uk_mel_elevation(const uk_mel *m);
-const double *uk_mel_still_positions(const uk_mel *m);
 
 /* Contact-line elevation (m) at polar angle theta (rad), interpolated
  * linearly in angle between contact-line nodes: the wall probe. */

@@ -1,0 +1,205 @@
+/* The run module (uk_plan, uk_run, uk_record) over the coupler:
+ *  - the roof step the plan prints is the step the run takes, also when few
+ *    sub-steps fit in a liquid step (roof.time_step not a divisor of it);
+ *  - a stretched pore spring reads as tension (> 0, = k_n x stretch) in the
+ *    results of the roof alone and of the roof on the liquid: one bond-force
+ *    routine for every composition.
+ */
+#include "uk_test_support.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "uk_coupler.h"
+#include "uk_edem.h"
+#include "uk_error.h"
+#include "uk_excite.h"
+#include "uk_h5io.h"
+#include "uk_mesher.h"
+#include "uk_plan.h"
+#include "uk_record.h"
+#include "uk_results.h"
+#include "uk_roof.h"
+#include "uk_roof_edem.h"
+#include "uk_roof_pack.h"
+#include "uk_run.h"
+#include "uk_scene.h"
+#include "uk_setup.h"
+
+#define CHECK_OK(expr)                                              \
+    do {                                                            \
+        if ((expr) != UK_OK) fail_msg("%s", uk_error_message());    \
+    } while (0)
+
+/* A small plate roof in a 1 m cylinder, coarse; roof.time_step given or not. */
+static const char *plate_scene =
+    "tank: {shape: cylinder, radius: 0.5, liquid_depth: 0.5, height: 1.0}\n"
+    "mesh: {size: 0.15}\n"
+    "fluid: %s\n"
+    "excitation: {type: sine, axis: x, amplitude: 0.05, frequency: 0.8}\n"
+    "time: {end: %g, step: %g}\n"
+    "output: {interval: %g}\n"
+    "roof: {type: plate, particle_radius: 0.04, density: 900, layers: 2, rim_gap: 0.03,\n"
+    "       material: {young: 1e7, poisson: 0.3}%s}\n";
+
+typedef struct {
+    uk_scene *scene;
+    uk_roof *roof;
+    uk_mesh *mesh;
+} case_data;
+
+/* Three liquid steps of dt (s), a record each. */
+static void case_load(case_data *c, const char *fluid, double dt, const char *roof_extra)
+{
+    char text[2048];
+    snprintf(text, sizeof text, plate_scene, fluid, 3 * dt, dt, dt, roof_extra);
+    memset(c, 0, sizeof *c);
+    CHECK_OK(uk_scene_load_text(text, "mem.yaml", ".", &c->scene));
+    CHECK_OK(uk_roof_pack(c->scene, &c->roof));
+    uk_mesher_report rep;
+    CHECK_OK(uk_mesher_build(c->scene, c->roof, 1.0, &c->mesh, &rep));
+}
+
+static void case_free(case_data *c)
+{
+    uk_mesh_destroy(&c->mesh);
+    uk_roof_destroy(&c->roof);
+    uk_scene_destroy(&c->scene);
+}
+
+/* Plan, print, run: the printed sub-step and the run's are the same number. */
+static void check_plan_step_is_run_step(double dt, const char *roof_extra, int expect_shortened)
+{
+    case_data c;
+    case_load(&c, "bem", dt, roof_extra);
+    uk_plan plan;
+    CHECK_OK(uk_plan_make(c.scene, c.mesh, c.roof, &plan));
+    char text[4096], step[64];
+    uk_plan_describe(&plan, c.scene, c.mesh, text, sizeof text);
+    snprintf(step, sizeof step, "%zu sub-step%s of %.4g s", plan.roof_substeps, plan.roof_substeps == 1 ? "" : "s",
+             plan.roof_dt);
+    print_message("plan: %s (bound %.4g s)\n", step, plan.roof_dt_max);
+    assert_non_null(strstr(text, step));
+    /* the step is a whole fraction of the liquid step, at most the bound */
+    assert_true(plan.roof_dt <= plan.roof_dt_max);
+    assert_true(fabs(plan.roof_dt * (double)plan.roof_substeps - plan.dt) <= 1e-15 * plan.dt);
+    if (expect_shortened) assert_true(plan.roof_dt < 0.99 * plan.roof_dt_max);
+
+    char *dir = uk_test_tmpdir(), *out = uk_test_join(dir, "results.h5");
+    uk_run_summary sum;
+    CHECK_OK(uk_run_execute(c.scene, c.mesh, c.roof, &plan, NULL, out, NULL, NULL, &sum));
+    print_message("run: %zu roof sub-steps of %.4g s\n", sum.roof_steps, sum.roof_dt);
+    assert_true(sum.roof_dt == plan.roof_dt); /* exactly: one rule decides it */
+    assert_int_equal(sum.roof_steps, plan.roof_substeps * plan.n_steps);
+    assert_null(plan.roof_model); /* the run took the plan's model: built once */
+    uk_plan_release(&plan);
+    free(out);
+    free(dir);
+    case_free(&c);
+}
+
+static void test_plan_roof_step_default(void **state) { check_plan_step_is_run_step(0.01, "", 0); }
+
+/* Few sub-steps fit: 1.3e-4 s does not divide the 1 ms liquid step, the
+ * roof takes 8 sub-steps of 1.25e-4 s (the limit is 1.33e-4 s). */
+static void test_plan_roof_step_shortened(void **state)
+{
+    check_plan_step_is_run_step(0.001, ", time_step: 1.3e-4", 1);
+}
+
+/* Stretch pore spring 0 by `stretch` (m) along its axis; its normal stiffness (N/m). */
+static double stretch_bond(const uk_roof_model *model, double stretch)
+{
+    uk_edem *sys = uk_roof_edem_system(model);
+    assert_non_null(sys);
+    size_t a, b;
+    double kn;
+    CHECK_OK(uk_edem_bond(sys, 0, &a, &b, NULL, NULL));
+    CHECK_OK(uk_edem_bond_springs(sys, 0, &kn, NULL, NULL, NULL));
+    const double *x = uk_edem_positions(sys);
+    double d[3], l = 0.0;
+    for (int k = 0; k < 3; k++) {
+        d[k] = x[3 * b + k] - x[3 * a + k];
+        l += d[k] * d[k];
+    }
+    l = sqrt(l);
+    double xb[3];
+    for (int k = 0; k < 3; k++) xb[k] = x[3 * b + k] + stretch * d[k] / l;
+    CHECK_OK(uk_edem_set_position(sys, b, xb));
+    CHECK_OK(uk_edem_refresh_forces(sys));
+    return kn;
+}
+
+/* Write one record of cp and read bond 0's force back from the file. */
+static double recorded_bond_force(uk_coupler *cp, const case_data *c)
+{
+    char *dir = uk_test_tmpdir(), *out = uk_test_join(dir, "results.h5");
+    uk_excite *ex = NULL;
+    CHECK_OK(uk_excite_create(c->scene, &ex));
+    const uk_h5io_results_info info = {c->mesh, c->roof, c->scene->text, c->scene->file, NULL};
+    uk_record *rec = NULL;
+    uk_run_summary sum = {0};
+    double volume;
+    CHECK_OK(uk_record_create(out, &info, cp, &rec));
+    CHECK_OK(uk_record_write(rec, cp, ex, 0.0, &sum, &volume));
+    CHECK_OK(uk_record_close(&rec));
+    uk_h5io_reader *rd = NULL;
+    CHECK_OK(uk_h5io_reader_open(out, &rd));
+    size_t count;
+    CHECK_OK(uk_h5io_reader_shape(rd, UK_RESULTS_BOND_FORCES, NULL, NULL, &count));
+    double *f = malloc(count * sizeof *f);
+    CHECK_OK(uk_h5io_reader_read(rd, UK_RESULTS_BOND_FORCES, 0, f, count));
+    const double f0 = f[0];
+    free(f);
+    uk_h5io_reader_close(&rd);
+    uk_excite_destroy(&ex);
+    free(out);
+    free(dir);
+    return f0;
+}
+
+static void test_bond_tension_alone_and_coupled(void **state)
+{
+    const double stretch = 1e-6; /* m: small against the 0.04 m particles, far above round-off */
+    /* the roof alone, on the hydrostatic stand-in */
+    case_data c;
+    case_load(&c, "hydrostatic", 0.01, "");
+    uk_roof_model *model = NULL;
+    CHECK_OK(uk_setup_roof_model(c.scene, c.roof, 1, &model));
+    const double kn = stretch_bond(model, stretch);
+    uk_coupler *cp = NULL;
+    CHECK_OK(uk_coupler_roof(model, &cp));
+    const double alone = recorded_bond_force(cp, &c);
+    uk_coupler_destroy(&cp);
+    case_free(&c);
+
+    /* the same roof on the BEM liquid (stretched after its static balance) */
+    case_load(&c, "bem", 0.01, "");
+    uk_couple *couple = NULL;
+    CHECK_OK(uk_setup_couple(c.scene, c.mesh, c.roof, NULL, &couple));
+    CHECK_OK(uk_coupler_added_mass(couple, &cp));
+    double before = recorded_bond_force(cp, &c);
+    stretch_bond(uk_coupler_roof_model(cp), stretch);
+    const double coupled = recorded_bond_force(cp, &c) - before;
+    uk_coupler_destroy(&cp);
+    case_free(&c);
+
+    print_message("k_n x stretch %.6g N; recorded alone %.6g N, coupled %.6g N (minus its static %.3g N)\n",
+                  kn * stretch, alone, coupled, before);
+    /* tension > 0 in both, k_n x stretch to 1e-6 (the spring is linear in the stretch) */
+    assert_true(alone > 0.0 && coupled > 0.0);
+    assert_true(uk_test_rel(alone, kn * stretch) < 1e-6);
+    assert_true(uk_test_rel(coupled, kn * stretch) < 1e-6);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_plan_roof_step_default),
+        cmocka_unit_test(test_plan_roof_step_shortened),
+        cmocka_unit_test(test_bond_tension_alone_and_coupled),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
