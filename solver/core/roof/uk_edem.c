@@ -1,5 +1,7 @@
-/* uk_edem — creation, calibration, time-step limit, queries, energy.
- * The force evaluation and the time step are in uk_edem_step.c. */
+/* uk_edem — parameter defaults, creation (particles, calibration of the
+ * springs, loads), the time-step limit, setters and queries.  The cell hash
+ * is in uk_edem_neighbours.c, the forces and energy in uk_edem_forces.c, the
+ * time step in uk_edem_step.c. */
 #include "uk_edem_impl.h"
 
 #include <float.h>
@@ -14,7 +16,6 @@
 #include "uk_vec.h"
 
 #define SQ(a) ((a) * (a))
-
 
 void uk_edem_params_default(uk_edem_params *p)
 {
@@ -179,11 +180,9 @@ int uk_edem_create(const uk_roof *roof, const uk_edem_params *params, uk_edem **
 {
     int status = UK_OK;
     uk_edem *s = NULL;
-    uk_edem_bond_t *bl = NULL;
     column_info *col = NULL;
     int64_t *up = NULL, *down = NULL;
     uint8_t *top = NULL;
-    size_t *fill = NULL;
     UK_CHECK(out, UK_ERR_INPUT, "edem: no output pointer");
     *out = NULL;
     UK_CHECK(roof && params, UK_ERR_INPUT, "edem: no roof or parameters given");
@@ -233,59 +232,7 @@ int uk_edem_create(const uk_roof *roof, const uk_edem_params *params, uk_edem **
 
     /* ---- pore springs: every pair whose gap is at most bond_gap ---- */
     const double gap = params->bond_gap > 0 ? params->bond_gap : 0.1 * s->r_min;
-    {
-        const double h = 2.0 * s->r_max + gap;
-        uk_edem_impl_hash_build(s, h);
-        size_t cap = 8 * n, nb = 0;
-        ALLOC(bl, cap);
-        for (size_t i = 0; i < n; i++) {
-            const int64_t *ci = s->cell + 3 * i;
-            for (int dx = -1; dx <= 1; dx++)
-                for (int dy = -1; dy <= 1; dy++)
-                    for (int dz = -1; dz <= 1; dz++) {
-                        const int64_t cx = ci[0] + dx, cy = ci[1] + dy, cz = ci[2] + dz;
-                        for (int64_t j = s->head[uk_edem_impl_hash_cell(cx, cy, cz, s->n_hash)]; j >= 0; j = s->next[j]) {
-                            if ((size_t)j <= i) continue;
-                            const int64_t *cj = s->cell + 3 * j;
-                            if (cj[0] != cx || cj[1] != cy || cj[2] != cz) continue;
-                            double d[3];
-                            for (int k = 0; k < 3; k++) d[k] = s->x[3 * j + k] - s->x[3 * i + k];
-                            const double dist = sqrt(uk_vec_dot(d, d));
-                            if (dist > s->r[i] + s->r[j] + gap) continue;
-                            UK_CHECK_GOTO(dist > 0.5 * (s->r[i] + s->r[j]), UK_ERR_INPUT,
-                                          "edem: particles %zu and %zu overlap by more than half their radii "
-                                          "(distance %g m)", i, (size_t)j, dist);
-                            if (nb == cap) {
-                                cap *= 2;
-                                uk_edem_bond_t *nbl = realloc(bl, cap * sizeof *bl);
-                                UK_CHECK_GOTO(nbl, UK_ERR_NOMEM, "edem: out of memory");
-                                bl = nbl;
-                            }
-                            memset(&bl[nb], 0, sizeof bl[nb]);
-                            bl[nb].a = (int32_t)i;
-                            bl[nb].b = (int32_t)j;
-                            bl[nb].d0 = dist;
-                            nb++;
-                        }
-                    }
-        }
-        s->bonds = bl;
-        bl = NULL;
-        s->n_bonds = nb;
-    }
-    ALLOC(s->adj_start, n + 1);
-    ALLOC(s->adj, 2 * s->n_bonds);
-    ALLOC(fill, n);
-    for (size_t b = 0; b < s->n_bonds; b++) {
-        s->adj_start[s->bonds[b].a + 1]++;
-        s->adj_start[s->bonds[b].b + 1]++;
-    }
-    for (size_t i = 0; i < n; i++) s->adj_start[i + 1] += s->adj_start[i];
-    for (size_t b = 0; b < s->n_bonds; b++) {
-        const size_t a = (size_t)s->bonds[b].a, c = (size_t)s->bonds[b].b;
-        s->adj[s->adj_start[a] + fill[a]++] = b;
-        s->adj[s->adj_start[c] + fill[c]++] = b;
-    }
+    UK_CALL_GOTO(uk_edem_impl_find_bonds(s, gap));
 
     /* ---- columns: chains of vertical bonds ---- */
     ALLOC(col, n); ALLOC(up, n); ALLOC(down, n);
@@ -309,34 +256,7 @@ int uk_edem_create(const uk_roof *roof, const uk_edem_params *params, uk_edem **
     /* ---- top particles: nothing above them within r/2 horizontally (the
      * bottom deck of a double-deck roof is not loaded by rain) ---- */
     ALLOC(top, n);
-    {
-        const double h = 2.0 * s->r_max;
-        for (size_t k = 0; k < s->n_hash; k++) s->head[k] = -1;
-        for (size_t i = 0; i < n; i++) {
-            int64_t *c = s->cell + 3 * i;
-            c[0] = (int64_t)floor(s->x[3 * i] / h);
-            c[1] = (int64_t)floor(s->x[3 * i + 1] / h);
-            c[2] = 0;
-            const size_t k = uk_edem_impl_hash_cell(c[0], c[1], 0, s->n_hash);
-            s->next[i] = s->head[k];
-            s->head[k] = (int64_t)i;
-        }
-        for (size_t i = 0; i < n; i++) {
-            top[i] = 1;
-            const int64_t *ci = s->cell + 3 * i;
-            for (int dx = -1; dx <= 1 && top[i]; dx++)
-                for (int dy = -1; dy <= 1 && top[i]; dy++)
-                    for (int64_t j = s->head[uk_edem_impl_hash_cell(ci[0] + dx, ci[1] + dy, 0, s->n_hash)]; j >= 0;
-                         j = s->next[j]) {
-                        const double ex = s->x[3 * j] - s->x[3 * i], ey = s->x[3 * j + 1] - s->x[3 * i + 1];
-                        if ((size_t)j != i && ex * ex + ey * ey < 0.25 * s->r[i] * s->r[i] &&
-                            s->x[3 * j + 2] > s->x[3 * i + 2]) {
-                            top[i] = 0;
-                            break;
-                        }
-                    }
-        }
-    }
+    uk_edem_impl_top_particles(s, top);
 
     /* ---- calibrate ---- */
     const double zeta = params->damping_ratio;
@@ -449,12 +369,10 @@ int uk_edem_create(const uk_roof *roof, const uk_edem_params *params, uk_edem **
     *out = s;
     s = NULL;
 cleanup:
-    free(bl);
     free(col);
     free(up);
     free(down);
     free(top);
-    free(fill);
     uk_edem_destroy(&s);
     return status;
 }
@@ -563,67 +481,7 @@ int uk_edem_bond_springs(const uk_edem *sys, size_t i, double *kn, double *ks, d
     return UK_OK;
 }
 
-/* ---- energy and momentum ---- */
-
-void uk_edem_energy_get(const uk_edem *s, uk_edem_energy *e)
-{
-    memset(e, 0, sizeof *e);
-    for (size_t i = 0; i < s->n; i++) {
-        const double *v = s->v + 3 * i, *w = s->w + 3 * i, *x = s->x + 3 * i;
-        e->kinetic += 0.5 * s->m[i] * uk_vec_dot(v, v);
-        e->rotational += 0.5 * s->I[i] * uk_vec_dot(w, w);
-        e->gravity += s->m[i] * s->gravity * x[2];
-        e->load -= uk_vec_dot(s->f_load + 3 * i, x);
-        if (s->area_bottom[i] > 0 && s->rho_liquid > 0) {
-            const double depth = s->level - (x[2] - s->r[i]);
-            if (depth > 0) e->buoyancy += 0.5 * s->rho_liquid * s->gravity * s->area_bottom[i] * depth * depth;
-        }
-    }
-    for (size_t b = 0; b < s->n_bonds; b++) {
-        const uk_edem_bond_t *bd = &s->bonds[b];
-        if (bd->broken) continue;
-        double d[3], dphi[3];
-        for (int k = 0; k < 3; k++) {
-            d[k] = s->x[3 * bd->b + k] - s->x[3 * bd->a + k];
-            dphi[k] = s->phi[3 * bd->b + k] - s->phi[3 * bd->a + k];
-        }
-        const double dist = sqrt(uk_vec_dot(d, d));
-        const double dn = dist - bd->d0;
-        double n[3] = {d[0] / dist, d[1] / dist, d[2] / dist};
-        const double pn = uk_vec_dot(dphi, n);
-        const double pb2 = uk_vec_dot(dphi, dphi) - pn * pn;
-        e->spring += 0.5 * bd->kn * dn * dn + 0.5 * bd->kb * pb2 + 0.5 * bd->kt * pn * pn;
-        if (bd->ks > 0) e->spring += 0.5 * uk_vec_dot(bd->fs, bd->fs) / bd->ks;
-    }
-    for (size_t q = 0; q < s->n_pairs; q++) {
-        const uk_edem_pair_t *p = &s->pairs[q];
-        if (!p->touching) continue;
-        double d[3];
-        for (int k = 0; k < 3; k++) d[k] = s->x[3 * p->b + k] - s->x[3 * p->a + k];
-        const double ov = s->r[p->a] + s->r[p->b] - sqrt(uk_vec_dot(d, d));
-        if (ov > 0) e->contact += 0.5 * s->kn_c * ov * ov;
-        if (s->ks_c > 0) e->contact += 0.5 * uk_vec_dot(p->fs, p->fs) / s->ks_c;
-    }
-    for (size_t i = 0; i < s->n; i++)
-        for (int k = 0; k < s->n_walls; k++) {
-            const uk_edem_wall *wl = &s->walls[k];
-            const double *x = s->x + 3 * i;
-            double gap;
-            if (wl->type == UK_EDEM_WALL_PLANE) {
-                double dx[3] = {x[0] - wl->point[0], x[1] - wl->point[1], x[2] - wl->point[2]};
-                gap = uk_vec_dot(dx, wl->normal);
-            } else {
-                gap = wl->radius - sqrt(x[0] * x[0] + x[1] * x[1]);
-            }
-            const double ov = s->r[i] - gap;
-            if (ov > 0) e->contact += 0.5 * s->kn_c * ov * ov;
-            const double *fs = s->wall_fs + 3 * ((size_t)k + (size_t)s->n_walls * i);
-            if (s->ks_c > 0) e->contact += 0.5 * uk_vec_dot(fs, fs) / s->ks_c;
-        }
-    e->total = e->kinetic + e->rotational + e->spring + e->contact + e->gravity + e->buoyancy + e->load;
-    e->dissipated = s->dissipated;
-    e->external = s->external;
-}
+/* ---- momentum ---- */
 
 void uk_edem_momentum(const uk_edem *s, double p[3], double l[3])
 {

@@ -1,8 +1,6 @@
-/* uk_edem_impl — private layout shared by uk_edem.c and uk_edem_step.c. */
+/* uk_edem_impl — private layout shared by the uk_edem*.c files of the roof. */
 #ifndef UK_EDEM_IMPL_H
 #define UK_EDEM_IMPL_H
-
-#include <math.h>
 
 #include "uk_edem.h"
 
@@ -69,26 +67,12 @@ struct uk_edem {
     uk_edem_dt_report dt;
 };
 
-/* Cell hash: bucket of integer cell (cx, cy, cz); n_hash is a power of 2. */
-static inline size_t uk_edem_impl_hash_cell(int64_t cx, int64_t cy, int64_t cz, size_t n_hash)
-{
-    uint64_t h = (uint64_t)cx * 73856093u ^ (uint64_t)cy * 19349663u ^ (uint64_t)cz * 83492791u;
-    h ^= h >> 29;
-    return (size_t)(h & (uint64_t)(n_hash - 1));
-}
+/* Pore springs between every pair whose gap is at most gap (m): fills
+ * bonds, n_bonds and the per-particle CSR adj_start/adj (allocates; creation only). */
+int uk_edem_impl_find_bonds(uk_edem *sys, double gap);
 
-/* Fill head/next/cell for cells of size h (no allocation). */
-static inline void uk_edem_impl_hash_build(struct uk_edem *s, double h)
-{
-    for (size_t k = 0; k < s->n_hash; k++) s->head[k] = -1;
-    for (size_t i = 0; i < s->n; i++) {
-        int64_t *c = s->cell + 3 * i;
-        for (int d = 0; d < 3; d++) c[d] = (int64_t)floor(s->x[3 * i + d] / h);
-        size_t k = uk_edem_impl_hash_cell(c[0], c[1], c[2], s->n_hash);
-        s->next[i] = s->head[k];
-        s->head[k] = (int64_t)i;
-    }
-}
+/* top[i] = 1 when no particle is above i within r_i/2 horizontally. */
+void uk_edem_impl_top_particles(uk_edem *sys, uint8_t *top);
 
 /* Internal force and torque at the current state into sys->f, sys->t.
  * dt is the displacement time of the shear increments (0 on the first call). */
