@@ -13,6 +13,7 @@
 
 #include "uk_edem.h"
 #include "uk_error.h"
+#include "uk_setup_roof.h"
 
 #define G 9.81
 
@@ -548,7 +549,7 @@ static void test_params_from_scene(void **state)
     sc.roof.material.poisson = 0.3;
     sc.roof.friction = 0.4;
     uk_edem_params p;
-    assert_int_equal(uk_edem_params_from_scene(&sc, &p), UK_OK);
+    assert_int_equal(uk_setup_roof_params(&sc, &p), UK_OK);
     assert_int_equal(p.n_walls, 2);
     assert_int_equal(p.walls[0].type, UK_EDEM_WALL_CYLINDER);
     assert_true(p.walls[1].point[2] == -0.6 && p.walls[1].normal[2] == 1.0);
@@ -557,7 +558,7 @@ static void test_params_from_scene(void **state)
     sc.tank.shape = UK_TANK_BOX;
     sc.tank.length = 2.0;
     sc.tank.width = 1.0;
-    assert_int_equal(uk_edem_params_from_scene(&sc, &p), UK_OK);
+    assert_int_equal(uk_setup_roof_params(&sc, &p), UK_OK);
     assert_int_equal(p.n_walls, 5);
     assert_true(p.liquid_density == 0.0);
 }

@@ -18,6 +18,7 @@
 #include "uk_roof.h"
 #include "uk_scene.h"
 #include "uk_series.h"
+#include "uk_setup_roof.h"
 #include "uk_theory.h"
 #include "uk_vtk.h"
 
@@ -545,7 +546,7 @@ static int load_bonds(post_ctx *c)
     UK_CALL(load_scene(c));
     uk_edem_params params;
     uk_edem *sys = NULL;
-    UK_CALL(uk_edem_params_from_scene(c->scene, &params));
+    UK_CALL(uk_setup_roof_params(c->scene, &params));
     int status = uk_edem_create(c->roof, &params, &sys);
     if (status != UK_OK) return uk_error_prefix("%s: rebuilding the roof's pore springs", c->path);
     size_t B = uk_edem_bond_count(sys);

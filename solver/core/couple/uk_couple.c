@@ -11,6 +11,7 @@
 
 #include "uk_dense.h"
 #include "uk_error.h"
+#include "uk_setup_roof.h"
 
 static double now_s(void)
 {
@@ -535,7 +536,7 @@ int uk_couple_create(const uk_scene *scene, const uk_mesh *mesh, const uk_roof *
     }
     {
         uk_edem_params ep;
-        UK_CALL_GOTO(uk_edem_params_from_scene(scene, &ep));
+        UK_CALL_GOTO(uk_setup_roof_params(scene, &ep));
         ep.liquid_density = c->rho; /* hydrostatic part of the pressure on the bottom particles */
         ep.liquid_level = 0.0;
         ep.bottom_area = c->share;

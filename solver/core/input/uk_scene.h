@@ -12,13 +12,13 @@
 
 #include <stddef.h>
 
+#include "uk_types.h" /* uk_lattice, uk_load_type, uk_material, uk_load */
+
 typedef enum { UK_TANK_CYLINDER = 0, UK_TANK_BOX = 1, UK_TANK_GEO = 2 } uk_tank_shape;
 typedef enum { UK_EXCITE_NONE = 0, UK_EXCITE_SINE = 1, UK_EXCITE_TABLE = 2 } uk_excite_type;
 typedef enum { UK_SURFACE_LINEAR = 0, UK_SURFACE_NONLINEAR = 1 } uk_surface_mode;
 typedef enum { UK_FLUID_BEM = 0, UK_FLUID_HYDROSTATIC = 1 } uk_fluid_model;
 typedef enum { UK_ROOF_NONE = 0, UK_ROOF_PLATE = 1, UK_ROOF_SINGLE_DECK = 2, UK_ROOF_DOUBLE_DECK = 3 } uk_roof_type;
-typedef enum { UK_LATTICE_SQUARE = 0, UK_LATTICE_HEX = 1 } uk_lattice;
-typedef enum { UK_LOAD_UNIFORM = 0, UK_LOAD_POINT = 1 } uk_load_type;
 typedef enum { UK_COUPLING_IMPLICIT = 0, UK_COUPLING_EXPLICIT = 1 } uk_coupling;
 
 typedef struct {
@@ -66,19 +66,6 @@ typedef struct {
     uk_probe *probes;
     size_t n_probes;
 } uk_output_settings;
-
-typedef struct {
-    double young;     /* Pa */
-    double poisson;   /* - */
-    double thickness; /* m, thickness of the real plate the particles stand for (0 = solid particle layers) */
-} uk_material;
-
-typedef struct {
-    uk_load_type type;
-    double pressure; /* Pa, downward on the deck (uniform) */
-    double x, y;     /* m (point) */
-    double force;    /* N, downward (point) */
-} uk_load;
 
 typedef struct {
     uk_roof_type type;      /* UK_ROOF_NONE when the scene has no roof section */

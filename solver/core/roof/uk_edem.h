@@ -30,7 +30,7 @@
 #include <stdint.h>
 
 #include "uk_roof.h"
-#include "uk_scene.h"
+#include "uk_types.h"
 
 typedef struct uk_edem uk_edem;
 
@@ -71,7 +71,7 @@ typedef struct {
                                   particles share roof->footprint_area equally */
     const double *top_area;    /* [n] m^2 loaded share per particle, or NULL: the top
                                   particle of each column shares roof->footprint_area */
-    const uk_load *loads;  /* uniform deck pressures and point loads (uk_scene.h) */
+    const uk_load *loads;  /* uniform deck pressures and point loads (uk_types.h) */
     size_t n_loads;
     uk_edem_wall walls[UK_EDEM_MAX_WALLS];
     int n_walls;
@@ -100,12 +100,6 @@ typedef struct {
 /* Defaults: steel-like E = 2.06e11, nu = 0.3, thickness 0, density 7850,
  * square lattice, no damping, friction 0.3, gravity 9.81, no liquid, no walls. */
 void uk_edem_params_default(uk_edem_params *p);
-
-/* Fill params from a scene (roof material, density, lattice, damping,
- * friction, breakage, gravity, liquid density when fluid is hydrostatic,
- * walls from the tank: cylinder or box sides and the flat bottom, point and
- * uniform loads).  The scene must outlive the params (loads are borrowed). */
-int uk_edem_params_from_scene(const uk_scene *scene, uk_edem_params *p);
 
 /* Build the particle system from a packed roof (positions, radii, layer,
  * part; footprint_area for the buoyancy/pressure shares).  Finds the pore

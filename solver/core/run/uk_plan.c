@@ -6,6 +6,7 @@
 
 #include "uk_edem.h"
 #include "uk_error.h"
+#include "uk_setup_roof.h"
 #include "uk_theory.h"
 
 /* First sloshing period estimate, s: theory where it applies, otherwise the
@@ -45,7 +46,7 @@ static int plan_roof(const uk_scene *s, const uk_roof *roof, uk_plan *p)
 {
     uk_edem_params params;
     uk_edem *sys = NULL;
-    UK_CALL(uk_edem_params_from_scene(s, &params));
+    UK_CALL(uk_setup_roof_params(s, &params));
     UK_CALL(uk_edem_create(roof, &params, &sys));
     p->n_particles = uk_edem_count(sys);
     p->n_bonds = uk_edem_bond_count(sys);

@@ -10,6 +10,7 @@
 #include "uk_h5io.h"
 #include "uk_results.h"
 #include "uk_run.h"
+#include "uk_setup_roof.h"
 
 enum { R_POS, R_VEL, R_ROT, R_FORCE, R_BOND, R_ENERGY, R_ACC, R_COUNT };
 
@@ -71,7 +72,7 @@ int uk_run_hydrostatic(const uk_scene *scene, const uk_mesh *mesh, const uk_roof
     uk_edem_params params;
 
     UK_CALL_GOTO(uk_excite_create(scene, &ex));
-    UK_CALL_GOTO(uk_edem_params_from_scene(scene, &params));
+    UK_CALL_GOTO(uk_setup_roof_params(scene, &params));
     UK_CALL_GOTO(uk_edem_create(roof, &params, &sys));
     const size_t P = uk_edem_count(sys), B = uk_edem_bond_count(sys);
     bond_f = calloc(B ? B : 1, sizeof *bond_f);
