@@ -532,6 +532,66 @@ static void test_errors_and_breakage(void **state)
     assert_non_null(strstr(uk_error_message(), "roof.material.young"));
 }
 
+/* ---- bond normal force: sign and size ---- */
+
+/* One pore spring between two touching spheres, stretched and then
+ * compressed by 1 um along its axis with no velocities (no dashpot or shear
+ * force): the routine must read +kn * 1e-6 in tension and -kn * 1e-6 in
+ * compression, and the bond's force on b must point towards a in tension. */
+static void test_bond_normal_force_sign(void **state)
+{
+    (void)state;
+    static grid g;
+    grid_build(&g, 2, 1, 1, 0.05, 0.0);
+    uk_edem_params p;
+    params_quiet(&p);
+    uk_edem *s = NULL;
+    assert_int_equal(uk_edem_create(&g.roof, &p, &s), UK_OK);
+    assert_int_equal(uk_edem_bond_count(s), 1);
+    size_t a, b;
+    double kn, f[3], fn;
+    int broken;
+    assert_int_equal(uk_edem_bond_springs(s, 0, &kn, NULL, NULL, NULL), UK_OK);
+    assert_int_equal(uk_edem_bond(s, 0, &a, &b, NULL, NULL), UK_OK);
+    assert_true(a == 0 && b == 1);
+    const double dl = 1e-6, want = kn * dl;
+    /* the stretch is l - d0 with l = 0.1 m: rounding of l leaves ~2e-11
+     * relative error in 1e-6; 1e-9 relative is well above it */
+    const double tol = 1e-9 * want;
+
+    const double xt[3] = {g.pos[3] + dl, g.pos[4], g.pos[5]};
+    assert_int_equal(uk_edem_set_position(s, 1, xt), UK_OK);
+    assert_int_equal(uk_edem_refresh_forces(s), UK_OK);
+    uk_edem_bond_normal_forces(s, &fn);
+    assert_int_equal(uk_edem_bond(s, 0, NULL, NULL, f, &broken), UK_OK);
+    printf("  bond stretched 1 um: %+.9g N (rel. err %.1e), compressed: ", fn, fabs(fn - want) / want);
+    assert_false(broken);
+    assert_true(f[0] < 0.0); /* the force on b pulls it back towards a */
+    assert_true(fn > 0.0);
+    assert_true(fabs(fn - want) <= tol);
+
+    const double xc[3] = {g.pos[3] - dl, g.pos[4], g.pos[5]};
+    assert_int_equal(uk_edem_set_position(s, 1, xc), UK_OK);
+    assert_int_equal(uk_edem_refresh_forces(s), UK_OK);
+    uk_edem_bond_normal_forces(s, &fn);
+    printf("%+.9g N (rel. err %.1e); kn * 1e-6 = %.9g N\n", fn, fabs(fn + want) / want, want);
+    assert_true(fn < 0.0);
+    assert_true(fabs(fn + want) <= tol);
+    uk_edem_destroy(&s);
+
+    /* a broken bond carries nothing */
+    p.break_strain = 1e-6;
+    assert_int_equal(uk_edem_create(&g.roof, &p, &s), UK_OK);
+    const double xb[3] = {g.pos[3] + 1e-3, g.pos[4], g.pos[5]};
+    assert_int_equal(uk_edem_set_position(s, 1, xb), UK_OK);
+    assert_int_equal(uk_edem_refresh_forces(s), UK_OK);
+    assert_int_equal(uk_edem_broken_count(s), 1);
+    fn = -1.0;
+    uk_edem_bond_normal_forces(s, &fn);
+    assert_true(fn == 0.0);
+    uk_edem_destroy(&s);
+}
+
 /* Scene -> params: walls from the tank, buoyancy only for fluid: hydrostatic. */
 static void test_params_from_scene(void **state)
 {
@@ -574,6 +634,7 @@ int main(void)
         cmocka_unit_test(test_momentum),
         cmocka_unit_test(test_friction_incline),
         cmocka_unit_test(test_errors_and_breakage),
+        cmocka_unit_test(test_bond_normal_force_sign),
         cmocka_unit_test(test_params_from_scene),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

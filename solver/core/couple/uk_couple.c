@@ -672,20 +672,7 @@ size_t uk_couple_bond_count(const uk_couple *c) { return uk_edem_bond_count(c->e
 
 int uk_couple_bond_forces(const uk_couple *c, double *out)
 {
-    const double *x = uk_edem_positions(c->edem);
-    for (size_t k = 0; k < uk_edem_bond_count(c->edem); k++) {
-        size_t a, b;
-        double f[3];
-        int broken;
-        UK_CALL(uk_edem_bond(c->edem, k, &a, &b, f, &broken));
-        double d[3], l = 0.0;
-        for (int q = 0; q < 3; q++) {
-            d[q] = x[3 * b + q] - x[3 * a + q];
-            l += d[q] * d[q];
-        }
-        l = sqrt(l);
-        out[k] = broken || l <= 0.0 ? 0.0 : -(f[0] * d[0] + f[1] * d[1] + f[2] * d[2]) / l;
-    }
+    uk_edem_bond_normal_forces(c->edem, out);
     return UK_OK;
 }
 

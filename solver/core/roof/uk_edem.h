@@ -169,6 +169,10 @@ const double *uk_edem_forces(const uk_edem *sys);     /* [n][3] N, internal + lo
 /* Bond i: particle indices (a < b), force on b by the bond (N, normal + shear),
  * broken flag.  Any output pointer may be NULL. */
 int uk_edem_bond(const uk_edem *sys, size_t i, size_t *a, size_t *b, double force[3], int *broken);
+/* Normal force of every pore spring along its axis into out[uk_edem_bond_count]
+ * (N, tension > 0, compression < 0, broken bonds 0), from the forces of the
+ * last evaluation (uk_edem_refresh_forces) at the current positions. */
+void uk_edem_bond_normal_forces(const uk_edem *sys, double *out);
 /* Calibrated springs of bond i: normal, shear (N/m), bending, twisting (N m/rad). */
 int uk_edem_bond_springs(const uk_edem *sys, size_t i, double *kn, double *ks, double *kb, double *kt);
 

@@ -1,6 +1,6 @@
 /* uk_edem — forces at the current state (body forces, loads, buoyancy, mass
- * damping, pore springs, element springs, walls) and the energy bookkeeping.
- * No allocation here. */
+ * damping, pore springs, element springs, walls), the bond forces read back
+ * from them, and the energy bookkeeping.  No allocation here. */
 #include "uk_edem_impl.h"
 
 #include <math.h>
@@ -229,6 +229,28 @@ int uk_edem_impl_forces(uk_edem *s, double dt)
     s->n_touching = touching;
     s->dissipated += power * dt + slip;
     return UK_OK;
+}
+
+/* ---- bond forces ---- */
+
+/* The stored bond force f is the force on b (uk_edem_impl_forces adds it to
+ * particle b and subtracts it from a); its normal spring part is
+ * -kn (l - d0) n with n the unit vector from a to b, so tension (l > d0)
+ * gives f.n < 0 and the tension is -(f.n). */
+void uk_edem_bond_normal_forces(const uk_edem *sys, double *out)
+{
+    const double *x = sys->x;
+    for (size_t k = 0; k < sys->n_bonds; k++) {
+        const uk_edem_bond_t *bd = &sys->bonds[k];
+        const double *f = bd->f;
+        double d[3], l = 0.0;
+        for (int q = 0; q < 3; q++) {
+            d[q] = x[3 * bd->b + q] - x[3 * bd->a + q];
+            l += d[q] * d[q];
+        }
+        l = sqrt(l);
+        out[k] = bd->broken || l <= 0.0 ? 0.0 : -(f[0] * d[0] + f[1] * d[1] + f[2] * d[2]) / l;
+    }
 }
 
 /* ---- energy ---- */

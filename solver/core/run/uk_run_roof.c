@@ -21,26 +21,6 @@ static double now_s(void)
     return ts.tv_sec + 1e-9 * ts.tv_nsec;
 }
 
-/* Normal force of every pore spring along the bond (tension > 0), N. */
-static void bond_normal_forces(const uk_edem *sys, double *out)
-{
-    const double *x = uk_edem_positions(sys);
-    size_t nb = uk_edem_bond_count(sys);
-    for (size_t i = 0; i < nb; i++) {
-        size_t a, b;
-        double f[3];
-        int broken;
-        if (uk_edem_bond(sys, i, &a, &b, f, &broken) != UK_OK || broken) {
-            out[i] = 0.0;
-            continue;
-        }
-        double d[3] = {x[3 * b] - x[3 * a], x[3 * b + 1] - x[3 * a + 1], x[3 * b + 2] - x[3 * a + 2]};
-        double len = sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
-        /* f is the force on a: pulled towards b in tension */
-        out[i] = len > 0 ? (f[0] * d[0] + f[1] * d[1] + f[2] * d[2]) / len : 0.0;
-    }
-}
-
 static int record(uk_h5io_results *res, const uk_edem *sys, const uk_excite *ex, double t, double *bond_f,
                   uk_run_summary *sum)
 {
@@ -49,7 +29,7 @@ static int record(uk_h5io_results *res, const uk_edem *sys, const uk_excite *ex,
     double energy[3] = {e.kinetic + e.rotational, e.spring + e.contact + e.gravity + e.buoyancy + e.load, e.total};
     double acc[3];
     uk_excite_eval(ex, t, acc);
-    bond_normal_forces(sys, bond_f);
+    uk_edem_bond_normal_forces(sys, bond_f);
     const double *data[R_COUNT] = {uk_edem_positions(sys), uk_edem_velocities(sys), uk_edem_rotations(sys),
                                    uk_edem_forces(sys), bond_f, energy, acc};
     UK_CALL(uk_h5io_results_append(res, t, data));
