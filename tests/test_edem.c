@@ -592,6 +592,34 @@ static void test_bond_normal_force_sign(void **state)
     uk_edem_destroy(&s);
 }
 
+/* ---- time-step report ---- */
+
+/* A strip of three spheres: the middle one has two bonds, the ends one, so
+ * the middle one sets the limit; the report's limit is the smaller of the
+ * translation and rotation limits and is the one uk_edem_step enforces. */
+static void test_dt_report(void **state)
+{
+    (void)state;
+    static grid g;
+    grid_build(&g, 3, 1, 1, 0.05, 0.0);
+    uk_edem_params p;
+    params_quiet(&p);
+    uk_edem *s = NULL;
+    assert_int_equal(uk_edem_create(&g.roof, &p, &s), UK_OK);
+    uk_edem_dt_report r;
+    uk_edem_dt_report_get(s, &r);
+    printf("  dt report: dt_crit %.4e s (translation %.4e s, rotation %.4e s), particle %zu\n", r.dt_crit,
+           r.dt_translation, r.dt_rotation, r.particle);
+    assert_true(r.dt_crit > 0 && isfinite(r.dt_crit));
+    /* exact: the report and the query are the same stored number */
+    assert_true(r.dt_crit == uk_edem_critical_dt(s));
+    assert_true(r.dt_crit == fmin(r.dt_translation, r.dt_rotation));
+    assert_int_equal(r.particle, 1);
+    assert_int_equal(uk_edem_step(s, 1.01 * r.dt_crit, NULL, NULL), UK_ERR_INPUT);
+    assert_int_equal(uk_edem_step(s, r.dt_crit, NULL, NULL), UK_OK);
+    uk_edem_destroy(&s);
+}
+
 /* Scene -> params: walls from the tank, buoyancy only for fluid: hydrostatic. */
 static void test_params_from_scene(void **state)
 {
@@ -635,6 +663,7 @@ int main(void)
         cmocka_unit_test(test_friction_incline),
         cmocka_unit_test(test_errors_and_breakage),
         cmocka_unit_test(test_bond_normal_force_sign),
+        cmocka_unit_test(test_dt_report),
         cmocka_unit_test(test_params_from_scene),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
