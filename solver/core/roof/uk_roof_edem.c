@@ -49,27 +49,7 @@ static int op_set_velocity(void *impl, size_t i, const double v[3])
     return uk_edem_set_velocity(((edem_roof *)impl)->sys, i, v, NULL);
 }
 
-/* Normal force of every pore spring, tension > 0 (uk_edem_bond gives the force on b). */
-static void op_bond_forces(const void *impl, double *out)
-{
-    const uk_edem *sys = ((const edem_roof *)impl)->sys;
-    const double *x = uk_edem_positions(sys);
-    for (size_t k = 0; k < uk_edem_bond_count(sys); k++) {
-        size_t a, b;
-        double f[3], d[3], l = 0.0;
-        int broken;
-        if (uk_edem_bond(sys, k, &a, &b, f, &broken) != UK_OK) {
-            out[k] = 0.0;
-            continue;
-        }
-        for (int q = 0; q < 3; q++) {
-            d[q] = x[3 * b + q] - x[3 * a + q];
-            l += d[q] * d[q];
-        }
-        l = sqrt(l);
-        out[k] = broken || l <= 0.0 ? 0.0 : -(f[0] * d[0] + f[1] * d[1] + f[2] * d[2]) / l;
-    }
-}
+static void op_bond_forces(const void *impl, double *out) { uk_edem_bond_normal_forces(((const edem_roof *)impl)->sys, out); }
 
 static void op_energy(const void *impl, double out[3])
 {

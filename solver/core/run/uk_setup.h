@@ -5,10 +5,18 @@
 #define UK_SETUP_H
 
 #include "uk_couple.h"
+#include "uk_edem.h"
 #include "uk_mesh.h"
 #include "uk_roof.h"
 #include "uk_roof_model.h"
 #include "uk_scene.h"
+
+/* The roof's particle-system parameters from a scene (roof material, density,
+ * lattice, damping, friction, breakage, gravity, liquid density when fluid
+ * is hydrostatic, walls from the tank: cylinder or box sides and the flat
+ * bottom, point and uniform loads).  The scene must outlive the params
+ * (loads are borrowed). */
+int uk_setup_roof_params(const uk_scene *scene, uk_edem_params *p);
 
 /* The roof's EDEM model for the scene: material, walls from the tank (none
  * when wall_contact is 0), loads, gravity, and the buoyancy of the liquid on
