@@ -1,4 +1,4 @@
-/* test_bem — influence coefficients, alpha, multiple nodes, plans, verify cases (uk_bem.c, uk_verify.c).
+/* test_bem — influence coefficients, alpha, multiple nodes, plans, verify cases (solver/core/bem, uk_verify.c).
  *
  * Meshes are procedural (uk_verify_box_mesh / uk_verify_cylinder_mesh) except the
  * last test, which meshes scenes/seed-validation.yaml with gmsh at size 0.12 m.
@@ -9,6 +9,7 @@
 #include <string.h>
 
 #include "uk_bem.h"
+#include "uk_bem_research.h"
 #include "uk_error.h"
 #include "uk_mesh.h"
 #include "uk_mesher.h"
@@ -638,8 +639,8 @@ static void test_curved_fits(void **state)
     uk_verify_result r[2][UK_VERIFY_NCONDS * UK_VERIFY_NCASES];
     assert_int_equal(uk_verify_cylinder_mesh(0.5, 0.6, 0.12, &m), UK_OK);
     for (int k = 0; k < 2; k++) {
-        uk_bem_options opt;
-        uk_bem_options_default(&opt);
+        uk_bem_research opt;
+        uk_bem_research_default(&opt);
         if (k == 0) opt.curved_fits = opt.curv_facet = opt.edge_cubic = opt.q_correction = 0;
         assert_int_equal(uk_verify_mesh(m, &opt, r[k]), UK_OK);
     }
@@ -669,8 +670,8 @@ static void test_q_correction_flux(void **state)
     uk_bc bc[UK_TAG_COUNT] = {UK_BC_NEUMANN, UK_BC_NEUMANN, UK_BC_NEUMANN, UK_BC_NEUMANN};
     double rel[2];
     for (int level = 0; level < 2; level++) {
-        uk_bem_options opt;
-        uk_bem_options_default(&opt);
+        uk_bem_research opt;
+        uk_bem_research_default(&opt);
         opt.q_correction = level;
         uk_bem_nodes *nb = NULL;
         assert_int_equal(uk_bem_nodes_create(m, bc, &opt, &nb), UK_OK);
@@ -706,8 +707,8 @@ static void test_q_correction_levels(void **state)
     uk_verify_result r[4][UK_VERIFY_NCONDS * UK_VERIFY_NCASES];
     assert_int_equal(uk_verify_cylinder_mesh(0.5, 0.6, 0.12, &m), UK_OK);
     for (int level = 0; level < 4; level++) {
-        uk_bem_options opt;
-        uk_bem_options_default(&opt);
+        uk_bem_research opt;
+        uk_bem_research_default(&opt);
         opt.q_correction = level;
         assert_int_equal(uk_verify_mesh(m, &opt, r[level]), UK_OK);
     }

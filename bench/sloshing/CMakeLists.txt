@@ -1,3 +1,3 @@
 # make accuracy: the sloshing validation case over mesh sizes and time steps.
 add_executable(uk-accuracy-sloshing accuracy.c)
-target_link_libraries(uk-accuracy-sloshing PRIVATE ukpost ukmesher ukiyane)
+target_link_libraries(uk-accuracy-sloshing PRIVATE ukverify ukpost ukmesher ukiyane)

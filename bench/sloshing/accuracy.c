@@ -22,6 +22,9 @@
  * linear run (untimed) gives the series that the nonlinear one is compared
  * with.  Free decay: 4.2 periods (4 maxima) from a 1 mm J1 mode (k1 b = 0.004, so the
  * amplitude-dependent shift, ~ -0.37 (k1 b)^2 = -5e-6, is negligible).
+ *
+ * The BEM's research settings can be varied from the environment, e.g.
+ * UK_BEM_Q_CORRECTION=0 (uk_verify_research_env; docs/accuracy.md).
  */
 #include <math.h>
 #include <stdio.h>
@@ -29,6 +32,7 @@
 #include <string.h>
 #include <time.h>
 
+#include "uk_bem_research.h"
 #include "uk_error.h"
 #include "uk_excite.h"
 #include "uk_mel.h"
@@ -38,6 +42,7 @@
 #include "uk_signal.h"
 #include "uk_surface.h"
 #include "uk_theory.h"
+#include "uk_verify.h"
 
 typedef struct {
     double size, surface_size, dt;
@@ -672,6 +677,16 @@ int main(int argc, char **argv)
         fprintf(stderr, "usage: uk-accuracy-sloshing PNG [--quick] | list | run DIR [I...] | report DIR PNG | "
                         "nonlinear DIR | cost\n");
         return 2;
+    }
+    {
+        /* the liquid models create their BEM plans with the global research settings */
+        uk_bem_research research;
+        uk_bem_research_default(&research);
+        if (uk_verify_research_env(&research) != UK_OK) {
+            fprintf(stderr, "uk-accuracy-sloshing: %s\n", uk_error_message());
+            return 2;
+        }
+        uk_bem_research_set_global(&research);
     }
     if (strcmp(argv[1], "list") == 0) {
         for (size_t i = 0; i < N_FULL; i++)

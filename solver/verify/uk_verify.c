@@ -7,6 +7,7 @@
 #include <string.h>
 #include <unistd.h>
 
+#include "uk_bem_research.h"
 #include "uk_error.h"
 #include "uk_scene.h"
 
@@ -60,7 +61,8 @@ void uk_verify_exact(uk_verify_case c, const double x0[3], const double x[3], do
     }
 }
 
-void uk_verify_source_point(const uk_mesh *mesh, double x0[3])
+/* The source point used for a mesh: outside its bounding box. */
+static void source_point(const uk_mesh *mesh, double x0[3])
 {
     double lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
     for (size_t i = 0; i < mesh->n_nodes; i++)
@@ -78,7 +80,7 @@ void uk_verify_source_point(const uk_mesh *mesh, double x0[3])
 /* Solve the cases for one condition; with shared influence matrices (M on
  * the nodes Mnodes) when the condition splits the nodes the same way, or
  * (direct) without a stored B and with the mixed-precision LU. */
-static int solve_cases(const uk_mesh *mesh, uk_verify_condition cond, const uk_bem_options *opt,
+static int solve_cases(const uk_mesh *mesh, uk_verify_condition cond, const uk_bem_research *opt,
                        const uk_bem_nodes *Mnodes, const uk_bem_matrices *M, double M_seconds, int direct,
                        uk_verify_result *res /* [NCASES] */)
 {
@@ -129,7 +131,7 @@ static int solve_cases(const uk_mesh *mesh, uk_verify_condition cond, const uk_b
         if (!anyd && !(pn && nb->mesh_node[fixed] == (int32_t)m)) phi_unknown[c0] = 1;
     }
     double x0[3];
-    uk_verify_source_point(mesh, x0);
+    source_point(mesh, x0);
     const uk_bem_stats *st = uk_bem_plan_stats(plan);
     double prange[NC], qrange[NC];
     for (int c = 0; c < NC; c++) {
@@ -236,7 +238,16 @@ static double avail_bytes(void)
     return 0.0;
 }
 
-int uk_verify_memory(const uk_mesh *mesh, const uk_bem_options *opt, uk_verify_memplan *mp)
+/* Memory plan of uk_verify_mesh, bytes. */
+typedef struct {
+    double shared;      /* G and H once plus one plan at a time */
+    double direct;      /* per condition, B not stored, mixed-precision LU */
+    double needed;      /* of the mode that will run */
+    double available;   /* MemAvailable (0 if unknown) */
+    int direct_mode;    /* 1 when shared exceeds half the available memory */
+} verify_memplan;
+
+static int verify_memory(const uk_mesh *mesh, const uk_bem_research *opt, verify_memplan *mp)
 {
     uk_bem_nodes *nodes = NULL;
     uk_bc bc[UK_TAG_COUNT];
@@ -258,7 +269,7 @@ int uk_verify_memory(const uk_mesh *mesh, const uk_bem_options *opt, uk_verify_m
     return UK_OK;
 }
 
-int uk_verify_mesh(const uk_mesh *mesh, const uk_bem_options *opt,
+int uk_verify_mesh(const uk_mesh *mesh, const uk_bem_research *opt,
                    uk_verify_result results[UK_VERIFY_NCONDS * UK_VERIFY_NCASES])
 {
     int status = UK_OK;
@@ -272,8 +283,8 @@ int uk_verify_mesh(const uk_mesh *mesh, const uk_bem_options *opt,
      * plan at once, 4 N^2 doubles: when that exceeds half the available memory,
      * each condition is assembled and solved directly instead (uk_bem_plan_solve_direct:
      * about 12 N^2 bytes). */
-    uk_verify_memplan mp;
-    UK_CALL(uk_verify_memory(mesh, opt, &mp));
+    verify_memplan mp;
+    UK_CALL(verify_memory(mesh, opt, &mp));
     UK_CHECK(!(mp.available > 0 && mp.needed > mp.available), UK_ERR_NOMEM,
              "verify: this mesh needs %.1f GB of memory, %.1f GB are available", mp.needed * 1e-9,
              mp.available * 1e-9);
@@ -526,17 +537,25 @@ static double mesh_size(const uk_mesh *m)
     return m->n_tris ? s / m->n_tris : 0.0;
 }
 
-/* An integer option from the environment variable name, if set. */
-static int env_option(const char *name, int *value)
+/* An integer setting from the environment variable name, if set: lo..hi. */
+static int env_option(const char *name, int lo, int hi, int *value)
 {
     const char *text = getenv(name);
     if (!text || !text[0]) return UK_OK;
     char *end = NULL;
     long v = strtol(text, &end, 10);
-    UK_CHECK(*end == '\0' && v >= 0 && v <= 1000, UK_ERR_INPUT,
-             "verify: environment variable %s: expected a whole number >= 0, got \"%s\"", name, text);
+    UK_CHECK(*end == '\0' && v >= lo && v <= hi, UK_ERR_INPUT,
+             "environment variable %s: expected a whole number %d..%d, got \"%s\"", name, lo, hi, text);
     *value = (int)v;
     return UK_OK;
+}
+
+int uk_verify_research_env(uk_bem_research *opt)
+{
+    UK_CALL(env_option("UK_VERIFY_CURVED_FITS", 0, 1000, &opt->curved_fits));
+    UK_CALL(env_option("UK_VERIFY_CURV_FACET", 0, 1000, &opt->curv_facet));
+    UK_CALL(env_option("UK_VERIFY_EDGE_CUBIC", 0, 1000, &opt->edge_cubic));
+    return env_option("UK_BEM_Q_CORRECTION", 0, 3, &opt->q_correction);
 }
 
 int uk_verify_scene(const char *scene_path, int refine, int csv, uk_verify_mesher mesher,
@@ -560,8 +579,8 @@ int uk_verify_scene(const char *scene_path, int refine, int csv, uk_verify_meshe
         double mesh_s = 0.0;
         UK_CALL_GOTO(mesher(scene, scale, &mesh, &mesh_s));
         nnodes[r] = mesh->n_nodes;
-        uk_verify_memplan mp;
-        UK_CALL_GOTO(uk_verify_memory(mesh, NULL, &mp));
+        verify_memplan mp;
+        UK_CALL_GOTO(verify_memory(mesh, NULL, &mp));
         if (!csv) {
             fprintf(out, "mesh %d: size scale %g, %zu mesh nodes, %zu triangles, mean edge %.4f m, meshed in %.2f s\n",
                     r + 1, scale, mesh->n_nodes, mesh->n_tris, mesh_size(mesh), mesh_s);
@@ -574,13 +593,9 @@ int uk_verify_scene(const char *scene_path, int refine, int csv, uk_verify_meshe
         UK_CHECK_GOTO(!(mp.available > 0 && mp.needed > mp.available), UK_ERR_NOMEM,
                       "verify: mesh %d (%zu mesh nodes) needs %.1f GB of memory, %.1f GB are available", r + 1,
                       mesh->n_nodes, mp.needed * 1e-9, mp.available * 1e-9);
-        uk_bem_options vopt;
-        uk_bem_options_default(&vopt);
-        /* diagnosis overrides of the fit options (docs/bem.md) */
-        UK_CALL_GOTO(env_option("UK_VERIFY_CURVED_FITS", &vopt.curved_fits));
-        UK_CALL_GOTO(env_option("UK_VERIFY_CURV_FACET", &vopt.curv_facet));
-        UK_CALL_GOTO(env_option("UK_VERIFY_EDGE_CUBIC", &vopt.edge_cubic));
-        UK_CALL_GOTO(uk_bem_options_env(&vopt));
+        uk_bem_research vopt;
+        uk_bem_research_default(&vopt);
+        UK_CALL_GOTO(uk_verify_research_env(&vopt));
         UK_CALL_GOTO(uk_verify_mesh(mesh, &vopt, res + (size_t)r * NR));
         const uk_verify_result *rr = res + (size_t)r * NR;
         if (csv) {

@@ -16,6 +16,7 @@
 #include <stdio.h>
 
 #include "uk_bem.h"
+#include "uk_bem_research.h"
 #include "uk_mesh.h"
 
 typedef enum {
@@ -51,16 +52,13 @@ typedef struct {
     int worst_copies;   /* copies (multiple nodes) at that position */
 } uk_verify_result;
 
-/* Memory plan of uk_verify_mesh, bytes. */
-typedef struct {
-    double shared;      /* G and H once plus one plan at a time */
-    double direct;      /* per condition, B not stored, mixed-precision LU */
-    double needed;      /* of the mode that will run */
-    double available;   /* MemAvailable (0 if unknown) */
-    int direct_mode;    /* 1 when shared exceeds half the available memory */
-} uk_verify_memplan;
-
-int uk_verify_memory(const uk_mesh *mesh, const uk_bem_options *opt, uk_verify_memplan *mp);
+/* Diagnosis overrides of the BEM's research settings from the environment
+ * (docs/bem.md): UK_VERIFY_CURVED_FITS, UK_VERIFY_CURV_FACET,
+ * UK_VERIFY_EDGE_CUBIC (whole numbers) and UK_BEM_Q_CORRECTION (0..3) set
+ * curved_fits, curv_facet, edge_cubic and q_correction when set; a bad value
+ * is an error.  `ukiyane-solve verify` applies them; so does the sloshing
+ * accuracy bench (uk_bem_research_set_global). */
+int uk_verify_research_env(uk_bem_research *opt);
 
 const char *uk_verify_case_name(uk_verify_case c);
 const char *uk_verify_condition_name(uk_verify_condition c);
@@ -69,16 +67,13 @@ const char *uk_verify_condition_name(uk_verify_condition c);
 void uk_verify_exact(uk_verify_case c, const double x0[3], const double x[3], double *phi,
                      double grad[3]);
 
-/* The source point used for a mesh: outside its bounding box. */
-void uk_verify_source_point(const uk_mesh *mesh, double x0[3]);
-
 /* Run every case and condition on one mesh: results[cond * UK_VERIFY_NCASES + case].
  * G and H are assembled once and shared by the conditions whenever they split
  * the nodes the same way and memory allows (4 N^2 doubles below half of RAM);
  * otherwise each condition assembles its own plan.
  * The mesh needs at least one triangle tagged surface for the mixed condition
  * (otherwise those entries are skipped and have nodes = 0). */
-int uk_verify_mesh(const uk_mesh *mesh, const uk_bem_options *opt,
+int uk_verify_mesh(const uk_mesh *mesh, const uk_bem_research *opt,
                    uk_verify_result results[UK_VERIFY_NCONDS * UK_VERIFY_NCASES]);
 
 /* Procedural box: x in [-lx/2, lx/2], y in [-ly/2, ly/2], z in [-depth, 0],

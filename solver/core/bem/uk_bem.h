@@ -31,41 +31,10 @@
 
 typedef enum { UK_BC_NEUMANN = 0, UK_BC_DIRICHLET = 1 } uk_bc;
 
-typedef struct {
-    double corner_angle_deg; /* split nodes where face normals differ by more (default 25) */
-    long fixed_node;         /* pure Neumann: BEM node with fixed phi (-1 = automatic: 0) */
-    int quad_far_degree;     /* rule for far elements (default 4: 6 points from d/h = 2.5;
-                              * 1..3: that rule from d/h = 8 only, docs/bem.md) */
-    int linear_flux;         /* 1: continuous linear q on every facet, without the
-                              * per-facet flux and curvature terms (for comparison;
-                              * default 0) */
-    int contact_rows;        /* 1: where a Dirichlet and a Neumann face meet at an
-                              * edge (the contact line), the Dirichlet copy's q comes from
-                              * the Neumann face's fitted gradient instead of the collocation
-                              * (docs/bem.md, "Contact rows"); 0 (default): collocation */
-    int curved_fits;         /* least-squares fits on curved faces with the extra terms
-                              * u w, v w (and w^2 for the second differences; w: offset
-                              * from the tangent plane), exact for any quadratic phi in
-                              * space (docs/bem.md, "Curved fits"): 0 never, 1 in the
-                              * edge rows, 2 also the per-facet flux gradients, 3 (default)
-                              * also the quadratic correction; flat faces never */
-    int curv_facet;          /* curvature term of the quadratic correction with g_n from the
-                              * per-facet flux at the corners (1, default: exact for linear
-                              * phi on any polyhedron) or from q_j (n_j . n_f) only (0) */
-    int edge_cubic;          /* 1 (default): the edge rows' gradient fits through three rings
-                              * of nodes, cubic where that amplifies noise at most 10 times
-                              * as much as the quadratic; 0: two rings, quadratic (docs/bem.md) */
-    int q_correction;        /* quadratic correction of the interpolated flux (docs/bem.md,
-                              * "Quadratic correction of q"), never on the roof: 0 off,
-                              * 1 flat faces where q is given (Neumann data), 2 (default)
-                              * also curved faces, 3 also where q is unknown */
-} uk_bem_options;
-
-void uk_bem_options_default(uk_bem_options *opt);
-/* Diagnosis override from the environment: UK_BEM_Q_CORRECTION = 0..3 sets
- * q_correction (applied to plans created with default options, and by verify);
- * a bad value is an error. */
-int uk_bem_options_env(uk_bem_options *opt);
+/* Research and diagnosis settings of the method (uk_bem_research.h): only
+ * verify, tests and benches make them.  Every function taking one accepts
+ * NULL: the production method, which the liquid models and the coupling use. */
+typedef struct uk_bem_research uk_bem_research;
 
 /* The BEM node set built from a mesh and a condition per tag. */
 typedef struct uk_bem_nodes {
@@ -159,12 +128,10 @@ typedef struct uk_bem_nodes {
 } uk_bem_nodes;
 
 /* Check the mesh (closed, consistently oriented, no degenerate triangle) and
- * build the BEM nodes.  bc[tag] is the condition of each tag.  opt may be NULL. */
+ * build the BEM nodes.  bc[tag] is the condition of each tag.  opt may be NULL
+ * (the production method). */
 int uk_bem_nodes_create(const uk_mesh *mesh, const uk_bc bc[UK_TAG_COUNT],
-                        const uk_bem_options *opt, uk_bem_nodes **out);
-/* Recompute positions, normals, weights and edge rows after the mesh's
- * nodes moved (same triangles).  No allocation. */
-int uk_bem_nodes_update(uk_bem_nodes *nodes, const uk_mesh *mesh);
+                        const uk_bem_research *opt, uk_bem_nodes **out);
 void uk_bem_nodes_destroy(uk_bem_nodes **nodes);
 
 /* Influence matrices, column-major, rows = equations (collocation rows, then
@@ -177,20 +144,8 @@ typedef struct uk_bem_matrices {
 } uk_bem_matrices;
 
 int uk_bem_matrices_create(const uk_mesh *mesh, const uk_bem_nodes *nodes,
-                           const uk_bem_options *opt, uk_bem_matrices **out);
+                           const uk_bem_research *opt, uk_bem_matrices **out);
 void uk_bem_matrices_destroy(uk_bem_matrices **m);
-
-/* Element influence of one triangle (vertices a, b, c) seen from point p:
- * g[k] = int N_k / r dA, h[k] = int N_k d(1/r)/dn dA with n = unit normal of
- * (b-a)x(c-a).  `vertex` = 0, 1, 2 when p is that vertex (analytic G, H = 0),
- * -1 otherwise (Gauss rules by distance/size, adaptive subdivision). far_degree
- * as in uk_bem_options. */
-void uk_bem_element(const double p[3], const double a[3], const double b[3], const double c[3],
-                    int vertex, int far_degree, double g[3], double h[3]);
-
-/* The same for p inside the triangle at barycentric bary (split in three). */
-void uk_bem_element_inside(const double p[3], const double a[3], const double b[3],
-                           const double c[3], const double bary[3], double g[3], double h[3]);
 
 /* Solve statistics of the last uk_bem_plan_solve. */
 typedef struct {
@@ -209,9 +164,10 @@ typedef struct {
 typedef struct uk_bem_plan uk_bem_plan;
 
 /* Build nodes, assemble A x = B y for the conditions bc[tag], factor A.
+ * opt NULL: the production method (or the bench's uk_bem_research_set_global).
  * The plan keeps a pointer to nothing of the mesh. */
 int uk_bem_plan_create(const uk_mesh *mesh, const uk_bc bc[UK_TAG_COUNT],
-                       const uk_bem_options *opt, uk_bem_plan **out);
+                       const uk_bem_research *opt, uk_bem_plan **out);
 /* Integral of q over the triangles of the tag (all for tag < 0) as the BEM
  * represents it: linear q plus the q correction's edge bubbles (their nodal-q
  * part; the curved-face terms, zero on flat faces, are left out).  *scale =
@@ -227,7 +183,7 @@ int uk_bem_nodes_same_layout(const uk_bem_nodes *a, const uk_bem_nodes *b);
  * splits the nodes differently from Mnodes (uk_bem_nodes_same_layout).  The
  * plan keeps no pointer to M; uk_bem_plan_update re-assembles from scratch. */
 int uk_bem_plan_create_from_matrices(const uk_mesh *mesh, const uk_bc bc[UK_TAG_COUNT],
-                                     const uk_bem_options *opt, const uk_bem_nodes *Mnodes,
+                                     const uk_bem_research *opt, const uk_bem_nodes *Mnodes,
                                      const uk_bem_matrices *M, uk_bem_plan **out);
 /* Re-assemble and re-factor after the mesh's nodes moved (same triangles). */
 int uk_bem_plan_update(uk_bem_plan *plan, const uk_mesh *mesh);
@@ -260,7 +216,7 @@ int uk_bem_plan_solve(uk_bem_plan *plan, double *phi, double *q);
  * pure Neumann problems are made compatible as in uk_bem_plan_solve.  A
  * deferred plan has no uk_bem_plan_solve or uk_bem_plan_update. */
 int uk_bem_plan_create_deferred(const uk_mesh *mesh, const uk_bc bc[UK_TAG_COUNT],
-                                const uk_bem_options *opt, uk_bem_plan **out);
+                                const uk_bem_research *opt, uk_bem_plan **out);
 /* Bytes uk_bem_plan_solve_direct allocates for nrhs data sets. */
 double uk_bem_direct_bytes(const uk_bem_plan *plan, size_t nrhs);
 int uk_bem_plan_solve_direct(uk_bem_plan *plan, const uk_mesh *mesh, size_t nrhs, double *phi, double *q);

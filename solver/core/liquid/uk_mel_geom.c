@@ -8,58 +8,11 @@
 
 #include "uk_dense.h"
 #include "uk_error.h"
+#include "uk_fit.h"
 #include "uk_vec.h"
 
 
 /* ---- least-squares fits ---- */
-
-/* Gaussian elimination with partial pivoting on k x k row-major M; 0 if singular. */
-static int small_solve(int k, double *M, double *rhs)
-{
-    double scale = 0.0;
-    for (int i = 0; i < k * k; i++) scale = fmax(scale, fabs(M[i]));
-    for (int c = 0; c < k; c++) {
-        int p = c;
-        for (int r = c + 1; r < k; r++)
-            if (fabs(M[r * k + c]) > fabs(M[p * k + c])) p = r;
-        if (!(fabs(M[p * k + c]) > 1e-11 * scale)) return 0;
-        if (p != c) {
-            for (int j = 0; j < k; j++) {
-                double t = M[c * k + j];
-                M[c * k + j] = M[p * k + j];
-                M[p * k + j] = t;
-            }
-            double t = rhs[c];
-            rhs[c] = rhs[p];
-            rhs[p] = t;
-        }
-        for (int r = c + 1; r < k; r++) {
-            double f = M[r * k + c] / M[c * k + c];
-            for (int j = c; j < k; j++) M[r * k + j] -= f * M[c * k + j];
-            rhs[r] -= f * rhs[c];
-        }
-    }
-    for (int c = k - 1; c >= 0; c--) {
-        double s = rhs[c];
-        for (int j = c + 1; j < k; j++) s -= M[c * k + j] * rhs[j];
-        rhs[c] = s / M[c * k + c];
-    }
-    return 1;
-}
-
-/* Tangent frame (s, t) of unit normal n. */
-static void tangent_frame(const double *n, double *s, double *t)
-{
-    double ref[3] = {1, 0, 0};
-    if (fabs(n[0]) > 0.8) {
-        ref[0] = 0;
-        ref[1] = 1;
-    }
-    uk_vec_cross(n, ref, s);
-    double ls = sqrt(uk_vec_dot(s, s));
-    for (int d = 0; d < 3; d++) s[d] /= ls;
-    uk_vec_cross(n, s, t);
-}
 
 /* Smallest eigenvalue, relative to the largest, of a fit's scaled normal
  * matrix for the fit to be trusted.  Measured spectra (docs/coupling.md
@@ -68,7 +21,15 @@ static void tangent_frame(const double *n, double *s, double *t)
  * determined only by the rows' curvature). */
 #define UK_MEL_FIT_RCOND 1e-3
 
-static double fit_weight(double u, double v) { return 1.0 / (1.0 + u * u + v * v); }
+/* Weight scale of the node fits, u and v in mean one-ring edge lengths (the
+ * stencil has two rings): a mild taper; the BEM's fits, in stencil radii,
+ * use 16 (uk_bem_impl.h). */
+#define UK_MEL_FIT_SCALE 1.0
+
+/* Pivot tolerance of the node fits' solves (uk_fit_solve): the eigenvalue
+ * ratio above chooses between the models; this refuses a system that cannot
+ * be solved at all (the only check of the last, linear model). */
+#define UK_MEL_FIT_TOL 1e-11
 
 /* Terms of a fit in the tangent frame: bit 0 the constant, then u, v, u^2, uv, v^2. */
 enum { FIT_C = 1, FIT_LIN = 6, FIT_UU = 8, FIT_UV = 16, FIT_VV = 32 };
@@ -97,17 +58,15 @@ static int fit_terms(const uk_mel_geom *g, size_t j, const double *pos, const do
         } else {
             fk = fj; /* the node itself (mode 1) */
         }
-        const double u = uk_vec_dot(r, s) / hs, v = uk_vec_dot(r, t) / hs, wt = fit_weight(u, v);
+        const double u = uk_vec_dot(r, s) / hs, v = uk_vec_dot(r, t) / hs, wt = uk_fit_weight(UK_MEL_FIT_SCALE, u, v);
         const double all[6] = {1.0, u, v, u * u, u * v, v * v};
         double bf[6];
         int c = 0;
         for (int q = 0; q < 6; q++)
             if ((terms >> q) & 1) bf[c++] = all[q];
         const double rhs = mode == 1 ? fk : fk - fj;
-        for (int p = 0; p < np; p++) {
-            y[p] += wt * bf[p] * rhs;
-            for (int q = 0; q < np; q++) M[p * np + q] += wt * bf[p] * bf[q];
-        }
+        for (int p = 0; p < np; p++) y[p] += wt * bf[p] * rhs;
+        uk_fit_accumulate(np, M, wt, bf);
     }
     if (rc) {
         double A[36], ev[6], work[64];
@@ -115,7 +74,7 @@ static int fit_terms(const uk_mel_geom *g, size_t j, const double *pos, const do
         if (uk_dense_sym_eig(np, A, np, ev, work, 64) != UK_OK) return 0;
         *rc = ev[np - 1] > 0.0 ? ev[0] / ev[np - 1] : 0.0;
     }
-    return small_solve(np, M, y);
+    return uk_fit_solve(np, M, y, UK_MEL_FIT_TOL);
 }
 
 /* Principal frame of node j's stencil in the tangent plane: s along the
@@ -123,12 +82,12 @@ static int fit_terms(const uk_mel_geom *g, size_t j, const double *pos, const do
 static void principal_frame(const uk_mel_geom *g, size_t j, const double *pos, const double *n, double *s, double *t)
 {
     double s0[3], t0[3], suu = 0.0, suv = 0.0, svv = 0.0;
-    tangent_frame(n, s0, t0);
+    uk_fit_frame(n, s0, t0);
     const double *pj = &pos[3 * j];
     for (int32_t k = g->st_start[j]; k < g->st_start[j + 1]; k++) {
         double r[3];
         for (int d = 0; d < 3; d++) r[d] = pos[3 * (size_t)g->st_node[k] + d] - pj[d];
-        const double u = uk_vec_dot(r, s0) / g->h[j], v = uk_vec_dot(r, t0) / g->h[j], wt = fit_weight(u, v);
+        const double u = uk_vec_dot(r, s0) / g->h[j], v = uk_vec_dot(r, t0) / g->h[j], wt = uk_fit_weight(UK_MEL_FIT_SCALE, u, v);
         suu += wt * u * u;
         suv += wt * u * v;
         svv += wt * v * v;
@@ -151,7 +110,7 @@ int uk_mel_geom_fit_node(const uk_mel_geom *g, size_t j, const double *pos, cons
     static const int reduced[3] = {FIT_LIN | FIT_UU | FIT_UV, FIT_LIN | FIT_UU, FIT_LIN};
     const int c = mode == 1 ? FIT_C : 0;
     double y[6], rc = 0.0;
-    tangent_frame(n, s, t);
+    uk_fit_frame(n, s, t);
     int ok = fit_terms(g, j, pos, n, f, mode, c | FIT_LIN | FIT_UU | FIT_UV | FIT_VV, s, t, y, &rc) &&
              rc >= UK_MEL_FIT_RCOND;
     if (!ok) {
@@ -161,8 +120,7 @@ int uk_mel_geom_fit_node(const uk_mel_geom *g, size_t j, const double *pos, cons
                  (r == 2 || rc >= UK_MEL_FIT_RCOND);
     }
     if (!ok)
-        return UK_ERROR(UK_ERR_NUMERIC, "nonlinear surface: the neighbours of surface node %zu do not span a plane "
-                        "(least-squares fit singular)", j);
+        return uk_fit_singular("nonlinear surface", "surface node", (long)j);
     if (mode == 0) {
         out[0] = y[0] / g->h[j];
         out[1] = y[1] / g->h[j];
