@@ -1,7 +1,8 @@
 /* uk_h5io — HDF5 files of ukiyane: case files (mesh + roof + scene) and
  * results files (time records appended as the run goes).
  *
- * This module is the only code that includes hdf5.h.  HDF5's own error
+ * This module (the uk_h5io_*.c files of this folder, sharing the private
+ * uk_h5io_impl.h) is the only code that includes hdf5.h.  HDF5's own error
  * printing is switched off; every HDF5 failure becomes one uk_error message
  * naming the file, the object and the innermost HDF5 reason.  The layout of
  * both files (every dataset, type, shape, unit) is in docs/formats.md.

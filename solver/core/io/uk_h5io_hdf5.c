@@ -1,0 +1,368 @@
+/* uk_h5io_hdf5 — the HDF5 adapter's basics: error translation, ids, string
+ * types, attribute and dataset helpers, opening files for reading and checking
+ * their format (uk_h5io_impl.h).
+ *
+ * Every HDF5 call is checked; HDF5's automatic error printing is off and its
+ * error stack is turned into one uk_error message ("<what we were doing>
+ * (HDF5: <innermost reason>)").
+ */
+#include "uk_h5io_impl.h"
+
+#include <errno.h>
+#include <stdarg.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include "uk_error.h"
+
+/* ---- errors --------------------------------------------------------------- */
+
+typedef struct {
+    char last[512];
+    int n;
+} h5_walk;
+
+static herr_t h5_walk_cb(unsigned n, const H5E_error2_t *err, void *data)
+{
+    h5_walk *w = data;
+    (void)n;
+    if (err && err->desc) snprintf(w->last, sizeof w->last, "%s", err->desc);
+    w->n++;
+    return 0;
+}
+
+int uk_h5_error(int code, const char *src, int line, const char *fmt, ...)
+{
+    char msg[1024];
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(msg, sizeof msg, fmt, ap);
+    va_end(ap);
+    h5_walk w;
+    memset(&w, 0, sizeof w);
+    H5Ewalk2(H5E_DEFAULT, H5E_WALK_DOWNWARD, h5_walk_cb, &w);
+    H5Eclear2(H5E_DEFAULT);
+    /* the OS reason when HDF5 reports one ("..., error message = 'No such file or directory', ...") */
+    const char *os = strstr(w.last, "error message = '");
+    if (os) {
+        os += strlen("error message = '");
+        const char *end = strchr(os, '\'');
+        int len = end ? (int)(end - os) : (int)strlen(os);
+        return uk_error_set(code, src, line, "%s: %.*s", msg, len, os);
+    }
+    if (w.n > 0 && w.last[0]) return uk_error_set(code, src, line, "%s (HDF5: %s)", msg, w.last);
+    return uk_error_set(code, src, line, "%s", msg);
+}
+
+/* Silence HDF5's own printing (per thread in a thread-safe HDF5). */
+void uk_h5_quiet(void)
+{
+    H5Eset_auto2(H5E_DEFAULT, NULL, NULL);
+}
+
+void uk_h5_close(hid_t id)
+{
+    if (id < 0) return;
+    switch (H5Iget_type(id)) {
+    case H5I_FILE: H5Fclose(id); break;
+    case H5I_GROUP: H5Gclose(id); break;
+    case H5I_DATASET: H5Dclose(id); break;
+    case H5I_DATASPACE: H5Sclose(id); break;
+    case H5I_DATATYPE: H5Tclose(id); break;
+    case H5I_ATTR: H5Aclose(id); break;
+    case H5I_GENPROP_LST: H5Pclose(id); break;
+    default: break;
+    }
+}
+
+char *uk_h5_strdup(const char *s)
+{
+    size_t n = strlen(s) + 1;
+    char *d = malloc(n);
+    if (d) memcpy(d, s, n);
+    return d;
+}
+/* ---- small writers ----------------------------------------------------------- */
+
+/* A fixed-length UTF-8 string type for `len` bytes (HDF5 needs >= 1). */
+hid_t uk_h5_string_type(size_t len)
+{
+    hid_t t = H5Tcopy(H5T_C_S1);
+    if (t < 0) return t;
+    if (H5Tset_size(t, len > 0 ? len : 1) < 0 || H5Tset_strpad(t, H5T_STR_NULLPAD) < 0 ||
+        H5Tset_cset(t, H5T_CSET_UTF8) < 0) {
+        H5Tclose(t);
+        return -1;
+    }
+    return t;
+}
+
+int uk_h5_attr_write_string(hid_t obj, const char *name, const char *value, const char *file)
+{
+    int status = UK_OK;
+    hid_t type = -1, space = -1, attr = -1;
+    if (!value) value = "";
+    size_t len = strlen(value);
+    H5_CHECK_GOTO((type = uk_h5_string_type(len)) >= 0, UK_ERR_LIB, "%s: cannot make a string type", file);
+    H5_CHECK_GOTO((space = H5Screate(H5S_SCALAR)) >= 0, UK_ERR_LIB, "%s: cannot make a dataspace", file);
+    H5_CHECK_GOTO((attr = H5Acreate2(obj, name, type, space, H5P_DEFAULT, H5P_DEFAULT)) >= 0,
+                  UK_ERR_IO, "%s: cannot create attribute '%s'", file, name);
+    /* a buffer of at least 1 byte: for "" HDF5 writes the padding byte */
+    H5_CHECK_GOTO(H5Awrite(attr, type, len > 0 ? value : "\0") >= 0, UK_ERR_IO,
+                  "%s: cannot write attribute '%s'", file, name);
+cleanup:
+    uk_h5_close(attr);
+    uk_h5_close(space);
+    uk_h5_close(type);
+    return status;
+}
+
+static int attr_write_scalar(hid_t obj, const char *name, hid_t filetype, hid_t memtype,
+                             const void *value, const char *file)
+{
+    int status = UK_OK;
+    hid_t space = -1, attr = -1;
+    H5_CHECK_GOTO((space = H5Screate(H5S_SCALAR)) >= 0, UK_ERR_LIB, "%s: cannot make a dataspace", file);
+    H5_CHECK_GOTO((attr = H5Acreate2(obj, name, filetype, space, H5P_DEFAULT, H5P_DEFAULT)) >= 0,
+                  UK_ERR_IO, "%s: cannot create attribute '%s'", file, name);
+    H5_CHECK_GOTO(H5Awrite(attr, memtype, value) >= 0, UK_ERR_IO, "%s: cannot write attribute '%s'",
+                  file, name);
+cleanup:
+    uk_h5_close(attr);
+    uk_h5_close(space);
+    return status;
+}
+
+int uk_h5_attr_write_double(hid_t obj, const char *name, double v, const char *file)
+{
+    return attr_write_scalar(obj, name, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, &v, file);
+}
+
+int uk_h5_attr_write_int(hid_t obj, const char *name, int v, const char *file)
+{
+    int32_t x = (int32_t)v;
+    return attr_write_scalar(obj, name, H5T_STD_I32LE, H5T_NATIVE_INT32, &x, file);
+}
+
+/* Create dataset loc/name of `rank` dims and write buf (unless it has no elements).
+ * *out_ds receives the open dataset when non-NULL (else it is closed). */
+int uk_h5_dataset_write(hid_t loc, const char *name, hid_t filetype, hid_t memtype, int rank,
+                        const hsize_t *dims, const void *buf, const char *file, hid_t *out_ds)
+{
+    int status = UK_OK;
+    hid_t space = -1, ds = -1;
+    hsize_t count = 1;
+    for (int i = 0; i < rank; i++) count *= dims[i];
+    H5_CHECK_GOTO((space = H5Screate_simple(rank, dims, NULL)) >= 0, UK_ERR_LIB,
+                  "%s: cannot make a dataspace for '%s'", file, name);
+    H5_CHECK_GOTO((ds = H5Dcreate2(loc, name, filetype, space, H5P_DEFAULT, H5P_DEFAULT,
+                                   H5P_DEFAULT)) >= 0,
+                  UK_ERR_IO, "%s: cannot create dataset '%s'", file, name);
+    if (count > 0)
+        H5_CHECK_GOTO(H5Dwrite(ds, memtype, H5S_ALL, H5S_ALL, H5P_DEFAULT, buf) >= 0, UK_ERR_IO,
+                      "%s: cannot write dataset '%s'", file, name);
+    if (out_ds) {
+        *out_ds = ds;
+        ds = -1;
+    }
+cleanup:
+    uk_h5_close(ds);
+    uk_h5_close(space);
+    return status;
+}
+
+hid_t uk_h5_fapl(int latest)
+{
+    hid_t fapl = H5Pcreate(H5P_FILE_ACCESS);
+    if (fapl < 0) return fapl;
+    /* STRONG: H5Fclose really closes the file (no object may keep it open) */
+    if (H5Pset_fclose_degree(fapl, H5F_CLOSE_STRONG) < 0 ||
+        (latest && H5Pset_libver_bounds(fapl, H5F_LIBVER_LATEST, H5F_LIBVER_LATEST) < 0)) {
+        H5Pclose(fapl);
+        return -1;
+    }
+    return fapl;
+}
+
+/* ---- small readers ------------------------------------------------------------ */
+
+/* Open a file read-only; a file still open for SWMR writing (a running or
+ * crashed solve) is opened as a SWMR reader. */
+int uk_h5_open_read(const char *path, const char *what, hid_t *out)
+{
+    int status = UK_OK;
+    hid_t fapl = -1, file = -1;
+    *out = -1;
+    if (access(path, R_OK) != 0) {
+        int e = errno;
+        return UK_ERROR(UK_ERR_IO, "cannot open %s %s: %s", what, path, strerror(e));
+    }
+    htri_t is = H5Fis_hdf5(path);
+    H5Eclear2(H5E_DEFAULT);
+    if (is <= 0)
+        return UK_ERROR(UK_ERR_INPUT, "%s is not an HDF5 file (expected a ukiyane %s)", path, what);
+    H5_CHECK_GOTO((fapl = uk_h5_fapl(0)) >= 0, UK_ERR_LIB, "%s: cannot make file access properties", path);
+    file = H5Fopen(path, H5F_ACC_RDONLY, fapl);
+    if (file < 0) {
+        H5Eclear2(H5E_DEFAULT);
+        file = H5Fopen(path, H5F_ACC_RDONLY | H5F_ACC_SWMR_READ, fapl);
+    }
+    H5_CHECK_GOTO(file >= 0, UK_ERR_IO, "cannot open %s %s", what, path);
+    *out = file;
+cleanup:
+    uk_h5_close(fapl);
+    return status;
+}
+
+/* Read a string attribute or scalar string dataset (fixed or variable length) into *out (malloc'ed). */
+int uk_h5_read_string(hid_t obj, int is_attr, const char *what, const char *file, char **out)
+{
+    int status = UK_OK;
+    hid_t ftype = -1, mtype = -1;
+    char *buf = NULL;
+    *out = NULL;
+    ftype = is_attr ? H5Aget_type(obj) : H5Dget_type(obj);
+    H5_CHECK_GOTO(ftype >= 0, UK_ERR_INPUT, "%s: cannot read the type of %s", file, what);
+    UK_CHECK_GOTO(H5Tget_class(ftype) == H5T_STRING, UK_ERR_INPUT, "%s: %s is not a string", file, what);
+    htri_t vl = H5Tis_variable_str(ftype);
+    H5_CHECK_GOTO(vl >= 0, UK_ERR_INPUT, "%s: cannot read the type of %s", file, what);
+    if (vl) {
+        char *p = NULL;
+        H5_CHECK_GOTO((mtype = H5Tcopy(H5T_C_S1)) >= 0 && H5Tset_size(mtype, H5T_VARIABLE) >= 0,
+                      UK_ERR_LIB, "%s: cannot make a string type", file);
+        herr_t rc = is_attr ? H5Aread(obj, mtype, &p) : H5Dread(obj, mtype, H5S_ALL, H5S_ALL, H5P_DEFAULT, &p);
+        H5_CHECK_GOTO(rc >= 0, UK_ERR_INPUT, "%s: cannot read %s", file, what);
+        buf = uk_h5_strdup(p ? p : "");
+        if (p) H5free_memory(p);
+        UK_CHECK_GOTO(buf, UK_ERR_NOMEM, "out of memory");
+    } else {
+        size_t size = H5Tget_size(ftype);
+        H5_CHECK_GOTO(size > 0, UK_ERR_INPUT, "%s: cannot read the size of %s", file, what);
+        H5_CHECK_GOTO((mtype = uk_h5_string_type(size)) >= 0, UK_ERR_LIB, "%s: cannot make a string type", file);
+        UK_CHECK_GOTO(buf = calloc(size + 1, 1), UK_ERR_NOMEM, "out of memory reading %s", what);
+        herr_t rc = is_attr ? H5Aread(obj, mtype, buf) : H5Dread(obj, mtype, H5S_ALL, H5S_ALL, H5P_DEFAULT, buf);
+        H5_CHECK_GOTO(rc >= 0, UK_ERR_INPUT, "%s: cannot read %s", file, what);
+    }
+    *out = buf;
+    buf = NULL;
+cleanup:
+    free(buf);
+    uk_h5_close(mtype);
+    uk_h5_close(ftype);
+    return status;
+}
+
+int uk_h5_attr_read_string(hid_t obj, const char *name, const char *where, const char *file, char **out)
+{
+    int status = UK_OK;
+    hid_t a = -1;
+    *out = NULL;
+    htri_t ex = H5Aexists(obj, name);
+    H5_CHECK_GOTO(ex >= 0, UK_ERR_INPUT, "%s: cannot look up attribute '%s' of %s", file, name, where);
+    UK_CHECK_GOTO(ex > 0, UK_ERR_INPUT, "%s: %s has no attribute '%s'", file, where, name);
+    H5_CHECK_GOTO((a = H5Aopen(obj, name, H5P_DEFAULT)) >= 0, UK_ERR_INPUT,
+                  "%s: cannot open attribute '%s' of %s", file, name, where);
+    char what[256];
+    snprintf(what, sizeof what, "attribute '%s' of %s", name, where);
+    UK_CALL_GOTO(uk_h5_read_string(a, 1, what, file, out));
+cleanup:
+    uk_h5_close(a);
+    return status;
+}
+
+int uk_h5_attr_read_number(hid_t obj, const char *name, hid_t memtype, void *out, const char *where,
+                           const char *file)
+{
+    int status = UK_OK;
+    hid_t a = -1, space = -1, type = -1;
+    htri_t ex = H5Aexists(obj, name);
+    H5_CHECK_GOTO(ex >= 0, UK_ERR_INPUT, "%s: cannot look up attribute '%s' of %s", file, name, where);
+    UK_CHECK_GOTO(ex > 0, UK_ERR_INPUT, "%s: %s has no attribute '%s'", file, where, name);
+    H5_CHECK_GOTO((a = H5Aopen(obj, name, H5P_DEFAULT)) >= 0, UK_ERR_INPUT,
+                  "%s: cannot open attribute '%s' of %s", file, name, where);
+    H5_CHECK_GOTO((space = H5Aget_space(a)) >= 0 && (type = H5Aget_type(a)) >= 0, UK_ERR_INPUT,
+                  "%s: cannot read attribute '%s' of %s", file, name, where);
+    H5T_class_t cls = H5Tget_class(type);
+    UK_CHECK_GOTO(H5Sget_simple_extent_npoints(space) == 1 && (cls == H5T_INTEGER || cls == H5T_FLOAT),
+                  UK_ERR_INPUT, "%s: attribute '%s' of %s is not a single number", file, name, where);
+    H5_CHECK_GOTO(H5Aread(a, memtype, out) >= 0, UK_ERR_INPUT, "%s: cannot read attribute '%s' of %s",
+                  file, name, where);
+cleanup:
+    uk_h5_close(type);
+    uk_h5_close(space);
+    uk_h5_close(a);
+    return status;
+}
+
+/* Open dataset loc/name and check its class and shape: rank `rank`, dims[i]
+ * equal to want[i] unless want[i] == 0 (then any; the size goes to got[i]). */
+int uk_h5_dataset_open_checked(hid_t loc, const char *name, const char *where, H5T_class_t cls,
+                               int rank, const hsize_t *want, hsize_t *got, const char *file,
+                                hid_t *out)
+{
+    int status = UK_OK;
+    hid_t ds = -1, space = -1, type = -1;
+    *out = -1;
+    htri_t ex = H5Lexists(loc, name, H5P_DEFAULT);
+    H5_CHECK_GOTO(ex >= 0, UK_ERR_INPUT, "%s: cannot look up %s/%s", file, where, name);
+    UK_CHECK_GOTO(ex > 0, UK_ERR_INPUT, "%s: dataset %s/%s is missing", file, where, name);
+    H5_CHECK_GOTO((ds = H5Dopen2(loc, name, H5P_DEFAULT)) >= 0, UK_ERR_INPUT,
+                  "%s: cannot open dataset %s/%s", file, where, name);
+    H5_CHECK_GOTO((space = H5Dget_space(ds)) >= 0 && (type = H5Dget_type(ds)) >= 0, UK_ERR_INPUT,
+                  "%s: cannot read the shape of %s/%s", file, where, name);
+    UK_CHECK_GOTO(H5Tget_class(type) == cls, UK_ERR_INPUT, "%s: %s/%s should hold %s numbers", file,
+                  where, name, cls == H5T_FLOAT ? "floating-point" : "integer");
+    hsize_t dims[8];
+    int r = H5Sget_simple_extent_dims(space, dims, NULL);
+    H5_CHECK_GOTO(r >= 0, UK_ERR_INPUT, "%s: cannot read the shape of %s/%s", file, where, name);
+    UK_CHECK_GOTO(r == rank, UK_ERR_INPUT, "%s: %s/%s has rank %d, expected %d", file, where, name, r,
+                  rank);
+    for (int i = 0; i < rank; i++) {
+        UK_CHECK_GOTO(want[i] == 0 || dims[i] == want[i], UK_ERR_INPUT,
+                      "%s: %s/%s has size %llu in dimension %d, expected %llu", file, where, name,
+                      (unsigned long long)dims[i], i, (unsigned long long)want[i]);
+        if (got) got[i] = dims[i];
+    }
+    *out = ds;
+    ds = -1;
+cleanup:
+    uk_h5_close(type);
+    uk_h5_close(space);
+    uk_h5_close(ds);
+    return status;
+}
+
+int uk_h5_dataset_read_all(hid_t ds, hid_t memtype, void *buf, hsize_t count, const char *what,
+                           const char *file)
+{
+    if (count == 0) return UK_OK;
+    if (H5Dread(ds, memtype, H5S_ALL, H5S_ALL, H5P_DEFAULT, buf) < 0)
+        return H5_FAIL(UK_ERR_INPUT, "%s: cannot read %s", file, what);
+    return UK_OK;
+}
+
+
+/* Check the root attributes: format is one of the accepted names, version readable. */
+int uk_h5_check_format(hid_t file, const char *path, const char *what, const char *f1, const char *f2)
+{
+    int status = UK_OK;
+    char *fmt = NULL;
+    htri_t ex = H5Aexists(file, "format");
+    H5_CHECK_GOTO(ex >= 0, UK_ERR_INPUT, "%s: cannot read its attributes", path);
+    UK_CHECK_GOTO(ex > 0, UK_ERR_INPUT,
+                  "%s is an HDF5 file but not a ukiyane %s (no 'format' attribute on /)", path, what);
+    UK_CALL_GOTO(uk_h5_attr_read_string(file, "format", "/", path, &fmt));
+    UK_CHECK_GOTO(strcmp(fmt, f1) == 0 || (f2 && strcmp(fmt, f2) == 0), UK_ERR_INPUT,
+                  "%s is a '%s' file, not a ukiyane %s (format '%s')", path, fmt, what, f1);
+    int32_t version = 0;
+    UK_CALL_GOTO(uk_h5_attr_read_number(file, "format_version", H5T_NATIVE_INT32, &version, "/", path));
+    UK_CHECK_GOTO(version >= 1 && version <= UK_H5_FORMAT_VERSION, UK_ERR_INPUT,
+                  "%s: format_version %d, this build reads versions 1..%d (written by a newer ukiyane?)",
+                  path, (int)version, UK_H5_FORMAT_VERSION);
+cleanup:
+    free(fmt);
+    return status;
+}

@@ -1,0 +1,111 @@
+/* uk_h5io_impl — private to solver/core/io: the HDF5 helpers shared by the
+ * uk_h5io_*.c files.  The only header that includes hdf5.h; never include it
+ * outside io/.  Every helper returns a uk_error status with one message naming
+ * the file and the object (HDF5's innermost reason appended). */
+#ifndef UK_H5IO_IMPL_H
+#define UK_H5IO_IMPL_H
+
+#include <stddef.h>
+
+#include <hdf5.h>
+
+#include "uk_h5io.h"
+
+#define UK_H5_CASE_FORMAT "ukiyane-case"
+#define UK_H5_RESULTS_FORMAT "ukiyane-results"
+#define UK_H5_FORMAT_VERSION 1
+#define UK_H5_SERIES_NAME_MAX 63
+
+/* ---- errors and ids (uk_h5io_hdf5.c) ---- */
+
+/* Record `code` with our message plus the innermost HDF5 reason, and clear HDF5's stack. */
+int uk_h5_error(int code, const char *src, int line, const char *fmt, ...) __attribute__((format(printf, 4, 5)));
+
+#define H5_FAIL(code, ...) uk_h5_error((code), __FILE__, __LINE__, __VA_ARGS__)
+#define H5_CHECK_GOTO(cond, code, ...)                   \
+    do {                                                 \
+        if (!(cond)) {                                   \
+            status = H5_FAIL((code), __VA_ARGS__);       \
+            goto cleanup;                                \
+        }                                                \
+    } while (0)
+
+/* Silence HDF5's own printing; called on entry of every public function. */
+void uk_h5_quiet(void);
+/* Close any HDF5 id (negative ids are ignored). */
+void uk_h5_close(hid_t id);
+char *uk_h5_strdup(const char *s);
+/* File access properties: strong close degree, and the latest format when `latest` (SWMR needs it). */
+hid_t uk_h5_fapl(int latest);
+
+/* ---- writing ---- */
+
+/* A fixed-length NUL-padded UTF-8 string type of `len` bytes (at least 1). */
+hid_t uk_h5_string_type(size_t len);
+int uk_h5_attr_write_string(hid_t obj, const char *name, const char *value, const char *file);
+int uk_h5_attr_write_double(hid_t obj, const char *name, double v, const char *file);
+int uk_h5_attr_write_int(hid_t obj, const char *name, int v, const char *file);
+/* Create dataset loc/name of `rank` dims and write buf (unless it has no elements).
+ * *out_ds receives the open dataset when non-NULL (else it is closed). */
+int uk_h5_dataset_write(hid_t loc, const char *name, hid_t filetype, hid_t memtype, int rank, const hsize_t *dims,
+                        const void *buf, const char *file, hid_t *out_ds);
+
+/* ---- reading ---- */
+
+/* Open a file read-only (as a SWMR reader when it is still open for SWMR writing). */
+int uk_h5_open_read(const char *path, const char *what, hid_t *out);
+/* Root attributes: `format` is f1 or f2 (f2 may be NULL), format_version readable by this build. */
+int uk_h5_check_format(hid_t file, const char *path, const char *what, const char *f1, const char *f2);
+/* A string attribute or scalar string dataset (fixed or variable length) into *out (malloc'ed). */
+int uk_h5_read_string(hid_t obj, int is_attr, const char *what, const char *file, char **out);
+int uk_h5_attr_read_string(hid_t obj, const char *name, const char *where, const char *file, char **out);
+int uk_h5_attr_read_number(hid_t obj, const char *name, hid_t memtype, void *out, const char *where,
+                           const char *file);
+/* Open dataset loc/name and check its class and shape: rank `rank`, dims[i]
+ * equal to want[i] unless want[i] == 0 (then any; the size goes to got[i]). */
+int uk_h5_dataset_open_checked(hid_t loc, const char *name, const char *where, H5T_class_t cls, int rank,
+                               const hsize_t *want, hsize_t *got, const char *file, hid_t *out);
+int uk_h5_dataset_read_all(hid_t ds, hid_t memtype, void *buf, hsize_t count, const char *what, const char *file);
+
+/* ---- case groups (uk_h5io_case.c) ---- */
+
+/* /mesh, /roof and /scene into an open file (mesh and roof may be NULL). */
+int uk_h5_write_case(hid_t file, const uk_mesh *mesh, const uk_roof *roof, const char *scene_text,
+                     const char *scene_file, const char *path);
+
+/* ---- time series (uk_h5io_series.c) ---- */
+
+/* A series being written: /results/<name>, float64 [T, dims...], extendible along T. */
+typedef struct {
+    char name[UK_H5_SERIES_NAME_MAX + 1];
+    hid_t ds;
+    hid_t mspace;                       /* memory space of one record */
+    int rank;                           /* per-record rank */
+    hsize_t dims[UK_H5IO_MAX_RANK + 1]; /* full dims [T, ...] */
+} uk_h5_series_w;
+
+/* A series being read. */
+typedef struct {
+    char *name;
+    char *unit;
+    hid_t ds;
+    int rank; /* per-record */
+    hsize_t dims[UK_H5IO_MAX_RANK + 1];
+    size_t count; /* values per record */
+} uk_h5_series_r;
+
+/* 1..63 characters of [A-Za-z0-9_.-], not "time". */
+int uk_h5_series_name_ok(const char *name);
+/* Create an extendible [0, dims...] float64 dataset under group g. */
+int uk_h5_series_create(hid_t g, const char *name, int rank, const size_t *dims, const char *unit,
+                        const char *desc, const char *path, uk_h5_series_w *s);
+void uk_h5_series_release(uk_h5_series_w *s);
+/* Extend series s to records + 1 and write one record at index `records`. */
+int uk_h5_series_append(uk_h5_series_w *s, size_t records, const double *data, const char *path);
+
+int uk_h5_series_open(hid_t g, const char *name, const char *path, uk_h5_series_r *s);
+void uk_h5_series_close(uk_h5_series_r *s);
+/* Record k (< records, the file's complete records) of s into out[0..n-1]; n must be s->count. */
+int uk_h5_series_read(const uk_h5_series_r *s, size_t records, const char *path, size_t k, double *out, size_t n);
+
+#endif

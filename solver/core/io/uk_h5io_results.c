@@ -1,0 +1,307 @@
+/* uk_h5io_results — results files: creation with the case, the pore springs
+ * and every series declared, one record per append (SWMR, flushed), and the
+ * reader (also of a file still being written or left by a crash). */
+#include "uk_h5io_impl.h"
+
+#include <math.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "uk_error.h"
+
+/* ---- writing ---- */
+
+struct uk_h5io_results {
+    char *path;
+    hid_t file;
+    uk_h5_series_w time;
+    uk_h5_series_w *s;
+    size_t n_series;
+    size_t records;
+    double last_t;
+    int swmr; /* 1 when the file is in SWMR-write mode */
+};
+
+int uk_h5io_results_create(const char *path, const uk_h5io_results_info *info,
+                           const uk_h5io_series *series, size_t n_series, uk_h5io_results **out)
+{
+    int status = UK_OK;
+    uk_h5io_results *res = NULL;
+    hid_t fapl = -1, g = -1;
+    uk_h5_quiet();
+    UK_CHECK(out != NULL, UK_ERR_INPUT, "uk_h5io_results_create: no output pointer");
+    *out = NULL;
+    UK_CHECK(path && *path, UK_ERR_INPUT, "uk_h5io_results_create: no file name given");
+    UK_CHECK(n_series == 0 || series != NULL, UK_ERR_INPUT, "uk_h5io_results_create: no series given");
+    for (size_t i = 0; i < n_series; i++) {
+        UK_CHECK(uk_h5_series_name_ok(series[i].name), UK_ERR_INPUT,
+                 "%s: series name '%s' must be 1..%d characters of [A-Za-z0-9_.-] and not 'time'", path,
+                 series[i].name ? series[i].name : "(null)", UK_H5_SERIES_NAME_MAX);
+        UK_CHECK(series[i].rank >= 0 && series[i].rank <= UK_H5IO_MAX_RANK, UK_ERR_INPUT,
+                 "%s: series '%s' has rank %d, expected 0..%d", path, series[i].name, series[i].rank,
+                 UK_H5IO_MAX_RANK);
+        for (size_t j = 0; j < i; j++)
+            UK_CHECK(strcmp(series[i].name, series[j].name) != 0, UK_ERR_INPUT,
+                     "%s: series '%s' is declared twice", path, series[i].name);
+    }
+    UK_CHECK_GOTO(res = calloc(1, sizeof *res), UK_ERR_NOMEM, "out of memory");
+    res->file = -1;
+    res->time.ds = res->time.mspace = -1;
+    UK_CHECK_GOTO(res->path = uk_h5_strdup(path), UK_ERR_NOMEM, "out of memory");
+    UK_CHECK_GOTO(res->s = calloc(n_series ? n_series : 1, sizeof *res->s), UK_ERR_NOMEM, "out of memory");
+    for (size_t i = 0; i < n_series; i++) res->s[i].ds = res->s[i].mspace = -1;
+
+    /* SWMR needs the latest file format */
+    H5_CHECK_GOTO((fapl = uk_h5_fapl(1)) >= 0, UK_ERR_LIB, "%s: cannot make file access properties", path);
+    H5_CHECK_GOTO((res->file = H5Fcreate(path, H5F_ACC_TRUNC, H5P_DEFAULT, fapl)) >= 0, UK_ERR_IO,
+                  "cannot create results file %s", path);
+    UK_CALL_GOTO(uk_h5_attr_write_string(res->file, "format", UK_H5_RESULTS_FORMAT, path));
+    UK_CALL_GOTO(uk_h5_attr_write_int(res->file, "format_version", UK_H5_FORMAT_VERSION, path));
+    UK_CALL_GOTO(uk_h5_attr_write_string(res->file, "case_file", info ? info->case_file : NULL, path));
+    UK_CALL_GOTO(uk_h5_write_case(res->file, info ? info->mesh : NULL, info ? info->roof : NULL,
+                                  info ? info->scene_text : NULL, info ? info->scene_file : NULL, path));
+    H5_CHECK_GOTO((g = H5Gcreate2(res->file, "results", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT)) >= 0,
+                  UK_ERR_IO, "%s: cannot create group /results", path);
+    UK_CALL_GOTO(uk_h5_series_create(g, "time", 0, NULL, "s", "time of each record", path, &res->time));
+    for (size_t i = 0; i < n_series; i++) {
+        res->n_series = i + 1; /* so close releases a half-made series too */
+        UK_CALL_GOTO(uk_h5_series_create(g, series[i].name, series[i].rank, series[i].dims, series[i].unit,
+                                         series[i].description, path, &res->s[i]));
+    }
+    uk_h5_close(g);
+    g = -1;
+    /* From here on the file stays consistent on disk between flushes. */
+    if (H5Fstart_swmr_write(res->file) >= 0) {
+        res->swmr = 1;
+    } else {
+        H5Eclear2(H5E_DEFAULT); /* plain flushes per record still keep what was written */
+        H5_CHECK_GOTO(H5Fflush(res->file, H5F_SCOPE_GLOBAL) >= 0, UK_ERR_IO, "%s: cannot flush", path);
+    }
+    *out = res;
+    res = NULL;
+cleanup:
+    uk_h5_close(g);
+    uk_h5_close(fapl);
+    if (res) {
+        int keep = status;
+        uk_h5io_results_close(&res);
+        status = keep;
+    }
+    return status;
+}
+
+int uk_h5io_results_append(uk_h5io_results *res, double t, const double *const *data)
+{
+    UK_CHECK(res != NULL, UK_ERR_INPUT, "uk_h5io_results_append: no results file");
+    uk_h5_quiet();
+    UK_CHECK(isfinite(t), UK_ERR_NUMERIC, "%s: record time %g is not finite", res->path, t);
+    UK_CHECK(res->records == 0 || t > res->last_t, UK_ERR_INPUT,
+             "%s: record time %.17g s is not after the previous record's %.17g s", res->path, t, res->last_t);
+    UK_CHECK(res->n_series == 0 || data != NULL, UK_ERR_INPUT, "%s: no record data given", res->path);
+    for (size_t i = 0; i < res->n_series; i++)
+        UK_CHECK(data[i] != NULL, UK_ERR_INPUT, "%s: no data for series '%s'", res->path, res->s[i].name);
+    /* series first, time last: a crash in between leaves time one short, so
+     * readers (which take the shortest length) never see a record without data */
+    for (size_t i = 0; i < res->n_series; i++)
+        UK_CALL(uk_h5_series_append(&res->s[i], res->records, data[i], res->path));
+    UK_CALL(uk_h5_series_append(&res->time, res->records, &t, res->path));
+    if (H5Fflush(res->file, H5F_SCOPE_GLOBAL) < 0)
+        return H5_FAIL(UK_ERR_IO, "%s: cannot flush record %zu", res->path, res->records);
+    res->records++;
+    res->last_t = t;
+    return UK_OK;
+}
+
+size_t uk_h5io_results_records(const uk_h5io_results *res)
+{
+    return res ? res->records : 0;
+}
+
+int uk_h5io_results_close(uk_h5io_results **res)
+{
+    int status = UK_OK;
+    if (!res || !*res) return UK_OK;
+    uk_h5io_results *r = *res;
+    uk_h5_quiet();
+    for (size_t i = 0; i < r->n_series; i++) uk_h5_series_release(&r->s[i]);
+    uk_h5_series_release(&r->time);
+    if (r->file >= 0 && H5Fclose(r->file) < 0)
+        status = H5_FAIL(UK_ERR_IO, "%s: cannot close the results file", r->path);
+    free(r->s);
+    free(r->path);
+    free(r);
+    *res = NULL;
+    return status;
+}
+
+/* ---- reading ---- */
+
+struct uk_h5io_reader {
+    char *path;
+    hid_t file;
+    uk_h5_series_r time;
+    uk_h5_series_r *s;
+    size_t n_series, cap;
+    size_t records;
+};
+
+typedef struct {
+    uk_h5io_reader *rd;
+    hid_t g;
+    int status;
+} iter_ctx;
+
+static herr_t reader_iter_cb(hid_t g, const char *name, const H5L_info_t *info, void *data)
+{
+    iter_ctx *c = data;
+    uk_h5io_reader *rd = c->rd;
+    (void)info;
+    if (strcmp(name, "time") == 0) return 0;
+    if (rd->n_series == rd->cap) {
+        size_t cap = rd->cap ? 2 * rd->cap : 8;
+        uk_h5_series_r *s = realloc(rd->s, cap * sizeof *s);
+        if (!s) {
+            c->status = UK_ERROR(UK_ERR_NOMEM, "out of memory");
+            return -1;
+        }
+        rd->s = s;
+        rd->cap = cap;
+    }
+    uk_h5_series_r *s = &rd->s[rd->n_series];
+    memset(s, 0, sizeof *s);
+    c->status = uk_h5_series_open(g, name, rd->path, s);
+    rd->n_series++; /* released by close even when open failed half-way */
+    return c->status == UK_OK ? 0 : -1;
+}
+
+int uk_h5io_reader_open(const char *path, uk_h5io_reader **out)
+{
+    int status = UK_OK;
+    uk_h5io_reader *rd = NULL;
+    hid_t g = -1;
+    uk_h5_quiet();
+    UK_CHECK(out != NULL, UK_ERR_INPUT, "uk_h5io_reader_open: no output pointer");
+    *out = NULL;
+    UK_CHECK(path && *path, UK_ERR_INPUT, "uk_h5io_reader_open: no file name given");
+    UK_CHECK_GOTO(rd = calloc(1, sizeof *rd), UK_ERR_NOMEM, "out of memory");
+    rd->file = -1;
+    rd->time.ds = -1;
+    UK_CHECK_GOTO(rd->path = uk_h5_strdup(path), UK_ERR_NOMEM, "out of memory");
+    UK_CALL_GOTO(uk_h5_open_read(path, "results file", &rd->file));
+    UK_CALL_GOTO(uk_h5_check_format(rd->file, path, "results file", UK_H5_RESULTS_FORMAT, NULL));
+    htri_t ex = H5Lexists(rd->file, "results", H5P_DEFAULT);
+    UK_CHECK_GOTO(ex > 0, UK_ERR_INPUT, "%s: has no /results group", path);
+    H5_CHECK_GOTO((g = H5Gopen2(rd->file, "results", H5P_DEFAULT)) >= 0, UK_ERR_INPUT,
+                  "%s: cannot open /results", path);
+    ex = H5Lexists(g, "time", H5P_DEFAULT);
+    UK_CHECK_GOTO(ex > 0, UK_ERR_INPUT, "%s: dataset /results/time is missing", path);
+    UK_CALL_GOTO(uk_h5_series_open(g, "time", path, &rd->time));
+    UK_CHECK_GOTO(rd->time.rank == 0, UK_ERR_INPUT, "%s: /results/time should have shape [T]", path);
+    iter_ctx c = {rd, g, UK_OK};
+    hsize_t idx = 0;
+    herr_t rc = H5Literate(g, H5_INDEX_NAME, H5_ITER_INC, &idx, reader_iter_cb, &c);
+    if (c.status != UK_OK) {
+        status = c.status;
+        goto cleanup;
+    }
+    H5_CHECK_GOTO(rc >= 0, UK_ERR_INPUT, "%s: cannot list /results", path);
+    rd->records = (size_t)rd->time.dims[0];
+    for (size_t i = 0; i < rd->n_series; i++)
+        if ((size_t)rd->s[i].dims[0] < rd->records) rd->records = (size_t)rd->s[i].dims[0];
+    *out = rd;
+    rd = NULL;
+cleanup:
+    uk_h5_close(g);
+    uk_h5io_reader_close(&rd);
+    return status;
+}
+
+void uk_h5io_reader_close(uk_h5io_reader **reader)
+{
+    if (!reader || !*reader) return;
+    uk_h5io_reader *rd = *reader;
+    for (size_t i = 0; i < rd->n_series; i++) uk_h5_series_close(&rd->s[i]);
+    uk_h5_series_close(&rd->time);
+    free(rd->s);
+    if (rd->file >= 0) {
+        H5Fclose(rd->file); /* read-only: nothing to lose if it fails */
+        H5Eclear2(H5E_DEFAULT);
+    }
+    free(rd->path);
+    free(rd);
+    *reader = NULL;
+}
+
+size_t uk_h5io_reader_records(const uk_h5io_reader *reader)
+{
+    return reader ? reader->records : 0;
+}
+
+size_t uk_h5io_reader_series_count(const uk_h5io_reader *reader)
+{
+    return reader ? reader->n_series : 0;
+}
+
+const char *uk_h5io_reader_series_name(const uk_h5io_reader *reader, size_t i)
+{
+    return reader && i < reader->n_series ? reader->s[i].name : NULL;
+}
+
+static const uk_h5_series_r *find_series(const uk_h5io_reader *rd, const char *name)
+{
+    if (!rd || !name) return NULL;
+    if (strcmp(name, "time") == 0) return &rd->time;
+    for (size_t i = 0; i < rd->n_series; i++)
+        if (strcmp(rd->s[i].name, name) == 0) return &rd->s[i];
+    return NULL;
+}
+
+static int no_series(const uk_h5io_reader *rd, const char *name)
+{
+    char list[1024];
+    size_t len = 0;
+    list[0] = '\0';
+    for (size_t i = 0; i < rd->n_series && len < sizeof list; i++) {
+        int w = snprintf(list + len, sizeof list - len, "%s%s", i ? ", " : "", rd->s[i].name);
+        if (w < 0) break;
+        len += (size_t)w;
+    }
+    return UK_ERROR(UK_ERR_INPUT, "%s: no series '%s' in /results (has: %s)", rd->path, name ? name : "(null)",
+                    rd->n_series ? list : "none");
+}
+
+int uk_h5io_reader_shape(const uk_h5io_reader *reader, const char *name, int *rank,
+                         size_t dims[UK_H5IO_MAX_RANK], size_t *count)
+{
+    UK_CHECK(reader != NULL, UK_ERR_INPUT, "uk_h5io_reader_shape: no reader");
+    const uk_h5_series_r *s = find_series(reader, name);
+    if (!s) return no_series(reader, name);
+    if (rank) *rank = s->rank;
+    if (dims)
+        for (int i = 0; i < UK_H5IO_MAX_RANK; i++) dims[i] = i < s->rank ? (size_t)s->dims[i + 1] : 0;
+    if (count) *count = s->count;
+    return UK_OK;
+}
+
+const char *uk_h5io_reader_unit(const uk_h5io_reader *reader, const char *name)
+{
+    const uk_h5_series_r *s = find_series(reader, name);
+    return s ? s->unit : NULL;
+}
+
+
+int uk_h5io_reader_time(const uk_h5io_reader *reader, size_t k, double *t)
+{
+    UK_CHECK(reader != NULL && t != NULL, UK_ERR_INPUT, "uk_h5io_reader_time: no reader or output");
+    return uk_h5_series_read(&reader->time, reader->records, reader->path, k, t, 1);
+}
+
+int uk_h5io_reader_read(const uk_h5io_reader *reader, const char *name, size_t k, double *out, size_t n)
+{
+    UK_CHECK(reader != NULL, UK_ERR_INPUT, "uk_h5io_reader_read: no reader");
+    const uk_h5_series_r *s = find_series(reader, name);
+    if (!s) return no_series(reader, name);
+    return uk_h5_series_read(s, reader->records, reader->path, k, out, n);
+}
