@@ -1,11 +1,17 @@
-/* uk_results — names and shapes of the time series in a results file, the
- * contract between ukiyane-solve (writer) and ukiyane-post (reader).
- * Storage is uk_h5io's results file: /results/<name> float64 [T, ...] with
- * /results/time [T] in s; the initial case (/mesh, /roof, /scene) is in the
- * same file.  N = mesh nodes, P = roof particles, B = bonds, K = probes.
+/* uk_results — the time series of a results file: one table (name, shape,
+ * unit, description, which runs write it), the contract between ukiyane-solve
+ * (writer) and ukiyane-post (reader).  Storage is uk_h5io's results file:
+ * /results/<name> float64 [T, ...] with /results/time [T] in s; the initial
+ * case (/mesh, /roof, /scene) and the roof's pore springs (/roof/bonds) are in
+ * the same file.  Counts: N = mesh nodes, P = roof particles, B = pore springs.
+ * docs/formats.md has the table as a user reads it.
  */
 #ifndef UK_RESULTS_H
 #define UK_RESULTS_H
+
+#include <stddef.h>
+
+#include "uk_h5io.h"
 
 /* Liquid (every scene with fluid: bem) */
 #define UK_RESULTS_NODES "nodes"           /* [N,3] m, boundary node positions (surface nodes moved) */
@@ -14,7 +20,7 @@
 #define UK_RESULTS_ETA "eta"               /* [N] m, elevation above the still level (surface and roof nodes; 0 elsewhere) */
 #define UK_RESULTS_PRESSURE "pressure"     /* [N] Pa, gauge pressure (hydrostatic included; 0 on the free surface) */
 #define UK_RESULTS_VELOCITY "velocity"     /* [N,3] m/s, liquid velocity grad(phi) (tank frame) */
-#define UK_RESULTS_ENERGY "energy"         /* [3] J: kinetic, potential, total */
+#define UK_RESULTS_ENERGY "energy"         /* [3] J: kinetic, potential, total (of the roof in a roof-only run) */
 #define UK_RESULTS_VOLUME "volume"         /* [] m^3, liquid volume */
 
 /* Every scene */
@@ -26,5 +32,57 @@
 #define UK_RESULTS_ROOF_ROTATIONS "roof_rotations"   /* [P,3] rad, rotation vector */
 #define UK_RESULTS_ROOF_FORCES "roof_forces"         /* [P,3] N, total force on each particle */
 #define UK_RESULTS_BOND_FORCES "bond_forces"         /* [B] N, normal force of each pore spring (tension > 0) */
+
+/* The kinds of run; a series row says which of them write it (bit mask). */
+typedef enum {
+    UK_RESULTS_RUN_LIQUID = 1,  /* fluid: bem, no roof */
+    UK_RESULTS_RUN_COUPLED = 2, /* fluid: bem with a roof */
+    UK_RESULTS_RUN_ROOF = 4     /* fluid: hydrostatic: the roof alone on the stand-in */
+} uk_results_run;
+
+/* Every series, in the order uk_results_series lists them. */
+typedef enum {
+    UK_RESULTS_ID_NODES,
+    UK_RESULTS_ID_PHI,
+    UK_RESULTS_ID_Q,
+    UK_RESULTS_ID_ETA,
+    UK_RESULTS_ID_PRESSURE,
+    UK_RESULTS_ID_VELOCITY,
+    UK_RESULTS_ID_ENERGY,
+    UK_RESULTS_ID_VOLUME,
+    UK_RESULTS_ID_ACCELERATION,
+    UK_RESULTS_ID_ROOF_POSITIONS,
+    UK_RESULTS_ID_ROOF_VELOCITIES,
+    UK_RESULTS_ID_ROOF_ROTATIONS,
+    UK_RESULTS_ID_ROOF_FORCES,
+    UK_RESULTS_ID_BOND_FORCES,
+    UK_RESULTS_ID_COUNT
+} uk_results_id;
+
+/* Per-record extents that are a count of the run (negative, so never a size). */
+enum { UK_RESULTS_DIM_N = -1, UK_RESULTS_DIM_P = -2, UK_RESULTS_DIM_B = -3 };
+
+/* One row of the table. */
+typedef struct {
+    const char *name;
+    int rank;                     /* per-record rank, 0..UK_H5IO_MAX_RANK */
+    int dims[UK_H5IO_MAX_RANK];   /* > 0: that many; UK_RESULTS_DIM_*: the run's N, P or B */
+    const char *unit;
+    const char *description;      /* attribute "description" */
+    const char *roof_description; /* description in the roof-only run when the meaning differs, else NULL */
+    unsigned runs;                /* UK_RESULTS_RUN_* bits of the runs that write it */
+} uk_results_entry;
+
+/* Row of the series called `name`, or NULL for a name not in the table. */
+const uk_results_entry *uk_results_find(const char *name);
+
+/* The series a run of kind `run` writes, for its counts N, P, B, into
+ * out[0..*n-1] (out holds UK_RESULTS_ID_COUNT) in table order: a run's
+ * records list their data in this order.  Names, units and descriptions point
+ * into the table.  UK_ERR_INPUT for an unknown kind of run. */
+int uk_results_series(uk_results_run run, size_t N, size_t P, size_t B, uk_h5io_series *out, size_t *n);
+
+/* "N = mesh nodes" etc.: what a UK_RESULTS_DIM_* extent counts ("" for a fixed extent). */
+const char *uk_results_dim_meaning(int dim);
 
 #endif

@@ -108,6 +108,7 @@ static void model_counters(const liquid_model *m, uk_run_summary *sum)
     sum->products = c->products;
 }
 
+/* The series in uk_results_series order. */
 enum { S_NODES, S_PHI, S_Q, S_ETA, S_P, S_VEL, S_ENERGY, S_VOLUME, S_ACC, S_LIQUID };
 enum { R_POS = S_LIQUID, R_VEL, R_ROT, R_FORCE, R_BOND, S_ALL };
 
@@ -166,24 +167,12 @@ int uk_run_execute(const uk_scene *scene, const uk_mesh *mesh, const uk_roof *ro
     const size_t B = model.couple ? uk_couple_bond_count(model.couple) : 0;
     bond_f = calloc(B ? B : 1, sizeof *bond_f);
     UK_CHECK_GOTO(bond_f, UK_ERR_NOMEM, "out of memory");
-    const uk_h5io_series series[S_ALL] = {
-        [S_NODES] = {UK_RESULTS_NODES, 2, {N, 3}, "m", "boundary node positions"},
-        [S_PHI] = {UK_RESULTS_PHI, 1, {N}, "m^2/s", "velocity potential, tank frame"},
-        [S_Q] = {UK_RESULTS_Q, 1, {N}, "m/s", "normal derivative of phi, outward"},
-        [S_ETA] = {UK_RESULTS_ETA, 1, {N}, "m", "elevation above the still level"},
-        [S_P] = {UK_RESULTS_PRESSURE, 1, {N}, "Pa", "gauge pressure"},
-        [S_VEL] = {UK_RESULTS_VELOCITY, 2, {N, 3}, "m/s", "liquid velocity, tank frame"},
-        [S_ENERGY] = {UK_RESULTS_ENERGY, 1, {3}, "J", "kinetic, potential, total energy"},
-        [S_VOLUME] = {UK_RESULTS_VOLUME, 0, {0}, "m^3", "liquid volume"},
-        [S_ACC] = {UK_RESULTS_ACCELERATION, 1, {3}, "m/s^2", "base acceleration"},
-        [R_POS] = {UK_RESULTS_ROOF_POSITIONS, 2, {P, 3}, "m", "particle positions"},
-        [R_VEL] = {UK_RESULTS_ROOF_VELOCITIES, 2, {P, 3}, "m/s", "particle velocities"},
-        [R_ROT] = {UK_RESULTS_ROOF_ROTATIONS, 2, {P, 3}, "rad", "particle rotation vectors"},
-        [R_FORCE] = {UK_RESULTS_ROOF_FORCES, 2, {P, 3}, "N", "total force on each particle"},
-        [R_BOND] = {UK_RESULTS_BOND_FORCES, 1, {B}, "N", "pore-spring normal force, tension > 0"},
-    };
+    uk_h5io_series series[UK_RESULTS_ID_COUNT];
+    size_t n_series = 0;
+    UK_CALL_GOTO(uk_results_series(model.couple ? UK_RESULTS_RUN_COUPLED : UK_RESULTS_RUN_LIQUID, N, P, B, series,
+                                   &n_series));
     const uk_h5io_results_info info = {mesh, roof, scene->text, scene->file, case_path};
-    UK_CALL_GOTO(uk_h5io_results_create(results_path, &info, series, model.couple ? S_ALL : S_LIQUID, &res));
+    UK_CALL_GOTO(uk_h5io_results_create(results_path, &info, series, n_series, &res));
 
     double volume0 = 0.0, volume_last = 0.0;
     UK_CALL_GOTO(write_record(res, &model, ex, 0.0, bond_f, sum, &volume0));

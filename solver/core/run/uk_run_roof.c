@@ -11,7 +11,8 @@
 #include "uk_results.h"
 #include "uk_run.h"
 
-enum { R_POS, R_VEL, R_ROT, R_FORCE, R_BOND, R_ENERGY, R_ACC, R_COUNT };
+/* The series in uk_results_series order. */
+enum { R_ENERGY, R_ACC, R_POS, R_VEL, R_ROT, R_FORCE, R_BOND, R_COUNT };
 
 static double now_s(void)
 {
@@ -49,8 +50,8 @@ static int record(uk_h5io_results *res, const uk_edem *sys, const uk_excite *ex,
     double acc[3];
     uk_excite_eval(ex, t, acc);
     bond_normal_forces(sys, bond_f);
-    const double *data[R_COUNT] = {uk_edem_positions(sys), uk_edem_velocities(sys), uk_edem_rotations(sys),
-                                   uk_edem_forces(sys), bond_f, energy, acc};
+    const double *data[R_COUNT] = {energy, acc, uk_edem_positions(sys), uk_edem_velocities(sys),
+                                   uk_edem_rotations(sys), uk_edem_forces(sys), bond_f};
     UK_CALL(uk_h5io_results_append(res, t, data));
     if (sum->records == 0) sum->energy_first = energy[2];
     sum->energy_last = energy[2];
@@ -78,17 +79,11 @@ int uk_run_hydrostatic(const uk_scene *scene, const uk_mesh *mesh, const uk_roof
     UK_CHECK_GOTO(bond_f, UK_ERR_NOMEM, "out of memory");
     sum->setup_s = now_s() - t0;
 
-    const uk_h5io_series series[R_COUNT] = {
-        [R_POS] = {UK_RESULTS_ROOF_POSITIONS, 2, {P, 3}, "m", "particle positions"},
-        [R_VEL] = {UK_RESULTS_ROOF_VELOCITIES, 2, {P, 3}, "m/s", "particle velocities"},
-        [R_ROT] = {UK_RESULTS_ROOF_ROTATIONS, 2, {P, 3}, "rad", "particle rotation vectors"},
-        [R_FORCE] = {UK_RESULTS_ROOF_FORCES, 2, {P, 3}, "N", "total force on each particle"},
-        [R_BOND] = {UK_RESULTS_BOND_FORCES, 1, {B}, "N", "pore-spring normal force, tension > 0"},
-        [R_ENERGY] = {UK_RESULTS_ENERGY, 1, {3}, "J", "roof kinetic, potential (springs, gravity, buoyancy, loads), total"},
-        [R_ACC] = {UK_RESULTS_ACCELERATION, 1, {3}, "m/s^2", "base acceleration"},
-    };
+    uk_h5io_series series[UK_RESULTS_ID_COUNT];
+    size_t n_series = 0;
+    UK_CALL_GOTO(uk_results_series(UK_RESULTS_RUN_ROOF, 0, P, B, series, &n_series));
     const uk_h5io_results_info info = {mesh, roof, scene->text, scene->file, case_path};
-    UK_CALL_GOTO(uk_h5io_results_create(results_path, &info, series, R_COUNT, &res));
+    UK_CALL_GOTO(uk_h5io_results_create(results_path, &info, series, n_series, &res));
     UK_CALL_GOTO(record(res, sys, ex, 0.0, bond_f, sum));
 
     double loop0 = now_s();

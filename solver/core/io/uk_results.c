@@ -1,0 +1,80 @@
+/* uk_results — the one table of results series (uk_results.h).  The names,
+ * units and descriptions are stored in every results file: changing one
+ * changes the format (docs/formats.md). */
+#include "uk_results.h"
+
+#include <string.h>
+
+#include "uk_error.h"
+
+#define LIQUID (UK_RESULTS_RUN_LIQUID | UK_RESULTS_RUN_COUPLED)
+#define ROOF (UK_RESULTS_RUN_COUPLED | UK_RESULTS_RUN_ROOF)
+#define ALL (UK_RESULTS_RUN_LIQUID | UK_RESULTS_RUN_COUPLED | UK_RESULTS_RUN_ROOF)
+#define N UK_RESULTS_DIM_N
+#define P UK_RESULTS_DIM_P
+#define B UK_RESULTS_DIM_B
+
+static const uk_results_entry table[UK_RESULTS_ID_COUNT] = {
+    [UK_RESULTS_ID_NODES] = {UK_RESULTS_NODES, 2, {N, 3}, "m", "boundary node positions", NULL, LIQUID},
+    [UK_RESULTS_ID_PHI] = {UK_RESULTS_PHI, 1, {N}, "m^2/s", "velocity potential, tank frame", NULL, LIQUID},
+    [UK_RESULTS_ID_Q] = {UK_RESULTS_Q, 1, {N}, "m/s", "normal derivative of phi, outward", NULL, LIQUID},
+    [UK_RESULTS_ID_ETA] = {UK_RESULTS_ETA, 1, {N}, "m", "elevation above the still level", NULL, LIQUID},
+    [UK_RESULTS_ID_PRESSURE] = {UK_RESULTS_PRESSURE, 1, {N}, "Pa", "gauge pressure", NULL, LIQUID},
+    [UK_RESULTS_ID_VELOCITY] = {UK_RESULTS_VELOCITY, 2, {N, 3}, "m/s", "liquid velocity, tank frame", NULL, LIQUID},
+    [UK_RESULTS_ID_ENERGY] = {UK_RESULTS_ENERGY, 1, {3}, "J", "kinetic, potential, total energy",
+                              "roof kinetic, potential (springs, gravity, buoyancy, loads), total", ALL},
+    [UK_RESULTS_ID_VOLUME] = {UK_RESULTS_VOLUME, 0, {0}, "m^3", "liquid volume", NULL, LIQUID},
+    [UK_RESULTS_ID_ACCELERATION] = {UK_RESULTS_ACCELERATION, 1, {3}, "m/s^2", "base acceleration", NULL, ALL},
+    [UK_RESULTS_ID_ROOF_POSITIONS] = {UK_RESULTS_ROOF_POSITIONS, 2, {P, 3}, "m", "particle positions", NULL, ROOF},
+    [UK_RESULTS_ID_ROOF_VELOCITIES] = {UK_RESULTS_ROOF_VELOCITIES, 2, {P, 3}, "m/s", "particle velocities", NULL,
+                                       ROOF},
+    [UK_RESULTS_ID_ROOF_ROTATIONS] = {UK_RESULTS_ROOF_ROTATIONS, 2, {P, 3}, "rad", "particle rotation vectors",
+                                      NULL, ROOF},
+    [UK_RESULTS_ID_ROOF_FORCES] = {UK_RESULTS_ROOF_FORCES, 2, {P, 3}, "N", "total force on each particle", NULL,
+                                   ROOF},
+    [UK_RESULTS_ID_BOND_FORCES] = {UK_RESULTS_BOND_FORCES, 1, {B}, "N", "pore-spring normal force, tension > 0",
+                                   NULL, ROOF},
+};
+
+const uk_results_entry *uk_results_find(const char *name)
+{
+    for (int i = 0; name && i < UK_RESULTS_ID_COUNT; i++)
+        if (strcmp(table[i].name, name) == 0) return &table[i];
+    return NULL;
+}
+
+int uk_results_series(uk_results_run run, size_t n_nodes, size_t n_particles, size_t n_bonds, uk_h5io_series *out,
+                      size_t *n)
+{
+    UK_CHECK(n != NULL && out != NULL, UK_ERR_INPUT, "uk_results_series: no output");
+    *n = 0;
+    UK_CHECK(run == UK_RESULTS_RUN_LIQUID || run == UK_RESULTS_RUN_COUPLED || run == UK_RESULTS_RUN_ROOF,
+             UK_ERR_INPUT, "uk_results_series: unknown kind of run %d", (int)run);
+    for (int i = 0; i < UK_RESULTS_ID_COUNT; i++) {
+        const uk_results_entry *e = &table[i];
+        if (!(e->runs & run)) continue;
+        uk_h5io_series *s = &out[*n];
+        memset(s, 0, sizeof *s);
+        s->name = e->name;
+        s->rank = e->rank;
+        for (int d = 0; d < e->rank; d++)
+            s->dims[d] = e->dims[d] == N   ? n_nodes
+                         : e->dims[d] == P ? n_particles
+                         : e->dims[d] == B ? n_bonds
+                                           : (size_t)e->dims[d];
+        s->unit = e->unit;
+        s->description = run == UK_RESULTS_RUN_ROOF && e->roof_description ? e->roof_description : e->description;
+        (*n)++;
+    }
+    return UK_OK;
+}
+
+const char *uk_results_dim_meaning(int dim)
+{
+    switch (dim) {
+    case N: return "N = mesh nodes";
+    case P: return "P = roof particles";
+    case B: return "B = pore springs of the roof";
+    default: return "";
+    }
+}
