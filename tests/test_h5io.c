@@ -227,7 +227,10 @@ static void test_results(void **state)
     char *path = uk_test_join(dir, "results.h5");
     uk_mesh *m = tetra(), *m2 = NULL;
     uk_roof *r = small_roof(), *r2 = NULL;
-    uk_h5io_results_info info = {m, r, scene_text, "scenes/seed.yaml", "build/seed.h5"};
+    const int32_t pairs[4] = {0, 1, 1, 2};
+    const double rest[2] = {0.04 * sqrt(2.0), 0.1 / 3.0}; /* m; not checked against the positions */
+    uk_h5io_bonds bonds = {2, pairs, rest};
+    uk_h5io_results_info info = {m, r, scene_text, "scenes/seed.yaml", "build/seed.h5", &bonds};
     uk_h5io_results *res = NULL;
     assert_int_equal(uk_h5io_results_create(path, &info, demo_series, 3, &res), UK_OK);
     write_records(res, 0, 5);
@@ -241,6 +244,16 @@ static void test_results(void **state)
     assert_null(res);
     check_records(path, 5);
 
+    /* /roof/bonds reads back exactly (int32 and float64 round trips) */
+    uk_h5io_reader *rd = NULL;
+    assert_int_equal(uk_h5io_reader_open(path, &rd), UK_OK);
+    const uk_h5io_bonds *got = uk_h5io_reader_bonds(rd);
+    assert_non_null(got);
+    assert_int_equal(got->n, 2);
+    assert_memory_equal(got->pairs, pairs, sizeof pairs);
+    assert_memory_equal(got->rest_length, rest, sizeof rest);
+    uk_h5io_reader_close(&rd);
+
     /* the case part of a results file reads like a case file */
     char *text = NULL;
     assert_int_equal(uk_h5io_case_read(path, &m2, &r2, &text, NULL), UK_OK);
@@ -250,6 +263,21 @@ static void test_results(void **state)
     free(text);
     uk_mesh_destroy(&m2);
     uk_roof_destroy(&r2);
+
+    /* pore springs need a roof and particle indices of it; no file is made */
+    uk_h5io_results_info no_roof = {m, NULL, scene_text, NULL, NULL, &bonds};
+    char *bpath = uk_test_join(dir, "bonds.h5");
+    assert_int_equal(uk_h5io_results_create(bpath, &no_roof, demo_series, 3, &res), UK_ERR_INPUT);
+    assert_non_null(strstr(uk_error_message(), "without a roof"));
+    const int32_t bad_pairs[4] = {0, 1, 1, 3};
+    uk_h5io_bonds bad_bonds = {2, bad_pairs, rest};
+    info.bonds = &bad_bonds;
+    assert_int_equal(uk_h5io_results_create(bpath, &info, demo_series, 3, &res), UK_ERR_INPUT);
+    if (!strstr(uk_error_message(), "pore spring 1 joins particles 1 and 3, the roof has 3"))
+        fail_msg("message: %s", uk_error_message());
+    assert_null(res);
+    assert_false(uk_test_exists(bpath));
+    free(bpath);
 
     /* bad series declarations */
     uk_h5io_series bad[2] = {{"eta", 1, {3}, "m", NULL}, {"eta", 0, {0}, "m", NULL}};
@@ -291,6 +319,10 @@ static void test_results_crash(void **state)
     assert_int_equal(waitpid(pid, &st, 0), pid);
     assert_true(WIFEXITED(st) && WEXITSTATUS(st) == 0);
     check_records(path, 4);
+    uk_h5io_reader *rd = NULL;
+    assert_int_equal(uk_h5io_reader_open(path, &rd), UK_OK);
+    assert_null(uk_h5io_reader_bonds(rd)); /* no roof: no /roof/bonds */
+    uk_h5io_reader_close(&rd);
     remove(path);
     rmdir(dir);
     free(path);

@@ -130,14 +130,42 @@ static const char *roof_text =
 #define N_RECORDS 5
 #define DT 0.25 /* s between records */
 
-/* Which series a synthetic results file gets. */
-enum { WITH_LIQUID = 1, WITH_NODES = 2, WITH_ROOF = 4 };
+/* Which series a synthetic results file gets (NO_BONDS: roof series without /roof/bonds). */
+enum { WITH_LIQUID = 1, WITH_NODES = 2, WITH_ROOF = 4, NO_BONDS = 8 };
+
+/* Synthetic pore springs: particle i to i + 1, rest length their distance. */
+static uk_h5io_bonds *chain_bonds(const uk_roof *roof)
+{
+    size_t B = roof->n - 1;
+    uk_h5io_bonds *b = malloc(sizeof *b);
+    int32_t *pairs = malloc(2 * B * sizeof *pairs);
+    double *len = malloc(B * sizeof *len);
+    assert_true(b && pairs && len);
+    for (size_t i = 0; i < B; i++) {
+        pairs[2 * i] = (int32_t)i;
+        pairs[2 * i + 1] = (int32_t)(i + 1);
+        double d[3];
+        for (int k = 0; k < 3; k++) d[k] = roof->positions[3 * (i + 1) + k] - roof->positions[3 * i + k];
+        len[i] = sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+    }
+    *b = (uk_h5io_bonds){B, pairs, len};
+    return b;
+}
+
+static void free_bonds(uk_h5io_bonds *b)
+{
+    if (!b) return;
+    free((void *)b->pairs);
+    free((void *)b->rest_length);
+    free(b);
+}
 
 /* Write a results file for scene `text` with N_RECORDS records of the known
- * field; the roof particles move by (0.001 k, -0.002 k, 0.01 k x0) at record k. */
+ * field; the roof particles move by (0.001 k, -0.002 k, 0.01 k x0) at record k
+ * and pore spring j of chain_bonds carries 0.5 k + j N. */
 static void write_results(const char *path, const char *text, const uk_mesh *m, const uk_roof *roof, int what)
 {
-    size_t N = m->n_nodes, P = roof ? roof->n : 0;
+    size_t N = m->n_nodes, P = roof ? roof->n : 0, B = roof && P > 1 ? P - 1 : 0;
     uk_h5io_series all[] = {
         {UK_RESULTS_NODES, 2, {N, 3}, "m", "node positions"},
         {UK_RESULTS_PHI, 1, {N}, "m^2/s", "potential"},
@@ -148,14 +176,15 @@ static void write_results(const char *path, const char *text, const uk_mesh *m, 
         {UK_RESULTS_ROOF_POSITIONS, 2, {P, 3}, "m", "roof positions"},
         {UK_RESULTS_ROOF_VELOCITIES, 2, {P, 3}, "m/s", "roof velocities"},
         {UK_RESULTS_ROOF_FORCES, 2, {P, 3}, "N", "roof forces"},
+        {UK_RESULTS_BOND_FORCES, 1, {B}, "N", "bond forces"},
     };
-    uk_h5io_series series[9];
-    double *bufs[9];
+    uk_h5io_series series[10];
+    double *bufs[10];
     size_t n = 0;
-    int pick[9] = {what & WITH_NODES, what & WITH_LIQUID, what & WITH_LIQUID, what & WITH_LIQUID,
-                   what & WITH_LIQUID, 1, what & WITH_ROOF, what & WITH_ROOF, what & WITH_ROOF};
-    int slot[9];
-    for (int i = 0; i < 9; i++) {
+    int pick[10] = {what & WITH_NODES, what & WITH_LIQUID, what & WITH_LIQUID, what & WITH_LIQUID,
+                    what & WITH_LIQUID, 1, what & WITH_ROOF, what & WITH_ROOF, what & WITH_ROOF, (what & WITH_ROOF) && B};
+    int slot[10];
+    for (int i = 0; i < 10; i++) {
         slot[i] = -1;
         if (!pick[i]) continue;
         slot[i] = (int)n;
@@ -166,7 +195,8 @@ static void write_results(const char *path, const char *text, const uk_mesh *m, 
         assert_non_null(bufs[n]);
         n++;
     }
-    uk_h5io_results_info info = {m, roof, text, "scenes/test-scene.yaml", "case.h5"};
+    uk_h5io_bonds *bonds = roof && B && !(what & NO_BONDS) ? chain_bonds(roof) : NULL;
+    uk_h5io_results_info info = {m, roof, text, "scenes/test-scene.yaml", "case.h5", bonds};
     uk_h5io_results *res = NULL;
     int rc = uk_h5io_results_create(path, &info, series, n, &res);
     if (rc != UK_OK) fprintf(stderr, "results: %s\n", uk_error_message());
@@ -198,13 +228,15 @@ static void write_results(const char *path, const char *text, const uk_mesh *m, 
                 bufs[slot[8]][3 * i + a] = (a == 2 ? -9.81 : 0.0) * (double)(i + 1);
             }
         }
-        const double *data[9];
+        for (size_t j = 0; j < B && slot[9] >= 0; j++) bufs[slot[9]][j] = 0.5 * k + (double)j;
+        const double *data[10];
         for (size_t i = 0; i < n; i++) data[i] = bufs[i];
         assert_int_equal(uk_h5io_results_append(res, t, data), UK_OK);
     }
     assert_int_equal(uk_h5io_results_close(&res), UK_OK);
     for (size_t i = 0; i < n; i++) free(bufs[i]);
     free(mark);
+    free_bonds(bonds);
 }
 
 /* A CSV file read back: header names and rows of numbers. */
@@ -569,6 +601,11 @@ static void test_post_roof_results(void **state)
              "%s --points %zu --point-arrays displacement,velocity,force,radius --value displacement:%zu:0.002", r0,
              roof->n, ic);
     assert_int_equal(vtk_check(args), 0);
+    /* the pore springs come from /roof/bonds alone (post builds no roof model): P vertex
+     * cells, then one line cell per spring with its force (record 2, spring 3: 0.5 * 2 + 3 N, exact) */
+    snprintf(args, sizeof args, "%s --cells %zu --cell-types 1,3 --cell-arrays bond_force,cell_kind --value bond_force:%zu:4",
+             r0, 2 * roof->n - 1, roof->n + 3);
+    assert_int_equal(vtk_check(args), 0);
     char *rs = uk_test_join(vtk, "roof.vtk.series"), *ss = uk_test_join(vtk, "surface.vtk.series");
     snprintf(args, sizeof args, "%s --files %d", rs, N_RECORDS);
     assert_int_equal(vtk_check(args), 0);
@@ -588,6 +625,16 @@ static void test_post_roof_results(void **state)
     assert_false(uk_test_exists(wb));
     assert_false(uk_test_exists(sb));
     assert_true(uk_test_exists(rb));
+
+    /* roof series without /roof/bonds (an older solver's file): one line naming the file and what is missing */
+    char *h5c = uk_test_join(dir, "no-bonds.h5"), *vtkc = uk_test_join(dir, "vtk-c");
+    write_results(h5c, text, m, roof, WITH_ROOF | NO_BONDS);
+    rc = uk_post_results(h5c, NULL, vtkc, UK_VTK_BINARY, NULL, NULL);
+    assert_int_equal(rc, UK_ERR_INPUT);
+    const char *msg = uk_error_message();
+    if (!strstr(msg, h5c) || !strstr(msg, "no /roof/bonds") || strchr(msg, '\n')) fail_msg("message: %s", msg);
+    free(h5c);
+    free(vtkc);
 
     free(wb);
     free(sb);
@@ -716,6 +763,12 @@ static void test_program(void **state)
     free(text);
     snprintf(cmd, sizeof cmd, "%s %s/none.h5 --out %s 2>&1", bin, dir, out);
     assert_int_equal(uk_test_run(cmd, &text), 1);
+    free(text);
+    /* post reads the pore springs from the results file: no EDEM code in the program */
+    snprintf(cmd, sizeof cmd, "nm %s | grep uk_edem_", bin);
+    rc = uk_test_run(cmd, &text);
+    if (rc != 1) fprintf(stderr, "EDEM symbols in ukiyane-post:\n%s\n", text);
+    assert_int_equal(rc, 1); /* grep: no match */
     free(text);
 
     free(mesh_vtk);

@@ -8,7 +8,6 @@
 #include <string.h>
 
 #include "uk_csv.h"
-#include "uk_edem.h"
 #include "uk_error.h"
 #include "uk_fs.h"
 #include "uk_h5io.h"
@@ -85,7 +84,7 @@ typedef struct {
     uk_scene *scene; /* NULL until needed (the probes and tracked points) */
     size_t records;
     double *t; /* [records] s */
-    int32_t *bond_pairs; /* [n_bonds][2] particles of each pore spring (roof VTK), or NULL */
+    const int32_t *bond_pairs; /* [n_bonds][2] particles of each pore spring (roof VTK; the reader's), or NULL */
     double *bond_force;  /* [n_bonds] N, one record */
     size_t n_bonds;
     uk_vtk_encoding vtk_encoding;
@@ -101,20 +100,50 @@ static int has_series(const post_ctx *c, const char *name)
     return 0;
 }
 
-/* Series `name` must have per-record shape [d0] (d1 == 0) or [d0, d1]. */
-static int check_shape(const post_ctx *c, const char *name, size_t d0, size_t d1, const char *what)
+/* "[4, 3]" */
+static void shape_text(int rank, const size_t *dims, char *buf, size_t cap)
 {
-    int rank = 0;
-    size_t dims[UK_H5IO_MAX_RANK] = {0};
-    UK_CALL(uk_h5io_reader_shape(c->rd, name, &rank, dims, NULL));
-    int want_rank = d1 ? 2 : 1;
-    char got[96] = "[", *p = got + 1;
-    for (int i = 0; i < rank; i++)
-        p += snprintf(p, sizeof got - (size_t)(p - got) - 2, "%s%zu", i ? ", " : "", dims[i]);
-    strcat(p, "]");
-    UK_CHECK(rank == want_rank && dims[0] == d0 && (!d1 || dims[1] == d1), UK_ERR_INPUT,
-             "%s: series '%s' has per-record shape %s, expected [%zu%s%s] (%s)", c->path, name, got, d0,
-             d1 ? ", " : "", d1 ? "3" : "", what);
+    size_t len = (size_t)snprintf(buf, cap, "[");
+    for (int i = 0; i < rank && len < cap; i++) len += (size_t)snprintf(buf + len, cap - len, "%s%zu", i ? ", " : "", dims[i]);
+    if (len < cap) snprintf(buf + len, cap - len, "]");
+}
+
+/* The results table (uk_results) read against this file: every series it
+ * knows has the shape it gives for this file's N, P and B, and roof series
+ * come with the pore springs they refer to (/roof/bonds). */
+static int check_series(const post_ctx *c)
+{
+    const uk_h5io_bonds *bonds = uk_h5io_reader_bonds(c->rd);
+    for (size_t i = 0; i < uk_h5io_reader_series_count(c->rd); i++) {
+        const char *name = uk_h5io_reader_series_name(c->rd, i);
+        const uk_results_entry *e = uk_results_find(name);
+        UK_CHECK(!e || (e->runs & UK_RESULTS_RUN_LIQUID) || bonds, UK_ERR_INPUT,
+                 "%s: has roof series ('%s') but no /roof/bonds (the pore springs' particle pairs and rest lengths); "
+                 "solve the scene again to write a results file post can read",
+                 c->path, name);
+    }
+    const uk_results_run run = !c->roof ? UK_RESULTS_RUN_LIQUID
+                               : has_series(c, UK_RESULTS_NODES) ? UK_RESULTS_RUN_COUPLED
+                                                                 : UK_RESULTS_RUN_ROOF;
+    uk_h5io_series want[UK_RESULTS_ID_COUNT];
+    size_t n_want = 0;
+    UK_CALL(uk_results_series(run, c->mesh->n_nodes, c->roof ? c->roof->n : 0, bonds ? bonds->n : 0, want, &n_want));
+    for (size_t i = 0; i < n_want; i++) {
+        if (!has_series(c, want[i].name)) continue; /* absent series are skipped */
+        int rank = 0;
+        size_t dims[UK_H5IO_MAX_RANK] = {0};
+        UK_CALL(uk_h5io_reader_shape(c->rd, want[i].name, &rank, dims, NULL));
+        int same = rank == want[i].rank;
+        for (int d = 0; same && d < rank; d++) same = dims[d] == want[i].dims[d];
+        if (same) continue;
+        char got[96], expected[96];
+        shape_text(rank, dims, got, sizeof got);
+        shape_text(want[i].rank, want[i].dims, expected, sizeof expected);
+        const uk_results_entry *e = uk_results_find(want[i].name);
+        const char *what = uk_results_dim_meaning(e->rank > 0 ? e->dims[0] : 0);
+        return UK_ERROR(UK_ERR_INPUT, "%s: series '%s' has per-record shape %s, expected %s%s%s%s", c->path,
+                        want[i].name, got, expected, *what ? " (" : "", what, *what ? ")" : "");
+    }
     return UK_OK;
 }
 
@@ -177,9 +206,7 @@ static int wave_heights(post_ctx *c, const char *dir)
                         "wave heights at the scene's %zu probe%s",
                         c->path, K, K == 1 ? "" : "s");
     }
-    UK_CALL(check_shape(c, UK_RESULTS_NODES, N, 3, "N = mesh nodes"));
     int use_eta = has_series(c, UK_RESULTS_ETA);
-    if (use_eta) UK_CALL(check_shape(c, UK_RESULTS_ETA, N, 0, "N = mesh nodes"));
 
     UK_CHECK_GOTO((xy = malloc(2 * K * sizeof *xy)) && (names = calloc(K + 1, sizeof *names)) &&
                       (nodes = malloc(3 * N * sizeof *nodes)) && (values = malloc(N * sizeof *values)) &&
@@ -286,7 +313,6 @@ static int roof_displacement(post_ctx *c, const char *dir)
     if (s->roof.type == UK_ROOF_NONE || s->roof.n_track == 0 || !c->roof || !has_series(c, UK_RESULTS_ROOF_POSITIONS))
         return UK_OK;
     size_t K = s->roof.n_track, T = c->records, P = c->roof->n;
-    UK_CALL(check_shape(c, UK_RESULTS_ROOF_POSITIONS, P, 3, "P = roof particles"));
     size_t *idx = NULL;
     double *pos = NULL, *data = NULL;
     uk_plot_curve *curves = NULL;
@@ -536,36 +562,16 @@ static int roof_record(post_ctx *c, size_t k, const char *path, vtk_array *array
     return uk_vtk_write_particles(path, c->roof, pos, fields, n_arrays, c->bond_pairs ? &bonds : NULL, &style);
 }
 
-/* The pore springs of the roof, in the solver's order: the results file keeps
- * their forces, not their particles, so rebuild them as the solver did (same
- * EDEM creation from the same roof and scene). */
+/* The pore springs of the roof for its VTK series, from /roof/bonds (check_series
+ * made sure a file with bond_forces has them, as many as the series has values). */
 static int load_bonds(post_ctx *c)
 {
-    if (!has_series(c, UK_RESULTS_BOND_FORCES)) return UK_OK;
-    UK_CALL(load_scene(c));
-    uk_edem_params params;
-    uk_edem *sys = NULL;
-    UK_CALL(uk_edem_params_from_scene(c->scene, &params));
-    int status = uk_edem_create(c->roof, &params, &sys);
-    if (status != UK_OK) return uk_error_prefix("%s: rebuilding the roof's pore springs", c->path);
-    size_t B = uk_edem_bond_count(sys);
-    status = check_shape(c, UK_RESULTS_BOND_FORCES, B, 0, "B = pore springs of the roof");
-    if (status == UK_OK && B > 0) {
-        c->bond_pairs = malloc(2 * B * sizeof *c->bond_pairs);
-        c->bond_force = malloc(B * sizeof *c->bond_force);
-        if (!c->bond_pairs || !c->bond_force) status = UK_ERROR(UK_ERR_NOMEM, "out of memory");
-        for (size_t i = 0; i < B && status == UK_OK; i++) {
-            size_t a, b;
-            double f[3];
-            int broken;
-            status = uk_edem_bond(sys, i, &a, &b, f, &broken);
-            c->bond_pairs[2 * i] = (int32_t)a;
-            c->bond_pairs[2 * i + 1] = (int32_t)b;
-        }
-        c->n_bonds = B;
-    }
-    uk_edem_destroy(&sys);
-    return status;
+    const uk_h5io_bonds *b = uk_h5io_reader_bonds(c->rd);
+    if (!has_series(c, UK_RESULTS_BOND_FORCES) || !b || b->n == 0) return UK_OK;
+    UK_CHECK(c->bond_force = malloc(b->n * sizeof *c->bond_force), UK_ERR_NOMEM, "out of memory");
+    c->bond_pairs = b->pairs;
+    c->n_bonds = b->n;
+    return UK_OK;
 }
 
 static int surface_vtk(post_ctx *c, const char *dir)
@@ -589,9 +595,6 @@ static int surface_vtk(post_ctx *c, const char *dir)
                  c->path, arrays[0].series);
         return UK_OK; /* no liquid in this run */
     }
-    UK_CALL(check_shape(c, UK_RESULTS_NODES, N, 3, "N = mesh nodes"));
-    for (size_t a = 0; a < n; a++)
-        UK_CALL(check_shape(c, arrays[a].series, N, arrays[a].components == 3 ? 3 : 0, "N = mesh nodes"));
     UK_CHECK_GOTO(nodes = malloc(3 * N * sizeof *nodes), UK_ERR_NOMEM, "out of memory");
     for (size_t a = 0; a < n; a++)
         UK_CHECK_GOTO(arrays[a].values = malloc((size_t)arrays[a].components * N * sizeof(double)), UK_ERR_NOMEM,
@@ -608,7 +611,6 @@ static int roof_vtk(post_ctx *c, const char *dir)
     int status = UK_OK;
     if (!c->roof || !has_series(c, UK_RESULTS_ROOF_POSITIONS)) return UK_OK;
     size_t P = c->roof->n;
-    UK_CALL(check_shape(c, UK_RESULTS_ROOF_POSITIONS, P, 3, "P = roof particles"));
     vtk_array all[] = {{NULL, "displacement", 3, NULL},
                        {UK_RESULTS_ROOF_VELOCITIES, "velocity", 3, NULL},
                        {UK_RESULTS_ROOF_FORCES, "force", 3, NULL},
@@ -618,8 +620,6 @@ static int roof_vtk(post_ctx *c, const char *dir)
     double *pos = NULL;
     for (size_t a = 0; a < sizeof all / sizeof all[0]; a++)
         if (!all[a].series || has_series(c, all[a].series)) arrays[n++] = all[a];
-    for (size_t a = 0; a < n; a++)
-        if (arrays[a].series) UK_CALL(check_shape(c, arrays[a].series, P, 3, "P = roof particles"));
     UK_CHECK_GOTO(pos = malloc(3 * P * sizeof *pos), UK_ERR_NOMEM, "out of memory");
     for (size_t a = 0; a < n; a++)
         UK_CHECK_GOTO(arrays[a].values = malloc(3 * P * sizeof(double)), UK_ERR_NOMEM, "out of memory");
@@ -644,6 +644,7 @@ int uk_post_results(const char *h5_path, const char *out_dir, const char *vtk_di
                   h5_path);
     UK_CHECK_GOTO(c.t = malloc(c.records * sizeof *c.t), UK_ERR_NOMEM, "out of memory");
     for (size_t k = 0; k < c.records; k++) UK_CALL_GOTO(uk_h5io_reader_time(c.rd, k, &c.t[k]));
+    UK_CALL_GOTO(check_series(&c));
     if (out_dir) {
         UK_CALL_GOTO(load_scene(&c));
         UK_CALL_GOTO(uk_fs_mkdirs(out_dir));
@@ -664,7 +665,6 @@ cleanup:
     free(c.scene_text);
     free(c.scene_file);
     free(c.t);
-    free(c.bond_pairs);
     free(c.bond_force);
     return status;
 }

@@ -23,6 +23,7 @@
 #define UK_H5IO_H
 
 #include <stddef.h>
+#include <stdint.h>
 
 #include "uk_mesh.h"
 #include "uk_roof.h"
@@ -57,6 +58,14 @@ typedef struct {
     const char *description; /* one line; NULL = "" */
 } uk_h5io_series;
 
+/* The roof's pore springs (bonds), in the roof model's order: what a reader
+ * needs to draw them and to match the bond_forces series to particles. */
+typedef struct {
+    size_t n;                   /* B, bonds (broken ones included) */
+    const int32_t *pairs;       /* [B][2] zero-based particle indices a < b */
+    const double *rest_length;  /* [B] m, reference centre distance */
+} uk_h5io_bonds;
+
 /* What the results file records about its run (every field may be NULL). */
 typedef struct {
     const uk_mesh *mesh;    /* initial boundary mesh -> /mesh */
@@ -64,6 +73,7 @@ typedef struct {
     const char *scene_text; /* -> /scene/text */
     const char *scene_file; /* -> /scene attribute "file" */
     const char *case_file;  /* the case file the run started from -> root attribute "case_file" */
+    const uk_h5io_bonds *bonds; /* the roof's pore springs -> /roof/bonds (needs roof) */
 } uk_h5io_results_info;
 
 typedef struct uk_h5io_results uk_h5io_results;
@@ -114,5 +124,9 @@ int uk_h5io_reader_time(const uk_h5io_reader *reader, size_t k, double *t);
 /* Read record k of series `name` into out[0..n-1]; n must equal the per-record count. */
 int uk_h5io_reader_read(const uk_h5io_reader *reader, const char *name, size_t k, double *out,
                         size_t n);
+
+/* The pore springs stored in /roof/bonds (read and checked at open; owned by
+ * the reader), or NULL when the file has none. */
+const uk_h5io_bonds *uk_h5io_reader_bonds(const uk_h5io_reader *reader);
 
 #endif

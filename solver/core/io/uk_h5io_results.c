@@ -11,6 +11,89 @@
 
 #include "uk_error.h"
 
+/* ---- the roof's pore springs: /roof/bonds ---- */
+
+static int bonds_check(const uk_h5io_bonds *b, const uk_roof *roof, const char *path)
+{
+    UK_CHECK(roof != NULL, UK_ERR_INPUT, "%s: pore springs given without a roof", path);
+    UK_CHECK(b->n == 0 || (b->pairs && b->rest_length), UK_ERR_INPUT, "%s: %zu pore springs given without their "
+             "particle pairs or rest lengths", path, b->n);
+    for (size_t i = 0; i < b->n; i++) {
+        const int32_t a = b->pairs[2 * i], c = b->pairs[2 * i + 1];
+        UK_CHECK(a >= 0 && c >= 0 && (size_t)a < roof->n && (size_t)c < roof->n && a != c, UK_ERR_INPUT,
+                 "%s: pore spring %zu joins particles %d and %d, the roof has %zu", path, i, (int)a, (int)c, roof->n);
+        UK_CHECK(isfinite(b->rest_length[i]) && b->rest_length[i] > 0, UK_ERR_INPUT,
+                 "%s: pore spring %zu has rest length %g m, expected > 0", path, i, b->rest_length[i]);
+    }
+    return UK_OK;
+}
+
+/* /roof/bonds/pairs int32 [B, 2] and /roof/bonds/rest_length float64 [B] (m); /roof exists. */
+static int bonds_write(hid_t file, const uk_h5io_bonds *b, const char *path)
+{
+    int status = UK_OK;
+    hid_t g = -1, ds = -1;
+    hsize_t d2[2] = {b->n, 2}, d1[1] = {b->n};
+    H5_CHECK_GOTO((g = H5Gcreate2(file, "roof/bonds", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT)) >= 0, UK_ERR_IO,
+                  "%s: cannot create group /roof/bonds", path);
+    UK_CALL_GOTO(uk_h5_dataset_write(g, "pairs", H5T_STD_I32LE, H5T_NATIVE_INT32, 2, d2, b->pairs, path, NULL));
+    UK_CALL_GOTO(uk_h5_dataset_write(g, "rest_length", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, 1, d1, b->rest_length,
+                                     path, &ds));
+    UK_CALL_GOTO(uk_h5_attr_write_string(ds, "unit", "m", path));
+cleanup:
+    uk_h5_close(ds);
+    uk_h5_close(g);
+    return status;
+}
+
+/* The reader's copy of /roof/bonds (absent: has = 0). */
+typedef struct {
+    int has;
+    uk_h5io_bonds view;
+    int32_t *pairs;
+    double *rest_length;
+} bonds_r;
+
+static int bonds_read(hid_t file, const char *path, bonds_r *out)
+{
+    int status = UK_OK;
+    hid_t g = -1, ds = -1;
+    htri_t ex = H5Lexists(file, "roof", H5P_DEFAULT);
+    H5_CHECK_GOTO(ex >= 0, UK_ERR_INPUT, "%s: cannot look up /roof", path);
+    if (ex > 0) ex = H5Lexists(file, "roof/bonds", H5P_DEFAULT);
+    H5_CHECK_GOTO(ex >= 0, UK_ERR_INPUT, "%s: cannot look up /roof/bonds", path);
+    if (ex == 0) return UK_OK;
+    hsize_t wp[2] = {0, 3}, dp[2], w2[2] = {0, 2}, db[2];
+    H5_CHECK_GOTO((g = H5Gopen2(file, "roof", H5P_DEFAULT)) >= 0, UK_ERR_INPUT, "%s: cannot open /roof", path);
+    UK_CALL_GOTO(uk_h5_dataset_open_checked(g, "positions", "/roof", H5T_FLOAT, 2, wp, dp, path, &ds));
+    uk_h5_close(ds);
+    ds = -1;
+    uk_h5_close(g);
+    H5_CHECK_GOTO((g = H5Gopen2(file, "roof/bonds", H5P_DEFAULT)) >= 0, UK_ERR_INPUT, "%s: cannot open /roof/bonds",
+                  path);
+    UK_CALL_GOTO(uk_h5_dataset_open_checked(g, "pairs", "/roof/bonds", H5T_INTEGER, 2, w2, db, path, &ds));
+    const size_t n = (size_t)db[0];
+    UK_CHECK_GOTO((out->pairs = malloc((2 * n + 1) * sizeof *out->pairs)) &&
+                      (out->rest_length = malloc((n + 1) * sizeof *out->rest_length)),
+                  UK_ERR_NOMEM, "out of memory");
+    UK_CALL_GOTO(uk_h5_dataset_read_all(ds, H5T_NATIVE_INT32, out->pairs, 2 * n, "/roof/bonds/pairs", path));
+    uk_h5_close(ds);
+    ds = -1;
+    hsize_t w1[1] = {n};
+    UK_CALL_GOTO(uk_h5_dataset_open_checked(g, "rest_length", "/roof/bonds", H5T_FLOAT, 1, w1, NULL, path, &ds));
+    UK_CALL_GOTO(uk_h5_dataset_read_all(ds, H5T_NATIVE_DOUBLE, out->rest_length, n, "/roof/bonds/rest_length", path));
+    for (size_t i = 0; i < 2 * n; i++)
+        UK_CHECK_GOTO(out->pairs[i] >= 0 && (hsize_t)out->pairs[i] < dp[0], UK_ERR_INPUT,
+                      "%s: /roof/bonds/pairs[%zu][%zu] = %d is not a particle index (0..%llu)", path, i / 2, i % 2,
+                      (int)out->pairs[i], (unsigned long long)dp[0] - 1);
+    out->has = 1;
+    out->view = (uk_h5io_bonds){n, out->pairs, out->rest_length};
+cleanup:
+    uk_h5_close(ds);
+    uk_h5_close(g);
+    return status;
+}
+
 /* ---- writing ---- */
 
 struct uk_h5io_results {
@@ -46,6 +129,7 @@ int uk_h5io_results_create(const char *path, const uk_h5io_results_info *info,
             UK_CHECK(strcmp(series[i].name, series[j].name) != 0, UK_ERR_INPUT,
                      "%s: series '%s' is declared twice", path, series[i].name);
     }
+    if (info && info->bonds) UK_CALL(bonds_check(info->bonds, info->roof, path));
     UK_CHECK_GOTO(res = calloc(1, sizeof *res), UK_ERR_NOMEM, "out of memory");
     res->file = -1;
     res->time.ds = res->time.mspace = -1;
@@ -62,6 +146,7 @@ int uk_h5io_results_create(const char *path, const uk_h5io_results_info *info,
     UK_CALL_GOTO(uk_h5_attr_write_string(res->file, "case_file", info ? info->case_file : NULL, path));
     UK_CALL_GOTO(uk_h5_write_case(res->file, info ? info->mesh : NULL, info ? info->roof : NULL,
                                   info ? info->scene_text : NULL, info ? info->scene_file : NULL, path));
+    if (info && info->bonds) UK_CALL_GOTO(bonds_write(res->file, info->bonds, path));
     H5_CHECK_GOTO((g = H5Gcreate2(res->file, "results", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT)) >= 0,
                   UK_ERR_IO, "%s: cannot create group /results", path);
     UK_CALL_GOTO(uk_h5_series_create(g, "time", 0, NULL, "s", "time of each record", path, &res->time));
@@ -145,6 +230,7 @@ struct uk_h5io_reader {
     uk_h5_series_r *s;
     size_t n_series, cap;
     size_t records;
+    bonds_r bonds;
 };
 
 typedef struct {
@@ -207,6 +293,7 @@ int uk_h5io_reader_open(const char *path, uk_h5io_reader **out)
         goto cleanup;
     }
     H5_CHECK_GOTO(rc >= 0, UK_ERR_INPUT, "%s: cannot list /results", path);
+    UK_CALL_GOTO(bonds_read(rd->file, path, &rd->bonds));
     rd->records = (size_t)rd->time.dims[0];
     for (size_t i = 0; i < rd->n_series; i++)
         if ((size_t)rd->s[i].dims[0] < rd->records) rd->records = (size_t)rd->s[i].dims[0];
@@ -225,6 +312,8 @@ void uk_h5io_reader_close(uk_h5io_reader **reader)
     for (size_t i = 0; i < rd->n_series; i++) uk_h5_series_close(&rd->s[i]);
     uk_h5_series_close(&rd->time);
     free(rd->s);
+    free(rd->bonds.pairs);
+    free(rd->bonds.rest_length);
     if (rd->file >= 0) {
         H5Fclose(rd->file); /* read-only: nothing to lose if it fails */
         H5Eclear2(H5E_DEFAULT);
@@ -304,4 +393,9 @@ int uk_h5io_reader_read(const uk_h5io_reader *reader, const char *name, size_t k
     const uk_h5_series_r *s = find_series(reader, name);
     if (!s) return no_series(reader, name);
     return uk_h5_series_read(s, reader->records, reader->path, k, out, n);
+}
+
+const uk_h5io_bonds *uk_h5io_reader_bonds(const uk_h5io_reader *reader)
+{
+    return reader && reader->bonds.has ? &reader->bonds.view : NULL;
 }

@@ -11,6 +11,7 @@
 #include "uk_h5io.h"
 #include "uk_mel.h"
 #include "uk_results.h"
+#include "uk_results_edem.h"
 #include "uk_surface.h"
 
 static double now_s(void)
@@ -147,6 +148,7 @@ int uk_run_execute(const uk_scene *scene, const uk_mesh *mesh, const uk_roof *ro
     liquid_model model = {0};
     uk_h5io_results *res = NULL;
     double *bond_f = NULL;
+    uk_h5io_bonds *bonds = NULL;
     memset(sum, 0, sizeof *sum);
     if (plan->hydrostatic)
         return uk_run_hydrostatic(scene, mesh, roof, plan, case_path, results_path, progress, ctx, sum);
@@ -171,7 +173,8 @@ int uk_run_execute(const uk_scene *scene, const uk_mesh *mesh, const uk_roof *ro
     size_t n_series = 0;
     UK_CALL_GOTO(uk_results_series(model.couple ? UK_RESULTS_RUN_COUPLED : UK_RESULTS_RUN_LIQUID, N, P, B, series,
                                    &n_series));
-    const uk_h5io_results_info info = {mesh, roof, scene->text, scene->file, case_path};
+    if (model.couple) UK_CALL_GOTO(uk_results_bonds_create(uk_couple_edem(model.couple), roof, &bonds));
+    const uk_h5io_results_info info = {mesh, roof, scene->text, scene->file, case_path, bonds};
     UK_CALL_GOTO(uk_h5io_results_create(results_path, &info, series, n_series, &res));
 
     double volume0 = 0.0, volume_last = 0.0;
@@ -193,6 +196,7 @@ cleanup:
     model_destroy(&model);
     uk_excite_destroy(&ex);
     free(bond_f);
+    uk_results_bonds_destroy(&bonds);
     sum->wall_s = now_s() - t0;
     return status;
 }

@@ -9,6 +9,7 @@
 #include "uk_excite.h"
 #include "uk_h5io.h"
 #include "uk_results.h"
+#include "uk_results_edem.h"
 #include "uk_run.h"
 
 /* The series in uk_results_series order. */
@@ -68,6 +69,7 @@ int uk_run_hydrostatic(const uk_scene *scene, const uk_mesh *mesh, const uk_roof
     uk_edem *sys = NULL;
     uk_h5io_results *res = NULL;
     double *bond_f = NULL;
+    uk_h5io_bonds *bonds = NULL;
     double t0 = now_s();
     uk_edem_params params;
 
@@ -82,7 +84,8 @@ int uk_run_hydrostatic(const uk_scene *scene, const uk_mesh *mesh, const uk_roof
     uk_h5io_series series[UK_RESULTS_ID_COUNT];
     size_t n_series = 0;
     UK_CALL_GOTO(uk_results_series(UK_RESULTS_RUN_ROOF, 0, P, B, series, &n_series));
-    const uk_h5io_results_info info = {mesh, roof, scene->text, scene->file, case_path};
+    UK_CALL_GOTO(uk_results_bonds_create(sys, roof, &bonds));
+    const uk_h5io_results_info info = {mesh, roof, scene->text, scene->file, case_path, bonds};
     UK_CALL_GOTO(uk_h5io_results_create(results_path, &info, series, n_series, &res));
     UK_CALL_GOTO(record(res, sys, ex, 0.0, bond_f, sum));
 
@@ -111,6 +114,7 @@ cleanup:
     uk_edem_destroy(&sys);
     uk_excite_destroy(&ex);
     free(bond_f);
+    uk_results_bonds_destroy(&bonds);
     sum->wall_s = now_s() - t0;
     return status;
 }
