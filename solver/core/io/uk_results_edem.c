@@ -1,3 +1,4 @@
+/* uk_results_edem — the EDEM roof's pore springs for /roof/bonds (uk_results_edem.h). */
 #include "uk_results_edem.h"
 
 #include <math.h>
