@@ -436,6 +436,8 @@ int uk_edem_bond_springs(const uk_edem *sys, size_t i, double *kn, double *ks, d
     return UK_OK;
 }
 
+double uk_edem_bond_rest_length(const uk_edem *sys, size_t i) { return i < sys->n_bonds ? sys->bonds[i].d0 : 0.0; }
+
 /* ---- momentum ---- */
 
 void uk_edem_momentum(const uk_edem *s, double p[3], double l[3])

@@ -175,6 +175,8 @@ int uk_edem_bond(const uk_edem *sys, size_t i, size_t *a, size_t *b, double forc
 void uk_edem_bond_normal_forces(const uk_edem *sys, double *out);
 /* Calibrated springs of bond i: normal, shear (N/m), bending, twisting (N m/rad). */
 int uk_edem_bond_springs(const uk_edem *sys, size_t i, double *kn, double *ks, double *kb, double *kt);
+/* Reference (rest) centre distance of bond i, m (0 out of range). */
+double uk_edem_bond_rest_length(const uk_edem *sys, size_t i);
 
 void uk_edem_energy_get(const uk_edem *sys, uk_edem_energy *e);
 /* Linear momentum (kg m/s) and angular momentum about the origin (kg m^2/s),

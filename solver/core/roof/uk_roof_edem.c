@@ -51,6 +51,18 @@ static int op_set_velocity(void *impl, size_t i, const double v[3])
 
 static void op_bond_forces(const void *impl, double *out) { uk_edem_bond_normal_forces(((const edem_roof *)impl)->sys, out); }
 
+static void op_bonds(const void *impl, int32_t *pairs, double *rest_length)
+{
+    const uk_edem *sys = ((const edem_roof *)impl)->sys;
+    for (size_t k = 0; k < uk_edem_bond_count(sys); k++) {
+        size_t a = 0, b = 0;
+        uk_edem_bond(sys, k, &a, &b, NULL, NULL);
+        pairs[2 * k] = (int32_t)a;
+        pairs[2 * k + 1] = (int32_t)b;
+        rest_length[k] = uk_edem_bond_rest_length(sys, k);
+    }
+}
+
 static void op_energy(const void *impl, double out[3])
 {
     uk_edem_energy e;
@@ -193,6 +205,7 @@ static const uk_roof_ops edem_ops = {
     .bond_count = op_bond_count,
     .broken_count = op_broken_count,
     .bond_forces = op_bond_forces,
+    .bonds = op_bonds,
     .energy = op_energy,
     .critical_dt = op_critical_dt,
     .destroy = op_destroy,

@@ -50,6 +50,8 @@ typedef struct {
     size_t (*bond_count)(const void *impl);
     size_t (*broken_count)(const void *impl);
     void (*bond_forces)(const void *impl, double *out); /* [B] N, tension > 0, broken 0 */
+    /* The bonds: particle pairs [B][2] and rest lengths [B] (m). */
+    void (*bonds)(const void *impl, int32_t *pairs, double *rest_length);
     void (*energy)(const void *impl, double out[3]);    /* J: kinetic, potential, total */
     double (*critical_dt)(const void *impl);            /* s, stability limit of the explicit step */
     void (*destroy)(void *impl);

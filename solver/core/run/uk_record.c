@@ -6,17 +6,18 @@
 #include "uk_error.h"
 #include "uk_results.h"
 
-/* Series of a run: the liquid's, then the roof's (energy: the liquid's, or
- * the roof's when the roof floats alone). */
-enum { S_NODES, S_PHI, S_Q, S_ETA, S_P, S_VEL, S_ENERGY, S_VOLUME, S_ACC, S_POS, S_RVEL, S_ROT, S_FORCE, S_BOND, S_ALL };
-
+/* Data of a record in the schema's order (uk_results_series): the liquid's
+ * fields, the energy (the liquid's, or the roof's when it floats alone), the
+ * acceleration, the roof's state. */
 struct uk_record {
     uk_h5io_results *res;
     int liquid, roof;
-    double *bond_f; /* [B] */
+    double *bond_f;       /* [B] N */
+    int32_t *bond_pairs;  /* [B][2] */
+    double *bond_rest;    /* [B] m */
 };
 
-int uk_record_create(const char *path, const uk_h5io_results_info *info, const uk_coupler *cp, uk_record **out)
+int uk_record_create(const char *path, const uk_h5io_results_info *info_in, const uk_coupler *cp, uk_record **out)
 {
     int status = UK_OK;
     *out = NULL;
@@ -25,37 +26,23 @@ int uk_record_create(const char *path, const uk_h5io_results_info *info, const u
     const uk_roof_model *roof = uk_coupler_roof_model(cp);
     rec->liquid = uk_coupler_has_liquid(cp);
     rec->roof = roof != NULL;
-    const size_t N = info->mesh ? info->mesh->n_nodes : 0;
+    const size_t N = info_in->mesh ? info_in->mesh->n_nodes : 0;
     const size_t P = roof ? uk_roof_model_count(roof) : 0, B = roof ? uk_roof_model_bond_count(roof) : 0;
-    UK_CHECK_GOTO((rec->bond_f = calloc(B ? B : 1, sizeof *rec->bond_f)) != NULL, UK_ERR_NOMEM, "out of memory");
-    const uk_h5io_series all[S_ALL] = {
-        [S_NODES] = {UK_RESULTS_NODES, 2, {N, 3}, "m", "boundary node positions"},
-        [S_PHI] = {UK_RESULTS_PHI, 1, {N}, "m^2/s", "velocity potential, tank frame"},
-        [S_Q] = {UK_RESULTS_Q, 1, {N}, "m/s", "normal derivative of phi, outward"},
-        [S_ETA] = {UK_RESULTS_ETA, 1, {N}, "m", "elevation above the still level"},
-        [S_P] = {UK_RESULTS_PRESSURE, 1, {N}, "Pa", "gauge pressure"},
-        [S_VEL] = {UK_RESULTS_VELOCITY, 2, {N, 3}, "m/s", "liquid velocity, tank frame"},
-        [S_ENERGY] = {UK_RESULTS_ENERGY, 1, {3}, "J",
-                      rec->liquid ? "kinetic, potential, total energy"
-                                  : "roof kinetic, potential (springs, gravity, buoyancy, loads), total"},
-        [S_VOLUME] = {UK_RESULTS_VOLUME, 0, {0}, "m^3", "liquid volume"},
-        [S_ACC] = {UK_RESULTS_ACCELERATION, 1, {3}, "m/s^2", "base acceleration"},
-        [S_POS] = {UK_RESULTS_ROOF_POSITIONS, 2, {P, 3}, "m", "particle positions"},
-        [S_RVEL] = {UK_RESULTS_ROOF_VELOCITIES, 2, {P, 3}, "m/s", "particle velocities"},
-        [S_ROT] = {UK_RESULTS_ROOF_ROTATIONS, 2, {P, 3}, "rad", "particle rotation vectors"},
-        [S_FORCE] = {UK_RESULTS_ROOF_FORCES, 2, {P, 3}, "N", "total force on each particle"},
-        [S_BOND] = {UK_RESULTS_BOND_FORCES, 1, {B}, "N", "pore-spring normal force, tension > 0"},
-    };
-    uk_h5io_series series[S_ALL];
+    UK_CHECK_GOTO((rec->bond_f = calloc(B ? B : 1, sizeof *rec->bond_f)) != NULL &&
+                      (rec->bond_pairs = calloc(2 * (B ? B : 1), sizeof *rec->bond_pairs)) != NULL &&
+                      (rec->bond_rest = calloc(B ? B : 1, sizeof *rec->bond_rest)) != NULL,
+                  UK_ERR_NOMEM, "out of memory");
+    const uk_results_run run = !rec->liquid ? UK_RESULTS_RUN_ROOF : rec->roof ? UK_RESULTS_RUN_COUPLED : UK_RESULTS_RUN_LIQUID;
+    uk_h5io_series series[UK_RESULTS_ID_COUNT];
     size_t n = 0;
-    for (int i = 0; i < S_ALL; i++) {
-        const int liquid_only = i == S_NODES || i == S_PHI || i == S_Q || i == S_ETA || i == S_P || i == S_VEL ||
-                                i == S_VOLUME;
-        const int roof_only = i >= S_POS;
-        if ((liquid_only && !rec->liquid) || (roof_only && !rec->roof)) continue;
-        series[n++] = all[i];
+    UK_CALL_GOTO(uk_results_series(run, N, P, B, series, &n));
+    uk_h5io_results_info info = *info_in;
+    uk_h5io_bonds bonds = {B, rec->bond_pairs, rec->bond_rest};
+    if (roof) {
+        roof->ops->bonds(roof->impl, rec->bond_pairs, rec->bond_rest);
+        info.bonds = &bonds;
     }
-    UK_CALL_GOTO(uk_h5io_results_create(path, info, series, n, &rec->res));
+    UK_CALL_GOTO(uk_h5io_results_create(path, &info, series, n, &rec->res));
     *out = rec;
     rec = NULL;
 cleanup:
@@ -66,7 +53,7 @@ cleanup:
 int uk_record_write(uk_record *rec, uk_coupler *cp, const uk_excite *ex, double t, uk_run_summary *sum,
                     double *volume)
 {
-    const double *data[S_ALL];
+    const double *data[UK_RESULTS_ID_COUNT];
     size_t n = 0;
     double acc[3], roof_energy[3];
     uk_surface_fields f;
@@ -115,6 +102,8 @@ void uk_record_destroy(uk_record **rec)
     if (!rec || !*rec) return;
     uk_h5io_results_close(&(*rec)->res);
     free((*rec)->bond_f);
+    free((*rec)->bond_pairs);
+    free((*rec)->bond_rest);
     free(*rec);
     *rec = NULL;
 }
