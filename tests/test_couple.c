@@ -328,7 +328,7 @@ static void test_stiff_springs_at_limit(void **state)
     const double dt_crit = uk_couple_counters_get(probe.c)->dt_crit;
     teardown(&probe);
     uk_couple_options opt;
-    uk_couple_options_default(NULL, &opt);
+    uk_setup_couple_options(NULL, &opt);
     opt.roof_dt = 0.99 * dt_crit; /* at the limit */
     fixture f;
     setup_opt(&f, fmt_plate(amp, 0.9 * f1, "implicit", 950.0, 1, 2.06e11), &opt);
@@ -425,7 +425,7 @@ static void test_errors(void **state)
     assert_int_equal(uk_mesher_build(sc, roof, 1.0, &mesh, &rep), UK_OK);
     /* roof step above the limit */
     uk_couple_options opt;
-    uk_couple_options_default(sc, &opt);
+    uk_setup_couple_options(sc, &opt);
     opt.roof_dt = 1.0;
     assert_int_equal(uk_setup_couple(sc, mesh, roof, &opt, &c), UK_ERR_INPUT);
     assert_non_null(strstr(uk_error_message(), "stability limit"));

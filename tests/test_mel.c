@@ -19,6 +19,7 @@
 #include "uk_roof.h"
 #include "uk_roof_pack.h"
 #include "uk_scene.h"
+#include "uk_setup.h"
 #include "uk_surface.h"
 #include "uk_theory.h"
 
@@ -44,7 +45,7 @@ static void setup_scaled(fixture *f, const char *text, const uk_mel_options *opt
     if (uk_scene_load_text(text, "mem.yaml", ".", &f->scene) != UK_OK) fail_msg("%s", uk_error_message());
     uk_mesher_report rep;
     if (uk_mesher_build(f->scene, NULL, size_scale, &f->mesh, &rep) != UK_OK) fail_msg("%s", uk_error_message());
-    if (uk_mel_create_opt(f->scene, f->mesh, opt, &f->mel) != UK_OK) fail_msg("%s", uk_error_message());
+    if (uk_setup_mel(f->scene, f->mesh, opt, &f->mel) != UK_OK) fail_msg("%s", uk_error_message());
     if (uk_excite_create(f->scene, &f->ex) != UK_OK) fail_msg("%s", uk_error_message());
 }
 
@@ -139,7 +140,7 @@ static void test_seed_antisymmetric_matches_linear(void **state)
     fixture f;
     setup(&f, text, NULL);
     uk_surface *lin = NULL;
-    assert_int_equal(uk_surface_create(f.scene, f.mesh, &lin), UK_OK);
+    assert_int_equal(uk_setup_surface(f.scene, f.mesh, &lin), UK_OK);
     const double *xs = uk_surface_positions(lin);
     size_t ir = 0, il = 0;
     for (size_t i = 0; i < uk_surface_count(lin); i++) {
@@ -366,7 +367,9 @@ static void test_strip_fit_noise(void **state)
     if (uk_bem_nodes_create(mesh, bc, NULL, &bn) != UK_OK) fail_msg("%s", uk_error_message());
     uk_mel_geom g;
     memset(&g, 0, sizeof g);
-    if (uk_mel_geom_init(&g, scene, mesh, bn, 1) != UK_OK) fail_msg("%s", uk_error_message());
+    uk_liquid_params lp;
+    uk_setup_liquid_params(scene, &lp);
+    if (uk_mel_geom_init(&g, &lp, mesh, bn, 1) != UK_OK) fail_msg("%s", uk_error_message());
     const size_t ns = g.ns;
     double *pos = malloc(3 * ns * sizeof *pos), *f = malloc(ns * sizeof *f);
     assert_non_null(pos);

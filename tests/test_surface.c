@@ -11,6 +11,7 @@
 #include "uk_excite.h"
 #include "uk_mesher.h"
 #include "uk_scene.h"
+#include "uk_setup.h"
 #include "uk_signal.h"
 #include "uk_surface.h"
 #include "uk_theory.h"
@@ -29,7 +30,7 @@ static void setup(fixture *f, const char *text)
     if (uk_scene_load_text(text, "mem.yaml", ".", &f->scene) != UK_OK) fail_msg("%s", uk_error_message());
     uk_mesher_report rep;
     if (uk_mesher_build(f->scene, NULL, 1.0, &f->mesh, &rep) != UK_OK) fail_msg("%s", uk_error_message());
-    if (uk_surface_create(f->scene, f->mesh, &f->surf) != UK_OK) fail_msg("%s", uk_error_message());
+    if (uk_setup_surface(f->scene, f->mesh, &f->surf) != UK_OK) fail_msg("%s", uk_error_message());
     if (uk_excite_create(f->scene, &f->ex) != UK_OK) fail_msg("%s", uk_error_message());
     const double *x = uk_surface_positions(f->surf);
     double best = INFINITY;

@@ -65,7 +65,7 @@ static void open_run_scaled(run_t *r, const char *path, const char *text, double
     CK(uk_mesher_build(r->scene, r->roof, size_scale, &r->mesh, &rep));
     uk_couple_options opt;
     if (opt_in) opt = *opt_in;
-    else uk_couple_options_default(r->scene, &opt);
+    else uk_setup_couple_options(r->scene, &opt);
     opt.scheme = scheme;
     const double t0 = now();
     CK(uk_setup_couple(r->scene, r->mesh, r->roof, &opt, &r->c));
@@ -129,7 +129,7 @@ static void case_multirate(void)
            "right-end particle is the top particle nearest (0.47, 0).\n\n",
            young, young, t_end, h, (int)llround(0.01 / h), h);
     uk_couple_options opt;
-    uk_couple_options_default(NULL, &opt);
+    uk_setup_couple_options(NULL, &opt);
     opt.roof_dt = h;
     run_t a, b;
     open_run(&a, "scenes/seed-floating-roof.yaml", NULL, young, 0.0, &opt, UK_COUPLING_IMPLICIT);
@@ -182,7 +182,7 @@ static void stability_row(const char *name, const char *path, const char *text, 
                           double t_end, double wall_budget)
 {
     uk_couple_options opt;
-    uk_couple_options_default(NULL, &opt);
+    uk_setup_couple_options(NULL, &opt);
     opt.roof_dt = roof_dt;
     run_t r;
     open_run(&r, path, text, young, 0.0, &opt, UK_COUPLING_IMPLICIT);
@@ -386,7 +386,7 @@ static void case_threshold(void)
     const double fr[] = {0.5, 0.8, 0.9, 0.95, 1.0, 1.05, 1.1, 1.25, 1.5, 2.0};
     double ma = 0.0, thr_lo = 0.0, thr_hi = 0.0;
     uk_couple_options opt;
-    uk_couple_options_default(NULL, &opt);
+    uk_setup_couple_options(NULL, &opt);
     opt.settle = 0; /* the extra weight is carried by the mean pressure, not by sinking */
     for (size_t q = 0; q < sizeof fr / sizeof fr[0]; q++) {
         run_t probe;

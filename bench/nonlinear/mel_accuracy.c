@@ -28,6 +28,7 @@
 #include "uk_mel.h"
 #include "uk_mesher.h"
 #include "uk_scene.h"
+#include "uk_setup.h"
 #include "uk_surface.h"
 
 #define CK(x)                                                            \
@@ -76,13 +77,13 @@ static void run(run_case *c, int with_linear, double stop_height)
     uk_mesher_report rep;
     CK(uk_mesher_build(s, NULL, 1.0, &me, &rep));
     uk_surface *lin = NULL;
-    if (with_linear) CK(uk_surface_create(s, me, &lin));
+    if (with_linear) CK(uk_setup_surface(s, me, &lin));
     uk_mel_options o;
     uk_mel_options_default(&o);
     o.smoothing_interval = c->smooth_interval;
     o.smoothing_strength = c->smooth_strength;
     uk_mel *mel;
-    CK(uk_mel_create_opt(s, me, &o, &mel));
+    CK(uk_setup_mel(s, me, &o, &mel));
     uk_excite *ex;
     CK(uk_excite_create(s, &ex));
     size_t ir = 0, il = 0;

@@ -39,6 +39,7 @@
 #include "uk_mesher.h"
 #include "uk_plot.h"
 #include "uk_scene.h"
+#include "uk_setup.h"
 #include "uk_signal.h"
 #include "uk_surface.h"
 #include "uk_theory.h"
@@ -122,7 +123,7 @@ static int prepare(const config *c, int excited, uk_scene **scene, uk_mesh **mes
     uk_mesher_report rep;
     UK_CALL(load_scene(c, excited, scene));
     UK_CALL(uk_mesher_build(*scene, NULL, 1.0, mesh, &rep));
-    UK_CALL(uk_surface_create(*scene, *mesh, surf));
+    UK_CALL(uk_setup_surface(*scene, *mesh, surf));
     *probe = nearest(*surf, R, 0.0);
     return UK_OK;
 }
@@ -221,10 +222,10 @@ static int measure_nonlinear(const config *c, outcome *o, const char *series, co
     UK_CALL(uk_mesher_build(scene, NULL, 1.0, &mesh, &rep));
     double wall = now_s() - t0;
     UK_CALL(uk_excite_create(scene, &ex));
-    UK_CALL(uk_surface_create(scene, mesh, &lin));
+    UK_CALL(uk_setup_surface(scene, mesh, &lin));
     size_t ir = nearest(lin, R, 0.0), il = nearest(lin, -R, 0.0);
     t0 = now_s();
-    UK_CALL(uk_mel_create(scene, mesh, &mel));
+    UK_CALL(uk_setup_mel(scene, mesh, NULL, &mel));
     wall += now_s() - t0;
     for (size_t k = 0; k < n; k++) {
         t[k] = k * c->dt;
@@ -270,8 +271,8 @@ static int measure_nonlinear(const config *c, outcome *o, const char *series, co
     UK_CALL(load_scene(c, 0, &scene));
     UK_CALL(uk_mesher_build(scene, NULL, 1.0, &mesh, &rep));
     UK_CALL(uk_excite_create(scene, &ex));
-    UK_CALL(uk_surface_create(scene, mesh, &lin));
-    UK_CALL(uk_mel_create(scene, mesh, &mel));
+    UK_CALL(uk_setup_surface(scene, mesh, &lin));
+    UK_CALL(uk_setup_mel(scene, mesh, NULL, &mel));
     ir = nearest(lin, R, 0.0);
     double w1, k1 = uk_theory_j1prime_root(1) / R;
     UK_CALL(uk_theory_first_frequency(scene, &w1));
@@ -644,7 +645,7 @@ static int cost(void)
             return 1;
         }
         double t0 = now_s();
-        if (uk_mel_create(scene, mesh, &mel) != UK_OK) {
+        if (uk_setup_mel(scene, mesh, NULL, &mel) != UK_OK) {
             fprintf(stderr, "uk-accuracy-sloshing: %s\n", uk_error_message());
             return 1;
         }

@@ -28,10 +28,12 @@ size_t uk_couple_substeps(double dt, double roof_dt_max)
     return m;
 }
 
-void uk_couple_options_default(const uk_scene *scene, uk_couple_options *opt)
+void uk_couple_options_default(uk_couple_options *opt)
 {
     memset(opt, 0, sizeof *opt);
-    opt->scheme = scene ? scene->coupling : UK_COUPLING_IMPLICIT;
+    opt->scheme = UK_COUPLING_IMPLICIT;
+    opt->surface = UK_SURFACE_LINEAR;
+    uk_mel_options_default(&opt->nonlinear);
     opt->roof_dt = 0.0;
     opt->dt_safety = 0.5;
     opt->wall_contact = 1;
@@ -346,16 +348,16 @@ static int build_added_mass(uk_couple *c)
     return UK_OK;
 }
 
-int uk_couple_create(const uk_scene *scene, const uk_mesh *mesh, const uk_roof *roof, uk_roof_model *model,
+int uk_couple_create(const uk_liquid_params *p, const uk_mesh *mesh, const uk_roof *roof, uk_roof_model *model,
                      const uk_couple_options *opt_in, uk_couple **out)
 {
     int status = UK_OK;
     uk_couple *c = NULL;
     UK_CHECK(out, UK_ERR_INPUT, "couple: no output pointer");
     *out = NULL;
-    if (!(scene && mesh && roof && roof->n > 0 && model)) {
+    if (!(p && mesh && roof && roof->n > 0 && model)) {
         uk_roof_model_destroy(&model);
-        return UK_ERROR(UK_ERR_INPUT, "couple: needs a scene, a mesh, a packed roof and its model");
+        return UK_ERROR(UK_ERR_INPUT, "couple: needs the liquid, a mesh, a packed roof and its model");
     }
     const double t_start = now_s();
     if (!(c = calloc(1, sizeof *c))) {
@@ -363,16 +365,16 @@ int uk_couple_create(const uk_scene *scene, const uk_mesh *mesh, const uk_roof *
         return UK_ERROR(UK_ERR_NOMEM, "couple: out of memory");
     }
     c->roof = model;
-    uk_couple_options_default(scene, &c->opt);
+    uk_couple_options_default(&c->opt);
     if (opt_in) c->opt = *opt_in;
-    c->g = scene->gravity;
-    c->rho = scene->liquid.density;
-    c->mu = scene->liquid.damping;
+    c->g = p->gravity;
+    c->rho = p->density;
+    c->mu = p->damping;
     c->mesh = mesh;
     c->draft = roof->draft;
     c->footprint = roof->footprint_area;
     c->roof_mass = roof->mass;
-    c->nl = scene->free_surface == UK_SURFACE_NONLINEAR;
+    c->nl = c->opt.surface == UK_SURFACE_NONLINEAR;
     if (c->nl) { /* the nodes move: a private copy of the mesh */
         UK_CALL_GOTO(uk_mesh_create(mesh->n_nodes, mesh->n_tris, &c->own_mesh));
         memcpy(c->own_mesh->nodes, mesh->nodes, 3 * mesh->n_nodes * sizeof *mesh->nodes);
@@ -392,8 +394,7 @@ int uk_couple_create(const uk_scene *scene, const uk_mesh *mesh, const uk_roof *
     c->counters.factor_s = uk_bem_plan_stats(c->bem)->factor_s;
     c->pure = uk_bem_plan_pure_neumann(c->bem);
     UK_CHECK_GOTO(!(c->nl && c->pure), UK_ERR_NOTIMPL,
-                  "%s: free_surface: nonlinear needs a free rim gap (roof.rim_gap > 0); a full cover runs linear only",
-                  scene->file ? scene->file : "scene");
+                  "free_surface: nonlinear needs a free rim gap (roof.rim_gap > 0); a full cover runs linear only");
     const uk_bem_nodes *bn = c->nodes;
     c->n = bn->n;
     for (size_t i = 0; i < c->n; i++) {
@@ -449,9 +450,7 @@ int uk_couple_create(const uk_scene *scene, const uk_mesh *mesh, const uk_roof *
     UK_CHECK_GOTO(uk_roof_model_count(c->roof) == np, UK_ERR_INPUT, "couple: the roof model has %zu particles, the packed roof %zu",
                   uk_roof_model_count(c->roof), np);
     c->counters.dt_crit = c->roof->ops->critical_dt(c->roof->impl);
-    c->roof_dt = c->opt.roof_dt > 0.0            ? c->opt.roof_dt
-                 : scene->roof.time_step > 0.0 ? scene->roof.time_step
-                                                 : c->opt.dt_safety * c->counters.dt_crit;
+    c->roof_dt = c->opt.roof_dt > 0.0 ? c->opt.roof_dt : c->opt.dt_safety * c->counters.dt_crit;
     UK_CHECK_GOTO(c->roof_dt <= c->counters.dt_crit, UK_ERR_INPUT,
                   "roof.time_step: %g s is above the roof's stability limit %g s; use a step <= %g s", c->roof_dt,
                   c->counters.dt_crit, c->counters.dt_crit);
@@ -526,7 +525,7 @@ int uk_couple_create(const uk_scene *scene, const uk_mesh *mesh, const uk_roof *
     memcpy(c->x0, uk_roof_model_positions(c->roof), 3 * np * sizeof(double));
     c->edem_t0 = uk_roof_model_time(c->roof);
     c->t_now = 0.0;
-    if (c->nl) UK_CALL_GOTO(uk_couple_nl_setup(c, scene));
+    if (c->nl) UK_CALL_GOTO(uk_couple_nl_setup(c, p));
     c->setup_s = now_s() - t_start;
     *out = c;
     c = NULL;

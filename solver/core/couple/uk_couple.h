@@ -41,15 +41,18 @@
 #include "uk_excite.h"
 #include "uk_mesh.h"
 #include "uk_roof.h"
+#include "uk_mel.h"
 #include "uk_roof_model.h"
-#include "uk_scene.h"
 #include "uk_surface.h"
+#include "uk_types.h"
 
 typedef struct uk_couple uk_couple;
 
 typedef struct {
-    uk_coupling scheme;    /* implicit (default) or explicit; from scene->coupling */
-    double roof_dt;        /* s, roof sub-step upper bound (0 = scene roof.time_step, else safety x dt_crit) */
+    uk_coupling scheme;    /* implicit (default) or explicit */
+    uk_surface_mode surface; /* linear (default): geometry fixed; nonlinear: Lagrangian rim gap */
+    uk_mel_options nonlinear; /* the nonlinear mode's smoothing and volume correction */
+    double roof_dt;        /* s, roof sub-step upper bound (0 = safety x dt_crit) */
     double dt_safety;      /* -, fraction of the EDEM stability limit when roof_dt is 0 (default 0.5) */
     int wall_contact;      /* 1 (default): roof-wall element springs (EDEM walls); 0: no walls */
     int settle;            /* 1 (default): a roof not in static balance column by column (pontoon
@@ -61,8 +64,9 @@ typedef struct {
  * the one rule the plan prints and the step uses (even when more than one). */
 size_t uk_couple_substeps(double dt, double roof_dt_max);
 
-/* Defaults, with the scheme from the scene (scene may be NULL: implicit). */
-void uk_couple_options_default(const uk_scene *scene, uk_couple_options *opt);
+/* Defaults: implicit, linear surface, half the roof's stability limit,
+ * walls, settling. */
+void uk_couple_options_default(uk_couple_options *opt);
 
 /* Counters for the run summary and the benchmarks. */
 typedef struct {
@@ -80,13 +84,13 @@ typedef struct {
     size_t smoothings;      /* nonlinear mode: smoothing passes */
 } uk_couple_counters;
 
-/* Build the coupled problem for scene + mesh (tags wall, bottom, surface,
- * roof: the mesher's roof cut) + packed roof, with `model` the roof's model
- * built for it (taken: destroyed with the coupler, also on failure; its
- * particles are the packed roof's, its buoyancy the liquid's hydrostatic
- * part).  opt may be NULL (defaults).  Starts at rest in static equilibrium
- * (the model's equilibrate). */
-int uk_couple_create(const uk_scene *scene, const uk_mesh *mesh, const uk_roof *roof, uk_roof_model *model,
+/* Build the coupled problem for the liquid p on mesh (tags wall, bottom,
+ * surface, roof: the mesher's roof cut) + packed roof, with `model` the
+ * roof's model built for it (taken: destroyed with the coupler, also on
+ * failure; its particles are the packed roof's, its buoyancy the liquid's
+ * hydrostatic part).  opt may be NULL (defaults).  Starts at rest in static
+ * equilibrium (the model's equilibrate). */
+int uk_couple_create(const uk_liquid_params *p, const uk_mesh *mesh, const uk_roof *roof, uk_roof_model *model,
                      const uk_couple_options *opt, uk_couple **out);
 void uk_couple_destroy(uk_couple **c);
 

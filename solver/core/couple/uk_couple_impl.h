@@ -117,7 +117,7 @@ void uk_couple_impl_solve_all(uk_couple *c, const double *sdat, const double *rd
  * liquid step, the fields, and the surface part of the roof force evaluation
  * (surface phi and Eulerian dphi/dt at the Hermite parameter s, and the
  * kinetic term 1/2|grad phi|^2 at the roof nodes into kr). */
-int uk_couple_nl_setup(uk_couple *c, const uk_scene *scene);
+int uk_couple_nl_setup(uk_couple *c, const uk_liquid_params *p);
 void uk_couple_nl_free(uk_couple *c);
 /* Make W Rr and W D positive semi-definite (negative eigenvalues of the
  * symmetrised blocks set to 0: no spurious negative added mass, no growing

@@ -199,19 +199,19 @@ static int nl_prepare(uk_couple *c)
     return UK_OK;
 }
 
-int uk_couple_nl_setup(uk_couple *c, const uk_scene *scene)
+int uk_couple_nl_setup(uk_couple *c, const uk_liquid_params *p)
 {
     const size_t N = c->own_mesh->n_nodes, ns = c->ns, nr = c->nr;
     UK_CHECK((c->nls = calloc(1, sizeof *c->nls)) != NULL, UK_ERR_NOMEM, "couple: out of memory");
-    UK_CALL(uk_mel_geom_init(&c->nls->geo, scene, c->own_mesh, c->nodes, 1));
+    UK_CALL(uk_mel_geom_init(&c->nls->geo, p, c->own_mesh, c->nodes, 1));
     UK_CHECK(c->nls->geo.ns == ns, UK_ERR_NOTIMPL, "couple (nonlinear): %zu surface mesh nodes for %zu Dirichlet nodes",
              c->nls->geo.ns, ns);
     for (size_t j = 0; j < ns; j++)
         UK_CHECK(c->nls->geo.surf[j] == c->surf[j], UK_ERR_NUMERIC, "couple (nonlinear): surface node order differs at %zu", j);
     UK_CHECK(c->nls->geo.jl.n >= 3, UK_ERR_INPUT, "couple (nonlinear): the rim gap has no roof contact line");
-    c->nls->smooth_every = scene->nonlinear.smoothing_interval;
-    c->nls->smooth_s = scene->nonlinear.smoothing_strength;
-    c->nls->vol_corr_on = scene->nonlinear.volume_correction;
+    c->nls->smooth_every = c->opt.nonlinear.smoothing_interval;
+    c->nls->smooth_s = c->opt.nonlinear.smoothing_strength;
+    c->nls->vol_corr_on = c->opt.nonlinear.volume_correction;
 #define ALLOC(p, count) UK_CHECK(((p) = calloc((count) > 0 ? (count) : 1, sizeof *(p))) != NULL, UK_ERR_NOMEM, "couple: out of memory")
     ALLOC(c->nls->mesh0, 3 * N);
     ALLOC(c->nls->node_row, N);

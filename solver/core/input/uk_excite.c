@@ -8,6 +8,7 @@
 #include <string.h>
 
 #include "uk_error.h"
+#include "uk_scene.h"
 
 struct uk_excite {
     uk_excite_type type;

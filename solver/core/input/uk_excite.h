@@ -8,12 +8,12 @@
 
 #include <stddef.h>
 
-#include "uk_scene.h"
+struct uk_scene;
 
 typedef struct uk_excite uk_excite;
 
 /* Build a(t) from the scene's excitation section (reads the table file). */
-int uk_excite_create(const uk_scene *scene, uk_excite **out);
+int uk_excite_create(const struct uk_scene *scene, uk_excite **out);
 void uk_excite_destroy(uk_excite **ex);
 
 /* The acceleration vector at time t (s). */

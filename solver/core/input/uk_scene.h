@@ -12,14 +12,11 @@
 
 #include <stddef.h>
 
-#include "uk_types.h" /* uk_lattice, uk_load_type, uk_material, uk_load */
+#include "uk_types.h" /* tank shape, surface mode, coupling, lattice, material, loads */
 
-typedef enum { UK_TANK_CYLINDER = 0, UK_TANK_BOX = 1, UK_TANK_GEO = 2 } uk_tank_shape;
 typedef enum { UK_EXCITE_NONE = 0, UK_EXCITE_SINE = 1, UK_EXCITE_TABLE = 2 } uk_excite_type;
-typedef enum { UK_SURFACE_LINEAR = 0, UK_SURFACE_NONLINEAR = 1 } uk_surface_mode;
 typedef enum { UK_FLUID_BEM = 0, UK_FLUID_HYDROSTATIC = 1 } uk_fluid_model;
 typedef enum { UK_ROOF_NONE = 0, UK_ROOF_PLATE = 1, UK_ROOF_SINGLE_DECK = 2, UK_ROOF_DOUBLE_DECK = 3 } uk_roof_type;
-typedef enum { UK_COUPLING_IMPLICIT = 0, UK_COUPLING_EXPLICIT = 1 } uk_coupling;
 
 typedef struct {
     uk_tank_shape shape;

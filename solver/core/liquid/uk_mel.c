@@ -114,7 +114,7 @@ static int rates(uk_mel *m, double t, const uk_excite *ex, const double *X, cons
     return UK_OK;
 }
 
-int uk_mel_create_opt(const uk_scene *scene, const uk_mesh *mesh, const uk_mel_options *opt, uk_mel **out)
+int uk_mel_create(const uk_liquid_params *p, const uk_mesh *mesh, const uk_mel_options *opt, uk_mel **out)
 {
     int status = UK_OK;
     *out = NULL;
@@ -127,10 +127,10 @@ int uk_mel_create_opt(const uk_scene *scene, const uk_mesh *mesh, const uk_mel_o
     UK_CHECK_GOTO(m->opt.smoothing_interval >= 0 && m->opt.smoothing_strength >= 0.0 && m->opt.smoothing_strength <= 1.0,
                   UK_ERR_INPUT, "nonlinear.smoothing_interval must be >= 0 and smoothing_strength in 0..1, got %d and %g",
                   m->opt.smoothing_interval, m->opt.smoothing_strength);
-    m->g = scene->gravity;
-    m->rho = scene->liquid.density;
-    m->mu = scene->liquid.damping;
-    m->depth = scene->tank.liquid_depth;
+    m->g = p->gravity;
+    m->rho = p->density;
+    m->mu = p->damping;
+    m->depth = p->liquid_depth;
     m->N = mesh->n_nodes;
     UK_CALL_GOTO(uk_mesh_create(mesh->n_nodes, mesh->n_tris, &m->mesh));
     memcpy(m->mesh->nodes, mesh->nodes, 3 * mesh->n_nodes * sizeof *mesh->nodes);
@@ -148,7 +148,7 @@ int uk_mel_create_opt(const uk_scene *scene, const uk_mesh *mesh, const uk_mel_o
         m->counters.factor_s = st->factor_s;
     }
     m->n = m->bn->n;
-    UK_CALL_GOTO(uk_mel_geom_init(&m->geo, scene, m->mesh, m->bn, 0));
+    UK_CALL_GOTO(uk_mel_geom_init(&m->geo, p, m->mesh, m->bn, 0));
     m->ns = m->geo.ns;
     const size_t n = m->n, N = m->N, ns = m->ns;
 #define ALLOC(p, count) UK_CHECK_GOTO(((p) = calloc((count), sizeof *(p))) != NULL, UK_ERR_NOMEM, "out of memory")
@@ -180,13 +180,6 @@ int uk_mel_create_opt(const uk_scene *scene, const uk_mesh *mesh, const uk_mel_o
 cleanup:
     if (m) free_all(m);
     return status;
-}
-
-int uk_mel_create(const uk_scene *scene, const uk_mesh *mesh, uk_mel **out)
-{
-    const uk_mel_options opt = {scene->nonlinear.smoothing_interval, scene->nonlinear.smoothing_strength,
-                                scene->nonlinear.volume_correction};
-    return uk_mel_create_opt(scene, mesh, &opt, out);
 }
 
 int uk_mel_set_elevation(uk_mel *m, double (*eta)(double x, double y, void *ctx), void *ctx)

@@ -32,7 +32,7 @@
 
 #include "uk_excite.h"
 #include "uk_mesh.h"
-#include "uk_scene.h"
+#include "uk_types.h"
 #include "uk_surface.h"
 
 typedef struct uk_mel uk_mel;
@@ -61,12 +61,10 @@ typedef struct {
     size_t steps;           /* steps so far */
 } uk_mel_diagnostics;
 
-/* Build the nonlinear problem on a private copy of `mesh` (tags wall, bottom,
- * surface): assemble and factor the BEM system.  Rest: phi = 0, flat surface.
- * opt may be NULL (defaults).  uk_mel_create takes the options from the
- * scene's `nonlinear:` section. */
-int uk_mel_create(const uk_scene *scene, const uk_mesh *mesh, uk_mel **out);
-int uk_mel_create_opt(const uk_scene *scene, const uk_mesh *mesh, const uk_mel_options *opt, uk_mel **out);
+/* Build the nonlinear problem for the liquid p on a private copy of `mesh`
+ * (tags wall, bottom, surface): assemble and factor the BEM system.  Rest:
+ * phi = 0, flat surface.  opt may be NULL (defaults). */
+int uk_mel_create(const uk_liquid_params *p, const uk_mesh *mesh, const uk_mel_options *opt, uk_mel **out);
 void uk_mel_destroy(uk_mel **m);
 
 /* Set the initial elevation: each surface node at its still (x, y) is

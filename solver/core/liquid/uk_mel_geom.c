@@ -530,15 +530,15 @@ void uk_mel_geom_free(uk_mel_geom *g)
     memset(g, 0, sizeof *g);
 }
 
-int uk_mel_geom_init(uk_mel_geom *g, const uk_scene *scene, uk_mesh *mesh, const uk_bem_nodes *bn, int allow_roof)
+int uk_mel_geom_init(uk_mel_geom *g, const uk_liquid_params *p, uk_mesh *mesh, const uk_bem_nodes *bn, int allow_roof)
 {
     int status = UK_OK;
     memset(g, 0, sizeof *g);
-    g->depth = scene->tank.liquid_depth;
-    g->shape = scene->tank.shape;
-    g->R = scene->tank.radius;
-    g->Lx = 0.5 * scene->tank.length;
-    g->Ly = 0.5 * scene->tank.width;
+    g->depth = p->liquid_depth;
+    g->shape = p->shape;
+    g->R = p->radius;
+    g->Lx = 0.5 * p->length;
+    g->Ly = 0.5 * p->width;
     g->mesh = mesh;
     g->bn = bn;
     g->N = mesh->n_nodes;

@@ -27,7 +27,7 @@
 
 #include "uk_bem.h"
 #include "uk_mesh.h"
-#include "uk_scene.h"
+#include "uk_types.h"
 
 #define UK_MEL_MAX_WALL 2 /* wall faces meeting at a contact-line node (2 at a box corner) */
 
@@ -78,7 +78,7 @@ typedef struct {
 /* Build on `mesh` (the moved private copy; its nodes are the still
  * positions now) and its BEM nodes.  allow_roof 0: roof faces are refused
  * (UK_ERR_NOTIMPL); 1: the roof contact line and edge nodes are set up. */
-int uk_mel_geom_init(uk_mel_geom *g, const uk_scene *scene, uk_mesh *mesh, const uk_bem_nodes *bn, int allow_roof);
+int uk_mel_geom_init(uk_mel_geom *g, const uk_liquid_params *p, uk_mesh *mesh, const uk_bem_nodes *bn, int allow_roof);
 void uk_mel_geom_free(uk_mel_geom *g);
 
 /* Least-squares fit in the tangent plane of surface node j (normal n) over

@@ -68,15 +68,15 @@ void uk_surface_destroy(uk_surface **s)
     *s = NULL;
 }
 
-int uk_surface_create(const uk_scene *scene, const uk_mesh *mesh, uk_surface **out)
+int uk_surface_create(const uk_liquid_params *p, const uk_mesh *mesh, uk_surface **out)
 {
     int status = UK_OK;
     *out = NULL;
     uk_surface *s = calloc(1, sizeof *s);
     UK_CHECK(s, UK_ERR_NOMEM, "out of memory");
-    s->g = scene->gravity;
-    s->rho = scene->liquid.density;
-    s->mu = scene->liquid.damping;
+    s->g = p->gravity;
+    s->rho = p->density;
+    s->mu = p->damping;
     s->mesh = mesh;
 
     const uk_bc bc[UK_TAG_COUNT] = {[UK_TAG_WALL] = UK_BC_NEUMANN, [UK_TAG_BOTTOM] = UK_BC_NEUMANN,

@@ -17,7 +17,7 @@
 
 #include "uk_excite.h"
 #include "uk_mesh.h"
-#include "uk_scene.h"
+#include "uk_types.h"
 
 typedef struct uk_surface uk_surface;
 
@@ -43,9 +43,9 @@ typedef struct {
 } uk_surface_fields;
 
 /* Build the free-surface problem on `mesh` (tags wall, bottom, surface) for
- * the scene's liquid: assemble and factor the BEM system.  The surface starts
- * at rest (phi = 0, eta = 0). */
-int uk_surface_create(const uk_scene *scene, const uk_mesh *mesh, uk_surface **out);
+ * the liquid p (gravity, density, damping): assemble and factor the BEM
+ * system.  The surface starts at rest (phi = 0, eta = 0). */
+int uk_surface_create(const uk_liquid_params *p, const uk_mesh *mesh, uk_surface **out);
 void uk_surface_destroy(uk_surface **s);
 
 /* Set the initial elevation eta(x, y) (m) at rest; for free-decay studies. */

@@ -45,7 +45,7 @@ static int plan_steps(const uk_scene *s, uk_plan *p, double dt)
 /* The roof model, built once, and its stability limit. */
 static int plan_roof_model(const uk_scene *s, const uk_roof *roof, uk_plan *p)
 {
-    uk_couple_options_default(s, &p->couple);
+    uk_setup_couple_options(s, &p->couple);
     UK_CALL(uk_setup_roof_model(s, roof, p->couple.wall_contact, &p->roof_model));
     const uk_roof_model *m = p->roof_model;
     p->n_particles = uk_roof_model_count(m);
@@ -117,6 +117,8 @@ static int plan_make(const uk_scene *s, const uk_mesh *mesh, const uk_roof *roof
     p->excited = s->excitation.type != UK_EXCITE_NONE;
     p->factor_once = p->liquid && p->surface == UK_SURFACE_LINEAR;
     p->first_period = first_period(s, mesh);
+    uk_setup_liquid_params(s, &p->liquid_params);
+    uk_setup_mel_options(s, &p->nonlinear);
 
     if (p->roof) {
         UK_CHECK(roof, UK_ERR_INPUT, "%s: the scene has a roof but the case file has no particles", s->file);

@@ -37,6 +37,8 @@ typedef struct uk_plan {
     size_t roof_dt_particle; /* the particle that sets the limit */
     int roof_dt_rotation;  /* 1 when its rotation sets it, 0 its translation */
     int roof_dt_from_scene;
+    uk_liquid_params liquid_params; /* the liquid and its tank */
+    uk_mel_options nonlinear; /* the nonlinear surface's settings */
     uk_couple_options couple; /* the coupling's settings (liquid with roof) */
     uk_roof_model *roof_model; /* built once here; the run takes it (uk_plan_take_roof) */
 } uk_plan;

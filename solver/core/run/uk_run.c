@@ -20,32 +20,32 @@ static double now_s(void)
 }
 
 /* The liquid model the plan asked for (no roof on it). */
-static int liquid_create(const uk_scene *scene, const uk_mesh *mesh, const uk_plan *plan, uk_liquid **out)
+static int liquid_create(const uk_mesh *mesh, const uk_plan *plan, uk_liquid **out)
 {
     if (plan->surface == UK_SURFACE_NONLINEAR) {
         uk_mel *mel = NULL;
-        UK_CALL(uk_mel_create(scene, mesh, &mel));
+        UK_CALL(uk_mel_create(&plan->liquid_params, mesh, &plan->nonlinear, &mel));
         return uk_liquid_nonlinear(mel, out);
     }
     uk_surface *surf = NULL;
-    UK_CALL(uk_surface_create(scene, mesh, &surf));
+    UK_CALL(uk_surface_create(&plan->liquid_params, mesh, &surf));
     return uk_liquid_linear(surf, out);
 }
 
 /* The coupler of the plan's composition, with the plan's roof model; the
  * liquid's RK4 stability limit into *dt_limit (0 when not computed). */
-static int coupler_create(const uk_scene *scene, const uk_mesh *mesh, const uk_roof *roof, uk_plan *plan,
+static int coupler_create(const uk_mesh *mesh, const uk_roof *roof, uk_plan *plan,
                           uk_coupler **out, double *dt_limit)
 {
     *dt_limit = 0.0;
     if (plan->hydrostatic) return uk_coupler_roof(uk_plan_take_roof(plan), out);
     if (plan->roof) {
         uk_couple *couple = NULL;
-        UK_CALL(uk_couple_create(scene, mesh, roof, uk_plan_take_roof(plan), &plan->couple, &couple));
+        UK_CALL(uk_couple_create(&plan->liquid_params, mesh, roof, uk_plan_take_roof(plan), &plan->couple, &couple));
         return uk_coupler_added_mass(couple, out);
     }
     uk_liquid *liquid = NULL;
-    UK_CALL(liquid_create(scene, mesh, plan, &liquid));
+    UK_CALL(liquid_create(mesh, plan, &liquid));
     UK_CALL(uk_coupler_liquid(liquid, out));
     return liquid->ops->stable_dt(liquid->impl, dt_limit);
 }
@@ -90,7 +90,7 @@ int uk_run_execute(const uk_scene *scene, const uk_mesh *mesh, const uk_roof *ro
              scene->file);
 
     UK_CALL_GOTO(uk_excite_create(scene, &ex));
-    UK_CALL_GOTO(coupler_create(scene, mesh, roof, plan, &cp, &sum->dt_limit));
+    UK_CALL_GOTO(coupler_create(mesh, roof, plan, &cp, &sum->dt_limit));
     if (sum->dt_limit > 0.0 && plan->dt > sum->dt_limit) {
         status = uk_scene_error(scene, "time.step", "%g s is above the stability limit %.4g s of RK4 on this mesh "
                                 "(its shortest surface wave); use at most that", plan->dt, sum->dt_limit);

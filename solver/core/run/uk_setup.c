@@ -6,6 +6,52 @@
 #include "uk_error.h"
 #include "uk_roof_edem.h"
 
+void uk_setup_liquid_params(const uk_scene *scene, uk_liquid_params *p)
+{
+    memset(p, 0, sizeof *p);
+    p->gravity = scene->gravity;
+    p->density = scene->liquid.density;
+    p->damping = scene->liquid.damping;
+    p->shape = scene->tank.shape;
+    p->radius = scene->tank.radius;
+    p->length = scene->tank.length;
+    p->width = scene->tank.width;
+    p->liquid_depth = scene->tank.liquid_depth;
+}
+
+void uk_setup_mel_options(const uk_scene *scene, uk_mel_options *opt)
+{
+    opt->smoothing_interval = scene->nonlinear.smoothing_interval;
+    opt->smoothing_strength = scene->nonlinear.smoothing_strength;
+    opt->volume_correction = scene->nonlinear.volume_correction;
+}
+
+void uk_setup_couple_options(const uk_scene *scene, uk_couple_options *opt)
+{
+    uk_couple_options_default(opt);
+    if (!scene) return;
+    opt->scheme = scene->coupling;
+    opt->surface = scene->free_surface;
+    uk_setup_mel_options(scene, &opt->nonlinear);
+    opt->roof_dt = scene->roof.time_step > 0.0 ? scene->roof.time_step : 0.0;
+}
+
+int uk_setup_surface(const uk_scene *scene, const uk_mesh *mesh, uk_surface **out)
+{
+    uk_liquid_params p;
+    uk_setup_liquid_params(scene, &p);
+    return uk_surface_create(&p, mesh, out);
+}
+
+int uk_setup_mel(const uk_scene *scene, const uk_mesh *mesh, const uk_mel_options *opt, uk_mel **out)
+{
+    uk_liquid_params p;
+    uk_mel_options o;
+    uk_setup_liquid_params(scene, &p);
+    uk_setup_mel_options(scene, &o);
+    return uk_mel_create(&p, mesh, opt ? opt : &o, out);
+}
+
 int uk_setup_roof_params(const uk_scene *scene, uk_edem_params *p)
 {
     UK_CHECK(scene && p, UK_ERR_INPUT, "edem: no scene given");
@@ -73,9 +119,11 @@ int uk_setup_couple(const uk_scene *scene, const uk_mesh *mesh, const uk_roof *r
     *out = NULL;
     UK_CHECK(scene && roof, UK_ERR_INPUT, "couple: needs a scene, a mesh and a packed roof");
     uk_couple_options o;
-    uk_couple_options_default(scene, &o);
+    uk_setup_couple_options(scene, &o);
     if (opt) o = *opt;
+    uk_liquid_params p;
+    uk_setup_liquid_params(scene, &p);
     uk_roof_model *model = NULL;
     UK_CALL(uk_setup_roof_model(scene, roof, o.wall_contact, &model));
-    return uk_couple_create(scene, mesh, roof, model, &o, out);
+    return uk_couple_create(&p, mesh, roof, model, &o, out);
 }

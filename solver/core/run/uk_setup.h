@@ -6,10 +6,28 @@
 
 #include "uk_couple.h"
 #include "uk_edem.h"
+#include "uk_liquid.h"
+#include "uk_mel.h"
 #include "uk_mesh.h"
 #include "uk_roof.h"
 #include "uk_roof_model.h"
 #include "uk_scene.h"
+
+/* The liquid and its tank (gravity, density, damping, shape, depth). */
+void uk_setup_liquid_params(const uk_scene *scene, uk_liquid_params *p);
+
+/* The nonlinear surface's settings (the scene's `nonlinear:` section). */
+void uk_setup_mel_options(const uk_scene *scene, uk_mel_options *opt);
+
+/* The coupling's settings: scheme, surface mode, nonlinear settings, the
+ * roof's sub-step bound (roof.time_step; 0 = a fraction of the limit).
+ * scene may be NULL: the defaults. */
+void uk_setup_couple_options(const uk_scene *scene, uk_couple_options *opt);
+
+/* The scene's liquid model without a roof: the linear surface or the
+ * nonlinear one (opt NULL: the scene's nonlinear settings). */
+int uk_setup_surface(const uk_scene *scene, const uk_mesh *mesh, uk_surface **out);
+int uk_setup_mel(const uk_scene *scene, const uk_mesh *mesh, const uk_mel_options *opt, uk_mel **out);
 
 /* The roof's particle-system parameters from a scene (roof material, density,
  * lattice, damping, friction, breakage, gravity, liquid density when fluid
@@ -25,7 +43,7 @@ int uk_setup_roof_params(const uk_scene *scene, uk_edem_params *p);
 int uk_setup_roof_model(const uk_scene *scene, const uk_roof *roof, int wall_contact, uk_roof_model **out);
 
 /* The coupled liquid-roof problem for scene + mesh + packed roof, with its
- * roof model built here; opt may be NULL (the scene's defaults). */
+ * roof model built here; opt may be NULL (uk_setup_couple_options). */
 int uk_setup_couple(const uk_scene *scene, const uk_mesh *mesh, const uk_roof *roof, const uk_couple_options *opt,
                     uk_couple **out);
 
