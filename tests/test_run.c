@@ -1,6 +1,7 @@
 /* The run module (uk_plan, uk_run, uk_record) over the coupler:
- *  - the roof step the plan prints is the step the run takes, also when few
- *    sub-steps fit in a liquid step (roof.time_step not a divisor of it);
+ *  - the roof step the plan prints is the step the run takes (and the results
+ *    file records), also when few sub-steps fit in a liquid step
+ *    (roof.time_step not a divisor of it);
  *  - a stretched pore spring reads as tension (> 0, = k_n x stretch) in the
  *    results of the roof alone and of the roof on the liquid: one bond-force
  *    routine for every composition.
@@ -94,6 +95,11 @@ static void check_plan_step_is_run_step(double dt, const char *roof_extra, int e
     assert_true(sum.roof_dt == plan.roof_dt); /* exactly: one rule decides it */
     assert_int_equal(sum.roof_steps, plan.roof_substeps * plan.n_steps);
     assert_null(plan.roof_model); /* the run took the plan's model: built once */
+    uk_h5io_reader *rd = NULL;
+    CHECK_OK(uk_h5io_reader_open(out, &rd)); /* the file records the steps the run took */
+    assert_true(uk_h5io_reader_time_step(rd) == plan.dt);
+    assert_true(uk_h5io_reader_roof_time_step(rd) == sum.roof_dt);
+    uk_h5io_reader_close(&rd);
     uk_plan_release(&plan);
     free(out);
     free(dir);
@@ -138,7 +144,7 @@ static double recorded_bond_force(uk_coupler *cp, const case_data *c)
     char *dir = uk_test_tmpdir(), *out = uk_test_join(dir, "results.h5");
     uk_excite *ex = NULL;
     CHECK_OK(uk_excite_create(c->scene, &ex));
-    const uk_h5io_results_info info = {c->mesh, c->roof, c->scene->text, c->scene->file, NULL, NULL};
+    const uk_h5io_results_info info = {c->mesh, c->roof, c->scene->text, c->scene->file, NULL, NULL, 0.0, 0.0};
     uk_record *rec = NULL;
     uk_run_summary sum = {0};
     double volume;

@@ -74,6 +74,8 @@ typedef struct {
     const char *scene_file; /* -> /scene attribute "file" */
     const char *case_file;  /* the case file the run started from -> root attribute "case_file" */
     const uk_h5io_bonds *bonds; /* the roof's pore springs -> /roof/bonds (needs roof) */
+    double time_step;       /* s, the step the run takes (0 = not recorded) -> /results attribute "time_step" */
+    double roof_time_step;  /* s, the roof's step inside it (0 = no roof) -> /results attribute "roof_time_step" */
 } uk_h5io_results_info;
 
 typedef struct uk_h5io_results uk_h5io_results;
@@ -124,6 +126,10 @@ int uk_h5io_reader_time(const uk_h5io_reader *reader, size_t k, double *t);
 /* Read record k of series `name` into out[0..n-1]; n must equal the per-record count. */
 int uk_h5io_reader_read(const uk_h5io_reader *reader, const char *name, size_t k, double *out,
                         size_t n);
+
+/* The steps the run took (s; 0 when the file does not record them). */
+double uk_h5io_reader_time_step(const uk_h5io_reader *reader);
+double uk_h5io_reader_roof_time_step(const uk_h5io_reader *reader);
 
 /* The pore springs stored in /roof/bonds (read and checked at open; owned by
  * the reader), or NULL when the file has none. */

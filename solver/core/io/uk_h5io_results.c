@@ -149,6 +149,9 @@ int uk_h5io_results_create(const char *path, const uk_h5io_results_info *info,
     if (info && info->bonds) UK_CALL_GOTO(bonds_write(res->file, info->bonds, path));
     H5_CHECK_GOTO((g = H5Gcreate2(res->file, "results", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT)) >= 0,
                   UK_ERR_IO, "%s: cannot create group /results", path);
+    if (info && info->time_step > 0.0) UK_CALL_GOTO(uk_h5_attr_write_double(g, "time_step", info->time_step, path));
+    if (info && info->roof_time_step > 0.0)
+        UK_CALL_GOTO(uk_h5_attr_write_double(g, "roof_time_step", info->roof_time_step, path));
     UK_CALL_GOTO(uk_h5_series_create(g, "time", 0, NULL, "s", "time of each record", path, &res->time));
     for (size_t i = 0; i < n_series; i++) {
         res->n_series = i + 1; /* so close releases a half-made series too */
@@ -231,6 +234,7 @@ struct uk_h5io_reader {
     size_t n_series, cap;
     size_t records;
     bonds_r bonds;
+    double time_step, roof_time_step; /* s, 0 when not recorded */
 };
 
 typedef struct {
@@ -285,6 +289,11 @@ int uk_h5io_reader_open(const char *path, uk_h5io_reader **out)
     UK_CHECK_GOTO(ex > 0, UK_ERR_INPUT, "%s: dataset /results/time is missing", path);
     UK_CALL_GOTO(uk_h5_series_open(g, "time", path, &rd->time));
     UK_CHECK_GOTO(rd->time.rank == 0, UK_ERR_INPUT, "%s: /results/time should have shape [T]", path);
+    const char *steps[2] = {"time_step", "roof_time_step"};
+    double *step_out[2] = {&rd->time_step, &rd->roof_time_step};
+    for (int k = 0; k < 2; k++)
+        if (H5Aexists(g, steps[k]) > 0)
+            UK_CALL_GOTO(uk_h5_attr_read_number(g, steps[k], H5T_NATIVE_DOUBLE, step_out[k], "/results", path));
     iter_ctx c = {rd, g, UK_OK};
     hsize_t idx = 0;
     herr_t rc = H5Literate(g, H5_INDEX_NAME, H5_ITER_INC, &idx, reader_iter_cb, &c);
@@ -304,6 +313,9 @@ cleanup:
     uk_h5io_reader_close(&rd);
     return status;
 }
+
+double uk_h5io_reader_time_step(const uk_h5io_reader *reader) { return reader->time_step; }
+double uk_h5io_reader_roof_time_step(const uk_h5io_reader *reader) { return reader->roof_time_step; }
 
 void uk_h5io_reader_close(uk_h5io_reader **reader)
 {

@@ -98,7 +98,8 @@ int uk_run_execute(const uk_scene *scene, const uk_mesh *mesh, const uk_roof *ro
     }
     sum->setup_s = now_s() - t0;
 
-    const uk_h5io_results_info info = {mesh, roof, scene->text, scene->file, case_path, NULL};
+    const uk_h5io_results_info info = {mesh, roof, scene->text, scene->file, case_path, NULL,
+                                       plan->dt, plan->roof ? plan->roof_dt : 0.0};
     UK_CALL_GOTO(uk_record_create(results_path, &info, cp, &rec));
     double volume0 = 0.0, volume_last = 0.0;
     UK_CALL_GOTO(uk_record_write(rec, cp, ex, 0.0, sum, &volume0));
