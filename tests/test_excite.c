@@ -10,6 +10,14 @@
 #include "uk_excite.h"
 #include "uk_scene.h"
 
+/* The acceleration along x (the tables' axis here), m/s^2. */
+static double signal(const uk_excite *ex, double t)
+{
+    double a[3];
+    uk_excite_eval(ex, t, a);
+    return a[0];
+}
+
 static uk_scene *scene_with(const char *dir, const char *excitation)
 {
     char text[2048];
@@ -61,10 +69,10 @@ static void test_table(void **state)
     assert_int_equal(uk_excite_create(s, &ex), UK_OK);
     assert_int_equal(uk_excite_samples(ex), 3);
     /* linear interpolation is exact for these sample points (round-off only) */
-    assert_true(fabs(uk_excite_signal(ex, 0.25) - 0.5) < 1e-15);
-    assert_true(fabs(uk_excite_signal(ex, 0.75) - 0.0) < 1e-15);
-    assert_true(fabs(uk_excite_signal(ex, 1.0) + 1.0) < 1e-15);
-    assert_true(uk_excite_signal(ex, 1.0001) == 0.0); /* zero after the last sample */
+    assert_true(fabs(signal(ex, 0.25) - 0.5) < 1e-15);
+    assert_true(fabs(signal(ex, 0.75) - 0.0) < 1e-15);
+    assert_true(fabs(signal(ex, 1.0) + 1.0) < 1e-15);
+    assert_true(signal(ex, 1.0001) == 0.0); /* zero after the last sample */
     assert_true(uk_excite_peak(ex) == 1.0);
     uk_excite_destroy(&ex);
     uk_scene_destroy(&s);

@@ -288,7 +288,6 @@ static int nl_rates(uk_couple *c, double t, const double *Y, const double *U, do
     uk_dense_gemv((int)ns, (int)nr, 1.0, c->Q, (int)ns, c->nls->qv, 1.0, c->t2);
     for (size_t j = 0; j < ns; j++) c->q_all[c->surf[j]] = c->t2[j];
     UK_CALL(uk_mel_geom_gradient(&c->nls->geo, X, P, c->q_all, c->nls->grad));
-    const double ge = c->g + a[2];
     for (size_t j = 0; j < ns; j++) {
         const double *gr = &c->nls->grad[3 * j], *x = &X[3 * j];
         double v[3] = {gr[0], gr[1], gr[2]};
@@ -299,7 +298,7 @@ static int nl_rates(uk_couple *c, double t, const double *Y, const double *U, do
             v[1] = u[1];
         }
         memcpy(&dX[3 * j], v, sizeof v);
-        dP[j] = uk_vec_dot(v, gr) - 0.5 * uk_vec_dot(gr, gr) - ge * x[2] - a[0] * x[0] - a[1] * x[1] - c->mu * P[j];
+        dP[j] = uk_vec_dot(v, gr) - 0.5 * uk_vec_dot(gr, gr) - uk_excite_potential(c->g, a, x[0], x[1], x[2]) - c->mu * P[j];
         if (ks) ks[j] = 0.5 * uk_vec_dot(gr, gr);
     }
     return UK_OK;
@@ -337,11 +336,11 @@ void uk_couple_nl_surface_at(uk_couple *c, double s, const double a[3], double *
         for (size_t i = 0; i < n4; i++) c->nls->cbY[i] = h00 * c->nls->Y[i] + h10 * c->nls->dY0[i] + h01 * c->nls->Y1[i] + h11 * c->nls->dY1[i];
     else
         memcpy(c->nls->cbY, c->nls->Y, n4 * sizeof *c->nls->cbY);
-    const double ge = c->g + a[2], w1 = dt > 0.0 ? s : 0.0, w0 = 1.0 - w1;
+    const double w1 = dt > 0.0 ? s : 0.0, w0 = 1.0 - w1;
     for (size_t j = 0; j < ns; j++) {
         const double *x = &c->nls->cbY[3 * j], p = c->nls->cbY[3 * ns + j];
         phi[j] = p;
-        phit[j] = -(w0 * c->nls->Ks0[j] + w1 * c->nls->Ks1[j]) - ge * x[2] - a[0] * x[0] - a[1] * x[1] - c->mu * p;
+        phit[j] = -(w0 * c->nls->Ks0[j] + w1 * c->nls->Ks1[j]) - uk_excite_potential(c->g, a, x[0], x[1], x[2]) - c->mu * p;
     }
     for (size_t i = 0; i < c->nr; i++) kr[i] = w0 * c->nls->Kr0[i] + w1 * c->nls->Kr1[i];
 }
@@ -425,14 +424,13 @@ int uk_couple_nl_fields_at(uk_couple *c, double t, const uk_excite *ex, uk_surfa
     const double *X = c->nls->Y, *P = c->nls->Y + 3 * ns;
     double a[3];
     uk_excite_eval(ex, t, a);
-    const double ge = c->g + a[2];
     roof_velocities(c, c->nls->U0);
     for (size_t i = 0; i < c->nr; i++) c->cb_q[i] = uk_vec_dot(&c->nls->U0[3 * i], &c->nr_normal[3 * i]);
     uk_couple_impl_solve_all(c, P, c->cb_q, c->phi_all, c->q_all);
     UK_CALL(uk_mel_geom_gradient(&c->nls->geo, X, P, c->q_all, c->nls->grad));
     for (size_t j = 0; j < ns; j++) {
         const double *x = &X[3 * j], *gr = &c->nls->grad[3 * j];
-        c->cb_phit[j] = -0.5 * uk_vec_dot(gr, gr) - ge * x[2] - a[0] * x[0] - a[1] * x[1] - c->mu * P[j];
+        c->cb_phit[j] = -0.5 * uk_vec_dot(gr, gr) - uk_excite_potential(c->g, a, x[0], x[1], x[2]) - c->mu * P[j];
     }
     uk_couple_impl_solve_all(c, c->cb_phit, c->alpha_lag, c->phit_all, NULL);
     uk_field_velocity(m, bn, c->phi_all, c->q_all, c->f_vel, c->f_wsum);
@@ -443,7 +441,7 @@ int uk_couple_nl_fields_at(uk_couple *c, double t, const uk_excite *ex, uk_surfa
         const double *xn = &m->nodes[3 * mn], *v = &c->f_vel[3 * mn];
         c->f_eta[mn] = c->nls->node_row[mn] >= 0 ? xn[2] - c->nls->mesh0[3 * mn + 2] : 0.0;
         const double phit = c->phit_all[bn->first_copy[mn]];
-        c->f_p[mn] = -c->rho * (phit + 0.5 * uk_vec_dot(v, v) + ge * xn[2] + a[0] * xn[0] + a[1] * xn[1] + c->mu * c->f_phi[mn]);
+        c->f_p[mn] = -c->rho * (phit + 0.5 * uk_vec_dot(v, v) + uk_excite_potential(c->g, a, xn[0], xn[1], xn[2]) + c->mu * c->f_phi[mn]);
     }
     for (size_t j = 0; j < ns; j++) {
         const size_t mn = (size_t)c->nls->geo.smesh[j];

@@ -65,9 +65,8 @@ static void node_velocity(const uk_couple *c, double *q)
 static void surface_phi_rate(const uk_couple *c, const double a[3], const double *eta, const double *phi,
                              double *rate)
 {
-    const double ge = c->g + a[2];
     for (size_t i = 0; i < c->ns; i++)
-        rate[i] = -ge * eta[i] - a[0] * c->xs[3 * i] - a[1] * c->xs[3 * i + 1] - c->mu * phi[i];
+        rate[i] = -uk_excite_potential(c->g, a, c->xs[3 * i], c->xs[3 * i + 1], eta[i]) - c->mu * phi[i];
 }
 
 /* The roof force evaluation: dynamic pressure on the wetted nodes with the
@@ -88,7 +87,8 @@ int uk_couple_impl_force_cb(void *ctx, const uk_roof_model *roof, const double a
         uk_couple_nl_surface_at(c, s, a, c->cb_phi, c->cb_phit, c->cb_c);
         node_velocity(c, c->cb_q);
         uk_dense_gemv((int)nr, (int)nr, 1.0, c->Rr, (int)nr, c->cb_q, 0.0, c->cb_phir);
-        for (size_t i = 0; i < nr; i++) c->cb_c[i] += a[0] * c->xr[3 * i] + a[1] * c->xr[3 * i + 1];
+        /* the horizontal part only: the hydrostatic one is the roof model's buoyancy */
+        for (size_t i = 0; i < nr; i++) c->cb_c[i] += uk_excite_potential(c->g, a, c->xr[3 * i], c->xr[3 * i + 1], 0.0);
         uk_dense_gemv((int)nr, (int)ns, 1.0, c->P, (int)nr, c->cb_phi, 1.0, c->cb_phir);
         uk_dense_gemv((int)nr, (int)ns, 1.0, c->P, (int)nr, c->cb_phit, 1.0, c->cb_c);
         goto known;
@@ -101,7 +101,7 @@ int uk_couple_impl_force_cb(void *ctx, const uk_roof_model *roof, const double a
     /* phi on the roof, then the known part of the node pressure */
     uk_dense_gemv((int)nr, (int)nr, 1.0, c->Rr, (int)nr, c->cb_q, 0.0, c->cb_phir);
     for (size_t i = 0; i < nr; i++)
-        c->cb_c[i] = a[0] * c->xr[3 * i] + a[1] * c->xr[3 * i + 1];
+        c->cb_c[i] = uk_excite_potential(c->g, a, c->xr[3 * i], c->xr[3 * i + 1], 0.0);
     if (ns > 0) {
         uk_dense_gemv((int)nr, (int)ns, 1.0, c->P, (int)nr, c->cb_phi, 1.0, c->cb_phir);
         uk_dense_gemv((int)nr, (int)ns, 1.0, c->P, (int)nr, c->cb_phit, 1.0, c->cb_c);
@@ -335,7 +335,7 @@ int uk_couple_fields_at(uk_couple *c, double t, const uk_excite *ex, uk_surface_
     for (size_t mn = 0; mn < N; mn++) {
         const double *xn = &c->f_nodes[3 * mn];
         const double phit = c->phit_all[bn->first_copy[mn]];
-        double p = -c->rho * (phit + (c->g + a[2]) * xn[2] + a[0] * xn[0] + a[1] * xn[1] + c->mu * c->f_phi[mn]);
+        double p = -c->rho * (phit + uk_excite_potential(c->g, a, xn[0], xn[1], xn[2]) + c->mu * c->f_phi[mn]);
         int free_node = 0;
         for (int32_t j = bn->first_copy[mn]; j < bn->first_copy[mn] + bn->n_copies[mn]; j++)
             if (bn->dirichlet[j]) free_node = 1;

@@ -109,7 +109,8 @@ void uk_excite_destroy(uk_excite **ex)
     *ex = NULL;
 }
 
-double uk_excite_signal(const uk_excite *ex, double t)
+/* The scalar signal s(t), m/s^2. */
+static double signal_at(const uk_excite *ex, double t)
 {
     switch (ex->type) {
     case UK_EXCITE_SINE: return ex->amplitude * sin(ex->omega * t + ex->phase);
@@ -130,7 +131,7 @@ double uk_excite_signal(const uk_excite *ex, double t)
 
 void uk_excite_eval(const uk_excite *ex, double t, double a[3])
 {
-    double s = uk_excite_signal(ex, t);
+    double s = signal_at(ex, t);
     for (int k = 0; k < 3; k++) a[k] = s * ex->axis[k];
 }
 

@@ -19,8 +19,13 @@ void uk_excite_destroy(uk_excite **ex);
 /* The acceleration vector at time t (s). */
 void uk_excite_eval(const uk_excite *ex, double t, double a[3]);
 
-/* The scalar signal s(t) (m/s^2). */
-double uk_excite_signal(const uk_excite *ex, double t);
+/* The potential of gravity and the base acceleration per unit mass in the
+ * tank frame at (x, y, z), m^2/s^2: (g + a_z) z + a_x x + a_y y.  The one
+ * place the excitation enters the dynamic condition and the pressure. */
+static inline double uk_excite_potential(double g, const double a[3], double x, double y, double z)
+{
+    return (g + a[2]) * z + a[0] * x + a[1] * y;
+}
 
 /* Largest |s(t)| (sine: |amplitude|; table: max |a_i|), m/s^2. */
 double uk_excite_peak(const uk_excite *ex);

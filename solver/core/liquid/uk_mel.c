@@ -103,13 +103,12 @@ static int rates(uk_mel *m, double t, const uk_excite *ex, const double *X, cons
                  "surface node %zu reached the bottom (z = %g m)", j, X[3 * j + 2]);
     UK_CALL(update_and_solve(m, X, P));
     UK_CALL(uk_mel_geom_gradient(&m->geo, X, P, m->q_all, m->grad));
-    const double ge = m->g + a[2];
     for (size_t j = 0; j < m->ns; j++) {
         const double *gr = &m->grad[3 * j], *x = &X[3 * j];
         double v[3] = {gr[0], gr[1], gr[2]};
         if (m->geo.cl_of[j] >= 0) uk_mel_geom_wall_project(&m->geo, (size_t)m->geo.cl_of[j], v);
         memcpy(&dX[3 * j], v, sizeof v);
-        dP[j] = uk_vec_dot(v, gr) - 0.5 * uk_vec_dot(gr, gr) - ge * x[2] - a[0] * x[0] - a[1] * x[1] - m->mu * P[j];
+        dP[j] = uk_vec_dot(v, gr) - 0.5 * uk_vec_dot(gr, gr) - uk_excite_potential(m->g, a, x[0], x[1], x[2]) - m->mu * P[j];
     }
     return UK_OK;
 }
@@ -283,7 +282,6 @@ int uk_mel_fields_at(uk_mel *m, double t, const uk_excite *ex, uk_surface_fields
     element_velocity(m);
     for (size_t j = 0; j < m->ns; j++) memcpy(&m->f_vel[3 * (size_t)m->geo.smesh[j]], &m->grad[3 * j], 3 * sizeof(double));
     /* phi_t: Dirichlet data from Bernoulli with p = 0, rigid walls d(phi_t)/dn = 0 */
-    const double ge = m->g + a[2];
     for (size_t i = 0; i < m->n; i++) {
         m->phit_all[i] = 0.0;
         m->qt_all[i] = 0.0;
@@ -292,7 +290,7 @@ int uk_mel_fields_at(uk_mel *m, double t, const uk_excite *ex, uk_surface_fields
         if (bn->dirichlet[i]) {
             int32_t j = m->geo.mesh2surf[bn->mesh_node[i]];
             const double *x = &m->X[3 * (size_t)j], *gr = &m->grad[3 * (size_t)j];
-            m->phit_all[i] = -0.5 * uk_vec_dot(gr, gr) - ge * x[2] - a[0] * x[0] - a[1] * x[1] - m->mu * m->P[j];
+            m->phit_all[i] = -0.5 * uk_vec_dot(gr, gr) - uk_excite_potential(m->g, a, x[0], x[1], x[2]) - m->mu * m->P[j];
         }
     UK_CALL(uk_bem_plan_solve(m->bem, m->phit_all, m->qt_all));
     m->counters.solves++;
@@ -309,7 +307,7 @@ int uk_mel_fields_at(uk_mel *m, double t, const uk_excite *ex, uk_surface_fields
     for (size_t mn = 0; mn < me->n_nodes; mn++) {
         const double *x = &me->nodes[3 * mn], *v = &m->f_vel[3 * mn];
         double phit = m->phit_all[bn->first_copy[mn]];
-        m->f_p[mn] = -m->rho * (phit + 0.5 * uk_vec_dot(v, v) + ge * x[2] + a[0] * x[0] + a[1] * x[1] + m->mu * m->f_phi[mn]);
+        m->f_p[mn] = -m->rho * (phit + 0.5 * uk_vec_dot(v, v) + uk_excite_potential(m->g, a, x[0], x[1], x[2]) + m->mu * m->f_phi[mn]);
     }
     for (size_t j = 0; j < m->ns; j++) {
         size_t mn = (size_t)m->geo.smesh[j];

@@ -184,9 +184,8 @@ static void surface_flux(uk_surface *s, const double *phi, double *q_out)
 static void surface_phi_rate(const uk_surface *s, const double a[3], const double *eta, const double *phi,
                              double *rate)
 {
-    const double ge = s->g + a[2];
     for (size_t i = 0; i < s->ns; i++)
-        rate[i] = -ge * eta[i] - a[0] * s->xs[3 * i] - a[1] * s->xs[3 * i + 1] - s->mu * phi[i];
+        rate[i] = -uk_excite_potential(s->g, a, s->xs[3 * i], s->xs[3 * i + 1], eta[i]) - s->mu * phi[i];
 }
 
 /* RK4 rates of y = (eta, phi): the kinematic and dynamic conditions. */
@@ -249,7 +248,7 @@ int uk_surface_fields_at(uk_surface *s, double t, const uk_excite *ex, uk_surfac
     for (size_t mn = 0; mn < m->n_nodes; mn++) {
         const double *x = &s->f_nodes[3 * mn];
         double phit = s->phit_all[bn->first_copy[mn]];
-        s->f_p[mn] = -s->rho * (phit + (s->g + a[2]) * x[2] + a[0] * x[0] + a[1] * x[1] + s->mu * s->f_phi[mn]);
+        s->f_p[mn] = -s->rho * (phit + uk_excite_potential(s->g, a, x[0], x[1], x[2]) + s->mu * s->f_phi[mn]);
     }
     uk_field_velocity(s->mesh, s->nodes, s->phi_all, s->q_all, s->f_vel, s->f_wsum);
 

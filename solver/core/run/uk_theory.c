@@ -81,19 +81,20 @@ typedef struct {
     const mode *modes;
     int n_modes;
     const uk_excite *ex;
-    double g, mu, axis[2];
+    double g, mu;
 } modal_ctx;
 
 static int modal_rates(void *ctx, int stage, double t, const double *y, double *dydt)
 {
     const modal_ctx *mc = ctx;
-    const double f = uk_excite_signal(mc->ex, t);
+    double a[3];
+    uk_excite_eval(mc->ex, t, a);
     for (int i = 0; i < 2 * mc->n_modes; i++) {
         const mode *m = &mc->modes[i];
-        const double c = -(m->omega * m->omega / mc->g) * m->b * mc->axis[i < mc->n_modes ? 0 : 1];
+        const double c = -(m->omega * m->omega / mc->g) * m->b; /* the first n_modes along x, then along y */
         const double w2 = m->omega * m->omega;
         dydt[2 * i] = y[2 * i + 1];
-        dydt[2 * i + 1] = c * f - mc->mu * y[2 * i + 1] - w2 * y[2 * i];
+        dydt[2 * i + 1] = c * a[i < mc->n_modes ? 0 : 1] - mc->mu * y[2 * i + 1] - w2 * y[2 * i];
     }
     return UK_OK;
 }
@@ -110,7 +111,7 @@ int uk_theory_elevation(const uk_scene *s, double x, double y, int n_modes, size
     UK_CALL_GOTO(uk_excite_create(s, &ex));
     UK_CALL_GOTO(uk_rk4_create(4 * (size_t)n_modes, &rk));
 
-    modal_ctx mc = {modes, n_modes, ex, s->gravity, s->liquid.damping, {s->excitation.axis[0], s->excitation.axis[1]}};
+    modal_ctx mc = {modes, n_modes, ex, s->gravity, s->liquid.damping};
     double wmax = 0.0;
     for (int i = 0; i < 2 * n_modes; i++) wmax = fmax(wmax, modes[i].omega);
     const double hmax = 2.0 * M_PI / wmax / 400.0;
