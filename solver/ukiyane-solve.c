@@ -1,6 +1,7 @@
 /* ukiyane-solve — the solver program.  Subcommands:
- *   verify SCENE [--refine K] [--format text|csv]   BEM accuracy check (uk_verify)
- * Everything else is not implemented yet (exit 2). */
+ *   run CASE.h5 -o RESULTS.h5 [--quiet]             the time-step loop (solve_run.c)
+ *   verify SCENE [--refine K] [--format text|csv]   BEM accuracy check (solver/verify)
+ * An unknown subcommand exits with status 2. */
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>

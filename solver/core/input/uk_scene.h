@@ -77,7 +77,7 @@ typedef struct {
     size_t n_loads;
     uk_probe *track;        /* particles nearest these points are reported by name */
     size_t n_track;
-    /* EDEM keys (docs/theory.md, EDEM); added after the contract fields. */
+    /* EDEM keys (docs/theory.md, EDEM) */
     double damping_ratio;         /* roof.damping_ratio: -, pore-spring dashpots (default 0.0) */
     double contact_damping_ratio; /* roof.contact_damping_ratio: -, element springs (default 0.2) */
     double friction;              /* roof.friction: -, Coulomb coefficient (default 0.3) */
