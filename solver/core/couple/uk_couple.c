@@ -46,12 +46,13 @@ static void free_all(uk_couple *c)
     uk_bem_plan_destroy(&c->bem);
     uk_roof_model_destroy(&c->roof);
     uk_rk4_destroy(&c->rk);
+    uk_field_buffers_free(&c->fb);
     void *ptrs[] = {c->surf, c->rnode, c->rid, c->xs, c->xr, c->nr_normal, c->edge, c->tphi, c->tq, c->D, c->Q,
                     c->P, c->Rr, c->compat, c->K, c->ipiv, c->T, c->bottom, c->share, c->x0, c->w_start,
                     c->w_part, c->w_val, c->dep, c->tent, c->pscale, c->b_node, c->b_coef, c->b_normal, c->y, c->y1, c->dy0, c->dy1,
                     c->ycorr, c->q0, c->qm, c->q1, c->q_prev_mid, c->qs_a, c->qs_b, c->qs_c, c->cb_y, c->cb_phit, c->cb_q,
                     c->cb_phir, c->cb_c, c->cb_b, c->cb_rhs, c->alpha, c->alpha_lag, c->pd, c->fext, c->ftot,
-                    c->acc_tmp, c->f_nodes, c->f_phi, c->f_q, c->f_eta, c->f_p, c->f_vel, c->f_wsum, c->phi_all,
+                    c->acc_tmp, c->phi_all,
                     c->q_all, c->phit_all, c->nd_disp, c->nd_vel, c->t1, c->t2, c->unit_f, c->tab_phi,
                     c->tab_q, c->TR, c->b_tri};
     for (size_t k = 0; k < sizeof ptrs / sizeof ptrs[0]; k++) free(ptrs[k]);
@@ -494,13 +495,7 @@ int uk_couple_create(const uk_liquid_params *p, const uk_mesh *mesh, const uk_ro
     ALLOC(c->pd, nr);
     ALLOC(c->fext, 3 * np);
     ALLOC(c->ftot, 3 * np);
-    ALLOC(c->f_nodes, 3 * N);
-    ALLOC(c->f_phi, N);
-    ALLOC(c->f_q, N);
-    ALLOC(c->f_eta, N);
-    ALLOC(c->f_p, N);
-    ALLOC(c->f_vel, 3 * N);
-    ALLOC(c->f_wsum, N);
+    UK_CALL_GOTO(uk_field_buffers_alloc(&c->fb, N));
     ALLOC(c->phi_all, n);
     ALLOC(c->q_all, n);
     ALLOC(c->phit_all, n);

@@ -6,6 +6,7 @@
 
 #include "uk_bem.h"
 #include "uk_couple.h"
+#include "uk_field.h"
 
 struct uk_couple {
     uk_couple_options opt;
@@ -68,7 +69,7 @@ struct uk_couple {
     double lambda;          /* Pa, full-cover mean-pressure multiplier */
     double *fext, *ftot, *acc_tmp;  /* [np][3] */
     /* fields */
-    double *f_nodes, *f_phi, *f_q, *f_eta, *f_p, *f_vel, *f_wsum;
+    uk_field_buffers fb;    /* the fields on the mesh nodes */
     double *phi_all, *q_all, *phit_all, *nd_disp, *nd_vel, *t1, *t2;
     double volume0;
     double setup_s;
@@ -93,10 +94,6 @@ void uk_couple_impl_node_accel(const uk_couple *c, const double *f, double *alph
 
 /* The roof force evaluation (the roof step's force callback; ctx = c). */
 int uk_couple_impl_force_cb(void *ctx, const uk_roof_model *roof, const double ab[3], double *fext);
-
-/* phi and q of the mesh nodes (f_phi, f_q) from the BEM nodes' phi_all, q_all:
- * a node's first copy, and q from its Dirichlet copy where it has one. */
-void uk_couple_impl_node_fields(uk_couple *c, const uk_bem_nodes *bn);
 
 /* The roof's m sub-steps of h from t inside a liquid step (the force from
  * uk_couple_impl_force_cb); sample(c, mid) after sub-step m/2 (m > 1) and

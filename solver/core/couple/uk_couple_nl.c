@@ -433,32 +433,23 @@ int uk_couple_nl_fields_at(uk_couple *c, double t, const uk_excite *ex, uk_surfa
         c->cb_phit[j] = -0.5 * uk_vec_dot(gr, gr) - uk_excite_potential(c->g, a, x[0], x[1], x[2]) - c->mu * P[j];
     }
     uk_couple_impl_solve_all(c, c->cb_phit, c->alpha_lag, c->phit_all, NULL);
-    uk_field_velocity(m, bn, c->phi_all, c->q_all, c->f_vel, c->f_wsum);
-    for (size_t j = 0; j < ns; j++) memcpy(&c->f_vel[3 * (size_t)c->nls->geo.smesh[j]], &c->nls->grad[3 * j], 3 * sizeof(double));
-    memcpy(c->f_nodes, m->nodes, 3 * N * sizeof *c->f_nodes);
-    uk_couple_impl_node_fields(c, bn);
+    uk_field_velocity(m, bn, c->phi_all, c->q_all, c->fb.velocity, c->fb.wsum);
+    for (size_t j = 0; j < ns; j++) memcpy(&c->fb.velocity[3 * (size_t)c->nls->geo.smesh[j]], &c->nls->grad[3 * j], 3 * sizeof(double));
+    memcpy(c->fb.nodes, m->nodes, 3 * N * sizeof *c->fb.nodes);
+    uk_field_node_values(bn, c->phi_all, c->q_all, c->fb.phi, c->fb.q);
     for (size_t mn = 0; mn < N; mn++) {
-        const double *xn = &m->nodes[3 * mn], *v = &c->f_vel[3 * mn];
-        c->f_eta[mn] = c->nls->node_row[mn] >= 0 ? xn[2] - c->nls->mesh0[3 * mn + 2] : 0.0;
+        const double *xn = &m->nodes[3 * mn], *v = &c->fb.velocity[3 * mn];
+        c->fb.eta[mn] = c->nls->node_row[mn] >= 0 ? xn[2] - c->nls->mesh0[3 * mn + 2] : 0.0;
         const double phit = c->phit_all[bn->first_copy[mn]];
-        c->f_p[mn] = -c->rho * (phit + 0.5 * uk_vec_dot(v, v) + uk_excite_potential(c->g, a, xn[0], xn[1], xn[2]) + c->mu * c->f_phi[mn]);
+        c->fb.pressure[mn] = -c->rho * (phit + 0.5 * uk_vec_dot(v, v) + uk_excite_potential(c->g, a, xn[0], xn[1], xn[2]) + c->mu * c->fb.phi[mn]);
     }
     for (size_t j = 0; j < ns; j++) {
         const size_t mn = (size_t)c->nls->geo.smesh[j];
-        c->f_eta[mn] = X[3 * j + 2];
-        c->f_p[mn] = 0.0; /* the free surface is at p = 0 */
+        c->fb.eta[mn] = X[3 * j + 2];
+        c->fb.pressure[mn] = 0.0; /* the free surface is at p = 0 */
     }
     double ke = 0.0;
-    for (size_t i = 0; i < bn->n; i++) ke += c->phi_all[i] * c->q_all[i] * bn->weight[i];
-    out->nodes = c->f_nodes;
-    out->phi = c->f_phi;
-    out->q = c->f_q;
-    out->eta = c->f_eta;
-    out->pressure = c->f_p;
-    out->velocity = c->f_vel;
-    out->energy[0] = 0.5 * c->rho * ke;
-    out->energy[1] = c->rho * c->g * (uk_mel_geom_zmoment(m) - c->nls->zmom0);
-    out->energy[2] = out->energy[0] + out->energy[1];
-    out->volume = uk_mel_geom_volume(m);
+    ke = uk_field_kinetic_sum(bn, c->phi_all, c->q_all);
+    uk_field_output(&c->fb, 0.5 * c->rho * ke, c->rho * c->g * (uk_mel_geom_zmoment(m) - c->nls->zmom0), uk_mel_geom_volume(m), out);
     return UK_OK;
 }

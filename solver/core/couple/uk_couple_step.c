@@ -154,18 +154,6 @@ known:
     return UK_OK;
 }
 
-void uk_couple_impl_node_fields(uk_couple *c, const uk_bem_nodes *bn)
-{
-    for (size_t i = 0; i < bn->n; i++) {
-        const size_t mn = (size_t)bn->mesh_node[i];
-        if (i == (size_t)bn->first_copy[mn]) {
-            c->f_phi[mn] = c->phi_all[i];
-            c->f_q[mn] = c->q_all[i];
-        }
-        if (bn->dirichlet[i]) c->f_q[mn] = c->q_all[i];
-    }
-}
-
 int uk_couple_impl_subcycle(uk_couple *c, const uk_excite *ex, double t, double h, size_t m,
                             void (*sample)(const uk_couple *, double *), size_t n, const double *start, double *mid,
                             double *end)
@@ -316,34 +304,34 @@ int uk_couple_fields_at(uk_couple *c, double t, const uk_excite *ex, uk_surface_
         }
         memcpy(&c->nd_disp[3 * i], u, sizeof u);
     }
-    memcpy(c->f_nodes, m->nodes, 3 * N * sizeof *c->f_nodes);
-    memset(c->f_eta, 0, N * sizeof *c->f_eta);
-    uk_couple_impl_node_fields(c, bn);
+    memcpy(c->fb.nodes, m->nodes, 3 * N * sizeof *c->fb.nodes);
+    memset(c->fb.eta, 0, N * sizeof *c->fb.eta);
+    uk_field_node_values(bn, c->phi_all, c->q_all, c->fb.phi, c->fb.q);
     for (size_t i = 0; i < c->nr; i++) {
         const size_t mn = (size_t)bn->mesh_node[c->rnode[i]];
         if ((size_t)c->rnode[i] != (size_t)bn->first_copy[mn] && bn->tag[bn->first_copy[mn]] == UK_TAG_ROOF) continue;
-        for (int d = 0; d < 3; d++) c->f_nodes[3 * mn + d] = m->nodes[3 * mn + d] + c->nd_disp[3 * i + d];
-        c->f_eta[mn] = c->nd_disp[3 * i + 2];
+        for (int d = 0; d < 3; d++) c->fb.nodes[3 * mn + d] = m->nodes[3 * mn + d] + c->nd_disp[3 * i + d];
+        c->fb.eta[mn] = c->nd_disp[3 * i + 2];
     }
     for (size_t i = 0; i < c->ns; i++) {
         const size_t mn = (size_t)bn->mesh_node[c->surf[i]];
-        c->f_eta[mn] = c->eta[i];
-        c->f_nodes[3 * mn] = m->nodes[3 * mn];
-        c->f_nodes[3 * mn + 1] = m->nodes[3 * mn + 1];
-        c->f_nodes[3 * mn + 2] = m->nodes[3 * mn + 2] + c->eta[i];
+        c->fb.eta[mn] = c->eta[i];
+        c->fb.nodes[3 * mn] = m->nodes[3 * mn];
+        c->fb.nodes[3 * mn + 1] = m->nodes[3 * mn + 1];
+        c->fb.nodes[3 * mn + 2] = m->nodes[3 * mn + 2] + c->eta[i];
     }
     for (size_t mn = 0; mn < N; mn++) {
-        const double *xn = &c->f_nodes[3 * mn];
+        const double *xn = &c->fb.nodes[3 * mn];
         const double phit = c->phit_all[bn->first_copy[mn]];
-        double p = -c->rho * (phit + uk_excite_potential(c->g, a, xn[0], xn[1], xn[2]) + c->mu * c->f_phi[mn]);
+        double p = -c->rho * (phit + uk_excite_potential(c->g, a, xn[0], xn[1], xn[2]) + c->mu * c->fb.phi[mn]);
         int free_node = 0;
         for (int32_t j = bn->first_copy[mn]; j < bn->first_copy[mn] + bn->n_copies[mn]; j++)
             if (bn->dirichlet[j]) free_node = 1;
-        c->f_p[mn] = free_node ? 0.0 : p + c->lambda;
+        c->fb.pressure[mn] = free_node ? 0.0 : p + c->lambda;
     }
-    uk_field_velocity(c->mesh, c->nodes, c->phi_all, c->q_all, c->f_vel, c->f_wsum);
+    uk_field_velocity(c->mesh, c->nodes, c->phi_all, c->q_all, c->fb.velocity, c->fb.wsum);
     double ke = 0.0, pe = 0.0, dv = 0.0;
-    for (size_t i = 0; i < bn->n; i++) ke += c->phi_all[i] * c->q_all[i] * bn->weight[i];
+    ke = uk_field_kinetic_sum(bn, c->phi_all, c->q_all);
     for (size_t i = 0; i < c->ns; i++) {
         const double w = bn->weight[c->surf[i]];
         pe += c->eta[i] * c->eta[i] * w;
@@ -353,15 +341,6 @@ int uk_couple_fields_at(uk_couple *c, double t, const uk_excite *ex, uk_surface_
         const double *n = &c->nr_normal[3 * i], *u = &c->nd_disp[3 * i];
         dv += (n[0] * u[0] + n[1] * u[1] + n[2] * u[2]) * bn->weight[c->rnode[i]];
     }
-    out->nodes = c->f_nodes;
-    out->phi = c->f_phi;
-    out->q = c->f_q;
-    out->eta = c->f_eta;
-    out->pressure = c->f_p;
-    out->velocity = c->f_vel;
-    out->energy[0] = 0.5 * c->rho * ke;
-    out->energy[1] = 0.5 * c->rho * c->g * pe;
-    out->energy[2] = out->energy[0] + out->energy[1];
-    out->volume = c->volume0 + dv;
+    uk_field_output(&c->fb, 0.5 * c->rho * ke, 0.5 * c->rho * c->g * pe, c->volume0 + dv, out);
     return UK_OK;
 }

@@ -6,6 +6,7 @@
 
 #include "uk_bem.h"
 #include "uk_error.h"
+#include "uk_field.h"
 #include "uk_mel_geom.h"
 #include "uk_rk4.h"
 #include "uk_vec.h"
@@ -28,7 +29,7 @@ struct uk_mel {
     double *grad;              /* [ns][3] grad phi on the surface */
     double *pw_v, *pw_w;       /* [ns] power iteration */
     double *phit_all, *qt_all; /* [n] */
-    double *f_nodes, *f_phi, *f_q, *f_eta, *f_p, *f_vel, *f_wsum;
+    uk_field_buffers fb;    /* the fields on the mesh nodes */
     double volume0, epot0;
     double flux, flux_scale;
     double vol_corr;           /* m^3, sum of the volume corrections applied (the raw drift) */
@@ -50,8 +51,9 @@ static void free_all(uk_mel *m)
     uk_bem_plan_destroy(&m->bem);
     uk_mesh_destroy(&m->mesh);
     uk_rk4_destroy(&m->rk);
+    uk_field_buffers_free(&m->fb);
     double *d[] = {m->Y, m->eta, m->phi_all, m->q_all, m->grad, m->pw_v, m->pw_w,
-                   m->phit_all, m->qt_all, m->f_nodes, m->f_phi, m->f_q, m->f_eta, m->f_p, m->f_vel, m->f_wsum};
+                   m->phit_all, m->qt_all};
     for (size_t k = 0; k < sizeof d / sizeof *d; k++) free(d[k]);
     free(m);
 }
@@ -163,13 +165,7 @@ int uk_mel_create(const uk_liquid_params *p, const uk_mesh *mesh, const uk_mel_o
     ALLOC(m->pw_w, ns);
     ALLOC(m->phit_all, n);
     ALLOC(m->qt_all, n);
-    ALLOC(m->f_nodes, 3 * N);
-    ALLOC(m->f_phi, N);
-    ALLOC(m->f_q, N);
-    ALLOC(m->f_eta, N);
-    ALLOC(m->f_p, N);
-    ALLOC(m->f_vel, 3 * N);
-    ALLOC(m->f_wsum, N);
+    UK_CALL_GOTO(uk_field_buffers_alloc(&m->fb, N));
 #undef ALLOC
     memcpy(m->X, m->geo.x0, 3 * ns * sizeof *m->X);
     m->volume0 = uk_mel_geom_volume(m->mesh);
@@ -240,37 +236,6 @@ int uk_mel_step(uk_mel *m, double t, double dt, const uk_excite *ex)
     return UK_OK;
 }
 
-/* Nodal velocity from element gradients (walls, bottom), area-weighted. */
-static void element_velocity(uk_mel *m)
-{
-    const uk_mesh *me = m->mesh;
-    const uk_bem_nodes *bn = m->bn;
-    memset(m->f_vel, 0, 3 * me->n_nodes * sizeof *m->f_vel);
-    memset(m->f_wsum, 0, me->n_nodes * sizeof *m->f_wsum);
-    for (size_t t = 0; t < me->n_tris; t++) {
-        const int32_t *v = &me->tris[3 * t];
-        double n[3], area;
-        uk_mesh_triangle_normal(me, t, n, &area);
-        if (area <= 0.0) continue;
-        double grad[3] = {0.0, 0.0, 0.0};
-        for (int k = 0; k < 3; k++) {
-            const double *p1 = &me->nodes[3 * (size_t)v[(k + 1) % 3]], *p2 = &me->nodes[3 * (size_t)v[(k + 2) % 3]];
-            double e[3] = {p2[0] - p1[0], p2[1] - p1[1], p2[2] - p1[2]}, gN[3];
-            uk_vec_cross(n, e, gN);
-            double f = m->phi_all[bn->tri_nodes[3 * t + k]];
-            for (int d = 0; d < 3; d++) grad[d] += f * gN[d] / (2.0 * area);
-        }
-        for (int k = 0; k < 3; k++) {
-            double q = m->q_all[bn->tri_nodes[3 * t + k]];
-            for (int d = 0; d < 3; d++) m->f_vel[3 * (size_t)v[k] + d] += area * (grad[d] + q * n[d]);
-            m->f_wsum[v[k]] += area;
-        }
-    }
-    for (size_t i = 0; i < me->n_nodes; i++)
-        if (m->f_wsum[i] > 0.0)
-            for (int d = 0; d < 3; d++) m->f_vel[3 * i + d] /= m->f_wsum[i];
-}
-
 int uk_mel_fields_at(uk_mel *m, double t, const uk_excite *ex, uk_surface_fields *out)
 {
     const uk_bem_nodes *bn = m->bn;
@@ -279,8 +244,8 @@ int uk_mel_fields_at(uk_mel *m, double t, const uk_excite *ex, uk_surface_fields
     uk_excite_eval(ex, t, a);
     UK_CALL(update_and_solve(m, m->X, m->P));
     UK_CALL(uk_mel_geom_gradient(&m->geo, m->X, m->P, m->q_all, m->grad));
-    element_velocity(m);
-    for (size_t j = 0; j < m->ns; j++) memcpy(&m->f_vel[3 * (size_t)m->geo.smesh[j]], &m->grad[3 * j], 3 * sizeof(double));
+    uk_field_velocity(m->mesh, bn, m->phi_all, m->q_all, m->fb.velocity, m->fb.wsum);
+    for (size_t j = 0; j < m->ns; j++) memcpy(&m->fb.velocity[3 * (size_t)m->geo.smesh[j]], &m->grad[3 * j], 3 * sizeof(double));
     /* phi_t: Dirichlet data from Bernoulli with p = 0, rigid walls d(phi_t)/dn = 0 */
     for (size_t i = 0; i < m->n; i++) {
         m->phit_all[i] = 0.0;
@@ -294,38 +259,22 @@ int uk_mel_fields_at(uk_mel *m, double t, const uk_excite *ex, uk_surface_fields
         }
     UK_CALL(uk_bem_plan_solve(m->bem, m->phit_all, m->qt_all));
     m->counters.solves++;
-    memcpy(m->f_nodes, me->nodes, 3 * me->n_nodes * sizeof *m->f_nodes);
-    memset(m->f_eta, 0, me->n_nodes * sizeof *m->f_eta);
-    for (size_t i = 0; i < bn->n; i++) {
-        size_t mn = (size_t)bn->mesh_node[i];
-        if (i == (size_t)bn->first_copy[mn]) {
-            m->f_phi[mn] = m->phi_all[i];
-            m->f_q[mn] = m->q_all[i];
-        }
-        if (bn->dirichlet[i]) m->f_q[mn] = m->q_all[i];
-    }
+    memcpy(m->fb.nodes, me->nodes, 3 * me->n_nodes * sizeof *m->fb.nodes);
+    memset(m->fb.eta, 0, me->n_nodes * sizeof *m->fb.eta);
+    uk_field_node_values(bn, m->phi_all, m->q_all, m->fb.phi, m->fb.q);
     for (size_t mn = 0; mn < me->n_nodes; mn++) {
-        const double *x = &me->nodes[3 * mn], *v = &m->f_vel[3 * mn];
+        const double *x = &me->nodes[3 * mn], *v = &m->fb.velocity[3 * mn];
         double phit = m->phit_all[bn->first_copy[mn]];
-        m->f_p[mn] = -m->rho * (phit + 0.5 * uk_vec_dot(v, v) + uk_excite_potential(m->g, a, x[0], x[1], x[2]) + m->mu * m->f_phi[mn]);
+        m->fb.pressure[mn] = -m->rho * (phit + 0.5 * uk_vec_dot(v, v) + uk_excite_potential(m->g, a, x[0], x[1], x[2]) + m->mu * m->fb.phi[mn]);
     }
     for (size_t j = 0; j < m->ns; j++) {
         size_t mn = (size_t)m->geo.smesh[j];
-        m->f_eta[mn] = m->X[3 * j + 2];
-        m->f_p[mn] = 0.0; /* the free surface is at p = 0 by definition */
+        m->fb.eta[mn] = m->X[3 * j + 2];
+        m->fb.pressure[mn] = 0.0; /* the free surface is at p = 0 by definition */
     }
     double ke = 0.0;
-    for (size_t i = 0; i < bn->n; i++) ke += m->phi_all[i] * m->q_all[i] * bn->weight[i];
-    out->nodes = m->f_nodes;
-    out->phi = m->f_phi;
-    out->q = m->f_q;
-    out->eta = m->f_eta;
-    out->pressure = m->f_p;
-    out->velocity = m->f_vel;
-    out->energy[0] = 0.5 * m->rho * ke;
-    out->energy[1] = m->rho * m->g * (uk_mel_geom_zmoment(me) - m->epot0);
-    out->energy[2] = out->energy[0] + out->energy[1];
-    out->volume = uk_mel_geom_volume(me);
+    ke = uk_field_kinetic_sum(bn, m->phi_all, m->q_all);
+    uk_field_output(&m->fb, 0.5 * m->rho * ke, m->rho * m->g * (uk_mel_geom_zmoment(me) - m->epot0), uk_mel_geom_volume(me), out);
     return UK_OK;
 }
 

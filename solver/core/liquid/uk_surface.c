@@ -33,7 +33,7 @@ struct uk_surface {
     double *phit_all, *qt_all; /* [n] the dphi/dt problem */
     double volume0;    /* m^3, still liquid volume of the mesh */
     /* fields on mesh nodes */
-    double *f_nodes, *f_phi, *f_q, *f_eta, *f_p, *f_vel, *f_wsum;
+    uk_field_buffers fb;    /* the fields on the mesh nodes */
     uk_surface_counters counters;
 };
 
@@ -51,13 +51,7 @@ static void free_all(uk_surface *s)
     free(s->q_all);
     free(s->phit_all);
     free(s->qt_all);
-    free(s->f_nodes);
-    free(s->f_phi);
-    free(s->f_q);
-    free(s->f_eta);
-    free(s->f_p);
-    free(s->f_vel);
-    free(s->f_wsum);
+    uk_field_buffers_free(&s->fb);
     free(s);
 }
 
@@ -107,13 +101,7 @@ int uk_surface_create(const uk_liquid_params *p, const uk_mesh *mesh, uk_surface
     ALLOC(s->q_all, n);
     ALLOC(s->phit_all, n);
     ALLOC(s->qt_all, n);
-    ALLOC(s->f_nodes, 3 * N);
-    ALLOC(s->f_phi, N);
-    ALLOC(s->f_q, N);
-    ALLOC(s->f_eta, N);
-    ALLOC(s->f_p, N);
-    ALLOC(s->f_vel, 3 * N);
-    ALLOC(s->f_wsum, N);
+    UK_CALL_GOTO(uk_field_buffers_alloc(&s->fb, N));
 #undef ALLOC
     for (size_t i = 0, j = 0; i < n; i++)
         if (s->nodes->dirichlet[i]) {
@@ -229,46 +217,30 @@ int uk_surface_fields_at(uk_surface *s, double t, const uk_excite *ex, uk_surfac
     surface_phi_rate(s, a, s->eta, s->phi, phi_rate);
     solve_linear(s, phi_rate, s->phit_all, s->qt_all);
 
-    memcpy(s->f_nodes, m->nodes, 3 * m->n_nodes * sizeof *s->f_nodes);
-    memset(s->f_eta, 0, m->n_nodes * sizeof *s->f_eta);
-    for (size_t i = 0; i < bn->n; i++) {
-        size_t mn = (size_t)bn->mesh_node[i];
-        if (i == (size_t)bn->first_copy[mn]) {
-            s->f_phi[mn] = s->phi_all[i];
-            s->f_q[mn] = s->q_all[i];
-        }
-        if (bn->dirichlet[i]) s->f_q[mn] = s->q_all[i]; /* the surface copy's flux */
-    }
+    memcpy(s->fb.nodes, m->nodes, 3 * m->n_nodes * sizeof *s->fb.nodes);
+    memset(s->fb.eta, 0, m->n_nodes * sizeof *s->fb.eta);
+    uk_field_node_values(bn, s->phi_all, s->q_all, s->fb.phi, s->fb.q);
     for (size_t i = 0; i < s->ns; i++) {
         size_t mn = (size_t)bn->mesh_node[s->surf[i]];
-        s->f_eta[mn] = s->eta[i];
-        s->f_nodes[3 * mn + 2] = m->nodes[3 * mn + 2] + s->eta[i];
+        s->fb.eta[mn] = s->eta[i];
+        s->fb.nodes[3 * mn + 2] = m->nodes[3 * mn + 2] + s->eta[i];
     }
     /* gauge pressure from the linearised Bernoulli equation (tank frame) */
     for (size_t mn = 0; mn < m->n_nodes; mn++) {
-        const double *x = &s->f_nodes[3 * mn];
+        const double *x = &s->fb.nodes[3 * mn];
         double phit = s->phit_all[bn->first_copy[mn]];
-        s->f_p[mn] = -s->rho * (phit + uk_excite_potential(s->g, a, x[0], x[1], x[2]) + s->mu * s->f_phi[mn]);
+        s->fb.pressure[mn] = -s->rho * (phit + uk_excite_potential(s->g, a, x[0], x[1], x[2]) + s->mu * s->fb.phi[mn]);
     }
-    uk_field_velocity(s->mesh, s->nodes, s->phi_all, s->q_all, s->f_vel, s->f_wsum);
+    uk_field_velocity(s->mesh, s->nodes, s->phi_all, s->q_all, s->fb.velocity, s->fb.wsum);
 
     double ke = 0.0, pe = 0.0, dv = 0.0;
-    for (size_t i = 0; i < bn->n; i++) ke += s->phi_all[i] * s->q_all[i] * bn->weight[i];
+    ke = uk_field_kinetic_sum(bn, s->phi_all, s->q_all);
     for (size_t i = 0; i < s->ns; i++) {
         double w = bn->weight[s->surf[i]];
         pe += s->eta[i] * s->eta[i] * w;
         dv += s->eta[i] * w;
     }
-    out->nodes = s->f_nodes;
-    out->phi = s->f_phi;
-    out->q = s->f_q;
-    out->eta = s->f_eta;
-    out->pressure = s->f_p;
-    out->velocity = s->f_vel;
-    out->energy[0] = 0.5 * s->rho * ke;
-    out->energy[1] = 0.5 * s->rho * s->g * pe;
-    out->energy[2] = out->energy[0] + out->energy[1];
-    out->volume = s->volume0 + dv;
+    uk_field_output(&s->fb, 0.5 * s->rho * ke, 0.5 * s->rho * s->g * pe, s->volume0 + dv, out);
     return UK_OK;
 }
 
