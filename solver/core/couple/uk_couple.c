@@ -50,7 +50,7 @@ static void free_all(uk_couple *c)
     void *ptrs[] = {c->surf, c->rnode, c->rid, c->xs, c->xr, c->nr_normal, c->edge, c->tphi, c->tq, c->D, c->Q,
                     c->P, c->Rr, c->compat, c->K, c->ipiv, c->T, c->bottom, c->share, c->x0, c->w_start,
                     c->w_part, c->w_val, c->dep, c->tent, c->pscale, c->b_node, c->b_coef, c->b_normal, c->y, c->y1, c->dy0, c->dy1,
-                    c->ycorr, c->q0, c->qm, c->q1, c->q_prev_mid, c->qs_a, c->qs_b, c->qs_c, c->cb_y, c->cb_phit, c->cb_q,
+                    c->ycorr, c->q0, c->qm, c->q1, c->q_prev_mid, c->qs_b, c->qs_c, c->cb_y, c->cb_phit, c->cb_q,
                     c->cb_phir, c->cb_c, c->cb_b, c->cb_rhs, c->alpha, c->alpha_lag, c->pd, c->fext, c->ftot,
                     c->acc_tmp, c->phi_all,
                     c->q_all, c->phit_all, c->nd_disp, c->nd_vel, c->t1, c->t2, c->unit_f, c->tab_phi,
@@ -479,7 +479,6 @@ int uk_couple_create(const uk_liquid_params *p, const uk_mesh *mesh, const uk_ro
     ALLOC(c->qm, nr);
     ALLOC(c->q1, nr);
     ALLOC(c->q_prev_mid, nr);
-    ALLOC(c->qs_a, nr);
     ALLOC(c->qs_b, nr);
     ALLOC(c->qs_c, nr);
     ALLOC(c->cb_y, 2 * ns);

@@ -58,7 +58,7 @@ struct uk_couple {
     double *eta, *phi;      /* [ns] views into y */
     struct uk_rk4 *rk;      /* the linear surface's stepper [2 ns] */
     double *q0, *qm, *q1, *q_prev_mid; /* [nr] roof-node normal velocities */
-    double *qs_a, *qs_b, *qs_c;        /* [nr] quadratic in s through 0, 1/2, 1 */
+    double *qs_b, *qs_c;    /* [nr] roof-node velocities at mid-step and step end (corrector) */
     int have_history;
     double t_now, step_t0, step_dt;
     const uk_excite *ex;
