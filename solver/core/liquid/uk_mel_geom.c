@@ -584,8 +584,9 @@ cleanup:
 
 /* ---- smoothing and the volume ---- */
 
-/* Angle-weighted unit normals of the surface nodes at the mesh's current geometry. */
-void uk_mel_geom_normals(uk_mel_geom *g)
+/* Angle-weighted unit normals of the surface nodes at the mesh's current
+ * geometry, into g->nrm (only the smoothing needs them). */
+static void uk_mel_geom_normals(uk_mel_geom *g)
 {
     const uk_mesh *me = g->mesh;
     memset(g->nrm, 0, 3 * g->ns * sizeof *g->nrm);

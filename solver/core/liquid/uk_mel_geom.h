@@ -110,9 +110,6 @@ void uk_mel_geom_apply(uk_mel_geom *g, const double *X);
 /* Contact-line elevation at polar angle theta (rad) of line L in state X. */
 double uk_mel_geom_line_z(const uk_mel_geom *g, const uk_mel_line *L, const double *X, double theta);
 
-/* Angle-weighted unit normals of the surface nodes at the mesh's geometry, into g->nrm. */
-void uk_mel_geom_normals(uk_mel_geom *g);
-
 /* Relax positions (along the node normal) and P towards the quadratic fit
  * with strength s (0..1); contact nodes stay on the wall, junction nodes move
  * along z only.  Moves the mesh to X first. */
