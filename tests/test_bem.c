@@ -345,10 +345,12 @@ static void test_multiple_nodes(void **state)
     uk_bc dir[UK_TAG_COUNT] = {UK_BC_DIRICHLET, UK_BC_DIRICHLET, UK_BC_DIRICHLET, UK_BC_DIRICHLET};
     uk_bem_nodes *nb = NULL;
     assert_int_equal(uk_bem_nodes_create(m, mixed, NULL, &nb), UK_OK);
+    uk_bem_nodes_diag dg;
+    uk_bem_nodes_diagnose(nb, &dg);
     /* 5 x 4 x 3 cells: edge nodes (without corners) 4*(4+3+2) = 36, corners 8 */
     assert_int_equal(nb->n, m->n_nodes + 36 + 2 * 8);
-    assert_int_equal(nb->n_multiple, 36 + 8);
-    assert_int_equal(nb->n_rel, 0);
+    assert_int_equal(dg.n_multiple, 36 + 8);
+    assert_int_equal(dg.n_rel, 0);
     assert_int_equal(nb->n_coll, m->n_nodes);
     int corner = node_near(m, 0.5, 0.4, 0.0);
     assert_int_equal(nb->n_copies[corner], 3);
@@ -364,7 +366,8 @@ static void test_multiple_nodes(void **state)
     }
     uk_bem_nodes_destroy(&nb);
     assert_int_equal(uk_bem_nodes_create(m, dir, NULL, &nb), UK_OK);
-    assert_int_equal(nb->n_rel, 36 + 2 * 8);
+    uk_bem_nodes_diagnose(nb, &dg);
+    assert_int_equal(dg.n_rel, 36 + 2 * 8);
     assert_int_equal(nb->n_coll, nb->n);
     uk_bem_nodes_destroy(&nb);
     /* retag half of the top as roof (Neumann): the line x = 0 on the top splits */
@@ -753,8 +756,10 @@ static void test_second_difference_guard(void **state)
     uk_bc bc[UK_TAG_COUNT] = {UK_BC_DIRICHLET, UK_BC_DIRICHLET, UK_BC_DIRICHLET, UK_BC_DIRICHLET};
     uk_bem_nodes *nb = NULL;
     assert_int_equal(uk_bem_nodes_create(m, bc, NULL, &nb), UK_OK);
+    uk_bem_nodes_diag dg;
+    uk_bem_nodes_diagnose(nb, &dg);
     double cmax = 0.0;
-    for (int32_t k = 0; k < 3 * nb->quad_start[nb->n_tris]; k++) cmax = fmax(cmax, fabs(nb->quad_coef[k]));
+    for (size_t k = 0; k < dg.n_quad_coef; k++) cmax = fmax(cmax, fabs(dg.quad_coef[k]));
     print_message("baffled tank, scale 0.5 (%zu nodes): largest second-difference coefficient %.1f\n", m->n_nodes,
                   cmax);
     assert_true(cmax <= 50.0);

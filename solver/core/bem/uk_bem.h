@@ -50,81 +50,11 @@ typedef struct uk_bem_nodes {
     int32_t *first_copy;   /* [n_mesh_nodes] first BEM node at each mesh node */
     int32_t *n_copies;     /* [n_mesh_nodes] BEM nodes at each mesh node (consecutive) */
     int32_t *tri_nodes;    /* [n_tris][3] BEM node of each triangle corner */
-    /* rows: n_mesh_nodes collocation rows (row i at mesh node i), then n_rel
-     * edge-compatibility rows, one per extra Dirichlet copy */
-    size_t n_coll;         /* n_mesh_nodes + n_rel */
-    double *coll_x;        /* [n_coll][3] m, where each row's equation lives */
-    size_t n_rel;
-    int32_t *rel_a, *rel_b;/* [n_rel] first Dirichlet copy and the extra copy */
-    double *rel_cq;        /* [n_rel] row reads rel_cq q_b - rel_cqa q_a = sum_k rel_coef_k phi_k */
-    int32_t *rel_start;    /* [2 n_rel + 1] stencil of face a then face b of each row */
-    int32_t *rel_node;     /* stencil mesh nodes */
-    double *rel_coef;      /* stencil coefficients, m (rows scaled by a local length) */
-    size_t n_multiple;     /* mesh nodes with more than one copy */
-    /* Quadratic correction of the linear phi on elements near a collocation
-     * point (docs/bem.md, "Quadratic correction near the collocation point"):
-     * on triangle t, phi - (linear interpolant) = -1/2 sum_k d2_k N_k N_k+1,
-     * d2_k = e_k.Hess(phi).e_k the second difference along edge k (corners k,
-     * k+1), fitted as d2_k = sum_s quad_coef[3 s + k] phi(mesh node quad_node[s])
-     * over s in quad_start[t] .. quad_start[t + 1] - 1 (least-squares quadratic
-     * through the nodes of the triangles around t on the same smooth face;
-     * no entries where such a fit is singular).  Independent of the conditions. */
-    int32_t *quad_start;   /* [n_tris + 1] */
-    int32_t *quad_node;    /* stencil mesh nodes */
-    double *quad_coef;     /* [3 per stencil entry], dimensionless */
-    /* Per-facet flux (docs/bem.md, "Per-facet flux"): on triangle f the flux at
-     * its corner copy j is q_j (n_j . n_f) + grad_s phi_j . n_f, with the surface
-     * gradient grad_s phi_j = sum_s grad_coef[3 s .. 3 s + 2] phi(mesh node grad_node[s])
-     * over s in grad_start[j] .. grad_start[j + 1] - 1 (least-squares quadratic
-     * in the copy's tangent plane through two rings of nodes on its smooth face).
-     * NULL when opt.linear_flux. */
-    int32_t *grad_start;   /* [n + 1] */
-    int32_t *grad_node;    /* stencil mesh nodes */
-    double *grad_coef;     /* [3 per stencil entry], 1/m */
-    /* Curvature term of the quadratic correction: quad_curv[3 t + k] is the
-     * fitted second difference along edge k of the surface's offset from
-     * triangle t's plane (m^2, 0 on flat faces); NULL when opt.linear_flux. */
-    double *quad_curv;     /* [3 n_tris] */
-    /* The gradient fit applied to the stencil nodes' offsets from the copy's
-     * tangent plane (dimensionless, O(h) where the copy normal is tilted from
-     * the surface's, e.g. one-sided at a rim): the fitted tangential derivative
-     * then contains q_j times it, so grad_s phi_j = (the stencil sum) - q_j grad_slope_j.
-     * NULL when opt.linear_flux. */
-    double *grad_slope;    /* [n][3] */
-    double *rel_cqa;       /* [n_rel] coefficient of q_a in the edge rows (see rel_cq) */
-    /* Quadratic correction of the linear q (unless opt.linear_flux): the same
-     * stencils and coefficients as quad_coef applied to the nodal q of the
-     * copies quad_copy[s] (the BEM node of quad_node[s] on the stencil's face). */
-    int32_t *quad_copy;    /* [per quad stencil entry] */
-    uint8_t *quad_q;       /* [n_tris] 1 where the q correction is applied; NULL unless opt.q_correction */
-    double *quad_qmap;     /* [n_tris][18] the q correction's terms on curved faces
-                            * (q_correction_map; zero on flat ones); NULL unless opt.q_correction */
-    /* Which fits are off: fit_off[t] for triangle t's quadratic correction,
-     * fit_off[n_tris + j] for copy j's gradient fit; 1 where the fit was
-     * singular on the mesh the nodes were created on (e.g. a roof edge one
-     * element high).  A moved mesh keeps these off: there only the motion
-     * would make the fit regular, and then badly conditioned, so the matrix
-     * would jump as the nodes move a few micrometres (docs/coupling.md). */
-    uint8_t *fit_off;      /* [n_tris + n] */
-    int fits_decided;      /* 0 while uk_bem_nodes_create runs its first update */
-    /* Curved fits (opt.curved_fits): fit_curved[j] for copy j's gradient fit,
-     * fit_curved[n + 2 r + side] for the two fits of edge row r; 1 where the
-     * fit has the u w, v w terms, decided on the creation mesh like fit_off.
-     * NULL when opt.curved_fits = 0. */
-    int curved_fits;
-    uint8_t *fit_curved;
-    int curv_facet;        /* opt.curv_facet */
-    int edge_cubic;        /* opt.edge_cubic (the edge-row stencils have three rings) */
-    int32_t *rel_k2;       /* [2 n_rel] nodes of the first two rings of each edge-row stencil
-                            * side (the quadratic fits use those); NULL unless edge_cubic */
-    /* Contact rows (opt.contact_rows): at mesh node i with a Dirichlet copy a and
-     * a Neumann copy b = cont_b[i] on faces at an angle, the collocation row is
-     * replaced by q_a - cont_cq[i] q_b - sum_s (grad_coef_b[s] . n_a) phi_s = 0
-     * (grad phi = grad_s phi_b + q_b n_b, dotted with n_a), scaled by a local
-     * length.  cont_b[i] = -1: collocation.  NULL when off. */
-    int32_t *cont_a, *cont_b; /* [n_mesh_nodes] */
-    double *cont_cq;       /* [n_mesh_nodes] n_b . n_a - grad_slope_b . n_a */
-    double cont_cos;       /* cosine of the corner angle (faces at an angle: n_a . n_b below it) */
+    size_t n_coll;         /* equations: n_mesh_nodes collocation rows (row i at mesh node i),
+                            * then one edge row per extra Dirichlet copy (uk_bem_matrices n_rows) */
+    /* The edge rows, fit stencils and coefficients, read only inside the BEM
+     * (defined in uk_bem_impl.h; diagnosis: uk_bem_nodes_diagnose). */
+    struct uk_bem_fit_data *fit;
 } uk_bem_nodes;
 
 /* Check the mesh (closed, consistently oriented, no degenerate triangle) and

@@ -116,9 +116,10 @@ static void assemble_block(const uk_bem_asm_ctx *cx, size_t i0, size_t nrow, dou
                            double *tbuf, double *gybuf, double *gzbuf)
 {
     const uk_bem_nodes *nb = cx->nodes;
+    const uk_bem_fit_data *fd = nb->fit;
     const size_t ncol = nb->n;
     const size_t B = UK_BEM_ROW_BLOCK;
-    const int flux = nb->grad_start != NULL;
+    const int flux = fd->grad_start != NULL;
     memset(gbuf, 0, ncol * B * sizeof(double));
     memset(hbuf, 0, ncol * B * sizeof(double));
     if (flux) {
@@ -131,7 +132,7 @@ static void assemble_block(const uk_bem_asm_ctx *cx, size_t i0, size_t nrow, dou
      * the last point (their results are computed and never copied out) */
     double px[UK_BEM_ROW_BLOCK], py[UK_BEM_ROW_BLOCK], pz[UK_BEM_ROW_BLOCK];
     for (size_t ii = 0; ii < B; ii++) {
-        const double *p = nb->coll_x + 3 * (i0 + (ii < nrow ? ii : nrow - 1));
+        const double *p = fd->coll_x + 3 * (i0 + (ii < nrow ? ii : nrow - 1));
         px[ii] = p[0]; py[ii] = p[1]; pz[ii] = p[2];
     }
     double eg[3][UK_BEM_ROW_BLOCK], eh[3][UK_BEM_ROW_BLOCK], eb[6][UK_BEM_ROW_BLOCK];
@@ -158,7 +159,7 @@ static void assemble_block(const uk_bem_asm_ctx *cx, size_t i0, size_t nrow, dou
                 const double *V[3] = {d->a, d->b, d->c};
                 uk_bem_g_vertex(V[vertex], V[(vertex + 1) % 3], V[(vertex + 2) % 3], d->area, gg);
                 for (int k = 0; k < 3; k++) g[(vertex + k) % 3] = gg[k];
-                if (nb->quad_qmap) {
+                if (fd->quad_qmap) {
                     uk_bem_gb_vertex(V[vertex], V[(vertex + 1) % 3], V[(vertex + 2) % 3], d->area, gg);
                     for (int k = 0; k < 3; k++) hb[3 + (vertex + k) % 3] = gg[k];
                 }
@@ -198,9 +199,9 @@ static void assemble_block(const uk_bem_asm_ctx *cx, size_t i0, size_t nrow, dou
         for (size_t ii = 0; ii < nrow; ii++) alpha[ii] -= hbuf[j * B + ii];
     /* the q correction's phi part on curved faces: the second differences of
      * phi also weigh the G bubbles, hb_k - sum_e A_ek gb_e (uk_bem_q_correction_map) */
-    for (size_t t = 0; nb->quad_qmap && t < nb->n_tris; t++) {
-        if (!nb->quad_q[t]) continue;
-        const double *A = nb->quad_qmap + 18 * t;
+    for (size_t t = 0; fd->quad_qmap && t < nb->n_tris; t++) {
+        if (!fd->quad_q[t]) continue;
+        const double *A = fd->quad_qmap + 18 * t;
         int any = 0;
         for (int k = 0; k < 9; k++) any |= A[k] != 0.0;
         if (!any) continue;
@@ -217,10 +218,10 @@ static void assemble_block(const uk_bem_asm_ctx *cx, size_t i0, size_t nrow, dou
      * constant phi, so alpha is not changed) */
     for (size_t t = 0; t < nb->n_tris; t++) {
         const double *restrict b0 = tbuf + 6 * t * B, *restrict b1 = b0 + B, *restrict b2 = b1 + B;
-        for (int32_t s = nb->quad_start[t]; s < nb->quad_start[t + 1]; s++) {
-            const double *cf = nb->quad_coef + 3 * (size_t)s;
+        for (int32_t s = fd->quad_start[t]; s < fd->quad_start[t + 1]; s++) {
+            const double *cf = fd->quad_coef + 3 * (size_t)s;
             const double c0 = -0.5 * cf[0], c1 = -0.5 * cf[1], c2 = -0.5 * cf[2];
-            double *restrict hc = hbuf + (size_t)nb->first_copy[nb->quad_node[s]] * B;
+            double *restrict hc = hbuf + (size_t)nb->first_copy[fd->quad_node[s]] * B;
 #pragma omp simd
             for (size_t ii = 0; ii < UK_BEM_ROW_BLOCK; ii++) hc[ii] += c0 * b0[ii] + c1 * b1[ii] + c2 * b2[ii];
         }
@@ -232,14 +233,14 @@ static void assemble_block(const uk_bem_asm_ctx *cx, size_t i0, size_t nrow, dou
         for (size_t j = 0; j < ncol; j++) {
             double *restrict gx = gbuf + j * B;
             const double *restrict gy = gybuf + j * B, *restrict gz = gzbuf + j * B;
-            for (int32_t s = nb->grad_start[j]; s < nb->grad_start[j + 1]; s++) {
-                const double *cf = nb->grad_coef + 3 * (size_t)s;
+            for (int32_t s = fd->grad_start[j]; s < fd->grad_start[j + 1]; s++) {
+                const double *cf = fd->grad_coef + 3 * (size_t)s;
                 const double c0 = cf[0], c1 = cf[1], c2 = cf[2];
-                double *restrict hc = hbuf + (size_t)nb->first_copy[nb->grad_node[s]] * B;
+                double *restrict hc = hbuf + (size_t)nb->first_copy[fd->grad_node[s]] * B;
 #pragma omp simd
                 for (size_t ii = 0; ii < UK_BEM_ROW_BLOCK; ii++) hc[ii] -= c0 * gx[ii] + c1 * gy[ii] + c2 * gz[ii];
             }
-            const double *nj = nb->normal + 3 * j, *sj = nb->grad_slope + 3 * j;
+            const double *nj = nb->normal + 3 * j, *sj = fd->grad_slope + 3 * j;
             const double n0 = nj[0] - sj[0], n1 = nj[1] - sj[1], n2 = nj[2] - sj[2];
 #pragma omp simd
             for (size_t ii = 0; ii < UK_BEM_ROW_BLOCK; ii++) gx[ii] = n0 * gx[ii] + n1 * gy[ii] + n2 * gz[ii];
@@ -248,11 +249,11 @@ static void assemble_block(const uk_bem_asm_ctx *cx, size_t i0, size_t nrow, dou
          * differences contain g_n times those of the surface's offset from
          * the facet, g_n = grad phi . n_f ~ mean over the corners of q_j (n_j . n_f) */
         for (size_t t = 0; t < nb->n_tris; t++) {
-            const double *cv = nb->quad_curv + 3 * t;
+            const double *cv = fd->quad_curv + 3 * t;
             if (cv[0] == 0.0 && cv[1] == 0.0 && cv[2] == 0.0) continue;
             const double *restrict b0 = tbuf + 6 * t * B, *restrict b1 = b0 + B, *restrict b2 = b1 + B;
             const double *nf = cx->td[t].n;
-            if (nb->curv_facet) {
+            if (fd->curv_facet) {
                 /* g_n from the per-facet flux at the corners, q_j (n_j - S_j) . n_f
                  * + (fitted grad_s phi_j) . n_f: exact for linear phi (docs/bem.md) */
                 double bt[UK_BEM_ROW_BLOCK];
@@ -260,13 +261,13 @@ static void assemble_block(const uk_bem_asm_ctx *cx, size_t i0, size_t nrow, dou
                 for (size_t ii = 0; ii < UK_BEM_ROW_BLOCK; ii++) bt[ii] = (0.5 / 3.0) * (cv[0] * b0[ii] + cv[1] * b1[ii] + cv[2] * b2[ii]);
                 for (int k = 0; k < 3; k++) {
                     int32_t j = nb->tri_nodes[3 * t + k];
-                    const double c = uk_vec_dot(nb->normal + 3 * (size_t)j, nf) - uk_vec_dot(nb->grad_slope + 3 * (size_t)j, nf);
+                    const double c = uk_vec_dot(nb->normal + 3 * (size_t)j, nf) - uk_vec_dot(fd->grad_slope + 3 * (size_t)j, nf);
                     double *restrict gq = gbuf + (size_t)j * B;
 #pragma omp simd
                     for (size_t ii = 0; ii < UK_BEM_ROW_BLOCK; ii++) gq[ii] -= c * bt[ii];
-                    for (int32_t s = nb->grad_start[j]; s < nb->grad_start[j + 1]; s++) {
-                        const double cs = uk_vec_dot(nb->grad_coef + 3 * (size_t)s, nf);
-                        double *restrict hc = hbuf + (size_t)nb->first_copy[nb->grad_node[s]] * B;
+                    for (int32_t s = fd->grad_start[j]; s < fd->grad_start[j + 1]; s++) {
+                        const double cs = uk_vec_dot(fd->grad_coef + 3 * (size_t)s, nf);
+                        double *restrict hc = hbuf + (size_t)nb->first_copy[fd->grad_node[s]] * B;
 #pragma omp simd
                         for (size_t ii = 0; ii < UK_BEM_ROW_BLOCK; ii++) hc[ii] += cs * bt[ii];
                     }
@@ -286,10 +287,10 @@ static void assemble_block(const uk_bem_asm_ctx *cx, size_t i0, size_t nrow, dou
          * d2q_k int N_k N_k+1 / r, d2q_k from the same stencils applied to
          * q_i (n_i . n_f) of the copies on the triangle's face (the phi part on
          * curved faces went into the H bubbles above, uk_bem_q_correction_map) */
-        for (size_t t = 0; nb->quad_qmap && t < nb->n_tris; t++) {
-            if (!nb->quad_q[t]) continue;
+        for (size_t t = 0; fd->quad_qmap && t < nb->n_tris; t++) {
+            if (!fd->quad_q[t]) continue;
             const double *restrict b3 = tbuf + (6 * t + 3) * B, *restrict b4 = b3 + B, *restrict b5 = b4 + B;
-            const double *D = nb->quad_qmap + 18 * t + 9;
+            const double *D = fd->quad_qmap + 18 * t + 9;
             int curved = 0;
             for (int k = 0; k < 9; k++) curved |= D[k] != 0.0;
             for (int k = 0; curved && k < 3; k++) {
@@ -297,23 +298,23 @@ static void assemble_block(const uk_bem_asm_ctx *cx, size_t i0, size_t nrow, dou
                  * + fitted grad_s phi_j: q to G, the fits' phi to H (sign flipped) */
                 int32_t j = nb->tri_nodes[3 * t + k];
                 double nj[3];
-                for (int d = 0; d < 3; d++) nj[d] = nb->normal[3 * (size_t)j + d] - nb->grad_slope[3 * (size_t)j + d];
+                for (int d = 0; d < 3; d++) nj[d] = nb->normal[3 * (size_t)j + d] - fd->grad_slope[3 * (size_t)j + d];
                 const double c0 = uk_vec_dot(nj, D) / 6.0, c1 = uk_vec_dot(nj, D + 3) / 6.0, c2 = uk_vec_dot(nj, D + 6) / 6.0;
                 double *restrict gq = gbuf + (size_t)j * B;
 #pragma omp simd
                 for (size_t ii = 0; ii < UK_BEM_ROW_BLOCK; ii++) gq[ii] += c0 * b3[ii] + c1 * b4[ii] + c2 * b5[ii];
-                for (int32_t sg = nb->grad_start[j]; sg < nb->grad_start[j + 1]; sg++) {
-                    const double *cg = nb->grad_coef + 3 * (size_t)sg;
+                for (int32_t sg = fd->grad_start[j]; sg < fd->grad_start[j + 1]; sg++) {
+                    const double *cg = fd->grad_coef + 3 * (size_t)sg;
                     const double h0 = -uk_vec_dot(cg, D) / 6.0, h1 = -uk_vec_dot(cg, D + 3) / 6.0, h2 = -uk_vec_dot(cg, D + 6) / 6.0;
-                    double *restrict hc = hbuf + (size_t)nb->first_copy[nb->grad_node[sg]] * B;
+                    double *restrict hc = hbuf + (size_t)nb->first_copy[fd->grad_node[sg]] * B;
 #pragma omp simd
                     for (size_t ii = 0; ii < UK_BEM_ROW_BLOCK; ii++) hc[ii] += h0 * b3[ii] + h1 * b4[ii] + h2 * b5[ii];
                 }
             }
-            for (int32_t s = nb->quad_start[t]; s < nb->quad_start[t + 1]; s++) {
-                const double *cf = nb->quad_coef + 3 * (size_t)s;
+            for (int32_t s = fd->quad_start[t]; s < fd->quad_start[t + 1]; s++) {
+                const double *cf = fd->quad_coef + 3 * (size_t)s;
                 const double c0 = -0.5 * cf[0], c1 = -0.5 * cf[1], c2 = -0.5 * cf[2];
-                double *restrict gq = gbuf + (size_t)nb->quad_copy[s] * B;
+                double *restrict gq = gbuf + (size_t)fd->quad_copy[s] * B;
 #pragma omp simd
                 for (size_t ii = 0; ii < UK_BEM_ROW_BLOCK; ii++) gq[ii] += c0 * b3[ii] + c1 * b4[ii] + c2 * b5[ii];
             }
@@ -335,7 +336,7 @@ static void assemble_block(const uk_bem_asm_ctx *cx, size_t i0, size_t nrow, dou
         for (size_t j = 0; j < ncol; j++) {
             int32_t pv = P->phivar[j], qv = P->qvar[j];
             for (size_t ii = 0; ii < nrow; ii++) {
-                if (nb->cont_b && nb->cont_b[i0 + ii] >= 0) continue; /* a contact row (uk_bem_assemble_edge_rows) */
+                if (fd->cont_b && fd->cont_b[i0 + ii] >= 0) continue; /* a contact row (uk_bem_assemble_edge_rows) */
                 int r = P->row_of[i0 + ii];
                 if (r < 0) {
                     uk_bem_drop_add(P, pv, hbuf[j * B + ii]);
@@ -348,7 +349,7 @@ static void assemble_block(const uk_bem_asm_ctx *cx, size_t i0, size_t nrow, dou
         }
         for (size_t ii = 0; ii < nrow; ii++) {
             size_t i = i0 + ii;
-            if (nb->cont_b && nb->cont_b[i] >= 0) continue;
+            if (fd->cont_b && fd->cont_b[i] >= 0) continue;
             int r = P->row_of[i];
             if (r < 0) uk_bem_drop_add(P, P->phivar[nb->first_copy[i]], alpha[ii]);
             else uk_bem_plan_add(P, r, P->phivar[nb->first_copy[i]], alpha[ii]);
@@ -362,8 +363,9 @@ static void assemble_block(const uk_bem_asm_ctx *cx, size_t i0, size_t nrow, dou
 void uk_bem_assemble_edge_rows(const uk_bem_asm_ctx *cx)
 {
     const uk_bem_nodes *nb = cx->nodes;
-    for (size_t i = 0; nb->cont_b && i < nb->n_mesh_nodes; i++) {
-        int32_t ja = nb->cont_a[i], jb = nb->cont_b[i];
+    const uk_bem_fit_data *fd = nb->fit;
+    for (size_t i = 0; fd->cont_b && i < nb->n_mesh_nodes; i++) {
+        int32_t ja = fd->cont_a[i], jb = fd->cont_b[i];
         if (jb < 0) continue;
         const double L = sqrt(nb->weight[ja] + nb->weight[jb]);
         const double *na = nb->normal + 3 * (size_t)ja;
@@ -372,38 +374,38 @@ void uk_bem_assemble_edge_rows(const uk_bem_asm_ctx *cx)
             for (size_t j = 0; j < M->n_cols; j++) M->G[j * M->n_rows + i] = M->H[j * M->n_rows + i] = 0.0;
             M->alpha[i] = 0.0;
             M->G[(size_t)ja * M->n_rows + i] = -L;
-            M->G[(size_t)jb * M->n_rows + i] = L * nb->cont_cq[i];
-            for (int32_t s = nb->grad_start[jb]; s < nb->grad_start[jb + 1]; s++)
-                M->H[(size_t)nb->first_copy[nb->grad_node[s]] * M->n_rows + i] -= L * uk_vec_dot(nb->grad_coef + 3 * (size_t)s, na);
+            M->G[(size_t)jb * M->n_rows + i] = L * fd->cont_cq[i];
+            for (int32_t s = fd->grad_start[jb]; s < fd->grad_start[jb + 1]; s++)
+                M->H[(size_t)nb->first_copy[fd->grad_node[s]] * M->n_rows + i] -= L * uk_vec_dot(fd->grad_coef + 3 * (size_t)s, na);
         } else {
             uk_bem_plan *P = cx->P;
             int row = P->row_of[i];
             if (row < 0) continue; /* pure Neumann has no Dirichlet copy: not reached */
             uk_bem_plan_add(P, row, P->qvar[ja], L);
-            uk_bem_plan_add(P, row, P->qvar[jb], -L * nb->cont_cq[i]);
-            for (int32_t s = nb->grad_start[jb]; s < nb->grad_start[jb + 1]; s++)
-                uk_bem_plan_add(P, row, P->phivar[nb->first_copy[nb->grad_node[s]]], -L * uk_vec_dot(nb->grad_coef + 3 * (size_t)s, na));
+            uk_bem_plan_add(P, row, P->qvar[jb], -L * fd->cont_cq[i]);
+            for (int32_t s = fd->grad_start[jb]; s < fd->grad_start[jb + 1]; s++)
+                uk_bem_plan_add(P, row, P->phivar[nb->first_copy[fd->grad_node[s]]], -L * uk_vec_dot(fd->grad_coef + 3 * (size_t)s, na));
         }
     }
-    for (size_t r = 0; r < nb->n_rel; r++) {
+    for (size_t r = 0; r < fd->n_rel; r++) {
         size_t i = nb->n_mesh_nodes + r;
-        int32_t ja = nb->rel_a[r], jb = nb->rel_b[r];
-        int32_t s0 = nb->rel_start[2 * r], s1 = nb->rel_start[2 * r + 2];
+        int32_t ja = fd->rel_a[r], jb = fd->rel_b[r];
+        int32_t s0 = fd->rel_start[2 * r], s1 = fd->rel_start[2 * r + 2];
         if (cx->mode == UK_BEM_SINK_MATRICES) {
             uk_bem_matrices *M = cx->M;
             for (size_t j = 0; j < M->n_cols; j++) M->G[j * M->n_rows + i] = M->H[j * M->n_rows + i] = 0.0;
             M->alpha[i] = 0.0;
-            M->G[(size_t)jb * M->n_rows + i] = nb->rel_cq[r];
-            M->G[(size_t)ja * M->n_rows + i] = -nb->rel_cqa[r];
+            M->G[(size_t)jb * M->n_rows + i] = fd->rel_cq[r];
+            M->G[(size_t)ja * M->n_rows + i] = -fd->rel_cqa[r];
             for (int32_t k = s0; k < s1; k++)
-                M->H[(size_t)nb->first_copy[nb->rel_node[k]] * M->n_rows + i] += nb->rel_coef[k];
+                M->H[(size_t)nb->first_copy[fd->rel_node[k]] * M->n_rows + i] += fd->rel_coef[k];
         } else {
             uk_bem_plan *P = cx->P;
             int row = P->row_of[i];
-            uk_bem_plan_add(P, row, P->qvar[jb], -nb->rel_cq[r]);
-            uk_bem_plan_add(P, row, P->qvar[ja], nb->rel_cqa[r]);
+            uk_bem_plan_add(P, row, P->qvar[jb], -fd->rel_cq[r]);
+            uk_bem_plan_add(P, row, P->qvar[ja], fd->rel_cqa[r]);
             for (int32_t k = s0; k < s1; k++)
-                uk_bem_plan_add(P, row, P->phivar[nb->first_copy[nb->rel_node[k]]], nb->rel_coef[k]);
+                uk_bem_plan_add(P, row, P->phivar[nb->first_copy[fd->rel_node[k]]], fd->rel_coef[k]);
         }
     }
 }
@@ -411,7 +413,7 @@ void uk_bem_assemble_edge_rows(const uk_bem_asm_ctx *cx)
 /* Doubles of assembly buffer per thread: G and H blocks, bubble moments. */
 size_t uk_bem_bufs_per_thread(const uk_bem_nodes *nb)
 {
-    return (size_t)UK_BEM_ROW_BLOCK * ((nb->grad_start ? 4 : 2) * nb->n + 6 * nb->n_tris);
+    return (size_t)UK_BEM_ROW_BLOCK * ((nb->fit->grad_start ? 4 : 2) * nb->n + 6 * nb->n_tris);
 }
 
 void uk_bem_assemble(const uk_bem_asm_ctx *cx, double *bufs, int nthreads)

@@ -335,6 +335,7 @@ int uk_bem_fit_second_differences(const uk_mesh *mesh, int32_t t, const int32_t 
 void uk_bem_q_correction_map(const uk_bem_nodes *b, const uk_mesh *mesh, int32_t t, const double curv[3],
                              double map[18])
 {
+    const uk_bem_fit_data *fd = b->fit;
     double *A = map, *D = map + 9;
     for (int i = 0; i < 18; i++) map[i] = 0.0;
     if (!curv) return;
@@ -348,15 +349,15 @@ void uk_bem_q_correction_map(const uk_bem_nodes *b, const uk_mesh *mesh, int32_t
     double W[3][4] = {{0}}; /* per edge: uu, uv, vu, vv */
     /* flat (to round-off) faces keep a zero map */
     int any = fmax(fabs(curv[0]), fmax(fabs(curv[1]), fabs(curv[2]))) > 1e-9 * hmax;
-    for (int32_t si = b->quad_start[t]; si < b->quad_start[t + 1]; si++) {
-        const double *ni = b->normal + 3 * (size_t)b->quad_copy[si];
+    for (int32_t si = fd->quad_start[t]; si < fd->quad_start[t + 1]; si++) {
+        const double *ni = b->normal + 3 * (size_t)fd->quad_copy[si];
         double r[3], m[3];
-        uk_vec_sub(mesh->nodes + 3 * (size_t)b->quad_node[si], xc, r);
+        uk_vec_sub(mesh->nodes + 3 * (size_t)fd->quad_node[si], xc, r);
         uk_vec_sub(ni, nf, m);
         const double ru = uk_vec_dot(r, s), rv = uk_vec_dot(r, tt), mu = uk_vec_dot(m, s), mv = uk_vec_dot(m, tt);
         any |= fabs(mu) > 1e-9 || fabs(mv) > 1e-9;
         for (int e = 0; e < 3; e++) {
-            const double c = b->quad_coef[3 * (size_t)si + e];
+            const double c = fd->quad_coef[3 * (size_t)si + e];
             for (int d = 0; d < 3; d++) D[3 * e + d] += c * ni[d];
             W[e][0] += c * ru * mu; W[e][1] += c * ru * mv; W[e][2] += c * rv * mu; W[e][3] += c * rv * mv;
         }

@@ -99,13 +99,17 @@ void uk_bem_nodes_destroy(uk_bem_nodes **nodes)
     uk_bem_nodes *b = *nodes;
     free(b->x); free(b->normal); free(b->weight); free(b->mesh_node); free(b->tag);
     free(b->dirichlet); free(b->first_copy); free(b->n_copies); free(b->tri_nodes);
-    free(b->coll_x); free(b->rel_a); free(b->rel_b); free(b->rel_cq); free(b->rel_start);
-    free(b->rel_node); free(b->rel_coef);
-    free(b->quad_start); free(b->quad_node); free(b->quad_coef);
-    free(b->grad_start); free(b->grad_node); free(b->grad_coef); free(b->quad_curv);
-    free(b->grad_slope); free(b->rel_cqa); free(b->quad_copy); free(b->quad_qmap); free(b->quad_q);
-    free(b->fit_off); free(b->fit_curved); free(b->rel_k2);
-    free(b->cont_a); free(b->cont_b); free(b->cont_cq);
+    uk_bem_fit_data *fd = b->fit;
+    if (fd) {
+        free(fd->coll_x); free(fd->rel_a); free(fd->rel_b); free(fd->rel_cq); free(fd->rel_start);
+        free(fd->rel_node); free(fd->rel_coef);
+        free(fd->quad_start); free(fd->quad_node); free(fd->quad_coef);
+        free(fd->grad_start); free(fd->grad_node); free(fd->grad_coef); free(fd->quad_curv);
+        free(fd->grad_slope); free(fd->rel_cqa); free(fd->quad_copy); free(fd->quad_qmap); free(fd->quad_q);
+        free(fd->fit_off); free(fd->fit_curved); free(fd->rel_k2);
+        free(fd->cont_a); free(fd->cont_b); free(fd->cont_cq);
+        free(fd);
+    }
     free(b);
     *nodes = NULL;
 }
@@ -122,6 +126,7 @@ int uk_bem_nodes_update(uk_bem_nodes *b, const uk_mesh *mesh)
              UK_ERR_INPUT, "BEM nodes update: the mesh has %zu nodes and %zu triangles, the BEM "
              "nodes were built for %zu and %zu", mesh ? mesh->n_nodes : 0,
              mesh ? mesh->n_tris : 0, b ? b->n_mesh_nodes : 0, b ? b->n_tris : 0);
+    uk_bem_fit_data *fd = b->fit;
     for (size_t j = 0; j < b->n; j++) {
         memcpy(b->x + 3 * j, mesh->nodes + 3 * (size_t)b->mesh_node[j], 3 * sizeof(double));
         b->normal[3 * j] = b->normal[3 * j + 1] = b->normal[3 * j + 2] = 0.0;
@@ -149,116 +154,116 @@ int uk_bem_nodes_update(uk_bem_nodes *b, const uk_mesh *mesh)
         double nn = uk_vec_norm(b->normal + 3 * j);
         for (int d = 0; d < 3; d++) b->normal[3 * j + d] /= nn;
     }
-    for (size_t i = 0; i < b->n_mesh_nodes; i++) memcpy(b->coll_x + 3 * i, mesh->nodes + 3 * i, 3 * sizeof(double));
-    for (size_t r = 0; r < b->n_rel; r++) {
-        int32_t ja = b->rel_a[r], jb = b->rel_b[r];
-        memcpy(b->coll_x + 3 * (b->n_mesh_nodes + r), b->x + 3 * ja, 3 * sizeof(double));
+    for (size_t i = 0; i < b->n_mesh_nodes; i++) memcpy(fd->coll_x + 3 * i, mesh->nodes + 3 * i, 3 * sizeof(double));
+    for (size_t r = 0; r < fd->n_rel; r++) {
+        int32_t ja = fd->rel_a[r], jb = fd->rel_b[r];
+        memcpy(fd->coll_x + 3 * (b->n_mesh_nodes + r), b->x + 3 * ja, 3 * sizeof(double));
         const double *na = b->normal + 3 * ja, *nb = b->normal + 3 * jb;
         double c = uk_vec_dot(na, nb);
         UK_CHECK(1.0 + c > 1e-3, UK_ERR_INPUT,
                  "BEM: the faces meeting at mesh node %d fold back onto each other (normals %.3g "
                  "degrees apart)", (int)b->mesh_node[ja], acos(fmax(-1.0, c)) * 180.0 / UK_BEM_PI);
         double scale = sqrt(b->weight[ja] + b->weight[jb]); /* a local length, m */
-        b->rel_cq[r] = b->rel_cqa[r] = scale * (1.0 + c);
+        fd->rel_cq[r] = fd->rel_cqa[r] = scale * (1.0 + c);
         /* cubic edge fits on both sides or on neither (one side's cubic against
          * the other's quadratic made the 2 cm baffle rim worse, docs/bem.md) */
         int modes[2] = {3, 3};
         for (int attempt = 0; attempt < 2; attempt++) {
-            if (attempt == 1 && (!b->rel_k2 || (modes[0] >= 3 && modes[1] >= 3))) break;
+            if (attempt == 1 && (!fd->rel_k2 || (modes[0] >= 3 && modes[1] >= 3))) break;
             for (int side = 0; side < 2; side++) {
-                int32_t s0 = b->rel_start[2 * r + side], s1 = b->rel_start[2 * r + side + 1];
+                int32_t s0 = fd->rel_start[2 * r + side], s1 = fd->rel_start[2 * r + side + 1];
                 const double *nf = side ? nb : na, *no = side ? na : nb;
                 int curved = 0;
-                uint8_t *fc = b->fit_curved ? b->fit_curved + b->n + 2 * r + side : NULL;
-                if (fc && b->curved_fits >= 1) curved = b->fits_decided ? *fc : -1;
-                int k2 = b->rel_k2 ? b->rel_k2[2 * r + side] : 0;
-                UK_CALL(uk_bem_fit_gradient(mesh, b->mesh_node[ja], nf, b->rel_node + s0, s1 - s0, no,
-                                     side ? -scale : scale, b->rel_coef + s0, &curved, attempt ? -k2 : k2,
+                uint8_t *fc = fd->fit_curved ? fd->fit_curved + b->n + 2 * r + side : NULL;
+                if (fc && fd->curved_fits >= 1) curved = fd->fits_decided ? *fc : -1;
+                int k2 = fd->rel_k2 ? fd->rel_k2[2 * r + side] : 0;
+                UK_CALL(uk_bem_fit_gradient(mesh, b->mesh_node[ja], nf, fd->rel_node + s0, s1 - s0, no,
+                                     side ? -scale : scale, fd->rel_coef + s0, &curved, attempt ? -k2 : k2,
                                      &modes[side]));
-                if (fc && !b->fits_decided) *fc = (uint8_t)(curved > 0);
+                if (fc && !fd->fits_decided) *fc = (uint8_t)(curved > 0);
             }
         }
         for (int side = 0; side < 2; side++) {
-            int32_t s0 = b->rel_start[2 * r + side], s1 = b->rel_start[2 * r + side + 1];
+            int32_t s0 = fd->rel_start[2 * r + side], s1 = fd->rel_start[2 * r + side + 1];
             const double *nf = side ? nb : na;
-            if (b->grad_slope) {
+            if (fd->grad_slope) {
                 /* the fitted derivative contains q times the slope of the
                  * stencil's surface against the copy's tangent plane (docs/bem.md) */
                 double sigma = 0.0, r0[3];
                 const double *xm = mesh->nodes + 3 * (size_t)b->mesh_node[ja];
                 for (int32_t k = s0; k < s1; k++) {
-                    uk_vec_sub(mesh->nodes + 3 * (size_t)b->rel_node[k], xm, r0);
-                    sigma += b->rel_coef[k] * uk_vec_dot(r0, nf);
+                    uk_vec_sub(mesh->nodes + 3 * (size_t)fd->rel_node[k], xm, r0);
+                    sigma += fd->rel_coef[k] * uk_vec_dot(r0, nf);
                 }
-                if (side) b->rel_cq[r] += sigma;
-                else b->rel_cqa[r] -= sigma;
+                if (side) fd->rel_cq[r] += sigma;
+                else fd->rel_cqa[r] -= sigma;
             }
         }
     }
-    if (b->quad_start)
+    if (fd->quad_start)
         for (size_t t = 0; t < b->n_tris; t++) {
-            if (b->fits_decided && b->fit_off[t]) continue; /* stays linear (zeros from creation) */
+            if (fd->fits_decided && fd->fit_off[t]) continue; /* stays linear (zeros from creation) */
             int curved = 0;
-            uint8_t *fc = b->fit_curved ? b->fit_curved + b->n + 2 * b->n_rel + t : NULL;
-            if (fc && b->curved_fits >= 3) curved = b->fits_decided ? *fc : -1;
-            int ok = uk_bem_fit_second_differences(mesh, (int32_t)t, b->quad_node + b->quad_start[t],
-                                            b->quad_start[t + 1] - b->quad_start[t],
-                                            b->quad_coef + 3 * (size_t)b->quad_start[t],
-                                            b->quad_curv ? b->quad_curv + 3 * t : NULL, &curved);
-            if (b->quad_qmap) uk_bem_q_correction_map(b, mesh, (int32_t)t, ok ? b->quad_curv + 3 * t : NULL, b->quad_qmap + 18 * t);
-            if (fc && !b->fits_decided) *fc = (uint8_t)(curved > 0);
-            if (!b->fits_decided) b->fit_off[t] = !ok;
+            uint8_t *fc = fd->fit_curved ? fd->fit_curved + b->n + 2 * fd->n_rel + t : NULL;
+            if (fc && fd->curved_fits >= 3) curved = fd->fits_decided ? *fc : -1;
+            int ok = uk_bem_fit_second_differences(mesh, (int32_t)t, fd->quad_node + fd->quad_start[t],
+                                            fd->quad_start[t + 1] - fd->quad_start[t],
+                                            fd->quad_coef + 3 * (size_t)fd->quad_start[t],
+                                            fd->quad_curv ? fd->quad_curv + 3 * t : NULL, &curved);
+            if (fd->quad_qmap) uk_bem_q_correction_map(b, mesh, (int32_t)t, ok ? fd->quad_curv + 3 * t : NULL, fd->quad_qmap + 18 * t);
+            if (fc && !fd->fits_decided) *fc = (uint8_t)(curved > 0);
+            if (!fd->fits_decided) fd->fit_off[t] = !ok;
         }
-    if (b->grad_start) {
+    if (fd->grad_start) {
         static const double eye[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
         for (size_t j = 0; j < b->n; j++) {
-            int32_t s0 = b->grad_start[j], s1 = b->grad_start[j + 1];
-            double *cf = b->grad_coef + 3 * (size_t)s0;
-            double *sl = b->grad_slope + 3 * j;
+            int32_t s0 = fd->grad_start[j], s1 = fd->grad_start[j + 1];
+            double *cf = fd->grad_coef + 3 * (size_t)s0;
+            double *sl = fd->grad_slope + 3 * j;
             sl[0] = sl[1] = sl[2] = 0.0;
-            uint8_t *off = b->fit_off + b->n_tris + j;
+            uint8_t *off = fd->fit_off + b->n_tris + j;
             int curved = 0;
-            if (b->fit_curved && b->curved_fits >= 2) curved = b->fits_decided ? b->fit_curved[j] : -1;
-            if ((b->fits_decided && *off) ||
-                !uk_bem_fit_gradient_dirs(mesh, b->mesh_node[j], b->normal + 3 * j, b->grad_node + s0, s1 - s0,
+            if (fd->fit_curved && fd->curved_fits >= 2) curved = fd->fits_decided ? fd->fit_curved[j] : -1;
+            if ((fd->fits_decided && *off) ||
+                !uk_bem_fit_gradient_dirs(mesh, b->mesh_node[j], b->normal + 3 * j, fd->grad_node + s0, s1 - s0,
                                    eye, 3, 3, 1.0, cf, &curved, 0, NULL)) {
                 for (int32_t i = 0; i < 3 * (s1 - s0); i++) cf[i] = 0.0; /* keep the linear q */
-                if (!b->fits_decided) *off = 1;
+                if (!fd->fits_decided) *off = 1;
                 continue;
             }
-            if (!b->fits_decided) {
+            if (!fd->fits_decided) {
                 *off = 0;
-                if (b->fit_curved) b->fit_curved[j] = (uint8_t)(curved > 0);
+                if (fd->fit_curved) fd->fit_curved[j] = (uint8_t)(curved > 0);
             }
             const double *xm = b->x + 3 * j;
             for (int32_t i = s0; i < s1; i++) {
                 double r0[3];
-                uk_vec_sub(mesh->nodes + 3 * (size_t)b->grad_node[i], xm, r0);
+                uk_vec_sub(mesh->nodes + 3 * (size_t)fd->grad_node[i], xm, r0);
                 double w = uk_vec_dot(r0, b->normal + 3 * j);
                 for (int d = 0; d < 3; d++) sl[d] += cf[3 * (i - s0) + d] * w;
             }
         }
     }
-    if (b->cont_b) {
+    if (fd->cont_b) {
         /* contact rows: one Dirichlet copy and a Neumann copy on a face at an
          * angle (more than the corner angle) whose gradient fit exists */
         for (size_t i = 0; i < b->n_mesh_nodes; i++) {
             int32_t c0 = b->first_copy[i], ja = -1, jb = -1, nd = 0;
-            b->cont_a[i] = b->cont_b[i] = -1;
-            b->cont_cq[i] = 0.0;
+            fd->cont_a[i] = fd->cont_b[i] = -1;
+            fd->cont_cq[i] = 0.0;
             for (int32_t j = c0; j < c0 + b->n_copies[i]; j++)
                 if (b->dirichlet[j]) { nd++; if (ja < 0) ja = j; }
             if (nd != 1) continue;
             for (int32_t j = c0; j < c0 + b->n_copies[i] && jb < 0; j++) {
-                if (b->dirichlet[j] || uk_vec_dot(b->normal + 3 * j, b->normal + 3 * ja) >= b->cont_cos) continue;
+                if (b->dirichlet[j] || uk_vec_dot(b->normal + 3 * j, b->normal + 3 * ja) >= fd->cont_cos) continue;
                 int any = 0;
-                for (int32_t k = 3 * b->grad_start[j]; k < 3 * b->grad_start[j + 1]; k++) any |= b->grad_coef[k] != 0.0;
+                for (int32_t k = 3 * fd->grad_start[j]; k < 3 * fd->grad_start[j + 1]; k++) any |= fd->grad_coef[k] != 0.0;
                 if (any) jb = j;
             }
             if (jb < 0) continue;
-            b->cont_a[i] = ja;
-            b->cont_b[i] = jb;
-            b->cont_cq[i] = uk_vec_dot(b->normal + 3 * jb, b->normal + 3 * ja) - uk_vec_dot(b->grad_slope + 3 * jb, b->normal + 3 * ja);
+            fd->cont_a[i] = ja;
+            fd->cont_b[i] = jb;
+            fd->cont_cq[i] = uk_vec_dot(b->normal + 3 * jb, b->normal + 3 * ja) - uk_vec_dot(fd->grad_slope + 3 * jb, b->normal + 3 * ja);
         }
     }
     return UK_OK;
@@ -329,6 +334,7 @@ int uk_bem_nodes_create(const uk_mesh *mesh, const uk_bc bc[UK_TAG_COUNT],
 {
     int status = UK_OK;
     uk_bem_nodes *b = NULL;
+    uk_bem_fit_data *fd = NULL;
     int32_t *adj_start = NULL, *adj = NULL, *grp = NULL;
     int *parent = NULL;
     uk_bem_research opt;
@@ -339,7 +345,8 @@ int uk_bem_nodes_create(const uk_mesh *mesh, const uk_bc bc[UK_TAG_COUNT],
     const size_t nn = mesh->n_nodes, nt = mesh->n_tris;
     const double cos_thr = cos(opt.corner_angle_deg * UK_BEM_PI / 180.0);
 
-    UK_CHECK_GOTO(b = calloc(1, sizeof *b), UK_ERR_NOMEM, "BEM nodes: out of memory");
+    UK_CHECK_GOTO((b = calloc(1, sizeof *b)) && (fd = b->fit = calloc(1, sizeof *fd)), UK_ERR_NOMEM,
+                  "BEM nodes: out of memory");
     b->n_mesh_nodes = nn;
     b->n_tris = nt;
     /* node -> triangle adjacency (CSR) */
@@ -400,7 +407,7 @@ int uk_bem_nodes_create(const uk_mesh *mesh, const uk_bc bc[UK_TAG_COUNT],
             else grp[s + u] = grp[s + r];
         }
         b->n_copies[i] = ng;
-        if (ng > 1) b->n_multiple++;
+        if (ng > 1) fd->n_multiple++;
         nb += (size_t)ng;
     }
     b->n = nb;
@@ -434,21 +441,21 @@ int uk_bem_nodes_create(const uk_mesh *mesh, const uk_bc bc[UK_TAG_COUNT],
         for (int g = 0; g < b->n_copies[i]; g++) nd += b->dirichlet[b->first_copy[i] + g];
         if (nd > 1) nrel += (size_t)(nd - 1);
     }
-    b->n_rel = nrel;
+    fd->n_rel = nrel;
     b->n_coll = nn + nrel;
-    UK_CHECK_GOTO((b->coll_x = malloc(3 * b->n_coll * sizeof(double))) &&
-                  (b->rel_a = malloc((nrel + 1) * sizeof(int32_t))) && (b->rel_b = malloc((nrel + 1) * sizeof(int32_t))) &&
-                  (b->rel_cq = malloc((nrel + 1) * sizeof(double))) &&
-                  (b->rel_cqa = malloc((nrel + 1) * sizeof(double))) &&
-                  (b->rel_start = calloc(2 * nrel + 1, sizeof(int32_t))) &&
-                  (!opt.edge_cubic || (b->rel_k2 = calloc(2 * nrel + 1, sizeof(int32_t)))),
+    UK_CHECK_GOTO((fd->coll_x = malloc(3 * b->n_coll * sizeof(double))) &&
+                  (fd->rel_a = malloc((nrel + 1) * sizeof(int32_t))) && (fd->rel_b = malloc((nrel + 1) * sizeof(int32_t))) &&
+                  (fd->rel_cq = malloc((nrel + 1) * sizeof(double))) &&
+                  (fd->rel_cqa = malloc((nrel + 1) * sizeof(double))) &&
+                  (fd->rel_start = calloc(2 * nrel + 1, sizeof(int32_t))) &&
+                  (!opt.edge_cubic || (fd->rel_k2 = calloc(2 * nrel + 1, sizeof(int32_t)))),
                   UK_ERR_NOMEM, "BEM nodes: out of memory");
     {
         /* stencils: mesh nodes of the copy's triangles and of the triangles around
          * those nodes that lie on the same smooth Dirichlet face (two rings) */
         size_t cap = 64, used = 0, r = 0;
         int32_t *mark = NULL;
-        UK_CHECK_GOTO((b->rel_node = malloc(cap * sizeof(int32_t))) && (mark = malloc(nn * sizeof *mark)),
+        UK_CHECK_GOTO((fd->rel_node = malloc(cap * sizeof(int32_t))) && (mark = malloc(nn * sizeof *mark)),
                       UK_ERR_NOMEM, "BEM nodes: out of memory");
         for (size_t i = 0; i < nn; i++) mark[i] = -1;
         int stamp = 0;
@@ -458,8 +465,8 @@ int uk_bem_nodes_create(const uk_mesh *mesh, const uk_bc bc[UK_TAG_COUNT],
                 int32_t j = b->first_copy[i] + g;
                 if (!b->dirichlet[j]) continue;
                 if (firstd < 0) { firstd = j; continue; }
-                b->rel_a[r] = firstd;
-                b->rel_b[r] = j;
+                fd->rel_a[r] = firstd;
+                fd->rel_b[r] = j;
                 for (int side = 0; side < 2 && status == UK_OK; side++) {
                     int32_t jc = side ? j : firstd;
                     int gc = jc - b->first_copy[i];
@@ -469,27 +476,27 @@ int uk_bem_nodes_create(const uk_mesh *mesh, const uk_bc bc[UK_TAG_COUNT],
                     copy_normal(mesh, adj_start, adj, grp, i, gc, nc);
                     size_t first = used, n2 = 0;
                     status = gather_two_rings(mesh, adj_start, adj, grp, i, gc, nc, cos_thr, bc, mark, stamp,
-                                              &b->rel_node, &used, &cap, opt.edge_cubic ? 3 : 2, &n2);
-                    if (b->rel_k2) b->rel_k2[2 * r + side] = (int32_t)n2;
+                                              &fd->rel_node, &used, &cap, opt.edge_cubic ? 3 : 2, &n2);
+                    if (fd->rel_k2) fd->rel_k2[2 * r + side] = (int32_t)n2;
                     (void)first;
-                    b->rel_start[2 * r + side + 1] = (int32_t)used;
+                    fd->rel_start[2 * r + side + 1] = (int32_t)used;
                 }
                 r++;
             }
         }
         free(mark);
         if (status != UK_OK) goto cleanup;
-        UK_CHECK_GOTO(b->rel_coef = malloc((used + 1) * sizeof(double)), UK_ERR_NOMEM, "BEM nodes: out of memory");
+        UK_CHECK_GOTO(fd->rel_coef = malloc((used + 1) * sizeof(double)), UK_ERR_NOMEM, "BEM nodes: out of memory");
     }
     {
         /* quadratic-correction stencils: the nodes of the triangles around the
          * corners of t whose normals are within the corner angle of t's */
         size_t cap = 16 * nt + 16, used = 0;
         int32_t *mark = NULL;
-        UK_CHECK_GOTO((b->quad_start = malloc((nt + 1) * sizeof(int32_t))) &&
-                      (b->quad_node = malloc(cap * sizeof(int32_t))) && (b->quad_copy = malloc(cap * sizeof(int32_t))) &&
+        UK_CHECK_GOTO((fd->quad_start = malloc((nt + 1) * sizeof(int32_t))) &&
+                      (fd->quad_node = malloc(cap * sizeof(int32_t))) && (fd->quad_copy = malloc(cap * sizeof(int32_t))) &&
                       (!opt.q_correction || opt.linear_flux ||
-                       ((b->quad_qmap = calloc(18 * nt + 1, sizeof(double))) && (b->quad_q = calloc(nt + 1, 1)))) &&
+                       ((fd->quad_qmap = calloc(18 * nt + 1, sizeof(double))) && (fd->quad_q = calloc(nt + 1, 1)))) &&
                       (mark = malloc(nn * sizeof *mark)),
                       UK_ERR_NOMEM, "BEM nodes: out of memory");
         for (size_t i = 0; i < nn; i++) mark[i] = -1;
@@ -497,7 +504,7 @@ int uk_bem_nodes_create(const uk_mesh *mesh, const uk_bc bc[UK_TAG_COUNT],
             const int32_t *tv = mesh->tris + 3 * t;
             double nt_[3], A, hm;
             uk_bem_tri_geometry(mesh->nodes + 3 * tv[0], mesh->nodes + 3 * tv[1], mesh->nodes + 3 * tv[2], nt_, &A, &hm);
-            b->quad_start[t] = (int32_t)used;
+            fd->quad_start[t] = (int32_t)used;
             for (int c = 0; c < 3 && status == UK_OK; c++)
                 for (int w = adj_start[tv[c]]; w < adj_start[tv[c] + 1]; w++) {
                     const int32_t *wv = mesh->tris + 3 * adj[w];
@@ -508,34 +515,34 @@ int uk_bem_nodes_create(const uk_mesh *mesh, const uk_bc bc[UK_TAG_COUNT],
                         if (mark[wv[k]] == (int32_t)t) continue;
                         mark[wv[k]] = (int32_t)t;
                         if (used == cap) {
-                            int32_t *nr = realloc(b->quad_node, 2 * cap * sizeof *nr);
+                            int32_t *nr = realloc(fd->quad_node, 2 * cap * sizeof *nr);
                             if (!nr) { status = UK_ERROR(UK_ERR_NOMEM, "BEM nodes: out of memory"); break; }
-                            b->quad_node = nr;
-                            nr = realloc(b->quad_copy, 2 * cap * sizeof *nr);
+                            fd->quad_node = nr;
+                            nr = realloc(fd->quad_copy, 2 * cap * sizeof *nr);
                             if (!nr) { status = UK_ERROR(UK_ERR_NOMEM, "BEM nodes: out of memory"); break; }
-                            b->quad_copy = nr;
+                            fd->quad_copy = nr;
                             cap *= 2;
                         }
-                        b->quad_copy[used] = b->tri_nodes[3 * (size_t)adj[w] + k];
-                        b->quad_node[used++] = wv[k];
+                        fd->quad_copy[used] = b->tri_nodes[3 * (size_t)adj[w] + k];
+                        fd->quad_node[used++] = wv[k];
                     }
                 }
         }
         free(mark);
         if (status != UK_OK) goto cleanup;
-        b->quad_start[nt] = (int32_t)used;
+        fd->quad_start[nt] = (int32_t)used;
         /* where the q correction applies (docs/bem.md, "Quadratic correction of
          * q"): never on the roof (its q is the structure's velocity, whose power
          * the coupling takes with the nodal weights); at levels 1 and 2 only
          * where q is given on the whole stencil (Neumann data; level 1 also
          * drops curved faces, below), at level 3 everywhere */
-        for (size_t t = 0; b->quad_q && t < nt; t++) {
-            b->quad_q[t] = !(mesh->tags && mesh->tags[t] == UK_TAG_ROOF);
+        for (size_t t = 0; fd->quad_q && t < nt; t++) {
+            fd->quad_q[t] = !(mesh->tags && mesh->tags[t] == UK_TAG_ROOF);
             if (opt.q_correction <= 2)
-                for (int32_t s = b->quad_start[t]; s < b->quad_start[t + 1]; s++)
-                    if (b->dirichlet[b->quad_copy[s]]) b->quad_q[t] = 0;
+                for (int32_t s = fd->quad_start[t]; s < fd->quad_start[t + 1]; s++)
+                    if (b->dirichlet[fd->quad_copy[s]]) fd->quad_q[t] = 0;
         }
-        UK_CHECK_GOTO(b->quad_coef = malloc((3 * used + 1) * sizeof(double)), UK_ERR_NOMEM, "BEM nodes: out of memory");
+        UK_CHECK_GOTO(fd->quad_coef = malloc((3 * used + 1) * sizeof(double)), UK_ERR_NOMEM, "BEM nodes: out of memory");
     }
     if (!opt.linear_flux) {
         /* per-copy surface-gradient stencils: the nodes of the copy's triangles
@@ -544,10 +551,10 @@ int uk_bem_nodes_create(const uk_mesh *mesh, const uk_bc bc[UK_TAG_COUNT],
          * continuous across a flat junction) */
         size_t cap = 24 * nb + 16, used = 0;
         int32_t *mark = NULL;
-        UK_CHECK_GOTO((b->grad_start = malloc((nb + 1) * sizeof(int32_t))) &&
-                      (b->grad_node = malloc(cap * sizeof(int32_t))) && (mark = malloc(nn * sizeof *mark)) &&
-                      (b->quad_curv = malloc(3 * nt * sizeof(double))) &&
-                      (b->grad_slope = malloc(3 * nb * sizeof(double))),
+        UK_CHECK_GOTO((fd->grad_start = malloc((nb + 1) * sizeof(int32_t))) &&
+                      (fd->grad_node = malloc(cap * sizeof(int32_t))) && (mark = malloc(nn * sizeof *mark)) &&
+                      (fd->quad_curv = malloc(3 * nt * sizeof(double))) &&
+                      (fd->grad_slope = malloc(3 * nb * sizeof(double))),
                       UK_ERR_NOMEM, "BEM nodes: out of memory");
         for (size_t i = 0; i < nn; i++) mark[i] = -1;
         for (size_t i = 0; i < nn && status == UK_OK; i++) {
@@ -555,36 +562,36 @@ int uk_bem_nodes_create(const uk_mesh *mesh, const uk_bc bc[UK_TAG_COUNT],
                 int32_t j = b->first_copy[i] + gc;
                 double nc[3];
                 copy_normal(mesh, adj_start, adj, grp, i, gc, nc);
-                b->grad_start[j] = (int32_t)used;
-                status = gather_two_rings(mesh, adj_start, adj, grp, i, gc, nc, cos_thr, NULL, mark, j, &b->grad_node,
+                fd->grad_start[j] = (int32_t)used;
+                status = gather_two_rings(mesh, adj_start, adj, grp, i, gc, nc, cos_thr, NULL, mark, j, &fd->grad_node,
                                           &used, &cap, 2, NULL);
             }
         }
         free(mark);
         if (status != UK_OK) goto cleanup;
-        b->grad_start[nb] = (int32_t)used;
-        UK_CHECK_GOTO(b->grad_coef = malloc((3 * used + 1) * sizeof(double)), UK_ERR_NOMEM, "BEM nodes: out of memory");
+        fd->grad_start[nb] = (int32_t)used;
+        UK_CHECK_GOTO(fd->grad_coef = malloc((3 * used + 1) * sizeof(double)), UK_ERR_NOMEM, "BEM nodes: out of memory");
         if (opt.contact_rows) {
-            UK_CHECK_GOTO((b->cont_a = malloc(nn * sizeof(int32_t))) && (b->cont_b = malloc(nn * sizeof(int32_t))) &&
-                          (b->cont_cq = malloc(nn * sizeof(double))),
+            UK_CHECK_GOTO((fd->cont_a = malloc(nn * sizeof(int32_t))) && (fd->cont_b = malloc(nn * sizeof(int32_t))) &&
+                          (fd->cont_cq = malloc(nn * sizeof(double))),
                           UK_ERR_NOMEM, "BEM nodes: out of memory");
-            b->cont_cos = cos_thr;
+            fd->cont_cos = cos_thr;
         }
     }
-    UK_CHECK_GOTO(b->fit_off = calloc(nt + nb + 1, 1), UK_ERR_NOMEM, "BEM nodes: out of memory");
-    b->curved_fits = opt.curved_fits;
-    b->curv_facet = opt.curv_facet;
-    b->edge_cubic = opt.edge_cubic;
+    UK_CHECK_GOTO(fd->fit_off = calloc(nt + nb + 1, 1), UK_ERR_NOMEM, "BEM nodes: out of memory");
+    fd->curved_fits = opt.curved_fits;
+    fd->curv_facet = opt.curv_facet;
+    fd->edge_cubic = opt.edge_cubic;
     if (opt.curved_fits > 0)
-        UK_CHECK_GOTO(b->fit_curved = calloc(nb + 2 * b->n_rel + nt + 1, 1), UK_ERR_NOMEM, "BEM nodes: out of memory");
+        UK_CHECK_GOTO(fd->fit_curved = calloc(nb + 2 * fd->n_rel + nt + 1, 1), UK_ERR_NOMEM, "BEM nodes: out of memory");
     UK_CALL_GOTO(uk_bem_nodes_update(b, mesh));
-    for (size_t t = 0; opt.q_correction == 1 && b->quad_q && t < nt; t++) {
+    for (size_t t = 0; opt.q_correction == 1 && fd->quad_q && t < nt; t++) {
         /* level 1: flat faces only (the curved-face terms of the creation mesh are zero) */
         int curved = 0;
-        for (int k = 0; k < 18; k++) curved |= b->quad_qmap[18 * t + k] != 0.0;
-        if (curved) b->quad_q[t] = 0;
+        for (int k = 0; k < 18; k++) curved |= fd->quad_qmap[18 * t + k] != 0.0;
+        if (curved) fd->quad_q[t] = 0;
     }
-    b->fits_decided = 1;
+    fd->fits_decided = 1;
     *out = b;
     b = NULL;
 cleanup:
@@ -597,8 +604,17 @@ cleanup:
 int uk_bem_nodes_same_layout(const uk_bem_nodes *a, const uk_bem_nodes *b)
 {
     if (!a || !b || a->n != b->n || a->n_mesh_nodes != b->n_mesh_nodes || a->n_tris != b->n_tris) return 0;
-    if (!a->quad_q != !b->quad_q || (a->quad_q && memcmp(a->quad_q, b->quad_q, a->n_tris))) return 0;
+    const uk_bem_fit_data *fa = a->fit, *fb = b->fit;
+    if (!fa->quad_q != !fb->quad_q || (fa->quad_q && memcmp(fa->quad_q, fb->quad_q, a->n_tris))) return 0;
     return !memcmp(a->tri_nodes, b->tri_nodes, 3 * a->n_tris * sizeof(int32_t)) &&
            !memcmp(a->first_copy, b->first_copy, a->n_mesh_nodes * sizeof(int32_t));
 }
 
+void uk_bem_nodes_diagnose(const uk_bem_nodes *nodes, uk_bem_nodes_diag *d)
+{
+    const uk_bem_fit_data *fd = nodes->fit;
+    d->n_multiple = fd->n_multiple;
+    d->n_rel = fd->n_rel;
+    d->n_quad_coef = 3 * (size_t)fd->quad_start[nodes->n_tris];
+    d->quad_coef = fd->quad_coef;
+}

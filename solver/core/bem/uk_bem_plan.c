@@ -70,7 +70,7 @@ static int plan_factor_with(uk_bem_plan *P, const uk_mesh *mesh, const uk_bem_ma
             const double *Hj = M->H + j * M->n_rows, *Gj = M->G + j * M->n_rows;
             int32_t pv = P->phivar[j], qv = P->qvar[j];
             for (size_t i = ilo; i < ihi; i++) {
-                if (nb->cont_b && nb->cont_b[i] >= 0) continue; /* a contact row (uk_bem_assemble_edge_rows) */
+                if (nb->fit->cont_b && nb->fit->cont_b[i] >= 0) continue; /* a contact row (uk_bem_assemble_edge_rows) */
                 int r = P->row_of[i];
                 if (r < 0) {
                     uk_bem_drop_add(P, pv, Hj[i]);
@@ -329,6 +329,7 @@ const uk_bem_stats *uk_bem_plan_stats(const uk_bem_plan *plan) { return &plan->s
 
 int uk_bem_flux(const uk_bem_nodes *b, const uk_mesh *mesh, const double *q, int tag, double *flux, double *scale)
 {
+    const uk_bem_fit_data *fd = b->fit;
     UK_CHECK(b && mesh && q && mesh->n_tris == b->n_tris, UK_ERR_INPUT, "BEM flux: nodes, mesh or q missing");
     double fl = 0.0, sc = 0.0;
     for (size_t t = 0; t < b->n_tris; t++) {
@@ -342,9 +343,9 @@ int uk_bem_flux(const uk_bem_nodes *b, const uk_mesh *mesh, const double *q, int
             sc += A / 3.0 * fabs(q[tc[k]]);
         }
         /* the q correction's bubbles: int N_k N_k+1 = A / 12 each */
-        for (int32_t s = b->quad_q && b->quad_q[t] ? b->quad_start[t] : 0; b->quad_q && b->quad_q[t] && s < b->quad_start[t + 1]; s++) {
-            const double *cf = b->quad_coef + 3 * (size_t)s;
-            fl -= A / 24.0 * (cf[0] + cf[1] + cf[2]) * q[b->quad_copy[s]];
+        for (int32_t s = fd->quad_q && fd->quad_q[t] ? fd->quad_start[t] : 0; fd->quad_q && fd->quad_q[t] && s < fd->quad_start[t + 1]; s++) {
+            const double *cf = fd->quad_coef + 3 * (size_t)s;
+            fl -= A / 24.0 * (cf[0] + cf[1] + cf[2]) * q[fd->quad_copy[s]];
         }
     }
     if (flux) *flux = fl;

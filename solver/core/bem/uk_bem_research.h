@@ -53,6 +53,17 @@ void uk_bem_research_default(uk_bem_research *opt);
  * any plan is made.  The settings are copied. */
 void uk_bem_research_set_global(const uk_bem_research *opt);
 
+/* What the tests check of a node set's internals (uk_bem_impl.h keeps the
+ * rest): counts, and the quadratic-correction coefficients (owned by the nodes). */
+typedef struct {
+    size_t n_multiple;       /* mesh nodes with more than one copy */
+    size_t n_rel;            /* edge rows, one per extra Dirichlet copy */
+    size_t n_quad_coef;      /* entries of quad_coef */
+    const double *quad_coef; /* second-difference coefficients of every triangle's
+                              * quadratic correction, dimensionless */
+} uk_bem_nodes_diag;
+void uk_bem_nodes_diagnose(const uk_bem_nodes *nodes, uk_bem_nodes_diag *d);
+
 /* Element integrals, exposed for the tests. */
 /* Element influence of one triangle (vertices a, b, c) seen from point p:
  * g[k] = int N_k / r dA, h[k] = int N_k d(1/r)/dn dA with n = unit normal of
