@@ -2,6 +2,7 @@
  *  - the roof step the plan prints is the step the run takes (and the results
  *    file records), also when few sub-steps fit in a liquid step
  *    (roof.time_step not a divisor of it);
+ *  - the plan refuses a nonlinear surface under a full-cover roof at its key;
  *  - a stretched pore spring reads as tension (> 0, = k_n x stretch) in the
  *    results of the roof alone and of the roof on the liquid: one bond-force
  *    routine for every composition.
@@ -115,6 +116,29 @@ static void test_plan_roof_step_shortened(void **state)
     check_plan_step_is_run_step(0.001, ", time_step: 1.3e-4", 1);
 }
 
+/* The plan refuses what the run cannot do, at the scene's key: a nonlinear
+ * surface under a roof that covers it all (no free surface left to move). */
+static void test_plan_refuses_nonlinear_full_cover(void **state)
+{
+    const char *text = "tank: {shape: cylinder, radius: 0.5, liquid_depth: 0.5, height: 1.0}\n"
+                       "free_surface: nonlinear\n"
+                       "time: {end: 0.03, step: 0.01}\n"
+                       "roof: {type: plate, particle_radius: 0.04, density: 900, layers: 1, rim_gap: 0}\n";
+    uk_scene *scene = NULL;
+    uk_roof *roof = NULL;
+    CHECK_OK(uk_scene_load_text(text, "cover.yaml", ".", &scene));
+    CHECK_OK(uk_roof_pack(scene, &roof));
+    uk_plan plan;
+    assert_int_equal(uk_plan_make(scene, NULL, roof, &plan), UK_ERR_INPUT);
+    print_message("%s\n", uk_error_message());
+    assert_non_null(strstr(uk_error_message(), "cover.yaml:2:"));
+    assert_non_null(strstr(uk_error_message(), "free_surface"));
+    assert_null(plan.roof_model); /* nothing left behind */
+    uk_error_clear();
+    uk_roof_destroy(&roof);
+    uk_scene_destroy(&scene);
+}
+
 /* Stretch pore spring 0 by `stretch` (m) along its axis; its normal stiffness (N/m). */
 static double stretch_bond(const uk_roof_model *model, double stretch)
 {
@@ -205,6 +229,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_plan_roof_step_default),
         cmocka_unit_test(test_plan_roof_step_shortened),
+        cmocka_unit_test(test_plan_refuses_nonlinear_full_cover),
         cmocka_unit_test(test_bond_tension_alone_and_coupled),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

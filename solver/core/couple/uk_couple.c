@@ -53,7 +53,7 @@ static void free_all(uk_couple *c)
                     c->ycorr, c->q0, c->qm, c->q1, c->q_prev_mid, c->qs_b, c->qs_c, c->cb_y, c->cb_phit, c->cb_q,
                     c->cb_phir, c->cb_c, c->cb_b, c->cb_rhs, c->alpha, c->alpha_lag, c->pd, c->fext, c->ftot,
                     c->acc_tmp, c->phi_all,
-                    c->q_all, c->phit_all, c->nd_disp, c->nd_vel, c->t1, c->t2, c->unit_f, c->tab_phi,
+                    c->q_all, c->phit_all, c->nd_disp, c->t1, c->t2, c->unit_f, c->tab_phi,
                     c->tab_q, c->TR, c->b_tri};
     for (size_t k = 0; k < sizeof ptrs / sizeof ptrs[0]; k++) free(ptrs[k]);
     uk_couple_nl_free(c);
@@ -360,7 +360,6 @@ int uk_couple_create(const uk_liquid_params *p, const uk_mesh *mesh, const uk_ro
         uk_roof_model_destroy(&model);
         return UK_ERROR(UK_ERR_INPUT, "couple: needs the liquid, a mesh, a packed roof and its model");
     }
-    const double t_start = now_s();
     if (!(c = calloc(1, sizeof *c))) {
         uk_roof_model_destroy(&model);
         return UK_ERROR(UK_ERR_NOMEM, "couple: out of memory");
@@ -499,7 +498,6 @@ int uk_couple_create(const uk_liquid_params *p, const uk_mesh *mesh, const uk_ro
     ALLOC(c->q_all, n);
     ALLOC(c->phit_all, n);
     ALLOC(c->nd_disp, 3 * nr);
-    ALLOC(c->nd_vel, nr);
     ALLOC(c->t1, n > 3 * np ? n : 3 * np);
     ALLOC(c->t2, n > 3 * np ? n : 3 * np);
 #undef ALLOC
@@ -517,10 +515,9 @@ int uk_couple_create(const uk_liquid_params *p, const uk_mesh *mesh, const uk_ro
     }
     /* the reference shape of the coupled run (settled, at rest) */
     memcpy(c->x0, uk_roof_model_positions(c->roof), 3 * np * sizeof(double));
-    c->edem_t0 = uk_roof_model_time(c->roof);
+    c->roof_t0 = uk_roof_model_time(c->roof);
     c->t_now = 0.0;
     if (c->nl) UK_CALL_GOTO(uk_couple_nl_setup(c, p));
-    c->setup_s = now_s() - t_start;
     *out = c;
     c = NULL;
 cleanup:

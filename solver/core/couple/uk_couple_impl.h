@@ -50,7 +50,7 @@ struct uk_couple {
     int32_t *b_node;        /* [nb][3] roof nodes of the triangle under each bottom particle */
     double *b_coef;         /* [nb][3] barycentric weight x share, m^2 */
     double *b_normal;       /* [nb][3] triangle normal */
-    double edem_t0;         /* EDEM time at coupled t = 0 (after settling) */
+    double roof_t0;         /* s, the roof model's time at coupled t = 0 (after settling) */
     /* liquid state and the multi-rate step */
     double *y;              /* [2 ns] (eta, phi) at t_now */
     double *y1, *dy0, *dy1; /* [2 ns] predicted end and the rates at both ends (Hermite) */
@@ -70,9 +70,8 @@ struct uk_couple {
     double *fext, *ftot, *acc_tmp;  /* [np][3] */
     /* fields */
     uk_field_buffers fb;    /* the fields on the mesh nodes */
-    double *phi_all, *q_all, *phit_all, *nd_disp, *nd_vel, *t1, *t2;
+    double *phi_all, *q_all, *phit_all, *nd_disp, *t1, *t2;
     double volume0;
-    double setup_s;
     uk_couple_counters counters;
     /* rebuild workspaces (the nonlinear mode re-tabulates every liquid step) */
     double *tab_phi, *tab_q;  /* [ns + nr][n] right-hand sides */

@@ -351,7 +351,7 @@ int uk_couple_nl_step(uk_couple *c, double t, double dt, const uk_excite *ex)
     const size_t ns = c->ns, nr = c->nr, n4 = 4 * ns;
     const size_t m = uk_couple_substeps(dt, c->roof_dt);
     const double h = dt / (double)m;
-    c->edem_t0 = uk_roof_model_time(c->roof) - t;
+    c->roof_t0 = uk_roof_model_time(c->roof) - t;
     c->t_now = t;
     UK_CALL(nl_prepare(c)); /* geometry and tables at t */
 

@@ -76,7 +76,7 @@ int uk_couple_impl_force_cb(void *ctx, const uk_roof_model *roof, const double a
 {
     uk_couple *c = ctx;
     const size_t ns = c->ns, nr = c->nr, np = c->np;
-    const double tau = uk_roof_model_time(roof) - c->edem_t0;
+    const double tau = uk_roof_model_time(roof) - c->roof_t0;
     /* liquid state at tau: cubic Hermite over the current liquid step */
     double s = c->step_dt > 0.0 ? (tau - c->step_t0) / c->step_dt : 0.0;
     s = s < 0.0 ? 0.0 : s > 1.0 ? 1.0 : s;
@@ -216,7 +216,7 @@ int uk_couple_step(uk_couple *c, double t, double dt, const uk_excite *ex)
     const size_t m = uk_couple_substeps(dt, c->roof_dt);
     const double h = dt / (double)m;
     /* the EDEM clock and the liquid's agree at the step start */
-    c->edem_t0 = uk_roof_model_time(c->roof) - t;
+    c->roof_t0 = uk_roof_model_time(c->roof) - t;
 
     /* predictor: roof-node velocities extrapolated linearly from the last step */
     node_velocity(c, c->q0);

@@ -134,6 +134,9 @@ static int plan_make(const uk_scene *s, const uk_mesh *mesh, const uk_roof *roof
                  "%s: time.step: cannot choose a default step for this tank; give time.step in s", s->file);
         p->dt = p->first_period / 100.0;
     }
+    if (p->roof && p->surface == UK_SURFACE_NONLINEAR && !(s->roof.rim_gap > 0.0))
+        return uk_scene_error(s, "free_surface", "nonlinear needs a free rim gap (roof.rim_gap > 0); a roof that "
+                              "covers the whole surface runs with free_surface: linear");
     if (p->roof) UK_CALL(plan_roof_substeps(s, p));
     return plan_steps(s, p, p->dt);
 }
