@@ -35,16 +35,24 @@
         if ((expr) != UK_OK) fail_msg("%s", uk_error_message());    \
     } while (0)
 
-/* A small plate roof in a 1 m cylinder, coarse; roof.time_step given or not. */
+/* A small plate roof, coarse, in a tank of TANKS; roof.time_step given or not. */
 static const char *plate_scene =
-    "tank: {shape: cylinder, radius: 0.5, liquid_depth: 0.5, height: 1.0}\n"
-    "mesh: {size: 0.15}\n"
+    "tank: %s\n"
+    "mesh: {size: %g}\n"
     "fluid: %s\n"
     "excitation: {type: sine, axis: x, amplitude: 0.05, frequency: 0.8}\n"
     "time: {end: %g, step: %g}\n"
     "output: {interval: %g}\n"
-    "roof: {type: plate, particle_radius: 0.04, density: 900, layers: 2, rim_gap: 0.03,\n"
+    "roof: {type: plate, particle_radius: 0.04, density: 900, layers: 2, rim_gap: %g,\n"
     "       material: {young: 1e7, poisson: 0.3}%s}\n";
+
+/* The tanks: a cylinder with a 3 cm rim gap, a box the roof covers fully. */
+typedef struct {
+    const char *tank;
+    double mesh_size, rim_gap; /* m */
+} tank_case;
+static const tank_case CYLINDER_GAP = {"{shape: cylinder, radius: 0.5, liquid_depth: 0.5, height: 1.0}", 0.15, 0.03};
+static const tank_case BOX_COVER = {"{shape: box, length: 1.04, width: 0.24, liquid_depth: 0.5, height: 1.0}", 0.12, 0.0};
 
 typedef struct {
     uk_scene *scene;
@@ -53,10 +61,10 @@ typedef struct {
 } case_data;
 
 /* Three liquid steps of dt (s), a record each. */
-static void case_load(case_data *c, const char *fluid, double dt, const char *roof_extra)
+static void case_load(case_data *c, tank_case tank, const char *fluid, double dt, const char *roof_extra)
 {
     char text[2048];
-    snprintf(text, sizeof text, plate_scene, fluid, 3 * dt, dt, dt, roof_extra);
+    snprintf(text, sizeof text, plate_scene, tank.tank, tank.mesh_size, fluid, 3 * dt, dt, dt, tank.rim_gap, roof_extra);
     memset(c, 0, sizeof *c);
     CHECK_OK(uk_scene_load_text(text, "mem.yaml", ".", &c->scene));
     CHECK_OK(uk_roof_pack(c->scene, &c->roof));
@@ -72,10 +80,10 @@ static void case_free(case_data *c)
 }
 
 /* Plan, print, run: the printed sub-step and the run's are the same number. */
-static void check_plan_step_is_run_step(double dt, const char *roof_extra, int expect_shortened)
+static void check_plan_step_is_run_step(tank_case tank, double dt, const char *roof_extra, int expect_shortened)
 {
     case_data c;
-    case_load(&c, "bem", dt, roof_extra);
+    case_load(&c, tank, "bem", dt, roof_extra);
     uk_plan plan;
     CHECK_OK(uk_plan_make(c.scene, c.mesh, c.roof, &plan));
     char text[4096], step[64];
@@ -107,13 +115,17 @@ static void check_plan_step_is_run_step(double dt, const char *roof_extra, int e
     case_free(&c);
 }
 
-static void test_plan_roof_step_default(void **state) { check_plan_step_is_run_step(0.01, "", 0); }
+static void test_plan_roof_step_default(void **state)
+{
+    check_plan_step_is_run_step(CYLINDER_GAP, 0.01, "", 0);
+    check_plan_step_is_run_step(BOX_COVER, 0.01, "", 0);
+}
 
 /* Few sub-steps fit: 1.3e-4 s does not divide the 1 ms liquid step, the
  * roof takes 8 sub-steps of 1.25e-4 s (the limit is 1.33e-4 s). */
 static void test_plan_roof_step_shortened(void **state)
 {
-    check_plan_step_is_run_step(0.001, ", time_step: 1.3e-4", 1);
+    check_plan_step_is_run_step(CYLINDER_GAP, 0.001, ", time_step: 1.3e-4", 1);
 }
 
 /* The plan refuses what the run cannot do, at the scene's key: a nonlinear
@@ -195,7 +207,7 @@ static void test_bond_tension_alone_and_coupled(void **state)
     const double stretch = 1e-6; /* m: small against the 0.04 m particles, far above round-off */
     /* the roof alone, on the hydrostatic stand-in */
     case_data c;
-    case_load(&c, "hydrostatic", 0.01, "");
+    case_load(&c, CYLINDER_GAP, "hydrostatic", 0.01, "");
     uk_roof_model *model = NULL;
     CHECK_OK(uk_setup_roof_model(c.scene, c.roof, 1, &model));
     const double kn = stretch_bond(model, stretch);
@@ -205,23 +217,29 @@ static void test_bond_tension_alone_and_coupled(void **state)
     uk_coupler_destroy(&cp);
     case_free(&c);
 
-    /* the same roof on the BEM liquid (stretched after its static balance) */
-    case_load(&c, "bem", 0.01, "");
-    uk_couple *couple = NULL;
-    CHECK_OK(uk_setup_couple(c.scene, c.mesh, c.roof, NULL, &couple));
-    CHECK_OK(uk_coupler_added_mass(couple, &cp));
-    double before = recorded_bond_force(cp, &c);
-    stretch_bond(uk_coupler_roof_model(cp), stretch);
-    const double coupled = recorded_bond_force(cp, &c) - before;
-    uk_coupler_destroy(&cp);
-    case_free(&c);
-
-    print_message("k_n x stretch %.6g N; recorded alone %.6g N, coupled %.6g N (minus its static %.3g N)\n",
-                  kn * stretch, alone, coupled, before);
-    /* tension > 0 in both, k_n x stretch to 1e-6 (the spring is linear in the stretch) */
-    assert_true(alone > 0.0 && coupled > 0.0);
+    print_message("k_n x stretch %.6g N; recorded alone %.6g N\n", kn * stretch, alone);
+    /* tension > 0, k_n x stretch to 1e-6 (the spring is linear in the stretch) */
+    assert_true(alone > 0.0);
     assert_true(uk_test_rel(alone, kn * stretch) < 1e-6);
-    assert_true(uk_test_rel(coupled, kn * stretch) < 1e-6);
+
+    /* the same roof on the BEM liquid (stretched after its static balance): a
+     * cylinder with a gap and a box it covers */
+    const tank_case tanks[2] = {CYLINDER_GAP, BOX_COVER};
+    for (int k = 0; k < 2; k++) {
+        case_load(&c, tanks[k], "bem", 0.01, "");
+        uk_couple *couple = NULL;
+        CHECK_OK(uk_setup_couple(c.scene, c.mesh, c.roof, NULL, &couple));
+        CHECK_OK(uk_coupler_added_mass(couple, &cp));
+        double before = recorded_bond_force(cp, &c);
+        const double kc = stretch_bond(uk_coupler_roof_model(cp), stretch);
+        const double coupled = recorded_bond_force(cp, &c) - before;
+        uk_coupler_destroy(&cp);
+        case_free(&c);
+        print_message("%s: k_n x stretch %.6g N; recorded coupled %.6g N (minus its static %.3g N)\n",
+                      k ? "box, full cover" : "cylinder, gap", kc * stretch, coupled, before);
+        assert_true(coupled > 0.0);
+        assert_true(uk_test_rel(coupled, kc * stretch) < 1e-6);
+    }
 }
 
 int main(void)
