@@ -95,8 +95,11 @@ int solve_run_main(int argc, char **argv)
     status = uk_run_execute(scene, mesh, roof, &plan, case_path, part,
                             (!quiet && ps.tty) ? show_progress : NULL, &ps, &sum);
     if (status != UK_OK) {
-        uk_error_prefix("run stopped after %zu of %zu steps (records so far kept in %s)", sum.steps, plan.n_steps,
-                        part);
+        if (sum.records > 0)
+            uk_error_prefix("run stopped after %zu of %zu steps (%zu records so far kept in %s)", sum.steps,
+                            plan.n_steps, sum.records, part);
+        else
+            uk_error_prefix("run stopped before its first record");
         goto cleanup;
     }
     UK_CHECK_GOTO(rename(part, out) == 0, UK_ERR_IO, "%s: cannot rename the results into place", out);

@@ -354,7 +354,10 @@ int uk_couple_create(const uk_liquid_params *p, const uk_mesh *mesh, const uk_ro
 {
     int status = UK_OK;
     uk_couple *c = NULL;
-    UK_CHECK(out, UK_ERR_INPUT, "couple: no output pointer");
+    if (!out) {
+        uk_roof_model_destroy(&model);
+        return UK_ERROR(UK_ERR_INPUT, "couple: no output pointer");
+    }
     *out = NULL;
     if (!(p && mesh && roof && roof->n > 0 && model)) {
         uk_roof_model_destroy(&model);

@@ -25,6 +25,7 @@ static int make(composition kind, uk_coupler **out)
 
 int uk_coupler_liquid(uk_liquid *liquid, uk_coupler **out)
 {
+    *out = NULL;
     int status = liquid ? make(LIQUID_ALONE, out) : UK_ERROR(UK_ERR_INPUT, "coupler: no liquid model");
     if (status != UK_OK) uk_liquid_destroy(&liquid);
     else (*out)->liquid = liquid;
@@ -33,14 +34,22 @@ int uk_coupler_liquid(uk_liquid *liquid, uk_coupler **out)
 
 int uk_coupler_roof(uk_roof_model *roof, uk_coupler **out)
 {
+    *out = NULL;
     int status = roof ? make(ROOF_ALONE, out) : UK_ERROR(UK_ERR_INPUT, "coupler: no roof model");
-    if (status != UK_OK) uk_roof_model_destroy(&roof);
-    else (*out)->roof = roof;
+    /* the first record shows the forces of the initial state */
+    if (status == UK_OK) status = roof->ops->refresh(roof->impl);
+    if (status != UK_OK) {
+        uk_roof_model_destroy(&roof);
+        uk_coupler_destroy(out);
+    } else {
+        (*out)->roof = roof;
+    }
     return status;
 }
 
 int uk_coupler_added_mass(uk_couple *couple, uk_coupler **out)
 {
+    *out = NULL;
     int status = couple ? make(LIQUID_WITH_ROOF, out) : UK_ERROR(UK_ERR_INPUT, "coupler: no coupled problem");
     if (status != UK_OK) uk_couple_destroy(&couple);
     else (*out)->couple = couple;

@@ -51,6 +51,8 @@ static int op_set_velocity(void *impl, size_t i, const double v[3])
 
 static void op_bond_forces(const void *impl, double *out) { uk_edem_bond_normal_forces(((const edem_roof *)impl)->sys, out); }
 
+static int op_refresh(void *impl) { return uk_edem_refresh_forces(((edem_roof *)impl)->sys); }
+
 static void op_bonds(const void *impl, int32_t *pairs, double *rest_length)
 {
     const uk_edem *sys = ((const edem_roof *)impl)->sys;
@@ -82,7 +84,7 @@ static int precompress(uk_edem *e, const uk_roof *roof, double gravity)
     const double *x = uk_edem_positions(e), *m = uk_edem_masses(e);
     long *below = malloc(np * sizeof *below), *above = malloc(np * sizeof *above);
     double *kn_below = malloc(np * sizeof *kn_below), *d0_below = malloc(np * sizeof *d0_below);
-    double *cum = malloc(np * sizeof *cum), *z = malloc(np * sizeof *z);
+    double *cum = calloc(np ? np : 1, sizeof *cum), *z = malloc((np ? np : 1) * sizeof *z);
     int status = UK_OK;
     UK_CHECK_GOTO(below && above && kn_below && d0_below && cum && z, UK_ERR_NOMEM, "roof: out of memory");
     for (size_t i = 0; i < np; i++) {
@@ -201,6 +203,7 @@ static const uk_roof_ops edem_ops = {
     .forces = op_forces,
     .step = op_step,
     .set_velocity = op_set_velocity,
+    .refresh = op_refresh,
     .equilibrate = op_equilibrate,
     .bond_count = op_bond_count,
     .broken_count = op_broken_count,
@@ -219,6 +222,7 @@ int uk_roof_edem_create(uk_edem *sys, uk_roof_model **out)
     if (!m || !r) {
         free(m);
         free(r);
+        uk_edem_destroy(&sys);
         return UK_ERROR(UK_ERR_NOMEM, "out of memory");
     }
     r->sys = sys;

@@ -38,12 +38,15 @@ typedef struct {
     const double *(*velocities)(const void *impl); /* [n][3] m/s */
     const double *(*rotations)(const void *impl);  /* [n][3] rad */
     const double *(*forces)(const void *impl);     /* [n][3] N, internal + loads at the last state */
-    /* Advance by dt under base acceleration a (m/s^2).  fn == NULL: no caller
-     * forces.  Otherwise external_forces is the caller's buffer, kept between
-     * steps and refreshed by fn (also before the step when refresh != 0). */
+    /* Advance by dt under base acceleration a (m/s^2).  fn == NULL:
+     * external_forces [n][3] (N, may be NULL) held over the step.  Otherwise
+     * external_forces is the caller's buffer, kept between steps and refreshed
+     * by fn (also before the step when refresh != 0). */
     int (*step)(void *impl, double dt, const double a[3], double *external_forces, uk_roof_force_fn fn, void *ctx,
                 const uk_roof_model *self, int refresh);
     int (*set_velocity)(void *impl, size_t i, const double v[3]);
+    /* Make forces() valid at the current state (computes them if needed). */
+    int (*refresh)(void *impl);
     /* Static balance on a hydrostatic support before the coupled start. */
     int (*equilibrate)(void *impl, const uk_roof *roof, double gravity, double liquid_density, double dt,
                        double t_max, int settle, uk_roof_equilibrium *report);

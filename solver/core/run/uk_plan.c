@@ -51,6 +51,8 @@ static int plan_roof_model(const uk_scene *s, const uk_roof *roof, uk_plan *p)
     p->n_particles = uk_roof_model_count(m);
     p->n_bonds = uk_roof_model_bond_count(m);
     p->roof_dt_crit = m->ops->critical_dt(m->impl);
+    UK_CHECK(isfinite(p->roof_dt_crit) && p->roof_dt_crit > 0.0, UK_ERR_NUMERIC,
+             "%s: the roof's stability limit is %g s; check roof.material and roof.density", s->file, p->roof_dt_crit);
     const uk_edem *sys = uk_roof_edem_system(m);
     if (sys) {
         uk_edem_dt_report rep;
@@ -117,6 +119,9 @@ static int plan_make(const uk_scene *s, const uk_mesh *mesh, const uk_roof *roof
     p->excited = s->excitation.type != UK_EXCITE_NONE;
     p->factor_once = p->liquid && p->surface == UK_SURFACE_LINEAR;
     p->first_period = first_period(s, mesh);
+    if (p->roof && p->liquid && p->surface == UK_SURFACE_NONLINEAR && !(s->roof.rim_gap > 0.0))
+        return uk_scene_error(s, "free_surface", "nonlinear needs a free rim gap (roof.rim_gap > 0); a roof that "
+                              "covers the whole surface runs with free_surface: linear");
     uk_setup_liquid_params(s, &p->liquid_params);
     uk_setup_mel_options(s, &p->nonlinear);
 
@@ -134,9 +139,6 @@ static int plan_make(const uk_scene *s, const uk_mesh *mesh, const uk_roof *roof
                  "%s: time.step: cannot choose a default step for this tank; give time.step in s", s->file);
         p->dt = p->first_period / 100.0;
     }
-    if (p->roof && p->surface == UK_SURFACE_NONLINEAR && !(s->roof.rim_gap > 0.0))
-        return uk_scene_error(s, "free_surface", "nonlinear needs a free rim gap (roof.rim_gap > 0); a roof that "
-                              "covers the whole surface runs with free_surface: linear");
     if (p->roof) UK_CALL(plan_roof_substeps(s, p));
     return plan_steps(s, p, p->dt);
 }
@@ -158,7 +160,7 @@ void uk_plan_describe(const uk_plan *p, const uk_scene *s, const uk_mesh *mesh, 
     } while (0)
     ADD("plan for %s:\n", s->file);
     if (p->liquid) {
-        ADD("  liquid     BEM, %zu boundary nodes, %zu triangles\n", mesh->n_nodes, mesh->n_tris);
+        ADD("  liquid     BEM, %zu boundary nodes, %zu triangles\n", mesh ? mesh->n_nodes : 0, mesh ? mesh->n_tris : 0);
         if (p->roof && p->surface == UK_SURFACE_NONLINEAR)
             ADD("  surface    nonlinear with the roof: Lagrangian rim-gap nodes, roof nodes following the roof;\n"
                 "             BEM re-assembled and re-factored, responses and added mass rebuilt every liquid step;\n"

@@ -44,8 +44,8 @@ typedef struct uk_plan {
 } uk_plan;
 
 /* Decide the stages for scene + mesh (+ roof, may be NULL) and build the
- * roof model.  UK_ERR_NOTIMPL for combinations not implemented yet, naming
- * them.  Release with uk_plan_release. */
+ * roof model.  A combination the run cannot do is an input error at its
+ * scene key.  Release with uk_plan_release (also after a failure). */
 int uk_plan_make(const uk_scene *scene, const uk_mesh *mesh, const uk_roof *roof, uk_plan *plan);
 
 /* Hand the roof model over to the caller (NULL when there is none or it was taken). */

@@ -92,8 +92,13 @@ int uk_run_execute(const uk_scene *scene, const uk_mesh *mesh, const uk_roof *ro
     UK_CALL_GOTO(uk_excite_create(scene, &ex));
     UK_CALL_GOTO(coupler_create(mesh, roof, plan, &cp, &sum->dt_limit));
     if (sum->dt_limit > 0.0 && plan->dt > sum->dt_limit) {
-        status = uk_scene_error(scene, "time.step", "%g s is above the stability limit %.4g s of RK4 on this mesh "
-                                "(its shortest surface wave); use at most that", plan->dt, sum->dt_limit);
+        if (plan->dt_from_scene)
+            status = uk_scene_error(scene, "time.step", "%g s is above the stability limit %.4g s of RK4 on this mesh "
+                                    "(its shortest surface wave); use at most that", plan->dt, sum->dt_limit);
+        else
+            status = uk_scene_error(scene, "time", "the default step %g s (1/100 of the first period) is above the "
+                                    "stability limit %.4g s of RK4 on this mesh; give time.step at most that",
+                                    plan->dt, sum->dt_limit);
         goto cleanup;
     }
     sum->setup_s = now_s() - t0;

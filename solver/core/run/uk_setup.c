@@ -108,9 +108,7 @@ int uk_setup_roof_model(const uk_scene *scene, const uk_roof *roof, int wall_con
     if (!wall_contact) ep.n_walls = 0;
     uk_edem *sys = NULL;
     UK_CALL(uk_edem_create(roof, &ep, &sys));
-    int status = uk_roof_edem_create(sys, out);
-    if (status != UK_OK) uk_edem_destroy(&sys);
-    return status;
+    return uk_roof_edem_create(sys, out);
 }
 
 int uk_setup_couple(const uk_scene *scene, const uk_mesh *mesh, const uk_roof *roof, const uk_couple_options *opt,
