@@ -122,3 +122,18 @@ int uk_dense_sym_eig(int n, double *a, int lda, double *w, double *work, int lwo
              (int)info);
     return UK_OK;
 }
+
+int uk_dense_sym_gen_eig(int n, double *a, int lda, double *b, int ldb, double *w)
+{
+    UK_CHECK(n >= 0 && lda >= (n > 1 ? n : 1) && ldb >= (n > 1 ? n : 1) && (n == 0 || (a && b && w)), UK_ERR_INPUT,
+             "generalized eigenvalues: bad arguments (n = %d, lda = %d, ldb = %d)", n, lda, ldb);
+    if (n == 0) return UK_OK;
+    /* itype 1: A x = lambda B x; 'N': eigenvalues only */
+    lapack_int info = LAPACKE_dsygv(LAPACK_COL_MAJOR, 1, 'N', 'U', n, a, lda, b, ldb, w);
+    UK_CHECK(info >= 0, UK_ERR_LIB, "LAPACKE_dsygv: argument %d is invalid", (int)-info);
+    UK_CHECK(info <= n, UK_ERR_NUMERIC,
+             "generalized eigenvalues: B (%d x %d) is not positive definite (leading minor %d)", n, n, (int)info - n);
+    UK_CHECK(info == 0, UK_ERR_NUMERIC, "generalized eigenvalues of a %d x %d pencil did not converge (%d)", n, n,
+             (int)info);
+    return UK_OK;
+}

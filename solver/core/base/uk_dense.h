@@ -40,6 +40,14 @@ int uk_dense_lu_rcond(int n, const double *lu, int lda, double anorm, double *rc
 int uk_dense_sym_eig(int n, double *a, int lda, double *w, double *work, int lwork);
 int uk_dense_sym_eig_lwork(int n, int *lwork);
 
+/* Symmetric-definite generalized eigenvalues (dsygv, A x = lambda B x): A and
+ * B are n x n symmetric (upper triangles read), B positive definite.  The
+ * eigenvalues go ascending into w; a and b are overwritten (b by its Cholesky
+ * factor), no eigenvectors.  LAPACKE allocates its own workspace: for setup
+ * and reference computations, not for a time loop.  UK_ERR_NUMERIC when B is
+ * not positive definite or the iteration did not converge. */
+int uk_dense_sym_gen_eig(int n, double *a, int lda, double *b, int ldb, double *w);
+
 /* 1-norm (largest column sum of |a_ij|) of an m x n matrix. */
 double uk_dense_norm1(int m, int n, const double *a, int lda);
 

@@ -3,6 +3,7 @@
 #include <math.h>
 #include <stdlib.h>
 
+#include "uk_dense.h"
 #include "uk_error.h"
 #include "uk_excite.h"
 #include "uk_rk4.h"
@@ -133,5 +134,138 @@ cleanup:
     uk_excite_destroy(&ex);
     free(modes);
     free(state);
+    return status;
+}
+
+/* ---- limp roof (docs/coupling.md, section 9) ---- */
+
+static int roof_check(const uk_theory_roof *in, double *omega)
+{
+    UK_CHECK(in && omega, UK_ERR_INPUT, "roof theory: no input or no output");
+    UK_CHECK(in->shape == UK_THEORY_CYLINDER || in->shape == UK_THEORY_BOX, UK_ERR_INPUT,
+             "roof theory: shape must be cylinder or box (got %d)", (int)in->shape);
+    UK_CHECK(isfinite(in->size) && in->size > 0, UK_ERR_INPUT, "roof theory: tank size must be > 0 m (got %g)",
+             in->size);
+    UK_CHECK(isfinite(in->depth) && in->depth > 0, UK_ERR_INPUT,
+             "roof theory: liquid depth under the roof must be > 0 m (got %g)", in->depth);
+    UK_CHECK(isfinite(in->mass) && in->mass >= 0, UK_ERR_INPUT,
+             "roof theory: areal mass must be >= 0 kg/m^2 (got %g)", in->mass);
+    UK_CHECK(isfinite(in->rho) && in->rho > 0, UK_ERR_INPUT, "roof theory: density must be > 0 kg/m^3 (got %g)",
+             in->rho);
+    UK_CHECK(isfinite(in->g) && in->g > 0, UK_ERR_INPUT, "roof theory: gravity must be > 0 m/s^2 (got %g)", in->g);
+    return UK_OK;
+}
+
+/* wavenumber of the n-th (n = 1, 2, ...) antisymmetric bare-tank mode (1/m) */
+static double roof_k(const uk_theory_roof *in, int n)
+{
+    return in->shape == UK_THEORY_CYLINDER ? uk_theory_j1prime_root(n) / in->size : (2 * n - 1) * M_PI / in->size;
+}
+
+int uk_theory_roof_full_cover(const uk_theory_roof *in, double *omega)
+{
+    UK_CALL(roof_check(in, omega));
+    const double k = roof_k(in, 1), kt = k * tanh(k * in->depth);
+    *omega = sqrt(in->g * kt / (1.0 + in->mass * kt / in->rho));
+    return UK_OK;
+}
+
+/* n-point Gauss-Legendre rule on [-1, 1]: Newton on P_n from Tricomi's start */
+static void gauss_legendre(int n, double *x, double *w)
+{
+    for (int i = 0; i < n; i++) {
+        double z = cos(M_PI * (i + 0.75) / (n + 0.5)), pp = 1.0;
+        for (int it = 0; it < 100; it++) {
+            double p1 = 1.0, p2 = 0.0;
+            for (int j = 1; j <= n; j++) {
+                double p3 = p2;
+                p2 = p1;
+                p1 = ((2.0 * j - 1.0) * z * p2 - (j - 1.0) * p3) / j;
+            }
+            pp = n * (z * p1 - p2) / (z * z - 1.0);
+            double dz = p1 / pp;
+            z -= dz;
+            if (fabs(dz) < 1e-16) break;
+        }
+        x[i] = z;
+        w[i] = 2.0 / ((1.0 - z * z) * pp * pp);
+    }
+}
+
+enum { GL_POINTS = 16 };
+
+int uk_theory_roof_frequency(const uk_theory_roof *in, double *omega)
+{
+    UK_CALL(roof_check(in, omega));
+    const int n = in->n_terms;
+    const int cyl = in->shape == UK_THEORY_CYLINDER;
+    const double edge = cyl ? in->size : 0.5 * in->size; /* wall at r = R or x = L/2 */
+    UK_CHECK(n >= 1 && n <= 2000, UK_ERR_INPUT, "roof theory: n_terms must be 1..2000 (got %d)", n);
+    UK_CHECK(isfinite(in->gap) && in->gap >= 0 && in->gap <= edge, UK_ERR_INPUT,
+             "roof theory: gap must be in [0, %g] m (got %g)", edge, in->gap);
+    const double a = edge - in->gap; /* roof edge */
+
+    /* quadrature for M on [0, a]: panels of 16-point Gauss-Legendre, each
+     * spanning at most 2 rad of the fastest product cos((k_m + k_n) r) */
+    const double kmax = roof_k(in, n);
+    const int panels = a > 0 ? 4 + (int)ceil(kmax * a) : 0;
+    const size_t nq = (size_t)panels * GL_POINTS;
+
+    int status = UK_OK;
+    double *A = calloc((size_t)n * n, sizeof *A), *B = calloc((size_t)n * n, sizeof *B);
+    double *lam = calloc((size_t)n, sizeof *lam), *kt = calloc((size_t)n, sizeof *kt);
+    double *nn = calloc((size_t)n, sizeof *nn), *kk = calloc((size_t)n, sizeof *kk);
+    double *qw = calloc(nq ? nq : 1, sizeof *qw), *psi = calloc(nq ? nq * n : 1, sizeof *psi);
+    UK_CHECK_GOTO(A && B && lam && kt && nn && kk && qw && psi, UK_ERR_NOMEM, "roof theory: out of memory for %d terms", n);
+
+    for (int j = 0; j < n; j++) kk[j] = roof_k(in, j + 1);
+    double gx[GL_POINTS], gw[GL_POINTS];
+    gauss_legendre(GL_POINTS, gx, gw);
+    for (int p = 0; p < panels; p++) {
+        const double lo = a * p / panels, half = 0.5 * a / panels;
+        for (int q = 0; q < GL_POINTS; q++) {
+            const size_t iq = (size_t)p * GL_POINTS + q;
+            const double r = lo + half * (1.0 + gx[q]);
+            /* measure r dr on the disc (the cos^2 theta factor cancels); twice
+             * dx on the slab (the product of two odd modes is even in x) */
+            qw[iq] = half * gw[q] * (cyl ? r : 2.0);
+            for (int j = 0; j < n; j++) psi[(size_t)j * nq + iq] = cyl ? j1(kk[j] * r) : sin(kk[j] * r);
+        }
+    }
+    for (int j = 0; j < n; j++) {
+        const double k = kk[j];
+        kt[j] = k * tanh(k * in->depth);
+        if (cyl) {
+            const double eps = k * in->size, J = j1(eps);
+            nn[j] = 0.5 * in->size * in->size * (1.0 - 1.0 / (eps * eps)) * J * J;
+        } else {
+            nn[j] = 0.5 * in->size;
+        }
+    }
+    /* with modes normalised by sqrt(N_n) and divided by rho:
+     *   g I a = omega^2 (diag(1 / (k_n t_n)) + (m_s / rho) Mhat) a,
+     *   Mhat_mn = int_roof psi_m psi_n / sqrt(N_m N_n) */
+    for (int j = 0; j < n; j++) {
+        A[(size_t)j * n + j] = in->g;
+        for (int i = 0; i <= j; i++) {
+            const double *pi = psi + (size_t)i * nq, *pj = psi + (size_t)j * nq;
+            double sum = 0.0;
+            for (size_t q = 0; q < nq; q++) sum += qw[q] * pi[q] * pj[q];
+            B[(size_t)j * n + i] = in->mass / in->rho * sum / sqrt(nn[i] * nn[j]);
+        }
+        B[(size_t)j * n + j] += 1.0 / kt[j];
+    }
+    UK_CALL_GOTO(uk_dense_sym_gen_eig(n, A, n, B, n, lam));
+    UK_CHECK_GOTO(lam[0] > 0, UK_ERR_NUMERIC, "roof theory: lowest eigenvalue %g is not positive", lam[0]);
+    *omega = sqrt(lam[0]);
+cleanup:
+    free(A);
+    free(B);
+    free(lam);
+    free(kt);
+    free(nn);
+    free(kk);
+    free(qw);
+    free(psi);
     return status;
 }

@@ -32,6 +32,35 @@ int uk_theory_first_frequency(const uk_scene *scene, double *omega);
 int uk_theory_elevation(const uk_scene *scene, double x, double y, int n_modes,
                         size_t n, const double *t, double *eta);
 
+/* Limp floating roof (docs/coupling.md, section 9): a membrane of areal mass
+ * m_s without stiffness over the middle of the surface, a free surface in the
+ * rim gap, linear potential flow.  Plain numbers, no scene. */
+typedef enum {
+    UK_THEORY_CYLINDER, /* radius R, roof over r < R - gap, modes J1(k_n r) cos(theta) */
+    UK_THEORY_BOX       /* 2D slab of length L along x, roof over |x| < L/2 - gap, modes sin(n pi x / L), n odd */
+} uk_theory_shape;
+
+typedef struct {
+    uk_theory_shape shape;
+    double size;    /* cylinder radius R or box length L (m) */
+    double depth;   /* liquid depth under the roof h' = depth - draft (m) */
+    double gap;     /* rim gap between roof and wall, 0 <= gap <= R or L/2 (m) */
+    double mass;    /* areal mass of the roof m_s (kg/m^2), >= 0 */
+    double rho;     /* liquid density (kg/m^3) */
+    double g;       /* gravity (m/s^2) */
+    int n_terms;    /* modes in the Galerkin sum (60-120 converge to ~5 digits) */
+} uk_theory_roof;
+
+/* Lowest antisymmetric (cylinder m = 1, box first odd) sloshing frequency in
+ * rad/s of the tank with a limp roof: the smallest eigenvalue of the Galerkin
+ * pencil on the bare-tank modes.  UK_ERR_INPUT for bad inputs. */
+int uk_theory_roof_frequency(const uk_theory_roof *in, double *omega);
+
+/* The same for a roof covering the whole surface (gap ignored), closed form:
+ * omega^2 = g k tanh(k h') / (1 + m_s k tanh(k h') / rho), k = eps_1 / R or
+ * pi / L.  UK_ERR_INPUT for bad inputs. */
+int uk_theory_roof_full_cover(const uk_theory_roof *in, double *omega);
+
 /* 1 when the theory applies to the scene (cylinder or box tank, no roof). */
 int uk_theory_applies(const uk_scene *scene);
 
