@@ -81,7 +81,7 @@ static void test_box_quasi_static(void **state)
 
 /* ---- limp roof (docs/coupling.md, section 9) ---- */
 
-static uk_theory_roof roof_in(uk_theory_shape shape, double size, double depth, double gap, double mass,
+static uk_theory_roof roof_in(uk_tank_shape shape, double size, double depth, double gap, double mass,
                               double rho, int n_terms)
 {
     return (uk_theory_roof){shape, size, depth, gap, mass, rho, 9.81, n_terms};
@@ -104,7 +104,7 @@ static void test_roof_full_cover(void **state)
      * 1e-6 leaves room for the quadrature of M (~1e-13) and round-off */
     const double ms[] = {0.38, 5.8, 37.6};
     for (int i = 0; i < 3; i++) {
-        uk_theory_roof in = roof_in(UK_THEORY_CYLINDER, 0.5, 0.5, 0.0, ms[i], 1000.0, 60);
+        uk_theory_roof in = roof_in(UK_TANK_CYLINDER, 0.5, 0.5, 0.0, ms[i], 1000.0, 60);
         double w = roof_omega(in), wc = 0.0;
         assert_int_equal(uk_theory_roof_full_cover(&in, &wc), UK_OK);
         double k = 1.841184 / 0.5, kt = k * tanh(k * 0.5);
@@ -113,12 +113,12 @@ static void test_roof_full_cover(void **state)
         assert_true(rel(w, wc) < 1e-6);
     }
     /* the full-scale tank: R 21.35 m, h' 18 m, 100 kg/m^2 on a 700 kg/m^3 liquid */
-    uk_theory_roof big = roof_in(UK_THEORY_CYLINDER, 21.35, 18.0, 0.0, 100.0, 700.0, 60);
+    uk_theory_roof big = roof_in(UK_TANK_CYLINDER, 21.35, 18.0, 0.0, 100.0, 700.0, 60);
     double wb = roof_omega(big), wbc = 0.0;
     assert_int_equal(uk_theory_roof_full_cover(&big, &wbc), UK_OK);
     assert_true(rel(wb, wbc) < 1e-6);
     /* the box slab the same way (modes sin(n pi x / L), n odd) */
-    uk_theory_roof box = roof_in(UK_THEORY_BOX, 1.0, 0.5, 0.0, 37.6, 1000.0, 60);
+    uk_theory_roof box = roof_in(UK_TANK_BOX, 1.0, 0.5, 0.0, 37.6, 1000.0, 60);
     double wx = roof_omega(box), wxc = 0.0;
     assert_int_equal(uk_theory_roof_full_cover(&box, &wxc), UK_OK);
     assert_true(rel(wx, wxc) < 1e-6);
@@ -129,10 +129,10 @@ static void test_roof_light_limit(void **state)
     (void)state;
     /* m_s = 1e-6 kg/m^2 with a 1 cm gap: the roof's inertia shifts omega^2 by
      * ~ m_s k t / rho ~ 3e-9, far below the 1e-6 asked of the bare tank */
-    uk_theory_roof in = roof_in(UK_THEORY_CYLINDER, 0.5, 0.5, 0.01, 1e-6, 1000.0, 60);
+    uk_theory_roof in = roof_in(UK_TANK_CYLINDER, 0.5, 0.5, 0.01, 1e-6, 1000.0, 60);
     double k1 = uk_theory_j1prime_root(1) / 0.5;
     assert_true(rel(roof_omega(in), sqrt(9.81 * k1 * tanh(k1 * 0.5))) < 1e-6);
-    uk_theory_roof box = roof_in(UK_THEORY_BOX, 1.0, 0.5, 0.01, 1e-6, 1000.0, 60);
+    uk_theory_roof box = roof_in(UK_TANK_BOX, 1.0, 0.5, 0.01, 1e-6, 1000.0, 60);
     assert_true(rel(roof_omega(box), sqrt(9.81 * M_PI * tanh(M_PI * 0.5))) < 1e-6);
 }
 
@@ -141,8 +141,8 @@ static void test_roof_convergence(void **state)
     (void)state;
     /* 1 cm gap, 5.8 kg/m^2: 60 and 120 terms agree to 1e-5 (the brief's
      * ~5 digits; the eigenvalue is variational, so it falls monotonically) */
-    double w60 = roof_omega(roof_in(UK_THEORY_CYLINDER, 0.5, 0.5, 0.01, 5.8, 1000.0, 60));
-    double w120 = roof_omega(roof_in(UK_THEORY_CYLINDER, 0.5, 0.5, 0.01, 5.8, 1000.0, 120));
+    double w60 = roof_omega(roof_in(UK_TANK_CYLINDER, 0.5, 0.5, 0.01, 5.8, 1000.0, 60));
+    double w120 = roof_omega(roof_in(UK_TANK_CYLINDER, 0.5, 0.5, 0.01, 5.8, 1000.0, 120));
     print_message("roof 5.8 kg/m^2, gap 1 cm: omega %.8f (60 terms) %.8f (120 terms) rad/s\n", w60, w120);
     assert_true(rel(w60, w120) < 1e-5);
     assert_true(w120 <= w60 * (1 + 1e-12)); /* more terms, a larger trial space: no higher (round-off aside) */
@@ -155,15 +155,15 @@ static void test_roof_monotonic(void **state)
     double prev = 1e30;
     const double ms[] = {0.39, 5.8, 37.6, 100.0};
     for (int i = 0; i < 4; i++) {
-        double w = roof_omega(roof_in(UK_THEORY_CYLINDER, 0.5, 0.5, 0.01, ms[i], 1000.0, 60));
+        double w = roof_omega(roof_in(UK_TANK_CYLINDER, 0.5, 0.5, 0.01, ms[i], 1000.0, 60));
         assert_true(w < prev); /* heavier rings lower */
         prev = w;
     }
-    double bare = roof_omega(roof_in(UK_THEORY_CYLINDER, 0.5, 0.5, 0.5, 37.6, 1000.0, 60)); /* gap = R: no roof */
-    double wprev = roof_omega(roof_in(UK_THEORY_CYLINDER, 0.5, 0.5, 0.0, 37.6, 1000.0, 60));
+    double bare = roof_omega(roof_in(UK_TANK_CYLINDER, 0.5, 0.5, 0.5, 37.6, 1000.0, 60)); /* gap = R: no roof */
+    double wprev = roof_omega(roof_in(UK_TANK_CYLINDER, 0.5, 0.5, 0.0, 37.6, 1000.0, 60));
     const double gaps[] = {0.01, 0.05, 0.1, 0.25};
     for (int i = 0; i < 4; i++) {
-        double w = roof_omega(roof_in(UK_THEORY_CYLINDER, 0.5, 0.5, gaps[i], 37.6, 1000.0, 60));
+        double w = roof_omega(roof_in(UK_TANK_CYLINDER, 0.5, 0.5, gaps[i], 37.6, 1000.0, 60));
         assert_true(w > wprev && w < bare); /* a wider gap rings higher, towards the bare tank */
         wprev = w;
     }
@@ -177,7 +177,7 @@ static void test_roof_issue_table(void **state)
                                                  {37.6, 0.0, 0.8706}, {0.38, 0.0, 0.9321}};
     for (int i = 0; i < 4; i++) {
         double hp = 0.5 - row[i].ms / 1000.0;
-        double f = roof_omega(roof_in(UK_THEORY_CYLINDER, 0.5, hp, row[i].gap, row[i].ms, 1000.0, 120)) / (2 * M_PI);
+        double f = roof_omega(roof_in(UK_TANK_CYLINDER, 0.5, hp, row[i].gap, row[i].ms, 1000.0, 120)) / (2 * M_PI);
         print_message("roof %5.2f kg/m^2, gap %.2f m, h' %.4f m: f1 = %.5f Hz (issue: %.4f Hz)\n", row[i].ms,
                       row[i].gap, hp, f, row[i].want_hz);
         /* the issue gives 4 digits: 5e-4 relative covers their rounding; the
@@ -190,14 +190,14 @@ static void test_roof_bad_input(void **state)
 {
     (void)state;
     double w;
-    uk_theory_roof in = roof_in(UK_THEORY_CYLINDER, 0.5, 0.5, 0.6, 5.8, 1000.0, 60); /* gap > R */
+    uk_theory_roof in = roof_in(UK_TANK_CYLINDER, 0.5, 0.5, 0.6, 5.8, 1000.0, 60); /* gap > R */
     assert_int_equal(uk_theory_roof_frequency(&in, &w), UK_ERR_INPUT);
-    in = roof_in(UK_THEORY_CYLINDER, 0.5, -0.1, 0.01, 5.8, 1000.0, 60);
+    in = roof_in(UK_TANK_CYLINDER, 0.5, -0.1, 0.01, 5.8, 1000.0, 60);
     assert_int_equal(uk_theory_roof_frequency(&in, &w), UK_ERR_INPUT);
     assert_int_equal(uk_theory_roof_full_cover(&in, &w), UK_ERR_INPUT);
-    in = roof_in(UK_THEORY_CYLINDER, 0.5, 0.5, 0.01, -1.0, 1000.0, 60);
+    in = roof_in(UK_TANK_CYLINDER, 0.5, 0.5, 0.01, -1.0, 1000.0, 60);
     assert_int_equal(uk_theory_roof_frequency(&in, &w), UK_ERR_INPUT);
-    in = roof_in(UK_THEORY_BOX, 1.0, 0.5, 0.01, 5.8, 1000.0, 0);
+    in = roof_in(UK_TANK_BOX, 1.0, 0.5, 0.01, 5.8, 1000.0, 0);
     assert_int_equal(uk_theory_roof_frequency(&in, &w), UK_ERR_INPUT);
     assert_int_equal(uk_theory_roof_frequency(NULL, &w), UK_ERR_INPUT);
 }

@@ -142,7 +142,7 @@ cleanup:
 static int roof_check(const uk_theory_roof *in, double *omega)
 {
     UK_CHECK(in && omega, UK_ERR_INPUT, "roof theory: no input or no output");
-    UK_CHECK(in->shape == UK_THEORY_CYLINDER || in->shape == UK_THEORY_BOX, UK_ERR_INPUT,
+    UK_CHECK(in->shape == UK_TANK_CYLINDER || in->shape == UK_TANK_BOX, UK_ERR_INPUT,
              "roof theory: shape must be cylinder or box (got %d)", (int)in->shape);
     UK_CHECK(isfinite(in->size) && in->size > 0, UK_ERR_INPUT, "roof theory: tank size must be > 0 m (got %g)",
              in->size);
@@ -159,7 +159,7 @@ static int roof_check(const uk_theory_roof *in, double *omega)
 /* wavenumber of the n-th (n = 1, 2, ...) antisymmetric bare-tank mode (1/m) */
 static double roof_k(const uk_theory_roof *in, int n)
 {
-    return in->shape == UK_THEORY_CYLINDER ? uk_theory_j1prime_root(n) / in->size : (2 * n - 1) * M_PI / in->size;
+    return in->shape == UK_TANK_CYLINDER ? uk_theory_j1prime_root(n) / in->size : (2 * n - 1) * M_PI / in->size;
 }
 
 int uk_theory_roof_full_cover(const uk_theory_roof *in, double *omega)
@@ -198,7 +198,7 @@ int uk_theory_roof_frequency(const uk_theory_roof *in, double *omega)
 {
     UK_CALL(roof_check(in, omega));
     const int n = in->n_terms;
-    const int cyl = in->shape == UK_THEORY_CYLINDER;
+    const int cyl = in->shape == UK_TANK_CYLINDER;
     const double edge = cyl ? in->size : 0.5 * in->size; /* wall at r = R or x = L/2 */
     UK_CHECK(n >= 1 && n <= 2000, UK_ERR_INPUT, "roof theory: n_terms must be 1..2000 (got %d)", n);
     UK_CHECK(isfinite(in->gap) && in->gap >= 0 && in->gap <= edge, UK_ERR_INPUT,

@@ -35,13 +35,10 @@ int uk_theory_elevation(const uk_scene *scene, double x, double y, int n_modes,
 /* Limp floating roof (docs/coupling.md, section 9): a membrane of areal mass
  * m_s without stiffness over the middle of the surface, a free surface in the
  * rim gap, linear potential flow.  Plain numbers, no scene. */
-typedef enum {
-    UK_THEORY_CYLINDER, /* radius R, roof over r < R - gap, modes J1(k_n r) cos(theta) */
-    UK_THEORY_BOX       /* 2D slab of length L along x, roof over |x| < L/2 - gap, modes sin(n pi x / L), n odd */
-} uk_theory_shape;
-
 typedef struct {
-    uk_theory_shape shape;
+    uk_tank_shape shape; /* UK_TANK_CYLINDER: radius R, roof over r < R - gap, modes J1(k_n r) cos(theta);
+                            UK_TANK_BOX: 2D slab of length L along x, roof over |x| < L/2 - gap,
+                            modes sin(n pi x / L), n odd */
     double size;    /* cylinder radius R or box length L (m) */
     double depth;   /* liquid depth under the roof h' = depth - draft (m) */
     double gap;     /* rim gap between roof and wall, 0 <= gap <= R or L/2 (m) */
