@@ -6,6 +6,7 @@
 #include "uk_dense.h"
 #include "uk_error.h"
 #include "uk_excite.h"
+#include "uk_quad.h"
 #include "uk_rk4.h"
 
 /* J1'(x) = J0(x) - J1(x)/x;  J1''(x) = -J1'(x)/x - (1 - 1/x^2) J1(x) */
@@ -170,28 +171,6 @@ int uk_theory_roof_full_cover(const uk_theory_roof *in, double *omega)
     return UK_OK;
 }
 
-/* n-point Gauss-Legendre rule on [-1, 1]: Newton on P_n from Tricomi's start */
-static void gauss_legendre(int n, double *x, double *w)
-{
-    for (int i = 0; i < n; i++) {
-        double z = cos(M_PI * (i + 0.75) / (n + 0.5)), pp = 1.0;
-        for (int it = 0; it < 100; it++) {
-            double p1 = 1.0, p2 = 0.0;
-            for (int j = 1; j <= n; j++) {
-                double p3 = p2;
-                p2 = p1;
-                p1 = ((2.0 * j - 1.0) * z * p2 - (j - 1.0) * p3) / j;
-            }
-            pp = n * (z * p1 - p2) / (z * z - 1.0);
-            double dz = p1 / pp;
-            z -= dz;
-            if (fabs(dz) < 1e-16) break;
-        }
-        x[i] = z;
-        w[i] = 2.0 / ((1.0 - z * z) * pp * pp);
-    }
-}
-
 enum { GL_POINTS = 16 };
 
 int uk_theory_roof_frequency(const uk_theory_roof *in, double *omega)
@@ -219,16 +198,16 @@ int uk_theory_roof_frequency(const uk_theory_roof *in, double *omega)
     UK_CHECK_GOTO(A && B && lam && kt && nn && kk && qw && psi, UK_ERR_NOMEM, "roof theory: out of memory for %d terms", n);
 
     for (int j = 0; j < n; j++) kk[j] = roof_k(in, j + 1);
-    double gx[GL_POINTS], gw[GL_POINTS];
-    gauss_legendre(GL_POINTS, gx, gw);
+    double gx[GL_POINTS], gw[GL_POINTS]; /* on [0, 1] */
+    UK_CALL_GOTO(uk_quad_gauss_legendre(GL_POINTS, gx, gw));
     for (int p = 0; p < panels; p++) {
-        const double lo = a * p / panels, half = 0.5 * a / panels;
+        const double lo = a * p / panels, width = a / panels;
         for (int q = 0; q < GL_POINTS; q++) {
             const size_t iq = (size_t)p * GL_POINTS + q;
-            const double r = lo + half * (1.0 + gx[q]);
+            const double r = lo + width * gx[q];
             /* measure r dr on the disc (the cos^2 theta factor cancels); twice
              * dx on the slab (the product of two odd modes is even in x) */
-            qw[iq] = half * gw[q] * (cyl ? r : 2.0);
+            qw[iq] = width * gw[q] * (cyl ? r : 2.0);
             for (int j = 0; j < n; j++) psi[(size_t)j * nq + iq] = cyl ? j1(kk[j] * r) : sin(kk[j] * r);
         }
     }
