@@ -49,12 +49,12 @@ static void free_all(uk_couple *c)
     uk_field_buffers_free(&c->fb);
     void *ptrs[] = {c->surf, c->rnode, c->rid, c->xs, c->xr, c->nr_normal, c->edge, c->tphi, c->tq, c->D, c->Q,
                     c->P, c->Rr, c->compat, c->K, c->ipiv, c->T, c->bottom, c->share, c->x0, c->w_start,
-                    c->w_part, c->w_val, c->dep, c->tent, c->pscale, c->b_node, c->b_coef, c->b_normal, c->y, c->y1, c->dy0, c->dy1,
+                    c->w_part, c->w_val, c->dep, c->y, c->y1, c->dy0, c->dy1,
                     c->ycorr, c->q0, c->qm, c->q1, c->q_prev_mid, c->qs_b, c->qs_c, c->cb_y, c->cb_phit, c->cb_q,
-                    c->cb_phir, c->cb_c, c->cb_b, c->cb_rhs, c->alpha, c->alpha_lag, c->pd, c->fext, c->ftot,
+                    c->cb_phir, c->cb_c, c->cb_b, c->cb_rhs, c->alpha, c->alpha_lag, c->pd, c->fext, c->ftot, c->fhyd,
                     c->acc_tmp, c->phi_all,
                     c->q_all, c->phit_all, c->nd_disp, c->t1, c->t2, c->unit_f, c->tab_phi,
-                    c->tab_q, c->TR, c->b_tri};
+                    c->tab_q, c->TR, c->eig_a, c->eig_w, c->eig_work};
     for (size_t k = 0; k < sizeof ptrs / sizeof ptrs[0]; k++) free(ptrs[k]);
     uk_couple_nl_free(c);
     free(c);
@@ -65,76 +65,6 @@ void uk_couple_destroy(uk_couple **c)
     if (!c || !*c) return;
     free_all(*c);
     *c = NULL;
-}
-
-/* Particle -> node velocities, marker-particle style (Rider & Kothe 1995):
- * each bottom particle deposits its velocity on the nodes of the roof-bottom
- * triangle under it with its barycentric weights times its wetted share (the
- * area weighting of the markers), normalised per node by the deposited area
- * D_i; this is exactly the adjoint of the pressure map of seed eq. 21, so the
- * power the liquid gives the roof equals the power the roof gives the liquid.
- * Nodes no particle deposits on (the vertical roof edge, bare rim corners)
- * take a tent-kernel average of the bottom particles within one lattice
- * spacing (h grows until one is in reach) and give back their nodal force
- * by the same weights (again adjoint); their D_i is the BEM node weight. */
-static int build_interpolation(uk_couple *c, double h0)
-{
-    const size_t nr = c->nr;
-    size_t cap = 16 * nr + 3 * c->nb + 16, used = 0;
-    UK_CHECK((c->w_start = calloc(nr + 1, sizeof *c->w_start)) != NULL && (c->dep = calloc(nr, sizeof *c->dep)) &&
-                 (c->tent = calloc(nr, sizeof *c->tent)) &&
-                 (c->pscale = calloc(nr, sizeof *c->pscale)),
-             UK_ERR_NOMEM, "couple: out of memory");
-    UK_CHECK((c->w_part = malloc(cap * sizeof *c->w_part)) && (c->w_val = malloc(cap * sizeof *c->w_val)),
-             UK_ERR_NOMEM, "couple: out of memory");
-    for (size_t b = 0; b < c->nb; b++)
-        for (int k = 0; k < 3; k++) c->dep[c->b_node[3 * b + k]] += c->b_coef[3 * b + k];
-    for (size_t i = 0; i < nr; i++) {
-        const double *x = &c->xr[3 * i];
-        const size_t start = used;
-        double sum = 0.0;
-        c->tent[i] = c->edge[i] || !(c->dep[i] > 1e-12 * c->footprint);
-        if (!c->tent[i]) {
-            for (size_t b = 0; b < c->nb; b++)
-                for (int k = 0; k < 3; k++) {
-                    if ((size_t)c->b_node[3 * b + k] != i || c->b_coef[3 * b + k] == 0.0) continue;
-                    if (used == cap) return UK_ERROR(UK_ERR_NUMERIC, "couple: interpolation table overflow");
-                    c->w_part[used] = c->bottom[b];
-                    c->w_val[used++] = c->b_coef[3 * b + k];
-                    sum += c->b_coef[3 * b + k];
-                }
-        } else {
-            double h = h0;
-            for (int attempt = 0; attempt < 40 && sum <= 0.0; attempt++, h *= 1.25) {
-                used = start;
-                sum = 0.0;
-                for (size_t b = 0; b < c->nb; b++) {
-                    const double *p = &c->x0[3 * (size_t)c->bottom[b]];
-                    const double wx = 1.0 - fabs(p[0] - x[0]) / h, wy = 1.0 - fabs(p[1] - x[1]) / h;
-                    if (wx <= 0.0 || wy <= 0.0) continue;
-                    if (used == cap) {
-                        cap *= 2;
-                        int32_t *np_ = realloc(c->w_part, cap * sizeof *np_);
-                        UK_CHECK(np_, UK_ERR_NOMEM, "couple: out of memory");
-                        c->w_part = np_;
-                        double *nv = realloc(c->w_val, cap * sizeof *nv);
-                        UK_CHECK(nv, UK_ERR_NOMEM, "couple: out of memory");
-                        c->w_val = nv;
-                    }
-                    c->w_part[used] = c->bottom[b];
-                    c->w_val[used++] = wx * wy;
-                    sum += wx * wy;
-                }
-            }
-            UK_CHECK(sum > 0.0, UK_ERR_INPUT, "couple: roof node %zu at (%g, %g, %g) m has no bottom particle near it",
-                     i, x[0], x[1], x[2]);
-            c->dep[i] = c->nodes->weight[c->rnode[i]];
-        }
-        for (size_t k = start; k < used; k++) c->w_val[k] /= sum;
-        c->w_start[i + 1] = used;
-        c->pscale[i] = c->tent[i] ? 1.0 : c->nodes->weight[c->rnode[i]] / c->dep[i];
-    }
-    return UK_OK;
 }
 
 /* The roof block of the BEM map made reciprocal in the deposit weights
@@ -173,68 +103,74 @@ static void symmetrize(uk_couple *c)
         }
 }
 
-/* Barycentric coordinates of (x, y) in the xy projection of triangle a b c. */
-static void bary2(const double *a, const double *b, const double *cc, double x, double y, double l[3])
+int uk_couple_impl_clip_negative(uk_couple *c, size_t k, double *B, const int32_t *idx, size_t *clipped, double *worst)
 {
-    const double d = (b[0] - a[0]) * (cc[1] - a[1]) - (cc[0] - a[0]) * (b[1] - a[1]);
-    l[1] = ((x - a[0]) * (cc[1] - a[1]) - (cc[0] - a[0]) * (y - a[1])) / d;
-    l[2] = ((b[0] - a[0]) * (y - a[1]) - (x - a[0]) * (b[1] - a[1])) / d;
-    l[0] = 1.0 - l[1] - l[2];
-}
-
-/* The roof-bottom triangle under each bottom particle (seed eq. 21): its
- * roof-node indices, barycentric weights times the particle's wetted share,
- * and the triangle's unit normal (out of the liquid, into the roof). */
-static int build_pressure_map(uk_couple *c)
-{
-    const uk_mesh *m = c->mesh;
-    const uk_bem_nodes *bn = c->nodes;
-    UK_CHECK((c->b_node = malloc(3 * c->nb * sizeof *c->b_node)) &&
-                 (c->b_coef = malloc(3 * c->nb * sizeof *c->b_coef)) &&
-                 (c->b_normal = malloc(3 * c->nb * sizeof *c->b_normal)) &&
-                 (c->b_tri = malloc((c->nb + 1) * sizeof *c->b_tri)),
-             UK_ERR_NOMEM, "couple: out of memory");
-    for (size_t b = 0; b < c->nb; b++) {
-        const size_t p = (size_t)c->bottom[b];
-        const double x = c->x0[3 * p], y = c->x0[3 * p + 1];
-        double best = -DBL_MAX, lb[3] = {0, 0, 0}, nb_[3] = {0, 0, 1};
-        long tb = -1;
-        for (size_t t = 0; t < m->n_tris; t++) {
-            if (m->tags[t] != UK_TAG_ROOF) continue;
-            double n[3], area;
-            uk_mesh_triangle_normal(m, t, n, &area);
-            if (n[2] < 0.5 || area <= 0.0) continue; /* the bottom faces only */
-            const int32_t *v = &m->tris[3 * t];
-            double l[3];
-            bary2(&m->nodes[3 * (size_t)v[0]], &m->nodes[3 * (size_t)v[1]], &m->nodes[3 * (size_t)v[2]], x, y, l);
-            double mn = fmin(l[0], fmin(l[1], l[2]));
-            if (mn > best) {
-                best = mn;
-                tb = (long)t;
-                memcpy(lb, l, sizeof lb);
-                memcpy(nb_, n, sizeof nb_);
-            }
-            if (mn >= 0.0) break;
-        }
-        UK_CHECK(tb >= 0, UK_ERR_INPUT, "couple: the mesh has no roof-bottom triangles (tag roof facing up)");
-        c->b_tri[b] = (int32_t)tb;
-        if (best < 0.0) { /* outside every triangle (polygonal rim): clamp to the nearest one */
-            double s = 0.0;
-            for (int k = 0; k < 3; k++) {
-                lb[k] = fmax(lb[k], 0.0);
-                s += lb[k];
-            }
-            for (int k = 0; k < 3; k++) lb[k] /= s;
-        }
-        for (int k = 0; k < 3; k++) {
-            const int32_t bnode = bn->tri_nodes[3 * (size_t)tb + k];
-            UK_CHECK(c->rid[bnode] >= 0, UK_ERR_NUMERIC, "couple: roof triangle %ld has a non-roof BEM node", tb);
-            c->b_node[3 * b + k] = c->rid[bnode];
-            c->b_coef[3 * b + k] = lb[k] * c->share[p];
-            c->b_normal[3 * b + k] = nb_[k];
+    *clipped = 0;
+    if (k == 0) return UK_OK;
+    if (!c->eig_a) { /* first call: workspaces for the larger of the two blocks */
+        const size_t kmax = c->nr > c->ns ? c->nr : c->ns;
+        UK_CHECK((c->eig_a = malloc(kmax * kmax * sizeof *c->eig_a)) && (c->eig_w = malloc(kmax * sizeof *c->eig_w)),
+                 UK_ERR_NOMEM, "couple: out of memory");
+        UK_CALL(uk_dense_sym_eig_lwork((int)kmax, &c->eig_lwork));
+        UK_CHECK((c->eig_work = malloc((size_t)c->eig_lwork * sizeof *c->eig_work)), UK_ERR_NOMEM, "couple: out of memory");
+    }
+    const double *w = c->nodes->weight;
+    double *A = c->eig_a, *ev = c->eig_w;
+    for (size_t j = 0; j < k; j++)
+        for (size_t i = 0; i < k; i++) A[j * k + i] = sqrt(w[idx[i]] / w[idx[j]]) * B[j * k + i];
+    for (size_t j = 0; j < k; j++)
+        for (size_t i = j + 1; i < k; i++) A[j * k + i] = A[i * k + j] = 0.5 * (A[j * k + i] + A[i * k + j]);
+    UK_CALL(uk_dense_sym_eig((int)k, A, (int)k, ev, c->eig_work, c->eig_lwork));
+    size_t neg = 0;
+    const double top = ev[k - 1];
+    while (neg < k && ev[neg] < 0.0) {
+        *worst = fmax(*worst, -ev[neg] / top);
+        neg++;
+    }
+    *clipped = neg;
+    if (neg == 0) return UK_OK;
+    /* B = W^-1/2 V max(L, 0) V^T W^1/2 from the kept eigenpairs */
+    memset(B, 0, k * k * sizeof *B);
+    for (size_t e = neg; e < k; e++) {
+        const double *v = &A[e * k], l = ev[e];
+        for (size_t j = 0; j < k; j++) {
+            const double f = l * v[j] * sqrt(w[idx[j]]);
+            for (size_t i = 0; i < k; i++) B[j * k + i] += v[i] * f / sqrt(w[idx[i]]);
         }
     }
     return UK_OK;
+}
+
+/* The added mass must be positive: in the continuum the wetted roof's
+ * Neumann-to-Dirichlet map is (integral phi q = integral |grad phi|^2 > 0),
+ * but collocation leaves small negative eigenvalues (about 0.3 % of the
+ * largest on a cylinder's thin roof edge), and a light roof's particle mass
+ * cannot cover them: the effective mass M + M_a goes negative and the roof
+ * runs away within a step.  Full cover first removes the constant pressure
+ * from Rr (the constraint's multiplier carries it; the pure-Neumann gauge
+ * otherwise leaves an arbitrary, often negative, eigenvalue there): on the
+ * compatible accelerations (w . alpha = 0) Rr alpha only loses its weighted
+ * mean. */
+static int positive_roof(uk_couple *c)
+{
+    const size_t nr = c->nr;
+    const double *w = c->nodes->weight;
+    if (c->pure) {
+        double wsum = 0.0;
+        for (size_t i = 0; i < nr; i++) wsum += w[c->rnode[i]];
+        /* Rr <- Rr Pi - 1 (w^T Rr Pi) / wsum, Pi = I - 1 w^T / wsum */
+        for (size_t i = 0; i < nr; i++) { /* right: each row loses its w-weighted column combination */
+            double s = 0.0;
+            for (size_t j = 0; j < nr; j++) s += c->Rr[j * nr + i];
+            for (size_t j = 0; j < nr; j++) c->Rr[j * nr + i] -= s * w[c->rnode[j]] / wsum;
+        }
+        for (size_t j = 0; j < nr; j++) { /* left: each column loses its weighted mean */
+            double s = 0.0;
+            for (size_t i = 0; i < nr; i++) s += w[c->rnode[i]] * c->Rr[j * nr + i];
+            for (size_t i = 0; i < nr; i++) c->Rr[j * nr + i] -= s / wsum;
+        }
+    }
+    return uk_couple_impl_clip_negative(c, nr, c->Rr, c->rnode, &c->clipped_r, &c->clipped_r_max);
 }
 
 /* Tabulate the BEM responses: column j of tphi is the solution for phi = 1
@@ -447,7 +383,6 @@ int uk_couple_create(const uk_liquid_params *p, const uk_mesh *mesh, const uk_ro
         rmax = fmax(rmax, roof->radii[i]);
         if (roof->layer[i] == 0) {
             c->bottom[b++] = (int32_t)i;
-            c->share[i] = roof->footprint_area / (double)c->nb;
         }
     }
     UK_CHECK_GOTO(uk_roof_model_count(c->roof) == np, UK_ERR_INPUT, "couple: the roof model has %zu particles, the packed roof %zu",
@@ -463,9 +398,10 @@ int uk_couple_create(const uk_liquid_params *p, const uk_mesh *mesh, const uk_ro
     /* ---- maps ---- */
     ALLOC(c->cb_rhs, nr + 1);
     ALLOC(c->acc_tmp, 3 * np);
-    UK_CALL_GOTO(build_pressure_map(c));
-    UK_CALL_GOTO(build_interpolation(c, 2.0 * rmax));
+    c->share_uniform = roof->footprint_area / (double)c->nb;
+    UK_CALL_GOTO(uk_couple_impl_build_maps(c, 2.0 * rmax));
     symmetrize(c);
+    UK_CALL_GOTO(positive_roof(c));
     UK_CALL_GOTO(build_added_mass(c));
 
     /* ---- state and workspaces ---- */
@@ -496,6 +432,7 @@ int uk_couple_create(const uk_liquid_params *p, const uk_mesh *mesh, const uk_ro
     ALLOC(c->pd, nr);
     ALLOC(c->fext, 3 * np);
     ALLOC(c->ftot, 3 * np);
+    ALLOC(c->fhyd, 3 * np);
     UK_CALL_GOTO(uk_field_buffers_alloc(&c->fb, N));
     ALLOC(c->phi_all, n);
     ALLOC(c->q_all, n);
@@ -539,13 +476,10 @@ int uk_couple_impl_tables(uk_couple *c)
         memcpy(&c->xr[3 * jr], &bn->x[3 * i], 3 * sizeof(double));
         memcpy(&c->nr_normal[3 * jr], &bn->normal[3 * i], 3 * sizeof(double));
     }
-    for (size_t b = 0; b < c->nb; b++) {
-        double area;
-        uk_mesh_triangle_normal(c->mesh, (size_t)c->b_tri[b], &c->b_normal[3 * b], &area);
-    }
     UK_CALL(tabulate(c));
     symmetrize(c);
-    UK_CALL(uk_couple_nl_positive_roof(c));
+    UK_CALL(positive_roof(c));
+    UK_CALL(uk_couple_nl_positive_surface(c));
     return build_added_mass(c);
 }
 

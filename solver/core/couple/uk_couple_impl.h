@@ -39,17 +39,13 @@ struct uk_couple {
     double roof_dt;
     size_t np, nb;
     int32_t *bottom;        /* [nb] bottom-layer particles */
-    double *share;          /* [np] m^2 wetted area share (bottom particles) */
+    double *share;          /* [np] m^2 wetted area of each bottom particle's cell (uk_couple_map.c) */
+    double share_uniform;   /* m^2 the roof model's buoyancy share: footprint / bottom particles */
     double *x0;             /* [np][3] m reference (rest) positions */
-    size_t *w_start;        /* [nr + 1] interpolation rows */
+    size_t *w_start;        /* [nr + 1] map rows: node i's particles w_part, weights w_val (sum 1) */
     int32_t *w_part;
     double *w_val;
-    double *dep;            /* [nr] m^2 deposited area of a node (tent nodes: BEM weight) */
-    double *pscale;         /* [nr] w_i / D_i: deposit nodes' pressure scale (power = sum w p q) */
-    uint8_t *tent;          /* [nr] 1: tent-kernel row (edge, bare nodes); 0: deposit row */
-    int32_t *b_node;        /* [nb][3] roof nodes of the triangle under each bottom particle */
-    double *b_coef;         /* [nb][3] barycentric weight x share, m^2 */
-    double *b_normal;       /* [nb][3] triangle normal */
+    double *dep;            /* [nr] m^2 integral of node i's hat over the roof (sum of its cell parts) */
     double roof_t0;         /* s, the roof model's time at coupled t = 0 (after settling) */
     /* liquid state and the multi-rate step */
     double *y;              /* [2 ns] (eta, phi) at t_now */
@@ -68,6 +64,7 @@ struct uk_couple {
     double *alpha, *alpha_lag, *pd; /* [nr(+1)] node normal accelerations, dynamic pressure */
     double lambda;          /* Pa, full-cover mean-pressure multiplier */
     double *fext, *ftot, *acc_tmp;  /* [np][3] */
+    double *fhyd;           /* [np][3] N hydrostatic cell correction (uk_couple_step.c) */
     /* fields */
     uk_field_buffers fb;    /* the fields on the mesh nodes */
     double *phi_all, *q_all, *phit_all, *nd_disp, *t1, *t2;
@@ -76,16 +73,24 @@ struct uk_couple {
     /* rebuild workspaces (the nonlinear mode re-tabulates every liquid step) */
     double *tab_phi, *tab_q;  /* [ns + nr][n] right-hand sides */
     double *TR;               /* nr x nr */
-    int32_t *b_tri;           /* [nb] roof-bottom triangle under each bottom particle */
+    double *eig_a, *eig_w, *eig_work; /* k x k, k, lwork (k = max(nr, ns)): symmetric eigen-decompositions */
+    int eig_lwork;
+    size_t clipped_r;         /* negative eigenvalues of the roof block set to 0 at the last build */
+    double clipped_r_max;     /* largest |negative eigenvalue| / largest eigenvalue so far */
     /* ---- nonlinear surface mode ---- */
     int nl;                   /* 1: free_surface nonlinear (nodes move, tables rebuilt each step) */
     uk_mesh *own_mesh;        /* the moved copy (c->mesh points to it) */
     struct uk_couple_nl *nls; /* its state (uk_couple_nl.c), NULL in the linear mode */
 };
 
+/* The particle <-> node maps (uk_couple_map.c): rows w_* and dep, and the
+ * cell areas share, from the rest positions x0 of the bottom particles
+ * (lattice spacing in m for the search grid and the quadrature). */
+int uk_couple_impl_build_maps(uk_couple *c, double spacing);
+
 /* Forces (N, [np][3], zero off the bottom layer) on the particles from node
- * pressures p [nr]: barycentric under each bottom particle, edge nodes by the
- * transposed interpolation. */
+ * pressures p [nr]: the transposed map (each node's force w_i p_i n_i shared
+ * by its row's weights). */
 void uk_couple_impl_pressure_forces(const uk_couple *c, const double *p, double *f);
 
 /* Roof-node normal accelerations alpha [nr] = N W M^-1 f for forces f [np][3]. */
@@ -101,6 +106,11 @@ int uk_couple_impl_subcycle(uk_couple *c, const uk_excite *ex, double t, double 
                             void (*sample)(const uk_couple *, double *), size_t n, const double *start, double *mid,
                             double *end);
 
+/* Block B (k x k, column-major) whose W B is symmetric (weights at BEM nodes
+ * idx): negative eigenvalues of W^1/2 B W^-1/2 set to 0.  *clipped gets
+ * their count, *worst the largest |negative| / largest eigenvalue so far. */
+int uk_couple_impl_clip_negative(uk_couple *c, size_t k, double *B, const int32_t *idx, size_t *clipped, double *worst);
+
 /* The BEM response tables, their reciprocity and the added-mass system on
  * the plan's current geometry (allocated on the first call only). */
 int uk_couple_impl_tables(uk_couple *c);
@@ -115,10 +125,9 @@ void uk_couple_impl_solve_all(uk_couple *c, const double *sdat, const double *rd
  * kinetic term 1/2|grad phi|^2 at the roof nodes into kr). */
 int uk_couple_nl_setup(uk_couple *c, const uk_liquid_params *p);
 void uk_couple_nl_free(uk_couple *c);
-/* Make W Rr and W D positive semi-definite (negative eigenvalues of the
- * symmetrised blocks set to 0: no spurious negative added mass, no growing
- * surface mode). */
-int uk_couple_nl_positive_roof(uk_couple *c);
+/* Make W D positive semi-definite (negative eigenvalues of the symmetrised
+ * block set to 0: no growing surface mode). */
+int uk_couple_nl_positive_surface(uk_couple *c);
 int uk_couple_nl_step(uk_couple *c, double t, double dt, const uk_excite *ex);
 int uk_couple_nl_fields_at(uk_couple *c, double t, const uk_excite *ex, uk_surface_fields *out);
 void uk_couple_nl_surface_at(uk_couple *c, double s, const double a[3], double *phi, double *phit, double *kr);

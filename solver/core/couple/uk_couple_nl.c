@@ -49,65 +49,18 @@ struct uk_couple_nl {
     double *grad;             /* [ns][3] grad phi on the surface */
     double *Ks0, *Ks1, *Kr0, *Kr1; /* [ns], [nr] 1/2 |grad phi|^2 at the step's ends */
     double *nl_vel, *nl_wsum; /* [N][3], [N] nodal velocity scratch */
-    double *eig_a, *eig_w, *eig_work; /* nr x nr, nr, lwork: the roof block's eigen-decomposition */
-    int eig_lwork;
     double rcond0;            /* BEM condition estimate at rest */
-    size_t clipped;           /* eigenvalues clipped at the last rebuild */
-    double clipped_max;       /* largest |negative eigenvalue| / largest eigenvalue clipped so far */
-    size_t clipped_d;         /* the same for the surface block D */
+    size_t clipped_d;         /* eigenvalues of the surface block D clipped at the last rebuild */
     double clipped_d_max;
 };
 
 
-/* Block B (k x k, column-major) whose W B is symmetric (weights w at BEM
- * nodes idx): negative eigenvalues of W^1/2 B W^-1/2 set to 0.  A, ev, work
- * are k x k, k and lwork workspaces.  *clipped gets their count, *worst the
- * largest |negative| / largest eigenvalue seen so far. */
-static int clip_negative(size_t k, double *B, const double *w, const int32_t *idx, double *A, double *ev,
-                         double *work, int lwork, size_t *clipped, double *worst)
-{
-    for (size_t j = 0; j < k; j++)
-        for (size_t i = 0; i < k; i++) A[j * k + i] = sqrt(w[idx[i]] / w[idx[j]]) * B[j * k + i];
-    for (size_t j = 0; j < k; j++)
-        for (size_t i = j + 1; i < k; i++) A[j * k + i] = A[i * k + j] = 0.5 * (A[j * k + i] + A[i * k + j]);
-    UK_CALL(uk_dense_sym_eig((int)k, A, (int)k, ev, work, lwork));
-    size_t neg = 0;
-    const double top = ev[k - 1];
-    while (neg < k && ev[neg] < 0.0) {
-        *worst = fmax(*worst, -ev[neg] / top);
-        neg++;
-    }
-    *clipped = neg;
-    if (neg == 0) return UK_OK;
-    /* B = W^-1/2 V max(L, 0) V^T W^1/2 from the kept eigenpairs */
-    memset(B, 0, k * k * sizeof *B);
-    for (size_t e = neg; e < k; e++) {
-        const double *v = &A[e * k], l = ev[e];
-        for (size_t j = 0; j < k; j++) {
-            const double f = l * v[j] * sqrt(w[idx[j]]);
-            for (size_t i = 0; i < k; i++) B[j * k + i] += v[i] * f / sqrt(w[idx[i]]);
-        }
-    }
-    return UK_OK;
-}
-
-int uk_couple_nl_positive_roof(uk_couple *c)
+int uk_couple_nl_positive_surface(uk_couple *c)
 {
     if (!c->nl) return UK_OK;
-    const size_t nr = c->nr, ns = c->ns, kmax = nr > ns ? nr : ns;
-    if (!c->nls->eig_a) { /* first call (setup): workspaces */
-        UK_CHECK((c->nls->eig_a = malloc(kmax * kmax * sizeof *c->nls->eig_a)) && (c->nls->eig_w = malloc(kmax * sizeof *c->nls->eig_w)),
-                 UK_ERR_NOMEM, "couple: out of memory");
-        UK_CALL(uk_dense_sym_eig_lwork((int)kmax, &c->nls->eig_lwork));
-        UK_CHECK((c->nls->eig_work = malloc((size_t)c->nls->eig_lwork * sizeof *c->nls->eig_work)), UK_ERR_NOMEM, "couple: out of memory");
-    }
-    const double *w = c->nodes->weight;
-    /* the wetted roof's Neumann-to-Dirichlet map (added mass) and the free
-     * surface's Dirichlet-to-Neumann map: both positive in the continuum */
-    UK_CALL(clip_negative(nr, c->Rr, w, c->rnode, c->nls->eig_a, c->nls->eig_w, c->nls->eig_work, c->nls->eig_lwork, &c->nls->clipped,
-                          &c->nls->clipped_max));
-    return clip_negative(ns, c->D, w, c->surf, c->nls->eig_a, c->nls->eig_w, c->nls->eig_work, c->nls->eig_lwork, &c->nls->clipped_d,
-                         &c->nls->clipped_d_max);
+    /* the free surface's Dirichlet-to-Neumann map: positive in the continuum
+     * (the roof block is made positive for both modes by the caller) */
+    return uk_couple_impl_clip_negative(c, c->ns, c->D, c->surf, &c->nls->clipped_d, &c->nls->clipped_d_max);
 }
 
 void uk_couple_nl_free(uk_couple *c)
@@ -117,7 +70,7 @@ void uk_couple_nl_free(uk_couple *c)
     uk_mel_geom_free(&c->nls->geo);
     uk_rk4_destroy(&c->nls->nl_rk);
     void *p[] = {c->nls->mesh0, c->nls->node_row, c->nls->edge_row, c->nls->Y, c->nls->Y1, c->nls->dY0, c->nls->dY1, c->nls->cbY, c->nls->Yc, c->nls->U0, c->nls->Um, c->nls->U1, c->nls->U_prev_mid, c->nls->Us_b, c->nls->Us_c, c->nls->qv,
-                 c->nls->grad, c->nls->Ks0, c->nls->Ks1, c->nls->Kr0, c->nls->Kr1, c->nls->nl_vel, c->nls->nl_wsum, c->nls->eig_a, c->nls->eig_w, c->nls->eig_work};
+                 c->nls->grad, c->nls->Ks0, c->nls->Ks1, c->nls->Kr0, c->nls->Kr1, c->nls->nl_vel, c->nls->nl_wsum};
     for (size_t k = 0; k < sizeof p / sizeof *p; k++) free(p[k]);
     free(c->nls);
     c->nls = NULL;

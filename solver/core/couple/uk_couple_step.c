@@ -12,18 +12,9 @@
 void uk_couple_impl_pressure_forces(const uk_couple *c, const double *p, double *f)
 {
     memset(f, 0, 3 * c->np * sizeof *f);
-    for (size_t b = 0; b < c->nb; b++) {
-        const size_t pi = (size_t)c->bottom[b];
-        double s = 0.0;
-        for (int k = 0; k < 3; k++) {
-            const int32_t i = c->b_node[3 * b + k];
-            s += c->b_coef[3 * b + k] * p[i] * c->pscale[i];
-        }
-        for (int d = 0; d < 3; d++) f[3 * pi + d] = s * c->b_normal[3 * b + d];
-    }
+    const double *w = c->nodes->weight;
     for (size_t i = 0; i < c->nr; i++) {
-        if (!c->tent[i]) continue;
-        const double fi = c->dep[i] * p[i];
+        const double fi = w[c->rnode[i]] * p[i];
         const double *n = &c->nr_normal[3 * i];
         for (size_t k = c->w_start[i]; k < c->w_start[i + 1]; k++) {
             const size_t pp = (size_t)c->w_part[k];
@@ -58,6 +49,28 @@ static void node_velocity(const uk_couple *c, double *q)
             u += c->w_val[k] * (n[0] * v[3 * p] + n[1] * v[3 * p + 1] + n[2] * v[3 * p + 2]);
         }
         q[i] = u;
+    }
+}
+
+/* The hydrostatic restoring force of each bottom particle's own cell.  The
+ * roof model's buoyancy gives every bottom particle the same share of the
+ * footprint (so a uniform roof floats flat at its draft); the liquid's
+ * restoring pressure rho (g + a_z) zeta acts over the particle's cell, which
+ * is larger at the rim where the cells reach the wall or the roof edge.  The
+ * difference, linear in the heave from rest, is added here. */
+static void hydrostatic_cells(const uk_couple *c, const uk_roof_model *roof, const double ab[3], double *fh)
+{
+    const double *x = uk_roof_model_positions(roof);
+    memset(fh, 0, 3 * c->np * sizeof *fh);
+    for (size_t b = 0; b < c->nb; b++) {
+        const size_t p = (size_t)c->bottom[b];
+        fh[3 * p + 2] = -c->rho * (c->g + ab[2]) * (c->share[p] - c->share_uniform) * (x[3 * p + 2] - c->x0[3 * p + 2]);
+        /* full cover: no wetted edge takes the horizontal pressure -rho a.x
+         * of the accelerated liquid, so its resultant on the displaced
+         * volume (rho V a = the roof's weight share times a / g) is given
+         * here: a floating roof moves with the tank, not against it */
+        if (c->pure)
+            for (int d = 0; d < 2; d++) fh[3 * p + d] = c->rho * c->share_uniform * c->draft * ab[d];
     }
 }
 
@@ -110,8 +123,9 @@ known:
     for (size_t i = 0; i < nr; i++) c->cb_c[i] += c->mu * c->cb_phir[i];
     /* node accelerations of the roof without the liquid's dynamic pressure */
     const double *f = uk_roof_model_forces(roof), *m = uk_roof_model_masses(roof);
+    hydrostatic_cells(c, roof, ab, c->fhyd);
     for (size_t p = 0; p < np; p++)
-        for (int d = 0; d < 3; d++) c->acc_tmp[3 * p + d] = f[3 * p + d] - m[p] * ab[d];
+        for (int d = 0; d < 3; d++) c->acc_tmp[3 * p + d] = f[3 * p + d] + c->fhyd[3 * p + d] - m[p] * ab[d];
     uk_couple_impl_node_accel(c, c->acc_tmp, c->cb_b);
     c->lambda = 0.0;
     if (c->opt.scheme == UK_COUPLING_IMPLICIT) {
@@ -128,6 +142,7 @@ known:
     uk_dense_gemv((int)nr, (int)nr, 1.0, c->Rr, (int)nr, c->alpha, 0.0, c->pd);
     for (size_t i = 0; i < nr; i++) c->pd[i] = -c->rho * (c->pd[i] + c->cb_c[i]) + c->lambda;
     uk_couple_impl_pressure_forces(c, c->pd, fext);
+    for (size_t k = 0; k < 3 * np; k++) fext[k] += c->fhyd[k];
     if (c->opt.scheme == UK_COUPLING_IMPLICIT) {
         memcpy(c->alpha_lag, c->alpha, nr * sizeof *c->alpha);
     } else {
@@ -147,6 +162,7 @@ known:
                 c->alpha_lag[i] += c->lambda * c->unit_f[i];
             }
             uk_couple_impl_pressure_forces(c, c->pd, fext);
+            for (size_t k = 0; k < 3 * np; k++) fext[k] += c->fhyd[k];
         }
     }
     for (size_t k = 0; k < 3 * np; k++) c->ftot[k] = f[k] + fext[k];

@@ -279,6 +279,7 @@ int uk_edem_create(const uk_roof *roof, const uk_edem_params *params, uk_edem **
     s->gravity = params->gravity;
     s->rho_liquid = params->liquid_density;
     s->level = params->liquid_level;
+    s->linear_buoyancy = params->linear_buoyancy;
     s->mass_damping = params->mass_damping;
     s->break_strain = params->break_strain;
     s->break_force = params->break_force;

@@ -67,6 +67,9 @@ typedef struct {
     double gravity;        /* m/s^2, acts along -z */
     double liquid_density; /* kg/m^3 of the hydrostatic stand-in (0 = no buoyancy) */
     double liquid_level;   /* m, still level z of the stand-in (normally 0) */
+    int linear_buoyancy;   /* 1: rho g A depth also for depth < 0 (a coupled liquid: its waves carry
+                              a roof that rises above the still level; the dynamic pressure holds the
+                              rest); 0: no buoyancy out of the liquid (the stand-in) */
     const double *bottom_area; /* [n] m^2 wetted share per particle, or NULL: layer-0
                                   particles share roof->footprint_area equally */
     const double *top_area;    /* [n] m^2 loaded share per particle, or NULL: the top

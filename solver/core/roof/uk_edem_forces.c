@@ -45,7 +45,7 @@ int uk_edem_impl_forces(uk_edem *s, double dt)
         f[2] -= s->m[i] * s->gravity;
         if (s->area_bottom[i] > 0 && s->rho_liquid > 0) {
             const double depth = s->level - (s->x[3 * i + 2] - s->r[i]);
-            if (depth > 0) f[2] += s->rho_liquid * g_eff * s->area_bottom[i] * depth;
+            if (depth > 0 || s->linear_buoyancy) f[2] += s->rho_liquid * g_eff * s->area_bottom[i] * depth;
         }
         if (s->mass_damping > 0) {
             const double cm = s->mass_damping * s->m[i], ci = s->mass_damping * s->I[i];
@@ -266,7 +266,7 @@ void uk_edem_energy_get(const uk_edem *s, uk_edem_energy *e)
         e->load -= uk_vec_dot(s->f_load + 3 * i, x);
         if (s->area_bottom[i] > 0 && s->rho_liquid > 0) {
             const double depth = s->level - (x[2] - s->r[i]);
-            if (depth > 0) e->buoyancy += 0.5 * s->rho_liquid * s->gravity * s->area_bottom[i] * depth * depth;
+            if (depth > 0 || s->linear_buoyancy) e->buoyancy += 0.5 * s->rho_liquid * s->gravity * s->area_bottom[i] * depth * depth;
         }
     }
     for (size_t b = 0; b < s->n_bonds; b++) {

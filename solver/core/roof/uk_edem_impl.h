@@ -60,6 +60,7 @@ struct uk_edem {
 
     /* global */
     double gravity, rho_liquid, level, mass_damping, accel_z;
+    int linear_buoyancy;
     double break_strain, break_force;
     double time;
     int forces_valid;

@@ -105,6 +105,9 @@ int uk_setup_roof_model(const uk_scene *scene, const uk_roof *roof, int wall_con
     UK_CALL(uk_setup_roof_params(scene, &ep));
     ep.liquid_density = scene->liquid.density; /* buoyancy on the bottom particles */
     ep.liquid_level = 0.0;
+    /* with a liquid solver the roof rides on its waves: the hydrostatic
+     * term stays linear when a light roof rises above the still level */
+    ep.linear_buoyancy = scene->fluid != UK_FLUID_HYDROSTATIC;
     if (!wall_contact) ep.n_walls = 0;
     uk_edem *sys = NULL;
     UK_CALL(uk_edem_create(roof, &ep, &sys));
