@@ -316,6 +316,64 @@ static void test_gap_size(void **state)
     free_scene(s);
 }
 
+/* Longest edge of the surface (rim-gap) triangles, m. */
+static double longest_surface_edge(const uk_mesh *m)
+{
+    double longest = 0.0;
+    for (size_t t = 0; t < m->n_tris; ++t) {
+        if (m->tags[t] != UK_TAG_SURFACE) continue;
+        for (int k = 0; k < 3; ++k) {
+            const double *x = m->nodes + 3 * (size_t)m->tris[3 * t + k];
+            const double *y = m->nodes + 3 * (size_t)m->tris[3 * t + (k + 1) % 3];
+            longest = fmax(longest, sqrt(pow(x[0] - y[0], 2) + pow(x[1] - y[1], 2) + pow(x[2] - y[2], 2)));
+        }
+    }
+    return longest;
+}
+
+/* mesh.gap_size below mesh.size 0.1 m: the liquid surface at z = 0 must be
+ * found whatever the mesh size (OpenCASCADE's bounding boxes are 1e-7 m or
+ * more too large; a tolerance of 1e-6 x mesh.size missed the face below
+ * 0.1 m and for every box).  A cylinder and a box at size 0.06 m, gap 1 cm,
+ * gap_size 1 cm: the gap's edges come out near gap_size and well shaped. */
+static void test_gap_size_fine_mesh(void **state)
+{
+    (void)state;
+    const double size = 0.06, gap = 0.01, gs = 0.01, d = 0.0058;
+    for (int box = 0; box <= 1; ++box) {
+        uk_scene *s = box ? make_box(1.0, 0.3, 0.5, size) : make_cylinder(0.5, 0.5, size);
+        s->roof.type = UK_ROOF_PLATE;
+        s->roof.rim_gap = gap;
+        uk_roof roof = make_roof(d);
+        uk_mesher_report rep;
+        uk_mesh *m0 = build_ok(s, &roof, 1.0, &rep);
+        s->mesh.gap_size = gs;
+        uk_mesh *m1 = build_ok(s, &roof, 1.0, &rep);
+        uk_mesh_stats st0, st1;
+        assert_closed(m0, &st0);
+        assert_closed(m1, &st1);
+        print_stats(box ? "box + roof, size 0.06, gap_size 0.01" : "cylinder + roof, size 0.06, gap_size 0.01",
+                    &st1, &rep, rep.exact_volume);
+        double l0 = longest_surface_edge(m0), l1 = longest_surface_edge(m1);
+        print_message("  longest surface edge %.4f m (without gap_size %.4f m), min angle %.1f deg (without %.1f)\n",
+                      l1, l0, st1.min_angle_deg, st0.min_angle_deg);
+        /* about one element across the gap: edges of gap_size, diagonals of
+         * sqrt(2) gap_size (measured 0.0141 m cylinder, 0.0100 m box); without
+         * the field they are mesh.size long (0.06 m, 6x the gap) */
+        assert_true(l1 < 2.0 * gs);
+        assert_true(l0 > 3.0 * gs);
+        /* one well-shaped element across the 1 cm gap (measured 24-25 deg) */
+        assert_true(st1.min_angle_deg > 15.0);
+        /* planar box: round-off only; cylinder: the polygonal circles, as for the plain cylinder (1 %) */
+        assert_true(uk_test_rel(st1.volume, rep.exact_volume) < (box ? 1e-9 : 0.01));
+        /* the bottom, far from the gap, is untouched (< 1.2x its triangles) */
+        assert_true(st1.n_tris_by_tag[UK_TAG_BOTTOM] < 1.2 * st0.n_tris_by_tag[UK_TAG_BOTTOM]);
+        uk_mesh_destroy(&m0);
+        uk_mesh_destroy(&m1);
+        free_scene(s);
+    }
+}
+
 static void test_box_roof(void **state)
 {
     (void)state;
@@ -614,6 +672,7 @@ int main(void)
         cmocka_unit_test(test_cylinder_convergence),
         cmocka_unit_test(test_surface_size),
         cmocka_unit_test(test_gap_size),
+        cmocka_unit_test(test_gap_size_fine_mesh),
         cmocka_unit_test(test_cylinder_roof),
         cmocka_unit_test(test_box_roof),
         cmocka_unit_test(test_full_cover),

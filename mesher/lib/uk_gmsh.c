@@ -469,7 +469,43 @@ cleanup:
     return status;
 }
 
-/* Boundary curves of the horizontal faces at z = top (the liquid surface: with
+/* Whether face `surf` lies in the plane z = top (within eps, m).  Decided from
+ * the exact geometry: the face's parametrisation evaluated on a 3 x 3 grid over
+ * its parameter bounds.  A plane face's underlying surface is the whole plane,
+ * so every sample lies in it; a vertical or curved face's samples span its
+ * height.  (OpenCASCADE bounding boxes cannot decide this: they are enlarged by
+ * the shape tolerance, 1e-7 m or more after a boolean, whatever the mesh size.) */
+static int face_at_z(int surf, double top, double eps, int *yes)
+{
+    int status = UK_OK;
+    double *lo = NULL, *hi = NULL, *xyz = NULL;
+    size_t lo_n = 0, hi_n = 0, xyz_n = 0;
+    *yes = 0;
+    GM("reading a surface's parametrisation bounds",
+       gmshModelGetParametrizationBounds(2, surf, &lo, &lo_n, &hi, &hi_n, IERR));
+    UK_CHECK_GOTO(lo_n == 2 && hi_n == 2, UK_ERR_LIB,
+                  "gmsh: surface %d has %zu parameters, expected 2", surf, lo_n);
+    double uv[18];
+    for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < 3; ++j) {
+            uv[2 * (3 * i + j)] = lo[0] + 0.5 * i * (hi[0] - lo[0]);
+            uv[2 * (3 * i + j) + 1] = lo[1] + 0.5 * j * (hi[1] - lo[1]);
+        }
+    GM("evaluating a surface", gmshModelGetValue(2, surf, uv, 18, &xyz, &xyz_n, IERR));
+    UK_CHECK_GOTO(xyz_n == 27, UK_ERR_LIB, "gmsh: evaluating surface %d gave %zu coordinates, expected 27",
+                  surf, xyz_n);
+    int in_plane = 1;
+    for (size_t k = 0; k < 9; ++k)
+        if (!(fabs(xyz[3 * k + 2] - top) <= eps)) in_plane = 0;
+    *yes = in_plane;
+cleanup:
+    if (lo) gmshFree(lo);
+    if (hi) gmshFree(hi);
+    if (xyz) gmshFree(xyz);
+    return status;
+}
+
+/* Boundary curves of the faces in the plane z = top (the liquid surface: with
  * a roof, the rim gap's annulus between the wall and the roof edge). */
 static int top_face_curves(double top, double eps, int **curves, size_t *n)
 {
@@ -480,10 +516,9 @@ static int top_face_curves(double top, double eps, int **curves, size_t *n)
     *n = 0;
     GM("listing the surfaces", gmshModelGetEntities(&surfs, &surfs_n, 2, IERR));
     for (size_t i = 0; i < surfs_n; i += 2) {
-        double x0, y0, z0, x1, y1, z1;
-        GM("reading a surface's bounding box",
-           gmshModelGetBoundingBox(2, surfs[i + 1], &x0, &y0, &z0, &x1, &y1, &z1, IERR));
-        if (fabs(z0 - top) > eps || fabs(z1 - top) > eps) continue;
+        int at_top = 0;
+        UK_CALL_GOTO(face_at_z(surfs[i + 1], top, eps, &at_top));
+        if (!at_top) continue;
         GM("reading a surface's boundary",
            gmshModelGetBoundary(surfs + i, 2, &bnd, &bnd_n, 0, 0, 0, IERR));
         for (size_t j = 0; j < bnd_n; j += 2) {
@@ -512,9 +547,12 @@ cleanup:
 /* Mesh sizes: uniform `size`; or `surface_size` at z = 0 blending to `size`
  * below it (a MathEval field of z); and, with a rim gap of width gap_width > 0,
  * `gap_size` within gap_width of the gap's boundary curves, growing with
- * slope 1/2 beyond (a Threshold of a Distance field).  The smallest applies;
- * sizes are clipped to [min, max] of the three. */
-static int set_mesh_options(double size, double surface_size, double gap_size, double gap_width)
+ * slope 1 beyond (a Threshold of a Distance field).  The smallest applies;
+ * sizes are clipped to [min, max] of the three.  geom_eps (m) is the geometric
+ * tolerance for finding the liquid surface at z = 0; it depends on the tank's
+ * size only, never on the mesh sizes. */
+static int set_mesh_options(double size, double surface_size, double gap_size, double gap_width,
+                            double geom_eps)
 {
     int status = UK_OK;
     int *curves = NULL;
@@ -545,7 +583,7 @@ static int set_mesh_options(double size, double surface_size, double gap_size, d
         ++nf;
     }
     if (use_gap) {
-        UK_CALL_GOTO(top_face_curves(0.0, 1e-6 * hi, &curves, &curves_n));
+        UK_CALL_GOTO(top_face_curves(0.0, geom_eps, &curves, &curves_n));
         UK_CHECK_GOTO(curves_n > 0, UK_ERR_LIB, "mesher: found no liquid surface at z = 0 for mesh.gap_size");
         double longest = 0;
         for (size_t i = 0; i < curves_n; ++i) {
@@ -652,7 +690,7 @@ int uk_mesher_build(const uk_scene *scene, const uk_roof *roof, double size_scal
     }
     double gap_width = info.has_roof && !info.full_cover ? scene->roof.rim_gap : 0.0;
     double gsize = (scene->mesh.gap_size > 0 ? scene->mesh.gap_size : ssize / size_scale) * size_scale;
-    UK_CALL_GOTO(set_mesh_options(size, ssize, gsize, gap_width));
+    UK_CALL_GOTO(set_mesh_options(size, ssize, gsize, gap_width, 1e-6 * info.scale));
     GM("meshing the surfaces", gmshModelMeshGenerate(2, IERR));
 
     /* All nodes, indexed by gmsh tag. */
