@@ -188,6 +188,9 @@ static void test_inconsistent_geometry(void **state)
     expect_error(text, "output.probes[0]: the point (0.9, 0) m lies outside the tank");
     snprintf(text, sizeof text, "%smesh:\n  size: 0.9\n", base_scene);
     expect_error(text, "mesh.size: 0.9 m is too coarse");
+    snprintf(text, sizeof text, "%smesh:\n  gap_size: 0.01\nroof:\n  type: plate\n  particle_radius: 0.02\n"
+             "  density: 300\n  rim_gap: 0\n", base_scene);
+    expect_error(text, "bad.yaml:9:13: mesh.gap_size: needs a rim gap to refine, but roof.rim_gap is 0");
 }
 
 static void test_missing_geo_file(void **state)

@@ -381,6 +381,11 @@ static int validate_roof(uk_scene *s)
         return uk_scene_error(s, "roof.layers", "a double-deck roof needs at least 3 layers (two decks and a gap), got %d",
                               r->layers);
     UK_CALL(expect_nonnegative(s, "roof.rim_gap", r->rim_gap));
+    /* mesh.gap_size refines the free annulus between the wall and the roof; a
+     * full cover has none, and the key would be ignored without a word. */
+    if (present(s, "mesh.gap_size") && !(r->rim_gap > 0.0))
+        return uk_scene_error(s, "mesh.gap_size", "needs a rim gap to refine, but roof.rim_gap is 0 (a full cover); "
+                              "remove mesh.gap_size or give roof.rim_gap > 0");
     UK_CALL(expect_positive(s, "roof.material.young", r->material.young));
     UK_CALL(expect(s, "roof.material.poisson", r->material.poisson >= 0.0 && r->material.poisson < 0.5,
                    r->material.poisson));
