@@ -11,7 +11,6 @@
 
 #include "uk_dense.h"
 #include "uk_error.h"
-#include "uk_rk4.h"
 
 static double now_s(void)
 {
@@ -45,12 +44,10 @@ static void free_all(uk_couple *c)
 {
     uk_bem_plan_destroy(&c->bem);
     uk_roof_model_destroy(&c->roof);
-    uk_rk4_destroy(&c->rk);
     uk_field_buffers_free(&c->fb);
     void *ptrs[] = {c->surf, c->rnode, c->rid, c->xs, c->xr, c->nr_normal, c->edge, c->tphi, c->tq, c->D, c->Q,
                     c->P, c->Rr, c->compat, c->K, c->ipiv, c->T, c->bottom, c->share, c->x0, c->w_start,
-                    c->w_part, c->w_val, c->dep, c->y, c->y1, c->dy0, c->dy1,
-                    c->ycorr, c->q0, c->qm, c->q1, c->q_prev_mid, c->qs_b, c->qs_c, c->cb_y, c->cb_phit, c->cb_q,
+                    c->w_part, c->w_val, c->dep, c->y, c->cb_y, c->cb_phit, c->cb_q,
                     c->cb_phir, c->cb_c, c->cb_b, c->cb_rhs, c->alpha, c->alpha_lag, c->pd, c->fext, c->ftot, c->fhyd,
                     c->acc_tmp, c->phi_all,
                     c->q_all, c->phit_all, c->nd_disp, c->t1, c->t2, c->unit_f, c->tab_phi,
@@ -406,19 +403,8 @@ int uk_couple_create(const uk_liquid_params *p, const uk_mesh *mesh, const uk_ro
 
     /* ---- state and workspaces ---- */
     ALLOC(c->y, 2 * ns);
-    ALLOC(c->y1, 2 * ns);
-    ALLOC(c->dy0, 2 * ns);
-    ALLOC(c->dy1, 2 * ns);
-    ALLOC(c->ycorr, 2 * ns);
     c->eta = c->y;
     c->phi = c->y + ns;
-    UK_CALL_GOTO(uk_rk4_create(2 * ns, &c->rk));
-    ALLOC(c->q0, nr);
-    ALLOC(c->qm, nr);
-    ALLOC(c->q1, nr);
-    ALLOC(c->q_prev_mid, nr);
-    ALLOC(c->qs_b, nr);
-    ALLOC(c->qs_c, nr);
     ALLOC(c->cb_y, 2 * ns);
     c->cb_eta = c->cb_y;
     c->cb_phi = c->cb_y + ns;

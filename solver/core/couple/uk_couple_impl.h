@@ -47,14 +47,10 @@ struct uk_couple {
     double *w_val;
     double *dep;            /* [nr] m^2 integral of node i's hat over the roof (sum of its cell parts) */
     double roof_t0;         /* s, the roof model's time at coupled t = 0 (after settling) */
-    /* liquid state and the multi-rate step */
-    double *y;              /* [2 ns] (eta, phi) at t_now */
-    double *y1, *dy0, *dy1; /* [2 ns] predicted end and the rates at both ends (Hermite) */
-    double *ycorr;          /* [2 ns] the corrector's result */
+    /* liquid state */
+    double *y;              /* [2 ns] (eta, phi) at surf_t */
     double *eta, *phi;      /* [ns] views into y */
-    struct uk_rk4 *rk;      /* the linear surface's stepper [2 ns] */
-    double *q0, *qm, *q1, *q_prev_mid; /* [nr] roof-node normal velocities */
-    double *qs_b, *qs_c;    /* [nr] roof-node velocities at mid-step and step end (corrector) */
+    double surf_t;          /* s, the time of the linear surface state (it moves with the roof's sub-steps) */
     int have_history;
     double t_now, step_t0, step_dt;
     const uk_excite *ex;

@@ -7,7 +7,6 @@
 #include "uk_dense.h"
 #include "uk_error.h"
 #include "uk_field.h"
-#include "uk_rk4.h"
 
 void uk_couple_impl_pressure_forces(const uk_couple *c, const double *p, double *f)
 {
@@ -82,6 +81,32 @@ static void surface_phi_rate(const uk_couple *c, const double a[3], const double
         rate[i] = -uk_excite_potential(c->g, a, c->xs[3 * i], c->xs[3 * i + 1], eta[i]) - c->mu * phi[i];
 }
 
+/* The linear free surface from c->surf_t to t with the roof's current node
+ * velocities (the roof model's mid-step velocities at a force evaluation):
+ * one Stormer-Verlet step of eta' = D phi + Q q, phi' = -(g + a_z) eta -
+ * a_x x - a_y y - mu phi (second order, symplectic).  The surface moves at
+ * the roof's sub-step, not at the liquid step: exchanging the roof's
+ * velocities with the surface once per liquid step (a predictor-corrector)
+ * is only conditionally stable, and a light roof in a narrow rim gap (0.39
+ * kg/m^2, 1 cm gap, 0.01 s step) diverged within 2.5 s that way. */
+static void advance_surface(uk_couple *c, double t)
+{
+    const size_t ns = c->ns;
+    const double h = t - c->surf_t;
+    c->surf_t = t;
+    if (ns == 0) return;
+    double a[3];
+    uk_excite_eval(c->ex, t - h, a);
+    surface_phi_rate(c, a, c->eta, c->phi, c->cb_phit);
+    for (size_t i = 0; i < ns; i++) c->phi[i] += 0.5 * h * c->cb_phit[i];
+    node_velocity(c, c->cb_q);
+    uk_dense_gemv((int)ns, (int)ns, h, c->D, (int)ns, c->phi, 1.0, c->eta);
+    uk_dense_gemv((int)ns, (int)c->nr, h, c->Q, (int)ns, c->cb_q, 1.0, c->eta);
+    uk_excite_eval(c->ex, t, a);
+    surface_phi_rate(c, a, c->eta, c->phi, c->cb_phit);
+    for (size_t i = 0; i < ns; i++) c->phi[i] += 0.5 * h * c->cb_phit[i];
+}
+
 /* The roof force evaluation: dynamic pressure on the wetted nodes with the
  * roof-node accelerations solved together with dphi/dt (implicit) or taken
  * from the previous evaluation (explicit); forces into fext. */
@@ -106,9 +131,9 @@ int uk_couple_impl_force_cb(void *ctx, const uk_roof_model *roof, const double a
         uk_dense_gemv((int)nr, (int)ns, 1.0, c->P, (int)nr, c->cb_phit, 1.0, c->cb_c);
         goto known;
     }
-    const double h00 = (1.0 + 2.0 * s) * (1.0 - s) * (1.0 - s), h10 = s * (1.0 - s) * (1.0 - s) * c->step_dt;
-    const double h01 = s * s * (3.0 - 2.0 * s), h11 = s * s * (s - 1.0) * c->step_dt;
-    for (size_t i = 0; i < 2 * ns; i++) c->cb_y[i] = h00 * c->y[i] + h10 * c->dy0[i] + h01 * c->y1[i] + h11 * c->dy1[i];
+    /* linear: the free surface advances with the roof, to this evaluation's time */
+    if (tau > c->surf_t + 1e-12 * (1.0 + fabs(tau))) advance_surface(c, tau);
+    memcpy(c->cb_y, c->y, 2 * ns * sizeof *c->cb_y);
     surface_phi_rate(c, a, c->cb_eta, c->cb_phi, c->cb_phit);
     node_velocity(c, c->cb_q);
     /* phi on the roof, then the known part of the node pressure */
@@ -187,87 +212,28 @@ int uk_couple_impl_subcycle(uk_couple *c, const uk_excite *ex, double t, double 
     return UK_OK;
 }
 
-/* Liquid rates for surface state (eta, phi) and roof-node velocities q. */
-static void liquid_rates(uk_couple *c, double t, const double *eta, const double *phi, const double *q,
-                         double *deta, double *dphi)
-{
-    double a[3];
-    uk_excite_eval(c->ex, t, a);
-    const int ns = (int)c->ns;
-    uk_dense_gemv(ns, ns, 1.0, c->D, ns, phi, 0.0, deta);
-    uk_dense_gemv(ns, (int)c->nr, 1.0, c->Q, ns, q, 1.0, deta);
-    surface_phi_rate(c, a, eta, phi, dphi);
-}
-
-/* RK4 of the free surface from c->y = (eta, phi) over [t, t + dt] with the
- * roof-node velocities q0, qm, q1 at t, t + dt/2, t + dt; the result into yo;
- * the first stage's rates stay in the stepper. */
-typedef struct {
-    uk_couple *c;
-    const double *q[4]; /* roof-node velocities of each stage */
-} liquid_rk_ctx;
-
-static int liquid_stage_rates(void *ctx, int stage, double t, const double *y, double *dydt)
-{
-    liquid_rk_ctx *rc = ctx;
-    const size_t ns = rc->c->ns;
-    liquid_rates(rc->c, t, y, y + ns, rc->q[stage], dydt, dydt + ns);
-    return UK_OK;
-}
-
-static int liquid_rk4(uk_couple *c, double t, double dt, const double *q0, const double *qm, const double *q1,
-                      double *yo)
-{
-    liquid_rk_ctx rc = {c, {q0, qm, qm, q1}};
-    return uk_rk4_step(c->rk, t, dt, c->y, yo, liquid_stage_rates, NULL, &rc);
-}
-
 int uk_couple_step(uk_couple *c, double t, double dt, const uk_excite *ex)
 {
     UK_CHECK(c && ex, UK_ERR_INPUT, "couple step: no coupled system or excitation");
     UK_CHECK(dt > 0.0 && isfinite(dt), UK_ERR_INPUT, "couple step: the liquid step must be > 0 s, got %g", dt);
     if (c->nl) return uk_couple_nl_step(c, t, dt, ex);
     c->ex = ex;
-    const size_t ns = c->ns, nr = c->nr;
+    const size_t ns = c->ns;
     const size_t m = uk_couple_substeps(dt, c->roof_dt);
     const double h = dt / (double)m;
-    /* the EDEM clock and the liquid's agree at the step start */
+    /* the roof model's clock and the liquid's agree at the step start */
     c->roof_t0 = uk_roof_model_time(c->roof) - t;
-
-    /* predictor: roof-node velocities extrapolated linearly from the last step */
-    node_velocity(c, c->q0);
-    if (c->have_history) {
-        for (size_t i = 0; i < nr; i++) {
-            c->qm[i] = 2.0 * c->q0[i] - c->q_prev_mid[i];
-            c->q1[i] = 3.0 * c->q0[i] - 2.0 * c->q_prev_mid[i];
-        }
-    } else {
-        memcpy(c->qm, c->q0, nr * sizeof *c->qm);
-        memcpy(c->q1, c->q0, nr * sizeof *c->q1);
+    c->surf_t = t;
+    /* the roof's sub-steps; each force evaluation first brings the surface
+     * to its time (advance_surface), so the two move together */
+    for (size_t k = 0; k < m; k++) {
+        double a[3];
+        uk_excite_eval(ex, t + ((double)k + 0.5) * h, a);
+        UK_CALL(c->roof->ops->step(c->roof->impl, h, a, c->fext, uk_couple_impl_force_cb, c, c->roof, k == 0));
+        c->counters.roof_steps++;
     }
-    if (ns > 0) {
-        UK_CALL(liquid_rk4(c, t, dt, c->q0, c->qm, c->q1, c->y1));
-        memcpy(c->dy0, uk_rk4_stage_rates(c->rk, 0), 2 * ns * sizeof *c->dy0);
-        liquid_rates(c, t + dt, c->y1, c->y1 + ns, c->q1, c->dy1, c->dy1 + ns);
-    }
-    c->step_t0 = t;
-    c->step_dt = dt;
-
-    /* the roof sub-cycles, the liquid from the predictor's Hermite interpolant */
-    UK_CALL(uk_couple_impl_subcycle(c, ex, t, h, m, node_velocity, nr, c->q0, c->qs_b, c->qs_c));
-
-    /* corrector: the surface again with the roof's actual velocities */
-    if (ns > 0) {
-        UK_CALL(liquid_rk4(c, t, dt, c->q0, c->qs_b, c->qs_c, c->ycorr));
-        memcpy(c->y, c->ycorr, 2 * ns * sizeof *c->y);
-        /* the interpolant's start is now the corrected state */
-        memcpy(c->y1, c->y, 2 * ns * sizeof *c->y);
-    }
-    memcpy(c->q_prev_mid, c->qs_b, nr * sizeof *c->q_prev_mid);
-    c->have_history = 1;
+    if (t + dt > c->surf_t + 1e-12 * (1.0 + fabs(t + dt))) advance_surface(c, t + dt); /* round-off of the roof clock */
     c->t_now = t + dt;
-    c->step_t0 = t + dt;
-    c->step_dt = 0.0; /* evaluations between steps see the state at t + dt */
     c->counters.liquid_steps++;
     c->counters.roof_dt = h;
     for (size_t i = 0; i < ns; i++)
