@@ -14,6 +14,7 @@
 #include "uk_edem.h"
 #include "uk_error.h"
 #include "uk_setup.h"
+#include "uk_vec.h"
 
 #define G 9.81
 
@@ -620,6 +621,355 @@ static void test_dt_report(void **state)
     uk_edem_destroy(&s);
 }
 
+/* ---- rim seal ---- */
+
+/* A disk roof: columns of nl layers on the square lattice (spacing 2r, a site
+ * on the axis) whose spheres lie inside radius R (the packing's rule). */
+static void disk_build(grid *g, double R, int nl, double r)
+{
+    const double L = 2.0 * r;
+    const int k = (int)floor((R - r) / L) + 1;
+    size_t n = 0;
+    for (int i = -k; i <= k; i++)
+        for (int j = -k; j <= k; j++) {
+            if (hypot(i * L, j * L) > R - r + 1e-9 * r) continue;
+            for (int l = 0; l < nl; l++) {
+                g->pos[3 * n] = i * L;
+                g->pos[3 * n + 1] = j * L;
+                g->pos[3 * n + 2] = l * L;
+                g->rad[n] = r;
+                g->layer[n] = l;
+                n++;
+            }
+        }
+    memset(&g->roof, 0, sizeof g->roof);
+    g->roof.n = n;
+    g->roof.positions = g->pos;
+    g->roof.radii = g->rad;
+    g->roof.layer = g->layer;
+    g->roof.n_layers = nl;
+    g->roof.footprint_area = M_PI * R * R;
+}
+
+/* A box roof of nx x ny columns of nl layers centred on the origin. */
+static void box_build(grid *g, int nx, int ny, int nl, double r)
+{
+    const double L = 2.0 * r;
+    grid_build(g, nx, ny, nl, r, 0.0);
+    for (size_t i = 0; i < g->roof.n; i++) {
+        g->pos[3 * i] -= 0.5 * (nx - 1) * L;
+        g->pos[3 * i + 1] -= 0.5 * (ny - 1) * L;
+    }
+}
+
+/* Move every particle by d (m) in n_steps steps of dt at one velocity (set
+ * again before each step, so the seal's stick springs see the motion), stop,
+ * evaluate the forces at rest; the mean displacement actually made into moved. */
+static void translate(uk_edem *s, const grid *g, const double d[3], int n_steps, double dt, double moved[3])
+{
+    const size_t n = uk_edem_count(s);
+    const double v[3] = {d[0] / (n_steps * dt), d[1] / (n_steps * dt), d[2] / (n_steps * dt)}, zero[3] = {0, 0, 0};
+    for (int k = 0; k < n_steps; k++) {
+        for (size_t i = 0; i < n; i++) assert_int_equal(uk_edem_set_velocity(s, i, v, zero), UK_OK);
+        assert_int_equal(uk_edem_step(s, dt, NULL, NULL), UK_OK);
+    }
+    for (size_t i = 0; i < n; i++) assert_int_equal(uk_edem_set_velocity(s, i, zero, zero), UK_OK);
+    assert_int_equal(uk_edem_refresh_forces(s), UK_OK);
+    for (int c = 0; c < 3; c++) {
+        moved[c] = 0;
+        for (size_t i = 0; i < n; i++) moved[c] += (uk_edem_positions(s)[3 * i + c] - g->pos[3 * i + c]) / n;
+    }
+}
+
+static void seal_total(const uk_edem *s, double F[3])
+{
+    F[0] = F[1] = F[2] = 0;
+    for (size_t i = 0; i < uk_edem_count(s); i++)
+        for (int c = 0; c < 3; c++) F[c] += uk_edem_seal_forces(s)[3 * i + c];
+}
+
+/* The rim and its shares: rim particles are those whose sphere reaches
+ * within 2r of the edge; the shares add up to the rim length; k_p = K share. */
+static void test_seal_rim(void **state)
+{
+    (void)state;
+    static grid g;
+    const double R = 0.5, r = 0.025, K = 1e4, C = 50;
+    disk_build(&g, R, 2, r);
+    uk_edem_params p;
+    params_quiet(&p);
+    p.seal = (uk_edem_seal){.shape = UK_EDEM_SEAL_DISK, .radius = R, .stiffness = K, .damping = C, .friction = 0.3};
+    uk_edem *s = NULL;
+    assert_int_equal(uk_edem_create(&g.roof, &p, &s), UK_OK);
+    uk_edem_seal_report rep;
+    uk_edem_seal_info(s, &rep);
+    size_t rim = 0;
+    double sum_k = 0;
+    for (size_t i = 0; i < g.roof.n; i++) {
+        double k, c;
+        uk_edem_seal_springs(s, i, &k, &c);
+        const double edge = R - (hypot(g.pos[3 * i], g.pos[3 * i + 1]) + r);
+        assert_true((k > 0) == (edge < 2 * r - 1e-9 * r));
+        assert_true(fabs(c - k * C / K) <= 1e-12 * k); /* the same share */
+        rim += k > 0;
+        sum_k += k;
+    }
+    printf("  seal on a disk roof R = %g m, 2 layers: %zu rim particles, rim %.12g m (2 pi R = %.12g m), k_p %.4g to %.4g N/m\n",
+           R, rep.particles, rep.length, 2 * M_PI * R, rep.k_min, rep.k_max);
+    assert_int_equal(rep.particles, rim);
+    assert_int_equal(rep.layers, 2);
+    /* 1e-12: the shares tile the rim exactly (sums of angle differences) */
+    assert_true(fabs(rep.length / (2 * M_PI * R) - 1) < 1e-12);
+    assert_true(fabs(sum_k / (K * 2 * M_PI * R) - 1) < 1e-12);
+    uk_edem_destroy(&s);
+
+    /* a box: 9 x 5 columns, edges 0.01 m and 0.005 m beyond the outer spheres */
+    box_build(&g, 9, 5, 1, r);
+    const double hx = 4 * 2 * r + r + 0.01, hy = 2 * 2 * r + r + 0.005;
+    p.seal = (uk_edem_seal){.shape = UK_EDEM_SEAL_BOX, .hx = hx, .hy = hy, .stiffness = K};
+    assert_int_equal(uk_edem_create(&g.roof, &p, &s), UK_OK);
+    uk_edem_seal_info(s, &rep);
+    printf("  seal on a box roof %g x %g m: %zu rim particles (of 45), rim %.12g m\n", 2 * hx, 2 * hy, rep.particles,
+           rep.length);
+    assert_int_equal(rep.particles, 2 * 9 + 2 * 3); /* the outer ring */
+    assert_true(fabs(rep.length / (4 * (hx + hy)) - 1) < 1e-12);
+    uk_edem_destroy(&s);
+
+    /* bad values are refused with the scene key */
+    p.seal.stiffness = -1;
+    assert_int_equal(uk_edem_create(&g.roof, &p, &s), UK_ERR_INPUT);
+    assert_non_null(strstr(uk_error_message(), "roof.seal.stiffness"));
+    assert_null(s);
+}
+
+/* A roof moved sideways by delta.  Without friction only the springs along
+ * the wall normal act: on a disk sum k_p cos^2 = K x rim length x delta / 2
+ * (the square lattice's rim is symmetric under a quarter turn), on a box the
+ * sides facing the motion, K x 2 (2 hy) x delta.  With friction each rim
+ * particle adds its stick spring along the wall up to the slider's bound
+ * mu |radial force|: towards K x rim length x delta as mu grows, less the
+ * rim where the wall is parallel to the motion (no radial force there). */
+static void seal_sideways(int box, double mu, double *got, double *want)
+{
+    static grid g;
+    const double r = 0.025, K = 1e4, R = 0.5, hx = 4 * 2 * r + r + 0.01, hy = 2 * 2 * r + r + 0.005;
+    uk_edem_params p;
+    params_quiet(&p);
+    p.material.young = 1e7;
+    if (box) {
+        box_build(&g, 9, 5, 1, r);
+        p.seal = (uk_edem_seal){.shape = UK_EDEM_SEAL_BOX, .hx = hx, .hy = hy, .stiffness = K, .friction = mu};
+    } else {
+        disk_build(&g, R, 1, r);
+        p.seal = (uk_edem_seal){.shape = UK_EDEM_SEAL_DISK, .radius = R, .stiffness = K, .friction = mu};
+    }
+    uk_edem *s = NULL;
+    assert_int_equal(uk_edem_create(&g.roof, &p, &s), UK_OK);
+    uk_edem_seal_report rep;
+    uk_edem_seal_info(s, &rep);
+    const double d[3] = {1e-4, 0, 0};
+    double moved[3], F[3];
+    translate(s, &g, d, 10, 0.1 * uk_edem_critical_dt(s), moved);
+    seal_total(s, F);
+    *got = -F[0];
+    if (mu == 0) {
+        *want = (box ? K * 4 * hy : 0.5 * K * rep.length) * moved[0];
+    } else {
+        /* per rim particle at angle theta to its wall normal: the radial part
+         * k_p delta cos^2, the part along the wall k_p delta sin^2 while it
+         * sticks, at most mu k_p delta |sin cos| (both grow in proportion,
+         * so each particle sticks or slips from the start) */
+        *want = 0;
+        for (size_t i = 0; i < g.roof.n; i++) {
+            double k;
+            uk_edem_seal_springs(s, i, &k, NULL);
+            if (k == 0) continue;
+            const double *x = g.pos + 3 * i, rho = hypot(x[0], x[1]);
+            /* a box particle seals along x when the x side is the nearer one */
+            const double c = box ? (hx - fabs(x[0]) <= hy - fabs(x[1]) ? 1.0 : 0.0) : x[0] / rho;
+            const double sn2 = 1 - c * c;
+            *want += k * moved[0] * (c * c + fmin(sn2, mu * fabs(c) * sqrt(sn2)));
+        }
+    }
+    printf("  %s moved %.6g m, mu = %g: seal force %.6g N vs %.6g N (%+.3f %%) = %.4f K x rim x delta; across %.1e N\n",
+           box ? "box" : "disk", moved[0], mu, *got, *want, 100 * (*got / *want - 1), *got / (K * rep.length * moved[0]),
+           fabs(F[1]) + fabs(F[2]));
+    /* the other components cancel by symmetry: 1e-9 of the force */
+    assert_true(fabs(F[1]) + fabs(F[2]) < 1e-9 * fabs(F[0]));
+    uk_edem_destroy(&s);
+}
+
+static void test_seal_force_law(void **state)
+{
+    (void)state;
+    double got, want;
+    /* 1 %: the brief's tolerance; the law is linear, the motion rigid up to
+     * the bonds' strain under the seal's kicks (k_p dt^2 / m ~ 1e-4) */
+    for (int box = 0; box < 2; box++) {
+        seal_sideways(box, 0.0, &got, &want);
+        assert_true(fabs(got / want - 1) < 0.01);
+        seal_sideways(box, 0.3, &got, &want);
+        assert_true(fabs(got / want - 1) < 0.01);
+        seal_sideways(box, 10.0, &got, &want);
+        assert_true(fabs(got / want - 1) < 0.01);
+    }
+}
+
+/* Coulomb: a roof pushed sideways by delta (the rim at theta = 0 compressed)
+ * and then slid along the wall by 20 delta, along y and then z: every rim
+ * particle's force along the wall stays within mu |radial force|, and the
+ * ones the slide moves along the wall are on the bound (slipping). */
+static void test_seal_friction(void **state)
+{
+    (void)state;
+    static grid g;
+    const double r = 0.025, K = 1e4, R = 0.5, mu = 0.3, delta = 1e-4;
+    disk_build(&g, R, 1, r);
+    uk_edem_params p;
+    params_quiet(&p);
+    p.material.young = 1e7;
+    p.seal = (uk_edem_seal){.shape = UK_EDEM_SEAL_DISK, .radius = R, .stiffness = K, .damping = 0, .friction = mu};
+    uk_edem *s = NULL;
+    assert_int_equal(uk_edem_create(&g.roof, &p, &s), UK_OK);
+    const double dt = 0.1 * uk_edem_critical_dt(s);
+    double moved[3];
+    const double push[3] = {delta, 0, 0}, slide_y[3] = {0, 20 * delta, 0}, slide_z[3] = {0, 0, 20 * delta};
+    translate(s, &g, push, 10, dt, moved);
+    for (int pass = 0; pass < 2; pass++) {
+        translate(s, &g, pass ? slide_z : slide_y, 40, dt, moved);
+        double worst = 0, at_bound = 0, x_far = 0;
+        size_t n_rim = 0;
+        for (size_t i = 0; i < g.roof.n; i++) {
+            double k;
+            uk_edem_seal_springs(s, i, &k, NULL);
+            if (k == 0) continue;
+            const double *x = uk_edem_positions(s) + 3 * i, *F = uk_edem_seal_forces(s) + 3 * i;
+            const double rho = hypot(x[0], x[1]), e[3] = {x[0] / rho, x[1] / rho, 0};
+            const double fn = uk_vec_dot(F, e);
+            double ft[3];
+            for (int c = 0; c < 3; c++) ft[c] = F[c] - fn * e[c];
+            const double ratio = uk_vec_norm(ft) / (mu * fabs(fn));
+            worst = fmax(worst, ratio);
+            /* the particle at theta = 0 (pushed in by delta, slid by 20 delta along the wall) */
+            if (x[0] > x_far) { x_far = x[0]; at_bound = ratio; }
+            n_rim++;
+        }
+        printf("  seal friction, slide along %s: max |F_t| / (mu |F_n|) over %zu rim particles %.15f, at theta = 0 %.15f\n",
+               pass ? "z" : "y", n_rim, worst, at_bound);
+        /* the slider scales the stick force to mu |F_n| exactly: round-off only */
+        assert_true(worst <= 1.0 + 1e-12);
+        assert_true(fabs(at_bound - 1.0) < 1e-12);
+    }
+    uk_edem_destroy(&s);
+}
+
+/* The step limit counts the wall contact and the seal: a light particle
+ * pressed against a wall, stepped at half the reported limit, settles on the
+ * static overlap F / k without overshooting twice it (the bound of a load
+ * applied from rest); the limit lies below the particle-on-wall oscillator's
+ * own.  A stiff seal: the limit shrinks as K grows, stays below the seal
+ * oscillator's own, and a roof pressed into its seal stays bounded. */
+static void test_step_limit_wall_and_seal(void **state)
+{
+    (void)state;
+    static grid g;
+    const double r = 0.05, F = 10.0, kc = 1e6, zc = 0.2;
+    grid_build(&g, 1, 1, 1, r, 0.0);
+    uk_edem_params p;
+    params_quiet(&p);
+    p.density = 20.0; /* a light particle: 0.0105 kg */
+    p.contact_stiffness = kc;
+    p.contact_damping_ratio = zc;
+    p.n_walls = 1;
+    p.walls[0] = (uk_edem_wall){.type = UK_EDEM_WALL_PLANE, .point = {r, 0, 0}, .normal = {-1, 0, 0}};
+    uk_edem *s = NULL;
+    assert_int_equal(uk_edem_create(&g.roof, &p, &s), UK_OK);
+    const double f[3] = {F, 0, 0};
+    assert_int_equal(uk_edem_add_point_force(s, 0, f), UK_OK);
+    const double m = uk_edem_masses(s)[0], dt_c = uk_edem_critical_dt(s);
+    const double sdof = 2.0 * (sqrt(1 + zc * zc) - zc) / sqrt(kc / m);
+    double ov_max = 0;
+    for (int it = 0; it < 4000; it++) {
+        assert_int_equal(uk_edem_step(s, 0.5 * dt_c, NULL, NULL), UK_OK);
+        ov_max = fmax(ov_max, uk_edem_positions(s)[0]); /* overlap = x (the wall at x = r) */
+    }
+    const double ov = uk_edem_positions(s)[0], ov_static = F / kc;
+    uk_edem_contacts ct;
+    uk_edem_contacts_get(s, &ct);
+    printf("  light particle on a wall: limit %.4e s (its contact oscillator %.4e s); at 0.5 of it: overlap max %.4e m, "
+           "final %.6e m vs F/k %.6e m; contact force %.6g N\n", dt_c, sdof, ov_max, ov, ov_static, ct.wall_max);
+    assert_true(dt_c <= sdof);
+    assert_true(ov_max <= 2.0 * ov_static * (1 + 1e-9));
+    assert_true(fabs(ov / ov_static - 1) < 1e-6); /* settled: e^(-zeta omega t) ~ e^-300 */
+    assert_true(fabs(ct.wall_max / F - 1) < 1e-6 && ct.wall_touching == 1);
+    uk_edem_destroy(&s);
+
+    /* a 13-site roof of soft bonds, its 8 outer particles on the seal */
+    const double R = 0.125, rs = 0.025;
+    disk_build(&g, R, 1, rs);
+    params_quiet(&p);
+    p.material.young = 1e6;
+    assert_int_equal(uk_edem_create(&g.roof, &p, &s), UK_OK);
+    const double dt_none = uk_edem_critical_dt(s);
+    uk_edem_destroy(&s);
+    const double Ks[3] = {1e6, 1e7, 1e8};
+    double dt_K[3], dt_tr[3], dt_damped;
+    for (int k = 0; k < 3; k++) {
+        p.seal = (uk_edem_seal){.shape = UK_EDEM_SEAL_DISK, .radius = R, .stiffness = Ks[k]};
+        assert_int_equal(uk_edem_create(&g.roof, &p, &s), UK_OK);
+        uk_edem_dt_report rep;
+        uk_edem_dt_report_get(s, &rep);
+        dt_K[k] = rep.dt_crit;
+        dt_tr[k] = rep.dt_translation;
+        assert_true(rep.dt_unsealed == dt_none); /* exactly: the same rows without the seal */
+        uk_edem_seal_report sr;
+        uk_edem_seal_info(s, &sr);
+        assert_int_equal(sr.particles, 8);
+        assert_true(dt_K[k] <= 2.0 / sqrt(sr.k_max / uk_edem_masses(s)[0]));
+        if (k < 2) {
+            uk_edem_destroy(&s);
+            continue;
+        }
+        /* the stiffest seal, undamped: press the rim in by 1e-4 m and let go */
+        for (size_t i = 0; i < g.roof.n; i++) {
+            double kp;
+            uk_edem_seal_springs(s, i, &kp, NULL);
+            if (kp == 0) continue;
+            const double *x = g.pos + 3 * i, rho = hypot(x[0], x[1]);
+            const double xi[3] = {x[0] * (1 - 1e-4 / rho), x[1] * (1 - 1e-4 / rho), x[2]};
+            assert_int_equal(uk_edem_set_position(s, i, xi), UK_OK);
+        }
+        uk_edem_energy e0, e;
+        assert_int_equal(uk_edem_refresh_forces(s), UK_OK);
+        uk_edem_energy_get(s, &e0);
+        double dev[2] = {0, 0};
+        for (int it = 0; it < 20000; it++) {
+            assert_int_equal(uk_edem_step(s, 0.5 * dt_K[k], NULL, NULL), UK_OK);
+            uk_edem_energy_get(s, &e);
+            dev[it >= 10000] = fmax(dev[it >= 10000], fabs(e.total - e0.total) / e0.total);
+        }
+        printf("  seal K = 1e6, 1e7, 1e8 N/m^2: limit %.4e, %.4e, %.4e s (translation %.4e, %.4e, %.4e s; none "
+               "%.4e s); K = 1e8 pressed in, 2e4 steps at 0.5 of it: energy within %.3f (first 1e4 steps), %.3f (next) "
+               "of %.4e J\n", dt_K[0], dt_K[1], dt_K[2], dt_tr[0], dt_tr[1], dt_tr[2], dt_none, dev[0], dev[1], e0.total);
+        /* Verlet on a linear system keeps a modified energy; the energy of a
+         * mode with omega dt = q oscillates by at most q^2 / (4 - q^2) of it,
+         * 1/3 when the step is half a limit that is at least 2 / omega_max.
+         * An unstable step grows without bound instead. */
+        assert_true(dev[0] < 1.0 / 3.0 && dev[1] < 1.0 / 3.0);
+        uk_edem_destroy(&s);
+        /* the seal's dashpot shortens it further */
+        p.seal.damping = 1e4;
+        assert_int_equal(uk_edem_create(&g.roof, &p, &s), UK_OK);
+        dt_damped = uk_edem_critical_dt(s);
+        printf("  and with C = 1e4 N s/m^2: %.4e s\n", dt_damped);
+        assert_true(dt_damped < dt_K[2]);
+        uk_edem_destroy(&s);
+    }
+    /* the translation limit shrinks with every K; the limit once translation sets it */
+    assert_true(dt_tr[1] < dt_tr[0] && dt_tr[2] < dt_tr[1]);
+    assert_true(dt_K[0] <= dt_none && dt_K[1] <= dt_K[0] && dt_K[2] < dt_K[1]);
+}
+
 /* Scene -> params: walls from the tank, buoyancy only for fluid: hydrostatic. */
 static void test_params_from_scene(void **state)
 {
@@ -665,6 +1015,10 @@ int main(void)
         cmocka_unit_test(test_bond_normal_force_sign),
         cmocka_unit_test(test_dt_report),
         cmocka_unit_test(test_params_from_scene),
+        cmocka_unit_test(test_seal_rim),
+        cmocka_unit_test(test_seal_force_law),
+        cmocka_unit_test(test_seal_friction),
+        cmocka_unit_test(test_step_limit_wall_and_seal),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

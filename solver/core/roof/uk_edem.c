@@ -90,11 +90,46 @@ static void calibrate_vertical(const uk_edem_params *p, double L,
 
 /* ---- time-step limit ---- */
 
+/* The explicit step's limit for a row of the mass-normalised stiffness
+ * lambda (1/s^2) with damping ratio zeta: 2 (sqrt(1 + zeta^2) - zeta) / omega. */
+static double row_dt(double lambda, double zeta)
+{
+    return lambda > 0 ? 2.0 * (sqrt(1.0 + zeta * zeta) - zeta) / sqrt(lambda) : INFINITY;
+}
+
+/* The side walls each particle faces (vertical planes and the cylinder: the
+ * walls a floating roof reaches; the bottom is below its draft): for every
+ * side wall, the particles whose surface is within one lattice spacing (2r)
+ * of the nearest particle surface to it, the rim particles along it.  A
+ * particle in a box's corner faces two. */
+static void count_walls_faced(uk_edem *s)
+{
+    for (size_t i = 0; i < s->n; i++) s->walls_faced[i] = 0;
+    for (int k = 0; k < s->n_walls; k++) {
+        const uk_edem_wall *wl = &s->walls[k];
+        if (wl->type == UK_EDEM_WALL_PLANE && fabs(wl->normal[2]) > 1e-9) continue;
+        double g_min = INFINITY;
+        for (int pass = 0; pass < 2; pass++)
+            for (size_t i = 0; i < s->n; i++) {
+                const double *x = s->x + 3 * i;
+                double gap;
+                if (wl->type == UK_EDEM_WALL_PLANE) {
+                    const double dx[3] = {x[0] - wl->point[0], x[1] - wl->point[1], x[2] - wl->point[2]};
+                    gap = uk_vec_dot(dx, wl->normal);
+                } else {
+                    gap = wl->radius - sqrt(x[0] * x[0] + x[1] * x[1]);
+                }
+                gap -= s->r[i];
+                if (pass == 0) g_min = fmin(g_min, gap);
+                else if (gap < g_min + 2.0 * s->r[i] * (1.0 - 1e-9)) s->walls_faced[i]++;
+            }
+    }
+}
+
 static void compute_dt(uk_edem *s, double zeta)
 {
-    double lam_t_max = 0, lam_r_max = 0;
+    double dt_t = INFINITY, dt_r = INFINITY, dt_best = INFINITY, dt_plain = INFINITY;
     size_t arg = 0;
-    double lam_max = -1;
     for (size_t i = 0; i < s->n; i++) {
         const double mi = s->m[i], Ii = s->I[i], ri = s->r[i];
         double lt = 0, lr = 0;
@@ -109,21 +144,34 @@ static void compute_dt(uk_edem *s, double zeta)
             lr += b->ks * (ai * ai / Ii + ai * aj / sqrt(Ii * Ij) + ai / sqrt(mi * Ii) + ai / sqrt(Ii * mj)) +
                   kbt * (1.0 / Ii + 1.0 / sqrt(Ii * Ij));
         }
-        /* one element-spring contact (a wall) may be active on top of the bonds */
+        /* element-spring contacts on top of the bonds: one for every particle
+         * (a wall or an unbonded neighbour), one per wall it faces beyond that */
         const double kc = s->kn_c > s->ks_c ? s->kn_c : s->ks_c;
-        lt += kc / mi + s->ks_c * ri / sqrt(mi * Ii);
-        lr += s->ks_c * (ri * ri / Ii + ri / sqrt(mi * Ii));
+        const double n_c = s->walls_faced[i] > 1 ? (double)s->walls_faced[i] : 1.0;
+        lt += n_c * (kc / mi + s->ks_c * ri / sqrt(mi * Ii));
+        lr += n_c * s->ks_c * (ri * ri / Ii + ri / sqrt(mi * Ii));
         if (s->area_bottom[i] > 0) lt += s->rho_liquid * s->gravity * s->area_bottom[i] / mi;
-        if (lt > lam_t_max) lam_t_max = lt;
-        if (lr > lam_r_max) lam_r_max = lr;
-        const double l = lt > lr ? lt : lr;
-        if (l > lam_max) { lam_max = l; arg = i; }
+        const double dti_plain = row_dt(lt, zeta);
+        /* the rim seal: k_p along the wall normal and k_p along the wall (the
+         * block k_p I), its dashpot c_p adding c_p / (2 m omega) to the damping ratio */
+        double zt = zeta;
+        if (s->seal_of[i] >= 0) {
+            const int32_t q = s->seal_of[i];
+            lt += s->seal_k[q] / mi;
+            zt += s->seal_c[q] / (2.0 * mi * sqrt(lt));
+        }
+        const double dti_t = row_dt(lt, zt), dti_r = row_dt(lr, zeta);
+        dt_t = fmin(dt_t, dti_t);
+        dt_r = fmin(dt_r, dti_r);
+        dt_plain = fmin(dt_plain, fmin(dti_plain, dti_r));
+        const double dti = fmin(dti_t, dti_r);
+        if (dti < dt_best) { dt_best = dti; arg = i; }
     }
-    const double fac = 2.0 * (sqrt(1.0 + zeta * zeta) - zeta);
-    s->dt.dt_translation = lam_t_max > 0 ? fac / sqrt(lam_t_max) : INFINITY;
-    s->dt.dt_rotation = lam_r_max > 0 ? fac / sqrt(lam_r_max) : INFINITY;
-    s->dt.dt_crit = s->dt.dt_translation < s->dt.dt_rotation ? s->dt.dt_translation : s->dt.dt_rotation;
+    s->dt.dt_translation = dt_t;
+    s->dt.dt_rotation = dt_r;
+    s->dt.dt_crit = dt_t < dt_r ? dt_t : dt_r;
     s->dt.particle = arg;
+    s->dt.dt_unsealed = dt_plain;
 }
 
 /* ---- create / destroy ---- */
@@ -138,6 +186,7 @@ int uk_edem_create(const uk_roof *roof, const uk_edem_params *params, uk_edem **
     column_info *col = NULL;
     int64_t *up = NULL, *down = NULL;
     uint8_t *top = NULL;
+    int *k_layer = NULL;
     UK_CHECK(out, UK_ERR_INPUT, "edem: no output pointer");
     *out = NULL;
     UK_CHECK(roof && params, UK_ERR_INPUT, "edem: no roof or parameters given");
@@ -274,6 +323,13 @@ int uk_edem_create(const uk_roof *roof, const uk_edem_params *params, uk_edem **
     }
     ALLOC(s->wall_fs, 3 * n * (size_t)(s->n_walls > 0 ? s->n_walls : 1));
     ALLOC(s->wall_touch, n * (size_t)(s->n_walls > 0 ? s->n_walls : 1));
+    ALLOC(s->walls_faced, n);
+    count_walls_faced(s);
+
+    /* ---- rim seal ---- */
+    ALLOC(k_layer, n);
+    for (size_t i = 0; i < n; i++) k_layer[i] = roof->layer ? roof->layer[i] : col[i].k_col;
+    UK_CALL_GOTO(uk_edem_impl_seal_create(s, &params->seal, k_layer));
 
     /* ---- liquid stand-in and loads ---- */
     s->gravity = params->gravity;
@@ -328,6 +384,7 @@ cleanup:
     free(up);
     free(down);
     free(top);
+    free(k_layer);
     uk_edem_destroy(&s);
     return status;
 }
@@ -343,7 +400,8 @@ void uk_edem_destroy(uk_edem **sys)
     free(s->bonds); free(s->adj_start); free(s->adj);
     free(s->pairs); free(s->pairs_old); free(s->pair_start); free(s->pair_start_old);
     free(s->head); free(s->next); free(s->cell);
-    free(s->wall_fs); free(s->wall_touch);
+    free(s->wall_fs); free(s->wall_touch); free(s->walls_faced);
+    uk_edem_impl_seal_free(s);
     free(s);
     *sys = NULL;
 }

@@ -8,7 +8,9 @@
  *    velocity at the contact point, rotation included), bending and twisting
  *    springs on the relative rotation, dashpots on each; optional breakage;
  *  - element springs: act only while two unbonded particles (or a particle and
- *    a wall) overlap: normal and shear springs, dashpots, Coulomb slider.
+ *    a wall) overlap: normal and shear springs, dashpots, Coulomb slider;
+ *  - the rim seal (optional): springs, dashpots and a Coulomb slider between
+ *    the rim particles and the wall, towards their rest positions.
  * Loads: gravity (-z), hydrostatic buoyancy on the bottom layer (the liquid
  * stand-in of `fluid: hydrostatic`), uniform deck pressure and point loads on
  * the top particles, base excitation as a body force -m a, and caller forces
@@ -46,6 +48,29 @@ typedef struct {
 
 #define UK_EDEM_MAX_WALLS 8
 
+/* The rim seal between the roof's rim particles and the tank wall
+ * (docs/theory.md, "Rim seal").  The footprint says which particles are on
+ * the rim (those whose sphere reaches within one lattice spacing 2r of the
+ * footprint edge) and each one's share of the rim length; per rim particle a
+ * spring k_p = K share and a dashpot c_p = C share along the wall normal
+ * towards its rest position, and a stick spring of the same k_p along the
+ * wall, limited by a Coulomb slider at friction x |radial force|.  The seal
+ * needs no wall: it acts towards the rest position whatever the walls. */
+typedef enum {
+    UK_EDEM_SEAL_NONE = 0, /* no seal */
+    UK_EDEM_SEAL_DISK = 1, /* a disk footprint about the z axis: radial seal */
+    UK_EDEM_SEAL_BOX = 2   /* a rectangle |x| <= hx, |y| <= hy: seal along the nearest side's normal */
+} uk_edem_seal_shape;
+
+typedef struct {
+    uk_edem_seal_shape shape;
+    double radius;    /* m, disk: the roof's outer radius (tank radius less the rim gap) */
+    double hx, hy;    /* m, box: the roof's half sizes along x and y */
+    double stiffness; /* N/m^2, K: radial spring per metre of rim */
+    double damping;   /* N s/m^2, C: radial dashpot per metre of rim */
+    double friction;  /* -, mu of the slider along the wall */
+} uk_edem_seal;
+
 /* Fix masks for uk_edem_fix (bit set = that component held at zero velocity). */
 enum {
     UK_EDEM_FIX_X = 1, UK_EDEM_FIX_Y = 2, UK_EDEM_FIX_Z = 4,
@@ -75,16 +100,18 @@ typedef struct {
     size_t n_loads;
     uk_edem_wall walls[UK_EDEM_MAX_WALLS];
     int n_walls;
+    uk_edem_seal seal;     /* rim seal (shape UK_EDEM_SEAL_NONE = none) */
     double contact_stiffness; /* N/m, element-spring normal stiffness (0 = stiffest in-plane pore spring) */
     double skin;           /* m, neighbour-list skin (<= 0: 0.3 r_min) */
     int max_contacts;      /* element-spring pair capacity per particle (0 = 8) */
 } uk_edem_params;
 
 /* Energy bookkeeping, J.  total = kinetic + rotational + spring + contact
- * + gravity + buoyancy + load; dissipated = work of dashpots, mass damping and
- * friction so far (>= 0); external = work of base excitation and caller forces. */
+ * + seal + gravity + buoyancy + load; dissipated = work of dashpots, mass
+ * damping and friction so far (>= 0); external = work of base excitation and
+ * caller forces. */
 typedef struct {
-    double kinetic, rotational, spring, contact, gravity, buoyancy, load;
+    double kinetic, rotational, spring, contact, seal, gravity, buoyancy, load;
     double total;
     double dissipated, external;
 } uk_edem_energy;
@@ -95,7 +122,32 @@ typedef struct {
     double dt_translation; /* s, limit from translation alone */
     double dt_rotation;   /* s, limit from rotation alone */
     size_t particle;      /* the particle that sets dt_crit */
+    double dt_unsealed;   /* s, the limit without the rim seal's springs and dashpots (= dt_crit without a seal) */
 } uk_edem_dt_report;
+
+/* The rim seal as built (uk_edem_seal_info). */
+typedef struct {
+    size_t particles;     /* rim particles carrying the seal (0 = no seal) */
+    int layers;           /* particle layers among them */
+    double length;        /* m, rim length: the sum of the particles' shares */
+    double k_min, k_max;  /* N/m, per-particle spring k_p */
+    double c_min, c_max;  /* N s/m, per-particle dashpot c_p */
+} uk_edem_seal_report;
+
+/* Rim seal and wall contacts, from the force evaluations (uk_edem_contacts_get). */
+typedef struct {
+    /* at the last force evaluation */
+    double seal_net;      /* N, magnitude of the sum of the seal forces on the roof */
+    double seal_max;      /* N, largest seal force on one particle */
+    size_t wall_touching; /* particles touching a wall (side walls and bottom) */
+    double wall_max;      /* N, largest force of one particle-wall contact */
+    /* over the evaluations since uk_edem_contacts_reset (times from then, s) */
+    double seal_net_peak, seal_net_peak_t;
+    double seal_max_peak, seal_max_peak_t;
+    size_t wall_events;   /* particle-wall contacts made (a particle coming to touch a wall) */
+    double wall_peak, wall_peak_t;
+    size_t wall_touching_peak; /* most particles touching a wall at once */
+} uk_edem_contacts;
 
 /* Defaults: steel-like E = 2.06e11, nu = 0.3, thickness 0, density 7850,
  * square lattice, no damping, friction 0.3, gravity 9.81, no liquid, no walls. */
@@ -136,6 +188,27 @@ int uk_edem_step_coupled(uk_edem *sys, double dt, const double accel_base[3], do
 
 /* Make uk_edem_forces valid at the current state (computes them if needed). */
 int uk_edem_refresh_forces(uk_edem *sys);
+
+/* The rim seal and wall contacts now and since the last reset. */
+void uk_edem_contacts_get(const uk_edem *sys, uk_edem_contacts *out);
+/* Start the tallies at the current state: times are counted from now,
+ * contacts already made are not events; the state's own forces are the
+ * first evaluation counted (so a peak at this instant is seen). */
+int uk_edem_contacts_reset(uk_edem *sys);
+
+/* Detach the seal (it exerts no force, e.g. while the roof settles on its
+ * own), and attach it again with the current positions as its rest state
+ * (radial springs at rest, stick springs unloaded).  A new system's seal
+ * is attached at the packed positions. */
+void uk_edem_seal_detach(uk_edem *sys);
+void uk_edem_seal_attach(uk_edem *sys);
+
+/* The rim seal as built (all zero without a seal). */
+void uk_edem_seal_info(const uk_edem *sys, uk_edem_seal_report *out);
+/* Seal force on each particle at the last force evaluation, [n][3] N (0 off the rim). */
+const double *uk_edem_seal_forces(const uk_edem *sys);
+/* Seal springs of particle i: k_p (N/m) and c_p (N s/m), both 0 off the rim. */
+void uk_edem_seal_springs(const uk_edem *sys, size_t i, double *k, double *c);
 
 /* Hold components of particle i at zero velocity (mask of UK_EDEM_FIX_*; 0 frees it). */
 int uk_edem_fix(uk_edem *sys, size_t i, unsigned mask);

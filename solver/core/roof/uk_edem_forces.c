@@ -11,7 +11,7 @@
 
 /* Turn the stored shear force into the current tangent plane (keeping its
  * magnitude) and add the increment -k vt dt. */
-static void shear_update(double *fs, const double *n, const double *vt, double k, double dt)
+void uk_edem_impl_shear_update(double *fs, const double *n, const double *vt, double k, double dt)
 {
     const double fn = uk_vec_dot(fs, n);
     if (fn != 0.0) {
@@ -27,6 +27,19 @@ static void shear_update(double *fs, const double *n, const double *vt, double k
 }
 
 /* ---- forces ---- */
+
+/* The contact tallies after an evaluation of the state at time t (s since the reset). */
+static void contacts_tally(uk_edem *s, double t, size_t wall_particles, size_t wall_events, double wall_max)
+{
+    uk_edem_contacts *c = &s->contacts;
+    c->wall_touching = wall_particles;
+    c->wall_max = wall_max;
+    c->wall_events += wall_events;
+    if (wall_particles > c->wall_touching_peak) c->wall_touching_peak = wall_particles;
+    if (wall_max > c->wall_peak) { c->wall_peak = wall_max; c->wall_peak_t = t; }
+    if (c->seal_net > c->seal_net_peak) { c->seal_net_peak = c->seal_net; c->seal_net_peak_t = t; }
+    if (c->seal_max > c->seal_max_peak) { c->seal_max_peak = c->seal_max; c->seal_max_peak_t = t; }
+}
 
 int uk_edem_impl_forces(uk_edem *s, double dt)
 {
@@ -76,7 +89,7 @@ int uk_edem_impl_forces(uk_edem *s, double dt)
         const double vn = uk_vec_dot(vrel, nrm);
         double vt[3];
         for (int k = 0; k < 3; k++) vt[k] = vrel[k] - vn * nrm[k];
-        shear_update(b->fs, nrm, vt, b->ks, dt);
+        uk_edem_impl_shear_update(b->fs, nrm, vt, b->ks, dt);
         const double dn = dist - b->d0;
         double fsp[3];
         for (int k = 0; k < 3; k++) fsp[k] = -b->kn * dn * nrm[k] + b->fs[k];
@@ -146,7 +159,7 @@ int uk_edem_impl_forces(uk_edem *s, double dt)
         double fn = s->kn_c * ov - cn * vn;
         if (fn < 0) fn = 0;
         else power += cn * vn * vn;
-        shear_update(p->fs, nrm, vt, s->ks_c, dt);
+        uk_edem_impl_shear_update(p->fs, nrm, vt, s->ks_c, dt);
         double ft[3];
         const double fs2 = uk_vec_dot(p->fs, p->fs), lim = s->mu * fn;
         if (fs2 > lim * lim) {
@@ -169,9 +182,15 @@ int uk_edem_impl_forces(uk_edem *s, double dt)
         }
     }
 
+    /* rim seal */
+    uk_edem_impl_seal_forces(s, dt, &power, &slip);
+
     /* rigid walls */
+    size_t wall_particles = 0, wall_events = 0;
+    double wall_max2 = 0.0;
     for (size_t i = 0; i < n; i++) {
         const double *x = s->x + 3 * i;
+        int on_wall = 0;
         for (int wk = 0; wk < s->n_walls; wk++) {
             const uk_edem_wall *wl = &s->walls[wk];
             double *fs = s->wall_fs + 3 * ((size_t)wk + (size_t)s->n_walls * i);
@@ -194,7 +213,9 @@ int uk_edem_impl_forces(uk_edem *s, double dt)
                 fs[0] = fs[1] = fs[2] = 0;
                 continue;
             }
+            if (!*touch) wall_events++;
             *touch = 1;
+            on_wall = 1;
             touching++;
             double arm[3], wa[3], vc[3], vt[3];
             for (int k = 0; k < 3; k++) arm[k] = -gap * nrm[k];
@@ -206,7 +227,7 @@ int uk_edem_impl_forces(uk_edem *s, double dt)
             double fn = s->kn_c * ov - cn * vn;
             if (fn < 0) fn = 0;
             else power += cn * vn * vn;
-            shear_update(fs, nrm, vt, s->ks_c, dt);
+            uk_edem_impl_shear_update(fs, nrm, vt, s->ks_c, dt);
             double ft[3];
             const double fs2 = uk_vec_dot(fs, fs), lim = s->mu * fn;
             if (fs2 > lim * lim) {
@@ -224,9 +245,13 @@ int uk_edem_impl_forces(uk_edem *s, double dt)
                 s->f[3 * i + k] += F[k];
                 s->t[3 * i + k] += tq[k];
             }
+            const double f2 = uk_vec_dot(F, F);
+            if (f2 > wall_max2) wall_max2 = f2;
         }
+        wall_particles += (size_t)on_wall;
     }
     s->n_touching = touching;
+    contacts_tally(s, s->time + dt - s->contacts_t0, wall_particles, wall_events, sqrt(wall_max2));
     s->dissipated += power * dt + slip;
     return UK_OK;
 }
@@ -310,7 +335,8 @@ void uk_edem_energy_get(const uk_edem *s, uk_edem_energy *e)
             const double *fs = s->wall_fs + 3 * ((size_t)k + (size_t)s->n_walls * i);
             if (s->ks_c > 0) e->contact += 0.5 * uk_vec_dot(fs, fs) / s->ks_c;
         }
-    e->total = e->kinetic + e->rotational + e->spring + e->contact + e->gravity + e->buoyancy + e->load;
+    e->seal = uk_edem_impl_seal_energy(s);
+    e->total = e->kinetic + e->rotational + e->spring + e->contact + e->seal + e->gravity + e->buoyancy + e->load;
     e->dissipated = s->dissipated;
     e->external = s->external;
 }

@@ -57,6 +57,26 @@ struct uk_edem {
 
     /* contact model */
     double kn_c, ks_c, zeta_c, mu;
+    uint8_t *walls_faced;     /* [n] walls the particle faces (nearest to them within 2r), for the step limit */
+
+    /* rim seal (uk_edem_seal.c) */
+    int seal_disk;            /* 1: radial about the z axis; 0: along seal_dir */
+    int seal_detached;        /* 1: the seal exerts no force (uk_edem_seal_detach) */
+    double seal_mu;
+    size_t n_seal;
+    int seal_layers;
+    int32_t *seal_particle;   /* [n_seal] */
+    int32_t *seal_of;         /* [n] index into the seal arrays, -1 off the rim */
+    double *seal_k, *seal_c;  /* [n_seal] N/m, N s/m */
+    double *seal_share;       /* [n_seal] m of rim */
+    double *seal_dir;         /* [n_seal][3] box: outward unit normal of the nearest side */
+    double *seal_rest;        /* [n_seal] m: disk: rest radius; box: rest x.dir */
+    double *seal_fs;          /* [n_seal][3] N, stick spring force (incremental) */
+    double *seal_f;           /* [n][3] N, total seal force on each particle */
+
+    /* contact tallies (uk_edem_contacts) */
+    uk_edem_contacts contacts;
+    double contacts_t0;       /* s, sys time at the last reset */
 
     /* global */
     double gravity, rho_liquid, level, mass_damping, accel_z;
@@ -80,5 +100,19 @@ int uk_edem_impl_forces(uk_edem *sys, double dt);
 
 /* Rebuild the element-spring candidate list (no allocation). */
 int uk_edem_impl_neighbours(uk_edem *sys);
+
+/* Turn the stored shear force fs into the plane normal to the unit vector n
+ * (keeping its magnitude) and add the increment -k vt dt. */
+void uk_edem_impl_shear_update(double *fs, const double *n, const double *vt, double k, double dt);
+
+/* The rim seal: pick the rim particles of the footprint, their shares and
+ * springs (k_layer[i]: the particle's layer, 0 = bottom; allocates; creation only). */
+int uk_edem_impl_seal_create(uk_edem *sys, const uk_edem_seal *seal, const int *k_layer);
+void uk_edem_impl_seal_free(uk_edem *sys);
+/* Seal forces at the current state added to sys->f (and into sys->seal_f);
+ * dashpot power (W) into *power, slider slip (J) into *slip. */
+void uk_edem_impl_seal_forces(uk_edem *sys, double dt, double *power, double *slip);
+/* Seal spring energy, J. */
+double uk_edem_impl_seal_energy(const uk_edem *sys);
 
 #endif

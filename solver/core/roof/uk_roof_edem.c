@@ -1,5 +1,6 @@
 /* uk_roof_edem — the EDEM particle roof behind the roof model's ops table
- * (uk_roof_model.h), and its static balance at the coupled start. */
+ * (uk_roof_model.h), and its static balance at the coupled start (the rim
+ * seal detached while the roof settles, then attached to the settled roof). */
 #include "uk_roof_edem.h"
 
 #include <math.h>
@@ -70,7 +71,7 @@ static void op_energy(const void *impl, double out[3])
     uk_edem_energy e;
     uk_edem_energy_get(((const edem_roof *)impl)->sys, &e);
     out[0] = e.kinetic + e.rotational;
-    out[1] = e.spring + e.contact + e.gravity + e.buoyancy + e.load;
+    out[1] = e.spring + e.contact + e.seal + e.gravity + e.buoyancy + e.load;
     out[2] = e.total;
 }
 
@@ -180,10 +181,39 @@ static int op_equilibrate(void *impl, const uk_roof *roof, double gravity, doubl
 {
     uk_edem *e = ((edem_roof *)impl)->sys;
     memset(report, 0, sizeof *report);
+    /* the roof finds its balance on its own; the rim seal is fitted to it */
+    uk_edem_seal_detach(e);
     UK_CALL(precompress(e, roof, gravity));
     if (do_settle) UK_CALL(settle(e, roof, gravity, liquid_density, dt, t_max, report));
+    uk_edem_seal_attach(e);
     return UK_OK;
 }
+
+static void op_contacts(const void *impl, uk_roof_contacts *out)
+{
+    const uk_edem *e = ((const edem_roof *)impl)->sys;
+    uk_edem_contacts c;
+    uk_edem_seal_report sr;
+    uk_edem_contacts_get(e, &c);
+    uk_edem_seal_info(e, &sr);
+    *out = (uk_roof_contacts){
+        .seal = sr.particles > 0,
+        .seal_net = c.seal_net,
+        .seal_max = c.seal_max,
+        .wall_touching = c.wall_touching,
+        .wall_max = c.wall_max,
+        .seal_net_peak = c.seal_net_peak,
+        .seal_net_peak_t = c.seal_net_peak_t,
+        .seal_max_peak = c.seal_max_peak,
+        .seal_max_peak_t = c.seal_max_peak_t,
+        .wall_events = c.wall_events,
+        .wall_peak = c.wall_peak,
+        .wall_peak_t = c.wall_peak_t,
+        .wall_touching_peak = c.wall_touching_peak,
+    };
+}
+
+static int op_contacts_reset(void *impl) { return uk_edem_contacts_reset(((edem_roof *)impl)->sys); }
 
 static void op_destroy(void *impl)
 {
@@ -211,6 +241,8 @@ static const uk_roof_ops edem_ops = {
     .bonds = op_bonds,
     .energy = op_energy,
     .critical_dt = op_critical_dt,
+    .contacts = op_contacts,
+    .contacts_reset = op_contacts_reset,
     .destroy = op_destroy,
 };
 

@@ -2,7 +2,8 @@
  * (uk_roof_model.h).  Its static balance (equilibrate): every particle
  * column's vertical pore springs pre-compressed by the weight above, then,
  * when the columns are out of balance (a pontoon heavier than the deck), a
- * mass-damped settling on the hydrostatic support (docs/coupling.md). */
+ * mass-damped settling on the hydrostatic support (docs/coupling.md); the
+ * rim seal is detached meanwhile and attached to the settled roof. */
 #ifndef UK_ROOF_EDEM_H
 #define UK_ROOF_EDEM_H
 

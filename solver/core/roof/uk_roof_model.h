@@ -29,6 +29,22 @@ typedef struct {
     double settle_s;     /* s of roof time spent settling (0 = none needed) */
 } uk_roof_equilibrium;
 
+/* The roof's rim seal and wall contacts (uk_roof_ops.contacts): now (the
+ * last force evaluation) and since the last contacts_reset, over every
+ * force evaluation of the model (not only the records). */
+typedef struct {
+    int seal;             /* 1 when the roof has a rim seal */
+    double seal_net;      /* N, magnitude of the net seal force on the roof now */
+    double seal_max;      /* N, largest seal force on one particle now */
+    size_t wall_touching; /* particles touching a wall now (side walls and bottom) */
+    double wall_max;      /* N, largest force of one particle-wall contact now */
+    double seal_net_peak, seal_net_peak_t; /* N, s: largest net seal force and when */
+    double seal_max_peak, seal_max_peak_t; /* N, s: largest seal force on one particle and when */
+    size_t wall_events;   /* particle-wall contacts made since the reset */
+    double wall_peak, wall_peak_t;         /* N, s: largest particle-wall contact force and when */
+    size_t wall_touching_peak;             /* most particles touching a wall at once */
+} uk_roof_contacts;
+
 typedef struct {
     const char *name; /* for the plan: "EDEM" */
     size_t (*count)(const void *impl);
@@ -57,6 +73,10 @@ typedef struct {
     void (*bonds)(const void *impl, int32_t *pairs, double *rest_length);
     void (*energy)(const void *impl, double out[3]);    /* J: kinetic, potential, total */
     double (*critical_dt)(const void *impl);            /* s, stability limit of the explicit step */
+    void (*contacts)(const void *impl, uk_roof_contacts *out);
+    /* Start the contact tallies at the current state (times from here on;
+     * contacts already made are not events). */
+    int (*contacts_reset)(void *impl);
     void (*destroy)(void *impl);
 } uk_roof_ops;
 
