@@ -970,7 +970,8 @@ static void test_step_limit_wall_and_seal(void **state)
     assert_true(dt_K[0] <= dt_none && dt_K[1] <= dt_K[0] && dt_K[2] < dt_K[1]);
 }
 
-/* Scene -> params: walls from the tank, buoyancy only for fluid: hydrostatic. */
+/* Scene -> params: walls from the tank, buoyancy only for fluid: hydrostatic,
+ * the seal on the roof's footprint. */
 static void test_params_from_scene(void **state)
 {
     (void)state;
@@ -992,6 +993,12 @@ static void test_params_from_scene(void **state)
     assert_int_equal(p.walls[0].type, UK_EDEM_WALL_CYLINDER);
     assert_true(p.walls[1].point[2] == -0.6 && p.walls[1].normal[2] == 1.0);
     assert_true(p.liquid_density == 998.0 && p.friction == 0.4 && p.density == 950.0);
+    assert_int_equal(p.seal.shape, UK_EDEM_SEAL_NONE); /* no roof.seal: no seal */
+    sc.roof.rim_gap = 0.02;
+    sc.roof.seal = (uk_seal_settings){.on = 1, .stiffness = 1e4, .damping = 50, .friction = 0.3};
+    assert_int_equal(uk_setup_roof_params(&sc, &p), UK_OK);
+    assert_int_equal(p.seal.shape, UK_EDEM_SEAL_DISK);
+    assert_true(p.seal.radius == 0.5 - 0.02 && p.seal.stiffness == 1e4 && p.seal.damping == 50 && p.seal.friction == 0.3);
     sc.fluid = UK_FLUID_BEM;
     sc.tank.shape = UK_TANK_BOX;
     sc.tank.length = 2.0;
@@ -999,6 +1006,15 @@ static void test_params_from_scene(void **state)
     assert_int_equal(uk_setup_roof_params(&sc, &p), UK_OK);
     assert_int_equal(p.n_walls, 5);
     assert_true(p.liquid_density == 0.0);
+    assert_int_equal(p.seal.shape, UK_EDEM_SEAL_BOX);
+    assert_true(p.seal.hx == 1.0 - 0.02 && p.seal.hy == 0.5 - 0.02);
+    /* a geo tank's roof is the disk of tank.radius less the rim gap */
+    sc.tank.shape = UK_TANK_GEO;
+    sc.tank.radius = 0.4;
+    assert_int_equal(uk_setup_roof_params(&sc, &p), UK_OK);
+    assert_int_equal(p.seal.shape, UK_EDEM_SEAL_DISK);
+    assert_true(p.seal.radius == 0.4 - 0.02);
+    assert_int_equal(p.n_walls, 1); /* the bottom only: the seal needs no wall */
 }
 
 int main(void)

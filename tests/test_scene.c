@@ -103,6 +103,68 @@ static void test_roof_defaults(void **state)
     assert_non_null(strstr(uk_error_message(), "roof.friction: expected a non-negative Coulomb friction coefficient, got -1"));
 }
 
+/* roof.seal: values, defaults, no seal without the key, and the errors
+ * (bad numbers, a missing stiffness, no rim gap) naming file:line:column. */
+static const char *seal_roof = "roof:\n"
+                               "  type: plate\n"
+                               "  particle_radius: 0.02\n"
+                               "  density: 950\n"
+                               "  rim_gap: %s\n"
+                               "  seal: %s\n";
+
+static int seal_load(const char *rim_gap, const char *seal, uk_scene **s)
+{
+    char text[2048], roof[512];
+    snprintf(roof, sizeof roof, seal_roof, rim_gap, seal);
+    snprintf(text, sizeof text, "%s%s", base_scene, roof);
+    return uk_scene_load_text(text, "bad.yaml", ".", s);
+}
+
+static void seal_error(const char *rim_gap, const char *seal, const char *expected)
+{
+    uk_scene *s = NULL;
+    assert_int_equal(seal_load(rim_gap, seal, &s), UK_ERR_INPUT);
+    assert_null(s);
+    const char *msg = uk_error_message();
+    if (!strstr(msg, expected)) fail_msg("message \"%s\" lacks \"%s\"", msg, expected);
+    assert_null(strchr(msg, '\n'));
+}
+
+static void test_roof_seal(void **state)
+{
+    (void)state;
+    uk_scene *s = NULL;
+    assert_int_equal(seal_load("0.02", "{stiffness: 1.0e4, damping: 50, friction: 0.3}", &s), UK_OK);
+    assert_true(s->roof.seal.on == 1);
+    assert_true(s->roof.seal.stiffness == 1e4 && s->roof.seal.damping == 50.0 && s->roof.seal.friction == 0.3);
+    uk_scene_destroy(&s);
+    assert_int_equal(seal_load("0.02", "{stiffness: 2000}", &s), UK_OK);
+    assert_true(s->roof.seal.on == 1 && s->roof.seal.stiffness == 2000.0);
+    assert_true(s->roof.seal.damping == 0.0 && s->roof.seal.friction == 0.0); /* documented defaults */
+    uk_scene_destroy(&s);
+    char text[2048];
+    snprintf(text, sizeof text, "%sroof: {type: plate, particle_radius: 0.02, density: 950, rim_gap: 0.02}\n", base_scene);
+    assert_int_equal(uk_scene_load_text(text, "mem.yaml", ".", &s), UK_OK);
+    assert_true(s->roof.seal.on == 0); /* no key, no seal */
+    uk_scene_destroy(&s);
+
+    /* the values sit on line 13: "  seal: {stiffness: " is 20 characters */
+    seal_error("0.02", "{stiffness: -5}",
+               "bad.yaml:13:21: roof.seal.stiffness: expected a positive stiffness in N/m^2 (per metre of rim), got -5");
+    seal_error("0.02", "{stiffness: 0}", "bad.yaml:13:21: roof.seal.stiffness: expected a positive stiffness");
+    seal_error("0.02", "{stiffness: stiff}",
+               "bad.yaml:13:21: roof.seal.stiffness: expected a positive stiffness in N/m^2 (per metre of rim), got \"stiff\"");
+    seal_error("0.02", "{stiffness: 1e4, damping: -50}",
+               "bad.yaml:13:35: roof.seal.damping: expected a non-negative damping in N s/m^2 (per metre of rim), got -50");
+    seal_error("0.02", "{stiffness: 1e4, friction: lots}",
+               "bad.yaml:13:36: roof.seal.friction: expected a non-negative Coulomb friction coefficient, got \"lots\"");
+    seal_error("0.02", "{damping: 50}", "bad.yaml:13:3: roof.seal.stiffness: missing (expected a positive stiffness");
+    seal_error("0.02", "{stiffness: 1e4, preload: 3}", "bad.yaml:13:35: roof.seal.preload: unknown key");
+    seal_error("0.02", "soft", "bad.yaml:13:9: roof.seal: expected a section {stiffness, damping, friction}");
+    seal_error("0", "{stiffness: 1e4}",
+               "bad.yaml:13:3: roof.seal: needs a rim gap for the seal to fill: expected roof.rim_gap > 0 m, got 0");
+}
+
 static void test_axis_vector(void **state)
 {
     (void)state;
@@ -248,7 +310,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_example_scenes_load), cmocka_unit_test(test_seed_validation_values),
         cmocka_unit_test(test_defaults),            cmocka_unit_test(test_axis_vector),
-        cmocka_unit_test(test_roof_defaults),
+        cmocka_unit_test(test_roof_defaults),       cmocka_unit_test(test_roof_seal),
         cmocka_unit_test(test_wrong_type),          cmocka_unit_test(test_unknown_key),
         cmocka_unit_test(test_missing_key),         cmocka_unit_test(test_out_of_range),
         cmocka_unit_test(test_inconsistent_geometry), cmocka_unit_test(test_missing_geo_file),

@@ -80,6 +80,10 @@ static const key_description descriptions[] = {
     {"roof.break_force", "a non-negative force in N (0 = no force limit)"},
     {"roof.time_step", "a non-negative time step in s (0 = half the stability limit)"},
     {"roof.mass_damping", "a non-negative damping rate in 1/s"},
+    {"roof.seal", "a section {stiffness, damping, friction}"},
+    {"roof.seal.stiffness", "a positive stiffness in N/m^2 (per metre of rim)"},
+    {"roof.seal.damping", "a non-negative damping in N s/m^2 (per metre of rim)"},
+    {"roof.seal.friction", "a non-negative Coulomb friction coefficient"},
     {"nonlinear.smoothing_interval", "a whole number of steps >= 0 (0 = never)"},
     {"nonlinear.smoothing_strength", "a relaxation strength in [0, 1]"},
     {"nonlinear.volume_correction", "true or false"},
@@ -363,6 +367,24 @@ static int validate_excitation(uk_scene *s)
     return UK_OK;
 }
 
+/* roof.seal: stiffness required, damping and friction optional; the seal
+ * sits in the rim gap, so it needs one. */
+static int validate_seal(uk_scene *s)
+{
+    uk_seal_settings *sl = &s->roof.seal;
+    sl->on = present(s, "roof.seal");
+    if (!sl->on) return UK_OK;
+    if (!present(s, "roof.seal.stiffness"))
+        return uk_scene_error(s, "roof.seal.stiffness", "missing (expected %s)", describe("roof.seal.stiffness"));
+    UK_CALL(expect_positive(s, "roof.seal.stiffness", sl->stiffness));
+    UK_CALL(expect_nonnegative(s, "roof.seal.damping", sl->damping));
+    UK_CALL(expect_nonnegative(s, "roof.seal.friction", sl->friction));
+    if (!(s->roof.rim_gap > 0.0))
+        return uk_scene_error(s, "roof.seal", "needs a rim gap for the seal to fill: expected roof.rim_gap > 0 m, got %g "
+                              "(a roof touching the wall has no seal)", s->roof.rim_gap);
+    return UK_OK;
+}
+
 static int validate_roof(uk_scene *s)
 {
     uk_roof_settings *r = &s->roof;
@@ -393,6 +415,7 @@ static int validate_roof(uk_scene *s)
     const double values[] = {r->damping_ratio, r->contact_damping_ratio, r->friction, r->bond_gap,
                              r->break_strain, r->break_force, r->time_step, r->mass_damping};
     for (size_t k = 0; k < sizeof values / sizeof values[0]; k++) UK_CALL(expect_nonnegative(s, nonneg[k], values[k]));
+    UK_CALL(validate_seal(s));
 
     double hx, hy;
     if (s->tank.shape == UK_TANK_GEO && s->tank.radius <= 0.0)

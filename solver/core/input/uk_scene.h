@@ -64,6 +64,14 @@ typedef struct {
     size_t n_probes;
 } uk_output_settings;
 
+/* roof.seal: the rim seal between the roof edge and the wall (docs/scenes.md). */
+typedef struct {
+    int on;           /* 1 when roof.seal is given */
+    double stiffness; /* N/m^2, radial spring per metre of rim (required, > 0) */
+    double damping;   /* N s/m^2, radial dashpot per metre of rim (default 0) */
+    double friction;  /* -, Coulomb coefficient along the wall (default 0) */
+} uk_seal_settings;
+
 typedef struct {
     uk_roof_type type;      /* UK_ROOF_NONE when the scene has no roof section */
     double particle_radius; /* m */
@@ -86,6 +94,7 @@ typedef struct {
     double break_force;           /* roof.break_force: N, pore-spring force limit (0 = off) */
     double time_step;             /* roof.time_step: s, EDEM step (0 = 0.5 of the stability limit) */
     double mass_damping;          /* roof.mass_damping: 1/s, global damping -c m v to settle static load cases (0 = off) */
+    uk_seal_settings seal;        /* roof.seal (seal.on = 0: none) */
 } uk_roof_settings;
 
 typedef struct {

@@ -263,6 +263,12 @@ static const cyaml_schema_field_t load_fields[] = {
     CYAML_FIELD_END};
 static const cyaml_schema_value_t load_schema = {CYAML_VALUE_MAPPING(CYAML_FLAG_DEFAULT, uk_load, load_fields)};
 
+static const cyaml_schema_field_t seal_fields[] = {
+    CYAML_FIELD_FLOAT("stiffness", OPT, uk_seal_settings, stiffness),
+    CYAML_FIELD_FLOAT("damping", OPT, uk_seal_settings, damping),
+    CYAML_FIELD_FLOAT("friction", OPT, uk_seal_settings, friction),
+    CYAML_FIELD_END};
+
 static const cyaml_schema_field_t roof_fields[] = {
     CYAML_FIELD_ENUM("type", CYAML_FLAG_DEFAULT, uk_roof_settings, type, roof_strings, N_OF(roof_strings)),
     CYAML_FIELD_FLOAT("particle_radius", CYAML_FLAG_DEFAULT, uk_roof_settings, particle_radius),
@@ -284,6 +290,7 @@ static const cyaml_schema_field_t roof_fields[] = {
     CYAML_FIELD_FLOAT("break_force", OPT, uk_roof_settings, break_force),
     CYAML_FIELD_FLOAT("time_step", OPT, uk_roof_settings, time_step),
     CYAML_FIELD_FLOAT("mass_damping", OPT, uk_roof_settings, mass_damping),
+    CYAML_FIELD_MAPPING("seal", OPT, uk_roof_settings, seal, seal_fields),
     CYAML_FIELD_END};
 
 static const cyaml_schema_field_t nonlinear_fields[] = {

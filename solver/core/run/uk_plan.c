@@ -59,6 +59,16 @@ static int plan_roof_model(const uk_scene *s, const uk_roof *roof, uk_plan *p)
         uk_edem_dt_report_get(sys, &rep);
         p->roof_dt_particle = rep.particle;
         p->roof_dt_rotation = rep.dt_rotation < rep.dt_translation;
+        p->roof_dt_unsealed = rep.dt_unsealed;
+        uk_edem_seal_report sr;
+        uk_edem_seal_info(sys, &sr);
+        p->seal_particles = sr.particles;
+        p->seal_layers = sr.layers;
+        p->seal_length = sr.length;
+        p->seal_k_min = sr.k_min;
+        p->seal_k_max = sr.k_max;
+        p->seal_c_min = sr.c_min;
+        p->seal_c_max = sr.c_max;
     }
     p->roof_dt_from_scene = s->roof.time_step > 0.0;
     return UK_OK;
@@ -194,6 +204,18 @@ void uk_plan_describe(const uk_plan *p, const uk_scene *s, const uk_mesh *mesh, 
             ADD("             %zu sub-step%s of %.4g s = %.2f of the limit in each liquid step (at most %.4g s%s)\n",
                 p->roof_substeps, p->roof_substeps == 1 ? "" : "s", p->roof_dt, p->roof_dt / p->roof_dt_crit,
                 p->roof_dt_max, p->roof_dt_from_scene ? ", roof.time_step" : " by default");
+        const uk_seal_settings *sl = &s->roof.seal;
+        if (p->seal_particles > 0) {
+            ADD("  seal       K = %g N/m^2, C = %g N s/m^2, mu = %g on %zu rim particles (%d layer%s, rim %.4g m):\n",
+                sl->stiffness, sl->damping, sl->friction, p->seal_particles, p->seal_layers,
+                p->seal_layers == 1 ? "" : "s", p->seal_length);
+            ADD("             k_p %.4g to %.4g N/m, c_p %.4g to %.4g N s/m each; the limit without the seal %.4g s\n",
+                p->seal_k_min, p->seal_k_max, p->seal_c_min, p->seal_c_max, p->roof_dt_unsealed);
+        } else if (s->roof.rim_gap > 0.0) {
+            ADD("  seal       none (roof free to sway up to the rim gap of %g m; roof.seal sets one)\n", s->roof.rim_gap);
+        } else {
+            ADD("  seal       none (no rim gap: the roof edge meets the wall)\n");
+        }
     } else {
         ADD("  roof       none: no particle code runs\n");
     }

@@ -37,6 +37,12 @@ typedef struct uk_plan {
     size_t roof_dt_particle; /* the particle that sets the limit */
     int roof_dt_rotation;  /* 1 when its rotation sets it, 0 its translation */
     int roof_dt_from_scene;
+    double roof_dt_unsealed; /* s, the limit without the rim seal (= roof_dt_crit without one) */
+    size_t seal_particles; /* rim particles carrying the seal (0 = no seal) */
+    int seal_layers;       /* their layers */
+    double seal_length;    /* m, rim length they share */
+    double seal_k_min, seal_k_max; /* N/m, per-particle seal springs */
+    double seal_c_min, seal_c_max; /* N s/m, per-particle seal dashpots */
     uk_liquid_params liquid_params; /* the liquid and its tank */
     uk_mel_options nonlinear; /* the nonlinear surface's settings */
     uk_couple_options couple; /* the coupling's settings (liquid with roof) */

@@ -89,6 +89,18 @@ int uk_setup_roof_params(const uk_scene *scene, uk_edem_params *p)
             memcpy(wl->normal, nrm[k], sizeof wl->normal);
         }
     }
+    /* The rim seal on the roof's footprint: a rectangle in a box, otherwise the
+     * disk of tank.radius less the rim gap (a geo tank's roof is that disk too,
+     * docs/packing.md), whatever the walls. */
+    if (rs->seal.on) {
+        p->seal.shape = tk->shape == UK_TANK_BOX ? UK_EDEM_SEAL_BOX : UK_EDEM_SEAL_DISK;
+        p->seal.radius = tk->radius - rs->rim_gap;
+        p->seal.hx = 0.5 * tk->length - rs->rim_gap;
+        p->seal.hy = 0.5 * tk->width - rs->rim_gap;
+        p->seal.stiffness = rs->seal.stiffness;
+        p->seal.damping = rs->seal.damping;
+        p->seal.friction = rs->seal.friction;
+    }
     /* Geo tanks: walls from the mesh are not supported yet; bottom only. */
     uk_edem_wall *bt = &p->walls[p->n_walls++];
     bt->type = UK_EDEM_WALL_PLANE;

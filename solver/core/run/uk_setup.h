@@ -32,7 +32,7 @@ int uk_setup_mel(const uk_scene *scene, const uk_mesh *mesh, const uk_mel_option
 /* The roof's particle-system parameters from a scene (roof material, density,
  * lattice, damping, friction, breakage, gravity, liquid density when fluid
  * is hydrostatic, walls from the tank: cylinder or box sides and the flat
- * bottom, point and uniform loads).  The scene must outlive the params
+ * bottom, point and uniform loads, the rim seal on the roof's footprint).  The scene must outlive the params
  * (loads are borrowed). */
 int uk_setup_roof_params(const uk_scene *scene, uk_edem_params *p);
 
