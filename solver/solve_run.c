@@ -118,6 +118,16 @@ int solve_run_main(int argc, char **argv)
                    sum.wall_s > 0 ? (double)plan.n_particles * sum.steps / sum.wall_s : 0.0, sum.max_abs_eta,
                    sum.broken_bonds);
         }
+        if (plan.roof) {
+            if (sum.roof_seal)
+                printf("         roof: seal force max %.4g N at t = %.4g s;", sum.seal_force_max, sum.seal_force_max_t);
+            else
+                printf("         roof: no seal;");
+            printf(" wall contacts: %zu events", sum.wall_events);
+            if (sum.wall_force_max > 0.0)
+                printf(", largest %.4g N at t = %.4g s", sum.wall_force_max, sum.wall_force_max_t);
+            printf("\n");
+        }
         printf("         energy %.6g J -> %.6g J; written %s\n", sum.energy_first, sum.energy_last, out);
     }
 cleanup:

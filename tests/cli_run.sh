@@ -38,6 +38,9 @@ sed -e 's/^  end: .*/  end: 2.0e-4/' -e 's/  interval: 0.02/  interval: 5.0e-5/'
   || bad "roof solve: $(cat "$tmp/err")"
 check 'grep -q "roof       EDEM single-deck" "$tmp/r/solve.log"' "roof plan line"
 check 'grep -q "hydrostatic stand-in (no BEM)" "$tmp/r/solve.log"' "hydrostatic scene runs no BEM"
+check 'grep -q "seal       none (roof free to sway up to the rim gap of 0.02 m" "$tmp/r/solve.log"' "no seal in the plan"
+check 'grep -q "^         roof: no seal; wall contacts: 0 events" "$tmp/r/solve.log"' \
+  "roof summary line: $(grep "roof:" "$tmp/r/solve.log")"
 "$bin/ukiyane-post" "$tmp/r/results.h5" --out "$tmp/r" --vtk "$tmp/r/vtk" -q 2> "$tmp/err" || bad "roof post: $(cat "$tmp/err")"
 check '[ "$(head -1 "$tmp/r/roof_displacement.csv")" = "t,center_dx,center_dy,center_dz,rim_dx,rim_dy,rim_dz" ]' \
   "roof_displacement.csv header: $(head -1 "$tmp/r/roof_displacement.csv" 2>/dev/null)"
@@ -45,12 +48,18 @@ check '[ -s "$tmp/r/vtk/roof.vtk.series" ]' "roof VTK series"
 check '/usr/bin/python3 tests/support/vtk_check.py "$tmp/r/vtk/roof_0004.vtk" --cell-arrays bond_force,cell_kind --point-arrays displacement,velocity,force > /dev/null' \
   "roof VTK: particles with displacement, velocity, force; bonds as line cells with their force"
 
-# liquid and roof coupled: the thesis's roof scene for 0.05 s
-sed -e 's/^  end: .*/  end: 0.05/' -e 's/^  interval: .*/  interval: 0.01/' scenes/seed-floating-roof.yaml > "$tmp/coupled.yaml"
+# liquid and roof coupled: the thesis's roof scene for 0.05 s, with a rim seal
+sed -e 's/^  end: .*/  end: 0.05/' -e 's/^  interval: .*/  interval: 0.01/' \
+    -e 's/^  rim_gap: .*/  rim_gap: 0.01\n  seal: {stiffness: 1.0e4, damping: 50.0, friction: 0.3}/' \
+    scenes/seed-floating-roof.yaml > "$tmp/coupled.yaml"
 "$bin/ukiyane-mesh" "$tmp/coupled.yaml" -o "$tmp/c/mesh.h5" -q 2> "$tmp/err" || bad "coupled mesh: $(cat "$tmp/err")"
 "$bin/ukiyane-solve" run "$tmp/c/mesh.h5" -o "$tmp/c/results.h5" > "$tmp/c/solve.log" 2> "$tmp/err" \
   || bad "coupled solve: $(cat "$tmp/err")"
 check 'grep -q "coupling   implicit" "$tmp/c/solve.log"' "coupled plan line"
+check 'grep -q "seal       K = 10000 N/m^2, C = 50 N s/m^2, mu = 0.3 on [0-9]* rim particles (3 layers" "$tmp/c/solve.log"' \
+  "seal plan line: $(grep -A1 "seal  " "$tmp/c/solve.log")"
+check 'grep -Eq "^         roof: seal force max [0-9.e+-]+ N at t = [0-9.e+-]+ s; wall contacts: 0 events" "$tmp/c/solve.log"' \
+  "coupled roof summary line: $(grep "roof:" "$tmp/c/solve.log")"
 "$bin/ukiyane-post" "$tmp/c/results.h5" --out "$tmp/c" -q 2> "$tmp/err" || bad "coupled post: $(cat "$tmp/err")"
 for f in profiles.png roof_displacement.png wave_heights.png; do
   check '[ "$(head -c 4 "$tmp/c/$f" | od -An -c | tr -d " ")" = "211PNG" ]' "coupled: $f is a PNG"

@@ -5,7 +5,9 @@
  *  - the plan refuses a nonlinear surface under a full-cover roof at its key;
  *  - a stretched pore spring reads as tension (> 0, = k_n x stretch) in the
  *    results of the roof alone and of the roof on the liquid: one bond-force
- *    routine for every composition.
+ *    routine for every composition;
+ *  - a rim seal holds a shaken roof's sway (the seal force and the wall
+ *    contacts in the results and the summary).
  */
 #include "uk_test_support.h"
 
@@ -242,6 +244,114 @@ static void test_bond_tension_alone_and_coupled(void **state)
     }
 }
 
+/* The rim seal holds the roof's sway: a plate on the hydrostatic stand-in
+ * shaken sideways (no liquid to drag it) drifts until it meets the wall
+ * without a seal; with one it sways about its place.  The results file
+ * carries the seal force and the wall contacts per record, the summary the
+ * run's largest and its tally. */
+static const char *sway_scene =
+    "tank: {shape: cylinder, radius: 0.5, liquid_depth: 0.5, height: 1.0}\n"
+    "mesh: {size: 0.15}\n"
+    "fluid: hydrostatic\n"
+    "excitation: {type: sine, axis: x, amplitude: 0.5, frequency: 0.8}\n"
+    "time: {end: 0.6}\n"
+    "output: {interval: 0.01}\n"
+    "roof: {type: plate, particle_radius: 0.04, density: 900, layers: 2, rim_gap: 0.03,\n"
+    "       material: {young: 1e7, poisson: 0.3}%s}\n";
+
+typedef struct {
+    double sway;          /* m, largest |mean x displacement| over the records */
+    double seal_rec_max;  /* N, largest recorded net seal force */
+    double wall_rec_max;  /* N, largest recorded wall contact force */
+    double touching_max;  /* most particles touching a wall in a record */
+    double mass;          /* kg */
+    double rim;           /* m, the seal's rim length (0: no seal) */
+    uk_run_summary sum;
+} sway_result;
+
+static void sway_run(const char *seal, sway_result *res)
+{
+    char text[2048];
+    snprintf(text, sizeof text, sway_scene, seal);
+    case_data c;
+    memset(&c, 0, sizeof c);
+    CHECK_OK(uk_scene_load_text(text, "sway.yaml", ".", &c.scene));
+    CHECK_OK(uk_roof_pack(c.scene, &c.roof));
+    uk_mesher_report rep;
+    CHECK_OK(uk_mesher_build(c.scene, c.roof, 1.0, &c.mesh, &rep));
+    uk_plan plan;
+    CHECK_OK(uk_plan_make(c.scene, c.mesh, c.roof, &plan));
+    char desc[4096];
+    uk_plan_describe(&plan, c.scene, c.mesh, desc, sizeof desc);
+    assert_non_null(strstr(desc, seal[0] ? "  seal       K = 10000 N/m^2" : "  seal       none (roof free to sway"));
+    res->rim = plan.seal_length;
+    res->mass = c.roof->mass;
+    char *dir = uk_test_tmpdir(), *out = uk_test_join(dir, "results.h5");
+    CHECK_OK(uk_run_execute(c.scene, c.mesh, c.roof, &plan, NULL, out, NULL, NULL, &res->sum));
+    uk_h5io_reader *rd = NULL;
+    CHECK_OK(uk_h5io_reader_open(out, &rd));
+    const size_t P = c.roof->n, T = uk_h5io_reader_records(rd);
+    double *x = malloc(3 * P * sizeof *x);
+    double x0 = 0;
+    res->sway = res->seal_rec_max = res->wall_rec_max = res->touching_max = 0;
+    for (size_t k = 0; k < T; k++) {
+        double seal_f, wall_f, touching;
+        CHECK_OK(uk_h5io_reader_read(rd, UK_RESULTS_ROOF_POSITIONS, k, x, 3 * P));
+        CHECK_OK(uk_h5io_reader_read(rd, UK_RESULTS_SEAL_FORCE, k, &seal_f, 1));
+        CHECK_OK(uk_h5io_reader_read(rd, UK_RESULTS_WALL_FORCE_MAX, k, &wall_f, 1));
+        CHECK_OK(uk_h5io_reader_read(rd, UK_RESULTS_WALL_CONTACTS, k, &touching, 1));
+        double xm = 0;
+        for (size_t i = 0; i < P; i++) xm += x[3 * i] / P;
+        if (k == 0) x0 = xm;
+        res->sway = fmax(res->sway, fabs(xm - x0));
+        res->seal_rec_max = fmax(res->seal_rec_max, seal_f);
+        res->wall_rec_max = fmax(res->wall_rec_max, wall_f);
+        res->touching_max = fmax(res->touching_max, touching);
+    }
+    free(x);
+    uk_h5io_reader_close(&rd);
+    uk_plan_release(&plan);
+    free(out);
+    free(dir);
+    case_free(&c);
+}
+
+static void test_seal_holds_sway(void **state)
+{
+    (void)state;
+    sway_result free_roof, sealed;
+    sway_run("", &free_roof);
+    sway_run(", seal: {stiffness: 1.0e4, damping: 50, friction: 0.3}", &sealed);
+    const double K = 1e4, a = 0.5;
+    const double quasi_static = sealed.mass * a / (0.5 * K * sealed.rim); /* frictionless: K rim / 2 */
+    print_message("free roof: sway %.4g m, %zu wall contacts made (at most %.0f particles at once), largest %.4g N at "
+                  "t = %.3g s\n", free_roof.sway, free_roof.sum.wall_events, free_roof.touching_max,
+                  free_roof.sum.wall_force_max, free_roof.sum.wall_force_max_t);
+    print_message("sealed: sway %.4g m (M a / (K rim / 2) = %.4g m), seal force max %.4g N at t = %.3g s (records: "
+                  "%.4g N), %zu wall contacts\n", sealed.sway, quasi_static, sealed.sum.seal_force_max,
+                  sealed.sum.seal_force_max_t, sealed.seal_rec_max, sealed.sum.wall_events);
+    /* without a seal nothing holds the roof: it drifts with the sine's mean
+     * velocity until it meets the wall, beyond the 3 cm rim gap (the lattice's
+     * outermost spheres stand back up to 6 cm from the wall, docs/packing.md) */
+    assert_int_equal(free_roof.sum.roof_seal, 0);
+    assert_true(free_roof.sway > 0.03);
+    assert_true(free_roof.sum.wall_events > 0 && free_roof.sum.wall_force_max > 0);
+    assert_true(free_roof.wall_rec_max <= free_roof.sum.wall_force_max); /* the run's peak covers every step */
+    assert_true(free_roof.sum.seal_force_max == 0 && free_roof.seal_rec_max == 0);
+    /* with the seal: a sway about its quasi-static M a / k (k between K rim / 2
+     * without friction and K rim stuck): at most twice the softer one (a load
+     * growing from rest, far below the seal's own frequency), at least half
+     * the stiffer one, and never at the wall */
+    assert_int_equal(sealed.sum.roof_seal, 1);
+    assert_true(sealed.sway < 0.1 * free_roof.sway);
+    assert_true(sealed.sway < 2.0 * quasi_static && sealed.sway > 0.5 * 0.5 * quasi_static);
+    assert_true(sealed.sum.wall_events == 0 && sealed.touching_max == 0);
+    assert_true(sealed.seal_rec_max > 0 && sealed.seal_rec_max <= sealed.sum.seal_force_max);
+    /* the net seal force is what moves the roof with the tank: about M a
+     * (within a factor 2 either way, as the sway) */
+    assert_true(sealed.sum.seal_force_max < 2.0 * sealed.mass * a && sealed.sum.seal_force_max > 0.5 * sealed.mass * a);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -249,6 +359,7 @@ int main(void)
         cmocka_unit_test(test_plan_roof_step_shortened),
         cmocka_unit_test(test_plan_refuses_nonlinear_full_cover),
         cmocka_unit_test(test_bond_tension_alone_and_coupled),
+        cmocka_unit_test(test_seal_holds_sway),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -34,6 +34,14 @@ static const uk_results_entry table[UK_RESULTS_ID_COUNT] = {
                                    ROOF},
     [UK_RESULTS_ID_BOND_FORCES] = {UK_RESULTS_BOND_FORCES, 1, {B}, "N", "pore-spring normal force, tension > 0",
                                    NULL, ROOF},
+    [UK_RESULTS_ID_SEAL_FORCE] = {UK_RESULTS_SEAL_FORCE, 0, {0}, "N",
+                                  "magnitude of the net rim-seal force on the roof (0 without a seal)", NULL, ROOF},
+    [UK_RESULTS_ID_SEAL_FORCE_MAX] = {UK_RESULTS_SEAL_FORCE_MAX, 0, {0}, "N",
+                                      "largest rim-seal force on one particle (0 without a seal)", NULL, ROOF},
+    [UK_RESULTS_ID_WALL_CONTACTS] = {UK_RESULTS_WALL_CONTACTS, 0, {0}, "1",
+                                     "particles touching a tank wall (side walls and bottom)", NULL, ROOF},
+    [UK_RESULTS_ID_WALL_FORCE_MAX] = {UK_RESULTS_WALL_FORCE_MAX, 0, {0}, "N",
+                                      "largest force of one particle-wall contact", NULL, ROOF},
 };
 
 const uk_results_entry *uk_results_find(const char *name)

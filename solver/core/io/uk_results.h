@@ -32,6 +32,10 @@
 #define UK_RESULTS_ROOF_ROTATIONS "roof_rotations"   /* [P,3] rad, rotation vector */
 #define UK_RESULTS_ROOF_FORCES "roof_forces"         /* [P,3] N, total force on each particle */
 #define UK_RESULTS_BOND_FORCES "bond_forces"         /* [B] N, normal force of each pore spring (tension > 0) */
+#define UK_RESULTS_SEAL_FORCE "seal_force"           /* [] N, magnitude of the net rim-seal force on the roof (0: no seal) */
+#define UK_RESULTS_SEAL_FORCE_MAX "seal_force_max"   /* [] N, largest rim-seal force on one particle */
+#define UK_RESULTS_WALL_CONTACTS "wall_contacts"     /* [] 1, particles touching a wall (side walls, bottom) */
+#define UK_RESULTS_WALL_FORCE_MAX "wall_force_max"   /* [] N, largest force of one particle-wall contact */
 
 /* The kinds of run; a series row says which of them write it (bit mask). */
 typedef enum {
@@ -56,6 +60,10 @@ typedef enum {
     UK_RESULTS_ID_ROOF_ROTATIONS,
     UK_RESULTS_ID_ROOF_FORCES,
     UK_RESULTS_ID_BOND_FORCES,
+    UK_RESULTS_ID_SEAL_FORCE,
+    UK_RESULTS_ID_SEAL_FORCE_MAX,
+    UK_RESULTS_ID_WALL_CONTACTS,
+    UK_RESULTS_ID_WALL_FORCE_MAX,
     UK_RESULTS_ID_COUNT
 } uk_results_id;
 

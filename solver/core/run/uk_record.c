@@ -8,13 +8,14 @@
 
 /* Data of a record in the schema's order (uk_results_series): the liquid's
  * fields, the energy (the liquid's, or the roof's when it floats alone), the
- * acceleration, the roof's state. */
+ * acceleration, the roof's state, its rim seal and wall contacts. */
 struct uk_record {
     uk_h5io_results *res;
     int liquid, roof;
     double *bond_f;       /* [B] N */
     int32_t *bond_pairs;  /* [B][2] */
     double *bond_rest;    /* [B] m */
+    double contacts[4];   /* seal force, largest seal force, wall contacts, largest wall force */
 };
 
 int uk_record_create(const char *path, const uk_h5io_results_info *info_in, const uk_coupler *cp, uk_record **out)
@@ -80,6 +81,13 @@ int uk_record_write(uk_record *rec, uk_coupler *cp, const uk_excite *ex, double 
         data[n++] = uk_roof_model_rotations(roof);
         data[n++] = uk_coupler_roof_forces(cp);
         data[n++] = rec->bond_f;
+        uk_roof_contacts c;
+        roof->ops->contacts(roof->impl, &c);
+        rec->contacts[0] = c.seal_net;
+        rec->contacts[1] = c.seal_max;
+        rec->contacts[2] = (double)c.wall_touching;
+        rec->contacts[3] = c.wall_max;
+        for (int k = 0; k < 4; k++) data[n++] = &rec->contacts[k];
     }
     UK_CALL(uk_h5io_results_append(rec->res, t, data));
     sum->max_abs_eta = fmax(sum->max_abs_eta, uk_coupler_max_abs_eta(cp));

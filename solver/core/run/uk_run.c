@@ -102,6 +102,11 @@ int uk_run_execute(const uk_scene *scene, const uk_mesh *mesh, const uk_roof *ro
         goto cleanup;
     }
     sum->setup_s = now_s() - t0;
+    if (uk_coupler_roof_model(cp)) {
+        /* seal and wall tallies from the start state on (not the settling) */
+        const uk_roof_model *m = uk_coupler_roof_model(cp);
+        UK_CALL_GOTO(m->ops->contacts_reset(m->impl));
+    }
 
     const uk_h5io_results_info info = {mesh, roof, scene->text, scene->file, case_path, NULL,
                                        plan->dt, plan->roof ? plan->roof_dt : 0.0};
@@ -125,6 +130,14 @@ int uk_run_execute(const uk_scene *scene, const uk_mesh *mesh, const uk_roof *ro
     if (uk_coupler_roof_model(cp)) {
         const uk_roof_model *m = uk_coupler_roof_model(cp);
         sum->broken_bonds = m->ops->broken_count(m->impl);
+        uk_roof_contacts c;
+        m->ops->contacts(m->impl, &c);
+        sum->roof_seal = c.seal;
+        sum->seal_force_max = c.seal_net_peak;
+        sum->seal_force_max_t = c.seal_net_peak_t;
+        sum->wall_events = c.wall_events;
+        sum->wall_force_max = c.wall_peak;
+        sum->wall_force_max_t = c.wall_peak_t;
     }
     UK_CALL_GOTO(uk_record_close(&rec));
 cleanup:

@@ -25,6 +25,11 @@ typedef struct {
     double dt_limit;       /* s, stability limit of the liquid step (0 = not computed) */
     size_t roof_steps;     /* roof sub-steps (liquid with roof) */
     double roof_dt;        /* s, the roof sub-step the run used (liquid with roof) */
+    /* the roof's rim seal and wall contacts over the run (every roof step; times from t = 0) */
+    int roof_seal;         /* 1 when the roof has a rim seal */
+    double seal_force_max, seal_force_max_t; /* N, s: largest net seal force on the roof and when */
+    size_t wall_events;    /* particle-wall contacts made during the run */
+    double wall_force_max, wall_force_max_t; /* N, s: largest particle-wall contact force and when */
 } uk_run_summary;
 
 /* Called after every step; `elapsed` is wall time since the loop began, s. */
