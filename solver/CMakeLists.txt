@@ -19,11 +19,12 @@ target_include_directories(ukiyane PRIVATE ${HDF5_C_INCLUDE_DIRS})
 target_compile_definitions(ukiyane PRIVATE ${HDF5_C_DEFINITIONS})
 
 # BEM verification on exact harmonic solutions: a driver of its own, outside
-# the core library (it meshes scenes at several sizes through the mesher).
+# the core library (it meshes scenes at several sizes through the mesher, and
+# builds the coupled limp-roof cases of uk_verify_roof with it).
 file(GLOB UK_VERIFY_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/verify/*.c)
 add_library(ukverify STATIC ${UK_VERIFY_SOURCES})
 target_include_directories(ukverify PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/verify)
-target_link_libraries(ukverify PUBLIC ukiyane PRIVATE OpenMP::OpenMP_C)
+target_link_libraries(ukverify PUBLIC ukiyane ukmesher PRIVATE OpenMP::OpenMP_C)
 
 add_executable(ukiyane-solve ukiyane-solve.c solve_run.c)
 target_link_libraries(ukiyane-solve PRIVATE ukverify ukmesher ukiyane)

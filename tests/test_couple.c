@@ -33,7 +33,7 @@
 #include "uk_roof.h"
 #include "uk_roof_pack.h"
 #include "uk_scene.h"
-#include "uk_theory.h"
+#include "uk_verify_roof.h"
 
 #ifndef M_PI
 #define M_PI 3.14159265358979323846
@@ -167,171 +167,63 @@ static const char *box_cover =
     "roof: {type: plate, particle_radius: 0.04, density: %g, layers: 1, rim_gap: 0.0,\n"
     "       material: {young: %g, poisson: 0.3}}\n";
 
-/* omega^2 = (g k + D k^5 / rho) tanh(k h) / (1 + m_s k tanh(k h) / rho), h the
- * depth under the roof (liquid depth - draft: the mesh cuts the roof in). */
-static double loaded_frequency(const fixture *f, double young)
-{
-    const double g = f->scene->gravity, rho = f->scene->liquid.density;
-    const double h = f->scene->tank.liquid_depth - f->roof->draft;
-    const double k = M_PI / f->scene->tank.length, th = tanh(k * h);
-    const double ms = f->roof->mass / f->roof->footprint_area;
-    const double t = 2.0 * f->scene->roof.particle_radius, nu = 0.3;
-    const double D = young * t * t * t / (12.0 * (1.0 - nu * nu));
-    return sqrt((g * k + D * pow(k, 5) / rho) * th / (1.0 + ms * k * th / rho));
-}
 
 /* ---- light roofs against the limp-roof theory (docs/coupling.md, section 9) ---- */
 
-static const char *limp_roof =
-    "tank: {%s, liquid_depth: 0.5, height: 1.0}\n"
-    "mesh: {size: 0.06}\n"
-    "excitation: {type: sine, axis: x, amplitude: %g, frequency: %g}\n"
-    "time: {end: 1.0, step: 0.01}\n"
-    "roof: {type: plate, particle_radius: %g, density: %g, layers: %d, rim_gap: %g,\n"
-    "       material: {young: %g, poisson: 0.3, thickness: %g}%s}\n";
-
-typedef struct {
-    int box;          /* 0: cylinder R 0.5 m; 1: box 1.0 x 0.3 m */
-    double ms;        /* kg/m^2 wanted: total mass / footprint */
-    double gap;       /* m */
-    int layers;
-    double r, young, thickness;
-    const char *extra; /* more roof keys (", seal: {...}") */
-    double amp, freq; /* excitation (0: none) */
-} limp_case;
-
-/* The scene text for case lc with particle density dens. */
-static void limp_text(const limp_case *lc, double dens, char *buf, size_t n)
+/* The case's first frequency in free vibration (uk_verify_roof) within tol
+ * of the theory in theory_hz (NULL: the limp-roof theory). */
+static uk_verify_roof_result check_limp(const uk_verify_roof_case *c, double t_end, double tol, const char *what,
+                                        double (*theory_hz)(const uk_verify_roof_result *))
 {
-    snprintf(buf, n, limp_roof, lc->box ? "shape: box, length: 1.0, width: 0.3" : "shape: cylinder, radius: 0.5",
-             lc->amp, lc->amp > 0.0 ? lc->freq : 1.0, lc->r, dens, lc->layers, lc->gap, lc->young, lc->thickness,
-             lc->extra ? lc->extra : "");
+    uk_verify_roof_result r;
+    if (uk_verify_roof_free(c, t_end, &r) != UK_OK || r.status != UK_OK) fail_msg("%s: %s", what, uk_error_message());
+    const double th = theory_hz ? theory_hz(&r) : r.f_theory;
+    printf("%s: m_s %.3g kg/m^2 (%.2g of the added mass), f1 %.5f Hz, theory %.5f Hz, error %+.3f %% (tolerance %.1f %%)\n",
+           what, r.ms, r.ratio, r.f, th, 100.0 * (r.f / th - 1.0), 100.0 * tol);
+    assert_true(r.f > 0.0 && fabs(r.f / th - 1.0) < tol);
+    return r;
 }
 
-/* Set up the case with the density that gives its m_s (packing is linear in it). */
-static void limp_setup(fixture *f, const limp_case *lc)
+/* The box of the first coupled tests: L = 1.04 m = 13 particles of r =
+ * 0.04 m along x, W = 0.24 m = 3 across, a very flexible one-layer roof. */
+static uk_verify_roof_case box_case(double ms)
 {
-    char text[2048];
-    limp_text(lc, 1000.0, text, sizeof text);
-    uk_scene *sc = NULL;
-    uk_roof *roof = NULL;
-    if (uk_scene_load_text(text, "mem.yaml", ".", &sc) != UK_OK || uk_roof_pack(sc, &roof) != UK_OK)
-        fail_msg("%s", uk_error_message());
-    const double dens = 1000.0 * lc->ms / (roof->mass / roof->footprint_area);
-    uk_roof_destroy(&roof);
-    uk_scene_destroy(&sc);
-    limp_text(lc, dens, text, sizeof text);
-    setup(f, text);
+    return (uk_verify_roof_case){.box = 1, .length = 1.04, .width = 0.24, .ms = ms, .r = 0.04, .young = 1e3,
+                                 .mesh_size = 0.08};
 }
 
-/* The first antisymmetric bare-tank mode at (x, y): J1(k r) cos(theta) or sin(pi x / L). */
-static double limp_mode(const fixture *f, double x, double y)
+/* omega^2 = (g k + D k^5 / rho) tanh(k h) / (1 + m_s k tanh(k h) / rho), h the
+ * depth under the roof (liquid depth - draft: the mesh cuts the roof in), D of
+ * the solid layer (E = 1e3 Pa, t = 2 r); Hz. */
+static double box_loaded_hz(const uk_verify_roof_result *r)
 {
-    if (f->scene->tank.shape == UK_TANK_BOX) return sin(M_PI * x / f->scene->tank.length);
-    const double R = f->scene->tank.radius, r = hypot(x, y);
-    return r > 0.0 ? j1(1.841184 * r / R) * x / r : 0.0;
+    const double g = 9.81, rho = 1000.0, k = M_PI / 1.04, th = tanh(k * (0.5 - r->draft));
+    const double t = 0.08, D = 1e3 * t * t * t / (12.0 * (1.0 - 0.09));
+    return sqrt((g * k + D * pow(k, 5) / rho) * th / (1.0 + r->ms * k * th / rho)) / (2.0 * M_PI);
 }
 
-/* Free vibration from a roof velocity in the mode's shape; the frequency (Hz)
- * from the zero crossings of the bottom particles' heave projected on the
- * mode (higher modes drop out).  -1 when the run failed (*status). */
-static double limp_frequency(fixture *f, double t_end, int *status)
+static double box_free_hz(const uk_verify_roof_result *r)
 {
-    const size_t np = uk_couple_roof_count(f->c);
-    double *v = calloc(3 * np, sizeof *v);
-    for (size_t i = 0; i < np; i++) v[3 * i + 2] = 1e-3 * limp_mode(f, f->x0[3 * i], f->x0[3 * i + 1]);
-    assert_int_equal(uk_couple_set_roof_velocities(f->c, v), UK_OK);
-    free(v);
-    const double dt = 0.01, *x = uk_couple_roof_positions(f->c);
-    double prev = 0.0, first = -1.0, last = -1.0;
-    int crossings = 0;
-    *status = UK_OK;
-    for (size_t s = 0; s < (size_t)llround(t_end / dt); s++) {
-        if ((*status = uk_couple_step(f->c, s * dt, dt, f->ex)) != UK_OK) return -1.0;
-        double z = 0.0;
-        for (size_t i = 0; i < np; i++)
-            if (f->roof->layer[i] == 0) z += limp_mode(f, f->x0[3 * i], f->x0[3 * i + 1]) * (x[3 * i + 2] - f->x0[3 * i + 2]);
-        if (s > 0 && ((prev < 0.0 && z >= 0.0) || (prev > 0.0 && z <= 0.0))) {
-            const double tc = s * dt + dt * prev / (prev - z);
-            if (first < 0.0) first = tc;
-            last = tc;
-            crossings++;
-        }
-        prev = z;
-    }
-    return crossings < 3 ? -1.0 : 0.5 * (crossings - 1) / (last - first);
-}
-
-/* The limp-roof theory for the case as packed: m_s = mass / footprint, depth
- * under the roof = liquid depth - draft; Hz. */
-static double limp_theory(const fixture *f, const limp_case *lc)
-{
-    uk_theory_roof t = {.shape = lc->box ? UK_TANK_BOX : UK_TANK_CYLINDER,
-                        .size = lc->box ? f->scene->tank.length : f->scene->tank.radius,
-                        .depth = f->scene->tank.liquid_depth - f->roof->draft,
-                        .gap = lc->gap,
-                        .mass = f->roof->mass / f->roof->footprint_area,
-                        .rho = f->scene->liquid.density,
-                        .g = f->scene->gravity,
-                        .n_terms = 120};
-    double w = 0.0;
-    assert_int_equal(lc->gap > 0.0 ? uk_theory_roof_frequency(&t, &w) : uk_theory_roof_full_cover(&t, &w), UK_OK);
-    return w / (2.0 * M_PI);
-}
-
-static void check_limp(const limp_case *lc, double tol, const char *what)
-{
-    fixture f;
-    limp_setup(&f, lc);
-    int st;
-    const double hz = limp_frequency(&f, 6.0, &st);
-    if (st != UK_OK) fail_msg("%s: %s", what, uk_error_message());
-    const double th = limp_theory(&f, lc), ms = f.roof->mass / f.roof->footprint_area;
-    printf("%s: m_s %.3g kg/m^2, f1 %.5f Hz, theory %.5f Hz, error %+.3f %% (tolerance %.1f %%)\n", what, ms, hz, th,
-           100.0 * (hz / th - 1.0), 100.0 * tol);
-    assert_true(fabs(hz / th - 1.0) < tol);
-    teardown(&f);
+    const double k = M_PI / 1.04;
+    return sqrt(9.81 * k * tanh(k * (0.5 - r->draft))) / (2.0 * M_PI);
 }
 
 static void test_full_cover_frequency(void **state)
 {
     (void)state;
-    char text[1024];
-    const double young = 1e3;
-    /* m_s = 60 kg/m^2: 17 % of the mode's added mass rho / (k tanh kh) = 365 kg/m^2 */
-    const double ms = 60.0, r = 0.04, density = ms * 4.0 * r * r / (4.0 / 3.0 * M_PI * r * r * r);
-    snprintf(text, sizeof text, box_cover, "implicit", density, young);
-    fixture f;
-    setup(&f, text);
-    int st;
-    const double w = 2.0 * M_PI * limp_frequency(&f, 5.0, &st);
-    if (st != UK_OK) fail_msg("%s", uk_error_message());
-    const double w_th = loaded_frequency(&f, young);
-    const double w_free = sqrt(f.scene->gravity * M_PI / 1.04 * tanh(M_PI / 1.04 * 0.5));
-    printf("full cover: omega %.5f rad/s, theory %.5f (free surface %.5f), error %.3f %%\n", w, w_th, w_free,
-           100.0 * (w / w_th - 1.0));
-    /* issue 6: within 1 % of the analytic limit (the roof lowers it by ~7 %, so this is a real check) */
-    assert_true(fabs(w / w_th - 1.0) < 0.01);
-    assert_true(w < 0.95 * w_free);
-    teardown(&f);
+    /* m_s = 60 kg/m^2: 17 % of the mode's added mass rho / (k tanh kh) = 365 kg/m^2;
+     * issue 6: within 1 % of the analytic limit, which the roof lowers by ~7 % */
+    const uk_verify_roof_case c = box_case(60.0);
+    const uk_verify_roof_result r = check_limp(&c, 5.0, 0.01, "box full cover, 60 kg/m^2", box_loaded_hz);
+    assert_true(r.f < 0.95 * box_free_hz(&r));
 }
 
 static void test_light_roof_is_free_surface(void **state)
 {
     (void)state;
-    char text[1024];
-    const double ms = 0.5, r = 0.04, density = ms * 4.0 * r * r / (4.0 / 3.0 * M_PI * r * r * r);
-    snprintf(text, sizeof text, box_cover, "implicit", density, 1e3);
-    fixture f;
-    setup(&f, text);
-    int st;
-    const double w = 2.0 * M_PI * limp_frequency(&f, 5.0, &st);
-    if (st != UK_OK) fail_msg("%s", uk_error_message());
-    const double w_free = sqrt(f.scene->gravity * M_PI / 1.04 * tanh(M_PI / 1.04 * (0.5 - f.roof->draft)));
-    printf("light roof: omega %.5f rad/s, free surface %.5f, error %.3f %%\n", w, w_free, 100.0 * (w / w_free - 1.0));
     /* 0.5 kg/m^2 lowers it by 0.07 %; 1 % covers the mesh */
-    assert_true(fabs(w / w_free - 1.0) < 0.01);
-    teardown(&f);
+    const uk_verify_roof_case c = box_case(0.5);
+    check_limp(&c, 5.0, 0.01, "box full cover, 0.5 kg/m^2 against the free surface", box_free_hz);
 }
 
 /* ---- stability near the first coupled mode ---- */
@@ -668,21 +560,21 @@ static void test_nl_errors(void **state)
 static void test_limp_full_cover_cylinder(void **state)
 {
     (void)state;
-    const limp_case light = {0, 0.5, 0.0, 1, 0.02, 1e4, 0.01, NULL, 0.0, 0.0};
-    const limp_case mid = {0, 37.6, 0.0, 1, 0.02, 1e4, 0.01, NULL, 0.0, 0.0};
+    const uk_verify_roof_case light = {.ms = 0.5, .thickness = 0.01};
+    const uk_verify_roof_case mid = {.ms = 37.6, .thickness = 0.01};
     /* 60 kg/m^2 needs 2 layers (draft 6 cm); solid, stiff enough that they move as one */
-    const limp_case heavy = {0, 60.0, 0.0, 2, 0.02, 1e5, 0.0, NULL, 0.0, 0.0};
-    check_limp(&light, 0.005, "cylinder full cover, light");
-    check_limp(&mid, 0.005, "cylinder full cover, 37.6 kg/m^2");
-    check_limp(&heavy, 0.005, "cylinder full cover, 2 layers");
+    const uk_verify_roof_case heavy = {.ms = 60.0, .layers = 2, .young = 1e5};
+    check_limp(&light, 6.0, 0.005, "cylinder full cover, light", NULL);
+    check_limp(&mid, 6.0, 0.005, "cylinder full cover, 37.6 kg/m^2", NULL);
+    check_limp(&heavy, 6.0, 0.005, "cylinder full cover, 2 layers", NULL);
 }
 
 /* A box whose 7-particle rows leave 2 cm of its 0.3 m width uncovered. */
 static void test_limp_full_cover_box(void **state)
 {
     (void)state;
-    const limp_case c = {1, 5.0, 0.0, 1, 0.02, 1e4, 0.01, NULL, 0.0, 0.0};
-    check_limp(&c, 0.005, "box full cover, lattice short of the wall");
+    const uk_verify_roof_case c = {.box = 1, .ms = 5.0, .thickness = 0.01};
+    check_limp(&c, 6.0, 0.005, "box full cover, lattice short of the wall", NULL);
 }
 
 /* Rim gap 1 cm (2 % of R) with a stiff seal holding the sway: within 1 % of
@@ -691,10 +583,10 @@ static void test_limp_gap_sealed(void **state)
 {
     (void)state;
     const char *seal = ", seal: {stiffness: 1.0e4, damping: 0.0, friction: 0.0}";
-    const limp_case light = {0, 0.39, 0.01, 1, 0.02, 1e4, 0.01, seal, 0.0, 0.0};
-    const limp_case thin = {0, 5.8, 0.01, 1, 0.02, 1e4, 0.01, seal, 0.0, 0.0};
-    check_limp(&light, 0.01, "cylinder 1 cm gap, sealed, 0.39 kg/m^2");
-    check_limp(&thin, 0.01, "cylinder 1 cm gap, sealed, 5.8 kg/m^2");
+    const uk_verify_roof_case light = {.ms = 0.39, .gap = 0.01, .thickness = 0.01, .extra = seal};
+    const uk_verify_roof_case thin = {.ms = 5.8, .gap = 0.01, .thickness = 0.01, .extra = seal};
+    check_limp(&light, 6.0, 0.01, "cylinder 1 cm gap, sealed, 0.39 kg/m^2", NULL);
+    check_limp(&thin, 6.0, 0.01, "cylinder 1 cm gap, sealed, 5.8 kg/m^2", NULL);
 }
 
 /* Without a seal a 0.39 kg/m^2 roof in a 1 cm gap, forced at its first mode
@@ -702,15 +594,11 @@ static void test_limp_gap_sealed(void **state)
 static void test_limp_gap_unsealed_bounded(void **state)
 {
     (void)state;
-    const limp_case c = {0, 0.39, 0.01, 1, 0.02, 1e4, 0.01, NULL, 0.05, 0.93};
-    fixture f;
-    limp_setup(&f, &c);
-    int st;
-    const double peak = forced_peak(&f, 0.01, 5.0, &st);
-    if (st != UK_OK) fail_msg("%s", uk_error_message());
-    printf("light roof, 1 cm gap, no seal: peak particle motion %.3e m over 5 s\n", peak);
-    assert_true(peak > 1e-3 && peak < 0.05);
-    teardown(&f);
+    const uk_verify_roof_case c = {.ms = 0.39, .gap = 0.01, .thickness = 0.01, .amp = 0.05, .freq = 0.93};
+    uk_verify_roof_result r;
+    if (uk_verify_roof_forced(&c, 5.0, &r) != UK_OK || r.status != UK_OK) fail_msg("%s", uk_error_message());
+    printf("light roof, 1 cm gap, no seal: peak particle motion %.3e m over 5 s\n", r.peak);
+    assert_true(r.peak > 1e-3 && r.peak < 0.05);
 }
 
 int main(void)

@@ -1,0 +1,202 @@
+/* uk_verify_roof — a plate roof of a wanted areal mass, coupled, measured
+ * against the limp-roof theory.  Scheme: docs/coupling.md, section 9. */
+#include "uk_verify_roof.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#include "uk_couple.h"
+#include "uk_error.h"
+#include "uk_excite.h"
+#include "uk_mesher.h"
+#include "uk_roof.h"
+#include "uk_roof_pack.h"
+#include "uk_scene.h"
+#include "uk_setup.h"
+#include "uk_theory.h"
+
+#ifndef M_PI
+#define M_PI 3.14159265358979323846
+#endif
+
+static const char *scene_format =
+    "tank: {%s, liquid_depth: 0.5, height: 1.0}\n"
+    "mesh: {size: %g}\n"
+    "excitation: {type: sine, axis: x, amplitude: %g, frequency: %g}\n"
+    "%s%s%s"
+    "time: {end: 1.0, step: 0.01}\n"
+    "roof: {type: plate, particle_radius: %g, density: %.17g, layers: %d, rim_gap: %g,\n"
+    "       material: {young: %g, poisson: 0.3, thickness: %g}%s}\n";
+
+typedef struct {
+    uk_scene *scene;
+    uk_roof *roof;
+    uk_mesh *mesh;
+    uk_couple *c;
+    uk_excite *ex;
+    double *x0;
+} coupled;
+
+static void coupled_free(coupled *k)
+{
+    uk_couple_destroy(&k->c);
+    uk_excite_destroy(&k->ex);
+    uk_mesh_destroy(&k->mesh);
+    uk_roof_destroy(&k->roof);
+    uk_scene_destroy(&k->scene);
+    free(k->x0);
+    memset(k, 0, sizeof *k);
+}
+
+static void scene_text(const uk_verify_roof_case *c, double density, char *buf, size_t n)
+{
+    char tank[128];
+    if (c->box)
+        snprintf(tank, sizeof tank, "shape: box, length: %g, width: %g", c->length > 0.0 ? c->length : 1.0,
+                 c->width > 0.0 ? c->width : 0.3);
+    else
+        snprintf(tank, sizeof tank, "shape: cylinder, radius: 0.5");
+    snprintf(buf, n, scene_format, tank, c->mesh_size > 0.0 ? c->mesh_size : 0.06, c->amp,
+             c->amp > 0.0 ? c->freq : 1.0, c->coupling ? "coupling: " : "", c->coupling ? c->coupling : "",
+             c->coupling ? "\n" : "", c->r > 0.0 ? c->r : 0.02, density, c->layers > 0 ? c->layers : 1, c->gap,
+             c->young > 0.0 ? c->young : 1e4, c->thickness, c->extra ? c->extra : "");
+}
+
+/* Pack once at 1000 kg/m^3 for the mass per footprint (linear in the
+ * density), then build the case at the density that gives c->ms. */
+static int coupled_build(const uk_verify_roof_case *c, coupled *k)
+{
+    memset(k, 0, sizeof *k);
+    char text[2048];
+    scene_text(c, 1000.0, text, sizeof text);
+    UK_CALL(uk_scene_load_text(text, "verify-roof.yaml", ".", &k->scene));
+    UK_CALL(uk_roof_pack(k->scene, &k->roof));
+    const double density = 1000.0 * c->ms / (k->roof->mass / k->roof->footprint_area);
+    coupled_free(k);
+    scene_text(c, density, text, sizeof text);
+    UK_CALL(uk_scene_load_text(text, "verify-roof.yaml", ".", &k->scene));
+    UK_CALL(uk_roof_pack(k->scene, &k->roof));
+    uk_mesher_report rep;
+    UK_CALL(uk_mesher_build(k->scene, k->roof, 1.0, &k->mesh, &rep));
+    UK_CALL(uk_setup_couple(k->scene, k->mesh, k->roof, NULL, &k->c));
+    UK_CALL(uk_excite_create(k->scene, &k->ex));
+    const size_t np = uk_couple_roof_count(k->c);
+    UK_CHECK((k->x0 = malloc(3 * np * sizeof *k->x0)), UK_ERR_NOMEM, "verify roof: out of memory");
+    memcpy(k->x0, uk_couple_roof_positions(k->c), 3 * np * sizeof *k->x0);
+    return UK_OK;
+}
+
+/* The first antisymmetric bare-tank mode at (x, y): J1(k r) cos(theta) or sin(pi x / L). */
+static double mode_at(const coupled *k, double x, double y)
+{
+    if (k->scene->tank.shape == UK_TANK_BOX) return sin(M_PI * x / k->scene->tank.length);
+    const double R = k->scene->tank.radius, r = hypot(x, y);
+    return r > 0.0 ? j1(1.841184 * r / R) * x / r : 0.0;
+}
+
+static void fill_result(const uk_verify_roof_case *c, const coupled *k, uk_verify_roof_result *out)
+{
+    const uk_scene *s = k->scene;
+    out->ms = k->roof->mass / k->roof->footprint_area;
+    out->draft = k->roof->draft;
+    out->particles = k->roof->n;
+    out->nodes = k->mesh->n_nodes;
+    uk_theory_roof t = {.shape = c->box ? UK_TANK_BOX : UK_TANK_CYLINDER,
+                        .size = c->box ? s->tank.length : s->tank.radius,
+                        .depth = s->tank.liquid_depth - k->roof->draft,
+                        .gap = c->gap,
+                        .mass = out->ms,
+                        .rho = s->liquid.density,
+                        .g = s->gravity,
+                        .n_terms = 120};
+    double w = 0.0;
+    if ((c->gap > 0.0 ? uk_theory_roof_frequency(&t, &w) : uk_theory_roof_full_cover(&t, &w)) == UK_OK)
+        out->f_theory = w / (2.0 * M_PI);
+    const double kk = c->box ? M_PI / s->tank.length : 1.841184 / s->tank.radius;
+    out->ratio = out->ms * kk * tanh(kk * t.depth) / s->liquid.density;
+    out->added_mass = uk_couple_added_mass_ratio(k->c);
+}
+
+static double motion(const coupled *k)
+{
+    const double *x = uk_couple_roof_positions(k->c);
+    double m = 0.0;
+    for (size_t i = 0; i < 3 * uk_couple_roof_count(k->c); i++) m = fmax(m, fabs(x[i] - k->x0[i]));
+    return m;
+}
+
+static double now_s(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+int uk_verify_roof_free(const uk_verify_roof_case *c, double t_end, uk_verify_roof_result *out)
+{
+    memset(out, 0, sizeof *out);
+    const double t0 = now_s();
+    coupled k;
+    int status = coupled_build(c, &k);
+    if (status != UK_OK) {
+        coupled_free(&k);
+        return status;
+    }
+    fill_result(c, &k, out);
+    const size_t np = uk_couple_roof_count(k.c);
+    double *v = calloc(3 * np, sizeof *v);
+    if (!v) {
+        coupled_free(&k);
+        return UK_ERROR(UK_ERR_NOMEM, "verify roof: out of memory");
+    }
+    for (size_t i = 0; i < np; i++) v[3 * i + 2] = 1e-3 * mode_at(&k, k.x0[3 * i], k.x0[3 * i + 1]);
+    status = uk_couple_set_roof_velocities(k.c, v);
+    free(v);
+    const double dt = 0.01, *x = uk_couple_roof_positions(k.c);
+    double prev = 0.0, first = -1.0, last = -1.0;
+    int crossings = 0;
+    for (size_t s = 0; status == UK_OK && s < (size_t)llround(t_end / dt); s++) {
+        if ((status = uk_couple_step(k.c, (double)s * dt, dt, k.ex)) != UK_OK) break;
+        double z = 0.0;
+        for (size_t i = 0; i < np; i++)
+            if (k.roof->layer[i] == 0) z += mode_at(&k, k.x0[3 * i], k.x0[3 * i + 1]) * (x[3 * i + 2] - k.x0[3 * i + 2]);
+        if (s > 0 && ((prev < 0.0 && z >= 0.0) || (prev > 0.0 && z <= 0.0))) {
+            const double tc = (double)s * dt + dt * prev / (prev - z); /* linear between samples */
+            if (first < 0.0) first = tc;
+            last = tc;
+            crossings++;
+        }
+        prev = z;
+        out->peak = fmax(out->peak, motion(&k));
+    }
+    out->status = status;
+    out->f = status == UK_OK && crossings >= 3 ? 0.5 * (crossings - 1) / (last - first) : -1.0;
+    out->wall_s = now_s() - t0;
+    coupled_free(&k);
+    return UK_OK;
+}
+
+int uk_verify_roof_forced(const uk_verify_roof_case *c, double t_end, uk_verify_roof_result *out)
+{
+    memset(out, 0, sizeof *out);
+    const double t0 = now_s();
+    coupled k;
+    int status = coupled_build(c, &k);
+    if (status != UK_OK) {
+        coupled_free(&k);
+        return status;
+    }
+    fill_result(c, &k, out);
+    const double dt = 0.01;
+    for (size_t s = 0; status == UK_OK && s < (size_t)llround(t_end / dt); s++) {
+        status = uk_couple_step(k.c, (double)s * dt, dt, k.ex);
+        if (status == UK_OK) out->peak = fmax(out->peak, motion(&k));
+    }
+    out->status = status;
+    out->wall_s = now_s() - t0;
+    coupled_free(&k);
+    return UK_OK;
+}
