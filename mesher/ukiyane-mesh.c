@@ -54,7 +54,7 @@ static int write_depfile(const char *path, const char *target, const uk_scene *s
 }
 
 static void print_report(const uk_scene *scene, const uk_roof *roof, const uk_mesh *mesh,
-                         const uk_mesher_report *rep, const char *out)
+                         const uk_mesher_report *rep, const char *out, double scale)
 {
     uk_mesh_stats st;
     if (uk_mesh_stats_compute(mesh, &st) != UK_OK) return;
@@ -80,6 +80,12 @@ static void print_report(const uk_scene *scene, const uk_roof *roof, const uk_me
                100.0 * (st.volume - rep->exact_volume) / rep->exact_volume);
     else
         printf("  volume   %.6g m^3\n", st.volume);
+    /* a limitation the user meets here: a gap narrower than its elements */
+    if (roof && scene->roof.rim_gap > 0.0 && scene->mesh.gap_size * scale > 2.0 * scene->roof.rim_gap)
+        printf("  note     the rim gap (%g m) is narrower than its elements (%g m): slivers across it; the roof's\n"
+               "           frequencies hold, the wave heights in the gap do not (docs/coupling-results.md);\n"
+               "           mesh.gap_size: %g resolves it\n",
+               scene->roof.rim_gap, scene->mesh.gap_size * scale, scene->roof.rim_gap);
     printf("  written  %s (meshing %.2f s)\n", out, rep->seconds);
 }
 
@@ -126,7 +132,7 @@ int main(int argc, char **argv)
     UK_CALL_GOTO(uk_fs_mkdirs_for(out));
     UK_CALL_GOTO(uk_h5io_case_write(out, mesh, roof, scene->text, scene->file));
     if (depfile) UK_CALL_GOTO(write_depfile(depfile, out, scene));
-    if (!quiet) print_report(scene, roof, mesh, &rep, out);
+    if (!quiet) print_report(scene, roof, mesh, &rep, out, scale);
 cleanup:
     if (status != UK_OK) fail();
     uk_mesh_destroy(&mesh);

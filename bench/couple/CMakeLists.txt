@@ -3,4 +3,4 @@
 # the bench target's dependencies); run from the repository root:
 #   bash bench/couple/run.sh BUILD_DIR/bin/bench_couple   -> docs/coupling-results.md
 add_executable(bench_couple bench_couple.c)
-target_link_libraries(bench_couple PRIVATE ukmesher ukiyane)
+target_link_libraries(bench_couple PRIVATE ukverify ukmesher ukiyane)

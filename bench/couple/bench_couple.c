@@ -1,7 +1,7 @@
 /* bench_couple — the fuller forms of the coupling targets (issue 6); measures,
  * never asserts.  Run from the repository root:
  *   bench_couple CASE
- * CASE: multirate | stability | threshold | frequency; each prints a Markdown
+ * CASE: multirate | stability | threshold | frequency | accuracy | light; each prints a Markdown
  * section on stdout (bench/couple/run.sh gathers them into
  * docs/coupling-results.md). */
 #include <math.h>
@@ -18,6 +18,7 @@
 #include "uk_roof.h"
 #include "uk_roof_pack.h"
 #include "uk_scene.h"
+#include "uk_verify_roof.h"
 
 #ifndef M_PI
 #define M_PI 3.14159265358979323846
@@ -450,6 +451,107 @@ static void case_frequency(void)
     printf("\n");
 }
 
+/* ---- light roofs against the limp-roof theory (issue 13; uk_verify_roof) ---- */
+
+static const char *light_seal = ", seal: {stiffness: 1.0e4, damping: 0.0, friction: 0.0}";
+
+static void light_free_row(const char *label, const uk_verify_roof_case *c)
+{
+    uk_verify_roof_result r;
+    CK(uk_verify_roof_free(c, 6.0, &r));
+    if (r.status != UK_OK || r.f <= 0.0)
+        printf("| %s | %.3g | %.2g | %zu | %zu | failed: %s | %.5f | | %.1f |\n", label, r.ms, r.ratio, r.particles,
+               r.nodes, uk_error_message(), r.f_theory, r.wall_s);
+    else
+        printf("| %s | %.3g | %.2g | %zu | %zu | %.5f | %.5f | %+.3f %% | %.1f |\n", label, r.ms, r.ratio, r.particles,
+               r.nodes, r.f, r.f_theory, 100.0 * (r.f / r.f_theory - 1.0), r.wall_s);
+    fflush(stdout);
+}
+
+static void light_header(void)
+{
+    printf("| case | m_s (kg/m²) | m_s / m_a | particles | mesh nodes | f1 (Hz) | theory (Hz) | error | wall (s) |\n");
+    printf("|---|---|---|---|---|---|---|---|---|\n");
+}
+
+static void case_light(void)
+{
+    printf("## Light roofs against the limp-roof theory\n\n");
+    printf("Command: `bench_couple light`. Cylinder R = 0.5 m or box 1.0 x 0.3 m, liquid depth 0.5 m, mesh 0.06 m,\n"
+           "a one-layer limp plate (r = 0.02 m, E = 1e4 Pa, `material.thickness` 0.01 m; the 60 kg/m² roof:\n"
+           "2 solid layers, E = 1e5 Pa) whose density gives m_s = mass / footprint; free vibration from a\n"
+           "roof velocity in the first bare-tank mode's shape, 6 s at the 0.01 s liquid step; f1 from the\n"
+           "zero crossings of the bottom particles' heave projected on that mode (uk_verify_roof).\n"
+           "Theory (docs/coupling.md, section 9): the membrane formula for full cover, the Galerkin\n"
+           "eigenvalue (120 terms) with a gap; depth under the roof = 0.5 m - draft. m_a = rho / (k tanh kh'),\n"
+           "the first mode's added mass.\n\n");
+    printf("### Full cover\n\n");
+    light_header();
+    const double cyl_ms[] = {0.1, 0.5, 1.0, 5.0, 10.0, 20.0, 37.6};
+    for (size_t i = 0; i < sizeof cyl_ms / sizeof *cyl_ms; i++) {
+        const uk_verify_roof_case c = {.ms = cyl_ms[i], .thickness = 0.01};
+        light_free_row("cylinder", &c);
+    }
+    {
+        const uk_verify_roof_case c = {.ms = 60.0, .layers = 2, .young = 1e5};
+        light_free_row("cylinder, 2 layers", &c);
+    }
+    const double box_ms[] = {0.1, 5.0, 37.6};
+    for (size_t i = 0; i < sizeof box_ms / sizeof *box_ms; i++) {
+        const uk_verify_roof_case c = {.box = 1, .ms = box_ms[i], .thickness = 0.01};
+        light_free_row("box (rows 2 cm short of the width)", &c);
+    }
+    printf("\n### Rim gap with and without a seal\n\n");
+    printf("The same roofs with a rim gap; *sealed*: `roof.seal: {stiffness: 1e4, damping: 0, friction: 0}`\n"
+           "(sway held, the roof free to heave at the wall), the case the theory describes; *free*: no seal.\n\n");
+    light_header();
+    const double gaps[] = {0.005, 0.01, 0.025}, gap_ms[] = {0.1, 1.0, 5.8, 10.0};
+    for (size_t g = 0; g < 3; g++)
+        for (size_t i = 0; i < 4; i++)
+            for (int sealed = 1; sealed >= 0; sealed--) {
+                const uk_verify_roof_case c = {.ms = gap_ms[i], .gap = gaps[g], .thickness = 0.01,
+                                               .extra = sealed ? light_seal : NULL};
+                char label[96];
+                snprintf(label, sizeof label, "gap %.3g m (%.1f %% of R), %s", gaps[g], 100.0 * gaps[g] / 0.5,
+                         sealed ? "sealed" : "free");
+                light_free_row(label, &c);
+            }
+    printf("\n### Without a seal: 20 s forced near the first mode\n\n");
+    printf("Sine 0.05 m/s² at 0.93 Hz along x for 20 s at the 0.01 s liquid step, no seal. *peak*: largest\n"
+           "particle motion from rest; wall contacts are counted over every roof step.\n\n");
+    printf("| gap (m) | m_s (kg/m²) | m_s / m_a | result | peak (m) | wall contacts | largest contact force (N) | wall (s) |\n");
+    printf("|---|---|---|---|---|---|---|---|\n");
+    for (size_t g = 0; g < 3; g++)
+        for (size_t i = 0; i < 4; i++) {
+            const uk_verify_roof_case c = {.ms = gap_ms[i], .gap = gaps[g], .thickness = 0.01, .amp = 0.05, .freq = 0.93};
+            uk_verify_roof_result r;
+            CK(uk_verify_roof_forced(&c, 20.0, &r));
+            printf("| %.3g | %.3g | %.2g | %s | %.3e | %zu | %.3g | %.1f |\n", gaps[g], r.ms, r.ratio,
+                   r.status == UK_OK ? "20 s, bounded" : uk_error_message(), r.peak, r.wall_events, r.wall_peak,
+                   r.wall_s);
+            fflush(stdout);
+        }
+    printf("\n### Explicit coupling in a rim gap\n\n");
+    printf("`coupling: explicit`, free vibration for 6 s, 1 cm gap, with and without the seal. *added-mass ratio*:\n"
+           "spectral radius of the explicit scheme's amplification rho T R (docs/coupling.md, section 4); the\n"
+           "scheme needs it below 1.\n\n");
+    printf("| m_s (kg/m²) | layers | seal | added-mass ratio | explicit | wall (s) |\n|---|---|---|---|---|---|\n");
+    const double ex_ms[] = {1.0, 10.0, 37.6, 110.0};
+    for (size_t i = 0; i < 4; i++)
+        for (int sealed = 0; sealed < 2; sealed++) {
+            const int layers = ex_ms[i] > 40.0 ? 3 : 1;
+            const uk_verify_roof_case c = {.ms = ex_ms[i], .gap = 0.01, .layers = layers,
+                                           .young = layers > 1 ? 1e5 : 1e4, .thickness = layers > 1 ? 0.0 : 0.01,
+                                           .extra = sealed ? light_seal : NULL, .coupling = "explicit"};
+            uk_verify_roof_result r;
+            CK(uk_verify_roof_free(&c, 6.0, &r));
+            printf("| %.3g | %d | %s | %.3g | %s | %.1f |\n", r.ms, layers, sealed ? "yes" : "no", r.added_mass,
+                   r.status == UK_OK ? "bounded" : "diverges", r.wall_s);
+            fflush(stdout);
+        }
+    printf("\n");
+}
+
 int main(int argc, char **argv)
 {
     const char *c = argc > 1 ? argv[1] : "";
@@ -459,9 +561,10 @@ int main(int argc, char **argv)
     else if (!strcmp(c, "threshold")) case_threshold();
     else if (!strcmp(c, "frequency")) case_frequency();
     else if (!strcmp(c, "accuracy")) case_accuracy();
+    else if (!strcmp(c, "light")) case_light();
     else {
         fprintf(stderr, "usage: bench_couple multirate | stability [a|b|c|header|all] [t_end_s] [wall_budget_s] | "
-                        "threshold | frequency | accuracy\n");
+                        "threshold | frequency | accuracy | light\n");
         return 2;
     }
     return 0;

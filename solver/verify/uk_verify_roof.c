@@ -13,6 +13,7 @@
 #include "uk_excite.h"
 #include "uk_mesher.h"
 #include "uk_roof.h"
+#include "uk_roof_model.h"
 #include "uk_roof_pack.h"
 #include "uk_scene.h"
 #include "uk_setup.h"
@@ -82,6 +83,8 @@ static int coupled_build(const uk_verify_roof_case *c, coupled *k)
     uk_mesher_report rep;
     UK_CALL(uk_mesher_build(k->scene, k->roof, 1.0, &k->mesh, &rep));
     UK_CALL(uk_setup_couple(k->scene, k->mesh, k->roof, NULL, &k->c));
+    uk_roof_model *m = (uk_roof_model *)uk_couple_roof_model(k->c);
+    if (m->ops->contacts_reset) UK_CALL(m->ops->contacts_reset(m->impl)); /* count from t = 0, not the settling */
     UK_CALL(uk_excite_create(k->scene, &k->ex));
     const size_t np = uk_couple_roof_count(k->c);
     UK_CHECK((k->x0 = malloc(3 * np * sizeof *k->x0)), UK_ERR_NOMEM, "verify roof: out of memory");
@@ -126,6 +129,17 @@ static double motion(const coupled *k)
     double m = 0.0;
     for (size_t i = 0; i < 3 * uk_couple_roof_count(k->c); i++) m = fmax(m, fabs(x[i] - k->x0[i]));
     return m;
+}
+
+static void contacts(const coupled *k, uk_verify_roof_result *out)
+{
+    const uk_roof_model *m = uk_couple_roof_model(k->c);
+    if (!m->ops->contacts) return;
+    uk_roof_contacts rc;
+    m->ops->contacts(m->impl, &rc);
+    out->wall_events = rc.wall_events;
+    out->wall_peak = rc.wall_peak;
+    out->seal_peak = rc.seal_net_peak;
 }
 
 static double now_s(void)
@@ -173,6 +187,7 @@ int uk_verify_roof_free(const uk_verify_roof_case *c, double t_end, uk_verify_ro
         out->peak = fmax(out->peak, motion(&k));
     }
     out->status = status;
+    contacts(&k, out);
     out->f = status == UK_OK && crossings >= 3 ? 0.5 * (crossings - 1) / (last - first) : -1.0;
     out->wall_s = now_s() - t0;
     coupled_free(&k);
@@ -196,6 +211,7 @@ int uk_verify_roof_forced(const uk_verify_roof_case *c, double t_end, uk_verify_
         if (status == UK_OK) out->peak = fmax(out->peak, motion(&k));
     }
     out->status = status;
+    contacts(&k, out);
     out->wall_s = now_s() - t0;
     coupled_free(&k);
     return UK_OK;

@@ -29,6 +29,9 @@ typedef struct {
     double f, f_theory; /* Hz: measured first frequency, limp-roof theory */
     double peak;        /* m, largest particle motion from rest */
     double added_mass;  /* spectral radius of the explicit scheme's amplification */
+    size_t wall_events; /* particle-wall contacts made during the run */
+    double wall_peak;   /* N, largest particle-wall contact force */
+    double seal_peak;   /* N, largest net seal force */
     size_t particles, nodes;
     double wall_s;      /* s, setup and run */
     int status;         /* UK_OK, or the run's error (message in uk_error_message) */
