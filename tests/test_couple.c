@@ -597,8 +597,13 @@ static void test_limp_gap_unsealed_bounded(void **state)
     const uk_verify_roof_case c = {.ms = 0.39, .gap = 0.01, .thickness = 0.01, .amp = 0.05, .freq = 0.93};
     uk_verify_roof_result r;
     if (uk_verify_roof_forced(&c, 5.0, &r) != UK_OK || r.status != UK_OK) fail_msg("%s", uk_error_message());
-    printf("light roof, 1 cm gap, no seal: peak particle motion %.3e m over 5 s\n", r.peak);
+    printf("light roof, 1 cm gap, no seal: over 5 s heave %.3e m, sway %.3e m, %zu wall contacts, %.2e m past the wall\n",
+           r.peak_heave, r.peak_sway, r.wall_events, r.beyond_wall);
     assert_true(r.peak > 1e-3 && r.peak < 0.05);
+    /* no particle through the wall: the contact springs of this limp material
+     * (E 1e4 Pa) let a particle press a few mm into it (4.8 mm measured), its
+     * centre stays well inside */
+    assert_true(r.beyond_wall < 0.5 * 0.02);
 }
 
 int main(void)

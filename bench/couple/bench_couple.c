@@ -517,20 +517,35 @@ static void case_light(void)
                 light_free_row(label, &c);
             }
     printf("\n### Without a seal: 20 s forced near the first mode\n\n");
-    printf("Sine 0.05 m/s² at 0.93 Hz along x for 20 s at the 0.01 s liquid step, no seal. *peak*: largest\n"
-           "particle motion from rest; wall contacts are counted over every roof step.\n\n");
-    printf("| gap (m) | m_s (kg/m²) | m_s / m_a | result | peak (m) | wall contacts | largest contact force (N) | wall (s) |\n");
-    printf("|---|---|---|---|---|---|---|---|\n");
+    printf("Sine 0.05 m/s² at 0.93 Hz along x (at the first mode: the waves grow all along) for 20 s at\n"
+           "the 0.01 s liquid step, no seal. *heave*, *sway*: largest vertical and horizontal particle motion\n"
+           "from rest (an unsealed roof in a cylinder also turns about its axis: nothing holds that); *past the\n"
+           "wall*: the farthest a particle's surface reached beyond the wall (negative: never touched it);\n"
+           "wall contacts are counted over every roof step.\n\n");
+    printf("| gap (m) | m_s (kg/m²) | m_s / m_a | result | heave (m) | sway (m) | past the wall (m) | wall contacts | "
+           "largest contact force (N) | wall (s) |\n");
+    printf("|---|---|---|---|---|---|---|---|---|---|\n");
     for (size_t g = 0; g < 3; g++)
         for (size_t i = 0; i < 4; i++) {
             const uk_verify_roof_case c = {.ms = gap_ms[i], .gap = gaps[g], .thickness = 0.01, .amp = 0.05, .freq = 0.93};
             uk_verify_roof_result r;
             CK(uk_verify_roof_forced(&c, 20.0, &r));
-            printf("| %.3g | %.3g | %.2g | %s | %.3e | %zu | %.3g | %.1f |\n", gaps[g], r.ms, r.ratio,
-                   r.status == UK_OK ? "20 s, bounded" : uk_error_message(), r.peak, r.wall_events, r.wall_peak,
-                   r.wall_s);
+            printf("| %.3g | %.3g | %.2g | %s | %.3e | %.3e | %.2e | %zu | %.3g | %.1f |\n", gaps[g], r.ms, r.ratio,
+                   r.status == UK_OK ? "20 s" : uk_error_message(), r.peak_heave, r.peak_sway, r.beyond_wall,
+                   r.wall_events, r.wall_peak, r.wall_s);
             fflush(stdout);
         }
+    {
+        /* a single deck (one-layer deck, 2-layer pontoon ring 8 cm wide) at a mass ratio below 1e-3 */
+        const uk_verify_roof_case c = {.type = "single-deck", .ms = 0.24, .gap = 0.01, .layers = 2, .young = 1e5,
+                                       .extra = ", pontoon_width: 0.08", .amp = 0.05, .freq = 0.93};
+        uk_verify_roof_result r;
+        CK(uk_verify_roof_forced(&c, 20.0, &r));
+        printf("| 0.01 (single deck, 2-layer pontoon) | %.3g | %.2g | %s | %.3e | %.3e | %.2e | %zu | %.3g | %.1f |\n",
+               r.ms, r.ratio, r.status == UK_OK ? "20 s" : uk_error_message(), r.peak_heave, r.peak_sway,
+               r.beyond_wall, r.wall_events, r.wall_peak, r.wall_s);
+        fflush(stdout);
+    }
     printf("\n### Explicit coupling in a rim gap\n\n");
     printf("`coupling: explicit`, free vibration for 6 s, 1 cm gap, with and without the seal. *added-mass ratio*:\n"
            "spectral radius of the explicit scheme's amplification rho T R (docs/coupling.md, section 4); the\n"

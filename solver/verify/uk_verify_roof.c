@@ -29,7 +29,7 @@ static const char *scene_format =
     "excitation: {type: sine, axis: x, amplitude: %g, frequency: %g}\n"
     "%s%s%s"
     "time: {end: 1.0, step: 0.01}\n"
-    "roof: {type: plate, particle_radius: %g, density: %.17g, layers: %d, rim_gap: %g,\n"
+    "roof: {type: %s, particle_radius: %g, density: %.17g, layers: %d, rim_gap: %g,\n"
     "       material: {young: %g, poisson: 0.3, thickness: %g}%s}\n";
 
 typedef struct {
@@ -62,7 +62,7 @@ static void scene_text(const uk_verify_roof_case *c, double density, char *buf, 
         snprintf(tank, sizeof tank, "shape: cylinder, radius: 0.5");
     snprintf(buf, n, scene_format, tank, c->mesh_size > 0.0 ? c->mesh_size : 0.06, c->amp,
              c->amp > 0.0 ? c->freq : 1.0, c->coupling ? "coupling: " : "", c->coupling ? c->coupling : "",
-             c->coupling ? "\n" : "", c->r > 0.0 ? c->r : 0.02, density, c->layers > 0 ? c->layers : 1, c->gap,
+             c->coupling ? "\n" : "", c->type ? c->type : "plate", c->r > 0.0 ? c->r : 0.02, density, c->layers > 0 ? c->layers : 1, c->gap,
              c->young > 0.0 ? c->young : 1e4, c->thickness, c->extra ? c->extra : "");
 }
 
@@ -123,12 +123,23 @@ static void fill_result(const uk_verify_roof_case *c, const coupled *k, uk_verif
     out->added_mass = uk_couple_added_mass_ratio(k->c);
 }
 
-static double motion(const coupled *k)
+/* Largest motions from rest and how far a particle passed the wall, now, into the running maxima. */
+static void track_motion(const coupled *k, uk_verify_roof_result *out)
 {
     const double *x = uk_couple_roof_positions(k->c);
-    double m = 0.0;
-    for (size_t i = 0; i < 3 * uk_couple_roof_count(k->c); i++) m = fmax(m, fabs(x[i] - k->x0[i]));
-    return m;
+    const uk_scene *s = k->scene;
+    for (size_t i = 0; i < uk_couple_roof_count(k->c); i++) {
+        const double *p = &x[3 * i], *p0 = &k->x0[3 * i];
+        const double dz = fabs(p[2] - p0[2]), dh = hypot(p[0] - p0[0], p[1] - p0[1]);
+        out->peak_heave = fmax(out->peak_heave, dz);
+        out->peak_sway = fmax(out->peak_sway, dh);
+        out->peak = fmax(out->peak, fmax(fmax(fabs(p[0] - p0[0]), fabs(p[1] - p0[1])), dz));
+        const double ri = k->roof->radii[i];
+        const double past = s->tank.shape == UK_TANK_BOX
+                                ? fmax(fabs(p[0]) - 0.5 * s->tank.length, fabs(p[1]) - 0.5 * s->tank.width) + ri
+                                : hypot(p[0], p[1]) + ri - s->tank.radius;
+        out->beyond_wall = fmax(out->beyond_wall, past);
+    }
 }
 
 static void contacts(const coupled *k, uk_verify_roof_result *out)
@@ -152,6 +163,7 @@ static double now_s(void)
 int uk_verify_roof_free(const uk_verify_roof_case *c, double t_end, uk_verify_roof_result *out)
 {
     memset(out, 0, sizeof *out);
+    out->beyond_wall = -INFINITY;
     const double t0 = now_s();
     coupled k;
     int status = coupled_build(c, &k);
@@ -184,7 +196,7 @@ int uk_verify_roof_free(const uk_verify_roof_case *c, double t_end, uk_verify_ro
             crossings++;
         }
         prev = z;
-        out->peak = fmax(out->peak, motion(&k));
+        track_motion(&k, out);
     }
     out->status = status;
     contacts(&k, out);
@@ -197,6 +209,7 @@ int uk_verify_roof_free(const uk_verify_roof_case *c, double t_end, uk_verify_ro
 int uk_verify_roof_forced(const uk_verify_roof_case *c, double t_end, uk_verify_roof_result *out)
 {
     memset(out, 0, sizeof *out);
+    out->beyond_wall = -INFINITY;
     const double t0 = now_s();
     coupled k;
     int status = coupled_build(c, &k);
@@ -208,7 +221,7 @@ int uk_verify_roof_forced(const uk_verify_roof_case *c, double t_end, uk_verify_
     const double dt = 0.01;
     for (size_t s = 0; status == UK_OK && s < (size_t)llround(t_end / dt); s++) {
         status = uk_couple_step(k.c, (double)s * dt, dt, k.ex);
-        if (status == UK_OK) out->peak = fmax(out->peak, motion(&k));
+        if (status == UK_OK) track_motion(&k, out);
     }
     out->status = status;
     contacts(&k, out);

@@ -1,5 +1,5 @@
 /* uk_verify_roof — the coupled liquid-roof model against the limp-roof theory
- * (docs/coupling.md, section 9): a plate roof of a wanted areal mass in a
+ * (docs/coupling.md, section 9): a roof (plate unless told) of a wanted areal mass in a
  * cylinder (R 0.5 m) or box tank (liquid depth 0.5 m), its first frequency
  * measured in free vibration, or a forced run's peak motion.  Shared by the
  * tests (tests/test_couple.c) and the sweep (bench_couple light). */
@@ -17,6 +17,7 @@ typedef struct {
     double r;           /* m, particle radius (0: 0.02) */
     double young;       /* Pa (0: 1e4) */
     double thickness;   /* m, material.thickness (0: solid layers) */
+    const char *type;   /* roof.type (NULL: plate) */
     const char *extra;  /* more roof keys, e.g. ", seal: {stiffness: 1e4}" (NULL: none) */
     const char *coupling; /* "implicit" | "explicit" (NULL: the default) */
     double amp, freq;   /* sine excitation along x, m/s^2 and Hz (amp 0: none) */
@@ -28,6 +29,9 @@ typedef struct {
     double ratio;       /* m_s over the first mode's added mass rho / (k tanh k h') */
     double f, f_theory; /* Hz: measured first frequency, limp-roof theory */
     double peak;        /* m, largest particle motion from rest */
+    double peak_heave;  /* m, largest vertical particle motion from rest */
+    double peak_sway;   /* m, largest horizontal particle motion from rest (a free roof also turns) */
+    double beyond_wall; /* m, largest distance a particle's surface reached past the wall (<= 0: never) */
     double added_mass;  /* spectral radius of the explicit scheme's amplification */
     size_t wall_events; /* particle-wall contacts made during the run */
     double wall_peak;   /* N, largest particle-wall contact force */

@@ -177,6 +177,10 @@ void uk_plan_describe(const uk_plan *p, const uk_scene *s, const uk_mesh *mesh, 
                 "             RK4 predictor-corrector, smoothing every %d steps (strength %g), volume correction %s\n",
                 s->nonlinear.smoothing_interval, s->nonlinear.smoothing_strength,
                 s->nonlinear.volume_correction ? "on" : "off");
+        else if (p->surface == UK_SURFACE_LINEAR && p->roof)
+            ADD("  surface    linear: geometry fixed at the still level, matrix factored once, response to each\n"
+                "             surface and roof node tabulated; the surface moves with the roof's sub-steps\n"
+                "             (Stormer-Verlet, one product each)\n");
         else if (p->surface == UK_SURFACE_LINEAR)
             ADD("  surface    linear: geometry fixed at the still level, matrix factored once,\n"
                 "             response to each surface node tabulated, RK4 with one product per stage\n");
