@@ -422,31 +422,24 @@ static void case_threshold(void)
 static void case_frequency(void)
 {
     printf("## First coupled frequency against the mass-loaded surface\n\n");
-    printf("Box tank covered by a one-layer very flexible roof (E = 1e3 Pa; the plate term D k^4 / (rho g) is "
-           "below 1e-3), free vibration of the first mode for 6 s, liquid step 0.01 s; theory omega^2 = (g k + "
-           "D k^5 / rho) tanh(k h') / (1 + m_s k tanh(k h') / rho) (docs/coupling.md).\n\n");
+    printf("Box tank L = 1.04 m, W = 0.24 m (13 x 3 particles of r = 0.04 m fill it), depth 0.5 m, covered by a\n"
+           "one-layer very flexible roof (E = 1e3 Pa; the plate term D k^4 / (rho g) is below 1e-3), free vibration\n"
+           "of the first mode for 6 s, liquid step 0.01 s, f1 from the heave projected on the mode (uk_verify_roof);\n"
+           "theory omega^2 = (g k + D k^5 / rho) tanh(k h') / (1 + m_s k tanh(k h') / rho) (docs/coupling.md).\n\n");
     printf("| m_s (kg/m^2) | mesh size (m) | omega (rad/s) | theory (rad/s) | error |\n|---|---|---|---|---|\n");
-    const double r = 0.04, vol = 4.0 / 3.0 * M_PI * r * r * r, cell = 4.0 * r * r;
-    const double mss[] = {0.5, 30.0, 60.0};
-    const double sizes[] = {0.08, 0.06};
+    const double mss[] = {0.5, 30.0, 60.0}, sizes[] = {0.08, 0.06};
     for (size_t a = 0; a < 3; a++)
         for (size_t b = 0; b < 2; b++) {
-            char text[1024];
-            snprintf(text, sizeof text, box_cover, mss[a] * cell / vol);
-            char *p = strstr(text, "size: 0.08");
-            if (p) memcpy(p, b == 0 ? "size: 0.08" : "size: 0.06", 10);
-            run_t rr;
-            open_run(&rr, NULL, text, 0.0, 0.0, NULL, UK_COUPLING_IMPLICIT);
-            double gr;
-            int st;
-            const double w = free_run(&rr, 6.0, &gr, &st);
-            const double g = 9.81, k = M_PI / 1.04, hp = 0.5 - rr.roof->draft, th = tanh(k * hp);
-            const double ms = rr.roof->mass / rr.roof->footprint_area;
-            const double D = 1e3 * pow(2 * r, 3) / (12.0 * (1.0 - 0.09));
-            const double wt = sqrt((g * k + D * pow(k, 5) / 1000.0) * th / (1.0 + ms * k * th / 1000.0));
-            printf("| %.1f | %.2f | %.5f | %.5f | %+.3f %% |\n", ms, sizes[b], w, wt, 100.0 * (w / wt - 1.0));
+            const uk_verify_roof_case c = {.box = 1, .length = 1.04, .width = 0.24, .ms = mss[a], .r = 0.04,
+                                           .young = 1e3, .mesh_size = sizes[b]};
+            uk_verify_roof_result r;
+            CK(uk_verify_roof_free(&c, 6.0, &r));
+            const double g = 9.81, k = M_PI / 1.04, th = tanh(k * (0.5 - r.draft));
+            const double D = 1e3 * pow(0.08, 3) / (12.0 * (1.0 - 0.09));
+            const double wt = sqrt((g * k + D * pow(k, 5) / 1000.0) * th / (1.0 + r.ms * k * th / 1000.0));
+            const double w = 2.0 * M_PI * r.f;
+            printf("| %.1f | %.2f | %.5f | %.5f | %+.3f %% |\n", r.ms, sizes[b], w, wt, 100.0 * (w / wt - 1.0));
             fflush(stdout);
-            close_run(&rr);
         }
     printf("\n");
 }
