@@ -18,6 +18,7 @@
 #include "uk_roof.h"
 #include "uk_roof_pack.h"
 #include "uk_scene.h"
+#include "uk_theory.h"
 #include "uk_verify_roof.h"
 
 #ifndef M_PI
@@ -560,6 +561,27 @@ static void case_light(void)
     printf("\n");
 }
 
+/* The limp-roof theory's first frequency for plain numbers (docs/coupling.md, section 9). */
+static int case_theory(int argc, char **argv)
+{
+    if (argc != 8 || (strcmp(argv[2], "cylinder") && strcmp(argv[2], "box"))) {
+        fprintf(stderr, "usage: bench_couple theory cylinder|box SIZE_m DEPTH_m DRAFT_m GAP_m MASS_kg/m2\n");
+        return 2;
+    }
+    const uk_theory_roof t = {.shape = strcmp(argv[2], "box") ? UK_TANK_CYLINDER : UK_TANK_BOX,
+                              .size = atof(argv[3]),
+                              .depth = atof(argv[4]) - atof(argv[5]),
+                              .gap = atof(argv[6]),
+                              .mass = atof(argv[7]),
+                              .rho = 1000.0,
+                              .g = 9.81,
+                              .n_terms = 120};
+    double w = 0.0;
+    CK(t.gap > 0.0 ? uk_theory_roof_frequency(&t, &w) : uk_theory_roof_full_cover(&t, &w));
+    printf("%.6f Hz\n", w / (2.0 * M_PI));
+    return 0;
+}
+
 int main(int argc, char **argv)
 {
     const char *c = argc > 1 ? argv[1] : "";
@@ -570,9 +592,10 @@ int main(int argc, char **argv)
     else if (!strcmp(c, "frequency")) case_frequency();
     else if (!strcmp(c, "accuracy")) case_accuracy();
     else if (!strcmp(c, "light")) case_light();
+    else if (!strcmp(c, "theory")) return case_theory(argc, argv);
     else {
         fprintf(stderr, "usage: bench_couple multirate | stability [a|b|c|header|all] [t_end_s] [wall_budget_s] | "
-                        "threshold | frequency | accuracy | light\n");
+                        "threshold | frequency | accuracy | light | theory cylinder|box SIZE DEPTH DRAFT GAP MASS\n");
         return 2;
     }
     return 0;
