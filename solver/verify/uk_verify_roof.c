@@ -160,11 +160,35 @@ static double now_s(void)
     return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
-int uk_verify_roof_free(const uk_verify_roof_case *c, double t_end, uk_verify_roof_result *out)
+/* Zero crossings of the heave projected on the first mode: the frequency. */
+typedef struct {
+    double prev, first, last;
+    int crossings;
+} crossing_count;
+
+static void count_crossing(crossing_count *cc, const coupled *k, size_t step, double dt)
+{
+    const double *x = uk_couple_roof_positions(k->c);
+    double z = 0.0;
+    for (size_t i = 0; i < uk_couple_roof_count(k->c); i++)
+        if (k->roof->layer[i] == 0) z += mode_at(k, k->x0[3 * i], k->x0[3 * i + 1]) * (x[3 * i + 2] - k->x0[3 * i + 2]);
+    if (step > 0 && ((cc->prev < 0.0 && z >= 0.0) || (cc->prev > 0.0 && z <= 0.0))) {
+        const double tc = (double)step * dt + dt * cc->prev / (cc->prev - z); /* linear between samples */
+        if (cc->first < 0.0) cc->first = tc;
+        cc->last = tc;
+        cc->crossings++;
+    }
+    cc->prev = z;
+}
+
+/* Build the case, start it (free: a roof velocity in the mode's shape) and
+ * run t_end s at the 0.01 s step. */
+static int run_case(const uk_verify_roof_case *c, double t_end, int free_vibration, uk_verify_roof_result *out)
 {
     memset(out, 0, sizeof *out);
     out->beyond_wall = -INFINITY;
-    const double t0 = now_s();
+    out->f = -1.0;
+    const double t0 = now_s(), dt = 0.01;
     coupled k;
     int status = coupled_build(c, &k);
     if (status != UK_OK) {
@@ -172,60 +196,37 @@ int uk_verify_roof_free(const uk_verify_roof_case *c, double t_end, uk_verify_ro
         return status;
     }
     fill_result(c, &k, out);
-    const size_t np = uk_couple_roof_count(k.c);
-    double *v = calloc(3 * np, sizeof *v);
-    if (!v) {
-        coupled_free(&k);
-        return UK_ERROR(UK_ERR_NOMEM, "verify roof: out of memory");
+    if (free_vibration) {
+        const size_t np = uk_couple_roof_count(k.c);
+        double *v = calloc(3 * np, sizeof *v);
+        if (!v) {
+            coupled_free(&k);
+            return UK_ERROR(UK_ERR_NOMEM, "verify roof: out of memory");
+        }
+        for (size_t i = 0; i < np; i++) v[3 * i + 2] = 1e-3 * mode_at(&k, k.x0[3 * i], k.x0[3 * i + 1]);
+        status = uk_couple_set_roof_velocities(k.c, v);
+        free(v);
     }
-    for (size_t i = 0; i < np; i++) v[3 * i + 2] = 1e-3 * mode_at(&k, k.x0[3 * i], k.x0[3 * i + 1]);
-    status = uk_couple_set_roof_velocities(k.c, v);
-    free(v);
-    const double dt = 0.01, *x = uk_couple_roof_positions(k.c);
-    double prev = 0.0, first = -1.0, last = -1.0;
-    int crossings = 0;
+    crossing_count cc = {0.0, -1.0, -1.0, 0};
     for (size_t s = 0; status == UK_OK && s < (size_t)llround(t_end / dt); s++) {
         if ((status = uk_couple_step(k.c, (double)s * dt, dt, k.ex)) != UK_OK) break;
-        double z = 0.0;
-        for (size_t i = 0; i < np; i++)
-            if (k.roof->layer[i] == 0) z += mode_at(&k, k.x0[3 * i], k.x0[3 * i + 1]) * (x[3 * i + 2] - k.x0[3 * i + 2]);
-        if (s > 0 && ((prev < 0.0 && z >= 0.0) || (prev > 0.0 && z <= 0.0))) {
-            const double tc = (double)s * dt + dt * prev / (prev - z); /* linear between samples */
-            if (first < 0.0) first = tc;
-            last = tc;
-            crossings++;
-        }
-        prev = z;
+        if (free_vibration) count_crossing(&cc, &k, s, dt);
         track_motion(&k, out);
     }
     out->status = status;
     contacts(&k, out);
-    out->f = status == UK_OK && crossings >= 3 ? 0.5 * (crossings - 1) / (last - first) : -1.0;
+    if (free_vibration && status == UK_OK && cc.crossings >= 3) out->f = 0.5 * (cc.crossings - 1) / (cc.last - cc.first);
     out->wall_s = now_s() - t0;
     coupled_free(&k);
     return UK_OK;
 }
 
+int uk_verify_roof_free(const uk_verify_roof_case *c, double t_end, uk_verify_roof_result *out)
+{
+    return run_case(c, t_end, 1, out);
+}
+
 int uk_verify_roof_forced(const uk_verify_roof_case *c, double t_end, uk_verify_roof_result *out)
 {
-    memset(out, 0, sizeof *out);
-    out->beyond_wall = -INFINITY;
-    const double t0 = now_s();
-    coupled k;
-    int status = coupled_build(c, &k);
-    if (status != UK_OK) {
-        coupled_free(&k);
-        return status;
-    }
-    fill_result(c, &k, out);
-    const double dt = 0.01;
-    for (size_t s = 0; status == UK_OK && s < (size_t)llround(t_end / dt); s++) {
-        status = uk_couple_step(k.c, (double)s * dt, dt, k.ex);
-        if (status == UK_OK) track_motion(&k, out);
-    }
-    out->status = status;
-    contacts(&k, out);
-    out->wall_s = now_s() - t0;
-    coupled_free(&k);
-    return UK_OK;
+    return run_case(c, t_end, 0, out);
 }

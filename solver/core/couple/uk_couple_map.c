@@ -87,6 +87,17 @@ typedef struct {
     double w;           /* m^2: integral of the node's hat over the particle's cell */
 } map_entry;
 
+/* Room for more entries in *e (count ne, capacity *cap). */
+static int reserve(map_entry **e, size_t ne, size_t more, size_t *cap)
+{
+    if (ne + more <= *cap) return UK_OK;
+    *cap = 2 * (ne + more) + 1024;
+    map_entry *grown = realloc(*e, *cap * sizeof **e);
+    UK_CHECK(grown, UK_ERR_NOMEM, "couple: out of memory for the particle-node map");
+    *e = grown;
+    return UK_OK;
+}
+
 static int entry_order(const void *a, const void *b)
 {
     const map_entry *x = a, *y = b;
@@ -115,12 +126,7 @@ static int sharpen(uk_couple *c)
     size_t ne = 0, cap = 0;
     for (size_t i = 0; i < nr; i++) /* 2 ubar */
         for (size_t k = c->w_start[i]; k < c->w_start[i + 1]; k++) {
-            if (ne == cap) {
-                cap = 2 * cap + 1024;
-                map_entry *n_ = realloc(e, cap * sizeof *e);
-                UK_CHECK_GOTO(n_, UK_ERR_NOMEM, "couple: out of memory for the particle-node map");
-                e = n_;
-            }
+            UK_CALL_GOTO(reserve(&e, ne, 1, &cap));
             e[ne++] = (map_entry){(int32_t)i, c->w_part[k], 2.0 * c->w_val[k]};
         }
     for (size_t t = 0; t < m->n_tris; t++) { /* - D^-1 M ubar, triangle by triangle */
@@ -133,13 +139,8 @@ static int sharpen(uk_couple *c)
             for (int b = 0; b < 3; b++) {
                 const double mab = area * (a == b ? 1.0 / 6.0 : 1.0 / 12.0) / c->dep[rn[a]];
                 const size_t j = (size_t)rn[b];
+                UK_CALL_GOTO(reserve(&e, ne, c->w_start[j + 1] - c->w_start[j], &cap));
                 for (size_t k = c->w_start[j]; k < c->w_start[j + 1]; k++) {
-                    if (ne == cap) {
-                        cap = 2 * cap + 1024;
-                        map_entry *n_ = realloc(e, cap * sizeof *e);
-                        UK_CHECK_GOTO(n_, UK_ERR_NOMEM, "couple: out of memory for the particle-node map");
-                        e = n_;
-                    }
                     e[ne++] = (map_entry){rn[a], c->w_part[k], -mab * c->w_val[k]};
                 }
             }
@@ -206,12 +207,7 @@ int uk_couple_impl_build_maps(uk_couple *c, double spacing)
         }
         const int s = (int)fmin(256.0, fmax(1.0, ceil(longest / target)));
         const double wq = area / ((double)s * (double)s);
-        if (ne + 3 * (size_t)s * (size_t)s > cap) {
-            cap = 2 * (ne + 3 * (size_t)s * (size_t)s) + 1024;
-            map_entry *ne_ = realloc(e, cap * sizeof *e);
-            UK_CHECK_GOTO(ne_, UK_ERR_NOMEM, "couple: out of memory for the particle-node map");
-            e = ne_;
-        }
+        UK_CALL_GOTO(reserve(&e, ne, 3 * (size_t)s * (size_t)s, &cap));
         for (int i = 0; i < s; i++)
             for (int j = 0; j < s - i; j++)
                 for (int up = 0; up < 2; up++) {
