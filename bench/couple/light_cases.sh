@@ -17,9 +17,7 @@ work="${2:-out/light-cases}"
 bin="$build/bin"
 mkdir -p "$work"
 # the burst: a(t) = A sin(2 pi f t) sin^2(pi t / T), T = 2 / f
-awk 'BEGIN { f = 0.85; A = 0.05; T = 2 / f; pi = atan2(0, -1); print "# t (s), a (m/s^2)";
-             for (i = 0; i <= 400; i++) { t = T * i / 400; printf "%.6f %.8e\n", t, A * sin(2 * pi * f * t) * sin(pi * t / T)^2 } }' \
-  > "$work/burst.csv"
+python3 "$(dirname "$0")/../../scripts/burst.py" --frequency 0.85 --amplitude 0.05 --cycles 2 --step 0.005 -o "$work/burst.csv"
 scene() { # name, mesh keys, roof section
   cat > "$work/$1.yaml" <<EOF
 tank: {shape: cylinder, radius: 0.5, liquid_depth: 0.5, height: 1.0}
