@@ -26,6 +26,18 @@ typedef struct {
     int32_t layer[4096];
 } grid;
 
+/* The roof view of the grid's n particles in nl layers over a footprint (m^2). */
+static void grid_roof(grid *g, size_t n, int nl, double area)
+{
+    memset(&g->roof, 0, sizeof g->roof);
+    g->roof.n = n;
+    g->roof.positions = g->pos;
+    g->roof.radii = g->rad;
+    g->roof.layer = g->layer;
+    g->roof.n_layers = nl;
+    g->roof.footprint_area = area;
+}
+
 static void grid_build(grid *g, int nx, int ny, int nl, double r, double z0)
 {
     const double L = 2.0 * r;
@@ -40,13 +52,7 @@ static void grid_build(grid *g, int nx, int ny, int nl, double r, double z0)
                 g->layer[n] = k;
                 n++;
             }
-    memset(&g->roof, 0, sizeof g->roof);
-    g->roof.n = n;
-    g->roof.positions = g->pos;
-    g->roof.radii = g->rad;
-    g->roof.layer = g->layer;
-    g->roof.n_layers = nl;
-    g->roof.footprint_area = nx * ny * L * L;
+    grid_roof(g, n, nl, nx * ny * L * L);
 }
 
 static void params_quiet(uk_edem_params *p)
@@ -642,13 +648,7 @@ static void disk_build(grid *g, double R, int nl, double r)
                 n++;
             }
         }
-    memset(&g->roof, 0, sizeof g->roof);
-    g->roof.n = n;
-    g->roof.positions = g->pos;
-    g->roof.radii = g->rad;
-    g->roof.layer = g->layer;
-    g->roof.n_layers = nl;
-    g->roof.footprint_area = M_PI * R * R;
+    grid_roof(g, n, nl, M_PI * R * R);
 }
 
 /* A box roof of nx x ny columns of nl layers centred on the origin. */
