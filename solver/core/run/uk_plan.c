@@ -176,7 +176,7 @@ void uk_plan_describe(const uk_plan *p, const uk_scene *s, const uk_mesh *mesh, 
                 "             BEM re-assembled and re-factored, responses and added mass rebuilt every liquid step;\n"
                 "             RK4 predictor-corrector, smoothing every %d steps (strength %g), volume correction %s;\n"
                 "             the roof and the surface exchange velocities once per liquid step: a light roof in\n"
-                "             a narrow gap can diverge there (docs/coupling.md section 8; linear has no such limit)\n",
+                "             a narrow gap can diverge unless time.step is small (docs/coupling.md section 8)\n",
                 s->nonlinear.smoothing_interval, s->nonlinear.smoothing_strength,
                 s->nonlinear.volume_correction ? "on" : "off");
         else if (p->surface == UK_SURFACE_LINEAR && p->roof)
