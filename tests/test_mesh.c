@@ -268,6 +268,36 @@ static void test_cylinder_roof(void **state)
     free_scene(s);
 }
 
+/* Longest edge of the surface (rim-gap) triangles, m. */
+static double longest_surface_edge(const uk_mesh *m)
+{
+    double longest = 0.0;
+    for (size_t t = 0; t < m->n_tris; ++t) {
+        if (m->tags[t] != UK_TAG_SURFACE) continue;
+        for (int k = 0; k < 3; ++k) {
+            const double *x = m->nodes + 3 * (size_t)m->tris[3 * t + k];
+            const double *y = m->nodes + 3 * (size_t)m->tris[3 * t + (k + 1) % 3];
+            longest = fmax(longest, sqrt(pow(x[0] - y[0], 2) + pow(x[1] - y[1], 2) + pow(x[2] - y[2], 2)));
+        }
+    }
+    return longest;
+}
+
+/* A plate roof of draft d in scene s with rim gap `gap`, meshed without and
+ * with mesh.gap_size gs: both meshes closed, their stats. */
+static void gap_pair(uk_scene *s, double gap, double d, double gs, uk_mesh **m0, uk_mesh **m1, uk_mesh_stats *st0,
+                     uk_mesh_stats *st1, uk_mesher_report *rep)
+{
+    s->roof.type = UK_ROOF_PLATE;
+    s->roof.rim_gap = gap;
+    uk_roof roof = make_roof(d);
+    *m0 = build_ok(s, &roof, 1.0, rep);
+    s->mesh.gap_size = gs;
+    *m1 = build_ok(s, &roof, 1.0, rep);
+    assert_closed(*m0, st0);
+    assert_closed(*m1, st1);
+}
+
 /* mesh.gap_size: the seed roof's 1 cm rim gap meshed two elements across
  * (nodes inside the strip, edges near gap_size), the rest as before. */
 static void test_gap_size(void **state)
@@ -275,28 +305,20 @@ static void test_gap_size(void **state)
     (void)state;
     const double R = 0.5, gap = 0.01, d = 0.055, gs = 0.005;
     uk_scene *s = make_cylinder(R, 0.5, 0.1);
-    s->roof.type = UK_ROOF_PLATE;
-    s->roof.rim_gap = gap;
-    uk_roof roof = make_roof(d);
     uk_mesher_report rep;
-    uk_mesh *m0 = build_ok(s, &roof, 1.0, &rep);
-    s->mesh.gap_size = gs;
-    uk_mesh *m1 = build_ok(s, &roof, 1.0, &rep);
+    uk_mesh *m0, *m1;
     uk_mesh_stats st0, st1;
-    assert_closed(m0, &st0);
-    assert_closed(m1, &st1);
+    gap_pair(s, gap, d, gs, &m0, &m1, &st0, &st1, &rep);
     print_stats("cylinder + roof, gap_size 0.005", &st1, &rep, rep.exact_volume);
     size_t inside = 0;
-    double longest = 0.0;
+    const double longest = longest_surface_edge(m1);
     uint8_t *seen = calloc(m1->n_nodes, 1);
     assert_non_null(seen);
     for (size_t t = 0; t < m1->n_tris; ++t) {
         if (m1->tags[t] != UK_TAG_SURFACE) continue;
         for (int k = 0; k < 3; ++k) {
-            const int32_t i = m1->tris[3 * t + k], o = m1->tris[3 * t + (k + 1) % 3];
-            const double *x = m1->nodes + 3 * (size_t)i, *y = m1->nodes + 3 * (size_t)o;
-            longest = fmax(longest, sqrt(pow(x[0] - y[0], 2) + pow(x[1] - y[1], 2) + pow(x[2] - y[2], 2)));
-            const double r = hypot(x[0], x[1]);
+            const int32_t i = m1->tris[3 * t + k];
+            const double *x = m1->nodes + 3 * (size_t)i, r = hypot(x[0], x[1]);
             if (!seen[i] && r > R - gap + 0.1 * gs && r < R - 0.1 * gs) inside++;
             seen[i] = 1;
         }
@@ -316,20 +338,6 @@ static void test_gap_size(void **state)
     free_scene(s);
 }
 
-/* Longest edge of the surface (rim-gap) triangles, m. */
-static double longest_surface_edge(const uk_mesh *m)
-{
-    double longest = 0.0;
-    for (size_t t = 0; t < m->n_tris; ++t) {
-        if (m->tags[t] != UK_TAG_SURFACE) continue;
-        for (int k = 0; k < 3; ++k) {
-            const double *x = m->nodes + 3 * (size_t)m->tris[3 * t + k];
-            const double *y = m->nodes + 3 * (size_t)m->tris[3 * t + (k + 1) % 3];
-            longest = fmax(longest, sqrt(pow(x[0] - y[0], 2) + pow(x[1] - y[1], 2) + pow(x[2] - y[2], 2)));
-        }
-    }
-    return longest;
-}
 
 /* mesh.gap_size below mesh.size 0.1 m: the liquid surface at z = 0 must be
  * found whatever the mesh size (OpenCASCADE's bounding boxes are 1e-7 m or
@@ -342,16 +350,10 @@ static void test_gap_size_fine_mesh(void **state)
     const double size = 0.06, gap = 0.01, gs = 0.01, d = 0.0058;
     for (int box = 0; box <= 1; ++box) {
         uk_scene *s = box ? make_box(1.0, 0.3, 0.5, size) : make_cylinder(0.5, 0.5, size);
-        s->roof.type = UK_ROOF_PLATE;
-        s->roof.rim_gap = gap;
-        uk_roof roof = make_roof(d);
         uk_mesher_report rep;
-        uk_mesh *m0 = build_ok(s, &roof, 1.0, &rep);
-        s->mesh.gap_size = gs;
-        uk_mesh *m1 = build_ok(s, &roof, 1.0, &rep);
+        uk_mesh *m0, *m1;
         uk_mesh_stats st0, st1;
-        assert_closed(m0, &st0);
-        assert_closed(m1, &st1);
+        gap_pair(s, gap, d, gs, &m0, &m1, &st0, &st1, &rep);
         print_stats(box ? "box + roof, size 0.06, gap_size 0.01" : "cylinder + roof, size 0.06, gap_size 0.01",
                     &st1, &rep, rep.exact_volume);
         double l0 = longest_surface_edge(m0), l1 = longest_surface_edge(m1);
