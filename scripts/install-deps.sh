@@ -10,6 +10,7 @@ packages=(
   libcyaml-dev libyaml-dev             # scene files
   libhdf5-dev                          # case and results files
   liblapacke-dev libopenblas-dev       # dense LU for the BEM
+  libsuitesparse-dev libarpack2-dev    # the linear roof: sparse Cholesky (CHOLMOD), Lanczos modes (ARPACK)
   libcmocka-dev                        # unit tests
   libplplot-dev plplot-driver-cairo    # PNG plots
   python3 python3-vtk9                 # tests read VTK files back with VTK's own reader

@@ -13,9 +13,9 @@ add_library(ukiyane STATIC ${UK_CORE_SOURCES})
 target_include_directories(ukiyane PUBLIC ${UK_CORE_INCLUDES})
 target_link_libraries(ukiyane
   PUBLIC uk_build_flags m
-  PRIVATE PkgConfig::CYAML PkgConfig::YAML PkgConfig::LAPACKE PkgConfig::OPENBLAS
-          OpenMP::OpenMP_C ${HDF5_C_LIBRARIES})
-target_include_directories(ukiyane PRIVATE ${HDF5_C_INCLUDE_DIRS})
+  PRIVATE PkgConfig::CYAML PkgConfig::YAML PkgConfig::LAPACKE PkgConfig::OPENBLAS PkgConfig::ARPACK
+          ${CHOLMOD_LIBRARY} OpenMP::OpenMP_C ${HDF5_C_LIBRARIES})
+target_include_directories(ukiyane PRIVATE ${HDF5_C_INCLUDE_DIRS} ${CHOLMOD_INCLUDE_DIR})
 target_compile_definitions(ukiyane PRIVATE ${HDF5_C_DEFINITIONS})
 
 # BEM verification on exact harmonic solutions: a driver of its own, outside

@@ -76,6 +76,23 @@ double uk_dense_norm1(int m, int n, const double *a, int lda)
     return best;
 }
 
+void uk_dense_gemv_t(int m, int n, double alpha, const double *a, int lda, const double *x, double beta, double *y)
+{
+    if (n == 0) return;
+    if (m == 0) {
+        for (int i = 0; i < n; i++) y[i] *= beta;
+        return;
+    }
+    cblas_dgemv(CblasColMajor, CblasTrans, m, n, alpha, a, lda, x, 1, beta, y, 1);
+}
+
+void uk_dense_gemm_tn(int m, int n, int k, double alpha, const double *a, int lda, const double *b, int ldb,
+                      double beta, double *c, int ldc)
+{
+    if (m == 0 || n == 0) return;
+    cblas_dgemm(CblasColMajor, CblasTrans, CblasNoTrans, m, n, k, alpha, a, lda, b, ldb, beta, c, ldc);
+}
+
 void uk_dense_gemv(int m, int n, double alpha, const double *a, int lda, const double *x,
                    double beta, double *y)
 {

@@ -55,6 +55,13 @@ double uk_dense_norm1(int m, int n, const double *a, int lda);
 void uk_dense_gemv(int m, int n, double alpha, const double *a, int lda, const double *x,
                    double beta, double *y);
 
+/* y = alpha A^T x + beta y, A m x n (y has n entries). */
+void uk_dense_gemv_t(int m, int n, double alpha, const double *a, int lda, const double *x, double beta, double *y);
+
+/* C = alpha A^T B + beta C, A k x m, B k x n, C m x n. */
+void uk_dense_gemm_tn(int m, int n, int k, double alpha, const double *a, int lda, const double *b, int ldb,
+                      double beta, double *c, int ldc);
+
 /* C = alpha A B + beta C, A m x k, B k x n, C m x n (dgemm, no transposes). */
 void uk_dense_gemm(int m, int n, int k, double alpha, const double *a, int lda,
                    const double *b, int ldb, double beta, double *c, int ldc);

@@ -48,7 +48,7 @@ static void free_all(uk_couple *c)
     void *ptrs[] = {c->surf, c->rnode, c->rid, c->xs, c->xr, c->nr_normal, c->edge, c->tphi, c->tq, c->D, c->Q,
                     c->P, c->Rr, c->compat, c->K, c->ipiv, c->T, c->bottom, c->share, c->x0, c->w_start,
                     c->w_part, c->w_val, c->dep, c->y, c->cb_y, c->cb_phit, c->cb_q,
-                    c->cb_phir, c->cb_c, c->cb_b, c->cb_rhs, c->alpha, c->alpha_lag, c->pd, c->fext, c->ftot, c->fhyd,
+                    c->cb_phir, c->cb_c, c->cb_b, c->cb_rhs, c->alpha, c->alpha_lag, c->pd, c->fext, c->ftot, c->acc_part, c->fhyd,
                     c->acc_tmp, c->phi_all,
                     c->q_all, c->phit_all, c->nd_disp, c->t1, c->t2, c->unit_f, c->tab_phi,
                     c->tab_q, c->TR, c->eig_a, c->eig_w, c->eig_work};
@@ -255,12 +255,12 @@ static int build_added_mass(uk_couple *c)
         memset(pe, 0, nr * sizeof *pe);
         pe[j] = 1.0;
         uk_couple_impl_pressure_forces(c, pe, c->acc_tmp);
-        uk_couple_impl_node_accel(c, c->acc_tmp, &c->T[j * nr]);
+        uk_couple_impl_node_accel(c, c->acc_tmp, 0, &c->T[j * nr]);
     }
     /* T applied to a uniform pressure (the constraint force) */
     for (size_t i = 0; i < nr; i++) pe[i] = 1.0;
     uk_couple_impl_pressure_forces(c, pe, c->acc_tmp);
-    uk_couple_impl_node_accel(c, c->acc_tmp, c->unit_f);
+    uk_couple_impl_node_accel(c, c->acc_tmp, 0, c->unit_f);
     /* K = I + rho T Rr */
     double *TR = c->TR;
     uk_dense_gemm((int)nr, (int)nr, (int)nr, c->rho, c->T, (int)nr, c->Rr, (int)nr, 0.0, TR, (int)nr);
@@ -395,6 +395,7 @@ int uk_couple_create(const uk_liquid_params *p, const uk_mesh *mesh, const uk_ro
     /* ---- maps ---- */
     ALLOC(c->cb_rhs, nr + 1);
     ALLOC(c->acc_tmp, 3 * np);
+    ALLOC(c->acc_part, 3 * np);
     c->share_uniform = roof->footprint_area / (double)c->nb;
     UK_CALL_GOTO(uk_couple_impl_build_maps(c, 2.0 * rmax));
     symmetrize(c);
@@ -482,7 +483,14 @@ int uk_couple_set_roof_velocities(uk_couple *c, const double *v)
 size_t uk_couple_roof_count(const uk_couple *c) { return c->np; }
 const uk_roof_model *uk_couple_roof_model(const uk_couple *c) { return c->roof; }
 const double *uk_couple_roof_positions(const uk_couple *c) { return uk_roof_model_positions(c->roof); }
-const double *uk_couple_roof_forces(const uk_couple *c) { return c->ftot; }
+const double *uk_couple_roof_forces(const uk_couple *c)
+{
+    /* the model's forces and the liquid's at the last evaluation (a cache of the state) */
+    const double *f = uk_roof_model_forces(c->roof);
+    double *ftot = c->ftot;
+    for (size_t k = 0; k < 3 * c->np; k++) ftot[k] = f[k] + c->fext[k];
+    return ftot;
+}
 size_t uk_couple_bond_count(const uk_couple *c) { return uk_roof_model_bond_count(c->roof); }
 
 int uk_couple_bond_forces(const uk_couple *c, double *out)

@@ -60,6 +60,7 @@ struct uk_couple {
     double *alpha, *alpha_lag, *pd; /* [nr(+1)] node normal accelerations, dynamic pressure */
     double lambda;          /* Pa, full-cover mean-pressure multiplier */
     double *fext, *ftot, *acc_tmp;  /* [np][3] */
+    double *acc_part;       /* [np][3] particle accelerations (uk_couple_impl_node_accel) */
     double *fhyd;           /* [np][3] N hydrostatic cell correction (uk_couple_step.c) */
     /* fields */
     uk_field_buffers fb;    /* the fields on the mesh nodes */
@@ -89,8 +90,10 @@ int uk_couple_impl_build_maps(uk_couple *c, double spacing);
  * by its row's weights). */
 void uk_couple_impl_pressure_forces(const uk_couple *c, const double *p, double *f);
 
-/* Roof-node normal accelerations alpha [nr] = N W M^-1 f for forces f [np][3]. */
-void uk_couple_impl_node_accel(const uk_couple *c, const double *f, double *alpha);
+/* Roof-node normal accelerations alpha [nr] = N W A f for forces f [np][3]
+ * with A the roof model's accelerations (uk_roof_ops.accelerations; state:
+ * plus the model's own at its last evaluation). */
+void uk_couple_impl_node_accel(const uk_couple *c, const double *f, int state, double *alpha);
 
 /* The roof force evaluation (the roof step's force callback; ctx = c). */
 int uk_couple_impl_force_cb(void *ctx, const uk_roof_model *roof, const double ab[3], double *fext);

@@ -22,15 +22,18 @@ void uk_couple_impl_pressure_forces(const uk_couple *c, const double *p, double 
     }
 }
 
-void uk_couple_impl_node_accel(const uk_couple *c, const double *f, double *alpha)
+void uk_couple_impl_node_accel(const uk_couple *c, const double *f, int state, double *alpha)
 {
-    const double *m = uk_roof_model_masses(c->roof);
+    /* the particles' accelerations as the roof model gives them (EDEM: f / m;
+     * the linear roof: through its modes) */
+    c->roof->ops->accelerations(c->roof->impl, f, state, c->acc_part);
+    const double *acc = c->acc_part;
     for (size_t i = 0; i < c->nr; i++) {
         const double *n = &c->nr_normal[3 * i];
         double a = 0.0;
         for (size_t k = c->w_start[i]; k < c->w_start[i + 1]; k++) {
             const size_t p = (size_t)c->w_part[k];
-            a += c->w_val[k] * (n[0] * f[3 * p] + n[1] * f[3 * p + 1] + n[2] * f[3 * p + 2]) / m[p];
+            a += c->w_val[k] * (n[0] * acc[3 * p] + n[1] * acc[3 * p + 1] + n[2] * acc[3 * p + 2]);
         }
         alpha[i] = a;
     }
@@ -147,11 +150,11 @@ int uk_couple_impl_force_cb(void *ctx, const uk_roof_model *roof, const double a
 known:
     for (size_t i = 0; i < nr; i++) c->cb_c[i] += c->mu * c->cb_phir[i];
     /* node accelerations of the roof without the liquid's dynamic pressure */
-    const double *f = uk_roof_model_forces(roof), *m = uk_roof_model_masses(roof);
+    const double *m = uk_roof_model_masses(roof);
     hydrostatic_cells(c, roof, ab, c->fhyd);
     for (size_t p = 0; p < np; p++)
-        for (int d = 0; d < 3; d++) c->acc_tmp[3 * p + d] = f[3 * p + d] + c->fhyd[3 * p + d] - m[p] * ab[d];
-    uk_couple_impl_node_accel(c, c->acc_tmp, c->cb_b);
+        for (int d = 0; d < 3; d++) c->acc_tmp[3 * p + d] = c->fhyd[3 * p + d] - m[p] * ab[d];
+    uk_couple_impl_node_accel(c, c->acc_tmp, 1, c->cb_b);
     c->lambda = 0.0;
     if (c->opt.scheme == UK_COUPLING_IMPLICIT) {
         uk_dense_gemv((int)nr, (int)nr, -c->rho, c->T, (int)nr, c->cb_c, 0.0, c->alpha);
@@ -172,7 +175,7 @@ known:
         memcpy(c->alpha_lag, c->alpha, nr * sizeof *c->alpha);
     } else {
         /* the accelerations this force gives: next evaluation's lagged values */
-        uk_couple_impl_node_accel(c, fext, c->cb_rhs);
+        uk_couple_impl_node_accel(c, fext, 0, c->cb_rhs);
         for (size_t i = 0; i < nr; i++) c->alpha_lag[i] = c->cb_b[i] + c->cb_rhs[i];
         if (c->pure) {
             /* mean pressure that keeps the volume: compat . alpha = 0 */
@@ -190,7 +193,6 @@ known:
             for (size_t k = 0; k < 3 * np; k++) fext[k] += c->fhyd[k];
         }
     }
-    for (size_t k = 0; k < 3 * np; k++) c->ftot[k] = f[k] + fext[k];
     c->counters.evaluations++;
     return UK_OK;
 }

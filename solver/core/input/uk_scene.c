@@ -80,6 +80,10 @@ static const key_description descriptions[] = {
     {"roof.break_force", "a non-negative force in N (0 = no force limit)"},
     {"roof.time_step", "a non-negative time step in s (0 = half the stability limit)"},
     {"roof.mass_damping", "a non-negative damping rate in 1/s"},
+    {"roof.model", "one of auto, edem, linear"},
+    {"roof.cutoff_frequency", "a positive frequency in Hz (the linear roof's highest mode)"},
+    {"roof.strain_limit", "a positive bond strain (the linear roof's validity limit)"},
+    {"roof.rotation_limit", "a positive rotation in rad (the linear roof's validity limit)"},
     {"roof.seal", "a section {stiffness, damping, friction}"},
     {"roof.seal.stiffness", "a positive stiffness in N/m^2 (per metre of rim)"},
     {"roof.seal.damping", "a non-negative damping in N s/m^2 (per metre of rim)"},
@@ -421,6 +425,15 @@ static int validate_roof(uk_scene *s)
                              r->break_strain, r->break_force, r->time_step, r->mass_damping};
     for (size_t k = 0; k < sizeof values / sizeof values[0]; k++) UK_CALL(expect_nonnegative(s, nonneg[k], values[k]));
     UK_CALL(validate_seal(s));
+    static const char *linear_keys[] = {"roof.cutoff_frequency", "roof.strain_limit", "roof.rotation_limit"};
+    const double linear_values[] = {r->cutoff_frequency, r->strain_limit, r->rotation_limit};
+    for (size_t k = 0; k < 3; k++)
+        if (present(s, linear_keys[k])) {
+            UK_CALL(expect_positive(s, linear_keys[k], linear_values[k]));
+            if (r->model == UK_ROOF_MODEL_EDEM)
+                return uk_scene_error(s, linear_keys[k], "is a key of the linear roof, but roof.model is edem; "
+                                      "remove it or set roof.model: linear (or auto)");
+        }
 
     double hx, hy;
     if (s->tank.shape == UK_TANK_GEO && s->tank.radius <= 0.0)
@@ -633,6 +646,11 @@ const char *uk_tank_shape_name(uk_tank_shape s)
 {
     static const char *names[] = {"cylinder", "box", "geo"};
     return (unsigned)s < 3 ? names[s] : "unknown";
+}
+
+const char *uk_roof_model_kind_name(uk_roof_model_kind k)
+{
+    return k == UK_ROOF_MODEL_EDEM ? "edem" : k == UK_ROOF_MODEL_LINEAR ? "linear" : "auto";
 }
 
 const char *uk_roof_type_name(uk_roof_type t)

@@ -72,8 +72,15 @@ typedef struct {
     double friction;  /* -, Coulomb coefficient along the wall (default 0) */
 } uk_seal_settings;
 
+/* roof.model: which roof model runs (docs/scenes.md; the plan resolves auto). */
+typedef enum { UK_ROOF_MODEL_AUTO = 0, UK_ROOF_MODEL_EDEM = 1, UK_ROOF_MODEL_LINEAR = 2 } uk_roof_model_kind;
+
 typedef struct {
     uk_roof_type type;      /* UK_ROOF_NONE when the scene has no roof section */
+    uk_roof_model_kind model;     /* roof.model (default auto) */
+    double cutoff_frequency;      /* roof.cutoff_frequency: Hz, linear roof's highest mode (0 = the default) */
+    double strain_limit;          /* roof.strain_limit: -, linear roof's monitor (0 = 0.01) */
+    double rotation_limit;        /* roof.rotation_limit: rad, linear roof's monitor (0 = 0.02) */
     double particle_radius; /* m */
     double density;         /* kg/m^3, particle material */
     int layers;             /* plate: layers; single/double-deck: pontoon layers */
@@ -153,5 +160,6 @@ const uk_scene_location *uk_scene_where(const uk_scene *scene, const char *path)
 /* Names for messages and plans. */
 const char *uk_tank_shape_name(uk_tank_shape s);
 const char *uk_roof_type_name(uk_roof_type t);
+const char *uk_roof_model_kind_name(uk_roof_model_kind k);
 
 #endif

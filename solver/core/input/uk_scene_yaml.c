@@ -192,6 +192,8 @@ static const cyaml_strval_t coupling_strings[] = {
     {"implicit", UK_COUPLING_IMPLICIT}, {"explicit", UK_COUPLING_EXPLICIT}};
 static const cyaml_strval_t roof_strings[] = {
     {"plate", UK_ROOF_PLATE}, {"single-deck", UK_ROOF_SINGLE_DECK}, {"double-deck", UK_ROOF_DOUBLE_DECK}};
+static const cyaml_strval_t roof_model_strings[] = {
+    {"auto", UK_ROOF_MODEL_AUTO}, {"edem", UK_ROOF_MODEL_EDEM}, {"linear", UK_ROOF_MODEL_LINEAR}};
 static const cyaml_strval_t lattice_strings[] = {
     {"square", UK_LATTICE_SQUARE}, {"hex", UK_LATTICE_HEX}};
 static const cyaml_strval_t load_strings[] = {
@@ -291,6 +293,10 @@ static const cyaml_schema_field_t roof_fields[] = {
     CYAML_FIELD_FLOAT("time_step", OPT, uk_roof_settings, time_step),
     CYAML_FIELD_FLOAT("mass_damping", OPT, uk_roof_settings, mass_damping),
     CYAML_FIELD_MAPPING("seal", OPT, uk_roof_settings, seal, seal_fields),
+    CYAML_FIELD_ENUM("model", OPT, uk_roof_settings, model, roof_model_strings, N_OF(roof_model_strings)),
+    CYAML_FIELD_FLOAT("cutoff_frequency", OPT, uk_roof_settings, cutoff_frequency),
+    CYAML_FIELD_FLOAT("strain_limit", OPT, uk_roof_settings, strain_limit),
+    CYAML_FIELD_FLOAT("rotation_limit", OPT, uk_roof_settings, rotation_limit),
     CYAML_FIELD_END};
 
 static const cyaml_schema_field_t nonlinear_fields[] = {

@@ -32,6 +32,7 @@
 #include <stdint.h>
 
 #include "uk_roof.h"
+#include "uk_sparse.h"
 #include "uk_types.h"
 
 typedef struct uk_edem uk_edem;
@@ -253,6 +254,26 @@ void uk_edem_bond_normal_forces(const uk_edem *sys, double *out);
 int uk_edem_bond_springs(const uk_edem *sys, size_t i, double *kn, double *ks, double *kb, double *kt);
 /* Reference (rest) centre distance of bond i, m (0 out of range). */
 double uk_edem_bond_rest_length(const uk_edem *sys, size_t i);
+
+/* The roof linearised at its current state (docs/theory.md, "The linear
+ * roof"): tangent stiffness K and damping C (may be NULL) into triplets of
+ * size 6n (particle i: displacement 6i..6i+2, rotation 6i+3..6i+5) from every
+ * unbroken pore spring (normal, shear, bending, twisting), the linear
+ * buoyancy of the bottom particles, the rim seal's radial spring and dashpot
+ * (with_seal; its slider along the wall is friction, left out) and the
+ * global mass damping (C).  Element springs and walls are left out: the
+ * linear roof touches nothing.  UK_ERR_INPUT for a held particle. */
+int uk_edem_tangent(const uk_edem *sys, int with_seal, uk_triplets *K, uk_triplets *C);
+
+/* Torque on each particle at the last force evaluation, [n][3] N m. */
+const double *uk_edem_torques(const uk_edem *sys);
+/* d(buoyancy force, N)/d(a_z, m/s^2) of each particle at its current depth (0 off the bottom). */
+void uk_edem_buoyancy_rate(const uk_edem *sys, double *out);
+/* Outward unit normal of particle i's rim seal at its position into e; 0 (e = 0) off the rim. */
+int uk_edem_seal_normal(const uk_edem *sys, size_t i, double e[3]);
+
+/* The walls of the system (count into *count). */
+const uk_edem_wall *uk_edem_walls(const uk_edem *sys, int *count);
 
 void uk_edem_energy_get(const uk_edem *sys, uk_edem_energy *e);
 /* Linear momentum (kg m/s) and angular momentum about the origin (kg m^2/s),

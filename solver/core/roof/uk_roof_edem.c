@@ -79,7 +79,7 @@ static void op_energy(const void *impl, double out[3])
  * weight of the particles above it (the bottom particle carries the
  * column on its buoyancy): the static state of a roof whose columns all
  * float on their own share.  Exact for the layered plate. */
-static int precompress(uk_edem *e, const uk_roof *roof, double gravity)
+int uk_roof_edem_precompress(uk_edem *e, const uk_roof *roof, double gravity)
 {
     const size_t np = uk_edem_count(e), nbond = uk_edem_bond_count(e);
     const double *x = uk_edem_positions(e), *m = uk_edem_masses(e);
@@ -183,7 +183,7 @@ static int op_equilibrate(void *impl, const uk_roof *roof, double gravity, doubl
     memset(report, 0, sizeof *report);
     /* the roof finds its balance on its own; the rim seal is fitted to it */
     uk_edem_seal_detach(e);
-    UK_CALL(precompress(e, roof, gravity));
+    UK_CALL(uk_roof_edem_precompress(e, roof, gravity));
     if (do_settle) UK_CALL(settle(e, roof, gravity, liquid_density, dt, t_max, report));
     uk_edem_seal_attach(e);
     return UK_OK;
@@ -215,6 +215,15 @@ static void op_contacts(const void *impl, uk_roof_contacts *out)
 
 static int op_contacts_reset(void *impl) { return uk_edem_contacts_reset(((edem_roof *)impl)->sys); }
 
+static void op_accelerations(const void *impl, const double *f, int state, double *a)
+{
+    const uk_edem *e = ((const edem_roof *)impl)->sys;
+    const size_t n = uk_edem_count(e);
+    const double *m = uk_edem_masses(e), *fs = uk_edem_forces(e);
+    for (size_t p = 0; p < n; p++)
+        for (int d = 0; d < 3; d++) a[3 * p + d] = ((state ? fs[3 * p + d] : 0.0) + (f ? f[3 * p + d] : 0.0)) / m[p];
+}
+
 static void op_destroy(void *impl)
 {
     edem_roof *r = impl;
@@ -243,6 +252,7 @@ static const uk_roof_ops edem_ops = {
     .critical_dt = op_critical_dt,
     .contacts = op_contacts,
     .contacts_reset = op_contacts_reset,
+    .accelerations = op_accelerations,
     .destroy = op_destroy,
 };
 

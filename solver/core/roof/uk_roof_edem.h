@@ -16,4 +16,9 @@ int uk_roof_edem_create(uk_edem *sys, uk_roof_model **out);
 /* The EDEM behind a roof model, or NULL when the model is not EDEM. */
 uk_edem *uk_roof_edem_system(const uk_roof_model *roof);
 
+/* Pre-compress the vertical pore springs of every particle column by the
+ * weight above it (the static state of columns floating on their own
+ * share; exact for the layered plate). */
+int uk_roof_edem_precompress(uk_edem *sys, const uk_roof *roof, double gravity);
+
 #endif

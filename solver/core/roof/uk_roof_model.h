@@ -45,8 +45,22 @@ typedef struct {
     size_t wall_touching_peak;             /* most particles touching a wall at once */
 } uk_roof_contacts;
 
+/* What the linear roof's validity monitor found (uk_roof_ops.validity). */
 typedef struct {
-    const char *name; /* for the plan: "EDEM" */
+    int checked;          /* 1 when the model has a monitor (the linear roof) */
+    int held;             /* 1 while every check passed */
+    size_t records;       /* states checked (one per record) */
+    double t;             /* s, time of the first violation (held = 0) */
+    size_t particle;      /* the particle (or a bond's first particle) of the first violation */
+    const char *what;     /* "rim gap closed", "bond strain", "rotation" */
+    double value, limit;  /* the quantity and its limit (m, -, rad) */
+    double gap_min;       /* m, smallest roof-wall clearance seen */
+    double strain_max;    /* -, largest bond strain seen */
+    double rotation_max;  /* rad, largest particle rotation seen */
+} uk_roof_validity;
+
+typedef struct {
+    const char *name; /* for the plan: "EDEM", "linear" */
     size_t (*count)(const void *impl);
     double (*time)(const void *impl); /* s, sum of the steps taken */
     const double *(*masses)(const void *impl);     /* [n] kg */
@@ -77,6 +91,18 @@ typedef struct {
     /* Start the contact tallies at the current state (times from here on;
      * contacts already made are not events). */
     int (*contacts_reset)(void *impl);
+    /* Translational accelerations [n][3] (m/s^2) of the particles under
+     * forces f [n][3] (N) on their centres: a linear map, plus (state != 0)
+     * the model's own accelerations at its last evaluation (internal forces
+     * and loads, no base excitation).  EDEM: (state forces + f) / m; the
+     * linear roof: through its modes.  The coupler's added mass uses it. */
+    void (*accelerations)(const void *impl, const double *f, int state, double *a);
+    /* Before a record (may be NULL): the output state of the model at the
+     * current time (the linear roof adds its static correction, recovers
+     * bond forces and runs its validity monitor). */
+    int (*recover)(void *impl);
+    /* The validity monitor's findings (may be NULL: nothing is checked). */
+    void (*validity)(const void *impl, uk_roof_validity *out);
     void (*destroy)(void *impl);
 } uk_roof_ops;
 

@@ -7,6 +7,7 @@
 #include "uk_edem.h"
 #include "uk_error.h"
 #include "uk_roof_edem.h"
+#include "uk_roof_modal.h"
 #include "uk_setup.h"
 #include "uk_theory.h"
 
@@ -46,8 +47,18 @@ static int plan_steps(const uk_scene *s, uk_plan *p, double dt)
 static int plan_roof_model(const uk_scene *s, const uk_roof *roof, uk_plan *p)
 {
     uk_setup_couple_options(s, &p->couple);
+    p->roof_linear = uk_setup_roof_choice(s, &p->roof_reason) == UK_ROOF_MODEL_LINEAR;
     UK_CALL(uk_setup_roof_model(s, roof, p->couple.wall_contact, &p->roof_model));
     const uk_roof_model *m = p->roof_model;
+    const uk_roof_modal_report *mr = uk_roof_modal_report_get(m);
+    if (mr) {
+        p->roof_modes = mr->modes;
+        p->roof_cutoff = mr->cutoff;
+        p->roof_highest = mr->highest;
+        p->roof_capped = mr->capped;
+        p->roof_setup_s = mr->setup_s;
+        p->roof_mesh_frequency = uk_setup_mesh_frequency(s);
+    }
     p->n_particles = uk_roof_model_count(m);
     p->n_bonds = uk_roof_model_bond_count(m);
     p->roof_dt_crit = m->ops->critical_dt(m->impl);
@@ -200,9 +211,27 @@ void uk_plan_describe(const uk_plan *p, const uk_scene *s, const uk_mesh *mesh, 
                 ? "pressure from the previous roof evaluation (the thesis's loop; unstable for light roofs)"
                 : "roof accelerations and dphi/dt solved together (added-mass operator), docs/coupling.md");
     if (p->roof) {
-        ADD("  roof       %s %s: %zu particles, %zu pore springs; stability limit %.4g s (particle %zu, %s)\n",
-            p->roof_model ? p->roof_model->ops->name : "EDEM", uk_roof_type_name(s->roof.type), p->n_particles,
-            p->n_bonds, p->roof_dt_crit, p->roof_dt_particle, p->roof_dt_rotation ? "rotation" : "translation");
+        ADD("  roof model %s (%s)\n", p->roof_linear ? "linear" : "EDEM", p->roof_reason ? p->roof_reason : "");
+        if (p->roof_linear) {
+            ADD("  roof       linear %s: %zu particles, %zu pore springs linearised at rest, %zu modes up to %.4g Hz\n",
+                uk_roof_type_name(s->roof.type), p->n_particles, p->n_bonds, p->roof_modes, p->roof_highest);
+            if (p->roof_capped)
+                ADD("             (the mode count capped the basis below the cut-off %.4g Hz)\n", p->roof_cutoff);
+            else if (s->roof.cutoff_frequency > 0.0)
+                ADD("             cut-off %.4g Hz (roof.cutoff_frequency)\n", p->roof_cutoff);
+            else
+                ADD("             cut-off %.4g Hz = %g x %.4g Hz, the highest liquid frequency of the %g m surface mesh\n",
+                    p->roof_cutoff, UK_SETUP_CUTOFF_FACTOR, p->roof_mesh_frequency, s->mesh.surface_size);
+            ADD("             static correction of the modes left out at each record; modes in %.2f s;\n"
+                "             monitor: rim gap open, bond strain < %g, rotation < %g rad (roof.model: edem otherwise)\n",
+                p->roof_setup_s, s->roof.strain_limit > 0.0 ? s->roof.strain_limit : 0.01,
+                s->roof.rotation_limit > 0.0 ? s->roof.rotation_limit : 0.02);
+            ADD("             stability limit %.4g s (the highest kept mode)\n", p->roof_dt_crit);
+        } else {
+            ADD("  roof       EDEM %s: %zu particles, %zu pore springs; stability limit %.4g s (particle %zu, %s)\n",
+                uk_roof_type_name(s->roof.type), p->n_particles, p->n_bonds, p->roof_dt_crit, p->roof_dt_particle,
+                p->roof_dt_rotation ? "rotation" : "translation");
+        }
         if (p->hydrostatic)
             ADD("             step %.4g s = %.2f of the limit%s\n", p->roof_dt, p->roof_dt / p->roof_dt_crit,
                 p->roof_dt_from_scene ? " (roof.time_step)" : " (default: at most half the limit)");

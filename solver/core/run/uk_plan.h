@@ -38,6 +38,12 @@ typedef struct uk_plan {
     int roof_dt_rotation;  /* 1 when its rotation sets it, 0 its translation */
     int roof_dt_from_scene;
     double roof_dt_unsealed; /* s, the limit without the rim seal (= roof_dt_crit without one) */
+    int roof_linear;       /* 1: the linear (modal) roof runs, 0: the EDEM */
+    const char *roof_reason; /* why that model (static text) */
+    size_t roof_modes;     /* linear roof: modes kept */
+    double roof_cutoff, roof_highest, roof_mesh_frequency; /* Hz: cut-off, highest kept mode, the mesh's liquid limit */
+    int roof_capped;       /* linear roof: the mode count, not the cut-off, set the basis */
+    double roof_setup_s;   /* s, linearisation and modes */
     size_t seal_particles; /* rim particles carrying the seal (0 = no seal) */
     int seal_layers;       /* their layers */
     double seal_length;    /* m, rim length they share */

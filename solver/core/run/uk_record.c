@@ -61,6 +61,11 @@ int uk_record_write(uk_record *rec, uk_coupler *cp, const uk_excite *ex, double 
     uk_excite_eval(ex, t, acc);
     const double *energy = roof_energy;
     *volume = 0.0;
+    if (rec->roof) {
+        /* the roof's output state first: the fields read its displacements */
+        const uk_roof_model *roof = uk_coupler_roof_model(cp);
+        if (roof->ops->recover) UK_CALL(roof->ops->recover(roof->impl));
+    }
     if (rec->liquid) {
         UK_CALL(uk_coupler_fields_at(cp, t, ex, &f));
         const double *liquid[] = {f.nodes, f.phi, f.q, f.eta, f.pressure, f.velocity, f.energy, &f.volume};

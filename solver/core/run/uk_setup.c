@@ -1,10 +1,16 @@
 #include "uk_setup.h"
 
+#include <math.h>
 #include <string.h>
 
 #include "uk_edem.h"
 #include "uk_error.h"
 #include "uk_roof_edem.h"
+#include "uk_roof_modal.h"
+
+#ifndef M_PI
+#define M_PI 3.14159265358979323846
+#endif
 
 void uk_setup_liquid_params(const uk_scene *scene, uk_liquid_params *p)
 {
@@ -123,7 +129,56 @@ int uk_setup_roof_model(const uk_scene *scene, const uk_roof *roof, int wall_con
     if (!wall_contact) ep.n_walls = 0;
     uk_edem *sys = NULL;
     UK_CALL(uk_edem_create(roof, &ep, &sys));
+    if (uk_setup_roof_choice(scene, NULL) == UK_ROOF_MODEL_LINEAR) {
+        const uk_roof_modal_options mo = {.cutoff = uk_setup_roof_cutoff(scene),
+                                          .strain_limit = scene->roof.strain_limit,
+                                          .rotation_limit = scene->roof.rotation_limit};
+        return uk_roof_modal_create(sys, roof, scene->gravity, &mo, out);
+    }
     return uk_roof_edem_create(sys, out);
+}
+
+double uk_setup_mesh_frequency(const uk_scene *scene)
+{
+    const double h = scene->mesh.surface_size > 0.0 ? scene->mesh.surface_size : scene->mesh.size;
+    const double k = M_PI / h, depth = scene->tank.liquid_depth;
+    return sqrt(scene->gravity * k * tanh(k * depth)) / (2.0 * M_PI);
+}
+
+double uk_setup_roof_cutoff(const uk_scene *scene)
+{
+    if (scene->roof.cutoff_frequency > 0.0) return scene->roof.cutoff_frequency;
+    return UK_SETUP_CUTOFF_FACTOR * uk_setup_mesh_frequency(scene);
+}
+
+uk_roof_model_kind uk_setup_roof_choice(const uk_scene *scene, const char **reason)
+{
+    const char *why_dummy;
+    if (!reason) reason = &why_dummy;
+    const uk_roof_settings *r = &scene->roof;
+    if (r->model == UK_ROOF_MODEL_EDEM) {
+        *reason = "roof.model: edem";
+        return UK_ROOF_MODEL_EDEM;
+    }
+    if (r->model == UK_ROOF_MODEL_LINEAR) {
+        *reason = "roof.model: linear";
+        return UK_ROOF_MODEL_LINEAR;
+    }
+    if (scene->fluid != UK_FLUID_BEM)
+        *reason = "auto: the hydrostatic stand-in's buoyancy stops at the still level (nonlinear)";
+    else if (scene->free_surface != UK_SURFACE_LINEAR)
+        *reason = "auto: free_surface is nonlinear";
+    else if (scene->coupling != UK_COUPLING_IMPLICIT)
+        *reason = "auto: coupling is explicit (the seed's loop, kept for the EDEM)";
+    else if (r->break_strain > 0.0 || r->break_force > 0.0)
+        *reason = "auto: pore springs can break (roof.break_strain / roof.break_force)";
+    else if (r->seal.on && r->seal.friction > 0.0)
+        *reason = "auto: the rim seal slides with friction (roof.seal.friction > 0)";
+    else {
+        *reason = "auto: nothing in the scene needs the EDEM (linear surface, no breakage, no seal friction)";
+        return UK_ROOF_MODEL_LINEAR;
+    }
+    return UK_ROOF_MODEL_EDEM;
 }
 
 int uk_setup_couple(const uk_scene *scene, const uk_mesh *mesh, const uk_roof *roof, const uk_couple_options *opt,

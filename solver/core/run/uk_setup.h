@@ -36,7 +36,22 @@ int uk_setup_mel(const uk_scene *scene, const uk_mesh *mesh, const uk_mel_option
  * (loads are borrowed). */
 int uk_setup_roof_params(const uk_scene *scene, uk_edem_params *p);
 
-/* The roof's EDEM model for the scene: material, walls from the tank (none
+/* The highest liquid frequency the surface mesh resolves (Hz): a wave of
+ * two surface elements, sqrt(g k tanh(k H)) / 2 pi with k = pi / mesh.surface_size. */
+double uk_setup_mesh_frequency(const uk_scene *scene);
+
+/* The linear roof's cut-off (Hz): roof.cutoff_frequency, or by default
+ * UK_SETUP_CUTOFF_FACTOR x uk_setup_mesh_frequency. */
+#define UK_SETUP_CUTOFF_FACTOR 4.0
+double uk_setup_roof_cutoff(const uk_scene *scene);
+
+/* The roof model the scene runs: roof.model, or for auto the linear roof
+ * when the scene calls for nothing it leaves out (a BEM liquid with a linear
+ * surface and the implicit coupling; no bond breakage; no seal friction),
+ * the EDEM otherwise; *reason (static text) says why. */
+uk_roof_model_kind uk_setup_roof_choice(const uk_scene *scene, const char **reason);
+
+/* The roof's model for the scene (uk_setup_roof_choice): material, walls from the tank (none
  * when wall_contact is 0), loads, gravity, and the buoyancy of the liquid on
  * the bottom layer (the hydrostatic stand-in, or the hydrostatic part of
  * the pressure when the BEM liquid carries the roof). */

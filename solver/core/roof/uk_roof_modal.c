@@ -1,0 +1,796 @@
+/* uk_roof_modal — the linear roof behind the roof model's ops table
+ * (uk_roof_modal.h; docs/theory.md, "The linear roof").
+ *
+ * Coordinates: u (6 per particle: displacement, rotation) from the packed,
+ * pre-compressed state x_p; the static balance u_s at t = 0; the dynamics
+ * u = u_s + Phi q with mass-normalised modes Phi (Phi^T M Phi = I).  The
+ * eigenproblem is solved in the mass-scaled form A = M^-1/2 K M^-1/2. */
+#include "uk_roof_modal.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#include "uk_dense.h"
+#include "uk_eigs.h"
+#include "uk_error.h"
+#include "uk_roof_edem.h"
+#include "uk_sparse.h"
+#include "uk_vec.h"
+
+#ifndef M_PI
+#define M_PI 3.14159265358979323846
+#endif
+
+typedef struct {
+    uk_edem *sys;            /* the EDEM roof at its packed state: bonds, walls, seal */
+    uk_roof_modal_options opt;
+    uk_roof_modal_report rep;
+    size_t np, nd, nm;       /* particles, 6 np, modes */
+    double *msq;             /* [nd] sqrt of the diagonal mass (m, m, m, I, I, I per particle) */
+    const double *m;         /* [np] kg (the EDEM's) */
+    double *xp;              /* [np][3] packed positions */
+    double *us;              /* [nd] static balance at t = 0 */
+    double *phit, *phir;     /* [3np][nm] translational and rotational rows of the modes */
+    double *w2;              /* [nm] rad^2/s^2 */
+    double *cm;              /* [nm][nm] modal damping (NULL: none) */
+    double *gamma;           /* [3][nm]: Phi_t^T M_t e_d, the base excitation's modal force per m/s^2 */
+    double *gaz;             /* [nm]: modal force of the buoyancy's a_z part per m/s^2 */
+    double *faz;             /* [np] N per m/s^2 of a_z on the bottom particles (z) */
+    double *f0;              /* [nd] forces at the packed state (its imbalance) */
+    double *load0;           /* [nd] the imbalance left at the reference state x_p + u_s: f0 - K u_s */
+    double *g0;              /* [nm] its modal force */
+    double *bond_n0;         /* [B] N, bond normal forces at the packed state */
+    uk_sparse *A, *K, *C;    /* scaled stiffness; stiffness and damping (unscaled) */
+    uk_sparse_factor *fac;   /* A + sigma I */
+    double sigma;
+    /* state */
+    double *q, *qd, *own, *pf;  /* [nm]: coordinates, velocities, own accelerations, modal caller force */
+    double a[3];             /* the step's base acceleration */
+    double time;
+    int valid;
+    const double *fext;      /* the caller's forces of the last evaluation (kept buffer) */
+    /* outputs (lazy) */
+    double *x, *v, *rot, *f; /* [np][3] */
+    int x_ok, v_ok, recovered;
+    double *work, *work2;    /* [nd] */
+    double *corr, *utot;     /* [nd] */
+    double *wm;              /* [nm] */
+    double *radius;          /* [np] m */
+    double *seal_e;          /* [np][3] outward seal normal at rest (0 off the rim) */
+    double *freq;            /* [nm] Hz */
+    size_t n_zero;           /* leading modes of zero frequency (rigid, unrestrained) */
+    /* monitor */
+    uk_roof_validity val;
+    uk_roof_contacts con;
+    const uk_roof_model *self;
+} modal_roof;
+
+static double now_s(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+/* ---- state ---- */
+
+static void update_x(modal_roof *r)
+{
+    if (r->x_ok) return;
+    const int n3 = (int)(3 * r->np), nm = (int)r->nm;
+    for (size_t p = 0; p < r->np; p++)
+        for (int d = 0; d < 3; d++) {
+            r->x[3 * p + d] = r->xp[3 * p + d] + r->us[6 * p + d];
+            r->rot[3 * p + d] = r->us[6 * p + 3 + d];
+        }
+    uk_dense_gemv(n3, nm, 1.0, r->phit, n3, r->q, 1.0, r->x);
+    uk_dense_gemv(n3, nm, 1.0, r->phir, n3, r->q, 1.0, r->rot);
+    r->x_ok = 1;
+}
+
+static void update_v(modal_roof *r)
+{
+    if (r->v_ok) return;
+    const int n3 = (int)(3 * r->np), nm = (int)r->nm;
+    uk_dense_gemv(n3, nm, 1.0, r->phit, n3, r->qd, 0.0, r->v);
+    r->v_ok = 1;
+}
+
+/* Own modal accelerations at the state: -W^2 q - C_m q' + the buoyancy's a_z part. */
+static void evaluate(modal_roof *r)
+{
+    const size_t nm = r->nm;
+    for (size_t k = 0; k < nm; k++) r->own[k] = -r->w2[k] * r->q[k] + r->gaz[k] * r->a[2] + r->g0[k];
+    if (r->cm) uk_dense_gemv((int)nm, (int)nm, -1.0, r->cm, (int)nm, r->qd, 1.0, r->own);
+    r->valid = 1;
+}
+
+/* Modal force of caller forces f [np][3] into out [nm]. */
+static void project(const modal_roof *r, const double *f, double *out)
+{
+    if (!f) {
+        memset(out, 0, r->nm * sizeof *out);
+        return;
+    }
+    uk_dense_gemv_t((int)(3 * r->np), (int)r->nm, 1.0, r->phit, (int)(3 * r->np), f, 0.0, out);
+}
+
+static void kick(modal_roof *r, double h)
+{
+    for (size_t k = 0; k < r->nm; k++)
+        r->qd[k] += h * (r->own[k] + r->pf[k] - r->gamma[k] * r->a[0] - r->gamma[r->nm + k] * r->a[1] -
+                         r->gamma[2 * r->nm + k] * r->a[2]);
+}
+
+/* ---- ops ---- */
+
+static size_t op_count(const void *impl) { return ((const modal_roof *)impl)->np; }
+static double op_time(const void *impl) { return ((const modal_roof *)impl)->time; }
+static const double *op_masses(const void *impl) { return ((const modal_roof *)impl)->m; }
+
+static const double *op_positions(const void *impl)
+{
+    modal_roof *r = (modal_roof *)impl; /* a cache of the state */
+    update_x(r);
+    return r->x;
+}
+
+static const double *op_velocities(const void *impl)
+{
+    modal_roof *r = (modal_roof *)impl;
+    update_v(r);
+    return r->v;
+}
+
+static const double *op_rotations(const void *impl)
+{
+    modal_roof *r = (modal_roof *)impl;
+    update_x(r);
+    return r->rot;
+}
+
+static const double *op_forces(const void *impl) { return ((const modal_roof *)impl)->f; }
+
+static int op_step(void *impl, double dt, const double a[3], double *fext, uk_roof_force_fn fn, void *ctx,
+                   const uk_roof_model *self, int refresh)
+{
+    modal_roof *r = impl;
+    r->recovered = 0;
+    r->x_ok = r->v_ok = 0;
+    for (int d = 0; d < 3; d++) r->a[d] = a ? a[d] : 0.0;
+    if (refresh || !r->valid || !fn) {
+        evaluate(r);
+        if (fn) UK_CALL(fn(ctx, self, r->a, fext));
+        project(r, fext, r->pf);
+    }
+    kick(r, 0.5 * dt);
+    for (size_t k = 0; k < r->nm; k++) r->q[k] += dt * r->qd[k];
+    r->time += dt;
+    r->x_ok = r->v_ok = 0;
+    evaluate(r);
+    if (fn) {
+        UK_CALL(fn(ctx, self, r->a, fext));
+        project(r, fext, r->pf);
+    }
+    r->fext = fext;
+    kick(r, 0.5 * dt);
+    r->v_ok = 0;
+    for (size_t k = 0; k < r->nm; k++)
+        UK_CHECK(isfinite(r->q[k]) && isfinite(r->qd[k]), UK_ERR_NUMERIC,
+                 "linear roof: mode %zu became non-finite at t = %g s (step %g s)", k + 1, r->time, dt);
+    return UK_OK;
+}
+
+/* A particle's velocity set: the change, weighted by its mass, projected on
+ * the modes (q' += Phi_p^T m_p dv); setting every particle in turn gives the
+ * mass-weighted projection Phi^T M v of the field. */
+static int op_set_velocity(void *impl, size_t i, const double v[3])
+{
+    modal_roof *r = impl;
+    UK_CHECK(i < r->np, UK_ERR_INPUT, "linear roof: no particle %zu", i);
+    update_v(r);
+    const size_t n3 = 3 * r->np;
+    double dv[3];
+    for (int d = 0; d < 3; d++) dv[d] = r->m[i] * (v[d] - r->v[3 * i + d]);
+    for (size_t k = 0; k < r->nm; k++) {
+        const double *ph = &r->phit[k * n3 + 3 * i];
+        r->qd[k] += ph[0] * dv[0] + ph[1] * dv[1] + ph[2] * dv[2];
+    }
+    r->v_ok = 0;
+    r->valid = 0;
+    return UK_OK;
+}
+
+static int op_refresh(void *impl)
+{
+    modal_roof *r = impl;
+    if (!r->valid) evaluate(r);
+    return UK_OK;
+}
+
+static void op_accelerations(const void *impl, const double *f, int state, double *acc)
+{
+    const modal_roof *r = impl;
+    project(r, f, r->wm);
+    if (state)
+        for (size_t k = 0; k < r->nm; k++) r->wm[k] += r->own[k];
+    uk_dense_gemv((int)(3 * r->np), (int)r->nm, 1.0, r->phit, (int)(3 * r->np), r->wm, 0.0, acc);
+}
+
+/* The kept modes' part removed from y (mass-scaled): y -= Psi Psi^T y. */
+static void remove_kept(modal_roof *r, double *y)
+{
+    const size_t np = r->np, nm = r->nm;
+    const int n3 = (int)(3 * np);
+    /* Psi^T y = Phi^T M^1/2 y */
+    double *t = r->work2;
+    for (size_t p = 0; p < np; p++)
+        for (int d = 0; d < 3; d++) {
+            t[3 * p + d] = r->msq[6 * p + d] * y[6 * p + d];
+            t[3 * np + 3 * p + d] = r->msq[6 * p + 3 + d] * y[6 * p + 3 + d];
+        }
+    uk_dense_gemv_t(n3, (int)nm, 1.0, r->phit, n3, t, 0.0, r->wm);
+    uk_dense_gemv_t(n3, (int)nm, 1.0, r->phir, n3, t + 3 * np, 1.0, r->wm);
+    /* y -= M^1/2 Phi (Psi^T y) */
+    uk_dense_gemv(n3, (int)nm, 1.0, r->phit, n3, r->wm, 0.0, t);
+    uk_dense_gemv(n3, (int)nm, 1.0, r->phir, n3, r->wm, 0.0, t + 3 * np);
+    for (size_t p = 0; p < np; p++)
+        for (int d = 0; d < 3; d++) {
+            y[6 * p + d] -= r->msq[6 * p + d] * t[3 * p + d];
+            y[6 * p + 3 + d] -= r->msq[6 * p + 3 + d] * t[3 * np + 3 * p + d];
+        }
+}
+
+/* The zero-frequency modes' part removed from y (mass-scaled). */
+static void remove_zero_modes(const modal_roof *r, double *y)
+{
+    const size_t np = r->np, n3 = 3 * np;
+    for (size_t k = 0; k < r->n_zero; k++) {
+        const double *pt = &r->phit[k * n3], *pr = &r->phir[k * n3];
+        double c = 0.0;
+        for (size_t p = 0; p < np; p++)
+            for (int d = 0; d < 3; d++)
+                c += r->msq[6 * p + d] * pt[3 * p + d] * y[6 * p + d] + r->msq[6 * p + 3 + d] * pr[3 * p + d] * y[6 * p + 3 + d];
+        for (size_t p = 0; p < np; p++)
+            for (int d = 0; d < 3; d++) {
+                y[6 * p + d] -= c * r->msq[6 * p + d] * pt[3 * p + d];
+                y[6 * p + 3 + d] -= c * r->msq[6 * p + 3 + d] * pr[3 * p + d];
+            }
+    }
+}
+
+/* u = K^-1 F restricted to the modes left out (mass-scaled solve with the
+ * kept modes projected out before and after): the static correction. */
+static int residual_static(modal_roof *r, const double *F, double *u)
+{
+    double *g = r->work;
+    for (size_t i = 0; i < r->nd; i++) g[i] = F[i] / r->msq[i];
+    remove_kept(r, g);
+    UK_CALL(uk_sparse_solve(r->fac, g, g));
+    remove_kept(r, g);
+    for (size_t i = 0; i < r->nd; i++) u[i] = g[i] / r->msq[i];
+    return UK_OK;
+}
+
+/* Clearance (m) of particle p from wall w: > 0 while it does not touch. */
+static double clearance(const uk_edem_wall *w, const double *x, double radius)
+{
+    if (w->type == UK_EDEM_WALL_PLANE) {
+        const double d[3] = {x[0] - w->point[0], x[1] - w->point[1], x[2] - w->point[2]};
+        return uk_vec_dot(d, w->normal) - radius;
+    }
+    return w->radius - hypot(x[0], x[1]) - radius;
+}
+
+static void violation(modal_roof *r, size_t p, const char *what, double value, double limit)
+{
+    if (!r->val.held) return;
+    r->val.held = 0;
+    r->val.t = r->time;
+    r->val.particle = p;
+    r->val.what = what;
+    r->val.value = value;
+    r->val.limit = limit;
+}
+
+/* The validity monitor at the recovered state (x, rot). */
+static void monitor(modal_roof *r)
+{
+    uk_roof_validity *v = &r->val;
+    v->records++;
+    int nw = 0;
+    const uk_edem_wall *walls = uk_edem_walls(r->sys, &nw);
+    size_t touching = 0;
+    for (size_t p = 0; p < r->np; p++) {
+        const double *x = &r->x[3 * p];
+        int touch = 0;
+        for (int w = 0; w < nw; w++) {
+            const double c = clearance(&walls[w], x, r->radius[p]);
+            v->gap_min = fmin(v->gap_min, c);
+            if (c <= 0.0) {
+                touch = 1;
+                violation(r, p, "rim gap closed (a particle touches a wall)", c, 0.0);
+            }
+        }
+        touching += (size_t)touch;
+        const double rot = sqrt(uk_vec_dot(&r->rot[3 * p], &r->rot[3 * p]));
+        v->rotation_max = fmax(v->rotation_max, rot);
+        if (rot > r->opt.rotation_limit) violation(r, p, "particle rotation", rot, r->opt.rotation_limit);
+    }
+    const size_t nb = uk_edem_bond_count(r->sys);
+    for (size_t k = 0; k < nb; k++) {
+        size_t a = 0, b = 0;
+        uk_edem_bond(r->sys, k, &a, &b, NULL, NULL);
+        const double d0 = uk_edem_bond_rest_length(r->sys, k);
+        double d[3];
+        for (int q = 0; q < 3; q++) d[q] = r->x[3 * b + q] - r->x[3 * a + q];
+        const double strain = fabs(sqrt(uk_vec_dot(d, d)) - d0) / d0;
+        v->strain_max = fmax(v->strain_max, strain);
+        if (strain > r->opt.strain_limit) violation(r, a, "bond strain", strain, r->opt.strain_limit);
+    }
+    r->con.wall_touching = touching;
+    if (touching > r->con.wall_touching_peak) r->con.wall_touching_peak = touching;
+}
+
+/* The seal's radial forces at the recovered state, relative to rest. */
+static void seal_tally(modal_roof *r)
+{
+    if (!r->con.seal) return;
+    double net[3] = {0, 0, 0}, fmax2 = 0.0;
+    for (size_t p = 0; p < r->np; p++) {
+        double k = 0.0;
+        uk_edem_seal_springs(r->sys, p, &k, NULL);
+        const double *e = &r->seal_e[3 * p];
+        if (k <= 0.0) continue;
+        double u = 0.0;
+        for (int d = 0; d < 3; d++) u += e[d] * (r->x[3 * p + d] - r->xp[3 * p + d] - r->us[6 * p + d]);
+        for (int d = 0; d < 3; d++) net[d] -= k * u * e[d];
+        fmax2 = fmax(fmax2, k * k * u * u);
+    }
+    r->con.seal_net = sqrt(uk_vec_dot(net, net));
+    r->con.seal_max = sqrt(fmax2);
+    if (r->con.seal_net > r->con.seal_net_peak) r->con.seal_net_peak = r->con.seal_net, r->con.seal_net_peak_t = r->time;
+    if (r->con.seal_max > r->con.seal_max_peak) r->con.seal_max_peak = r->con.seal_max, r->con.seal_max_peak_t = r->time;
+}
+
+/* Before a record: the static correction of the modes left out, the forces,
+ * the seal and the monitor. */
+static int op_recover(void *impl)
+{
+    modal_roof *r = impl;
+    if (r->recovered) return UK_OK;
+    const size_t np = r->np, nd = r->nd;
+    r->x_ok = 0;
+    update_x(r);
+    update_v(r);
+    /* the loads on the particles now: the caller's, the base excitation's, the buoyancy's a_z part */
+    double *F = r->corr;
+    memset(F, 0, nd * sizeof *F);
+    for (size_t p = 0; p < np; p++) {
+        for (int d = 0; d < 3; d++) F[6 * p + d] = (r->fext ? r->fext[3 * p + d] : 0.0) - r->m[p] * r->a[d];
+        F[6 * p + 2] += r->faz[p] * r->a[2];
+    }
+    for (size_t i = 0; i < nd; i++) F[i] += r->load0[i];
+    UK_CALL(residual_static(r, F, F));
+    double *u = r->utot;
+    for (size_t p = 0; p < np; p++)
+        for (int d = 0; d < 3; d++) {
+            r->x[3 * p + d] += F[6 * p + d];
+            r->rot[3 * p + d] += F[6 * p + 3 + d];
+            u[6 * p + d] = r->x[3 * p + d] - r->xp[3 * p + d];
+            u[6 * p + 3 + d] = r->rot[3 * p + d];
+        }
+    /* internal forces and loads: f0 - K u - C u' (translations) */
+    memcpy(r->work, r->f0, nd * sizeof *r->work);
+    UK_CALL(uk_sparse_mul(r->K, -1.0, u, 1.0, r->work));
+    if (r->C) {
+        memset(u, 0, nd * sizeof *u);
+        for (size_t p = 0; p < np; p++)
+            for (int d = 0; d < 3; d++) u[6 * p + d] = r->v[3 * p + d];
+        uk_dense_gemv((int)(3 * np), (int)r->nm, 1.0, r->phir, (int)(3 * np), r->qd, 0.0, r->work2);
+        for (size_t p = 0; p < np; p++)
+            for (int d = 0; d < 3; d++) u[6 * p + 3 + d] = r->work2[3 * p + d];
+        UK_CALL(uk_sparse_mul(r->C, -1.0, u, 1.0, r->work));
+    }
+    for (size_t p = 0; p < np; p++)
+        for (int d = 0; d < 3; d++) r->f[3 * p + d] = r->work[6 * p + d];
+    seal_tally(r);
+    monitor(r);
+    r->recovered = 1;
+    return UK_OK;
+}
+
+/* load0 = f0 - K u_s and its modal force g0 = Phi^T load0. */
+static int reference_load(modal_roof *r)
+{
+    const size_t np = r->np, n3 = 3 * np;
+    memcpy(r->load0, r->f0, r->nd * sizeof *r->load0);
+    UK_CALL(uk_sparse_mul(r->K, -1.0, r->us, 1.0, r->load0));
+    double *t = r->work2;
+    for (size_t p = 0; p < np; p++)
+        for (int d = 0; d < 3; d++) {
+            t[3 * p + d] = r->load0[6 * p + d];
+            t[n3 + 3 * p + d] = r->load0[6 * p + 3 + d];
+        }
+    uk_dense_gemv_t((int)n3, (int)r->nm, 1.0, r->phit, (int)n3, t, 0.0, r->g0);
+    uk_dense_gemv_t((int)n3, (int)r->nm, 1.0, r->phir, (int)n3, t + n3, 1.0, r->g0);
+    r->valid = 0;
+    return UK_OK;
+}
+
+static int op_equilibrate(void *impl, const uk_roof *roof, double gravity, double liquid_density, double dt,
+                          double t_max, int settle, uk_roof_equilibrium *report)
+{
+    (void)roof, (void)gravity, (void)liquid_density, (void)dt, (void)t_max, (void)settle;
+    modal_roof *r = impl;
+    memset(report, 0, sizeof *report);
+    for (size_t p = 0; p < r->np; p++)
+        report->max_residual = fmax(report->max_residual, sqrt(uk_vec_dot(&r->f0[6 * p], &r->f0[6 * p])));
+    /* K u_s = f0, mass-scaled, the rigid modes (zero frequency) left at
+     * rest; iterative refinement removes the shift's error */
+    const size_t nd = r->nd;
+    double *g = r->corr, *y = r->utot, *res = r->work2;
+    for (size_t i = 0; i < nd; i++) g[i] = r->f0[i] / r->msq[i];
+    remove_zero_modes(r, g);
+    memset(y, 0, nd * sizeof *y);
+    memcpy(res, g, nd * sizeof *res);
+    for (int it = 0; it < 4; it++) {
+        UK_CALL(uk_sparse_solve(r->fac, res, res));
+        for (size_t i = 0; i < nd; i++) y[i] += res[i];
+        memcpy(res, g, nd * sizeof *res);
+        UK_CALL(uk_sparse_mul(r->A, -1.0, y, 1.0, res));
+    }
+    remove_zero_modes(r, y);
+    for (size_t i = 0; i < nd; i++) r->us[i] = y[i] / r->msq[i];
+    UK_CALL(reference_load(r));
+    memset(r->q, 0, r->nm * sizeof *r->q);
+    memset(r->qd, 0, r->nm * sizeof *r->qd);
+    r->x_ok = r->v_ok = r->valid = r->recovered = 0;
+    return UK_OK;
+}
+
+static size_t op_bond_count(const void *impl) { return uk_edem_bond_count(((const modal_roof *)impl)->sys); }
+static size_t op_broken_count(const void *impl) { (void)impl; return 0; }
+
+/* N = N_packed + k_n n . (u_b - u_a): tension > 0. */
+static void op_bond_forces(const void *impl, double *out)
+{
+    modal_roof *r = (modal_roof *)impl;
+    update_x(r);
+    const size_t nb = uk_edem_bond_count(r->sys);
+    for (size_t k = 0; k < nb; k++) {
+        size_t a = 0, b = 0;
+        double kn = 0.0, d[3], du[3];
+        uk_edem_bond(r->sys, k, &a, &b, NULL, NULL);
+        uk_edem_bond_springs(r->sys, k, &kn, NULL, NULL, NULL);
+        for (int q = 0; q < 3; q++) {
+            d[q] = r->xp[3 * b + q] - r->xp[3 * a + q];
+            du[q] = (r->x[3 * b + q] - r->xp[3 * b + q]) - (r->x[3 * a + q] - r->xp[3 * a + q]);
+        }
+        out[k] = r->bond_n0[k] + kn * uk_vec_dot(d, du) / sqrt(uk_vec_dot(d, d));
+    }
+}
+
+static void op_bonds(const void *impl, int32_t *pairs, double *rest_length)
+{
+    const uk_edem *sys = ((const modal_roof *)impl)->sys;
+    for (size_t k = 0; k < uk_edem_bond_count(sys); k++) {
+        size_t a = 0, b = 0;
+        uk_edem_bond(sys, k, &a, &b, NULL, NULL);
+        pairs[2 * k] = (int32_t)a;
+        pairs[2 * k + 1] = (int32_t)b;
+        rest_length[k] = uk_edem_bond_rest_length(sys, k);
+    }
+}
+
+/* Energies of the motion about the rest state (J). */
+static void op_energy(const void *impl, double out[3])
+{
+    const modal_roof *r = impl;
+    double ke = 0.0, pe = 0.0;
+    for (size_t k = 0; k < r->nm; k++) {
+        ke += 0.5 * r->qd[k] * r->qd[k];
+        pe += 0.5 * r->w2[k] * r->q[k] * r->q[k];
+    }
+    out[0] = ke;
+    out[1] = pe;
+    out[2] = ke + pe;
+}
+
+/* Velocity Verlet on the modes: w h < 2 (sqrt(1 + z^2) - z) for each mode
+ * with its damping ratio z. */
+static double op_critical_dt(const void *impl)
+{
+    const modal_roof *r = impl;
+    double dt = INFINITY;
+    for (size_t k = 0; k < r->nm; k++) {
+        const double w = sqrt(fmax(r->w2[k], 0.0));
+        if (!(w > 0.0)) continue;
+        const double z = r->cm ? r->cm[k * r->nm + k] / (2.0 * w) : 0.0;
+        dt = fmin(dt, 2.0 / w * (sqrt(1.0 + z * z) - z));
+    }
+    return dt;
+}
+
+static void op_contacts(const void *impl, uk_roof_contacts *out) { *out = ((const modal_roof *)impl)->con; }
+
+static int op_contacts_reset(void *impl)
+{
+    modal_roof *r = impl;
+    const int seal = r->con.seal;
+    memset(&r->con, 0, sizeof r->con);
+    r->con.seal = seal;
+    return UK_OK;
+}
+
+static void op_validity(const void *impl, uk_roof_validity *out) { *out = ((const modal_roof *)impl)->val; }
+
+static void modal_free(modal_roof *r)
+{
+    if (!r) return;
+    uk_edem_destroy(&r->sys);
+    uk_sparse_destroy(&r->A);
+    uk_sparse_destroy(&r->K);
+    uk_sparse_destroy(&r->C);
+    uk_sparse_factor_destroy(&r->fac);
+    double *arrays[] = {r->msq, r->xp, r->us, r->phit, r->phir, r->w2, r->cm, r->gamma, r->gaz, r->faz, r->f0,
+                        r->bond_n0, r->q, r->qd, r->own, r->pf, r->x, r->v, r->rot, r->f, r->work, r->work2,
+                        r->wm, r->corr, r->utot, r->radius, r->seal_e, r->freq, r->g0, r->load0};
+    for (size_t i = 0; i < sizeof arrays / sizeof arrays[0]; i++) free(arrays[i]);
+    free(r);
+}
+
+static void op_destroy(void *impl) { modal_free(impl); }
+
+static const uk_roof_ops modal_ops = {
+    .name = "linear",
+    .count = op_count,
+    .time = op_time,
+    .masses = op_masses,
+    .positions = op_positions,
+    .velocities = op_velocities,
+    .rotations = op_rotations,
+    .forces = op_forces,
+    .step = op_step,
+    .set_velocity = op_set_velocity,
+    .refresh = op_refresh,
+    .equilibrate = op_equilibrate,
+    .bond_count = op_bond_count,
+    .broken_count = op_broken_count,
+    .bond_forces = op_bond_forces,
+    .bonds = op_bonds,
+    .energy = op_energy,
+    .critical_dt = op_critical_dt,
+    .contacts = op_contacts,
+    .contacts_reset = op_contacts_reset,
+    .accelerations = op_accelerations,
+    .recover = op_recover,
+    .validity = op_validity,
+    .destroy = op_destroy,
+};
+
+/* The modes of the mass-scaled stiffness A below the cut-off: nev doubled
+ * until the highest found passes it (or max_modes). */
+static int reduce(modal_roof *r, double lambda_c)
+{
+    const size_t nd = r->nd, n3 = 3 * r->np;
+    size_t cap = r->opt.max_modes < nd - 1 ? r->opt.max_modes : nd - 1;
+    size_t nev = cap < 48 ? cap : 48;
+    double *val = NULL, *vec = NULL;
+    for (;;) {
+        free(val);
+        free(vec);
+        val = malloc(nev * sizeof *val);
+        vec = malloc(nev * nd * sizeof *vec);
+        UK_CHECK(val && vec, UK_ERR_NOMEM, "linear roof: out of memory for %zu modes of %zu coordinates", nev, nd);
+        int st = uk_eigs_lowest(r->A, -r->sigma, nev, 0.0, val, vec);
+        if (st != UK_OK) {
+            free(val);
+            free(vec);
+            return uk_error_prefix("linear roof: the modes");
+        }
+        if (val[nev - 1] >= lambda_c || nev == cap) break;
+        nev = 2 * nev < cap ? 2 * nev : cap;
+    }
+    size_t nm = 0;
+    while (nm < nev && val[nm] <= lambda_c) nm++;
+    r->rep.capped = nm == nev && val[nev - 1] < lambda_c;
+    if (nm == 0) nm = 1;
+    r->nm = nm;
+    int status = UK_OK;
+    UK_CHECK_GOTO((r->phit = malloc(n3 * nm * sizeof *r->phit)) && (r->phir = malloc(n3 * nm * sizeof *r->phir)) &&
+                      (r->w2 = malloc(nm * sizeof *r->w2)) && (r->freq = malloc(nm * sizeof *r->freq)),
+                  UK_ERR_NOMEM, "linear roof: out of memory for %zu modes", nm);
+    const double zero = 1e-10 * lambda_c;
+    r->n_zero = 0;
+    for (size_t k = 0; k < nm; k++) {
+        r->w2[k] = val[k] < zero ? 0.0 : val[k];
+        if (r->w2[k] == 0.0 && r->n_zero == k) r->n_zero++;
+        r->freq[k] = sqrt(r->w2[k]) / (2.0 * M_PI);
+        for (size_t p = 0; p < r->np; p++)
+            for (int d = 0; d < 3; d++) {
+                r->phit[k * n3 + 3 * p + d] = vec[k * nd + 6 * p + d] / r->msq[6 * p + d];
+                r->phir[k * n3 + 3 * p + d] = vec[k * nd + 6 * p + 3 + d] / r->msq[6 * p + 3 + d];
+            }
+    }
+    r->rep.modes = nm;
+    r->rep.highest = r->freq[nm - 1];
+    for (size_t k = 0; k < nm; k++)
+        if (r->freq[k] > 0.01) {
+            r->rep.lowest_flexible = r->freq[k];
+            break;
+        }
+cleanup:
+    free(val);
+    free(vec);
+    return status;
+}
+
+/* Modal damping Phi^T C Phi, the base excitation's and the buoyancy's modal forces. */
+static int modal_loads(modal_roof *r)
+{
+    const size_t nm = r->nm, np = r->np, nd = r->nd, n3 = 3 * np;
+    int status = UK_OK;
+    UK_CHECK((r->gamma = calloc(3 * nm, sizeof *r->gamma)) && (r->gaz = calloc(nm, sizeof *r->gaz)), UK_ERR_NOMEM,
+             "linear roof: out of memory");
+    for (size_t k = 0; k < nm; k++)
+        for (size_t p = 0; p < np; p++) {
+            for (int d = 0; d < 3; d++) r->gamma[(size_t)d * nm + k] += r->m[p] * r->phit[k * n3 + 3 * p + d];
+            r->gaz[k] += r->faz[p] * r->phit[k * n3 + 3 * p + 2];
+        }
+    if (!r->C) return UK_OK;
+    double *cphi = malloc(nd * nm * sizeof *cphi), *full = malloc(nd * sizeof *full);
+    UK_CHECK_GOTO(cphi && full && (r->cm = malloc(nm * nm * sizeof *r->cm)), UK_ERR_NOMEM,
+                  "linear roof: out of memory for the modal damping");
+    for (size_t k = 0; k < nm; k++) {
+        for (size_t p = 0; p < np; p++)
+            for (int d = 0; d < 3; d++) {
+                full[6 * p + d] = r->phit[k * n3 + 3 * p + d];
+                full[6 * p + 3 + d] = r->phir[k * n3 + 3 * p + d];
+            }
+        UK_CALL_GOTO(uk_sparse_mul(r->C, 1.0, full, 0.0, &cphi[k * nd]));
+    }
+    /* Cm[j][k] = phi_j . (C phi_k), the translational and rotational rows */
+    for (size_t k = 0; k < nm; k++) {
+        double *ck = &cphi[k * nd];
+        for (size_t p = 0; p < np; p++)
+            for (int d = 0; d < 3; d++) {
+                full[3 * p + d] = ck[6 * p + d];
+                full[n3 + 3 * p + d] = ck[6 * p + 3 + d];
+            }
+        uk_dense_gemv_t((int)n3, (int)nm, 1.0, r->phit, (int)n3, full, 0.0, &r->cm[k * nm]);
+        uk_dense_gemv_t((int)n3, (int)nm, 1.0, r->phir, (int)n3, full + n3, 1.0, &r->cm[k * nm]);
+    }
+cleanup:
+    free(cphi);
+    free(full);
+    return status;
+}
+
+int uk_roof_modal_create(uk_edem *sys, const uk_roof *roof, double gravity, const uk_roof_modal_options *opt,
+                         uk_roof_model **out)
+{
+    *out = NULL;
+    const double t0 = now_s();
+    int status = UK_OK;
+    uk_triplets tk = {0}, tc = {0};
+    uk_roof_model *model = NULL;
+    modal_roof *r = calloc(1, sizeof *r);
+    if (!r) {
+        uk_edem_destroy(&sys);
+        return UK_ERROR(UK_ERR_NOMEM, "linear roof: out of memory");
+    }
+    r->sys = sys;
+    UK_CHECK_GOTO(opt && opt->cutoff > 0.0 && isfinite(opt->cutoff), UK_ERR_INPUT,
+                  "linear roof: the cut-off frequency must be > 0 Hz");
+    r->opt = *opt;
+    if (r->opt.max_modes == 0) r->opt.max_modes = 1500;
+    if (!(r->opt.strain_limit > 0.0)) r->opt.strain_limit = 0.01;
+    if (!(r->opt.rotation_limit > 0.0)) r->opt.rotation_limit = 0.02;
+    const size_t np = uk_edem_count(sys), nd = 6 * np;
+    UK_CHECK_GOTO(np >= 2 && roof && roof->n == np, UK_ERR_INPUT,
+                  "linear roof: needs the packed roof of the system (%zu particles)", np);
+    r->np = np;
+    r->nd = nd;
+    r->m = uk_edem_masses(sys);
+    r->rep.dofs = nd;
+    r->rep.cutoff = opt->cutoff;
+    /* the state it linearises: columns pre-compressed, seal at rest there */
+    UK_CALL_GOTO(uk_roof_edem_precompress(sys, roof, gravity));
+    uk_edem_seal_attach(sys);
+    UK_CALL_GOTO(uk_edem_refresh_forces(sys));
+#define ALLOC(p, count) UK_CHECK_GOTO((p = calloc((size_t)(count) + 1, sizeof *(p))) != NULL, UK_ERR_NOMEM, "linear roof: out of memory")
+    ALLOC(r->msq, nd);
+    ALLOC(r->xp, 3 * np);
+    ALLOC(r->us, nd);
+    ALLOC(r->faz, np);
+    ALLOC(r->f0, nd);
+    ALLOC(r->bond_n0, uk_edem_bond_count(sys));
+    ALLOC(r->x, 3 * np);
+    ALLOC(r->v, 3 * np);
+    ALLOC(r->rot, 3 * np);
+    ALLOC(r->f, 3 * np);
+    ALLOC(r->work, nd);
+    ALLOC(r->work2, nd);
+    ALLOC(r->corr, nd);
+    ALLOC(r->utot, nd);
+    ALLOC(r->radius, np);
+    ALLOC(r->seal_e, 3 * np);
+    const double *I = uk_edem_inertias(sys), *f = uk_edem_forces(sys), *tq = uk_edem_torques(sys);
+    memcpy(r->xp, uk_edem_positions(sys), 3 * np * sizeof *r->xp);
+    memcpy(r->radius, roof->radii, np * sizeof *r->radius);
+    for (size_t p = 0; p < np; p++) {
+        for (int d = 0; d < 3; d++) {
+            r->msq[6 * p + d] = sqrt(r->m[p]);
+            r->msq[6 * p + 3 + d] = sqrt(I[p]);
+            r->f0[6 * p + d] = f[3 * p + d];
+            r->f0[6 * p + 3 + d] = tq[3 * p + d];
+        }
+        uk_edem_seal_normal(sys, p, &r->seal_e[3 * p]);
+    }
+    uk_edem_buoyancy_rate(sys, r->faz);
+    uk_edem_bond_normal_forces(sys, r->bond_n0);
+    {
+        uk_edem_seal_report sr;
+        uk_edem_seal_info(sys, &sr);
+        r->con.seal = sr.particles > 0;
+    }
+    /* the tangent matrices, the mass-scaled stiffness and its factor */
+    UK_CALL_GOTO(uk_triplets_init(&tk, nd, 80 * np));
+    UK_CALL_GOTO(uk_triplets_init(&tc, nd, 16));
+    UK_CALL_GOTO(uk_edem_tangent(sys, 1, &tk, &tc));
+    UK_CALL_GOTO(uk_sparse_create(&tk, &r->K));
+    if (tc.count > 0) UK_CALL_GOTO(uk_sparse_create(&tc, &r->C));
+    for (size_t k = 0; k < tk.count; k++) tk.v[k] /= r->msq[tk.i[k]] * r->msq[tk.j[k]];
+    UK_CALL_GOTO(uk_sparse_create(&tk, &r->A));
+    const double lambda_c = pow(2.0 * M_PI * opt->cutoff, 2.0);
+    r->sigma = 1e-6 * lambda_c;
+    UK_CALL_GOTO(uk_sparse_factor_create(r->A, r->sigma, &r->fac));
+    r->rep.factor_nonzeros = uk_sparse_factor_nonzeros(r->fac);
+    UK_CALL_GOTO(reduce(r, lambda_c));
+    const size_t nm = r->nm;
+    ALLOC(r->q, nm);
+    ALLOC(r->qd, nm);
+    ALLOC(r->own, nm);
+    ALLOC(r->pf, nm);
+    ALLOC(r->wm, nm);
+    ALLOC(r->g0, nm);
+    ALLOC(r->load0, nd);
+#undef ALLOC
+    UK_CALL_GOTO(modal_loads(r));
+    UK_CALL_GOTO(reference_load(r)); /* u_s = 0 until equilibrate: the packed state's imbalance is a load */
+    r->val.checked = 1;
+    r->val.held = 1;
+    r->val.gap_min = INFINITY;
+    r->rep.setup_s = now_s() - t0;
+    UK_CHECK_GOTO(model = calloc(1, sizeof *model), UK_ERR_NOMEM, "linear roof: out of memory");
+    model->ops = &modal_ops;
+    model->impl = r;
+    r->self = model;
+    *out = model;
+    r = NULL;
+cleanup:
+    uk_triplets_free(&tk);
+    uk_triplets_free(&tc);
+    if (r) modal_free(r);
+    return status;
+}
+
+const uk_roof_modal_report *uk_roof_modal_report_get(const uk_roof_model *roof)
+{
+    return roof && roof->ops == &modal_ops ? &((const modal_roof *)roof->impl)->rep : NULL;
+}
+
+const double *uk_roof_modal_frequencies(const uk_roof_model *roof)
+{
+    return roof && roof->ops == &modal_ops ? ((const modal_roof *)roof->impl)->freq : NULL;
+}
+
+const double *uk_roof_modal_shapes(const uk_roof_model *roof, const double **rotations)
+{
+    const int ok = roof && roof->ops == &modal_ops;
+    if (rotations) *rotations = ok ? ((const modal_roof *)roof->impl)->phir : NULL;
+    return ok ? ((const modal_roof *)roof->impl)->phit : NULL;
+}

@@ -1,0 +1,208 @@
+/* test_roof_modal — the linear roof (uk_roof_modal) against the EDEM it
+ * linearises: an EDEM released in one of the linear roof's mode shapes
+ * rings at that mode's frequency and stays in it; a static load. */
+#include "uk_test_support.h"
+
+#include <math.h>
+#ifndef M_PI
+#define M_PI 3.14159265358979323846
+#endif
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "uk_edem.h"
+#include "uk_error.h"
+#include "uk_roof_modal.h"
+#include "uk_sparse.h"
+
+typedef struct {
+    uk_roof roof;
+    double pos[3 * 2048];
+    double rad[2048];
+    int32_t layer[2048];
+} plate;
+
+/* nx x ny columns of nl layers (spacing 2r) centred on the origin. */
+static void plate_build(plate *g, int nx, int ny, int nl, double r)
+{
+    const double L = 2.0 * r;
+    size_t n = 0;
+    for (int i = 0; i < nx; i++)
+        for (int j = 0; j < ny; j++)
+            for (int k = 0; k < nl; k++) {
+                g->pos[3 * n] = (i - 0.5 * (nx - 1)) * L;
+                g->pos[3 * n + 1] = (j - 0.5 * (ny - 1)) * L;
+                g->pos[3 * n + 2] = k * L;
+                g->rad[n] = r;
+                g->layer[n] = k;
+                n++;
+            }
+    memset(&g->roof, 0, sizeof g->roof);
+    g->roof.n = n;
+    g->roof.positions = g->pos;
+    g->roof.radii = g->rad;
+    g->roof.layer = g->layer;
+    g->roof.n_layers = nl;
+    g->roof.footprint_area = nx * ny * L * L;
+}
+
+static void params(uk_edem_params *p, double rho_liquid)
+{
+    uk_edem_params_default(p);
+    p->material.young = 1e6;
+    p->material.poisson = 0.3;
+    p->density = 950.0;
+    p->friction = 0.0;
+    p->gravity = rho_liquid > 0 ? 9.81 : 0.0;
+    p->liquid_density = rho_liquid;
+    p->linear_buoyancy = 1;
+}
+
+/* Release the EDEM in mode k (velocity = shape); the mode's coordinate
+ * c(t) = phi_k^T M (u(t)) from its displacement and rotation; the period
+ * from its zero crossings; the largest share of the motion outside it. */
+static void ring(const plate *g, const uk_edem_params *ep, const uk_roof_model *lin, size_t k, double *f_edem,
+                 double *f_lin, double *leak)
+{
+    uk_edem *e = NULL;
+    assert_int_equal(uk_edem_create(&g->roof, ep, &e), UK_OK);
+    const size_t n = g->roof.n;
+    const double *rot = NULL, *sh = uk_roof_modal_shapes(lin, &rot);
+    const double *ph = &sh[k * 3 * n], *pr = &rot[k * 3 * n];
+    *f_lin = uk_roof_modal_frequencies(lin)[k];
+    const double *m = uk_edem_masses(e), *I = uk_edem_inertias(e);
+    /* a small amplitude: the linear range (1e-4 m/s per unit of the mass-normalised mode) */
+    const double amp = 1e-4;
+    for (size_t i = 0; i < n; i++) {
+        double v[3], w[3];
+        for (int d = 0; d < 3; d++) v[d] = amp * ph[3 * i + d], w[d] = amp * pr[3 * i + d];
+        assert_int_equal(uk_edem_set_velocity(e, i, v, w), UK_OK);
+    }
+    const double dt = 0.3 * uk_edem_critical_dt(e), T = 1.0 / *f_lin;
+    double prev = 0.0, t_first = -1.0, t_last = -1.0;
+    int crossings = 0;
+    double perp = 0.0, cmax = 0.0;
+    for (double t = dt; t < 3.2 * T; t += dt) {
+        assert_int_equal(uk_edem_step(e, dt, NULL, NULL), UK_OK);
+        const double *x = uk_edem_positions(e), *p = uk_edem_rotations(e);
+        double c = 0.0, norm = 0.0;
+        for (size_t i = 0; i < n; i++)
+            for (int d = 0; d < 3; d++) {
+                const double u = x[3 * i + d] - g->pos[3 * i + d];
+                c += m[i] * ph[3 * i + d] * u + I[i] * pr[3 * i + d] * p[3 * i + d];
+                norm += m[i] * u * u + I[i] * p[3 * i + d] * p[3 * i + d];
+            }
+        /* the motion outside the mode: |u|_M^2 - c^2, against the mode's amplitude */
+        perp = fmax(perp, sqrt(fmax(norm - c * c, 0.0)));
+        cmax = fmax(cmax, fabs(c));
+        if (t > dt && ((prev < 0) != (c < 0))) {
+            const double tc = t - dt * c / (c - prev);
+            if (t_first < 0) t_first = tc;
+            t_last = tc;
+            crossings++;
+        }
+        prev = c;
+    }
+    *f_edem = crossings > 1 ? 0.5 * (crossings - 1) / (t_last - t_first) : 0.0;
+    *leak = cmax > 0.0 ? perp / cmax : 1.0;
+    uk_edem_destroy(&e);
+}
+
+static void test_modes_ring_in_edem(void **state)
+{
+    (void)state;
+    for (int nl = 1; nl <= 3; nl += 2) {
+        plate *g = calloc(1, sizeof *g);
+        plate_build(g, 10, 6, nl, 0.02);
+        uk_edem_params ep;
+        params(&ep, 0.0);
+        uk_edem *e = NULL;
+        assert_int_equal(uk_edem_create(&g->roof, &ep, &e), UK_OK);
+        uk_roof_model *lin = NULL;
+        const uk_roof_modal_options mo = {.cutoff = 200.0};
+        assert_int_equal(uk_roof_modal_create(e, &g->roof, 0.0, &mo, &lin), UK_OK);
+        const uk_roof_modal_report *rep = uk_roof_modal_report_get(lin);
+        const double *f = uk_roof_modal_frequencies(lin);
+        size_t k0 = 0;
+        while (k0 < rep->modes && f[k0] < 1e-3) k0++;
+        printf("# %d layer(s): %zu dofs, %zu modes up to %.4g Hz, %zu rigid\n", nl, rep->dofs, rep->modes,
+               rep->highest, k0);
+        assert_int_equal(k0, 6); /* a free plate: six rigid-body modes */
+        for (size_t k = k0; k < k0 + 4 && k < rep->modes; k++) {
+            double fe, fl, leak;
+            ring(g, &ep, lin, k, &fe, &fl, &leak);
+            printf("#   mode %zu: linear %.5f Hz, EDEM %.5f Hz (%+.3f %%), motion outside the mode %.2g\n", k + 1,
+                   fl, fe, 100.0 * (fe - fl) / fl, leak);
+            assert_true(fabs(fe - fl) < 1e-4 * fl); /* 0.002 % measured: Verlet at 0.3 of the limit */
+            assert_true(leak < 1e-3);
+        }
+        uk_roof_model_destroy(&lin);
+        free(g);
+    }
+}
+
+/* The tangent stiffness against the EDEM's own forces: one step of a
+ * random velocity field from rest moves the particles by u = v dt (the
+ * shear springs see the same motion); the forces and torques there are
+ * -K u to first order. */
+static void test_tangent_matches_forces(void **state)
+{
+    (void)state;
+    for (int nl = 1; nl <= 3; nl += 2) {
+        plate *g = calloc(1, sizeof *g);
+        plate_build(g, 5, 4, nl, 0.02);
+        uk_edem_params ep;
+        params(&ep, 0.0);
+        uk_edem *e = NULL;
+        assert_int_equal(uk_edem_create(&g->roof, &ep, &e), UK_OK);
+        const size_t n = g->roof.n, nd = 6 * n;
+        uk_triplets tk;
+        assert_int_equal(uk_triplets_init(&tk, nd, 64), UK_OK);
+        assert_int_equal(uk_edem_tangent(e, 1, &tk, NULL), UK_OK);
+        uk_sparse *K = NULL;
+        assert_int_equal(uk_sparse_create(&tk, &K), UK_OK);
+        double *u = calloc(nd, sizeof *u), *ku = calloc(nd, sizeof *ku);
+        const double dt = 1e-6, amp = 1e-3; /* m/s, rad/s: u ~ 1e-9 m */
+        unsigned seed = 7u;
+        for (size_t i = 0; i < n; i++) {
+            double v[3], w[3];
+            for (int d = 0; d < 3; d++) {
+                seed = seed * 1103515245u + 12345u;
+                v[d] = amp * ((double)(seed >> 8 & 0xffff) / 65535.0 - 0.5);
+                seed = seed * 1103515245u + 12345u;
+                w[d] = 20.0 * amp * ((double)(seed >> 8 & 0xffff) / 65535.0 - 0.5);
+                u[6 * i + d] = v[d] * dt;
+                u[6 * i + 3 + d] = w[d] * dt;
+            }
+            assert_int_equal(uk_edem_set_velocity(e, i, v, w), UK_OK);
+        }
+        assert_int_equal(uk_edem_step(e, dt, NULL, NULL), UK_OK);
+        assert_int_equal(uk_sparse_mul(K, -1.0, u, 0.0, ku), UK_OK);
+        const double *f = uk_edem_forces(e), *t = uk_edem_torques(e);
+        double err = 0.0, ref = 0.0;
+        for (size_t i = 0; i < n; i++)
+            for (int d = 0; d < 3; d++) {
+                err = fmax(err, fabs(f[3 * i + d] - ku[6 * i + d]));
+                err = fmax(err, fabs(t[3 * i + d] - ku[6 * i + 3 + d]) / 0.02);
+                ref = fmax(ref, fmax(fabs(ku[6 * i + d]), fabs(ku[6 * i + 3 + d]) / 0.02));
+            }
+        printf("# %d layer(s): |f - (-K u)| / |K u| = %.3g\n", nl, err / ref);
+        assert_true(err < 1e-5 * ref);
+        free(u);
+        free(ku);
+        uk_sparse_destroy(&K);
+        uk_triplets_free(&tk);
+        uk_edem_destroy(&e);
+        free(g);
+    }
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_tangent_matches_forces),
+        cmocka_unit_test(test_modes_ring_in_edem),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
