@@ -123,13 +123,27 @@ int solve_run_main(int argc, char **argv)
                 printf("         roof: seal force max %.4g N at t = %.4g s;", sum.seal_force_max, sum.seal_force_max_t);
             else
                 printf("         roof: no seal;");
-            printf(" wall contacts: %zu events", sum.wall_events);
+            if (sum.validity.checked)
+                printf(" wall contacts: %zu particles at most (the linear roof has no contact forces)",
+                       sum.wall_events);
+            else
+                printf(" wall contacts: %zu events", sum.wall_events);
             if (sum.wall_force_max > 0.0)
                 printf(", largest %.4g N at t = %.4g s", sum.wall_force_max, sum.wall_force_max_t);
             printf("\n");
+            const uk_roof_validity *v = &sum.validity;
+            if (v->checked && v->held)
+                printf("         linear roof held at all %zu records: smallest wall clearance %.4g m, largest bond "
+                       "strain %.3g, largest rotation %.3g rad\n",
+                       v->records, v->gap_min, v->strain_max, v->rotation_max);
         }
         printf("         energy %.6g J -> %.6g J; written %s\n", sum.energy_first, sum.energy_last, out);
     }
+    if (status == UK_OK && sum.validity.checked && !sum.validity.held)
+        fprintf(stderr,
+                "ukiyane-solve: warning: the linear roof did not hold from t = %.4g s: %s at particle %zu (%.4g, limit "
+                "%.4g); the results after that are outside its range: rerun with roof.model: edem\n",
+                sum.validity.t, sum.validity.what, sum.validity.particle, sum.validity.value, sum.validity.limit);
 cleanup:
     if (status != UK_OK) fprintf(stderr, "ukiyane-solve: %s\n", uk_error_message());
     uk_plan_release(&plan);

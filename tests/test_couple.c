@@ -108,7 +108,9 @@ static double max_eta(const fixture *f)
     return m;
 }
 
-/* A small plate roof in a 1 m cylinder (the seed's tank, coarse). */
+/* A small plate roof in a 1 m cylinder (the seed's tank, coarse), on the
+ * EDEM (these cases test its coupling; the linear roof has its own in
+ * tests/test_roof_modal.c). */
 static const char *small_plate =
     "tank: {shape: cylinder, radius: 0.5, liquid_depth: 0.5, height: 1.0}\n"
     "mesh: {size: 0.15}\n"
@@ -116,7 +118,7 @@ static const char *small_plate =
     "coupling: %s\n"
     "time: {end: 1.0, step: 0.01}\n"
     "roof: {type: plate, particle_radius: 0.04, density: %g, layers: %d, rim_gap: 0.03,\n"
-    "       material: {young: %g, poisson: 0.3}}\n";
+    "       material: {young: %g, poisson: 0.3}, model: edem}\n";
 
 static char *fmt_plate(double amp, double freq, const char *coupling, double density, int layers, double young)
 {

@@ -159,7 +159,7 @@ static void test_tangent_matches_forces(void **state)
         const size_t n = g->roof.n, nd = 6 * n;
         uk_triplets tk;
         assert_int_equal(uk_triplets_init(&tk, nd, 64), UK_OK);
-        assert_int_equal(uk_edem_tangent(e, 1, &tk, NULL), UK_OK);
+        assert_int_equal(uk_edem_tangent(e, UK_EDEM_TANGENT_ALL, &tk, NULL), UK_OK);
         uk_sparse *K = NULL;
         assert_int_equal(uk_sparse_create(&tk, &K), UK_OK);
         double *u = calloc(nd, sizeof *u), *ku = calloc(nd, sizeof *ku);

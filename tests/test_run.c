@@ -228,7 +228,7 @@ static void test_bond_tension_alone_and_coupled(void **state)
      * cylinder with a gap and a box it covers */
     const tank_case tanks[2] = {CYLINDER_GAP, BOX_COVER};
     for (int k = 0; k < 2; k++) {
-        case_load(&c, tanks[k], "bem", 0.01, "");
+        case_load(&c, tanks[k], "bem", 0.01, ", model: edem"); /* the EDEM's own bond */
         uk_couple *couple = NULL;
         CHECK_OK(uk_setup_couple(c.scene, c.mesh, c.roof, NULL, &couple));
         CHECK_OK(uk_coupler_added_mass(couple, &cp));

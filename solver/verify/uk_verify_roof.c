@@ -30,7 +30,7 @@ static const char *scene_format =
     "%s%s%s"
     "time: {end: 1.0, step: 0.01}\n"
     "roof: {type: %s, particle_radius: %g, density: %.17g, layers: %d, rim_gap: %g,\n"
-    "       material: {young: %g, poisson: 0.3, thickness: %g}%s}\n";
+    "       material: {young: %g, poisson: 0.3, thickness: %g}, model: %s%s}\n";
 
 typedef struct {
     uk_scene *scene;
@@ -63,7 +63,7 @@ static void scene_text(const uk_verify_roof_case *c, double density, char *buf, 
     snprintf(buf, n, scene_format, tank, c->mesh_size > 0.0 ? c->mesh_size : 0.06, c->amp,
              c->amp > 0.0 ? c->freq : 1.0, c->coupling ? "coupling: " : "", c->coupling ? c->coupling : "",
              c->coupling ? "\n" : "", c->type ? c->type : "plate", c->r > 0.0 ? c->r : 0.02, density, c->layers > 0 ? c->layers : 1, c->gap,
-             c->young > 0.0 ? c->young : 1e4, c->thickness, c->extra ? c->extra : "");
+             c->young > 0.0 ? c->young : 1e4, c->thickness, c->model ? c->model : "edem", c->extra ? c->extra : "");
 }
 
 /* Pack once at 1000 kg/m^3 for the mass per footprint (linear in the

@@ -20,6 +20,7 @@ typedef struct {
     const char *type;   /* roof.type (NULL: plate) */
     const char *extra;  /* more roof keys, e.g. ", seal: {stiffness: 1e4}" (NULL: none) */
     const char *coupling; /* "implicit" | "explicit" (NULL: the default) */
+    const char *model;  /* roof.model: "edem" | "linear" | "auto" (NULL: edem, the model these cases were made for) */
     double amp, freq;   /* sine excitation along x, m/s^2 and Hz (amp 0: none) */
     double mesh_size;   /* m (0: 0.06) */
 } uk_verify_roof_case;

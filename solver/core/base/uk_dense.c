@@ -1,6 +1,8 @@
 /* The only file that includes lapacke.h and cblas.h. */
 #include "uk_dense.h"
 
+#include <stdlib.h>
+
 #include <cblas.h>
 #include <lapacke.h>
 #include <math.h>
@@ -137,6 +139,32 @@ int uk_dense_sym_eig(int n, double *a, int lda, double *w, double *work, int lwo
     UK_CHECK(info >= 0, UK_ERR_LIB, "LAPACKE_dsyev: argument %d is invalid", (int)-info);
     UK_CHECK(info == 0, UK_ERR_NUMERIC, "eigen-decomposition of a %d x %d matrix did not converge (%d)", n, n,
              (int)info);
+    return UK_OK;
+}
+
+int uk_dense_sym_eig_below(int n, double *a, int lda, double vu, int max, int *m, double *w, double *z, int ldz)
+{
+    UK_CHECK(n > 0 && max > 0 && lda >= n && ldz >= n && a && w && z && m, UK_ERR_INPUT,
+             "eigenpairs below a value: bad arguments (n = %d, max = %d)", n, max);
+    lapack_int found = 0;
+    lapack_int *isuppz = malloc(2 * (size_t)n * sizeof *isuppz);
+    double *wall = malloc((size_t)n * sizeof *wall), *zall = NULL;
+    UK_CHECK(isuppz && wall, UK_ERR_NOMEM, "eigenpairs: out of memory (n = %d)", n);
+    /* all eigenvalues below vu first (no vectors), then the vectors of the lowest max */
+    lapack_int info = LAPACKE_dsyevr(LAPACK_COL_MAJOR, 'V', 'I', 'U', n, a, lda, 0.0, 0.0, 1, max, 0.0, &found, wall,
+                                     z, ldz, isuppz);
+    free(isuppz);
+    if (info != 0) {
+        free(wall);
+        free(zall);
+        UK_CHECK(info >= 0, UK_ERR_LIB, "LAPACKE_dsyevr: argument %d is invalid", (int)-info);
+        return UK_ERROR(UK_ERR_NUMERIC, "eigenpairs of a %d x %d matrix did not converge (%d)", n, n, (int)info);
+    }
+    int k = 0;
+    while (k < (int)found && wall[k] <= vu) k++;
+    for (int i = 0; i < k; i++) w[i] = wall[i];
+    *m = k;
+    free(wall);
     return UK_OK;
 }
 

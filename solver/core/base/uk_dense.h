@@ -40,6 +40,13 @@ int uk_dense_lu_rcond(int n, const double *lu, int lda, double anorm, double *rc
 int uk_dense_sym_eig(int n, double *a, int lda, double *w, double *work, int lwork);
 int uk_dense_sym_eig_lwork(int n, int *lwork);
 
+/* The eigenpairs of the symmetric n x n matrix a (upper triangle read, a
+ * destroyed) with eigenvalues <= vu, at most max of them (dsyevr): their
+ * count into *m, the values ascending into w [max], the orthonormal vectors
+ * into the columns of z (n x max, ldz).  LAPACKE allocates its workspace:
+ * for setup, not for a time loop. */
+int uk_dense_sym_eig_below(int n, double *a, int lda, double vu, int max, int *m, double *w, double *z, int ldz);
+
 /* Symmetric-definite generalized eigenvalues (dsygv, A x = lambda B x): A and
  * B are n x n symmetric (upper triangles read), B positive definite.  The
  * eigenvalues go ascending into w; a and b are overwritten (b by its Cholesky

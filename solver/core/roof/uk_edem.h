@@ -255,15 +255,19 @@ int uk_edem_bond_springs(const uk_edem *sys, size_t i, double *kn, double *ks, d
 /* Reference (rest) centre distance of bond i, m (0 out of range). */
 double uk_edem_bond_rest_length(const uk_edem *sys, size_t i);
 
+/* What uk_edem_tangent assembles (bits). */
+enum { UK_EDEM_TANGENT_SPRINGS = 1, UK_EDEM_TANGENT_BUOYANCY = 2, UK_EDEM_TANGENT_SEAL = 4, UK_EDEM_TANGENT_ALL = 7 };
+
 /* The roof linearised at its current state (docs/theory.md, "The linear
  * roof"): tangent stiffness K and damping C (may be NULL) into triplets of
- * size 6n (particle i: displacement 6i..6i+2, rotation 6i+3..6i+5) from every
- * unbroken pore spring (normal, shear, bending, twisting), the linear
- * buoyancy of the bottom particles, the rim seal's radial spring and dashpot
- * (with_seal; its slider along the wall is friction, left out) and the
- * global mass damping (C).  Element springs and walls are left out: the
- * linear roof touches nothing.  UK_ERR_INPUT for a held particle. */
-int uk_edem_tangent(const uk_edem *sys, int with_seal, uk_triplets *K, uk_triplets *C);
+ * size 6n (particle i: displacement 6i..6i+2, rotation 6i+3..6i+5) from
+ * (parts: UK_EDEM_TANGENT_*) every unbroken pore spring (normal, shear,
+ * bending, twisting) with the global mass damping (C), the linear buoyancy
+ * of the bottom particles, and the rim seal's radial spring and dashpot
+ * (its slider along the wall is friction, left out).  Element springs and
+ * walls are left out: the linear roof touches nothing.  UK_ERR_INPUT for a
+ * held particle. */
+int uk_edem_tangent(const uk_edem *sys, unsigned parts, uk_triplets *K, uk_triplets *C);
 
 /* Torque on each particle at the last force evaluation, [n][3] N m. */
 const double *uk_edem_torques(const uk_edem *sys);

@@ -59,7 +59,7 @@ static int add_local(uk_triplets *t, const size_t g[12], double m[12][12])
     return UK_OK;
 }
 
-int uk_edem_tangent(const uk_edem *s, int with_seal, uk_triplets *K, uk_triplets *C)
+int uk_edem_tangent(const uk_edem *s, unsigned parts, uk_triplets *K, uk_triplets *C)
 {
     const size_t n = s->n;
     UK_CHECK(K->n == 6 * n && (!C || C->n == 6 * n), UK_ERR_INPUT, "edem tangent: matrices of size %zu, need %zu",
@@ -68,7 +68,7 @@ int uk_edem_tangent(const uk_edem *s, int with_seal, uk_triplets *K, uk_triplets
         UK_CHECK(!s->fix[i], UK_ERR_INPUT, "edem tangent: particle %zu is held (fixed particles are not linearised)",
                  i);
     double m[12][12];
-    for (size_t bi = 0; bi < s->n_bonds; bi++) {
+    for (size_t bi = 0; (parts & UK_EDEM_TANGENT_SPRINGS) && bi < s->n_bonds; bi++) {
         const uk_edem_bond_t *b = &s->bonds[bi];
         if (b->broken) continue;
         const size_t i = (size_t)b->a, j = (size_t)b->b;
@@ -91,19 +91,19 @@ int uk_edem_tangent(const uk_edem *s, int with_seal, uk_triplets *K, uk_triplets
     }
     /* buoyancy of the bottom particles: rho g A per metre of heave */
     for (size_t i = 0; i < n; i++) {
-        if (s->area_bottom[i] > 0 && s->rho_liquid > 0) {
+        if ((parts & UK_EDEM_TANGENT_BUOYANCY) && s->area_bottom[i] > 0 && s->rho_liquid > 0) {
             const double depth = s->level - (s->x[3 * i + 2] - s->r[i]);
             if (depth > 0 || s->linear_buoyancy)
                 UK_CALL(uk_triplets_add(K, 6 * i + 2, 6 * i + 2, s->rho_liquid * s->gravity * s->area_bottom[i]));
         }
-        if (C && s->mass_damping > 0)
+        if ((parts & UK_EDEM_TANGENT_SPRINGS) && C && s->mass_damping > 0)
             for (int k = 0; k < 6; k++)
                 UK_CALL(uk_triplets_add(C, 6 * i + (size_t)k, 6 * i + (size_t)k,
                                         s->mass_damping * (k < 3 ? s->m[i] : s->I[i])));
     }
     /* the rim seal's radial spring and dashpot (its slider along the wall is
      * friction: left out of the linear roof) */
-    for (size_t q = 0; with_seal && !s->seal_detached && q < s->n_seal; q++) {
+    for (size_t q = 0; (parts & UK_EDEM_TANGENT_SEAL) && !s->seal_detached && q < s->n_seal; q++) {
         const size_t i = (size_t)s->seal_particle[q];
         double e[3] = {0, 0, 0};
         if (s->seal_disk) {

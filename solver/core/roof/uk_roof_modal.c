@@ -23,6 +23,9 @@
 #define M_PI 3.14159265358979323846
 #endif
 
+/* Up to this many coordinates the modes come from LAPACK on the dense matrix. */
+#define UK_MODAL_DENSE_MAX 4000
+
 typedef struct {
     uk_edem *sys;            /* the EDEM roof at its packed state: bonds, walls, seal */
     uk_roof_modal_options opt;
@@ -332,6 +335,7 @@ static void monitor(modal_roof *r)
     }
     r->con.wall_touching = touching;
     if (touching > r->con.wall_touching_peak) r->con.wall_touching_peak = touching;
+    r->con.wall_events = r->con.wall_touching_peak; /* no contact events without contacts: the most particles at a wall */
 }
 
 /* The seal's radial forces at the recovered state, relative to rest. */
@@ -571,35 +575,74 @@ static const uk_roof_ops modal_ops = {
     .destroy = op_destroy,
 };
 
-/* The modes of the mass-scaled stiffness A below the cut-off: nev doubled
- * until the highest found passes it (or max_modes). */
-static int reduce(modal_roof *r, double lambda_c)
+/* The basis: the modes of the mass-scaled spring stiffness As (no
+ * buoyancy) below the cut-off (nev doubled until the highest found passes
+ * it, or max_modes), then Rayleigh-Ritz with the whole stiffness A: the
+ * buoyancy mixes them into the roof's modes on the liquid.  Light roofs need
+ * this order: their heave on the buoyancy alone is far above any liquid
+ * frequency (0.5 kg/m^2: 22 Hz) while the liquid's added mass brings it down,
+ * so a cut-off on frequencies with the buoyancy would drop exactly the
+ * patterns the liquid moves. */
+static int reduce(modal_roof *r, const uk_sparse *As, double lambda_c)
 {
     const size_t nd = r->nd, n3 = 3 * r->np;
     size_t cap = r->opt.max_modes < nd - 1 ? r->opt.max_modes : nd - 1;
     size_t nev = cap < 48 ? cap : 48;
-    double *val = NULL, *vec = NULL;
-    for (;;) {
-        free(val);
-        free(vec);
-        val = malloc(nev * sizeof *val);
-        vec = malloc(nev * nd * sizeof *vec);
-        UK_CHECK(val && vec, UK_ERR_NOMEM, "linear roof: out of memory for %zu modes of %zu coordinates", nev, nd);
-        int st = uk_eigs_lowest(r->A, -r->sigma, nev, 0.0, val, vec);
-        if (st != UK_OK) {
+    double *val = NULL, *vec = NULL, *avec = NULL, *B = NULL, *work = NULL, *ritz = NULL;
+    int status = UK_OK;
+    size_t nm = 0;
+    if (nd <= UK_MODAL_DENSE_MAX) {
+        /* a small roof: LAPACK on the dense matrix beats Lanczos asking for half the spectrum */
+        double *dense = calloc(nd * nd, sizeof *dense);
+        val = malloc(cap * sizeof *val);
+        vec = malloc(cap * nd * sizeof *vec);
+        UK_CHECK_GOTO(dense && val && vec, UK_ERR_NOMEM, "linear roof: out of memory for %zu coordinates", nd);
+        for (size_t j = 0; j < nd && status == UK_OK; j++) {
+            vec[j] = 1.0; /* column j of As through a unit vector (vec as scratch) */
+            memset(vec, 0, nd * sizeof *vec);
+            vec[j] = 1.0;
+            status = uk_sparse_mul(As, 1.0, vec, 0.0, &dense[j * nd]);
+        }
+        int m = 0;
+        if (status == UK_OK)
+            status = uk_dense_sym_eig_below((int)nd, dense, (int)nd, lambda_c, (int)cap, &m, val, vec, (int)nd);
+        free(dense);
+        if (status != UK_OK) goto cleanup;
+        nm = (size_t)m;
+        r->rep.capped = nm == cap;
+    } else {
+        for (;;) {
             free(val);
             free(vec);
-            return uk_error_prefix("linear roof: the modes");
+            val = malloc(nev * sizeof *val);
+            vec = malloc(nev * nd * sizeof *vec);
+            UK_CHECK_GOTO(val && vec, UK_ERR_NOMEM, "linear roof: out of memory for %zu modes of %zu coordinates",
+                          nev, nd);
+            int st = uk_eigs_lowest(As, -r->sigma, nev, 0.0, val, vec);
+            if (st != UK_OK) {
+                status = uk_error_prefix("linear roof: the modes");
+                goto cleanup;
+            }
+            if (val[nev - 1] >= lambda_c || nev == cap) break;
+            nev = 2 * nev < cap ? 2 * nev : cap;
         }
-        if (val[nev - 1] >= lambda_c || nev == cap) break;
-        nev = 2 * nev < cap ? 2 * nev : cap;
+        while (nm < nev && val[nm] <= lambda_c) nm++;
+        r->rep.capped = nm == nev && val[nev - 1] < lambda_c;
     }
-    size_t nm = 0;
-    while (nm < nev && val[nm] <= lambda_c) nm++;
-    r->rep.capped = nm == nev && val[nev - 1] < lambda_c;
     if (nm == 0) nm = 1;
     r->nm = nm;
-    int status = UK_OK;
+    /* Rayleigh-Ritz: B = Psi^T A Psi, B = Y L Y^T, modes Psi Y */
+    int lwork = 0;
+    UK_CALL_GOTO(uk_dense_sym_eig_lwork((int)nm, &lwork));
+    UK_CHECK_GOTO((avec = malloc(nd * nm * sizeof *avec)) && (B = malloc(nm * nm * sizeof *B)) &&
+                      (work = malloc((size_t)lwork * sizeof *work)) && (ritz = malloc(nd * nm * sizeof *ritz)),
+                  UK_ERR_NOMEM, "linear roof: out of memory for the Ritz step of %zu modes", nm);
+    for (size_t k = 0; k < nm; k++) UK_CALL_GOTO(uk_sparse_mul(r->A, 1.0, &vec[k * nd], 0.0, &avec[k * nd]));
+    uk_dense_gemm_tn((int)nm, (int)nm, (int)nd, 1.0, vec, (int)nd, avec, (int)nd, 0.0, B, (int)nm);
+    for (size_t a = 0; a < nm; a++) /* symmetric to round-off */
+        for (size_t b = a + 1; b < nm; b++) B[b * nm + a] = B[a * nm + b] = 0.5 * (B[b * nm + a] + B[a * nm + b]);
+    UK_CALL_GOTO(uk_dense_sym_eig((int)nm, B, (int)nm, val, work, lwork));
+    uk_dense_gemm((int)nd, (int)nm, (int)nm, 1.0, vec, (int)nd, B, (int)nm, 0.0, ritz, (int)nd);
     UK_CHECK_GOTO((r->phit = malloc(n3 * nm * sizeof *r->phit)) && (r->phir = malloc(n3 * nm * sizeof *r->phir)) &&
                       (r->w2 = malloc(nm * sizeof *r->w2)) && (r->freq = malloc(nm * sizeof *r->freq)),
                   UK_ERR_NOMEM, "linear roof: out of memory for %zu modes", nm);
@@ -611,8 +654,8 @@ static int reduce(modal_roof *r, double lambda_c)
         r->freq[k] = sqrt(r->w2[k]) / (2.0 * M_PI);
         for (size_t p = 0; p < r->np; p++)
             for (int d = 0; d < 3; d++) {
-                r->phit[k * n3 + 3 * p + d] = vec[k * nd + 6 * p + d] / r->msq[6 * p + d];
-                r->phir[k * n3 + 3 * p + d] = vec[k * nd + 6 * p + 3 + d] / r->msq[6 * p + 3 + d];
+                r->phit[k * n3 + 3 * p + d] = ritz[k * nd + 6 * p + d] / r->msq[6 * p + d];
+                r->phir[k * n3 + 3 * p + d] = ritz[k * nd + 6 * p + 3 + d] / r->msq[6 * p + 3 + d];
             }
     }
     r->rep.modes = nm;
@@ -625,7 +668,46 @@ static int reduce(modal_roof *r, double lambda_c)
 cleanup:
     free(val);
     free(vec);
+    free(avec);
+    free(B);
+    free(work);
+    free(ritz);
     return status;
+}
+
+/* The springs' frequency (Hz) of a bending wave cos(k x) (and cos(k y))
+ * over the roof, from its Rayleigh quotient with the particles turning with
+ * the slope (the smaller of the two senses): the stiffness the basis must
+ * reach to follow the shortest wave the liquid mesh carries. */
+static double wave_frequency(const modal_roof *r, const uk_sparse *Ks, double k)
+{
+    double best = INFINITY;
+    double *u = calloc(r->nd, sizeof *u), *ku = calloc(r->nd, sizeof *ku);
+    if (!u || !ku) {
+        free(u);
+        free(ku);
+        return best;
+    }
+    for (int axis = 0; axis < 2; axis++)
+        for (int sense = -1; sense <= 1; sense += 2) {
+            double num = 0.0, den = 0.0;
+            for (size_t p = 0; p < r->np; p++) {
+                const double s = r->xp[3 * p + axis];
+                memset(&u[6 * p], 0, 6 * sizeof *u);
+                u[6 * p + 2] = cos(k * s);
+                /* the slope turns the particle about the other horizontal axis */
+                u[6 * p + 3 + (1 - axis)] = (axis == 0 ? 1.0 : -1.0) * sense * k * sin(k * s);
+            }
+            if (uk_sparse_mul(Ks, 1.0, u, 0.0, ku) != UK_OK) continue;
+            for (size_t i = 0; i < r->nd; i++) {
+                num += u[i] * ku[i];
+                den += r->msq[i] * r->msq[i] * u[i] * u[i];
+            }
+            if (den > 0.0) best = fmin(best, sqrt(fmax(num / den, 0.0)) / (2.0 * M_PI));
+        }
+    free(u);
+    free(ku);
+    return best;
 }
 
 /* Modal damping Phi^T C Phi, the base excitation's and the buoyancy's modal forces. */
@@ -675,7 +757,8 @@ int uk_roof_modal_create(uk_edem *sys, const uk_roof *roof, double gravity, cons
     *out = NULL;
     const double t0 = now_s();
     int status = UK_OK;
-    uk_triplets tk = {0}, tc = {0};
+    uk_triplets tk = {0}, tc = {0}, ts = {0};
+    uk_sparse *Ks = NULL;
     uk_roof_model *model = NULL;
     modal_roof *r = calloc(1, sizeof *r);
     if (!r) {
@@ -683,8 +766,7 @@ int uk_roof_modal_create(uk_edem *sys, const uk_roof *roof, double gravity, cons
         return UK_ERROR(UK_ERR_NOMEM, "linear roof: out of memory");
     }
     r->sys = sys;
-    UK_CHECK_GOTO(opt && opt->cutoff > 0.0 && isfinite(opt->cutoff), UK_ERR_INPUT,
-                  "linear roof: the cut-off frequency must be > 0 Hz");
+    UK_CHECK_GOTO(opt, UK_ERR_INPUT, "linear roof: no options");
     r->opt = *opt;
     if (r->opt.max_modes == 0) r->opt.max_modes = 1500;
     if (!(r->opt.strain_limit > 0.0)) r->opt.strain_limit = 0.01;
@@ -696,7 +778,6 @@ int uk_roof_modal_create(uk_edem *sys, const uk_roof *roof, double gravity, cons
     r->nd = nd;
     r->m = uk_edem_masses(sys);
     r->rep.dofs = nd;
-    r->rep.cutoff = opt->cutoff;
     /* the state it linearises: columns pre-compressed, seal at rest there */
     UK_CALL_GOTO(uk_roof_edem_precompress(sys, roof, gravity));
     uk_edem_seal_attach(sys);
@@ -737,19 +818,33 @@ int uk_roof_modal_create(uk_edem *sys, const uk_roof *roof, double gravity, cons
         uk_edem_seal_info(sys, &sr);
         r->con.seal = sr.particles > 0;
     }
-    /* the tangent matrices, the mass-scaled stiffness and its factor */
+    /* the tangent matrices: the springs and seal alone, and with the buoyancy */
     UK_CALL_GOTO(uk_triplets_init(&tk, nd, 80 * np));
     UK_CALL_GOTO(uk_triplets_init(&tc, nd, 16));
-    UK_CALL_GOTO(uk_edem_tangent(sys, 1, &tk, &tc));
+    UK_CALL_GOTO(uk_triplets_init(&ts, nd, 80 * np));
+    UK_CALL_GOTO(uk_edem_tangent(sys, UK_EDEM_TANGENT_ALL, &tk, &tc));
+    UK_CALL_GOTO(uk_edem_tangent(sys, UK_EDEM_TANGENT_SPRINGS | UK_EDEM_TANGENT_SEAL, &ts, NULL));
     UK_CALL_GOTO(uk_sparse_create(&tk, &r->K));
+    UK_CALL_GOTO(uk_sparse_create(&ts, &Ks));
     if (tc.count > 0) UK_CALL_GOTO(uk_sparse_create(&tc, &r->C));
+    /* the cut-off: given, or the larger of a multiple of the mesh's liquid
+     * frequency and the springs' frequency of the mesh's shortest wave */
+    r->rep.wave = opt->wavenumber > 0.0 ? wave_frequency(r, Ks, opt->wavenumber) : 0.0;
+    double fc = opt->cutoff;
+    if (!(fc > 0.0)) fc = fmax(opt->factor * opt->mesh_frequency, opt->wave_factor * r->rep.wave);
+    UK_CHECK_GOTO(fc > 0.0 && isfinite(fc), UK_ERR_INPUT,
+                  "linear roof: no cut-off frequency (give roof.cutoff_frequency in Hz)");
+    r->rep.cutoff = fc;
+    uk_sparse_destroy(&Ks);
     for (size_t k = 0; k < tk.count; k++) tk.v[k] /= r->msq[tk.i[k]] * r->msq[tk.j[k]];
+    for (size_t k = 0; k < ts.count; k++) ts.v[k] /= r->msq[ts.i[k]] * r->msq[ts.j[k]];
     UK_CALL_GOTO(uk_sparse_create(&tk, &r->A));
-    const double lambda_c = pow(2.0 * M_PI * opt->cutoff, 2.0);
+    UK_CALL_GOTO(uk_sparse_create(&ts, &Ks));
+    const double lambda_c = pow(2.0 * M_PI * fc, 2.0);
     r->sigma = 1e-6 * lambda_c;
     UK_CALL_GOTO(uk_sparse_factor_create(r->A, r->sigma, &r->fac));
     r->rep.factor_nonzeros = uk_sparse_factor_nonzeros(r->fac);
-    UK_CALL_GOTO(reduce(r, lambda_c));
+    UK_CALL_GOTO(reduce(r, Ks, lambda_c));
     const size_t nm = r->nm;
     ALLOC(r->q, nm);
     ALLOC(r->qd, nm);
@@ -774,6 +869,8 @@ int uk_roof_modal_create(uk_edem *sys, const uk_roof *roof, double gravity, cons
 cleanup:
     uk_triplets_free(&tk);
     uk_triplets_free(&tc);
+    uk_triplets_free(&ts);
+    uk_sparse_destroy(&Ks);
     if (r) modal_free(r);
     return status;
 }

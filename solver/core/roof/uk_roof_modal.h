@@ -24,7 +24,11 @@
 #include "uk_roof_model.h"
 
 typedef struct {
-    double cutoff;          /* Hz: the modes below it are kept (> 0) */
+    double cutoff;          /* Hz: the spring modes below it are kept (0: the default below) */
+    double mesh_frequency;  /* Hz, the highest liquid frequency the surface mesh resolves */
+    double wavenumber;      /* 1/m, that wave's wavenumber pi / surface size */
+    double factor;          /* default cut-off: factor x mesh_frequency ... */
+    double wave_factor;     /* ... or wave_factor x the springs' frequency of that wave, the larger */
     size_t max_modes;       /* at most this many modes (0 = 1500) */
     double strain_limit;    /* -, largest bond strain the monitor accepts (0 = 0.01) */
     double rotation_limit;  /* rad, largest particle rotation the monitor accepts (0 = 0.02) */
@@ -34,7 +38,8 @@ typedef struct {
 typedef struct {
     size_t dofs;            /* 6 per particle */
     size_t modes;           /* kept */
-    double cutoff;          /* Hz asked */
+    double cutoff;          /* Hz used */
+    double wave;            /* Hz, the springs' frequency of the mesh's shortest wave (0: not given) */
     double highest;         /* Hz, highest kept mode */
     double lowest_flexible; /* Hz, lowest mode above 0.01 Hz */
     int capped;             /* 1: max_modes reached below the cut-off */

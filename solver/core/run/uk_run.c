@@ -138,6 +138,7 @@ int uk_run_execute(const uk_scene *scene, const uk_mesh *mesh, const uk_roof *ro
         sum->wall_events = c.wall_events;
         sum->wall_force_max = c.wall_peak;
         sum->wall_force_max_t = c.wall_peak_t;
+        if (m->ops->validity) m->ops->validity(m->impl, &sum->validity);
     }
     UK_CALL_GOTO(uk_record_close(&rec));
 cleanup:

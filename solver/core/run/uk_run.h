@@ -8,6 +8,7 @@
 #include "uk_mesh.h"
 #include "uk_plan.h"
 #include "uk_roof.h"
+#include "uk_roof_model.h"
 #include "uk_scene.h"
 
 typedef struct {
@@ -30,6 +31,7 @@ typedef struct {
     double seal_force_max, seal_force_max_t; /* N, s: largest net seal force on the roof and when */
     size_t wall_events;    /* particle-wall contacts made during the run */
     double wall_force_max, wall_force_max_t; /* N, s: largest particle-wall contact force and when */
+    uk_roof_validity validity; /* the linear roof's monitor (validity.checked = 0 for the EDEM) */
 } uk_run_summary;
 
 /* Called after every step; `elapsed` is wall time since the loop began, s. */

@@ -130,7 +130,12 @@ int uk_setup_roof_model(const uk_scene *scene, const uk_roof *roof, int wall_con
     uk_edem *sys = NULL;
     UK_CALL(uk_edem_create(roof, &ep, &sys));
     if (uk_setup_roof_choice(scene, NULL) == UK_ROOF_MODEL_LINEAR) {
-        const uk_roof_modal_options mo = {.cutoff = uk_setup_roof_cutoff(scene),
+        const double h = scene->mesh.surface_size > 0.0 ? scene->mesh.surface_size : scene->mesh.size;
+        const uk_roof_modal_options mo = {.cutoff = scene->roof.cutoff_frequency,
+                                          .mesh_frequency = uk_setup_mesh_frequency(scene),
+                                          .wavenumber = M_PI / h,
+                                          .factor = UK_SETUP_CUTOFF_FACTOR,
+                                          .wave_factor = UK_SETUP_WAVE_FACTOR,
                                           .strain_limit = scene->roof.strain_limit,
                                           .rotation_limit = scene->roof.rotation_limit};
         return uk_roof_modal_create(sys, roof, scene->gravity, &mo, out);
@@ -143,12 +148,6 @@ double uk_setup_mesh_frequency(const uk_scene *scene)
     const double h = scene->mesh.surface_size > 0.0 ? scene->mesh.surface_size : scene->mesh.size;
     const double k = M_PI / h, depth = scene->tank.liquid_depth;
     return sqrt(scene->gravity * k * tanh(k * depth)) / (2.0 * M_PI);
-}
-
-double uk_setup_roof_cutoff(const uk_scene *scene)
-{
-    if (scene->roof.cutoff_frequency > 0.0) return scene->roof.cutoff_frequency;
-    return UK_SETUP_CUTOFF_FACTOR * uk_setup_mesh_frequency(scene);
 }
 
 uk_roof_model_kind uk_setup_roof_choice(const uk_scene *scene, const char **reason)
@@ -170,6 +169,8 @@ uk_roof_model_kind uk_setup_roof_choice(const uk_scene *scene, const char **reas
         *reason = "auto: free_surface is nonlinear";
     else if (scene->coupling != UK_COUPLING_IMPLICIT)
         *reason = "auto: coupling is explicit (the seed's loop, kept for the EDEM)";
+    else if (!(r->rim_gap > 0.0))
+        *reason = "auto: the roof covers the surface and meets the wall (contact)";
     else if (r->break_strain > 0.0 || r->break_force > 0.0)
         *reason = "auto: pore springs can break (roof.break_strain / roof.break_force)";
     else if (r->seal.on && r->seal.friction > 0.0)
