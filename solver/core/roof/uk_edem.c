@@ -324,7 +324,10 @@ int uk_edem_create(const uk_roof *roof, const uk_edem_params *params, uk_edem **
     ALLOC(s->wall_fs, 3 * n * (size_t)(s->n_walls > 0 ? s->n_walls : 1));
     ALLOC(s->wall_touch, n * (size_t)(s->n_walls > 0 ? s->n_walls : 1));
     ALLOC(s->walls_faced, n);
+    ALLOC(s->wall_near, n);
     count_walls_faced(s);
+    s->n_blocks = ((n > s->n_bonds ? n : s->n_bonds) + UK_EDEM_BLOCK - 1) / UK_EDEM_BLOCK;
+    ALLOC(s->partial, 3 * s->n_blocks);
 
     /* ---- rim seal ---- */
     ALLOC(k_layer, n);
@@ -398,10 +401,10 @@ void uk_edem_destroy(uk_edem **sys)
     free(s->f); free(s->t); free(s->f_load); free(s->x_build);
     free(s->r); free(s->m); free(s->inv_m); free(s->I); free(s->inv_I);
     free(s->area_bottom); free(s->fix);
-    free(s->bonds); free(s->adj_start); free(s->adj);
+    free(s->bonds); free(s->adj_start); free(s->adj); free(s->adj_ref); free(s->bond_f); free(s->bond_t);
     free(s->pairs); free(s->pairs_old); free(s->pair_start); free(s->pair_start_old);
     free(s->head); free(s->next); free(s->cell);
-    free(s->wall_fs); free(s->wall_touch); free(s->walls_faced);
+    free(s->wall_fs); free(s->wall_touch); free(s->walls_faced); free(s->wall_near); free(s->partial);
     uk_edem_impl_seal_free(s);
     free(s);
     *sys = NULL;
@@ -447,6 +450,7 @@ int uk_edem_set_position(uk_edem *sys, size_t i, const double x[3])
         UK_CHECK(isfinite(x[d]), UK_ERR_INPUT, "edem: particle %zu position must be finite", i);
         sys->x[3 * i + d] = x[d];
     }
+    sys->wall_near[i] = 1; /* until the next neighbour build */
     sys->forces_valid = 0;
     sys->need_rebuild = 1;
     return UK_OK;
@@ -479,7 +483,7 @@ int uk_edem_bond(const uk_edem *sys, size_t i, size_t *a, size_t *b, double forc
     const uk_edem_bond_t *bd = &sys->bonds[i];
     if (a) *a = (size_t)bd->a;
     if (b) *b = (size_t)bd->b;
-    if (force) memcpy(force, bd->f, 3 * sizeof(double));
+    if (force) memcpy(force, sys->bond_f + 3 * i, 3 * sizeof(double));
     if (broken) *broken = bd->broken;
     return UK_OK;
 }

@@ -2,18 +2,27 @@
 #ifndef UK_EDEM_IMPL_H
 #define UK_EDEM_IMPL_H
 
+#include <math.h>
+
 #include "uk_edem.h"
+#include "uk_vec.h"
+
+/* Work is split into blocks of this many bonds or particles; the sums of
+ * floating-point tallies (dissipated power, slip, external work) are taken
+ * per block and then over the blocks in order, so they do not depend on the
+ * number of threads. */
+#define UK_EDEM_BLOCK 512
 
 typedef struct {
     int32_t a, b;        /* particle indices, a < b */
     int32_t broken;
+    double alpha;        /* r_a / (r_a + r_b): a's share of the centre distance */
     double d0;           /* m, reference centre distance */
     double kn, ks;       /* N/m */
     double kb, kt;       /* N m/rad */
     double cn, cs;       /* N s/m */
     double cb, ct;       /* N m s/rad */
     double fs[3];        /* N, shear spring force on b (incremental) */
-    double f[3];         /* N, last total force on b (output) */
 } uk_edem_bond_t;
 
 typedef struct {
@@ -35,6 +44,9 @@ struct uk_edem {
     size_t n_bonds, n_broken;
     size_t *adj_start;        /* [n+1] CSR of bonds per particle */
     size_t *adj;              /* [2 n_bonds] bond indices */
+    size_t *adj_ref;          /* [2 n_bonds] per particle as adj: 2 bond + 1 when the particle is the bond's a */
+    double *bond_f;           /* [n_bonds][3] N, last total force of each bond on its b (a gets -f) */
+    double *bond_t;           /* [n_bonds][2][3] N m, last torque of each bond on its b, then on its a */
 
     uk_edem_pair_t *pairs, *pairs_old;
     size_t n_pairs, n_pairs_old, cap_pairs;
@@ -54,6 +66,10 @@ struct uk_edem {
     int n_walls;
     double *wall_fs;          /* [n][n_walls][3] */
     uint8_t *wall_touch;      /* [n][n_walls] */
+    uint8_t *wall_near;       /* [n] 1: within skin of a wall at the last neighbour build (else its
+                                 wall_touch and wall_fs are 0 and it cannot reach a wall before the next) */
+    double *partial;          /* [3 n_blocks] per-block tallies (uk_edem_forces.c, uk_edem_step.c) */
+    size_t n_blocks;          /* blocks of UK_EDEM_BLOCK over max(n, n_bonds) */
 
     /* contact model */
     double kn_c, ks_c, zeta_c, mu;
@@ -105,6 +121,26 @@ int uk_edem_impl_neighbours(uk_edem *sys);
 /* Turn the stored shear force fs into the plane normal to the unit vector n
  * (keeping its magnitude) and add the increment -k vt dt. */
 void uk_edem_impl_shear_update(double *fs, const double *n, const double *vt, double k, double dt);
+
+/* The same, inlined in the force loops; kdt = k dt. */
+static inline void uk_edem_impl_shear_rotate(double *fs, const double *n, const double *vt, double kdt)
+{
+    const double fn = uk_vec_dot(fs, n);
+    if (fn != 0.0) {
+        const double f2 = uk_vec_dot(fs, fs);
+        for (int d = 0; d < 3; d++) fs[d] -= fn * n[d];
+        const double g2 = f2 - fn * fn;
+        if (g2 > 0 && fn * fn > 1e-14 * f2) {
+            const double sc = sqrt(f2 / g2);
+            for (int d = 0; d < 3; d++) fs[d] *= sc;
+        }
+    }
+    for (int d = 0; d < 3; d++) fs[d] -= kdt * vt[d];
+}
+
+/* Which particles are within skin of a wall (wall_near) at the current
+ * positions; clears the wall springs of the others. */
+void uk_edem_impl_walls_near(uk_edem *sys);
 
 /* The rim seal: pick the rim particles of the footprint, their shares and
  * springs (k_layer[i]: the particle's layer, 0 = bottom; allocates; creation only). */

@@ -70,6 +70,7 @@ int uk_edem_impl_find_bonds(uk_edem *s, double gap)
                         bl[nb].a = (int32_t)i;
                         bl[nb].b = (int32_t)j;
                         bl[nb].d0 = dist;
+                        bl[nb].alpha = s->r[i] / (s->r[i] + s->r[j]);
                         nb++;
                     }
                 }
@@ -82,6 +83,12 @@ int uk_edem_impl_find_bonds(uk_edem *s, double gap)
     UK_CHECK_GOTO((s->adj_start = calloc(n + 1, sizeof *s->adj_start)) != NULL, UK_ERR_NOMEM, "edem: out of memory");
     UK_CHECK_GOTO((s->adj = calloc(nb > 0 ? 2 * nb : 1u, sizeof *s->adj)) != NULL, UK_ERR_NOMEM,
                   "edem: out of memory");
+    UK_CHECK_GOTO((s->adj_ref = calloc(nb > 0 ? 2 * nb : 1u, sizeof *s->adj_ref)) != NULL, UK_ERR_NOMEM,
+                  "edem: out of memory");
+    UK_CHECK_GOTO((s->bond_f = calloc(nb > 0 ? 3 * nb : 1u, sizeof *s->bond_f)) != NULL, UK_ERR_NOMEM,
+                  "edem: out of memory");
+    UK_CHECK_GOTO((s->bond_t = calloc(nb > 0 ? 6 * nb : 1u, sizeof *s->bond_t)) != NULL, UK_ERR_NOMEM,
+                  "edem: out of memory");
     UK_CHECK_GOTO((fill = calloc(n > 0 ? n : 1u, sizeof *fill)) != NULL, UK_ERR_NOMEM, "edem: out of memory");
     for (size_t b = 0; b < s->n_bonds; b++) {
         s->adj_start[s->bonds[b].a + 1]++;
@@ -90,7 +97,9 @@ int uk_edem_impl_find_bonds(uk_edem *s, double gap)
     for (size_t i = 0; i < n; i++) s->adj_start[i + 1] += s->adj_start[i];
     for (size_t b = 0; b < s->n_bonds; b++) {
         const size_t a = (size_t)s->bonds[b].a, c = (size_t)s->bonds[b].b;
+        s->adj_ref[s->adj_start[a] + fill[a]] = 2 * b + 1;
         s->adj[s->adj_start[a] + fill[a]++] = b;
+        s->adj_ref[s->adj_start[c] + fill[c]] = 2 * b;
         s->adj[s->adj_start[c] + fill[c]++] = b;
     }
 cleanup:
@@ -205,6 +214,7 @@ int uk_edem_impl_neighbours(uk_edem *s)
     s->pair_start[s->n] = np;
     s->n_pairs = np;
     memcpy(s->x_build, s->x, 3 * s->n * sizeof(double));
+    uk_edem_impl_walls_near(s);
     s->need_rebuild = 0;
     return UK_OK;
 }

@@ -6,30 +6,93 @@
 
 #include "uk_error.h"
 
-/* Half kick by h: velocities from the forces of the current state, the base
- * excitation body force -m a and the caller forces; fixed components held. */
-static int kick(uk_edem *s, double h, const double *ab, const double *fext)
+/* Half kick by h of particle i: velocities from the forces of the current
+ * state, the base excitation body force -m a and the caller forces; fixed
+ * components held.  Returns the sum of the new components (for the finite check). */
+static inline double kick_one(uk_edem *s, size_t i, double h, const double *ab, const double *fext)
 {
+    const unsigned fx = s->fix[i];
+    const double im = s->inv_m[i], iI = s->inv_I[i], m = s->m[i];
+    double *v = s->v + 3 * i, *w = s->w + 3 * i;
+    const double *f = s->f + 3 * i, *t = s->t + 3 * i;
     double check = 0;
-    for (size_t i = 0; i < s->n; i++) {
-        const unsigned fx = s->fix[i];
-        const double im = s->inv_m[i], iI = s->inv_I[i], m = s->m[i];
+    if (!fx) {
         for (int d = 0; d < 3; d++) {
-            double fd = s->f[3 * i + d] - m * ab[d];
+            double fd = f[d] - m * ab[d];
             if (fext) fd += fext[3 * i + d];
-            if (fx & (1u << d)) s->v[3 * i + d] = 0;
-            else s->v[3 * i + d] += h * fd * im;
-            if (fx & (8u << d)) s->w[3 * i + d] = 0;
-            else s->w[3 * i + d] += h * s->t[3 * i + d] * iI;
-            check += s->v[3 * i + d] + s->w[3 * i + d];
+            v[d] += h * fd * im;
+            w[d] += h * t[d] * iI;
+            check += v[d] + w[d];
         }
+        return check;
     }
+    for (int d = 0; d < 3; d++) {
+        double fd = f[d] - m * ab[d];
+        if (fext) fd += fext[3 * i + d];
+        if (fx & (1u << d)) v[d] = 0;
+        else v[d] += h * fd * im;
+        if (fx & (8u << d)) w[d] = 0;
+        else w[d] += h * t[d] * iI;
+        check += v[d] + w[d];
+    }
+    return check;
+}
+
+static int check_finite(const uk_edem *s, double check)
+{
     if (!isfinite(check)) {
         return UK_ERROR(UK_ERR_NUMERIC,
                         "edem: non-finite particle velocity at t = %g s; the step may exceed the stability "
                         "limit %g s or a load is not finite", s->time, s->dt.dt_crit);
     }
     return UK_OK;
+}
+
+/* The closing half kick by h. */
+static int kick(uk_edem *s, double h, const double *ab, const double *fext)
+{
+    double check = 0;
+    const long n = (long)s->n;
+#pragma omp parallel for schedule(static) reduction(+ : check) if (n >= 2 * UK_EDEM_BLOCK)
+    for (long i = 0; i < n; i++) check += kick_one(s, (size_t)i, h, ab, fext);
+    return check_finite(s, check);
+}
+
+/* The opening half kick by h = dt/2 and the drift by dt; the work of the
+ * base excitation and caller forces over the drift into s->external (summed
+ * per block, then over the blocks in order); the largest squared
+ * displacement since the last neighbour build into *worst. */
+static int kick_drift(uk_edem *s, double dt, const double *ab, const double *fext, double *worst)
+{
+    const size_t n = s->n, B = UK_EDEM_BLOCK, blocks = (n + B - 1) / B;
+    double *part = s->partial;
+    double check = 0, dd_max = 0;
+#pragma omp parallel for schedule(static) reduction(+ : check) reduction(max : dd_max) if (n >= 2 * B)
+    for (size_t blk = 0; blk < blocks; blk++) {
+        const size_t end = (blk + 1) * B < n ? (blk + 1) * B : n;
+        double work = 0;
+        for (size_t i = blk * B; i < end; i++) {
+            check += kick_one(s, i, 0.5 * dt, ab, fext);
+            double dd = 0;
+            for (int d = 0; d < 3; d++) {
+                const double vd = s->v[3 * i + d];
+                s->x[3 * i + d] += dt * vd;
+                s->phi[3 * i + d] += dt * s->w[3 * i + d];
+                double fe = -s->m[i] * ab[d];
+                if (fext) fe += fext[3 * i + d];
+                work += fe * vd * dt;
+                const double e = s->x[3 * i + d] - s->x_build[3 * i + d];
+                dd += e * e;
+            }
+            if (dd > dd_max) dd_max = dd;
+        }
+        part[blk] = work;
+    }
+    double work = 0;
+    for (size_t blk = 0; blk < blocks; blk++) work += part[blk];
+    s->external += work;
+    *worst = dd_max;
+    return check_finite(s, check);
 }
 
 static int step_impl(uk_edem *s, double dt, const double accel_base[3], double *external_forces,
@@ -75,24 +138,8 @@ static int step_impl(uk_edem *s, double dt, const double accel_base[3], double *
         refresh = 1;
     }
     if (fn && refresh) UK_CALL(fn(ctx, s, ab, external_forces));
-    UK_CALL(kick(s, 0.5 * dt, ab, external_forces));
-
-    double worst = 0, work = 0;
-    for (size_t i = 0; i < s->n; i++) {
-        double dd = 0;
-        for (int d = 0; d < 3; d++) {
-            const double vd = s->v[3 * i + d];
-            s->x[3 * i + d] += dt * vd;
-            s->phi[3 * i + d] += dt * s->w[3 * i + d];
-            double fe = -s->m[i] * ab[d];
-            if (external_forces) fe += external_forces[3 * i + d];
-            work += fe * vd * dt;
-            const double e = s->x[3 * i + d] - s->x_build[3 * i + d];
-            dd += e * e;
-        }
-        if (dd > worst) worst = dd;
-    }
-    s->external += work;
+    double worst = 0;
+    UK_CALL(kick_drift(s, dt, ab, external_forces, &worst));
     if (s->need_rebuild || worst > 0.25 * s->skin * s->skin) UK_CALL(uk_edem_impl_neighbours(s));
     UK_CALL(uk_edem_impl_forces(s, dt));
     s->time += dt;
