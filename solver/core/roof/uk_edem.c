@@ -176,6 +176,37 @@ static void compute_dt(uk_edem *s, double zeta)
 
 /* ---- create / destroy ---- */
 
+int uk_edem_impl_bonds_pack(uk_edem *s)
+{
+    const size_t nb = s->n_bonds, cap = nb > 0 ? nb : 1u;
+    UK_CHECK((s->bond_ia = calloc(cap, sizeof *s->bond_ia)) != NULL && (s->bond_ib = calloc(cap, sizeof *s->bond_ib)) != NULL &&
+                 (s->bond_broken = calloc(cap, sizeof *s->bond_broken)) != NULL &&
+                 (s->bond_c = calloc(UK_BOND_ROWS * cap, sizeof *s->bond_c)) != NULL &&
+                 (s->bond_fs = calloc(3 * cap, sizeof *s->bond_fs)) != NULL &&
+                 (s->bond_f = calloc(3 * cap, sizeof *s->bond_f)) != NULL &&
+                 (s->bond_t = calloc(6 * cap, sizeof *s->bond_t)) != NULL,
+             UK_ERR_NOMEM, "edem: out of memory");
+    for (size_t k = 0; k < nb; k++) {
+        const uk_edem_bond_t *b = &s->bonds[k];
+        double *c = s->bond_c + k;
+        s->bond_ia[k] = b->a;
+        s->bond_ib[k] = b->b;
+        c[UK_BOND_ALPHA * nb] = s->r[b->a] / (s->r[b->a] + s->r[b->b]);
+        c[UK_BOND_D0 * nb] = b->d0;
+        c[UK_BOND_KN * nb] = b->kn;
+        c[UK_BOND_KS * nb] = b->ks;
+        c[UK_BOND_KB * nb] = b->kb;
+        c[UK_BOND_KT * nb] = b->kt;
+        c[UK_BOND_CN * nb] = b->cn;
+        c[UK_BOND_CS * nb] = b->cs;
+        c[UK_BOND_CB * nb] = b->cb;
+        c[UK_BOND_CT * nb] = b->ct;
+        c[UK_BOND_KBT * nb] = b->kb - b->kt;
+        c[UK_BOND_CBT * nb] = b->cb - b->ct;
+    }
+    return UK_OK;
+}
+
 #define ALLOC(ptr, count) UK_CHECK_GOTO(((ptr) = calloc((count) > 0 ? (size_t)(count) : 1u, sizeof *(ptr))) != NULL, \
                                         UK_ERR_NOMEM, "edem: out of memory")
 
@@ -292,6 +323,8 @@ int uk_edem_create(const uk_roof *roof, const uk_edem_params *params, uk_edem **
         bd->ct = 2.0 * zeta * sqrt(Ie * bd->kt);
     }
 
+    UK_CALL_GOTO(uk_edem_impl_bonds_pack(s));
+
     /* ---- element springs ---- */
     {
         const double nu = params->material.poisson;
@@ -401,7 +434,9 @@ void uk_edem_destroy(uk_edem **sys)
     free(s->f); free(s->t); free(s->f_load); free(s->x_build);
     free(s->r); free(s->m); free(s->inv_m); free(s->I); free(s->inv_I);
     free(s->area_bottom); free(s->fix);
-    free(s->bonds); free(s->adj_start); free(s->adj); free(s->adj_ref); free(s->bond_f); free(s->bond_t);
+    free(s->bonds); free(s->adj_start); free(s->adj); free(s->adj_ref);
+    free(s->bond_ia); free(s->bond_ib); free(s->bond_broken); free(s->bond_c); free(s->bond_fs);
+    free(s->bond_f); free(s->bond_t);
     free(s->pairs); free(s->pairs_old); free(s->pair_start); free(s->pair_start_old);
     free(s->head); free(s->next); free(s->cell);
     free(s->wall_fs); free(s->wall_touch); free(s->walls_faced); free(s->wall_near); free(s->partial);
@@ -483,8 +518,9 @@ int uk_edem_bond(const uk_edem *sys, size_t i, size_t *a, size_t *b, double forc
     const uk_edem_bond_t *bd = &sys->bonds[i];
     if (a) *a = (size_t)bd->a;
     if (b) *b = (size_t)bd->b;
-    if (force) memcpy(force, sys->bond_f + 3 * i, 3 * sizeof(double));
-    if (broken) *broken = bd->broken;
+    if (force)
+        for (int d = 0; d < 3; d++) force[d] = sys->bond_f[(size_t)d * sys->n_bonds + i];
+    if (broken) *broken = sys->bond_broken[i];
     return UK_OK;
 }
 

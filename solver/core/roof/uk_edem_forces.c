@@ -31,64 +31,111 @@ static void contacts_tally(uk_edem *s, double t, size_t wall_particles, size_t w
     if (c->seal_max > c->seal_max_peak) { c->seal_max_peak = c->seal_max; c->seal_max_peak_t = t; }
 }
 
-/* Pore spring bi at the current state: its shear spring updated, its force
- * on b into bond_f and its torques on b and a into bond_t; returns the
- * dashpot power (W).  A spring that breaks now gets zero force and torques
- * and *broke = 1. */
-static inline double bond_force(uk_edem *s, size_t bi, double dt, int *broke)
+/* The pore-spring loop is compiled twice, for x86-64-v3 (AVX2) and the
+ * baseline, and picked at run time; floating-point contraction is off so
+ * that both give the same result bit for bit (the vector lanes do the same
+ * IEEE operations as the scalar code). */
+#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__)
+#define UK_EDEM_VECTOR_LOOP __attribute__((target_clones("arch=x86-64-v3", "default")))
+#else
+#define UK_EDEM_VECTOR_LOOP
+#endif
+
+/* Pore springs lo..hi-1 at the current state: their shear springs updated,
+ * their forces on b into bond_f and torques on b and a into bond_t, the
+ * dashpot power (W) of each into power[k - lo] (0 when broken).  A spring
+ * that breaks now is marked broken with zero force, torques and power;
+ * returns how many broke. */
+UK_EDEM_VECTOR_LOOP
+static int bonds_block(uk_edem *s, size_t lo, size_t hi, double dt, double *restrict power)
 {
-    uk_edem_bond_t *b = &s->bonds[bi];
-    double *F = s->bond_f + 3 * bi, *T = s->bond_t + 6 * bi;
-    const size_t i = (size_t)b->a, j = (size_t)b->b;
-    const double *xi = s->x + 3 * i, *xj = s->x + 3 * j;
-    const double *vi = s->v + 3 * i, *vj = s->v + 3 * j;
-    const double *wi = s->w + 3 * i, *wj = s->w + 3 * j;
-    const double d[3] = {xj[0] - xi[0], xj[1] - xi[1], xj[2] - xi[2]};
-    const double dist = sqrt(uk_vec_dot(d, d)), inv = 1.0 / dist;
-    const double nrm[3] = {d[0] * inv, d[1] * inv, d[2] * inv};
-    /* arms from the centres to the contact point: ai n from i, -aj n from j */
-    const double ai = dist * b->alpha, aj = dist - ai;
-    /* relative contact-point velocity vj + wj x (-aj n) - vi - wi x (ai n) = dv - W x n */
-    const double W[3] = {ai * wi[0] + aj * wj[0], ai * wi[1] + aj * wj[1], ai * wi[2] + aj * wj[2]};
-    double vrel[3];
-    vrel[0] = (vj[0] - vi[0]) - (W[1] * nrm[2] - W[2] * nrm[1]);
-    vrel[1] = (vj[1] - vi[1]) - (W[2] * nrm[0] - W[0] * nrm[2]);
-    vrel[2] = (vj[2] - vi[2]) - (W[0] * nrm[1] - W[1] * nrm[0]);
-    const double vn = uk_vec_dot(vrel, nrm);
-    const double vt[3] = {vrel[0] - vn * nrm[0], vrel[1] - vn * nrm[1], vrel[2] - vn * nrm[2]};
-    uk_edem_impl_shear_rotate(b->fs, nrm, vt, b->ks * dt);
-    const double dn = dist - b->d0;
-    if (s->break_strain > 0 || s->break_force > 0) {
-        double fsp[3];
-        for (int k = 0; k < 3; k++) fsp[k] = -b->kn * dn * nrm[k] + b->fs[k];
-        if ((s->break_strain > 0 && dn > s->break_strain * b->d0) ||
-            (s->break_force > 0 && uk_vec_dot(fsp, fsp) > s->break_force * s->break_force)) {
-            b->broken = 1;
-            *broke = 1;
-            for (int k = 0; k < 3; k++) F[k] = T[k] = T[3 + k] = 0.0;
-            return 0.0;
-        }
+    const size_t nb = s->n_bonds;
+    const int32_t *restrict ia = s->bond_ia, *restrict ib = s->bond_ib;
+    int32_t *restrict broken = s->bond_broken;
+    const double *restrict x = s->x, *restrict v = s->v, *restrict w = s->w, *restrict phi = s->phi;
+    const double *restrict c = s->bond_c;
+    const double *restrict alpha = c + UK_BOND_ALPHA * nb, *restrict d0 = c + UK_BOND_D0 * nb;
+    const double *restrict kn = c + UK_BOND_KN * nb, *restrict ks = c + UK_BOND_KS * nb;
+    const double *restrict kb = c + UK_BOND_KB * nb, *restrict ct = c + UK_BOND_CT * nb;
+    const double *restrict cn = c + UK_BOND_CN * nb, *restrict cs = c + UK_BOND_CS * nb;
+    const double *restrict cb = c + UK_BOND_CB * nb;
+    const double *restrict kbt = c + UK_BOND_KBT * nb, *restrict cbt = c + UK_BOND_CBT * nb;
+    double *restrict fsx = s->bond_fs, *restrict fsy = fsx + nb, *restrict fsz = fsy + nb;
+    double *restrict Fx = s->bond_f, *restrict Fy = Fx + nb, *restrict Fz = Fy + nb;
+    double *restrict Tbx = s->bond_t, *restrict Tby = Tbx + nb, *restrict Tbz = Tby + nb;
+    double *restrict Tax = Tbz + nb, *restrict Tay = Tax + nb, *restrict Taz = Tay + nb;
+    const double bs = s->break_strain, bf = s->break_force, bf2 = bf * bf;
+    int n_broke = 0;
+#pragma omp simd reduction(+ : n_broke)
+    for (size_t k = lo; k < hi; k++) {
+        const size_t i = (size_t)ia[k], j = (size_t)ib[k];
+        const double dx = x[3 * j] - x[3 * i], dy = x[3 * j + 1] - x[3 * i + 1], dz = x[3 * j + 2] - x[3 * i + 2];
+        const double dist = sqrt(dx * dx + dy * dy + dz * dz), inv = 1.0 / dist;
+        const double nx = dx * inv, ny = dy * inv, nz = dz * inv;
+        /* arms from the centres to the contact point: ai n from i, -aj n from j */
+        const double ai = dist * alpha[k], aj = dist - ai;
+        /* relative contact-point velocity vj + wj x (-aj n) - vi - wi x (ai n) = dv - W x n */
+        const double Wx = ai * w[3 * i] + aj * w[3 * j], Wy = ai * w[3 * i + 1] + aj * w[3 * j + 1],
+                     Wz = ai * w[3 * i + 2] + aj * w[3 * j + 2];
+        const double vrx = (v[3 * j] - v[3 * i]) - (Wy * nz - Wz * ny);
+        const double vry = (v[3 * j + 1] - v[3 * i + 1]) - (Wz * nx - Wx * nz);
+        const double vrz = (v[3 * j + 2] - v[3 * i + 2]) - (Wx * ny - Wy * nx);
+        const double vn = vrx * nx + vry * ny + vrz * nz;
+        const double vtx = vrx - vn * nx, vty = vry - vn * ny, vtz = vrz - vn * nz;
+        /* shear spring: turned into the current tangent plane keeping its
+         * magnitude (uk_edem_impl_shear_rotate without branches), then the increment */
+        double sx = fsx[k], sy = fsy[k], sz = fsz[k];
+        const double sn = sx * nx + sy * ny + sz * nz, s2 = sx * sx + sy * sy + sz * sz;
+        sx -= sn * nx;
+        sy -= sn * ny;
+        sz -= sn * nz;
+        const double g2 = s2 - sn * sn;
+        const int turn = (sn != 0.0) & (g2 > 0) & (sn * sn > 1e-14 * s2);
+        const double sc = sqrt((turn ? s2 : 1.0) / (turn ? g2 : 1.0));
+        sx *= sc;
+        sy *= sc;
+        sz *= sc;
+        const double kdt = ks[k] * dt;
+        sx -= kdt * vtx;
+        sy -= kdt * vty;
+        sz -= kdt * vtz;
+        const double dn = dist - d0[k];
+        /* breakage */
+        const double px = -kn[k] * dn * nx + sx, py = -kn[k] * dn * ny + sy, pz = -kn[k] * dn * nz + sz;
+        const int was = broken[k];
+        const int brk = (was == 0) & (((bs > 0) & (dn > bs * d0[k])) | ((bf > 0) & (px * px + py * py + pz * pz > bf2)));
+        const int on = (was == 0) & (brk == 0);
+        /* normal spring and dashpot, shear spring and dashpot */
+        const double fnn = -kn[k] * dn - cn[k] * vn;
+        const double fx = fnn * nx + (sx - cs[k] * vtx), fy = fnn * ny + (sy - cs[k] * vty), fz = fnn * nz + (sz - cs[k] * vtz);
+        /* bending and twisting springs on the relative rotation */
+        const double qx = phi[3 * j] - phi[3 * i], qy = phi[3 * j + 1] - phi[3 * i + 1], qz = phi[3 * j + 2] - phi[3 * i + 2];
+        const double ux = w[3 * j] - w[3 * i], uy = w[3 * j + 1] - w[3 * i + 1], uz = w[3 * j + 2] - w[3 * i + 2];
+        const double pn = qx * nx + qy * ny + qz * nz, wn = ux * nx + uy * ny + uz * nz;
+        const double mn = kbt[k] * pn + cbt[k] * wn;
+        const double Mx = -kb[k] * qx - cb[k] * ux + mn * nx, My = -kb[k] * qy - cb[k] * uy + mn * ny,
+                     Mz = -kb[k] * qz - cb[k] * uz + mn * nz;
+        const double pw = cn[k] * vn * vn + cs[k] * (vtx * vtx + vty * vty + vtz * vtz) +
+                          (cb[k] * ((ux * ux + uy * uy + uz * uz) - wn * wn) + ct[k] * wn * wn);
+        /* torques: on j (-aj n) x F + M, on i -((ai n) x F + M) */
+        const double Cx = ny * fz - nz * fy, Cy = nz * fx - nx * fz, Cz = nx * fy - ny * fx;
+        fsx[k] = sx; /* (a broken spring's is never read again) */
+        fsy[k] = sy;
+        fsz[k] = sz;
+        broken[k] = was | brk;
+        n_broke += brk;
+        Fx[k] = on ? fx : 0.0;
+        Fy[k] = on ? fy : 0.0;
+        Fz[k] = on ? fz : 0.0;
+        Tbx[k] = on ? Mx - aj * Cx : 0.0;
+        Tby[k] = on ? My - aj * Cy : 0.0;
+        Tbz[k] = on ? Mz - aj * Cz : 0.0;
+        Tax[k] = on ? -(ai * Cx + Mx) : 0.0;
+        Tay[k] = on ? -(ai * Cy + My) : 0.0;
+        Taz[k] = on ? -(ai * Cz + Mz) : 0.0;
+        power[k - lo] = on ? pw : 0.0;
     }
-    /* normal spring and dashpot, shear spring and dashpot */
-    const double fnn = -b->kn * dn - b->cn * vn;
-    for (int k = 0; k < 3; k++) F[k] = fnn * nrm[k] + (b->fs[k] - b->cs * vt[k]);
-    double power = b->cn * vn * vn + b->cs * uk_vec_dot(vt, vt);
-    /* bending and twisting springs on the relative rotation */
-    const double *pi = s->phi + 3 * i, *pj = s->phi + 3 * j;
-    const double dphi[3] = {pj[0] - pi[0], pj[1] - pi[1], pj[2] - pi[2]};
-    const double dw[3] = {wj[0] - wi[0], wj[1] - wi[1], wj[2] - wi[2]};
-    const double pn = uk_vec_dot(dphi, nrm), wn = uk_vec_dot(dw, nrm);
-    const double mn = (b->kb - b->kt) * pn + (b->cb - b->ct) * wn;
-    double M[3];
-    for (int k = 0; k < 3; k++) M[k] = -b->kb * dphi[k] - b->cb * dw[k] + mn * nrm[k];
-    power += b->cb * (uk_vec_dot(dw, dw) - wn * wn) + b->ct * wn * wn;
-    /* torques: on j (-aj n) x F + M, on i -((ai n) x F + M) */
-    const double C[3] = {nrm[1] * F[2] - nrm[2] * F[1], nrm[2] * F[0] - nrm[0] * F[2], nrm[0] * F[1] - nrm[1] * F[0]};
-    for (int k = 0; k < 3; k++) {
-        T[k] = M[k] - aj * C[k];
-        T[3 + k] = -(ai * C[k] + M[k]);
-    }
-    return power;
+    return n_broke;
 }
 
 /* A particle-wall element spring (wall wk, particle i): force and torque
@@ -233,7 +280,7 @@ static size_t pair_forces(uk_edem *s, double dt, double *power, double *slip)
 }
 
 /* Every bond is evaluated once (in blocks over the threads) into its own
- * force and torques; every particle then sums its bonds in the order of its
+ * force and torques (bonds_block); every particle then sums its bonds in the order of its
  * adjacency list, its body forces and walls first.  No two threads write the
  * same memory and no sum depends on the thread count, so the result is the
  * same bit for bit whatever the number of threads. */
@@ -246,19 +293,15 @@ int uk_edem_impl_forces(uk_edem *s, double dt)
     size_t n_broke = 0, wall_contacts = 0, wall_particles = 0, wall_events = 0;
     double wall_max2 = 0.0;
 
-#pragma omp parallel if (n + nb >= 2 * B)
+#pragma omp parallel if (n >= UK_EDEM_PARALLEL_MIN)
     {
         /* pore springs */
 #pragma omp for schedule(static) reduction(+ : n_broke)
         for (size_t blk = 0; blk < blocks_b; blk++) {
-            const size_t end = (blk + 1) * B < nb ? (blk + 1) * B : nb;
-            double power = 0;
-            for (size_t bi = blk * B; bi < end; bi++) {
-                if (s->bonds[bi].broken) continue;
-                int broke = 0;
-                power += bond_force(s, bi, dt, &broke);
-                n_broke += (size_t)broke;
-            }
+            const size_t lo = blk * B, hi = lo + B < nb ? lo + B : nb;
+            double pw[UK_EDEM_BLOCK], power = 0;
+            n_broke += (size_t)bonds_block(s, lo, hi, dt, pw);
+            for (size_t k = 0; k < hi - lo; k++) power += pw[k];
             part_b[blk] = power;
         }
 
@@ -285,12 +328,12 @@ int uk_edem_impl_forces(uk_edem *s, double dt)
                     power += cm * uk_vec_dot(v, v) + ci * uk_vec_dot(w, w);
                 }
                 for (size_t q = s->adj_start[i]; q < s->adj_start[i + 1]; q++) {
-                    const size_t ref = s->adj_ref[q];
-                    const double *Fb = s->bond_f + 3 * (ref >> 1), *Tb = s->bond_t + 3 * ref;
+                    const size_t ref = s->adj_ref[q], bond = ref >> 1;
+                    const double *Fb = s->bond_f + bond, *Tb = s->bond_t + 3 * nb * (ref & 1) + bond;
                     if (ref & 1) {
-                        for (int d = 0; d < 3; d++) { f[d] -= Fb[d]; t[d] += Tb[d]; }
+                        for (int d = 0; d < 3; d++) { f[d] -= Fb[d * nb]; t[d] += Tb[d * nb]; }
                     } else {
-                        for (int d = 0; d < 3; d++) { f[d] += Fb[d]; t[d] += Tb[d]; }
+                        for (int d = 0; d < 3; d++) { f[d] += Fb[d * nb]; t[d] += Tb[d * nb]; }
                     }
                 }
                 if (s->wall_near[i]) {
@@ -374,14 +417,15 @@ void uk_edem_bond_normal_forces(const uk_edem *sys, double *out)
     const double *x = sys->x;
     for (size_t k = 0; k < sys->n_bonds; k++) {
         const uk_edem_bond_t *bd = &sys->bonds[k];
-        const double *f = sys->bond_f + 3 * k;
+        const size_t nb = sys->n_bonds;
+        const double f[3] = {sys->bond_f[k], sys->bond_f[nb + k], sys->bond_f[2 * nb + k]};
         double d[3], l = 0.0;
         for (int q = 0; q < 3; q++) {
             d[q] = x[3 * bd->b + q] - x[3 * bd->a + q];
             l += d[q] * d[q];
         }
         l = sqrt(l);
-        out[k] = bd->broken || l <= 0.0 ? 0.0 : -(f[0] * d[0] + f[1] * d[1] + f[2] * d[2]) / l;
+        out[k] = sys->bond_broken[k] || l <= 0.0 ? 0.0 : -(f[0] * d[0] + f[1] * d[1] + f[2] * d[2]) / l;
     }
 }
 
@@ -403,7 +447,8 @@ void uk_edem_energy_get(const uk_edem *s, uk_edem_energy *e)
     }
     for (size_t b = 0; b < s->n_bonds; b++) {
         const uk_edem_bond_t *bd = &s->bonds[b];
-        if (bd->broken) continue;
+        if (s->bond_broken[b]) continue;
+        const double fs[3] = {s->bond_fs[b], s->bond_fs[s->n_bonds + b], s->bond_fs[2 * s->n_bonds + b]};
         double d[3], dphi[3];
         for (int k = 0; k < 3; k++) {
             d[k] = s->x[3 * bd->b + k] - s->x[3 * bd->a + k];
@@ -415,7 +460,7 @@ void uk_edem_energy_get(const uk_edem *s, uk_edem_energy *e)
         const double pn = uk_vec_dot(dphi, n);
         const double pb2 = uk_vec_dot(dphi, dphi) - pn * pn;
         e->spring += 0.5 * bd->kn * dn * dn + 0.5 * bd->kb * pb2 + 0.5 * bd->kt * pn * pn;
-        if (bd->ks > 0) e->spring += 0.5 * uk_vec_dot(bd->fs, bd->fs) / bd->ks;
+        if (bd->ks > 0) e->spring += 0.5 * uk_vec_dot(fs, fs) / bd->ks;
     }
     for (size_t q = 0; q < s->n_pairs; q++) {
         const uk_edem_pair_t *p = &s->pairs[q];

@@ -13,16 +13,29 @@
  * number of threads. */
 #define UK_EDEM_BLOCK 512
 
+/* Rows of uk_edem.bond_c, the per-bond constants of the force loop. */
+enum {
+    UK_BOND_ALPHA, /* r_a / (r_a + r_b): a's share of the centre distance */
+    UK_BOND_D0, UK_BOND_KN, UK_BOND_KS, UK_BOND_KB, UK_BOND_KT, UK_BOND_CN, UK_BOND_CS, UK_BOND_CB, UK_BOND_CT,
+    UK_BOND_KBT,   /* kb - kt */
+    UK_BOND_CBT,   /* cb - ct */
+    UK_BOND_ROWS
+};
+
+/* Fewer particles than this run on one thread: a step of a smaller roof
+ * takes about as long as starting and joining the threads of its loops. */
+#define UK_EDEM_PARALLEL_MIN 4096
+
+/* A pore spring as found and calibrated at creation; its state (broken,
+ * shear spring) and the copies the force loop reads are in the bond_*
+ * arrays of uk_edem. */
 typedef struct {
     int32_t a, b;        /* particle indices, a < b */
-    int32_t broken;
-    double alpha;        /* r_a / (r_a + r_b): a's share of the centre distance */
     double d0;           /* m, reference centre distance */
     double kn, ks;       /* N/m */
     double kb, kt;       /* N m/rad */
     double cn, cs;       /* N s/m */
     double cb, ct;       /* N m s/rad */
-    double fs[3];        /* N, shear spring force on b (incremental) */
 } uk_edem_bond_t;
 
 typedef struct {
@@ -45,8 +58,13 @@ struct uk_edem {
     size_t *adj_start;        /* [n+1] CSR of bonds per particle */
     size_t *adj;              /* [2 n_bonds] bond indices */
     size_t *adj_ref;          /* [2 n_bonds] per particle as adj: 2 bond + 1 when the particle is the bond's a */
-    double *bond_f;           /* [n_bonds][3] N, last total force of each bond on its b (a gets -f) */
-    double *bond_t;           /* [n_bonds][2][3] N m, last torque of each bond on its b, then on its a */
+    /* pore springs as structure of arrays (uk_edem_impl_bonds_pack) */
+    int32_t *bond_ia, *bond_ib; /* [n_bonds] particles a < b */
+    int32_t *bond_broken;     /* [n_bonds] */
+    double *bond_c;           /* [UK_BOND_ROWS][n_bonds] constants */
+    double *bond_fs;          /* [3][n_bonds] N, shear spring force on b (incremental) */
+    double *bond_f;           /* [3][n_bonds] N, last total force of each bond on its b (a gets -f) */
+    double *bond_t;           /* [2][3][n_bonds] N m, last torque of each bond on its b, then on its a */
 
     uk_edem_pair_t *pairs, *pairs_old;
     size_t n_pairs, n_pairs_old, cap_pairs;
@@ -107,6 +125,9 @@ struct uk_edem {
 /* Pore springs between every pair whose gap is at most gap (m): fills
  * bonds, n_bonds and the per-particle CSR adj_start/adj (allocates; creation only). */
 int uk_edem_impl_find_bonds(uk_edem *sys, double gap);
+
+/* The bond_* arrays from the calibrated bonds (allocates; creation only). */
+int uk_edem_impl_bonds_pack(uk_edem *sys);
 
 /* top[i] = 1 when no particle is above i within r_i/2 horizontally. */
 void uk_edem_impl_top_particles(uk_edem *sys, uint8_t *top);

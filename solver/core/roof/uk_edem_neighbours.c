@@ -70,7 +70,6 @@ int uk_edem_impl_find_bonds(uk_edem *s, double gap)
                         bl[nb].a = (int32_t)i;
                         bl[nb].b = (int32_t)j;
                         bl[nb].d0 = dist;
-                        bl[nb].alpha = s->r[i] / (s->r[i] + s->r[j]);
                         nb++;
                     }
                 }
@@ -84,10 +83,6 @@ int uk_edem_impl_find_bonds(uk_edem *s, double gap)
     UK_CHECK_GOTO((s->adj = calloc(nb > 0 ? 2 * nb : 1u, sizeof *s->adj)) != NULL, UK_ERR_NOMEM,
                   "edem: out of memory");
     UK_CHECK_GOTO((s->adj_ref = calloc(nb > 0 ? 2 * nb : 1u, sizeof *s->adj_ref)) != NULL, UK_ERR_NOMEM,
-                  "edem: out of memory");
-    UK_CHECK_GOTO((s->bond_f = calloc(nb > 0 ? 3 * nb : 1u, sizeof *s->bond_f)) != NULL, UK_ERR_NOMEM,
-                  "edem: out of memory");
-    UK_CHECK_GOTO((s->bond_t = calloc(nb > 0 ? 6 * nb : 1u, sizeof *s->bond_t)) != NULL, UK_ERR_NOMEM,
                   "edem: out of memory");
     UK_CHECK_GOTO((fill = calloc(n > 0 ? n : 1u, sizeof *fill)) != NULL, UK_ERR_NOMEM, "edem: out of memory");
     for (size_t b = 0; b < s->n_bonds; b++) {
@@ -147,7 +142,7 @@ static int bonded(const uk_edem *s, size_t i, size_t j)
 {
     for (size_t q = s->adj_start[i]; q < s->adj_start[i + 1]; q++) {
         const uk_edem_bond_t *b = &s->bonds[s->adj[q]];
-        if (!b->broken && ((size_t)b->a == j || (size_t)b->b == j)) return 1;
+        if (!s->bond_broken[s->adj[q]] && ((size_t)b->a == j || (size_t)b->b == j)) return 1;
     }
     return 0;
 }

@@ -53,7 +53,7 @@ static int kick(uk_edem *s, double h, const double *ab, const double *fext)
 {
     double check = 0;
     const long n = (long)s->n;
-#pragma omp parallel for schedule(static) reduction(+ : check) if (n >= 2 * UK_EDEM_BLOCK)
+#pragma omp parallel for schedule(static) reduction(+ : check) if (n >= UK_EDEM_PARALLEL_MIN)
     for (long i = 0; i < n; i++) check += kick_one(s, (size_t)i, h, ab, fext);
     return check_finite(s, check);
 }
@@ -67,7 +67,7 @@ static int kick_drift(uk_edem *s, double dt, const double *ab, const double *fex
     const size_t n = s->n, B = UK_EDEM_BLOCK, blocks = (n + B - 1) / B;
     double *part = s->partial;
     double check = 0, dd_max = 0;
-#pragma omp parallel for schedule(static) reduction(+ : check) reduction(max : dd_max) if (n >= 2 * B)
+#pragma omp parallel for schedule(static) reduction(+ : check) reduction(max : dd_max) if (n >= UK_EDEM_PARALLEL_MIN)
     for (size_t blk = 0; blk < blocks; blk++) {
         const size_t end = (blk + 1) * B < n ? (blk + 1) * B : n;
         double work = 0;

@@ -70,7 +70,7 @@ int uk_edem_tangent(const uk_edem *s, int with_seal, uk_triplets *K, uk_triplets
     double m[12][12];
     for (size_t bi = 0; bi < s->n_bonds; bi++) {
         const uk_edem_bond_t *b = &s->bonds[bi];
-        if (b->broken) continue;
+        if (s->bond_broken[bi]) continue;
         const size_t i = (size_t)b->a, j = (size_t)b->b;
         double d[3], nrm[3];
         for (int k = 0; k < 3; k++) d[k] = s->x[3 * j + k] - s->x[3 * i + k];
