@@ -4,6 +4,7 @@
 #include "uk_edem_impl.h"
 
 #include <math.h>
+#include <omp.h>
 #include <string.h>
 
 #include "uk_error.h"
@@ -279,83 +280,117 @@ static size_t pair_forces(uk_edem *s, double dt, double *power, double *slip)
     return touching;
 }
 
-/* Every bond is evaluated once (in blocks over the threads) into its own
- * force and torques (bonds_block); every particle then sums its bonds in the order of its
- * adjacency list, its body forces and walls first.  No two threads write the
- * same memory and no sum depends on the thread count, so the result is the
- * same bit for bit whatever the number of threads. */
+/* Tallies of the wall contacts of a range of particles. */
+typedef struct {
+    size_t contacts, particles, events;
+    double max2;
+} wall_tally;
+
+/* Bond block blk: its springs (bonds_block), their summed power into part_b[blk]. */
+static size_t bonds_range(uk_edem *s, size_t blk, double dt, double *part_b)
+{
+    const size_t B = UK_EDEM_BLOCK, lo = blk * B, hi = lo + B < s->n_bonds ? lo + B : s->n_bonds;
+    double pw[UK_EDEM_BLOCK], power = 0;
+    const size_t broke = (size_t)bonds_block(s, lo, hi, dt, pw);
+    for (size_t k = 0; k < hi - lo; k++) power += pw[k];
+    part_b[blk] = power;
+    return broke;
+}
+
+/* Particle block blk: body forces, loads, buoyancy, mass damping, the
+ * particle's bonds (in its adjacency order) and walls into f and t; power
+ * and slip into part_p[2 blk], part_p[2 blk + 1]. */
+static void particles_range(uk_edem *s, size_t blk, double dt, double *part_p, wall_tally *wt)
+{
+    const size_t n = s->n, nb = s->n_bonds, B = UK_EDEM_BLOCK, lo = blk * B, hi = lo + B < n ? lo + B : n;
+    const double g_eff = s->gravity + s->accel_z, buoy = s->rho_liquid * g_eff;
+    const double *restrict bf = s->bond_f, *restrict bt = s->bond_t;
+    double power = 0, slip = 0;
+    for (size_t i = lo; i < hi; i++) {
+        double f[3], t[3] = {0, 0, 0};
+        const double *v = s->v + 3 * i, *w = s->w + 3 * i;
+        for (int d = 0; d < 3; d++) f[d] = s->f_load[3 * i + d];
+        f[2] -= s->m[i] * s->gravity;
+        if (s->area_bottom[i] > 0 && s->rho_liquid > 0) {
+            const double depth = s->level - (s->x[3 * i + 2] - s->r[i]);
+            if (depth > 0 || s->linear_buoyancy) f[2] += buoy * s->area_bottom[i] * depth;
+        }
+        if (s->mass_damping > 0) {
+            const double cm = s->mass_damping * s->m[i], ci = s->mass_damping * s->I[i];
+            for (int d = 0; d < 3; d++) {
+                f[d] -= cm * v[d];
+                t[d] -= ci * w[d];
+            }
+            power += cm * uk_vec_dot(v, v) + ci * uk_vec_dot(w, w);
+        }
+        /* the bonds: +f on b, -f on a (an exact sign), the torque of that end */
+        for (size_t q = s->adj_start[i]; q < s->adj_start[i + 1]; q++) {
+            const size_t ref = s->adj_ref[q], bond = ref >> 1, end = ref & 1;
+            const double sign = end ? -1.0 : 1.0;
+            const double *Fb = bf + bond, *Tb = bt + 3 * nb * end + bond;
+            for (int d = 0; d < 3; d++) {
+                f[d] += sign * Fb[d * nb];
+                t[d] += Tb[d * nb];
+            }
+        }
+        if (s->wall_near[i]) {
+            int on_wall = 0;
+            for (int wk = 0; wk < s->n_walls; wk++) {
+                double f2 = 0;
+                if (wall_force(s, i, wk, dt, f, t, &power, &slip, &f2, &wt->events)) {
+                    on_wall = 1;
+                    wt->contacts++;
+                    if (f2 > wt->max2) wt->max2 = f2;
+                }
+            }
+            wt->particles += (size_t)on_wall;
+        }
+        for (int d = 0; d < 3; d++) {
+            s->f[3 * i + d] = f[d];
+            s->t[3 * i + d] = t[d];
+        }
+    }
+    part_p[2 * blk] = power;
+    part_p[2 * blk + 1] = slip;
+}
+
+/* Every bond is evaluated once (in blocks, over the threads) into its own
+ * force and torques (bonds_block); every particle then sums its bonds in the
+ * order of its adjacency list, its body forces first and its walls after.
+ * No two threads write the same memory and no sum depends on the thread
+ * count (the power and slip are summed per block, then over the blocks in
+ * order), so the result is the same bit for bit whatever the number of
+ * threads.  A roof of fewer than UK_EDEM_PARALLEL_MIN particles runs the
+ * same blocks on the calling thread. */
 int uk_edem_impl_forces(uk_edem *s, double dt)
 {
     const size_t n = s->n, nb = s->n_bonds, B = UK_EDEM_BLOCK;
     const size_t blocks_b = (nb + B - 1) / B, blocks_p = (n + B - 1) / B;
     double *part_b = s->partial, *part_p = s->partial + s->n_blocks; /* [blocks_b], [blocks_p][2] */
-    const double g_eff = s->gravity + s->accel_z;
-    size_t n_broke = 0, wall_contacts = 0, wall_particles = 0, wall_events = 0;
-    double wall_max2 = 0.0;
+    size_t n_broke = 0;
+    wall_tally wt = {0, 0, 0, 0.0};
 
-#pragma omp parallel if (n >= UK_EDEM_PARALLEL_MIN)
-    {
-        /* pore springs */
+    if (n >= UK_EDEM_PARALLEL_MIN && omp_get_max_threads() > 1) {
+        size_t contacts = 0, particles = 0, events = 0;
+        double max2 = 0.0;
+#pragma omp parallel
+        {
 #pragma omp for schedule(static) reduction(+ : n_broke)
-        for (size_t blk = 0; blk < blocks_b; blk++) {
-            const size_t lo = blk * B, hi = lo + B < nb ? lo + B : nb;
-            double pw[UK_EDEM_BLOCK], power = 0;
-            n_broke += (size_t)bonds_block(s, lo, hi, dt, pw);
-            for (size_t k = 0; k < hi - lo; k++) power += pw[k];
-            part_b[blk] = power;
-        }
-
-        /* per particle: body forces, loads, buoyancy, mass damping, its bonds, walls */
-#pragma omp for schedule(static) reduction(+ : wall_contacts, wall_particles, wall_events) reduction(max : wall_max2)
-        for (size_t blk = 0; blk < blocks_p; blk++) {
-            const size_t end = (blk + 1) * B < n ? (blk + 1) * B : n;
-            double power = 0, slip = 0;
-            for (size_t i = blk * B; i < end; i++) {
-                double f[3], t[3] = {0, 0, 0};
-                const double *v = s->v + 3 * i, *w = s->w + 3 * i;
-                for (int d = 0; d < 3; d++) f[d] = s->f_load[3 * i + d];
-                f[2] -= s->m[i] * s->gravity;
-                if (s->area_bottom[i] > 0 && s->rho_liquid > 0) {
-                    const double depth = s->level - (s->x[3 * i + 2] - s->r[i]);
-                    if (depth > 0 || s->linear_buoyancy) f[2] += s->rho_liquid * g_eff * s->area_bottom[i] * depth;
-                }
-                if (s->mass_damping > 0) {
-                    const double cm = s->mass_damping * s->m[i], ci = s->mass_damping * s->I[i];
-                    for (int d = 0; d < 3; d++) {
-                        f[d] -= cm * v[d];
-                        t[d] -= ci * w[d];
-                    }
-                    power += cm * uk_vec_dot(v, v) + ci * uk_vec_dot(w, w);
-                }
-                for (size_t q = s->adj_start[i]; q < s->adj_start[i + 1]; q++) {
-                    const size_t ref = s->adj_ref[q], bond = ref >> 1;
-                    const double *Fb = s->bond_f + bond, *Tb = s->bond_t + 3 * nb * (ref & 1) + bond;
-                    if (ref & 1) {
-                        for (int d = 0; d < 3; d++) { f[d] -= Fb[d * nb]; t[d] += Tb[d * nb]; }
-                    } else {
-                        for (int d = 0; d < 3; d++) { f[d] += Fb[d * nb]; t[d] += Tb[d * nb]; }
-                    }
-                }
-                if (s->wall_near[i]) {
-                    int on_wall = 0;
-                    for (int wk = 0; wk < s->n_walls; wk++) {
-                        double f2 = 0;
-                        if (wall_force(s, i, wk, dt, f, t, &power, &slip, &f2, &wall_events)) {
-                            on_wall = 1;
-                            wall_contacts++;
-                            if (f2 > wall_max2) wall_max2 = f2;
-                        }
-                    }
-                    wall_particles += (size_t)on_wall;
-                }
-                for (int d = 0; d < 3; d++) {
-                    s->f[3 * i + d] = f[d];
-                    s->t[3 * i + d] = t[d];
-                }
+            for (size_t blk = 0; blk < blocks_b; blk++) n_broke += bonds_range(s, blk, dt, part_b);
+#pragma omp for schedule(static) reduction(+ : contacts, particles, events) reduction(max : max2)
+            for (size_t blk = 0; blk < blocks_p; blk++) {
+                wall_tally mine = {0, 0, 0, 0.0};
+                particles_range(s, blk, dt, part_p, &mine);
+                contacts += mine.contacts;
+                particles += mine.particles;
+                events += mine.events;
+                if (mine.max2 > max2) max2 = mine.max2;
             }
-            part_p[2 * blk] = power;
-            part_p[2 * blk + 1] = slip;
         }
+        wt = (wall_tally){contacts, particles, events, max2};
+    } else {
+        for (size_t blk = 0; blk < blocks_b; blk++) n_broke += bonds_range(s, blk, dt, part_b);
+        for (size_t blk = 0; blk < blocks_p; blk++) particles_range(s, blk, dt, part_p, &wt);
     }
     if (n_broke > 0) {
         s->n_broken += n_broke;
@@ -368,11 +403,11 @@ int uk_edem_impl_forces(uk_edem *s, double dt)
         power += part_p[2 * blk];
         slip += part_p[2 * blk + 1];
     }
-    const size_t touching = pair_forces(s, dt, &power, &slip) + wall_contacts;
+    const size_t touching = pair_forces(s, dt, &power, &slip) + wt.contacts;
     uk_edem_impl_seal_forces(s, dt, &power, &slip);
 
     s->n_touching = touching;
-    contacts_tally(s, s->time + dt - s->contacts_t0, wall_particles, wall_events, sqrt(wall_max2));
+    contacts_tally(s, s->time + dt - s->contacts_t0, wt.particles, wt.events, sqrt(wt.max2));
     s->dissipated += power * dt + slip;
     return UK_OK;
 }

@@ -3,6 +3,7 @@
 #include "uk_edem_impl.h"
 
 #include <math.h>
+#include <omp.h>
 
 #include "uk_error.h"
 
@@ -15,27 +16,24 @@ static inline double kick_one(uk_edem *s, size_t i, double h, const double *ab, 
     const double im = s->inv_m[i], iI = s->inv_I[i], m = s->m[i];
     double *v = s->v + 3 * i, *w = s->w + 3 * i;
     const double *f = s->f + 3 * i, *t = s->t + 3 * i;
-    double check = 0;
+    double fd[3];
+    for (int d = 0; d < 3; d++) fd[d] = f[d] - m * ab[d];
+    if (fext)
+        for (int d = 0; d < 3; d++) fd[d] += fext[3 * i + d];
     if (!fx) {
         for (int d = 0; d < 3; d++) {
-            double fd = f[d] - m * ab[d];
-            if (fext) fd += fext[3 * i + d];
-            v[d] += h * fd * im;
+            v[d] += h * fd[d] * im;
             w[d] += h * t[d] * iI;
-            check += v[d] + w[d];
         }
-        return check;
+    } else {
+        for (int d = 0; d < 3; d++) {
+            if (fx & (1u << d)) v[d] = 0;
+            else v[d] += h * fd[d] * im;
+            if (fx & (8u << d)) w[d] = 0;
+            else w[d] += h * t[d] * iI;
+        }
     }
-    for (int d = 0; d < 3; d++) {
-        double fd = f[d] - m * ab[d];
-        if (fext) fd += fext[3 * i + d];
-        if (fx & (1u << d)) v[d] = 0;
-        else v[d] += h * fd * im;
-        if (fx & (8u << d)) w[d] = 0;
-        else w[d] += h * t[d] * iI;
-        check += v[d] + w[d];
-    }
-    return check;
+    return ((v[0] + v[1]) + v[2]) + ((w[0] + w[1]) + w[2]);
 }
 
 static int check_finite(const uk_edem *s, double check)
@@ -48,45 +46,79 @@ static int check_finite(const uk_edem *s, double check)
     return UK_OK;
 }
 
-/* The closing half kick by h. */
-static int kick(uk_edem *s, double h, const double *ab, const double *fext)
+/* Half kick by h of particles lo..hi-1; the sum of their new velocity components. */
+static double kick_range(uk_edem *s, size_t lo, size_t hi, double h, const double *ab, const double *fext)
 {
     double check = 0;
-    const long n = (long)s->n;
-#pragma omp parallel for schedule(static) reduction(+ : check) if (n >= UK_EDEM_PARALLEL_MIN)
-    for (long i = 0; i < n; i++) check += kick_one(s, (size_t)i, h, ab, fext);
+    for (size_t i = lo; i < hi; i++) check += kick_one(s, i, h, ab, fext);
+    return check;
+}
+
+/* The opening half kick by dt/2 and the drift by dt of particle block blk;
+ * the work of the base excitation and caller forces over the drift into
+ * part[blk], the largest squared displacement since the last neighbour
+ * build into *dd_max; returns the sum of the new velocity components. */
+static double kick_drift_range(uk_edem *s, size_t blk, double dt, const double *ab, const double *fext, double *part,
+                               double *dd_max)
+{
+    const size_t B = UK_EDEM_BLOCK, lo = blk * B, hi = lo + B < s->n ? lo + B : s->n;
+    double check = 0, work = 0, worst = 0;
+    for (size_t i = lo; i < hi; i++) {
+        check += kick_one(s, i, 0.5 * dt, ab, fext);
+        double *x = s->x + 3 * i, *phi = s->phi + 3 * i;
+        const double *v = s->v + 3 * i, *w = s->w + 3 * i, *xb = s->x_build + 3 * i;
+        double dd = 0;
+        for (int d = 0; d < 3; d++) {
+            x[d] += dt * v[d];
+            phi[d] += dt * w[d];
+            double fe = -s->m[i] * ab[d];
+            if (fext) fe += fext[3 * i + d];
+            work += fe * v[d] * dt;
+            const double e = x[d] - xb[d];
+            dd += e * e;
+        }
+        if (dd > worst) worst = dd;
+    }
+    part[blk] = work;
+    if (worst > *dd_max) *dd_max = worst;
+    return check;
+}
+
+static int parallel_roof(const uk_edem *s) { return s->n >= UK_EDEM_PARALLEL_MIN && omp_get_max_threads() > 1; }
+
+/* The closing half kick by h (in blocks over the threads for a large roof). */
+static int kick(uk_edem *s, double h, const double *ab, const double *fext)
+{
+    const size_t B = UK_EDEM_BLOCK, blocks = (s->n + B - 1) / B;
+    double check = 0;
+    if (parallel_roof(s)) {
+#pragma omp parallel for schedule(static) reduction(+ : check)
+        for (size_t blk = 0; blk < blocks; blk++)
+            check += kick_range(s, blk * B, (blk + 1) * B < s->n ? (blk + 1) * B : s->n, h, ab, fext);
+    } else {
+        check = kick_range(s, 0, s->n, h, ab, fext);
+    }
     return check_finite(s, check);
 }
 
-/* The opening half kick by h = dt/2 and the drift by dt; the work of the
- * base excitation and caller forces over the drift into s->external (summed
- * per block, then over the blocks in order); the largest squared
- * displacement since the last neighbour build into *worst. */
+/* The opening half kick by dt/2 and the drift by dt; the work of the base
+ * excitation and caller forces over the drift into s->external (summed per
+ * block, then over the blocks in order); the largest squared displacement
+ * since the last neighbour build into *worst. */
 static int kick_drift(uk_edem *s, double dt, const double *ab, const double *fext, double *worst)
 {
-    const size_t n = s->n, B = UK_EDEM_BLOCK, blocks = (n + B - 1) / B;
+    const size_t B = UK_EDEM_BLOCK, blocks = (s->n + B - 1) / B;
     double *part = s->partial;
     double check = 0, dd_max = 0;
-#pragma omp parallel for schedule(static) reduction(+ : check) reduction(max : dd_max) if (n >= UK_EDEM_PARALLEL_MIN)
-    for (size_t blk = 0; blk < blocks; blk++) {
-        const size_t end = (blk + 1) * B < n ? (blk + 1) * B : n;
-        double work = 0;
-        for (size_t i = blk * B; i < end; i++) {
-            check += kick_one(s, i, 0.5 * dt, ab, fext);
-            double dd = 0;
-            for (int d = 0; d < 3; d++) {
-                const double vd = s->v[3 * i + d];
-                s->x[3 * i + d] += dt * vd;
-                s->phi[3 * i + d] += dt * s->w[3 * i + d];
-                double fe = -s->m[i] * ab[d];
-                if (fext) fe += fext[3 * i + d];
-                work += fe * vd * dt;
-                const double e = s->x[3 * i + d] - s->x_build[3 * i + d];
-                dd += e * e;
-            }
-            if (dd > dd_max) dd_max = dd;
+    if (parallel_roof(s)) {
+#pragma omp parallel for schedule(static) reduction(+ : check) reduction(max : dd_max)
+        for (size_t blk = 0; blk < blocks; blk++) {
+            double mine = 0;
+            check += kick_drift_range(s, blk, dt, ab, fext, part, &mine);
+            if (mine > dd_max) dd_max = mine;
         }
-        part[blk] = work;
+    } else {
+        for (size_t blk = 0; blk < blocks; blk++) check += kick_drift_range(s, blk, dt, ab, fext, part, &dd_max);
     }
     double work = 0;
     for (size_t blk = 0; blk < blocks; blk++) work += part[blk];
