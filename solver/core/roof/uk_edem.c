@@ -184,7 +184,7 @@ int uk_edem_impl_bonds_pack(uk_edem *s)
                  (s->bond_c = calloc(UK_BOND_ROWS * cap, sizeof *s->bond_c)) != NULL &&
                  (s->bond_fs = calloc(3 * cap, sizeof *s->bond_fs)) != NULL &&
                  (s->bond_f = calloc(3 * cap, sizeof *s->bond_f)) != NULL &&
-                 (s->bond_t = calloc(6 * cap, sizeof *s->bond_t)) != NULL,
+                 (s->bond_t = calloc(3 * cap, sizeof *s->bond_t)) != NULL,
              UK_ERR_NOMEM, "edem: out of memory");
     for (size_t k = 0; k < nb; k++) {
         const uk_edem_bond_t *b = &s->bonds[k];

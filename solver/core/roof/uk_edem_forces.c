@@ -43,7 +43,7 @@ static void contacts_tally(uk_edem *s, double t, size_t wall_particles, size_t w
 #endif
 
 /* Pore springs lo..hi-1 at the current state: their shear springs updated,
- * their forces on b into bond_f and torques on b and a into bond_t, the
+ * their forces on b into bond_f and torques on b into bond_t, the
  * dashpot power (W) of each into power[k - lo] (0 when broken).  A spring
  * that breaks now is marked broken with zero force, torques and power;
  * returns how many broke. */
@@ -64,7 +64,6 @@ static int bonds_block(uk_edem *s, size_t lo, size_t hi, double dt, double *rest
     double *restrict fsx = s->bond_fs, *restrict fsy = fsx + nb, *restrict fsz = fsy + nb;
     double *restrict Fx = s->bond_f, *restrict Fy = Fx + nb, *restrict Fz = Fy + nb;
     double *restrict Tbx = s->bond_t, *restrict Tby = Tbx + nb, *restrict Tbz = Tby + nb;
-    double *restrict Tax = Tbz + nb, *restrict Tay = Tax + nb, *restrict Taz = Tay + nb;
     const double bs = s->break_strain, bf = s->break_force, bf2 = bf * bf;
     int n_broke = 0;
 #pragma omp simd reduction(+ : n_broke)
@@ -118,7 +117,7 @@ static int bonds_block(uk_edem *s, size_t lo, size_t hi, double dt, double *rest
                      Mz = -kb[k] * qz - cb[k] * uz + mn * nz;
         const double pw = cn[k] * vn * vn + cs[k] * (vtx * vtx + vty * vty + vtz * vtz) +
                           (cb[k] * ((ux * ux + uy * uy + uz * uz) - wn * wn) + ct[k] * wn * wn);
-        /* torques: on j (-aj n) x F + M, on i -((ai n) x F + M) */
+        /* torque on j: (-aj n) x F + M (on i: -((ai n) x F + M), particles_range) */
         const double Cx = ny * fz - nz * fy, Cy = nz * fx - nx * fz, Cz = nx * fy - ny * fx;
         fsx[k] = sx; /* (a broken spring's is never read again) */
         fsy[k] = sy;
@@ -131,9 +130,6 @@ static int bonds_block(uk_edem *s, size_t lo, size_t hi, double dt, double *rest
         Tbx[k] = on ? Mx - aj * Cx : 0.0;
         Tby[k] = on ? My - aj * Cy : 0.0;
         Tbz[k] = on ? Mz - aj * Cz : 0.0;
-        Tax[k] = on ? -(ai * Cx + Mx) : 0.0;
-        Tay[k] = on ? -(ai * Cy + My) : 0.0;
-        Taz[k] = on ? -(ai * Cz + Mz) : 0.0;
         power[k - lo] = on ? pw : 0.0;
     }
     return n_broke;
@@ -304,7 +300,8 @@ static void particles_range(uk_edem *s, size_t blk, double dt, double *part_p, w
 {
     const size_t n = s->n, nb = s->n_bonds, B = UK_EDEM_BLOCK, lo = blk * B, hi = lo + B < n ? lo + B : n;
     const double g_eff = s->gravity + s->accel_z, buoy = s->rho_liquid * g_eff;
-    const double *restrict bf = s->bond_f, *restrict bt = s->bond_t;
+    const double *restrict bf = s->bond_f, *restrict bt = s->bond_t, *restrict x = s->x;
+    const int32_t *restrict ib = s->bond_ib;
     double power = 0, slip = 0;
     for (size_t i = lo; i < hi; i++) {
         double f[3], t[3] = {0, 0, 0};
@@ -323,14 +320,26 @@ static void particles_range(uk_edem *s, size_t blk, double dt, double *part_p, w
             }
             power += cm * uk_vec_dot(v, v) + ci * uk_vec_dot(w, w);
         }
-        /* the bonds: +f on b, -f on a (an exact sign), the torque of that end */
+        /* the bonds: f and t on b; -f and -(t + (x_b - x_a) x f) on a (the
+         * moment balance: with ai + aj = |x_b - x_a| this is -((ai n) x f + M)) */
         for (size_t q = s->adj_start[i]; q < s->adj_start[i + 1]; q++) {
-            const size_t ref = s->adj_ref[q], bond = ref >> 1, end = ref & 1;
-            const double sign = end ? -1.0 : 1.0;
-            const double *Fb = bf + bond, *Tb = bt + 3 * nb * end + bond;
-            for (int d = 0; d < 3; d++) {
-                f[d] += sign * Fb[d * nb];
-                t[d] += Tb[d * nb];
+            const size_t ref = s->adj_ref[q], bond = ref >> 1;
+            const double F[3] = {bf[bond], bf[nb + bond], bf[2 * nb + bond]};
+            const double T[3] = {bt[bond], bt[nb + bond], bt[2 * nb + bond]};
+            if (ref & 1) {
+                const double *xb = x + 3 * (size_t)ib[bond], *xa = x + 3 * i;
+                const double d[3] = {xb[0] - xa[0], xb[1] - xa[1], xb[2] - xa[2]};
+                double c[3];
+                uk_vec_cross(d, F, c);
+                for (int k = 0; k < 3; k++) {
+                    f[k] -= F[k];
+                    t[k] -= T[k] + c[k];
+                }
+            } else {
+                for (int k = 0; k < 3; k++) {
+                    f[k] += F[k];
+                    t[k] += T[k];
+                }
             }
         }
         if (s->wall_near[i]) {

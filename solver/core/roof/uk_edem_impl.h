@@ -57,14 +57,15 @@ struct uk_edem {
     size_t n_bonds, n_broken;
     size_t *adj_start;        /* [n+1] CSR of bonds per particle */
     size_t *adj;              /* [2 n_bonds] bond indices */
-    size_t *adj_ref;          /* [2 n_bonds] per particle as adj: 2 bond + 1 when the particle is the bond's a */
+    uint32_t *adj_ref;        /* [2 n_bonds] per particle as adj: 2 bond + 1 when the particle is the bond's a */
     /* pore springs as structure of arrays (uk_edem_impl_bonds_pack) */
     int32_t *bond_ia, *bond_ib; /* [n_bonds] particles a < b */
     int32_t *bond_broken;     /* [n_bonds] */
     double *bond_c;           /* [UK_BOND_ROWS][n_bonds] constants */
     double *bond_fs;          /* [3][n_bonds] N, shear spring force on b (incremental) */
     double *bond_f;           /* [3][n_bonds] N, last total force of each bond on its b (a gets -f) */
-    double *bond_t;           /* [2][3][n_bonds] N m, last torque of each bond on its b, then on its a */
+    double *bond_t;           /* [3][n_bonds] N m, last torque of each bond on its b; on its a it is
+                                 -(t + (x_b - x_a) x f), so that the bond exerts no net moment */
 
     uk_edem_pair_t *pairs, *pairs_old;
     size_t n_pairs, n_pairs_old, cap_pairs;

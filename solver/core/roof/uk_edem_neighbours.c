@@ -82,6 +82,7 @@ int uk_edem_impl_find_bonds(uk_edem *s, double gap)
     UK_CHECK_GOTO((s->adj_start = calloc(n + 1, sizeof *s->adj_start)) != NULL, UK_ERR_NOMEM, "edem: out of memory");
     UK_CHECK_GOTO((s->adj = calloc(nb > 0 ? 2 * nb : 1u, sizeof *s->adj)) != NULL, UK_ERR_NOMEM,
                   "edem: out of memory");
+    UK_CHECK_GOTO(nb < ((size_t)1 << 31), UK_ERR_INPUT, "edem: %zu pore springs, at most 2^31 - 1 supported", nb);
     UK_CHECK_GOTO((s->adj_ref = calloc(nb > 0 ? 2 * nb : 1u, sizeof *s->adj_ref)) != NULL, UK_ERR_NOMEM,
                   "edem: out of memory");
     UK_CHECK_GOTO((fill = calloc(n > 0 ? n : 1u, sizeof *fill)) != NULL, UK_ERR_NOMEM, "edem: out of memory");
@@ -92,9 +93,9 @@ int uk_edem_impl_find_bonds(uk_edem *s, double gap)
     for (size_t i = 0; i < n; i++) s->adj_start[i + 1] += s->adj_start[i];
     for (size_t b = 0; b < s->n_bonds; b++) {
         const size_t a = (size_t)s->bonds[b].a, c = (size_t)s->bonds[b].b;
-        s->adj_ref[s->adj_start[a] + fill[a]] = 2 * b + 1;
+        s->adj_ref[s->adj_start[a] + fill[a]] = (uint32_t)(2 * b + 1);
         s->adj[s->adj_start[a] + fill[a]++] = b;
-        s->adj_ref[s->adj_start[c] + fill[c]] = 2 * b;
+        s->adj_ref[s->adj_start[c] + fill[c]] = (uint32_t)(2 * b);
         s->adj[s->adj_start[c] + fill[c]++] = b;
     }
 cleanup:
