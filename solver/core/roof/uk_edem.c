@@ -176,35 +176,75 @@ static void compute_dt(uk_edem *s, double zeta)
 
 /* ---- create / destroy ---- */
 
+/* A bond's spring constants while they are sorted into kinds. */
+typedef struct {
+    double c[UK_BOND_TYPE_COLS];
+    size_t bond;
+} bond_kind;
+
+static int kind_cmp(const void *pa, const void *pb)
+{
+    const bond_kind *a = pa, *b = pb;
+    const int c = memcmp(a->c, b->c, sizeof a->c);
+    if (c) return c;
+    return a->bond < b->bond ? -1 : a->bond > b->bond;
+}
+
 int uk_edem_impl_bonds_pack(uk_edem *s)
 {
     const size_t nb = s->n_bonds, cap = nb > 0 ? nb : 1u;
+    bond_kind *kinds = NULL;
+    int status = UK_OK;
     UK_CHECK((s->bond_ia = calloc(cap, sizeof *s->bond_ia)) != NULL && (s->bond_ib = calloc(cap, sizeof *s->bond_ib)) != NULL &&
                  (s->bond_broken = calloc(cap, sizeof *s->bond_broken)) != NULL &&
                  (s->bond_c = calloc(UK_BOND_ROWS * cap, sizeof *s->bond_c)) != NULL &&
+                 (s->bond_type = calloc(cap, sizeof *s->bond_type)) != NULL &&
                  (s->bond_fs = calloc(3 * cap, sizeof *s->bond_fs)) != NULL &&
                  (s->bond_f = calloc(3 * cap, sizeof *s->bond_f)) != NULL &&
                  (s->bond_t = calloc(3 * cap, sizeof *s->bond_t)) != NULL,
              UK_ERR_NOMEM, "edem: out of memory");
+    UK_CHECK_GOTO((kinds = calloc(cap, sizeof *kinds)) != NULL, UK_ERR_NOMEM, "edem: out of memory");
     for (size_t k = 0; k < nb; k++) {
         const uk_edem_bond_t *b = &s->bonds[k];
-        double *c = s->bond_c + k;
         s->bond_ia[k] = b->a;
         s->bond_ib[k] = b->b;
-        c[UK_BOND_ALPHA * nb] = s->r[b->a] / (s->r[b->a] + s->r[b->b]);
-        c[UK_BOND_D0 * nb] = b->d0;
-        c[UK_BOND_KN * nb] = b->kn;
-        c[UK_BOND_KS * nb] = b->ks;
-        c[UK_BOND_KB * nb] = b->kb;
-        c[UK_BOND_KT * nb] = b->kt;
-        c[UK_BOND_CN * nb] = b->cn;
-        c[UK_BOND_CS * nb] = b->cs;
-        c[UK_BOND_CB * nb] = b->cb;
-        c[UK_BOND_CT * nb] = b->ct;
-        c[UK_BOND_KBT * nb] = b->kb - b->kt;
-        c[UK_BOND_CBT * nb] = b->cb - b->ct;
+        s->bond_c[UK_BOND_ALPHA * nb + k] = s->r[b->a] / (s->r[b->a] + s->r[b->b]);
+        s->bond_c[UK_BOND_D0 * nb + k] = b->d0;
+        double *c = kinds[k].c;
+        c[UK_BOND_KN] = b->kn;
+        c[UK_BOND_KS] = b->ks;
+        c[UK_BOND_KB] = b->kb;
+        c[UK_BOND_KT] = b->kt;
+        c[UK_BOND_CN] = b->cn;
+        c[UK_BOND_CS] = b->cs;
+        c[UK_BOND_CB] = b->cb;
+        c[UK_BOND_CT] = b->ct;
+        c[UK_BOND_KBT] = b->kb - b->kt;
+        c[UK_BOND_CBT] = b->cb - b->ct;
+        kinds[k].bond = k;
     }
-    return UK_OK;
+    /* bonds whose constants agree bit for bit share a row */
+    qsort(kinds, nb, sizeof *kinds, kind_cmp);
+    size_t nt = 0;
+    for (size_t k = 0; k < nb; k++) {
+        if (k == 0 || memcmp(kinds[k].c, kinds[k - 1].c, sizeof kinds[k].c) != 0) nt++;
+        s->bond_type[kinds[k].bond] = (int32_t)(nt - 1);
+    }
+    UK_CHECK_GOTO((s->bond_types = calloc((nt > 0 ? nt : 1u) * UK_BOND_TYPE_COLS, sizeof *s->bond_types)) != NULL,
+                  UK_ERR_NOMEM, "edem: out of memory");
+    for (size_t k = 0; k < nb; k++)
+        memcpy(s->bond_types + UK_BOND_TYPE_COLS * (size_t)s->bond_type[kinds[k].bond], kinds[k].c, sizeof kinds[k].c);
+    s->n_bond_types = nt;
+    if (nb < UK_EDEM_TYPED_MIN_BONDS || nt > nb / 4) {
+        UK_CHECK_GOTO((s->bond_rows = calloc(UK_BOND_TYPE_COLS * cap, sizeof *s->bond_rows)) != NULL, UK_ERR_NOMEM,
+                      "edem: out of memory");
+        for (size_t k = 0; k < nb; k++)
+            for (size_t c = 0; c < UK_BOND_TYPE_COLS; c++)
+                s->bond_rows[c * nb + k] = s->bond_types[UK_BOND_TYPE_COLS * (size_t)s->bond_type[k] + c];
+    }
+cleanup:
+    free(kinds);
+    return status;
 }
 
 #define ALLOC(ptr, count) UK_CHECK_GOTO(((ptr) = calloc((count) > 0 ? (size_t)(count) : 1u, sizeof *(ptr))) != NULL, \
@@ -436,6 +476,7 @@ void uk_edem_destroy(uk_edem **sys)
     free(s->area_bottom); free(s->fix);
     free(s->bonds); free(s->adj_start); free(s->adj); free(s->adj_ref);
     free(s->bond_ia); free(s->bond_ib); free(s->bond_broken); free(s->bond_c); free(s->bond_fs);
+    free(s->bond_type); free(s->bond_types); free(s->bond_rows);
     free(s->bond_f); free(s->bond_t);
     free(s->pairs); free(s->pairs_old); free(s->pair_start); free(s->pair_start_old);
     free(s->head); free(s->next); free(s->cell);

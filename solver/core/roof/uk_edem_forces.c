@@ -46,21 +46,19 @@ static void contacts_tally(uk_edem *s, double t, size_t wall_particles, size_t w
  * their forces on b into bond_f and torques on b into bond_t, the
  * dashpot power (W) of each into power[k - lo] (0 when broken).  A spring
  * that breaks now is marked broken with zero force, torques and power;
- * returns how many broke. */
-UK_EDEM_VECTOR_LOOP
-static int bonds_block(uk_edem *s, size_t lo, size_t hi, double dt, double *restrict power)
+ * returns how many broke.  The spring constants are read from bond_rows
+ * (one per bond) or, when typed, from the bond's row of bond_types: the
+ * same numbers, so the same result. */
+static inline __attribute__((always_inline)) int bonds_kernel(uk_edem *s, size_t lo, size_t hi, double dt,
+                                                              double *restrict power, const int typed)
 {
     const size_t nb = s->n_bonds;
     const int32_t *restrict ia = s->bond_ia, *restrict ib = s->bond_ib;
     int32_t *restrict broken = s->bond_broken;
     const double *restrict x = s->x, *restrict v = s->v, *restrict w = s->w, *restrict phi = s->phi;
-    const double *restrict c = s->bond_c;
-    const double *restrict alpha = c + UK_BOND_ALPHA * nb, *restrict d0 = c + UK_BOND_D0 * nb;
-    const double *restrict kn = c + UK_BOND_KN * nb, *restrict ks = c + UK_BOND_KS * nb;
-    const double *restrict kb = c + UK_BOND_KB * nb, *restrict ct = c + UK_BOND_CT * nb;
-    const double *restrict cn = c + UK_BOND_CN * nb, *restrict cs = c + UK_BOND_CS * nb;
-    const double *restrict cb = c + UK_BOND_CB * nb;
-    const double *restrict kbt = c + UK_BOND_KBT * nb, *restrict cbt = c + UK_BOND_CBT * nb;
+    const double *restrict alpha = s->bond_c + UK_BOND_ALPHA * nb, *restrict d0 = s->bond_c + UK_BOND_D0 * nb;
+    const int32_t *restrict type = s->bond_type;
+    const double *restrict types = s->bond_types, *restrict rows = s->bond_rows;
     double *restrict fsx = s->bond_fs, *restrict fsy = fsx + nb, *restrict fsz = fsy + nb;
     double *restrict Fx = s->bond_f, *restrict Fy = Fx + nb, *restrict Fz = Fy + nb;
     double *restrict Tbx = s->bond_t, *restrict Tby = Tbx + nb, *restrict Tbz = Tby + nb;
@@ -69,6 +67,13 @@ static int bonds_block(uk_edem *s, size_t lo, size_t hi, double dt, double *rest
 #pragma omp simd reduction(+ : n_broke)
     for (size_t k = lo; k < hi; k++) {
         const size_t i = (size_t)ia[k], j = (size_t)ib[k];
+        /* constant c of this bond */
+        const size_t tc = typed ? UK_BOND_TYPE_COLS * (size_t)type[k] : 0;
+#define BOND_CONST(c) (typed ? types[tc + (c)] : rows[(c) * nb + k])
+        const double kn = BOND_CONST(UK_BOND_KN), ks = BOND_CONST(UK_BOND_KS), kb = BOND_CONST(UK_BOND_KB);
+        const double kbt = BOND_CONST(UK_BOND_KBT), cn = BOND_CONST(UK_BOND_CN), cs = BOND_CONST(UK_BOND_CS);
+        const double cb = BOND_CONST(UK_BOND_CB), ct = BOND_CONST(UK_BOND_CT), cbt = BOND_CONST(UK_BOND_CBT);
+#undef BOND_CONST
         const double dx = x[3 * j] - x[3 * i], dy = x[3 * j + 1] - x[3 * i + 1], dz = x[3 * j + 2] - x[3 * i + 2];
         const double dist = sqrt(dx * dx + dy * dy + dz * dz), inv = 1.0 / dist;
         const double nx = dx * inv, ny = dy * inv, nz = dz * inv;
@@ -95,28 +100,28 @@ static int bonds_block(uk_edem *s, size_t lo, size_t hi, double dt, double *rest
         sx *= sc;
         sy *= sc;
         sz *= sc;
-        const double kdt = ks[k] * dt;
+        const double kdt = ks * dt;
         sx -= kdt * vtx;
         sy -= kdt * vty;
         sz -= kdt * vtz;
         const double dn = dist - d0[k];
         /* breakage */
-        const double px = -kn[k] * dn * nx + sx, py = -kn[k] * dn * ny + sy, pz = -kn[k] * dn * nz + sz;
+        const double px = -kn * dn * nx + sx, py = -kn * dn * ny + sy, pz = -kn * dn * nz + sz;
         const int was = broken[k];
         const int brk = (was == 0) & (((bs > 0) & (dn > bs * d0[k])) | ((bf > 0) & (px * px + py * py + pz * pz > bf2)));
         const int on = (was == 0) & (brk == 0);
         /* normal spring and dashpot, shear spring and dashpot */
-        const double fnn = -kn[k] * dn - cn[k] * vn;
-        const double fx = fnn * nx + (sx - cs[k] * vtx), fy = fnn * ny + (sy - cs[k] * vty), fz = fnn * nz + (sz - cs[k] * vtz);
+        const double fnn = -kn * dn - cn * vn;
+        const double fx = fnn * nx + (sx - cs * vtx), fy = fnn * ny + (sy - cs * vty), fz = fnn * nz + (sz - cs * vtz);
         /* bending and twisting springs on the relative rotation */
         const double qx = phi[3 * j] - phi[3 * i], qy = phi[3 * j + 1] - phi[3 * i + 1], qz = phi[3 * j + 2] - phi[3 * i + 2];
         const double ux = w[3 * j] - w[3 * i], uy = w[3 * j + 1] - w[3 * i + 1], uz = w[3 * j + 2] - w[3 * i + 2];
         const double pn = qx * nx + qy * ny + qz * nz, wn = ux * nx + uy * ny + uz * nz;
-        const double mn = kbt[k] * pn + cbt[k] * wn;
-        const double Mx = -kb[k] * qx - cb[k] * ux + mn * nx, My = -kb[k] * qy - cb[k] * uy + mn * ny,
-                     Mz = -kb[k] * qz - cb[k] * uz + mn * nz;
-        const double pw = cn[k] * vn * vn + cs[k] * (vtx * vtx + vty * vty + vtz * vtz) +
-                          (cb[k] * ((ux * ux + uy * uy + uz * uz) - wn * wn) + ct[k] * wn * wn);
+        const double mn = kbt * pn + cbt * wn;
+        const double Mx = -kb * qx - cb * ux + mn * nx, My = -kb * qy - cb * uy + mn * ny,
+                     Mz = -kb * qz - cb * uz + mn * nz;
+        const double pw = cn * vn * vn + cs * (vtx * vtx + vty * vty + vtz * vtz) +
+                          (cb * ((ux * ux + uy * uy + uz * uz) - wn * wn) + ct * wn * wn);
         /* torque on j: (-aj n) x F + M (on i: -((ai n) x F + M), particles_range) */
         const double Cx = ny * fz - nz * fy, Cy = nz * fx - nx * fz, Cz = nx * fy - ny * fx;
         fsx[k] = sx; /* (a broken spring's is never read again) */
@@ -133,6 +138,18 @@ static int bonds_block(uk_edem *s, size_t lo, size_t hi, double dt, double *rest
         power[k - lo] = on ? pw : 0.0;
     }
     return n_broke;
+}
+
+UK_EDEM_VECTOR_LOOP
+static int bonds_block_rows(uk_edem *s, size_t lo, size_t hi, double dt, double *restrict power)
+{
+    return bonds_kernel(s, lo, hi, dt, power, 0);
+}
+
+UK_EDEM_VECTOR_LOOP
+static int bonds_block_typed(uk_edem *s, size_t lo, size_t hi, double dt, double *restrict power)
+{
+    return bonds_kernel(s, lo, hi, dt, power, 1);
 }
 
 /* A particle-wall element spring (wall wk, particle i): force and torque
@@ -287,7 +304,7 @@ static size_t bonds_range(uk_edem *s, size_t blk, double dt, double *part_b)
 {
     const size_t B = UK_EDEM_BLOCK, lo = blk * B, hi = lo + B < s->n_bonds ? lo + B : s->n_bonds;
     double pw[UK_EDEM_BLOCK], power = 0;
-    const size_t broke = (size_t)bonds_block(s, lo, hi, dt, pw);
+    const size_t broke = (size_t)(s->bond_rows ? bonds_block_rows(s, lo, hi, dt, pw) : bonds_block_typed(s, lo, hi, dt, pw));
     for (size_t k = 0; k < hi - lo; k++) power += pw[k];
     part_b[blk] = power;
     return broke;
@@ -364,7 +381,7 @@ static void particles_range(uk_edem *s, size_t blk, double dt, double *part_p, w
 }
 
 /* Every bond is evaluated once (in blocks, over the threads) into its own
- * force and torques (bonds_block); every particle then sums its bonds in the
+ * force and torques (bonds_kernel); every particle then sums its bonds in the
  * order of its adjacency list, its body forces first and its walls after.
  * No two threads write the same memory and no sum depends on the thread
  * count (the power and slip are summed per block, then over the blocks in

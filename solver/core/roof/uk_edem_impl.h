@@ -16,11 +16,24 @@
 /* Rows of uk_edem.bond_c, the per-bond constants of the force loop. */
 enum {
     UK_BOND_ALPHA, /* r_a / (r_a + r_b): a's share of the centre distance */
-    UK_BOND_D0, UK_BOND_KN, UK_BOND_KS, UK_BOND_KB, UK_BOND_KT, UK_BOND_CN, UK_BOND_CS, UK_BOND_CB, UK_BOND_CT,
-    UK_BOND_KBT,   /* kb - kt */
-    UK_BOND_CBT,   /* cb - ct */
+    UK_BOND_D0,    /* m, reference centre distance */
     UK_BOND_ROWS
 };
+
+/* Columns of uk_edem.bond_types, the spring constants a bond shares with
+ * others of its kind (a lattice has few: in-plane and vertical, a column of
+ * fewer layers, a pontoon). */
+enum {
+    UK_BOND_KN, UK_BOND_KS, UK_BOND_KB, UK_BOND_KT, UK_BOND_CN, UK_BOND_CS, UK_BOND_CB, UK_BOND_CT,
+    UK_BOND_KBT, /* kb - kt */
+    UK_BOND_CBT, /* cb - ct */
+    UK_BOND_TYPE_COLS
+};
+
+/* From this many pore springs on, the force loop reads the spring constants
+ * by kind (less memory traffic once the bonds no longer fit in cache); below
+ * it, one row per bond (no indirection). */
+#define UK_EDEM_TYPED_MIN_BONDS 16384
 
 /* Fewer particles than this run on one thread: a step of a smaller roof
  * takes about as long as starting and joining the threads of its loops. */
@@ -62,6 +75,11 @@ struct uk_edem {
     int32_t *bond_ia, *bond_ib; /* [n_bonds] particles a < b */
     int32_t *bond_broken;     /* [n_bonds] */
     double *bond_c;           /* [UK_BOND_ROWS][n_bonds] constants */
+    int32_t *bond_type;       /* [n_bonds] row of bond_types */
+    double *bond_types;       /* [n_bond_types][UK_BOND_TYPE_COLS] spring constants */
+    size_t n_bond_types;
+    double *bond_rows;        /* [UK_BOND_TYPE_COLS][n_bonds] the same per bond, or NULL: the force
+                                 loop reads these when they fit in cache, else the few bond_types */
     double *bond_fs;          /* [3][n_bonds] N, shear spring force on b (incremental) */
     double *bond_f;           /* [3][n_bonds] N, last total force of each bond on its b (a gets -f) */
     double *bond_t;           /* [3][n_bonds] N m, last torque of each bond on its b; on its a it is
