@@ -46,42 +46,46 @@ static int check_finite(const uk_edem *s, double check)
     return UK_OK;
 }
 
-/* Half kick by h of particles lo..hi-1; the sum of their new velocity components. */
+/* Half kick by h of particles lo..hi-1; the sum of their new velocity
+ * components (four running sums, particle i into sum i mod 4: short chains). */
 static double kick_range(uk_edem *s, size_t lo, size_t hi, double h, const double *ab, const double *fext)
 {
-    double check = 0;
-    for (size_t i = lo; i < hi; i++) check += kick_one(s, i, h, ab, fext);
-    return check;
+    double check[4] = {0, 0, 0, 0};
+    for (size_t i = lo; i < hi; i++) check[i & 3] += kick_one(s, i, h, ab, fext);
+    return (check[0] + check[1]) + (check[2] + check[3]);
 }
 
 /* The opening half kick by dt/2 and the drift by dt of particle block blk;
  * the work of the base excitation and caller forces over the drift into
- * part[blk], the largest squared displacement since the last neighbour
- * build into *dd_max; returns the sum of the new velocity components. */
+ * part[blk] (four running sums as in kick_range, then added in order), the
+ * largest squared displacement since the last neighbour build into
+ * *dd_max; returns the sum of the new velocity components. */
 static double kick_drift_range(uk_edem *s, size_t blk, double dt, const double *ab, const double *fext, double *part,
                                double *dd_max)
 {
     const size_t B = UK_EDEM_BLOCK, lo = blk * B, hi = lo + B < s->n ? lo + B : s->n;
-    double check = 0, work = 0, worst = 0;
+    double check[4] = {0, 0, 0, 0}, work[4] = {0, 0, 0, 0}, worst = 0;
     for (size_t i = lo; i < hi; i++) {
-        check += kick_one(s, i, 0.5 * dt, ab, fext);
+        check[i & 3] += kick_one(s, i, 0.5 * dt, ab, fext);
         double *x = s->x + 3 * i, *phi = s->phi + 3 * i;
         const double *v = s->v + 3 * i, *w = s->w + 3 * i, *xb = s->x_build + 3 * i;
-        double dd = 0;
+        double wk[3], e2[3];
         for (int d = 0; d < 3; d++) {
             x[d] += dt * v[d];
             phi[d] += dt * w[d];
             double fe = -s->m[i] * ab[d];
             if (fext) fe += fext[3 * i + d];
-            work += fe * v[d] * dt;
+            wk[d] = fe * v[d] * dt;
             const double e = x[d] - xb[d];
-            dd += e * e;
+            e2[d] = e * e;
         }
+        work[i & 3] += (wk[0] + wk[1]) + wk[2];
+        const double dd = (e2[0] + e2[1]) + e2[2];
         if (dd > worst) worst = dd;
     }
-    part[blk] = work;
+    part[blk] = (work[0] + work[1]) + (work[2] + work[3]);
     if (worst > *dd_max) *dd_max = worst;
-    return check;
+    return (check[0] + check[1]) + (check[2] + check[3]);
 }
 
 static int parallel_roof(const uk_edem *s) { return s->n >= UK_EDEM_PARALLEL_MIN && omp_get_max_threads() > 1; }
