@@ -4,6 +4,7 @@
 #include "uk_test_support.h"
 
 #include <math.h>
+#include <omp.h>
 #ifndef M_PI
 #define M_PI 3.14159265358979323846
 #endif
@@ -1017,6 +1018,127 @@ static void test_params_from_scene(void **state)
     assert_int_equal(p.n_walls, 1); /* the bottom only: the seal needs no wall */
 }
 
+/* One run of the thread test: a 42 x 42 x 3 roof (5292 particles, enough
+ * for the force loops to run on the threads) in a cylinder that its corners
+ * touch, on buoyancy, with a rim seal, mass damping and pore springs that
+ * break (so element springs and neighbour rebuilds join in), set moving at
+ * random; its final state after 200 steps. */
+typedef struct {
+    double *x, *v, *w, *phi;
+    uk_edem_energy e;
+    size_t broken, contacts, n;
+} thread_run;
+
+static void thread_case(int threads, thread_run *out)
+{
+    const int nx = 42, nl = 3;
+    const double r = 0.01, L = 2 * r, c0 = 0.5 * (nx - 1) * L;
+    const size_t n = (size_t)nx * nx * nl;
+    uk_roof roof;
+    memset(&roof, 0, sizeof roof);
+    double *pos = malloc(3 * n * sizeof *pos), *rad = malloc(n * sizeof *rad);
+    int32_t *layer = malloc(n * sizeof *layer);
+    assert_non_null(pos);
+    assert_non_null(rad);
+    assert_non_null(layer);
+    size_t q = 0;
+    for (int i = 0; i < nx; i++)
+        for (int j = 0; j < nx; j++)
+            for (int k = 0; k < nl; k++, q++) {
+                pos[3 * q] = i * L - c0;
+                pos[3 * q + 1] = j * L - c0;
+                pos[3 * q + 2] = -0.01 + k * L;
+                rad[q] = r;
+                layer[q] = k;
+            }
+    roof.n = n;
+    roof.positions = pos;
+    roof.radii = rad;
+    roof.layer = layer;
+    roof.n_layers = nl;
+    roof.footprint_area = nx * nx * L * L;
+    uk_edem_params p;
+    uk_edem_params_default(&p);
+    p.density = 950.0;
+    p.liquid_density = 1000.0;
+    p.damping_ratio = 0.05;
+    p.contact_damping_ratio = 0.2;
+    p.mass_damping = 5.0;
+    p.break_strain = 2e-4;
+    p.n_walls = 2;
+    p.walls[0].type = UK_EDEM_WALL_CYLINDER;
+    p.walls[0].radius = c0 * sqrt(2.0) + 0.95 * r; /* the corner particles overlap it by r/20 */
+    p.walls[1].type = UK_EDEM_WALL_PLANE;
+    p.walls[1].point[2] = -0.5;
+    p.walls[1].normal[2] = 1.0;
+    p.seal.shape = UK_EDEM_SEAL_DISK;
+    p.seal.radius = c0 + r;
+    p.seal.stiffness = 1e6;
+    p.seal.damping = 1e3;
+    p.seal.friction = 0.3;
+    omp_set_num_threads(threads);
+    uk_edem *s = NULL;
+    assert_int_equal(uk_edem_create(&roof, &p, &s), UK_OK);
+    unsigned seed = 11;
+    for (size_t i = 0; i < n; i++) {
+        const double v[3] = {0.05 * frand(&seed), 0.05 * frand(&seed), 0.05 * frand(&seed)};
+        const double w[3] = {2 * frand(&seed), 2 * frand(&seed), 2 * frand(&seed)};
+        assert_int_equal(uk_edem_set_velocity(s, i, v, w), UK_OK);
+    }
+    const double dt = 0.5 * uk_edem_critical_dt(s), a[3] = {0.3, -0.2, 0.1};
+    for (int it = 0; it < 200; it++) assert_int_equal(uk_edem_step(s, dt, a, NULL), UK_OK);
+    out->n = n;
+    out->x = malloc(3 * n * sizeof(double));
+    out->v = malloc(3 * n * sizeof(double));
+    out->w = malloc(3 * n * sizeof(double));
+    out->phi = malloc(3 * n * sizeof(double));
+    memcpy(out->x, uk_edem_positions(s), 3 * n * sizeof(double));
+    memcpy(out->v, uk_edem_velocities(s), 3 * n * sizeof(double));
+    memcpy(out->w, uk_edem_angular_velocities(s), 3 * n * sizeof(double));
+    memcpy(out->phi, uk_edem_rotations(s), 3 * n * sizeof(double));
+    uk_edem_energy_get(s, &out->e);
+    out->broken = uk_edem_broken_count(s);
+    out->contacts = uk_edem_contact_count(s);
+    uk_edem_destroy(&s);
+    free(pos);
+    free(rad);
+    free(layer);
+}
+
+static void thread_run_free(thread_run *t)
+{
+    free(t->x);
+    free(t->v);
+    free(t->w);
+    free(t->phi);
+}
+
+/* The forces are summed in an order that does not depend on the number of
+ * threads: one and two threads give the same state bit for bit. */
+static void test_threads_same_result(void **state)
+{
+    (void)state;
+    const int saved = omp_get_max_threads();
+    thread_run one, two;
+    thread_case(1, &one);
+    thread_case(2, &two);
+    omp_set_num_threads(saved);
+    const size_t bytes = 3 * one.n * sizeof(double);
+    printf("  1 and 2 threads, %zu particles, 200 steps: %zu springs broken, %zu contacts, dissipated %.6e J; "
+           "state %s\n", one.n, one.broken, one.contacts, one.e.dissipated,
+           memcmp(one.x, two.x, bytes) || memcmp(one.v, two.v, bytes) ? "differs" : "identical");
+    assert_true(one.broken > 0 && one.contacts > 0);
+    assert_int_equal(one.broken, two.broken);
+    assert_int_equal(one.contacts, two.contacts);
+    assert_memory_equal(one.x, two.x, bytes);
+    assert_memory_equal(one.v, two.v, bytes);
+    assert_memory_equal(one.w, two.w, bytes);
+    assert_memory_equal(one.phi, two.phi, bytes);
+    assert_memory_equal(&one.e, &two.e, sizeof one.e);
+    thread_run_free(&one);
+    thread_run_free(&two);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -1035,6 +1157,7 @@ int main(void)
         cmocka_unit_test(test_seal_force_law),
         cmocka_unit_test(test_seal_friction),
         cmocka_unit_test(test_step_limit_wall_and_seal),
+        cmocka_unit_test(test_threads_same_result),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
