@@ -185,6 +185,9 @@ int main(int argc, char **argv)
             n_threads < 2 ? "one thread count only"
             : same_all    ? "the same at every thread count of each case (bit-identical results)"
                           : "NOT the same at every thread count");
+    fprintf(f, "\nRoofs of fewer than UK_EDEM_PARALLEL_MIN particles (solver/core/roof/uk_edem_impl.h) run on the "
+               "calling thread whatever the thread count: a step of such a roof takes tens of microseconds, not much more "
+               "than starting and joining the threads of its three loops.\n");
     fprintf(f, "\nWith steel stiffness the seed roof's stability limit is far below the seed's step of 1e-5 s; "
                "dt_crit scales as 1/sqrt(E), so 1e-5 s is stable only for E below about "
                "2.06e11 (dt_crit/1e-5)^2 Pa. The coupling sub-cycles the roof inside a liquid step.\n");

@@ -35,8 +35,10 @@ enum {
  * it, one row per bond (no indirection). */
 #define UK_EDEM_TYPED_MIN_BONDS 16384
 
-/* Fewer particles than this run on one thread: a step of a smaller roof
- * takes about as long as starting and joining the threads of its loops. */
+/* Fewer particles than this run on the calling thread: a step of a smaller
+ * roof takes tens of microseconds, not much more than starting and joining
+ * the threads of its three parallel loops (and on a shared machine a thread
+ * that waits for a core stalls every step). */
 #define UK_EDEM_PARALLEL_MIN 4096
 
 /* A pore spring as found and calibrated at creation; its state (broken,
