@@ -25,6 +25,11 @@
 
 /* Up to this many coordinates the modes come from LAPACK on the dense matrix. */
 #define UK_MODAL_DENSE_MAX 4000
+/* The lowest modes in the basis besides the load patterns. */
+#define UK_MODAL_LOW 24
+/* The default cut-off's multiples (uk_roof_modal_options.cutoff). */
+#define UK_MODAL_MESH_FACTOR 4.0
+#define UK_MODAL_HEAVE_FACTOR 3.0
 
 typedef struct {
     uk_edem *sys;            /* the EDEM roof at its packed state: bonds, walls, seal */
@@ -575,139 +580,163 @@ static const uk_roof_ops modal_ops = {
     .destroy = op_destroy,
 };
 
-/* The basis: the modes of the mass-scaled spring stiffness As (no
- * buoyancy) below the cut-off (nev doubled until the highest found passes
- * it, or max_modes), then Rayleigh-Ritz with the whole stiffness A: the
- * buoyancy mixes them into the roof's modes on the liquid.  Light roofs need
- * this order: their heave on the buoyancy alone is far above any liquid
- * frequency (0.5 kg/m^2: 22 Hz) while the liquid's added mass brings it down,
- * so a cut-off on frequencies with the buoyancy would drop exactly the
- * patterns the liquid moves. */
-static int reduce(modal_roof *r, const uk_sparse *As, double lambda_c)
+/* The n lowest eigenpairs of the mass-scaled stiffness (dense LAPACK for a
+ * small roof, shift-invert Lanczos otherwise) into val [n], vec [nd][n]. */
+static int lowest_modes(const modal_roof *r, size_t n, double *val, double *vec)
 {
-    const size_t nd = r->nd, n3 = 3 * r->np;
-    size_t cap = r->opt.max_modes < nd - 1 ? r->opt.max_modes : nd - 1;
-    size_t nev = cap < 48 ? cap : 48;
-    double *val = NULL, *vec = NULL, *avec = NULL, *B = NULL, *work = NULL, *ritz = NULL;
+    const size_t nd = r->nd;
+    if (nd > UK_MODAL_DENSE_MAX) {
+        int st = uk_eigs_lowest(r->A, -r->sigma, n, 0.0, val, vec);
+        return st == UK_OK ? UK_OK : uk_error_prefix("linear roof: the lowest modes");
+    }
+    double *dense = calloc(nd * nd, sizeof *dense);
+    UK_CHECK(dense, UK_ERR_NOMEM, "linear roof: out of memory for %zu coordinates", nd);
     int status = UK_OK;
-    size_t nm = 0;
-    if (nd <= UK_MODAL_DENSE_MAX) {
-        /* a small roof: LAPACK on the dense matrix beats Lanczos asking for half the spectrum */
-        double *dense = calloc(nd * nd, sizeof *dense);
-        val = malloc(cap * sizeof *val);
-        vec = malloc(cap * nd * sizeof *vec);
-        UK_CHECK_GOTO(dense && val && vec, UK_ERR_NOMEM, "linear roof: out of memory for %zu coordinates", nd);
-        for (size_t j = 0; j < nd && status == UK_OK; j++) {
-            vec[j] = 1.0; /* column j of As through a unit vector (vec as scratch) */
-            memset(vec, 0, nd * sizeof *vec);
-            vec[j] = 1.0;
-            status = uk_sparse_mul(As, 1.0, vec, 0.0, &dense[j * nd]);
-        }
-        int m = 0;
-        if (status == UK_OK)
-            status = uk_dense_sym_eig_below((int)nd, dense, (int)nd, lambda_c, (int)cap, &m, val, vec, (int)nd);
-        free(dense);
-        if (status != UK_OK) goto cleanup;
-        nm = (size_t)m;
-        r->rep.capped = nm == cap;
-    } else {
-        for (;;) {
-            free(val);
-            free(vec);
-            val = malloc(nev * sizeof *val);
-            vec = malloc(nev * nd * sizeof *vec);
-            UK_CHECK_GOTO(val && vec, UK_ERR_NOMEM, "linear roof: out of memory for %zu modes of %zu coordinates",
-                          nev, nd);
-            int st = uk_eigs_lowest(As, -r->sigma, nev, 0.0, val, vec);
-            if (st != UK_OK) {
-                status = uk_error_prefix("linear roof: the modes");
-                goto cleanup;
-            }
-            if (val[nev - 1] >= lambda_c || nev == cap) break;
-            nev = 2 * nev < cap ? 2 * nev : cap;
-        }
-        while (nm < nev && val[nm] <= lambda_c) nm++;
-        r->rep.capped = nm == nev && val[nev - 1] < lambda_c;
+    for (size_t j = 0; j < nd && status == UK_OK; j++) {
+        memset(vec, 0, nd * sizeof *vec); /* column j of A through a unit vector */
+        vec[j] = 1.0;
+        status = uk_sparse_mul(r->A, 1.0, vec, 0.0, &dense[j * nd]);
     }
-    if (nm == 0) nm = 1;
-    r->nm = nm;
-    /* Rayleigh-Ritz: B = Psi^T A Psi, B = Y L Y^T, modes Psi Y */
-    int lwork = 0;
-    UK_CALL_GOTO(uk_dense_sym_eig_lwork((int)nm, &lwork));
-    UK_CHECK_GOTO((avec = malloc(nd * nm * sizeof *avec)) && (B = malloc(nm * nm * sizeof *B)) &&
-                      (work = malloc((size_t)lwork * sizeof *work)) && (ritz = malloc(nd * nm * sizeof *ritz)),
-                  UK_ERR_NOMEM, "linear roof: out of memory for the Ritz step of %zu modes", nm);
-    for (size_t k = 0; k < nm; k++) UK_CALL_GOTO(uk_sparse_mul(r->A, 1.0, &vec[k * nd], 0.0, &avec[k * nd]));
-    uk_dense_gemm_tn((int)nm, (int)nm, (int)nd, 1.0, vec, (int)nd, avec, (int)nd, 0.0, B, (int)nm);
-    for (size_t a = 0; a < nm; a++) /* symmetric to round-off */
-        for (size_t b = a + 1; b < nm; b++) B[b * nm + a] = B[a * nm + b] = 0.5 * (B[b * nm + a] + B[a * nm + b]);
-    UK_CALL_GOTO(uk_dense_sym_eig((int)nm, B, (int)nm, val, work, lwork));
-    uk_dense_gemm((int)nd, (int)nm, (int)nm, 1.0, vec, (int)nd, B, (int)nm, 0.0, ritz, (int)nd);
-    UK_CHECK_GOTO((r->phit = malloc(n3 * nm * sizeof *r->phit)) && (r->phir = malloc(n3 * nm * sizeof *r->phir)) &&
-                      (r->w2 = malloc(nm * sizeof *r->w2)) && (r->freq = malloc(nm * sizeof *r->freq)),
-                  UK_ERR_NOMEM, "linear roof: out of memory for %zu modes", nm);
-    const double zero = 1e-10 * lambda_c;
-    r->n_zero = 0;
-    for (size_t k = 0; k < nm; k++) {
-        r->w2[k] = val[k] < zero ? 0.0 : val[k];
-        if (r->w2[k] == 0.0 && r->n_zero == k) r->n_zero++;
-        r->freq[k] = sqrt(r->w2[k]) / (2.0 * M_PI);
-        for (size_t p = 0; p < r->np; p++)
-            for (int d = 0; d < 3; d++) {
-                r->phit[k * n3 + 3 * p + d] = ritz[k * nd + 6 * p + d] / r->msq[6 * p + d];
-                r->phir[k * n3 + 3 * p + d] = ritz[k * nd + 6 * p + 3 + d] / r->msq[6 * p + 3 + d];
-            }
-    }
-    r->rep.modes = nm;
-    r->rep.highest = r->freq[nm - 1];
-    for (size_t k = 0; k < nm; k++)
-        if (r->freq[k] > 0.01) {
-            r->rep.lowest_flexible = r->freq[k];
-            break;
-        }
-cleanup:
-    free(val);
-    free(vec);
-    free(avec);
-    free(B);
-    free(work);
-    free(ritz);
+    int m = 0;
+    if (status == UK_OK) status = uk_dense_sym_eig_below((int)nd, dense, (int)nd, INFINITY, (int)n, &m, val, vec, (int)nd);
+    free(dense);
     return status;
 }
 
-/* The springs' frequency (Hz) of a bending wave cos(k x) (and cos(k y))
- * over the roof, from its Rayleigh quotient with the particles turning with
- * the slope (the smaller of the two senses): the stiffness the basis must
- * reach to follow the shortest wave the liquid mesh carries. */
-static double wave_frequency(const modal_roof *r, const uk_sparse *Ks, double k)
+/* The basis (docs/theory.md, "The linear roof"): load-dependent Ritz
+ * vectors.  The liquid loads the roof through its bottom particles at the
+ * resolution of the surface mesh, so the span holds the static response to
+ * a vertical load on each patch of bottom particles one surface element
+ * across, the static response to the base excitation along x, y and z, and
+ * the roof's lowest modes (rigid-body and the first flexible ones); then
+ * Rayleigh-Ritz with the whole stiffness (springs, seal, buoyancy).  Whatever
+ * the roof's mass and stiffness, the basis follows every pattern the liquid
+ * can push, and a static load of those patterns is exact.  Modes above
+ * opt.cutoff (when given) are left to the static correction. */
+static int reduce(modal_roof *r, const uk_roof *roof, double lambda_c)
 {
-    double best = INFINITY;
-    double *u = calloc(r->nd, sizeof *u), *ku = calloc(r->nd, sizeof *ku);
-    if (!u || !ku) {
-        free(u);
-        free(ku);
-        return best;
-    }
-    for (int axis = 0; axis < 2; axis++)
-        for (int sense = -1; sense <= 1; sense += 2) {
-            double num = 0.0, den = 0.0;
-            for (size_t p = 0; p < r->np; p++) {
-                const double s = r->xp[3 * p + axis];
-                memset(&u[6 * p], 0, 6 * sizeof *u);
-                u[6 * p + 2] = cos(k * s);
-                /* the slope turns the particle about the other horizontal axis */
-                u[6 * p + 3 + (1 - axis)] = (axis == 0 ? 1.0 : -1.0) * sense * k * sin(k * s);
-            }
-            if (uk_sparse_mul(Ks, 1.0, u, 0.0, ku) != UK_OK) continue;
-            for (size_t i = 0; i < r->nd; i++) {
-                num += u[i] * ku[i];
-                den += r->msq[i] * r->msq[i] * u[i] * u[i];
-            }
-            if (den > 0.0) best = fmin(best, sqrt(fmax(num / den, 0.0)) / (2.0 * M_PI));
+    const size_t nd = r->nd, n3 = 3 * r->np, np = r->np;
+    const size_t n_low = nd - 1 < UK_MODAL_LOW ? nd - 1 : UK_MODAL_LOW;
+    int status = UK_OK;
+    double *V = NULL, *AV = NULL, *G = NULL, *gw = NULL, *work = NULL, *lowv = NULL;
+    int32_t *patch_of = NULL;
+    /* the patches: a square grid of the patch size over the bottom particles */
+    double lo[2] = {INFINITY, INFINITY};
+    for (size_t p = 0; p < np; p++)
+        if (roof->layer[p] == 0)
+            for (int d = 0; d < 2; d++) lo[d] = fmin(lo[d], r->xp[3 * p + d]);
+    const double h = r->opt.patch > 0.0 ? r->opt.patch : INFINITY;
+    UK_CHECK_GOTO(patch_of = malloc(np * sizeof *patch_of), UK_ERR_NOMEM, "linear roof: out of memory");
+    size_t n_patch = 0;
+    {
+        int64_t nx = 0;
+        for (size_t p = 0; p < np; p++)
+            if (roof->layer[p] == 0) nx = (int64_t)fmax((double)nx, floor((r->xp[3 * p] - lo[0]) / h) + 1);
+        /* number the patches that hold a particle */
+        int64_t ny = 0;
+        for (size_t p = 0; p < np; p++)
+            if (roof->layer[p] == 0) ny = (int64_t)fmax((double)ny, floor((r->xp[3 * p + 1] - lo[1]) / h) + 1);
+        int32_t *id = malloc((size_t)(nx * ny > 0 ? nx * ny : 1) * sizeof *id);
+        UK_CHECK_GOTO(id, UK_ERR_NOMEM, "linear roof: out of memory for %lld patches", (long long)(nx * ny));
+        for (int64_t k = 0; k < nx * ny; k++) id[k] = -1;
+        for (size_t p = 0; p < np; p++) {
+            patch_of[p] = -1;
+            if (roof->layer[p] != 0) continue;
+            const int64_t ix = (int64_t)floor((r->xp[3 * p] - lo[0]) / h), iy = (int64_t)floor((r->xp[3 * p + 1] - lo[1]) / h);
+            int32_t *slot = &id[ix * ny + iy];
+            if (*slot < 0) *slot = (int32_t)n_patch++;
+            patch_of[p] = *slot;
         }
-    free(u);
-    free(ku);
-    return best;
+        free(id);
+    }
+    /* the vectors, mass-scaled: y = (A + sigma)^-1 M^-1/2 F */
+    size_t nv = n_low + n_patch + 3;
+    if (nv > nd) nv = nd;
+    UK_CHECK_GOTO((V = calloc(nd * nv, sizeof *V)) && (lowv = malloc(n_low * sizeof *lowv)), UK_ERR_NOMEM,
+                  "linear roof: out of memory for %zu basis vectors of %zu coordinates", nv, nd);
+    UK_CALL_GOTO(lowest_modes(r, n_low, lowv, V));
+    size_t k = n_low;
+    for (size_t q = 0; q < n_patch + 3 && k < nv; q++, k++) {
+        double *y = &V[k * nd];
+        for (size_t p = 0; p < np; p++) {
+            if (q < n_patch) {
+                if (patch_of[p] == (int32_t)q) y[6 * p + 2] = 1.0 / r->msq[6 * p + 2];
+            } else {
+                y[6 * p + (q - n_patch)] = r->msq[6 * p + (q - n_patch)]; /* M e_d / M^1/2 */
+            }
+        }
+        UK_CALL_GOTO(uk_sparse_solve(r->fac, y, y));
+    }
+    nv = k;
+    /* orthonormalise (the Gram matrix's eigenvectors; dependent vectors dropped) */
+    int lwork = 0;
+    UK_CALL_GOTO(uk_dense_sym_eig_lwork((int)nv, &lwork));
+    UK_CHECK_GOTO((G = malloc(nv * nv * sizeof *G)) && (gw = malloc(nv * sizeof *gw)) &&
+                      (work = malloc((size_t)lwork * sizeof *work)) && (AV = malloc(nd * nv * sizeof *AV)),
+                  UK_ERR_NOMEM, "linear roof: out of memory for the Ritz step of %zu vectors", nv);
+    for (size_t c = 0; c < nv; c++) { /* scale each to unit length first: the Gram matrix's range */
+        double nn = 0.0;
+        for (size_t i = 0; i < nd; i++) nn += V[c * nd + i] * V[c * nd + i];
+        nn = nn > 0.0 ? 1.0 / sqrt(nn) : 0.0;
+        for (size_t i = 0; i < nd; i++) V[c * nd + i] *= nn;
+    }
+    uk_dense_gemm_tn((int)nv, (int)nv, (int)nd, 1.0, V, (int)nd, V, (int)nd, 0.0, G, (int)nv);
+    UK_CALL_GOTO(uk_dense_sym_eig((int)nv, G, (int)nv, gw, work, lwork));
+    size_t first = 0;
+    while (first < nv && gw[first] <= 1e-10 * gw[nv - 1]) first++;
+    const size_t nb = nv - first;
+    for (size_t c = 0; c < nb; c++)
+        for (size_t i = 0; i < nv; i++) G[c * nv + i] = G[(first + c) * nv + i] / sqrt(gw[first + c]);
+    uk_dense_gemm((int)nd, (int)nb, (int)nv, 1.0, V, (int)nd, G, (int)nv, 0.0, AV, (int)nd); /* AV: the orthonormal basis */
+    double *Q = AV;
+    AV = V; /* reuse: A Q */
+    V = Q;
+    for (size_t c = 0; c < nb; c++) UK_CALL_GOTO(uk_sparse_mul(r->A, 1.0, &V[c * nd], 0.0, &AV[c * nd]));
+    /* Rayleigh-Ritz: B = Q^T A Q = Y L Y^T, modes Q Y */
+    uk_dense_gemm_tn((int)nb, (int)nb, (int)nd, 1.0, V, (int)nd, AV, (int)nd, 0.0, G, (int)nb);
+    for (size_t a = 0; a < nb; a++)
+        for (size_t b = a + 1; b < nb; b++) G[b * nb + a] = G[a * nb + b] = 0.5 * (G[b * nb + a] + G[a * nb + b]);
+    UK_CALL_GOTO(uk_dense_sym_eig((int)nb, G, (int)nb, gw, work, lwork));
+    size_t nm = nb;
+    if (lambda_c > 0.0) {
+        nm = 0;
+        while (nm < nb && gw[nm] <= lambda_c) nm++;
+        if (nm == 0) nm = 1;
+    }
+    r->nm = nm;
+    uk_dense_gemm((int)nd, (int)nm, (int)nb, 1.0, V, (int)nd, G, (int)nb, 0.0, AV, (int)nd);
+    UK_CHECK_GOTO((r->phit = malloc(n3 * nm * sizeof *r->phit)) && (r->phir = malloc(n3 * nm * sizeof *r->phir)) &&
+                      (r->w2 = malloc(nm * sizeof *r->w2)) && (r->freq = malloc(nm * sizeof *r->freq)),
+                  UK_ERR_NOMEM, "linear roof: out of memory for %zu modes", nm);
+    const double zero = 1e-10 * gw[nb - 1];
+    r->n_zero = 0;
+    for (size_t m = 0; m < nm; m++) {
+        r->w2[m] = gw[m] < zero ? 0.0 : gw[m];
+        if (r->w2[m] == 0.0 && r->n_zero == m) r->n_zero++;
+        r->freq[m] = sqrt(r->w2[m]) / (2.0 * M_PI);
+        for (size_t p = 0; p < np; p++)
+            for (int d = 0; d < 3; d++) {
+                r->phit[m * n3 + 3 * p + d] = AV[m * nd + 6 * p + d] / r->msq[6 * p + d];
+                r->phir[m * n3 + 3 * p + d] = AV[m * nd + 6 * p + 3 + d] / r->msq[6 * p + 3 + d];
+            }
+    }
+    r->rep.modes = nm;
+    r->rep.patches = n_patch;
+    r->rep.highest = r->freq[nm - 1];
+    for (size_t m = 0; m < nm; m++)
+        if (r->freq[m] > 0.01) {
+            r->rep.lowest_flexible = r->freq[m];
+            break;
+        }
+cleanup:
+    free(V);
+    free(AV);
+    free(G);
+    free(gw);
+    free(work);
+    free(lowv);
+    free(patch_of);
+    return status;
 }
 
 /* Modal damping Phi^T C Phi, the base excitation's and the buoyancy's modal forces. */
@@ -757,8 +786,7 @@ int uk_roof_modal_create(uk_edem *sys, const uk_roof *roof, double gravity, cons
     *out = NULL;
     const double t0 = now_s();
     int status = UK_OK;
-    uk_triplets tk = {0}, tc = {0}, ts = {0};
-    uk_sparse *Ks = NULL;
+    uk_triplets tk = {0}, tc = {0};
     uk_roof_model *model = NULL;
     modal_roof *r = calloc(1, sizeof *r);
     if (!r) {
@@ -768,7 +796,6 @@ int uk_roof_modal_create(uk_edem *sys, const uk_roof *roof, double gravity, cons
     r->sys = sys;
     UK_CHECK_GOTO(opt, UK_ERR_INPUT, "linear roof: no options");
     r->opt = *opt;
-    if (r->opt.max_modes == 0) r->opt.max_modes = 1500;
     if (!(r->opt.strain_limit > 0.0)) r->opt.strain_limit = 0.01;
     if (!(r->opt.rotation_limit > 0.0)) r->opt.rotation_limit = 0.02;
     const size_t np = uk_edem_count(sys), nd = 6 * np;
@@ -818,33 +845,37 @@ int uk_roof_modal_create(uk_edem *sys, const uk_roof *roof, double gravity, cons
         uk_edem_seal_info(sys, &sr);
         r->con.seal = sr.particles > 0;
     }
-    /* the tangent matrices: the springs and seal alone, and with the buoyancy */
+    /* the tangent matrices (springs, seal, buoyancy), mass-scaled, and the factor */
     UK_CALL_GOTO(uk_triplets_init(&tk, nd, 80 * np));
     UK_CALL_GOTO(uk_triplets_init(&tc, nd, 16));
-    UK_CALL_GOTO(uk_triplets_init(&ts, nd, 80 * np));
     UK_CALL_GOTO(uk_edem_tangent(sys, UK_EDEM_TANGENT_ALL, &tk, &tc));
-    UK_CALL_GOTO(uk_edem_tangent(sys, UK_EDEM_TANGENT_SPRINGS | UK_EDEM_TANGENT_SEAL, &ts, NULL));
     UK_CALL_GOTO(uk_sparse_create(&tk, &r->K));
-    UK_CALL_GOTO(uk_sparse_create(&ts, &Ks));
     if (tc.count > 0) UK_CALL_GOTO(uk_sparse_create(&tc, &r->C));
-    /* the cut-off: given, or the larger of a multiple of the mesh's liquid
-     * frequency and the springs' frequency of the mesh's shortest wave */
-    r->rep.wave = opt->wavenumber > 0.0 ? wave_frequency(r, Ks, opt->wavenumber) : 0.0;
-    double fc = opt->cutoff;
-    if (!(fc > 0.0)) fc = fmax(opt->factor * opt->mesh_frequency, opt->wave_factor * r->rep.wave);
-    UK_CHECK_GOTO(fc > 0.0 && isfinite(fc), UK_ERR_INPUT,
-                  "linear roof: no cut-off frequency (give roof.cutoff_frequency in Hz)");
-    r->rep.cutoff = fc;
-    uk_sparse_destroy(&Ks);
-    for (size_t k = 0; k < tk.count; k++) tk.v[k] /= r->msq[tk.i[k]] * r->msq[tk.j[k]];
-    for (size_t k = 0; k < ts.count; k++) ts.v[k] /= r->msq[ts.i[k]] * r->msq[ts.j[k]];
+    double kmax = 0.0;
+    for (size_t k = 0; k < tk.count; k++) {
+        tk.v[k] /= r->msq[tk.i[k]] * r->msq[tk.j[k]];
+        if (tk.i[k] == tk.j[k]) kmax = fmax(kmax, tk.v[k]);
+    }
     UK_CALL_GOTO(uk_sparse_create(&tk, &r->A));
-    UK_CALL_GOTO(uk_sparse_create(&ts, &Ks));
-    const double lambda_c = pow(2.0 * M_PI * fc, 2.0);
-    r->sigma = 1e-6 * lambda_c;
+    /* a shift far below the roof's frequencies of interest, far above round-off of the stiffest */
+    r->sigma = 1e-9 * kmax;
     UK_CALL_GOTO(uk_sparse_factor_create(r->A, r->sigma, &r->fac));
     r->rep.factor_nonzeros = uk_sparse_factor_nonzeros(r->fac);
-    UK_CALL_GOTO(reduce(r, Ks, lambda_c));
+    /* the cut-off: given, or the larger of a multiple of the mesh's liquid
+     * frequency and of the lightest bottom particle's heave on the buoyancy
+     * (a light roof's patterns are fast dry, slow in the liquid: kept) */
+    {
+        uk_triplets tb;
+        UK_CALL_GOTO(uk_triplets_init(&tb, nd, np));
+        int st = uk_edem_tangent(sys, UK_EDEM_TANGENT_BUOYANCY, &tb, NULL);
+        for (size_t k = 0; st == UK_OK && k < tb.count; k++)
+            r->rep.heave = fmax(r->rep.heave, sqrt(tb.v[k] / r->m[tb.i[k] / 6]) / (2.0 * M_PI));
+        uk_triplets_free(&tb);
+        UK_CALL_GOTO(st);
+    }
+    r->rep.cutoff = opt->cutoff > 0.0 ? opt->cutoff : fmax(UK_MODAL_MESH_FACTOR * opt->mesh_frequency,
+                                                           UK_MODAL_HEAVE_FACTOR * r->rep.heave);
+    UK_CALL_GOTO(reduce(r, roof, r->rep.cutoff > 0.0 ? pow(2.0 * M_PI * r->rep.cutoff, 2.0) : 0.0));
     const size_t nm = r->nm;
     ALLOC(r->q, nm);
     ALLOC(r->qd, nm);
@@ -869,8 +900,7 @@ int uk_roof_modal_create(uk_edem *sys, const uk_roof *roof, double gravity, cons
 cleanup:
     uk_triplets_free(&tk);
     uk_triplets_free(&tc);
-    uk_triplets_free(&ts);
-    uk_sparse_destroy(&Ks);
+
     if (r) modal_free(r);
     return status;
 }

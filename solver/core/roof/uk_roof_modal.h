@@ -24,12 +24,10 @@
 #include "uk_roof_model.h"
 
 typedef struct {
-    double cutoff;          /* Hz: the spring modes below it are kept (0: the default below) */
-    double mesh_frequency;  /* Hz, the highest liquid frequency the surface mesh resolves */
-    double wavenumber;      /* 1/m, that wave's wavenumber pi / surface size */
-    double factor;          /* default cut-off: factor x mesh_frequency ... */
-    double wave_factor;     /* ... or wave_factor x the springs' frequency of that wave, the larger */
-    size_t max_modes;       /* at most this many modes (0 = 1500) */
+    double patch;           /* m, the load patches' size: the surface mesh's element (the liquid's resolution) */
+    double cutoff;          /* Hz: Ritz modes above it are left to the static correction (0: the default, */
+    double mesh_frequency;  /* Hz:  the larger of 4 x this, the highest liquid frequency of the surface mesh, */
+                            /*      and 3 x the fastest bottom particle's heave on its buoyancy alone) */
     double strain_limit;    /* -, largest bond strain the monitor accepts (0 = 0.01) */
     double rotation_limit;  /* rad, largest particle rotation the monitor accepts (0 = 0.02) */
 } uk_roof_modal_options;
@@ -39,10 +37,10 @@ typedef struct {
     size_t dofs;            /* 6 per particle */
     size_t modes;           /* kept */
     double cutoff;          /* Hz used */
-    double wave;            /* Hz, the springs' frequency of the mesh's shortest wave (0: not given) */
+    double heave;           /* Hz, the fastest bottom particle's heave on its buoyancy alone */
+    size_t patches;         /* load patches in the basis */
     double highest;         /* Hz, highest kept mode */
     double lowest_flexible; /* Hz, lowest mode above 0.01 Hz */
-    int capped;             /* 1: max_modes reached below the cut-off */
     size_t factor_nonzeros; /* of the shifted stiffness' Cholesky factor */
     double setup_s;         /* s, wall time of the linearisation and the modes */
 } uk_roof_modal_report;

@@ -55,10 +55,10 @@ static int plan_roof_model(const uk_scene *s, const uk_roof *roof, uk_plan *p)
         p->roof_modes = mr->modes;
         p->roof_cutoff = mr->cutoff;
         p->roof_highest = mr->highest;
-        p->roof_capped = mr->capped;
         p->roof_setup_s = mr->setup_s;
         p->roof_mesh_frequency = uk_setup_mesh_frequency(s);
-        p->roof_wave = mr->wave;
+        p->roof_patches = mr->patches;
+        p->roof_heave = mr->heave;
     }
     p->n_particles = uk_roof_model_count(m);
     p->n_bonds = uk_roof_model_bond_count(m);
@@ -214,19 +214,20 @@ void uk_plan_describe(const uk_plan *p, const uk_scene *s, const uk_mesh *mesh, 
     if (p->roof) {
         ADD("  roof model %s (%s)\n", p->roof_linear ? "linear" : "EDEM", p->roof_reason ? p->roof_reason : "");
         if (p->roof_linear) {
-            ADD("  roof       linear %s: %zu particles, %zu pore springs linearised at rest; %zu modes of the springs\n"
-                "             below the cut-off, the buoyancy added in their span (Rayleigh-Ritz): modes up to %.4g Hz\n",
-                uk_roof_type_name(s->roof.type), p->n_particles, p->n_bonds, p->roof_modes, p->roof_highest);
+            ADD("  roof       linear %s: %zu particles, %zu pore springs linearised at rest; %zu modes from the\n"
+                "             static response to a load on each of %zu patches of %g m (the surface mesh's size), to the\n"
+                "             base excitation, and the %d lowest modes (Rayleigh-Ritz), kept up to %.4g Hz\n",
+                uk_roof_type_name(s->roof.type), p->n_particles, p->n_bonds, p->roof_modes, p->roof_patches,
+                s->mesh.surface_size, 24, p->roof_highest);
             if (s->roof.cutoff_frequency > 0.0)
-                ADD("             cut-off %.4g Hz (roof.cutoff_frequency)\n", p->roof_cutoff);
+                ADD("             modes above %.4g Hz left to the static correction (roof.cutoff_frequency)\n",
+                    p->roof_cutoff);
             else
-                ADD("             cut-off %.4g Hz: the larger of %g x %.4g Hz (the highest liquid frequency of the %g m\n"
-                    "             surface mesh) and %g x %.4g Hz (the springs' frequency of that mesh's shortest wave)\n",
-                    p->roof_cutoff, UK_SETUP_CUTOFF_FACTOR, p->roof_mesh_frequency, s->mesh.surface_size,
-                    UK_SETUP_WAVE_FACTOR, p->roof_wave);
-            if (p->roof_capped)
-                ADD("             the mode count (1500) capped the basis below the cut-off: roof.model: edem is safer\n");
-            ADD("             static correction of the modes left out at each record; modes in %.2f s;\n"
+                ADD("             modes above %.4g Hz left to the static correction: the larger of 4 x %.4g Hz (the\n"
+                    "             highest liquid frequency of the surface mesh) and 3 x %.4g Hz (a bottom particle's heave\n"
+                    "             on its buoyancy alone)\n",
+                    p->roof_cutoff, p->roof_mesh_frequency, p->roof_heave);
+            ADD("             static correction of what the modes leave out at each record; modes in %.2f s;\n"
                 "             monitor: rim gap open, bond strain < %g, rotation < %g rad (roof.model: edem otherwise)\n",
                 p->roof_setup_s, s->roof.strain_limit > 0.0 ? s->roof.strain_limit : 0.01,
                 s->roof.rotation_limit > 0.0 ? s->roof.rotation_limit : 0.02);

@@ -42,8 +42,8 @@ typedef struct uk_plan {
     const char *roof_reason; /* why that model (static text) */
     size_t roof_modes;     /* linear roof: modes kept */
     double roof_cutoff, roof_highest, roof_mesh_frequency; /* Hz: cut-off, highest kept mode, the mesh's liquid limit */
-    double roof_wave;      /* Hz, the roof springs' frequency of the mesh's shortest wave */
-    int roof_capped;       /* linear roof: the mode count, not the cut-off, set the basis */
+    size_t roof_patches;   /* linear roof: load patches in its basis */
+    double roof_heave;     /* Hz, linear roof: the fastest bottom particle's heave on its buoyancy */
     double roof_setup_s;   /* s, linearisation and modes */
     size_t seal_particles; /* rim particles carrying the seal (0 = no seal) */
     int seal_layers;       /* their layers */

@@ -131,11 +131,9 @@ int uk_setup_roof_model(const uk_scene *scene, const uk_roof *roof, int wall_con
     UK_CALL(uk_edem_create(roof, &ep, &sys));
     if (uk_setup_roof_choice(scene, NULL) == UK_ROOF_MODEL_LINEAR) {
         const double h = scene->mesh.surface_size > 0.0 ? scene->mesh.surface_size : scene->mesh.size;
-        const uk_roof_modal_options mo = {.cutoff = scene->roof.cutoff_frequency,
+        const uk_roof_modal_options mo = {.patch = h,
+                                          .cutoff = scene->roof.cutoff_frequency,
                                           .mesh_frequency = uk_setup_mesh_frequency(scene),
-                                          .wavenumber = M_PI / h,
-                                          .factor = UK_SETUP_CUTOFF_FACTOR,
-                                          .wave_factor = UK_SETUP_WAVE_FACTOR,
                                           .strain_limit = scene->roof.strain_limit,
                                           .rotation_limit = scene->roof.rotation_limit};
         return uk_roof_modal_create(sys, roof, scene->gravity, &mo, out);

@@ -40,13 +40,6 @@ int uk_setup_roof_params(const uk_scene *scene, uk_edem_params *p);
  * two surface elements, sqrt(g k tanh(k H)) / 2 pi with k = pi / mesh.surface_size. */
 double uk_setup_mesh_frequency(const uk_scene *scene);
 
-/* The linear roof's default cut-off (Hz, docs/theory.md "The linear roof"):
- * the larger of UK_SETUP_CUTOFF_FACTOR x uk_setup_mesh_frequency and
- * UK_SETUP_WAVE_FACTOR x the roof springs' frequency of the mesh's shortest
- * wave; roof.cutoff_frequency replaces it. */
-#define UK_SETUP_CUTOFF_FACTOR 4.0
-#define UK_SETUP_WAVE_FACTOR 1.5
-
 /* The roof model the scene runs: roof.model, or for auto the linear roof
  * when the scene calls for nothing it leaves out (a BEM liquid with a linear
  * surface and the implicit coupling; a rim gap, so no wall contact at rest;
