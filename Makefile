@@ -4,6 +4,8 @@
 #   make test                                  build and run the test suite
 #   make run SCENE=scenes/x.yaml OUT=out/x     mesh -> solve -> post for one scene
 #   make mesh SCENE=... OUT=...                only the mesh stage (and its VTK view)
+#   make full-scale                            the full-size single-deck tank under the long-period
+#                                              record -> out/full-scale (the roof's solve takes days)
 #   make bench / make accuracy                 measurements written to docs/
 #   make deps                                  install missing Debian packages only
 #
@@ -21,7 +23,7 @@ MESH_BIN  := $(BIN)/ukiyane-mesh
 SOLVE_BIN := $(BIN)/ukiyane-solve
 POST_BIN  := $(BIN)/ukiyane-post
 
-.PHONY: all deps build test demo run mesh bench accuracy clean FORCE
+.PHONY: all deps build test demo run mesh full-scale bench accuracy clean FORCE
 
 all: build
 
@@ -46,6 +48,14 @@ demo: build
 	$(MAKE) --no-print-directory run SCENE=scenes/seed-floating-roof.yaml OUT=out/seed-floating-roof
 	@echo "demo: see out/seed-validation/wave_heights.png, out/seed-floating-roof/profiles.png and"
 	@echo "      roof_displacement.png; open out/*/vtk/*.vtk.series in ParaView"
+
+# The full-size tank (issue 14): a Tomakomai-class tank, R = 21.35 m, liquid
+# 18 m deep, with a single-deck roof of 8585 particles, under the synthetic
+# long-period record scenes/records/long-period-150s.csv.  Its steel roof's
+# stability limit (2e-6 s) makes the EDEM solve take days today; the roofless
+# twin, scenes/full-scale-no-roof.yaml, runs in seconds (make run SCENE=...).
+full-scale: build
+	$(MAKE) --no-print-directory run SCENE=scenes/full-scale-single-deck.yaml OUT=out/full-scale
 
 # ---- the pipeline ---------------------------------------------------------
 # The binaries are order-only prerequisites: `make build` runs first, and a
