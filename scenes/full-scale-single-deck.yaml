@@ -30,10 +30,12 @@
 #   time: 0.05 s liquid step (143 steps per T1; on the roofless twin 0.124 of
 #         the RK4 limit, and within 2 mm of a 0.01 s run's wall heights over
 #         150 s), 150 s, a record every 0.5 s
-#   roof step: the steel pontoon's stability limit is 2.0e-6 s (the plan): about
-#         50 000 roof sub-steps per liquid step, 1.5e8 in all; at the EDEM's
-#         4e6 particle-steps/s (docs/performance.md) that is 3.7 days of roof
-#         alone (make full-scale)
+#   roof step: the steel pontoon's stability limit is 2.0e-6 s (the plan; a
+#         rotation of a pontoon particle): 49 888 roof sub-steps of 1.0e-6 s per
+#         liquid step, 1.5e8 in all.  The EDEM alone runs this roof at 2.9e6
+#         particle-steps/s (one thread, on the hydrostatic stand-in), 150 s per
+#         liquid step: over 5 days for the 150 s, and the settling of the roof
+#         on its buoyancy before t = 0 (several seconds of roof time) hours more
 tank:
   shape: cylinder
   radius: 21.35            # m (D = 42.7 m)
