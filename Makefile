@@ -5,7 +5,7 @@
 #   make run SCENE=scenes/x.yaml OUT=out/x     mesh -> solve -> post for one scene
 #   make mesh SCENE=... OUT=...                only the mesh stage (and its VTK view)
 #   make full-scale                            the full-size single-deck tank under the long-period
-#                                              record -> out/full-scale (the roof's solve takes days)
+#                                              record -> out/full-scale (the linear roof, minutes)
 #   make bench / make accuracy                 measurements written to docs/
 #   make deps                                  install missing Debian packages only
 #
@@ -51,9 +51,10 @@ demo: build
 
 # The full-size tank (issue 14): a Tomakomai-class tank, R = 21.35 m, liquid
 # 18 m deep, with a single-deck roof of 8585 particles, under the synthetic
-# long-period record scenes/records/long-period-150s.csv.  Its steel roof's
-# stability limit (2e-6 s) makes the EDEM solve take days today; the roofless
-# twin, scenes/full-scale-no-roof.yaml, runs in seconds (make run SCENE=...).
+# long-period record scenes/records/long-period-150s.csv.  roof.model auto
+# runs it with the linear roof (minutes); with the EDEM (a steel roof's
+# 2e-6 s step) it takes days.  The roofless twin, scenes/full-scale-no-roof.yaml,
+# runs in seconds (make run SCENE=...).
 full-scale: build
 	$(MAKE) --no-print-directory run SCENE=scenes/full-scale-single-deck.yaml OUT=out/full-scale
 

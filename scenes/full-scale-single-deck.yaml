@@ -16,8 +16,9 @@
 #         solid (docs/theory.md, calibration)
 #   rim gap 0.25 m (one particle radius), a rim seal: K = 1e4 N/m^2 per metre
 #         of rim (an assumed order for a foam or shoe seal: 1 kN per metre of
-#         rim at 0.1 m compression), friction 0.3 on the shell; its sway period
-#         2 pi sqrt(m / (K pi R_roof)) is about 2 s, well below T1
+#         rim at 0.1 m compression); its sway period 2 pi sqrt(m / (K pi R_roof))
+#         is about 2 s, well below T1.  No seal friction: with it (e.g. 0.3)
+#         roof.model auto picks the EDEM, whose 2.0e-6 s step (below) takes days
 #   mesh: 2.0 m on wall and bottom, 1.2 m on the free surface (about 60
 #         elements along the first mode's wavelength 2 pi / k1 = 73 m), 0.25 m
 #         in the rim gap and next to it (mesh.gap_size = the gap's width): one
@@ -30,7 +31,9 @@
 #   time: 0.05 s liquid step (143 steps per T1; on the roofless twin 0.124 of
 #         the RK4 limit, and within 2 mm of a 0.01 s run's wall heights over
 #         150 s), 150 s, a record every 0.5 s
-#   roof step: the steel pontoon's stability limit is 2.0e-6 s (the plan; a
+#   roof model: auto picks the linear roof (150 modes up to 3.2 Hz, 74 s to
+#         find; 2 sub-steps of 0.025 s per liquid step; 7 liquid steps/s)
+#   EDEM (roof.model: edem): the steel pontoon's stability limit is 2.0e-6 s (a
 #         rotation of a pontoon particle): 49 888 roof sub-steps of 1.0e-6 s per
 #         liquid step, 1.5e8 in all.  The EDEM alone runs this roof at 2.9e6
 #         particle-steps/s (one thread, on the hydrostatic stand-in), 150 s per
@@ -70,7 +73,7 @@ roof:
   lattice: square
   rim_gap: 0.25            # m
   material: {young: 2.06e11, poisson: 0.3, thickness: 0.0045}   # steel; the deck a 4.5 mm plate
-  seal: {stiffness: 1.0e4, damping: 0.0, friction: 0.3}
+  seal: {stiffness: 1.0e4, damping: 0.0, friction: 0.0}   # friction > 0 needs the EDEM
   track:
     - {name: rim, x: 20.85, y: 0.0}        # the pontoon's outermost particle on +x
     - {name: center, x: 0.0, y: 0.0}
