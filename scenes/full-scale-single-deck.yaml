@@ -39,6 +39,10 @@
 #         particle-steps/s (one thread, on the hydrostatic stand-in), 150 s per
 #         liquid step: over 5 days for the 150 s, and the settling of the roof
 #         on its buoyancy before t = 0 (several seconds of roof time) hours more
+# Measured (make full-scale, one thread, linear roof): solve 772 s wall (setup
+# 315 s, modes 59 s), 2.4 GB; peak wall elevation in the gap 1.433 m (right,
+# 99.5 s; left 1.434 m; the roofless twin 1.366 m), the rim particle's heave
+# 1.481 m and sway 0.134 m of the 0.25 m gap (71 s), largest seal force 6.6e4 N.
 tank:
   shape: cylinder
   radius: 21.35            # m (D = 42.7 m)
