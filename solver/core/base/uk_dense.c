@@ -88,6 +88,13 @@ void uk_dense_gemv_t(int m, int n, double alpha, const double *a, int lda, const
     cblas_dgemv(CblasColMajor, CblasTrans, m, n, alpha, a, lda, x, 1, beta, y, 1);
 }
 
+void uk_dense_gemm_nt(int m, int n, int k, double alpha, const double *a, int lda, const double *b, int ldb,
+                      double beta, double *c, int ldc)
+{
+    if (m == 0 || n == 0) return;
+    cblas_dgemm(CblasColMajor, CblasNoTrans, CblasTrans, m, n, k, alpha, a, lda, b, ldb, beta, c, ldc);
+}
+
 void uk_dense_gemm_tn(int m, int n, int k, double alpha, const double *a, int lda, const double *b, int ldb,
                       double beta, double *c, int ldc)
 {

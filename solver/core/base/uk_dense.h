@@ -65,6 +65,10 @@ void uk_dense_gemv(int m, int n, double alpha, const double *a, int lda, const d
 /* y = alpha A^T x + beta y, A m x n (y has n entries). */
 void uk_dense_gemv_t(int m, int n, double alpha, const double *a, int lda, const double *x, double beta, double *y);
 
+/* C = alpha A B^T + beta C, A m x k, B n x k, C m x n. */
+void uk_dense_gemm_nt(int m, int n, int k, double alpha, const double *a, int lda, const double *b, int ldb,
+                      double beta, double *c, int ldc);
+
 /* C = alpha A^T B + beta C, A k x m, B k x n, C m x n. */
 void uk_dense_gemm_tn(int m, int n, int k, double alpha, const double *a, int lda, const double *b, int ldb,
                       double beta, double *c, int ldc);

@@ -251,11 +251,38 @@ static int build_added_mass(uk_couple *c)
                      (c->TR = calloc(nr * nr, sizeof *c->TR)),
                  UK_ERR_NOMEM, "couple: out of memory for the %zu x %zu added-mass system", na, na);
     double *pe = c->cb_rhs; /* nr scratch */
-    for (size_t j = 0; j < nr; j++) {
-        memset(pe, 0, nr * sizeof *pe);
-        pe[j] = 1.0;
-        uk_couple_impl_pressure_forces(c, pe, c->acc_tmp);
-        uk_couple_impl_node_accel(c, c->acc_tmp, 0, &c->T[j * nr]);
+    size_t nm = 0;
+    const double *phit = c->roof->ops->basis ? c->roof->ops->basis(c->roof->impl, &nm) : NULL;
+    if (phit) {
+        /* a modal roof: T = G G_w^T with G[i][k] the normal motion of node i
+         * in mode k (the map's rows) and G_w the same weighted by the node's
+         * area (its pressure's force): one product instead of nr */
+        double *G = malloc(nr * nm * sizeof *G), *Gw = malloc(nr * nm * sizeof *Gw);
+        UK_CHECK(G && Gw, UK_ERR_NOMEM, "couple: out of memory for the %zu x %zu modal map", nr, nm);
+        const size_t n3 = 3 * c->np;
+        const double *w = c->nodes->weight;
+        for (size_t k = 0; k < nm; k++)
+            for (size_t i = 0; i < nr; i++) {
+                const double *n = &c->nr_normal[3 * i];
+                double g = 0.0;
+                for (size_t q = c->w_start[i]; q < c->w_start[i + 1]; q++) {
+                    const double *ph = &phit[k * n3 + 3 * (size_t)c->w_part[q]];
+                    g += c->w_val[q] * (n[0] * ph[0] + n[1] * ph[1] + n[2] * ph[2]);
+                }
+                G[k * nr + i] = g;
+                Gw[k * nr + i] = g * w[c->rnode[i]];
+            }
+        /* T[i][j] = sum_k G[i][k] Gw[j][k] */
+        uk_dense_gemm_nt((int)nr, (int)nr, (int)nm, 1.0, G, (int)nr, Gw, (int)nr, 0.0, c->T, (int)nr);
+        free(G);
+        free(Gw);
+    } else {
+        for (size_t j = 0; j < nr; j++) {
+            memset(pe, 0, nr * sizeof *pe);
+            pe[j] = 1.0;
+            uk_couple_impl_pressure_forces(c, pe, c->acc_tmp);
+            uk_couple_impl_node_accel(c, c->acc_tmp, 0, &c->T[j * nr]);
+        }
     }
     /* T applied to a uniform pressure (the constraint force) */
     for (size_t i = 0; i < nr; i++) pe[i] = 1.0;

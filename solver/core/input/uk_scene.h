@@ -80,7 +80,7 @@ typedef struct {
     uk_roof_model_kind model;     /* roof.model (default auto) */
     double cutoff_frequency;      /* roof.cutoff_frequency: Hz, linear roof's highest mode (0 = the default) */
     double strain_limit;          /* roof.strain_limit: -, linear roof's monitor (0 = 0.01) */
-    double rotation_limit;        /* roof.rotation_limit: rad, linear roof's monitor (0 = 0.02) */
+    double rotation_limit;        /* roof.rotation_limit: rad, linear roof's monitor (0 = 0.05) */
     double particle_radius; /* m */
     double density;         /* kg/m^3, particle material */
     int layers;             /* plate: layers; single/double-deck: pontoon layers */

@@ -536,6 +536,13 @@ static int op_contacts_reset(void *impl)
 
 static void op_validity(const void *impl, uk_roof_validity *out) { *out = ((const modal_roof *)impl)->val; }
 
+static const double *op_basis(const void *impl, size_t *modes)
+{
+    const modal_roof *r = impl;
+    *modes = r->nm;
+    return r->phit;
+}
+
 static void modal_free(modal_roof *r)
 {
     if (!r) return;
@@ -575,6 +582,7 @@ static const uk_roof_ops modal_ops = {
     .contacts = op_contacts,
     .contacts_reset = op_contacts_reset,
     .accelerations = op_accelerations,
+    .basis = op_basis,
     .recover = op_recover,
     .validity = op_validity,
     .destroy = op_destroy,
@@ -797,7 +805,7 @@ int uk_roof_modal_create(uk_edem *sys, const uk_roof *roof, double gravity, cons
     UK_CHECK_GOTO(opt, UK_ERR_INPUT, "linear roof: no options");
     r->opt = *opt;
     if (!(r->opt.strain_limit > 0.0)) r->opt.strain_limit = 0.01;
-    if (!(r->opt.rotation_limit > 0.0)) r->opt.rotation_limit = 0.02;
+    if (!(r->opt.rotation_limit > 0.0)) r->opt.rotation_limit = 0.05;
     const size_t np = uk_edem_count(sys), nd = 6 * np;
     UK_CHECK_GOTO(np >= 2 && roof && roof->n == np, UK_ERR_INPUT,
                   "linear roof: needs the packed roof of the system (%zu particles)", np);
@@ -903,6 +911,11 @@ cleanup:
 
     if (r) modal_free(r);
     return status;
+}
+
+const uk_edem *uk_roof_modal_system(const uk_roof_model *roof)
+{
+    return roof && roof->ops == &modal_ops ? ((const modal_roof *)roof->impl)->sys : NULL;
 }
 
 const uk_roof_modal_report *uk_roof_modal_report_get(const uk_roof_model *roof)

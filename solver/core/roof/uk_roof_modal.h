@@ -29,7 +29,7 @@ typedef struct {
     double mesh_frequency;  /* Hz:  the larger of 4 x this, the highest liquid frequency of the surface mesh, */
                             /*      and 3 x the fastest bottom particle's heave on its buoyancy alone) */
     double strain_limit;    /* -, largest bond strain the monitor accepts (0 = 0.01) */
-    double rotation_limit;  /* rad, largest particle rotation the monitor accepts (0 = 0.02) */
+    double rotation_limit;  /* rad, largest particle rotation the monitor accepts (0 = 0.05: the linear kinematics err by about half of it) */
 } uk_roof_modal_options;
 
 /* What the reduction gave (for the plan). */
@@ -51,6 +51,10 @@ typedef struct {
  * balance. */
 int uk_roof_modal_create(uk_edem *sys, const uk_roof *roof, double gravity, const uk_roof_modal_options *opt,
                          uk_roof_model **out);
+
+/* The EDEM the linear roof linearises (its bonds, seal and walls), or NULL
+ * when roof is not the linear roof. */
+const uk_edem *uk_roof_modal_system(const uk_roof_model *roof);
 
 /* The reduction's report, or NULL when roof is not the linear roof. */
 const uk_roof_modal_report *uk_roof_modal_report_get(const uk_roof_model *roof);

@@ -97,6 +97,11 @@ typedef struct {
      * and loads, no base excitation).  EDEM: (state forces + f) / m; the
      * linear roof: through its modes.  The coupler's added mass uses it. */
     void (*accelerations)(const void *impl, const double *f, int state, double *a);
+    /* The translational rows of the mass-normalised modes Phi_t ([modes]
+     * columns of [n][3], column-major) when accelerations is Phi_t Phi_t^T f
+     * (the linear roof), so the coupler builds its added-mass operator by
+     * products with them; NULL otherwise (may be NULL). */
+    const double *(*basis)(const void *impl, size_t *modes);
     /* Before a record (may be NULL): the output state of the model at the
      * current time (the linear roof adds its static correction, recovers
      * bond forces and runs its validity monitor). */

@@ -72,6 +72,13 @@ static int plan_roof_model(const uk_scene *s, const uk_roof *roof, uk_plan *p)
         p->roof_dt_particle = rep.particle;
         p->roof_dt_rotation = rep.dt_rotation < rep.dt_translation;
         p->roof_dt_unsealed = rep.dt_unsealed;
+    }
+    if (mr) {
+        /* Verlet on the modes: no contacts to resolve, 0.9 of the limit */
+        p->couple.dt_safety = 0.9;
+        sys = uk_roof_modal_system(m);
+    }
+    if (sys) {
         uk_edem_seal_report sr;
         uk_edem_seal_info(sys, &sr);
         p->seal_particles = sr.particles;
@@ -230,7 +237,7 @@ void uk_plan_describe(const uk_plan *p, const uk_scene *s, const uk_mesh *mesh, 
             ADD("             static correction of what the modes leave out at each record; modes in %.2f s;\n"
                 "             monitor: rim gap open, bond strain < %g, rotation < %g rad (roof.model: edem otherwise)\n",
                 p->roof_setup_s, s->roof.strain_limit > 0.0 ? s->roof.strain_limit : 0.01,
-                s->roof.rotation_limit > 0.0 ? s->roof.rotation_limit : 0.02);
+                s->roof.rotation_limit > 0.0 ? s->roof.rotation_limit : 0.05);
             ADD("             stability limit %.4g s (the highest kept mode)\n", p->roof_dt_crit);
         } else {
             ADD("  roof       EDEM %s: %zu particles, %zu pore springs; stability limit %.4g s (particle %zu, %s)\n",
@@ -249,8 +256,12 @@ void uk_plan_describe(const uk_plan *p, const uk_scene *s, const uk_mesh *mesh, 
             ADD("  seal       K = %g N/m^2, C = %g N s/m^2, mu = %g on %zu rim particles (%d layer%s, rim %.4g m):\n",
                 sl->stiffness, sl->damping, sl->friction, p->seal_particles, p->seal_layers,
                 p->seal_layers == 1 ? "" : "s", p->seal_length);
-            ADD("             k_p %.4g to %.4g N/m, c_p %.4g to %.4g N s/m each; the limit without the seal %.4g s\n",
-                p->seal_k_min, p->seal_k_max, p->seal_c_min, p->seal_c_max, p->roof_dt_unsealed);
+            if (p->roof_linear)
+                ADD("             k_p %.4g to %.4g N/m, c_p %.4g to %.4g N s/m each; linear: radial spring and dashpot\n",
+                    p->seal_k_min, p->seal_k_max, p->seal_c_min, p->seal_c_max);
+            else
+                ADD("             k_p %.4g to %.4g N/m, c_p %.4g to %.4g N s/m each; the limit without the seal %.4g s\n",
+                    p->seal_k_min, p->seal_k_max, p->seal_c_min, p->seal_c_max, p->roof_dt_unsealed);
         } else if (s->roof.rim_gap > 0.0) {
             ADD("  seal       none (roof free to sway up to the rim gap of %g m; roof.seal sets one)\n", s->roof.rim_gap);
         } else {
