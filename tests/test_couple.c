@@ -608,6 +608,64 @@ static void test_limp_gap_unsealed_bounded(void **state)
     assert_true(r.beyond_wall < 0.5 * 0.02);
 }
 
+/* ---- the linear roof (roof.model: linear) on the same cases ---- */
+
+/* Light roofs in a sealed 1 cm gap: the linear roof against the limp-roof
+ * theory, as the EDEM above (its modes reach the patterns the liquid moves). */
+static void test_linear_light_roofs(void **state)
+{
+    (void)state;
+    const char *seal = ", seal: {stiffness: 1.0e4, damping: 0.0, friction: 0.0}";
+    const uk_verify_roof_case light = {.ms = 0.39, .gap = 0.01, .thickness = 0.01, .extra = seal, .model = "linear"};
+    const uk_verify_roof_case thin = {.ms = 5.8, .gap = 0.01, .thickness = 0.01, .extra = seal, .model = "linear"};
+    check_limp(&light, 6.0, 0.01, "linear roof, 1 cm gap, sealed, 0.39 kg/m^2", NULL);
+    check_limp(&thin, 6.0, 0.01, "linear roof, 1 cm gap, sealed, 5.8 kg/m^2", NULL);
+}
+
+/* A one-layer plate forced near its first coupled mode: the linear roof's
+ * heave and sway against the EDEM's, and the monitor holding. */
+static void test_linear_matches_edem_forced(void **state)
+{
+    (void)state;
+    uk_verify_roof_case c = {.ms = 20.0, .gap = 0.03, .r = 0.04, .young = 1e6, .mesh_size = 0.1, .amp = 0.02,
+                             .freq = 0.85};
+    uk_verify_roof_result e, l;
+    c.model = "edem";
+    if (uk_verify_roof_forced(&c, 3.0, &e) != UK_OK || e.status != UK_OK) fail_msg("%s", uk_error_message());
+    c.model = "linear";
+    if (uk_verify_roof_forced(&c, 3.0, &l) != UK_OK || l.status != UK_OK) fail_msg("%s", uk_error_message());
+    printf("forced plate, 3 s: heave EDEM %.5e m, linear %.5e m (%+.2f %%); sway %.4e / %.4e m; wall %.3g s / %.3g s; "
+           "linear held %d\n",
+           e.peak_heave, l.peak_heave, 100.0 * (l.peak_heave / e.peak_heave - 1.0), e.peak_sway, l.peak_sway, e.wall_s,
+           l.wall_s, l.linear_held);
+    assert_true(fabs(l.peak_heave / e.peak_heave - 1.0) < 0.01);
+    assert_true(fabs(l.peak_sway / e.peak_sway - 1.0) < 0.02);
+    assert_true(l.linear && l.linear_held);
+}
+
+/* The same plate shaken hard: its rim reaches the wall.  The monitor flags
+ * the closed gap when the linear roof's particle first reaches the wall,
+ * and the EDEM, run on the same case, touches the wall at about that time. */
+static void test_linear_monitor_gap_closes(void **state)
+{
+    (void)state;
+    uk_verify_roof_case c = {.ms = 20.0, .gap = 0.01, .r = 0.04, .young = 1e6, .mesh_size = 0.1, .amp = 0.6,
+                             .freq = 0.85};
+    uk_verify_roof_result e, l;
+    c.model = "linear";
+    if (uk_verify_roof_forced(&c, 3.0, &l) != UK_OK || l.status != UK_OK) fail_msg("%s", uk_error_message());
+    c.model = "edem";
+    if (uk_verify_roof_forced(&c, 3.0, &e) != UK_OK || e.status != UK_OK) fail_msg("%s", uk_error_message());
+    printf("hard-shaken plate, 1 cm gap: linear monitor flagged %s at t = %.2f s, the rim gap closed at %.2f s; the "
+           "linear rim at the wall at %.2f s; the EDEM's at %.2f s, %zu wall contacts\n",
+           l.linear_what ? l.linear_what : "-", l.linear_t, l.linear_gap_t, l.first_past_t, e.first_past_t,
+           e.wall_events);
+    assert_true(l.linear && !l.linear_held && l.linear_t <= l.linear_gap_t);
+    assert_true(l.linear_gap_t > 0.0 && fabs(l.linear_gap_t - l.first_past_t) < 0.011); /* the step it happened */
+    assert_true(e.wall_events > 0 && e.first_past_t > 0.0);
+    assert_true(fabs(e.first_past_t - l.linear_gap_t) < 0.1); /* 0.03 s measured */
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -618,6 +676,9 @@ int main(void)
         cmocka_unit_test(test_limp_full_cover_box),
         cmocka_unit_test(test_limp_gap_sealed),
         cmocka_unit_test(test_limp_gap_unsealed_bounded),
+        cmocka_unit_test(test_linear_light_roofs),
+        cmocka_unit_test(test_linear_matches_edem_forced),
+        cmocka_unit_test(test_linear_monitor_gap_closes),
         cmocka_unit_test(test_stability_heavy),
         cmocka_unit_test(test_light_implicit_vs_explicit),
         cmocka_unit_test(test_stiff_springs_at_limit),
@@ -629,5 +690,6 @@ int main(void)
         cmocka_unit_test(test_nl_light_deck),
         cmocka_unit_test(test_nl_errors),
     };
+    if (getenv("UK_TEST_FILTER")) cmocka_set_test_filter(getenv("UK_TEST_FILTER")); /* e.g. "test_linear_*" */
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -124,8 +124,11 @@ static void fill_result(const uk_verify_roof_case *c, const coupled *k, uk_verif
 }
 
 /* Largest motions from rest and how far a particle passed the wall, now, into the running maxima. */
-static void track_motion(const coupled *k, uk_verify_roof_result *out)
+static void track_motion(const coupled *k, double t, uk_verify_roof_result *out)
 {
+    /* the linear roof's output state (static correction, monitor) at every step */
+    uk_roof_model *m = (uk_roof_model *)uk_couple_roof_model(k->c);
+    if (m->ops->recover && m->ops->recover(m->impl) != UK_OK) return;
     const double *x = uk_couple_roof_positions(k->c);
     const uk_scene *s = k->scene;
     for (size_t i = 0; i < uk_couple_roof_count(k->c); i++) {
@@ -139,6 +142,7 @@ static void track_motion(const coupled *k, uk_verify_roof_result *out)
                                 ? fmax(fabs(p[0]) - 0.5 * s->tank.length, fabs(p[1]) - 0.5 * s->tank.width) + ri
                                 : hypot(p[0], p[1]) + ri - s->tank.radius;
         out->beyond_wall = fmax(out->beyond_wall, past);
+        if (past >= 0.0 && out->first_past_t < 0.0) out->first_past_t = t;
     }
 }
 
@@ -151,6 +155,15 @@ static void contacts(const coupled *k, uk_verify_roof_result *out)
     out->wall_events = rc.wall_events;
     out->wall_peak = rc.wall_peak;
     out->seal_peak = rc.seal_net_peak;
+    if (m->ops->validity) {
+        uk_roof_validity v;
+        m->ops->validity(m->impl, &v);
+        out->linear = v.checked;
+        out->linear_held = v.held;
+        out->linear_t = v.t;
+        out->linear_what = v.what;
+        out->linear_gap_t = v.gap_closed_t;
+    }
 }
 
 static double now_s(void)
@@ -187,6 +200,7 @@ static int run_case(const uk_verify_roof_case *c, double t_end, int free_vibrati
 {
     memset(out, 0, sizeof *out);
     out->beyond_wall = -INFINITY;
+    out->first_past_t = -1.0;
     out->f = -1.0;
     const double t0 = now_s(), dt = 0.01;
     coupled k;
@@ -211,7 +225,7 @@ static int run_case(const uk_verify_roof_case *c, double t_end, int free_vibrati
     for (size_t s = 0; status == UK_OK && s < (size_t)llround(t_end / dt); s++) {
         if ((status = uk_couple_step(k.c, (double)s * dt, dt, k.ex)) != UK_OK) break;
         if (free_vibration) count_crossing(&cc, &k, s, dt);
-        track_motion(&k, out);
+        track_motion(&k, (double)(s + 1) * dt, out);
     }
     out->status = status;
     contacts(&k, out);

@@ -37,6 +37,12 @@ typedef struct {
     size_t wall_events; /* particle-wall contacts made during the run */
     double wall_peak;   /* N, largest particle-wall contact force */
     double seal_peak;   /* N, largest net seal force */
+    double first_past_t; /* s, when a particle's surface first reached past the wall (< 0: never) */
+    int linear;          /* 1 when the linear roof ran: its monitor's findings below */
+    int linear_held;     /* 1 while its checks passed */
+    double linear_t;     /* s, its first violation */
+    const char *linear_what;
+    double linear_gap_t; /* s, when its monitor saw the rim gap close (< 0: never) */
     size_t particles, nodes;
     double wall_s;      /* s, setup and run */
     int status;         /* UK_OK, or the run's error (message in uk_error_message) */

@@ -319,6 +319,7 @@ static void monitor(modal_roof *r)
             v->gap_min = fmin(v->gap_min, c);
             if (c <= 0.0) {
                 touch = 1;
+                if (v->gap_closed_t < 0.0) v->gap_closed_t = r->time;
                 violation(r, p, "rim gap closed (a particle touches a wall)", c, 0.0);
             }
         }
@@ -898,6 +899,7 @@ int uk_roof_modal_create(uk_edem *sys, const uk_roof *roof, double gravity, cons
     r->val.checked = 1;
     r->val.held = 1;
     r->val.gap_min = INFINITY;
+    r->val.gap_closed_t = -1.0;
     r->rep.setup_s = now_s() - t0;
     UK_CHECK_GOTO(model = calloc(1, sizeof *model), UK_ERR_NOMEM, "linear roof: out of memory");
     model->ops = &modal_ops;

@@ -55,6 +55,7 @@ typedef struct {
     const char *what;     /* "rim gap closed", "bond strain", "rotation" */
     double value, limit;  /* the quantity and its limit (m, -, rad) */
     double gap_min;       /* m, smallest roof-wall clearance seen */
+    double gap_closed_t;  /* s, when a particle first touched a wall (< 0: never), whatever failed first */
     double strain_max;    /* -, largest bond strain seen */
     double rotation_max;  /* rad, largest particle rotation seen */
 } uk_roof_validity;
