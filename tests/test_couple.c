@@ -643,6 +643,23 @@ static void test_linear_matches_edem_forced(void **state)
     assert_true(l.linear && l.linear_held);
 }
 
+/* A 3-layer plate in free vibration: its columns carry the weight above
+ * them, and the pre-load's stiffness (the floating roof's metacentric term)
+ * lowers the coupled frequency by 1.6 %; the linear roof has it too. */
+static void test_linear_three_layers_free(void **state)
+{
+    (void)state;
+    uk_verify_roof_case c = {.ms = 30.0, .gap = 0.01, .layers = 3, .young = 1e6, .mesh_size = 0.1};
+    uk_verify_roof_result e, l;
+    c.model = "edem";
+    if (uk_verify_roof_free(&c, 3.0, &e) != UK_OK || e.status != UK_OK) fail_msg("%s", uk_error_message());
+    c.model = "linear";
+    if (uk_verify_roof_free(&c, 3.0, &l) != UK_OK || l.status != UK_OK) fail_msg("%s", uk_error_message());
+    printf("3-layer plate, 30 kg/m^2, free: f1 EDEM %.5f Hz, linear %.5f Hz (%+.3f %%); wall %.3g s / %.3g s\n", e.f,
+           l.f, 100.0 * (l.f / e.f - 1.0), e.wall_s, l.wall_s);
+    assert_true(fabs(l.f / e.f - 1.0) < 0.003);
+}
+
 /* The same plate shaken hard: its rim reaches the wall.  The monitor flags
  * the closed gap when the linear roof's particle first reaches the wall,
  * and the EDEM, run on the same case, touches the wall at about that time. */
@@ -678,6 +695,7 @@ int main(void)
         cmocka_unit_test(test_limp_gap_unsealed_bounded),
         cmocka_unit_test(test_linear_light_roofs),
         cmocka_unit_test(test_linear_matches_edem_forced),
+        cmocka_unit_test(test_linear_three_layers_free),
         cmocka_unit_test(test_linear_monitor_gap_closes),
         cmocka_unit_test(test_stability_heavy),
         cmocka_unit_test(test_light_implicit_vs_explicit),

@@ -83,6 +83,21 @@ int uk_edem_tangent(const uk_edem *s, unsigned parts, uk_triplets *K, uk_triplet
             g[6 + k] = 6 * j + (size_t)k;
         }
         bond_matrix(nrm, ai, aj, b->kn, b->ks, b->kb, b->kt, m);
+        /* the initial-stress stiffness of a pre-loaded spring: its force
+         * N0 = k_n (d - d0) along n turns with the axis, (N0 / d)(I - n n^T)
+         * on the relative displacement.  A column's pre-compression by the
+         * weight above makes it negative: a tilted column's weight pushes it
+         * further over (the floating roof's metacentric term, about 1.6 % of
+         * a 3-layer plate's first coupled frequency) */
+        const double g0 = b->kn * (dist - b->d0) / dist;
+        for (int r = 0; r < 3; r++)
+            for (int c = 0; c < 3; c++) {
+                const double gk = g0 * ((r == c ? 1.0 : 0.0) - nrm[r] * nrm[c]);
+                m[r][c] += gk;
+                m[6 + r][6 + c] += gk;
+                m[r][6 + c] -= gk;
+                m[6 + r][c] -= gk;
+            }
         UK_CALL(add_local(K, g, m));
         if (C) {
             bond_matrix(nrm, ai, aj, b->cn, b->cs, b->cb, b->ct, m);
