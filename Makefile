@@ -89,6 +89,7 @@ bench: build
 	$(BUILD)/bin/bench_edem $(BUILD)/performance-edem.md
 	{ echo; cat $(BUILD)/performance-edem.md; } >> docs/performance.md
 	@echo "appended the EDEM throughput to docs/performance.md"
+	bash bench/couple/linear.sh $(BUILD) docs/linear-roof.md
 
 accuracy: build
 	cmake --build $(BUILD) -j $(JOBS) --target accuracy

@@ -61,7 +61,13 @@ typedef struct {
     const double *fext;      /* the caller's forces of the last evaluation (kept buffer) */
     /* outputs (lazy) */
     double *x, *v, *rot, *f; /* [np][3] */
-    int x_ok, v_ok, recovered;
+    int x_ok, v_ok, recovered; /* 1: x (all rows and rot), v (all rows) valid; recovered: with the static correction */
+    int xw_ok, vw_ok;        /* 1: the wetted particles' rows of x, v valid */
+    int in_step;             /* 1 while the caller's force callback runs: it reads the wetted particles only */
+    size_t nw;               /* wetted (bottom-layer) particles: the coupler's forces and readings are theirs */
+    int32_t *wet;            /* [nw] their indices */
+    double *phitw;           /* [3nw][nm] their rows of phit */
+    double *tw;              /* [3nw] scratch */
     double *work, *work2;    /* [nd] */
     double *corr, *utot;     /* [nd] */
     double *wm;              /* [nm] */
@@ -95,7 +101,7 @@ static void update_x(modal_roof *r)
         }
     uk_dense_gemv(n3, nm, 1.0, r->phit, n3, r->q, 1.0, r->x);
     uk_dense_gemv(n3, nm, 1.0, r->phir, n3, r->q, 1.0, r->rot);
-    r->x_ok = 1;
+    r->x_ok = r->xw_ok = 1;
 }
 
 static void update_v(modal_roof *r)
@@ -103,7 +109,45 @@ static void update_v(modal_roof *r)
     if (r->v_ok) return;
     const int n3 = (int)(3 * r->np), nm = (int)r->nm;
     uk_dense_gemv(n3, nm, 1.0, r->phit, n3, r->qd, 0.0, r->v);
-    r->v_ok = 1;
+    r->v_ok = r->vw_ok = 1;
+}
+
+/* The wetted particles' rows of out = base + Phi_t c (base NULL: 0). */
+static void update_wet(modal_roof *r, const double *c, const double *base, double *out)
+{
+    const int nw3 = (int)(3 * r->nw);
+    uk_dense_gemv(nw3, (int)r->nm, 1.0, r->phitw, nw3, c, 0.0, r->tw);
+    for (size_t w = 0; w < r->nw; w++) {
+        const size_t p = (size_t)r->wet[w];
+        for (int d = 0; d < 3; d++) out[3 * p + d] = (base ? base[3 * p + d] + r->us[6 * p + d] : 0.0) + r->tw[3 * w + d];
+    }
+}
+
+/* Inside a step the caller reads the wetted particles only: their rows. */
+static const double *positions_now(modal_roof *r)
+{
+    if (r->in_step) {
+        if (!r->xw_ok && !r->x_ok) {
+            update_wet(r, r->q, r->xp, r->x);
+            r->xw_ok = 1;
+        }
+    } else {
+        update_x(r);
+    }
+    return r->x;
+}
+
+static const double *velocities_now(modal_roof *r)
+{
+    if (r->in_step) {
+        if (!r->vw_ok && !r->v_ok) {
+            update_wet(r, r->qd, NULL, r->v);
+            r->vw_ok = 1;
+        }
+    } else {
+        update_v(r);
+    }
+    return r->v;
 }
 
 /* Own modal accelerations at the state: -W^2 q - C_m q' + the buoyancy's a_z part. */
@@ -138,19 +182,9 @@ static size_t op_count(const void *impl) { return ((const modal_roof *)impl)->np
 static double op_time(const void *impl) { return ((const modal_roof *)impl)->time; }
 static const double *op_masses(const void *impl) { return ((const modal_roof *)impl)->m; }
 
-static const double *op_positions(const void *impl)
-{
-    modal_roof *r = (modal_roof *)impl; /* a cache of the state */
-    update_x(r);
-    return r->x;
-}
+static const double *op_positions(const void *impl) { return positions_now((modal_roof *)impl); /* a cache */ }
 
-static const double *op_velocities(const void *impl)
-{
-    modal_roof *r = (modal_roof *)impl;
-    update_v(r);
-    return r->v;
-}
+static const double *op_velocities(const void *impl) { return velocities_now((modal_roof *)impl); }
 
 static const double *op_rotations(const void *impl)
 {
@@ -161,30 +195,46 @@ static const double *op_rotations(const void *impl)
 
 static const double *op_forces(const void *impl) { return ((const modal_roof *)impl)->f; }
 
+/* The caller's forces at the state: they act on the wetted particles (the
+ * coupler's contract), so only their rows are read and projected. */
+static int call_forces(modal_roof *r, uk_roof_force_fn fn, void *ctx, const uk_roof_model *self, double *fext)
+{
+    r->in_step = 1;
+    int st = fn(ctx, self, r->a, fext);
+    r->in_step = 0;
+    UK_CALL(st);
+    const size_t nw3 = 3 * r->nw;
+    for (size_t w = 0; w < r->nw; w++)
+        for (int d = 0; d < 3; d++) r->tw[3 * w + d] = fext[3 * (size_t)r->wet[w] + d];
+    uk_dense_gemv_t((int)nw3, (int)r->nm, 1.0, r->phitw, (int)nw3, r->tw, 0.0, r->pf);
+    return UK_OK;
+}
+
 static int op_step(void *impl, double dt, const double a[3], double *fext, uk_roof_force_fn fn, void *ctx,
                    const uk_roof_model *self, int refresh)
 {
     modal_roof *r = impl;
     r->recovered = 0;
-    r->x_ok = r->v_ok = 0;
+    r->x_ok = r->v_ok = r->xw_ok = r->vw_ok = 0;
     for (int d = 0; d < 3; d++) r->a[d] = a ? a[d] : 0.0;
-    if (refresh || !r->valid || !fn) {
+    /* a refresh at an unchanged state (the coupler's at each liquid step)
+     * gives the caller's forces of the last evaluation again: kept */
+    if (!r->valid || !fn) {
         evaluate(r);
-        if (fn) UK_CALL(fn(ctx, self, r->a, fext));
-        project(r, fext, r->pf);
+        if (fn) UK_CALL(call_forces(r, fn, ctx, self, fext));
+        else project(r, fext, r->pf);
+    } else if (refresh) {
+        evaluate(r); /* the own part with this step's a_z */
     }
     kick(r, 0.5 * dt);
     for (size_t k = 0; k < r->nm; k++) r->q[k] += dt * r->qd[k];
     r->time += dt;
-    r->x_ok = r->v_ok = 0;
+    r->x_ok = r->v_ok = r->xw_ok = r->vw_ok = 0;
     evaluate(r);
-    if (fn) {
-        UK_CALL(fn(ctx, self, r->a, fext));
-        project(r, fext, r->pf);
-    }
+    if (fn) UK_CALL(call_forces(r, fn, ctx, self, fext));
     r->fext = fext;
     kick(r, 0.5 * dt);
-    r->v_ok = 0;
+    r->v_ok = r->vw_ok = 0;
     for (size_t k = 0; k < r->nm; k++)
         UK_CHECK(isfinite(r->q[k]) && isfinite(r->qd[k]), UK_ERR_NUMERIC,
                  "linear roof: mode %zu became non-finite at t = %g s (step %g s)", k + 1, r->time, dt);
@@ -206,7 +256,7 @@ static int op_set_velocity(void *impl, size_t i, const double v[3])
         const double *ph = &r->phit[k * n3 + 3 * i];
         r->qd[k] += ph[0] * dv[0] + ph[1] * dv[1] + ph[2] * dv[2];
     }
-    r->v_ok = 0;
+    r->v_ok = r->vw_ok = 0;
     r->valid = 0;
     return UK_OK;
 }
@@ -224,7 +274,10 @@ static void op_accelerations(const void *impl, const double *f, int state, doubl
     project(r, f, r->wm);
     if (state)
         for (size_t k = 0; k < r->nm; k++) r->wm[k] += r->own[k];
-    uk_dense_gemv((int)(3 * r->np), (int)r->nm, 1.0, r->phit, (int)(3 * r->np), r->wm, 0.0, acc);
+    if (r->in_step)
+        update_wet((modal_roof *)impl, r->wm, NULL, acc); /* the caller reads the wetted particles */
+    else
+        uk_dense_gemv((int)(3 * r->np), (int)r->nm, 1.0, r->phit, (int)(3 * r->np), r->wm, 0.0, acc);
 }
 
 /* The kept modes' part removed from y (mass-scaled): y -= Psi Psi^T y. */
@@ -372,7 +425,7 @@ static int op_recover(void *impl)
     modal_roof *r = impl;
     if (r->recovered) return UK_OK;
     const size_t np = r->np, nd = r->nd;
-    r->x_ok = 0;
+    r->x_ok = r->xw_ok = 0;
     update_x(r);
     update_v(r);
     /* the loads on the particles now: the caller's, the base excitation's, the buoyancy's a_z part */
@@ -457,7 +510,7 @@ static int op_equilibrate(void *impl, const uk_roof *roof, double gravity, doubl
     UK_CALL(reference_load(r));
     memset(r->q, 0, r->nm * sizeof *r->q);
     memset(r->qd, 0, r->nm * sizeof *r->qd);
-    r->x_ok = r->v_ok = r->valid = r->recovered = 0;
+    r->x_ok = r->v_ok = r->xw_ok = r->vw_ok = r->valid = r->recovered = 0;
     return UK_OK;
 }
 
@@ -548,13 +601,14 @@ static void modal_free(modal_roof *r)
 {
     if (!r) return;
     uk_edem_destroy(&r->sys);
+    free(r->wet);
     uk_sparse_destroy(&r->A);
     uk_sparse_destroy(&r->K);
     uk_sparse_destroy(&r->C);
     uk_sparse_factor_destroy(&r->fac);
     double *arrays[] = {r->msq, r->xp, r->us, r->phit, r->phir, r->w2, r->cm, r->gamma, r->gaz, r->faz, r->f0,
                         r->bond_n0, r->q, r->qd, r->own, r->pf, r->x, r->v, r->rot, r->f, r->work, r->work2,
-                        r->wm, r->corr, r->utot, r->radius, r->seal_e, r->freq, r->g0, r->load0};
+                        r->wm, r->corr, r->utot, r->radius, r->seal_e, r->freq, r->g0, r->load0, r->phitw, r->tw};
     for (size_t i = 0; i < sizeof arrays / sizeof arrays[0]; i++) free(arrays[i]);
     free(r);
 }
@@ -894,6 +948,18 @@ int uk_roof_modal_create(uk_edem *sys, const uk_roof *roof, double gravity, cons
     ALLOC(r->g0, nm);
     ALLOC(r->load0, nd);
 #undef ALLOC
+    /* the wetted (bottom-layer) particles' rows, for the coupled steps */
+    for (size_t p = 0; p < np; p++) r->nw += roof->layer[p] == 0;
+    UK_CHECK_GOTO((r->wet = malloc((r->nw + 1) * sizeof *r->wet)) &&
+                      (r->phitw = malloc((3 * r->nw * nm + 1) * sizeof *r->phitw)) &&
+                      (r->tw = malloc((3 * r->nw + 1) * sizeof *r->tw)),
+                  UK_ERR_NOMEM, "linear roof: out of memory");
+    for (size_t p = 0, w = 0; p < np; p++)
+        if (roof->layer[p] == 0) r->wet[w++] = (int32_t)p;
+    for (size_t k = 0; k < nm; k++)
+        for (size_t w = 0; w < r->nw; w++)
+            for (int d = 0; d < 3; d++)
+                r->phitw[k * 3 * r->nw + 3 * w + d] = r->phit[k * 3 * np + 3 * (size_t)r->wet[w] + d];
     UK_CALL_GOTO(modal_loads(r));
     UK_CALL_GOTO(reference_load(r)); /* u_s = 0 until equilibrate: the packed state's imbalance is a load */
     r->val.checked = 1;
