@@ -28,7 +28,9 @@ int uk_dense_lu_solve(int n, int nrhs, const double *lu, int lda, const int *ipi
     UK_CHECK(n >= 0 && nrhs >= 0 && lda >= (n > 1 ? n : 1) && ldb >= (n > 1 ? n : 1),
              UK_ERR_INPUT, "LU solve: bad arguments (n = %d, nrhs = %d)", n, nrhs);
     if (n == 0 || nrhs == 0) return UK_OK;
-    lapack_int info = LAPACKE_dgetrs(LAPACK_COL_MAJOR, 'N', n, nrhs, lu, lda, ipiv, b, ldb);
+    /* the _work form: LAPACKE's plain one scans the whole n x n factor for
+     * NaNs on every call (9 % of a full-scale coupled run, once per solve) */
+    lapack_int info = LAPACKE_dgetrs_work(LAPACK_COL_MAJOR, 'N', n, nrhs, lu, lda, ipiv, b, ldb);
     UK_CHECK(info == 0, UK_ERR_LIB, "LAPACKE_dgetrs: argument %d is invalid", (int)-info);
     return UK_OK;
 }
