@@ -129,13 +129,22 @@ int uk_dense_threads(int n)
     return openblas_get_num_threads();
 }
 
+/* dsyevd (divide and conquer): its eigenvector update is blocked (dgemm),
+ * where dsyev's QR sweeps apply rotations one by one (dlasr: 23 % of a
+ * full-scale setup).  The integer workspace rides at the end of work. */
+static void sym_eig_sizes(int n, lapack_int *ld, lapack_int *li)
+{
+    *ld = n <= 1 ? 1 : 1 + 6 * (lapack_int)n + 2 * (lapack_int)n * n;
+    *li = n <= 1 ? 1 : 3 + 5 * (lapack_int)n;
+}
+
 int uk_dense_sym_eig_lwork(int n, int *lwork)
 {
     UK_CHECK(n >= 0 && lwork, UK_ERR_INPUT, "eigen-decomposition: bad arguments (n = %d)", n);
-    double q = 0.0, a = 0.0, w = 0.0;
-    lapack_int info = LAPACKE_dsyev_work(LAPACK_COL_MAJOR, 'V', 'U', n, &a, n > 1 ? n : 1, &w, &q, -1);
-    UK_CHECK(info == 0, UK_ERR_LIB, "LAPACKE_dsyev workspace query: argument %d is invalid", (int)-info);
-    *lwork = (int)q + 1;
+    lapack_int ld, li;
+    sym_eig_sizes(n, &ld, &li);
+    const size_t ints = ((size_t)li * sizeof(lapack_int) + sizeof(double) - 1) / sizeof(double);
+    *lwork = (int)((size_t)ld + ints + 1);
     return UK_OK;
 }
 
@@ -144,8 +153,14 @@ int uk_dense_sym_eig(int n, double *a, int lda, double *w, double *work, int lwo
     UK_CHECK(n >= 0 && lda >= (n > 1 ? n : 1) && (n == 0 || (a && w && work)), UK_ERR_INPUT,
              "eigen-decomposition: bad arguments (n = %d, lda = %d)", n, lda);
     if (n == 0) return UK_OK;
-    lapack_int info = LAPACKE_dsyev_work(LAPACK_COL_MAJOR, 'V', 'U', n, a, lda, w, work, lwork);
-    UK_CHECK(info >= 0, UK_ERR_LIB, "LAPACKE_dsyev: argument %d is invalid", (int)-info);
+    lapack_int ld, li;
+    sym_eig_sizes(n, &ld, &li);
+    int need = 0;
+    UK_CALL(uk_dense_sym_eig_lwork(n, &need));
+    UK_CHECK(lwork >= need, UK_ERR_INPUT, "eigen-decomposition: workspace of %d, need %d", lwork, need);
+    lapack_int *iwork = (lapack_int *)(work + ld);
+    lapack_int info = LAPACKE_dsyevd_work(LAPACK_COL_MAJOR, 'V', 'U', n, a, lda, w, work, ld, iwork, li);
+    UK_CHECK(info >= 0, UK_ERR_LIB, "LAPACKE_dsyevd: argument %d is invalid", (int)-info);
     UK_CHECK(info == 0, UK_ERR_NUMERIC, "eigen-decomposition of a %d x %d matrix did not converge (%d)", n, n,
              (int)info);
     return UK_OK;

@@ -33,7 +33,7 @@ int uk_dense_solve_mixed(int n, int nrhs, double *a, int lda, int *ipiv, const d
  * 1-norm of A before factorisation (uk_dense_norm1). */
 int uk_dense_lu_rcond(int n, const double *lu, int lda, double anorm, double *rcond);
 
-/* Symmetric eigen-decomposition (dsyev): eigenvalues of the n x n matrix a
+/* Symmetric eigen-decomposition (dsyevd): eigenvalues of the n x n matrix a
  * (its upper triangle is read) ascending into w, orthonormal eigenvectors into
  * the columns of a.  work holds lwork doubles, at least
  * uk_dense_sym_eig_lwork(n): no allocation. */

@@ -19,11 +19,11 @@ static double now_s(void)
     return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
-size_t uk_couple_substeps(double dt, double roof_dt_max)
+size_t uk_couple_substeps(double dt, double roof_dt_max, int even)
 {
     size_t m = (size_t)ceil(dt / roof_dt_max - 1e-9);
     if (m < 1) m = 1;
-    if (m > 1 && m % 2) m++; /* even: the predictor samples the roof at mid-step */
+    if (even && m > 1 && m % 2) m++; /* the nonlinear mode's predictor samples the roof at mid-step */
     return m;
 }
 

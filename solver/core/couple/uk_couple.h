@@ -61,8 +61,9 @@ typedef struct {
 } uk_couple_options;
 
 /* Roof sub-steps per liquid step dt with sub-steps of at most roof_dt_max:
- * the one rule the plan prints and the step uses (even when more than one). */
-size_t uk_couple_substeps(double dt, double roof_dt_max);
+ * the one rule the plan prints and the step uses (even when more than one
+ * and `even`: the nonlinear mode samples the roof at mid-step). */
+size_t uk_couple_substeps(double dt, double roof_dt_max, int even);
 
 /* Defaults: implicit, linear surface, half the roof's stability limit,
  * walls, settling. */

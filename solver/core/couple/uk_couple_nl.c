@@ -302,7 +302,7 @@ int uk_couple_nl_step(uk_couple *c, double t, double dt, const uk_excite *ex)
 {
     c->ex = ex;
     const size_t ns = c->ns, nr = c->nr, n4 = 4 * ns;
-    const size_t m = uk_couple_substeps(dt, c->roof_dt);
+    const size_t m = uk_couple_substeps(dt, c->roof_dt, 1);
     const double h = dt / (double)m;
     c->roof_t0 = uk_roof_model_time(c->roof) - t;
     c->t_now = t;

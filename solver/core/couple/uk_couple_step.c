@@ -221,7 +221,7 @@ int uk_couple_step(uk_couple *c, double t, double dt, const uk_excite *ex)
     if (c->nl) return uk_couple_nl_step(c, t, dt, ex);
     c->ex = ex;
     const size_t ns = c->ns;
-    const size_t m = uk_couple_substeps(dt, c->roof_dt);
+    const size_t m = uk_couple_substeps(dt, c->roof_dt, 0);
     const double h = dt / (double)m;
     /* the roof model's clock and the liquid's agree at the step start */
     c->roof_t0 = uk_roof_model_time(c->roof) - t;

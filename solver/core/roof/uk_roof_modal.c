@@ -29,7 +29,7 @@
 #define UK_MODAL_LOW 24
 /* The default cut-off's multiples (uk_roof_modal_options.cutoff). */
 #define UK_MODAL_MESH_FACTOR 4.0
-#define UK_MODAL_HEAVE_FACTOR 3.0
+#define UK_MODAL_HEAVE_FACTOR 6.0
 
 typedef struct {
     uk_edem *sys;            /* the EDEM roof at its packed state: bonds, walls, seal */
@@ -377,7 +377,11 @@ static void monitor(modal_roof *r)
             }
         }
         touching += (size_t)touch;
-        const double rot = sqrt(uk_vec_dot(&r->rot[3 * p], &r->rot[3 * p]));
+        /* the rotation from rest (the static balance's own, a single deck's
+         * sag at its pontoon, is the reference state) */
+        double dr[3];
+        for (int d = 0; d < 3; d++) dr[d] = r->rot[3 * p + d] - r->us[6 * p + 3 + d];
+        const double rot = sqrt(uk_vec_dot(dr, dr));
         v->rotation_max = fmax(v->rotation_max, rot);
         if (rot > r->opt.rotation_limit) violation(r, p, "particle rotation", rot, r->opt.rotation_limit);
     }

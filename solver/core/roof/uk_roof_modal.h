@@ -27,7 +27,7 @@ typedef struct {
     double patch;           /* m, the load patches' size: the surface mesh's element (the liquid's resolution) */
     double cutoff;          /* Hz: Ritz modes above it are left to the static correction (0: the default, */
     double mesh_frequency;  /* Hz:  the larger of 4 x this, the highest liquid frequency of the surface mesh, */
-                            /*      and 3 x the fastest bottom particle's heave on its buoyancy alone) */
+                            /*      and 6 x the fastest bottom particle's heave on its buoyancy alone) */
     double strain_limit;    /* -, largest bond strain the monitor accepts (0 = 0.01) */
     double rotation_limit;  /* rad, largest particle rotation the monitor accepts (0 = 0.05: the linear kinematics err by about half of it) */
 } uk_roof_modal_options;

@@ -116,13 +116,14 @@ static int plan_roof_alone(const uk_scene *s, uk_plan *p)
 }
 
 /* The roof inside each liquid step: sub-steps of at most roof.time_step (or
- * the coupling's fraction of the limit), an even number of them. */
+ * the coupling's fraction of the limit), an even number of them with a
+ * nonlinear surface (its predictor samples the roof at mid-step). */
 static int plan_roof_substeps(const uk_scene *s, uk_plan *p)
 {
     p->roof_dt_max = p->roof_dt_from_scene ? s->roof.time_step : p->couple.dt_safety * p->roof_dt_crit;
     if (p->roof_dt_max > p->roof_dt_crit) return roof_step_above_limit(s, p, p->roof_dt_max);
     p->couple.roof_dt = p->roof_dt_max;
-    p->roof_substeps = uk_couple_substeps(p->dt, p->roof_dt_max);
+    p->roof_substeps = uk_couple_substeps(p->dt, p->roof_dt_max, p->surface == UK_SURFACE_NONLINEAR);
     p->roof_dt = p->dt / (double)p->roof_substeps;
     return UK_OK;
 }
@@ -231,7 +232,7 @@ void uk_plan_describe(const uk_plan *p, const uk_scene *s, const uk_mesh *mesh, 
                     p->roof_cutoff);
             else
                 ADD("             modes above %.4g Hz left to the static correction: the larger of 4 x %.4g Hz (the\n"
-                    "             highest liquid frequency of the surface mesh) and 3 x %.4g Hz (a bottom particle's heave\n"
+                    "             highest liquid frequency of the surface mesh) and 6 x %.4g Hz (a bottom particle's heave\n"
                     "             on its buoyancy alone)\n",
                     p->roof_cutoff, p->roof_mesh_frequency, p->roof_heave);
             ADD("             static correction of what the modes leave out at each record; modes in %.2f s;\n"
