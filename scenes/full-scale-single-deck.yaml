@@ -31,18 +31,20 @@
 #   time: 0.05 s liquid step (143 steps per T1; on the roofless twin 0.124 of
 #         the RK4 limit, and within 2 mm of a 0.01 s run's wall heights over
 #         150 s), 150 s, a record every 0.5 s
-#   roof model: auto picks the linear roof (150 modes up to 3.2 Hz, 74 s to
-#         find; 2 sub-steps of 0.025 s per liquid step; 7 liquid steps/s)
+#   roof model: auto picks the linear roof (load-dependent Ritz modes up to
+#         13.5 Hz, 23 s to find; 3 sub-steps of 0.0167 s per liquid step)
 #   EDEM (roof.model: edem): the steel pontoon's stability limit is 2.0e-6 s (a
 #         rotation of a pontoon particle): 49 888 roof sub-steps of 1.0e-6 s per
 #         liquid step, 1.5e8 in all.  The EDEM alone runs this roof at 2.9e6
 #         particle-steps/s (one thread, on the hydrostatic stand-in), 150 s per
 #         liquid step: over 5 days for the 150 s, and the settling of the roof
 #         on its buoyancy before t = 0 (several seconds of roof time) hours more
-# Measured (make full-scale, one thread, linear roof): solve 772 s wall (setup
-# 315 s, modes 59 s), 2.4 GB; peak wall elevation in the gap 1.433 m (right,
-# 99.5 s; left 1.434 m; the roofless twin 1.366 m), the rim particle's heave
-# 1.481 m and sway 0.134 m of the 0.25 m gap (71 s), largest seal force 6.6e4 N.
+# Measured (make full-scale on 2 cores, linear roof): 481 s for mesh, solve
+# and post (solve 440 s, its setup 146 s), 2.9 GB; peak wall elevation in
+# the gap 1.537 m (left, 99.5 s; right 1.451 m at 74.5 s: out/full-scale/
+# wave_heights.csv; the roofless twin 1.366 m).  The linear roof's monitor flags a deck particle's slope
+# of 0.055 rad (above roof.rotation_limit 0.05) at 11.5 s, next to the
+# pontoon: docs/linear-roof.md.
 tank:
   shape: cylinder
   radius: 21.35            # m (D = 42.7 m)

@@ -69,6 +69,8 @@ check_adapter() { # header allowed-path-regex
 check_adapter hdf5 "^solver/core/io/"
 check_adapter gmshc "^mesher/lib/uk_gmsh.c$"
 check_adapter lapacke "^solver/core/base/uk_dense.c$"
+check_adapter suitesparse/ "^solver/core/base/uk_sparse.c$"
+check_adapter arpack/ "^solver/core/base/uk_eigs.c$"
 check_adapter cyaml "^solver/core/input/uk_scene_yaml.c$"
 check_adapter plplot "^post/lib/uk_plot.c$"
 

@@ -5,7 +5,7 @@
  * pre-compressed state x_p; the static balance u_s at t = 0; the dynamics
  * u = u_s + Phi q with mass-normalised modes Phi (Phi^T M Phi = I).  The
  * eigenproblem is solved in the mass-scaled form A = M^-1/2 K M^-1/2. */
-#include "uk_roof_modal.h"
+#include "uk_roof_modal_impl.h"
 
 #include <math.h>
 #include <stdlib.h>
@@ -23,63 +23,7 @@
 #define M_PI 3.14159265358979323846
 #endif
 
-/* Up to this many coordinates the modes come from LAPACK on the dense matrix. */
-#define UK_MODAL_DENSE_MAX 4000
-/* The lowest modes in the basis besides the load patterns. */
-#define UK_MODAL_LOW 24
-/* The default cut-off's multiples (uk_roof_modal_options.cutoff). */
-#define UK_MODAL_MESH_FACTOR 4.0
-#define UK_MODAL_HEAVE_FACTOR 6.0
 
-typedef struct {
-    uk_edem *sys;            /* the EDEM roof at its packed state: bonds, walls, seal */
-    uk_roof_modal_options opt;
-    uk_roof_modal_report rep;
-    size_t np, nd, nm;       /* particles, 6 np, modes */
-    double *msq;             /* [nd] sqrt of the diagonal mass (m, m, m, I, I, I per particle) */
-    const double *m;         /* [np] kg (the EDEM's) */
-    double *xp;              /* [np][3] packed positions */
-    double *us;              /* [nd] static balance at t = 0 */
-    double *phit, *phir;     /* [3np][nm] translational and rotational rows of the modes */
-    double *w2;              /* [nm] rad^2/s^2 */
-    double *cm;              /* [nm][nm] modal damping (NULL: none) */
-    double *gamma;           /* [3][nm]: Phi_t^T M_t e_d, the base excitation's modal force per m/s^2 */
-    double *gaz;             /* [nm]: modal force of the buoyancy's a_z part per m/s^2 */
-    double *faz;             /* [np] N per m/s^2 of a_z on the bottom particles (z) */
-    double *f0;              /* [nd] forces at the packed state (its imbalance) */
-    double *load0;           /* [nd] the imbalance left at the reference state x_p + u_s: f0 - K u_s */
-    double *g0;              /* [nm] its modal force */
-    double *bond_n0;         /* [B] N, bond normal forces at the packed state */
-    uk_sparse *A, *K, *C;    /* scaled stiffness; stiffness and damping (unscaled) */
-    uk_sparse_factor *fac;   /* A + sigma I */
-    double sigma;
-    /* state */
-    double *q, *qd, *own, *pf;  /* [nm]: coordinates, velocities, own accelerations, modal caller force */
-    double a[3];             /* the step's base acceleration */
-    double time;
-    int valid;
-    const double *fext;      /* the caller's forces of the last evaluation (kept buffer) */
-    /* outputs (lazy) */
-    double *x, *v, *rot, *f; /* [np][3] */
-    int x_ok, v_ok, recovered; /* 1: x (all rows and rot), v (all rows) valid; recovered: with the static correction */
-    int xw_ok, vw_ok;        /* 1: the wetted particles' rows of x, v valid */
-    int in_step;             /* 1 while the caller's force callback runs: it reads the wetted particles only */
-    size_t nw;               /* wetted (bottom-layer) particles: the coupler's forces and readings are theirs */
-    int32_t *wet;            /* [nw] their indices */
-    double *phitw;           /* [3nw][nm] their rows of phit */
-    double *tw;              /* [3nw] scratch */
-    double *work, *work2;    /* [nd] */
-    double *corr, *utot;     /* [nd] */
-    double *wm;              /* [nm] */
-    double *radius;          /* [np] m */
-    double *seal_e;          /* [np][3] outward seal normal at rest (0 off the rim) */
-    double *freq;            /* [nm] Hz */
-    size_t n_zero;           /* leading modes of zero frequency (rigid, unrestrained) */
-    /* monitor */
-    uk_roof_validity val;
-    uk_roof_contacts con;
-    const uk_roof_model *self;
-} modal_roof;
 
 static double now_s(void)
 {
@@ -335,93 +279,6 @@ static int residual_static(modal_roof *r, const double *F, double *u)
     return UK_OK;
 }
 
-/* Clearance (m) of particle p from wall w: > 0 while it does not touch. */
-static double clearance(const uk_edem_wall *w, const double *x, double radius)
-{
-    if (w->type == UK_EDEM_WALL_PLANE) {
-        const double d[3] = {x[0] - w->point[0], x[1] - w->point[1], x[2] - w->point[2]};
-        return uk_vec_dot(d, w->normal) - radius;
-    }
-    return w->radius - hypot(x[0], x[1]) - radius;
-}
-
-static void violation(modal_roof *r, size_t p, const char *what, double value, double limit)
-{
-    if (!r->val.held) return;
-    r->val.held = 0;
-    r->val.t = r->time;
-    r->val.particle = p;
-    r->val.what = what;
-    r->val.value = value;
-    r->val.limit = limit;
-}
-
-/* The validity monitor at the recovered state (x, rot). */
-static void monitor(modal_roof *r)
-{
-    uk_roof_validity *v = &r->val;
-    v->records++;
-    int nw = 0;
-    const uk_edem_wall *walls = uk_edem_walls(r->sys, &nw);
-    size_t touching = 0;
-    for (size_t p = 0; p < r->np; p++) {
-        const double *x = &r->x[3 * p];
-        int touch = 0;
-        for (int w = 0; w < nw; w++) {
-            const double c = clearance(&walls[w], x, r->radius[p]);
-            v->gap_min = fmin(v->gap_min, c);
-            if (c <= 0.0) {
-                touch = 1;
-                if (v->gap_closed_t < 0.0) v->gap_closed_t = r->time;
-                violation(r, p, "rim gap closed (a particle touches a wall)", c, 0.0);
-            }
-        }
-        touching += (size_t)touch;
-        /* the rotation from rest (the static balance's own, a single deck's
-         * sag at its pontoon, is the reference state) */
-        double dr[3];
-        for (int d = 0; d < 3; d++) dr[d] = r->rot[3 * p + d] - r->us[6 * p + 3 + d];
-        const double rot = sqrt(uk_vec_dot(dr, dr));
-        v->rotation_max = fmax(v->rotation_max, rot);
-        if (rot > r->opt.rotation_limit) violation(r, p, "particle rotation", rot, r->opt.rotation_limit);
-    }
-    const size_t nb = uk_edem_bond_count(r->sys);
-    for (size_t k = 0; k < nb; k++) {
-        size_t a = 0, b = 0;
-        uk_edem_bond(r->sys, k, &a, &b, NULL, NULL);
-        const double d0 = uk_edem_bond_rest_length(r->sys, k);
-        double d[3];
-        for (int q = 0; q < 3; q++) d[q] = r->x[3 * b + q] - r->x[3 * a + q];
-        const double strain = fabs(sqrt(uk_vec_dot(d, d)) - d0) / d0;
-        v->strain_max = fmax(v->strain_max, strain);
-        if (strain > r->opt.strain_limit) violation(r, a, "bond strain", strain, r->opt.strain_limit);
-    }
-    r->con.wall_touching = touching;
-    if (touching > r->con.wall_touching_peak) r->con.wall_touching_peak = touching;
-    r->con.wall_events = r->con.wall_touching_peak; /* no contact events without contacts: the most particles at a wall */
-}
-
-/* The seal's radial forces at the recovered state, relative to rest. */
-static void seal_tally(modal_roof *r)
-{
-    if (!r->con.seal) return;
-    double net[3] = {0, 0, 0}, fmax2 = 0.0;
-    for (size_t p = 0; p < r->np; p++) {
-        double k = 0.0;
-        uk_edem_seal_springs(r->sys, p, &k, NULL);
-        const double *e = &r->seal_e[3 * p];
-        if (k <= 0.0) continue;
-        double u = 0.0;
-        for (int d = 0; d < 3; d++) u += e[d] * (r->x[3 * p + d] - r->xp[3 * p + d] - r->us[6 * p + d]);
-        for (int d = 0; d < 3; d++) net[d] -= k * u * e[d];
-        fmax2 = fmax(fmax2, k * k * u * u);
-    }
-    r->con.seal_net = sqrt(uk_vec_dot(net, net));
-    r->con.seal_max = sqrt(fmax2);
-    if (r->con.seal_net > r->con.seal_net_peak) r->con.seal_net_peak = r->con.seal_net, r->con.seal_net_peak_t = r->time;
-    if (r->con.seal_max > r->con.seal_max_peak) r->con.seal_max_peak = r->con.seal_max, r->con.seal_max_peak_t = r->time;
-}
-
 /* Before a record: the static correction of the modes left out, the forces,
  * the seal and the monitor. */
 static int op_recover(void *impl)
@@ -463,8 +320,8 @@ static int op_recover(void *impl)
     }
     for (size_t p = 0; p < np; p++)
         for (int d = 0; d < 3; d++) r->f[3 * p + d] = r->work[6 * p + d];
-    seal_tally(r);
-    monitor(r);
+    uk_roof_modal_impl_seal_tally(r);
+    uk_roof_modal_impl_monitor(r);
     r->recovered = 1;
     return UK_OK;
 }
@@ -790,11 +647,6 @@ static int reduce(modal_roof *r, const uk_roof *roof, double lambda_c)
     r->rep.modes = nm;
     r->rep.patches = n_patch;
     r->rep.highest = r->freq[nm - 1];
-    for (size_t m = 0; m < nm; m++)
-        if (r->freq[m] > 0.01) {
-            r->rep.lowest_flexible = r->freq[m];
-            break;
-        }
 cleanup:
     free(V);
     free(AV);

@@ -40,7 +40,6 @@ typedef struct {
     double heave;           /* Hz, the fastest bottom particle's heave on its buoyancy alone */
     size_t patches;         /* load patches in the basis */
     double highest;         /* Hz, highest kept mode */
-    double lowest_flexible; /* Hz, lowest mode above 0.01 Hz */
     size_t factor_nonzeros; /* of the shifted stiffness' Cholesky factor */
     double setup_s;         /* s, wall time of the linearisation and the modes */
 } uk_roof_modal_report;
