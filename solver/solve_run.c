@@ -134,7 +134,7 @@ int solve_run_main(int argc, char **argv)
             const uk_roof_validity *v = &sum.validity;
             if (v->checked && v->held)
                 printf("         linear roof held at all %zu records: smallest wall clearance %.4g m, largest bond "
-                       "strain %.3g, largest rotation %.3g rad\n",
+                       "strain %.3g, largest roof rotation %.3g rad\n",
                        v->records, v->gap_min, v->strain_max, v->rotation_max);
         }
         printf("         energy %.6g J -> %.6g J; written %s\n", sum.energy_first, sum.energy_last, out);

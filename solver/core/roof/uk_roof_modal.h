@@ -29,7 +29,7 @@ typedef struct {
     double mesh_frequency;  /* Hz:  the larger of 4 x this, the highest liquid frequency of the surface mesh, */
                             /*      and 6 x the fastest bottom particle's heave on its buoyancy alone) */
     double strain_limit;    /* -, largest bond strain the monitor accepts (0 = 0.01) */
-    double rotation_limit;  /* rad, largest particle rotation the monitor accepts (0 = 0.05: the linear kinematics err by about half of it) */
+    double rotation_limit;  /* rad, largest rotation of the roof as a whole the monitor accepts (0 = 0.05) */
 } uk_roof_modal_options;
 
 /* What the reduction gave (for the plan). */

@@ -34,7 +34,8 @@ void uk_roof_modal_impl_monitor(modal_roof *r)
     v->records++;
     int nw = 0;
     const uk_edem_wall *walls = uk_edem_walls(r->sys, &nw);
-    size_t touching = 0;
+    size_t touching = 0, most = 0;
+    double tilt[3] = {0, 0, 0}, mass = 0.0, most_rot = -1.0;
     for (size_t p = 0; p < r->np; p++) {
         const double *x = &r->x[3 * p];
         int touch = 0;
@@ -51,11 +52,21 @@ void uk_roof_modal_impl_monitor(modal_roof *r)
         /* the rotation from rest (the static balance's own, a single deck's
          * sag at its pontoon, is the reference state) */
         double dr[3];
-        for (int d = 0; d < 3; d++) dr[d] = r->rot[3 * p + d] - r->us[6 * p + 3 + d];
+        for (int d = 0; d < 3; d++) {
+            dr[d] = r->rot[3 * p + d] - r->us[6 * p + 3 + d];
+            tilt[d] += r->m[p] * dr[d];
+        }
+        mass += r->m[p];
         const double rot = sqrt(uk_vec_dot(dr, dr));
-        v->rotation_max = fmax(v->rotation_max, rot);
-        if (rot > r->opt.rotation_limit) violation(r, p, "particle rotation", rot, r->opt.rotation_limit);
+        if (rot > most_rot) most_rot = rot, most = p;
     }
+    /* the roof's turn as a whole (the mass-weighted mean rotation): its
+     * linear kinematics err by about half of it at the rim.  A particle's own
+     * rocking about it moves the particle by r theta^2 / 2 only; large local
+     * deformation shows in the bond strains below. */
+    const double turn = sqrt(uk_vec_dot(tilt, tilt)) / mass;
+    v->rotation_max = fmax(v->rotation_max, turn);
+    if (turn > r->opt.rotation_limit) violation(r, most, "roof rotation", turn, r->opt.rotation_limit);
     const size_t nb = uk_edem_bond_count(r->sys);
     for (size_t k = 0; k < nb; k++) {
         size_t a = 0, b = 0;

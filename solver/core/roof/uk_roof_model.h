@@ -52,12 +52,12 @@ typedef struct {
     size_t records;       /* states checked (one per record) */
     double t;             /* s, time of the first violation (held = 0) */
     size_t particle;      /* the particle (or a bond's first particle) of the first violation */
-    const char *what;     /* "rim gap closed", "bond strain", "rotation" */
+    const char *what;     /* "rim gap closed", "bond strain", "roof rotation" */
     double value, limit;  /* the quantity and its limit (m, -, rad) */
     double gap_min;       /* m, smallest roof-wall clearance seen */
     double gap_closed_t;  /* s, when a particle first touched a wall (< 0: never), whatever failed first */
     double strain_max;    /* -, largest bond strain seen */
-    double rotation_max;  /* rad, largest particle rotation seen */
+    double rotation_max;  /* rad, largest rotation of the roof as a whole (mass-weighted mean) seen */
 } uk_roof_validity;
 
 typedef struct {

@@ -236,7 +236,7 @@ void uk_plan_describe(const uk_plan *p, const uk_scene *s, const uk_mesh *mesh, 
                     "             on its buoyancy alone)\n",
                     p->roof_cutoff, p->roof_mesh_frequency, p->roof_heave);
             ADD("             static correction of what the modes leave out at each record; modes in %.2f s;\n"
-                "             monitor: rim gap open, bond strain < %g, rotation < %g rad (roof.model: edem otherwise)\n",
+                "             monitor: rim gap open, bond strain < %g, the roof's rotation < %g rad (roof.model: edem otherwise)\n",
                 p->roof_setup_s, s->roof.strain_limit > 0.0 ? s->roof.strain_limit : 0.01,
                 s->roof.rotation_limit > 0.0 ? s->roof.rotation_limit : 0.05);
             ADD("             stability limit %.4g s (the highest kept mode)\n", p->roof_dt_crit);
