@@ -16,6 +16,8 @@ import argparse
 import math
 import sys
 
+from table_file import write_lines
+
 
 def main(argv=None):
     p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
@@ -42,12 +44,7 @@ def main(argv=None):
         if i == n:
             v = 0.0  # t = T: the window closes
         lines.append(f"{t:.6f}, {v:.9e}")
-    text = "\n".join(lines) + "\n"
-    if a.output == "-":
-        sys.stdout.write(text)
-    else:
-        with open(a.output, "w") as f:
-            f.write(text)
+    write_lines(a.output, lines)
     return 0
 
 

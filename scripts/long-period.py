@@ -77,6 +77,8 @@ import math
 import random
 import sys
 
+from table_file import write_lines
+
 SEED = 20030926  # the date of the earthquake
 
 
@@ -313,12 +315,7 @@ def main(argv=None):
         "# t (s), a (m/s^2)",
     ]
     lines += [f"{ti:.6g}, {x:.6g}" for ti, x in zip(t, acc)]
-    text = "\n".join(lines) + "\n"
-    if a.output == "-":
-        sys.stdout.write(text)
-    else:
-        with open(a.output, "w") as f:
-            f.write(text)
+    write_lines(a.output, lines)
     return 0
 
 

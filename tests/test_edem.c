@@ -30,13 +30,7 @@ typedef struct {
 /* The roof view of the grid's n particles in nl layers over a footprint (m^2). */
 static void grid_roof(grid *g, size_t n, int nl, double area)
 {
-    memset(&g->roof, 0, sizeof g->roof);
-    g->roof.n = n;
-    g->roof.positions = g->pos;
-    g->roof.radii = g->rad;
-    g->roof.layer = g->layer;
-    g->roof.n_layers = nl;
-    g->roof.footprint_area = area;
+    uk_test_roof_view(&g->roof, n, g->pos, g->rad, g->layer, nl, area);
 }
 
 static void grid_build(grid *g, int nx, int ny, int nl, double r, double z0)

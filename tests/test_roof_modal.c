@@ -39,13 +39,7 @@ static void plate_build(plate *g, int nx, int ny, int nl, double r)
                 g->layer[n] = k;
                 n++;
             }
-    memset(&g->roof, 0, sizeof g->roof);
-    g->roof.n = n;
-    g->roof.positions = g->pos;
-    g->roof.radii = g->rad;
-    g->roof.layer = g->layer;
-    g->roof.n_layers = nl;
-    g->roof.footprint_area = nx * ny * L * L;
+    uk_test_roof_view(&g->roof, n, g->pos, g->rad, g->layer, nl, nx * ny * L * L);
 }
 
 static void params(uk_edem_params *p, double rho_liquid)

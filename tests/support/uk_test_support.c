@@ -71,3 +71,15 @@ int uk_test_exists(const char *path)
     struct stat st;
     return stat(path, &st) == 0;
 }
+
+void uk_test_roof_view(uk_roof *roof, size_t n, double *positions, double *radii, int32_t *layer, int nl,
+                       double footprint_area)
+{
+    memset(roof, 0, sizeof *roof);
+    roof->n = n;
+    roof->positions = positions;
+    roof->radii = radii;
+    roof->layer = layer;
+    roof->n_layers = nl;
+    roof->footprint_area = footprint_area;
+}

@@ -2,6 +2,11 @@
 #ifndef UK_TEST_SUPPORT_H
 #define UK_TEST_SUPPORT_H
 
+#include <stddef.h>
+#include <stdint.h>
+
+#include "uk_roof.h"
+
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -24,6 +29,10 @@ char *uk_test_join(const char *dir, const char *name);
 
 /* 1 when path exists. */
 int uk_test_exists(const char *path);
+
+/* A roof view of n particles (arrays borrowed) in nl layers over a footprint (m^2). */
+void uk_test_roof_view(uk_roof *roof, size_t n, double *positions, double *radii, int32_t *layer, int nl,
+                       double footprint_area);
 
 /* Relative difference |a-b|/|b| (or |a-b| when b == 0). */
 double uk_test_rel(double a, double b);

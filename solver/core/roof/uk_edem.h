@@ -252,6 +252,8 @@ int uk_edem_bond(const uk_edem *sys, size_t i, size_t *a, size_t *b, double forc
 void uk_edem_bond_normal_forces(const uk_edem *sys, double *out);
 /* Calibrated springs of bond i: normal, shear (N/m), bending, twisting (N m/rad). */
 int uk_edem_bond_springs(const uk_edem *sys, size_t i, double *kn, double *ks, double *kb, double *kt);
+/* Every bond's particles into pairs [B][2] and rest lengths into rest_length [B] (m). */
+void uk_edem_bond_table(const uk_edem *sys, int32_t *pairs, double *rest_length);
 /* Reference (rest) centre distance of bond i, m (0 out of range). */
 double uk_edem_bond_rest_length(const uk_edem *sys, size_t i);
 

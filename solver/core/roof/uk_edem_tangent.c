@@ -172,3 +172,12 @@ int uk_edem_seal_normal(const uk_edem *s, size_t i, double e[3])
     e[1] = s->x[3 * i + 1] / rho;
     return 1;
 }
+
+void uk_edem_bond_table(const uk_edem *s, int32_t *pairs, double *rest_length)
+{
+    for (size_t k = 0; k < s->n_bonds; k++) {
+        pairs[2 * k] = s->bonds[k].a;
+        pairs[2 * k + 1] = s->bonds[k].b;
+        rest_length[k] = s->bonds[k].d0;
+    }
+}

@@ -56,14 +56,7 @@ static int op_refresh(void *impl) { return uk_edem_refresh_forces(((edem_roof *)
 
 static void op_bonds(const void *impl, int32_t *pairs, double *rest_length)
 {
-    const uk_edem *sys = ((const edem_roof *)impl)->sys;
-    for (size_t k = 0; k < uk_edem_bond_count(sys); k++) {
-        size_t a = 0, b = 0;
-        uk_edem_bond(sys, k, &a, &b, NULL, NULL);
-        pairs[2 * k] = (int32_t)a;
-        pairs[2 * k + 1] = (int32_t)b;
-        rest_length[k] = uk_edem_bond_rest_length(sys, k);
-    }
+    uk_edem_bond_table(((const edem_roof *)impl)->sys, pairs, rest_length);
 }
 
 static void op_energy(const void *impl, double out[3])

@@ -399,14 +399,7 @@ static void op_bond_forces(const void *impl, double *out)
 
 static void op_bonds(const void *impl, int32_t *pairs, double *rest_length)
 {
-    const uk_edem *sys = ((const modal_roof *)impl)->sys;
-    for (size_t k = 0; k < uk_edem_bond_count(sys); k++) {
-        size_t a = 0, b = 0;
-        uk_edem_bond(sys, k, &a, &b, NULL, NULL);
-        pairs[2 * k] = (int32_t)a;
-        pairs[2 * k + 1] = (int32_t)b;
-        rest_length[k] = uk_edem_bond_rest_length(sys, k);
-    }
+    uk_edem_bond_table(((const modal_roof *)impl)->sys, pairs, rest_length);
 }
 
 /* Energies of the motion about the rest state (J). */
