@@ -69,9 +69,9 @@ static int fit_terms(const uk_mel_geom *g, size_t j, const double *pos, const do
         uk_fit_accumulate(np, M, wt, bf);
     }
     if (rc) {
-        double A[36], ev[6], work[64];
+        double A[36], ev[6], work[160]; /* >= uk_dense_sym_eig_lwork(6) = 127 */
         memcpy(A, M, sizeof A);
-        if (uk_dense_sym_eig(np, A, np, ev, work, 64) != UK_OK) return 0;
+        if (uk_dense_sym_eig(np, A, np, ev, work, 160) != UK_OK) return 0;
         *rc = ev[np - 1] > 0.0 ? ev[0] / ev[np - 1] : 0.0;
     }
     return uk_fit_solve(np, M, y, UK_MEL_FIT_TOL);
