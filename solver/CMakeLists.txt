@@ -16,13 +16,15 @@ target_link_libraries(ukiyane
   PRIVATE PkgConfig::CYAML PkgConfig::YAML PkgConfig::LAPACKE PkgConfig::OPENBLAS PkgConfig::ARPACK
           ${CHOLMOD_LIBRARY} OpenMP::OpenMP_C ${HDF5_C_LIBRARIES})
 target_include_directories(ukiyane PRIVATE ${HDF5_C_INCLUDE_DIRS} ${CHOLMOD_INCLUDE_DIR})
-# The EDEM pore-spring loop is vectorised (core/roof/uk_edem_forces.c): square
+# The EDEM pore-spring loop is vectorised (core/roof/uk_edem_forces.c, at -O3
+# whatever the build type: 1.08e7 -> 1.38e7 particle-steps/s on the seed roof,
+# bench_edem on a loaded machine, the same state hash): square
 # roots without errno and selects in place of branches (no trapping), and no
 # contraction into fused multiply-adds, so that its vector and scalar clones
 # give the same result bit for bit.
 if(CMAKE_C_COMPILER_ID MATCHES "GNU|Clang")
   set_source_files_properties(core/roof/uk_edem_forces.c PROPERTIES
-    COMPILE_OPTIONS "-fno-math-errno;-fno-trapping-math;-ffp-contract=off")
+    COMPILE_OPTIONS "-O3;-fno-math-errno;-fno-trapping-math;-ffp-contract=off")
 endif()
 target_compile_definitions(ukiyane PRIVATE ${HDF5_C_DEFINITIONS})
 
