@@ -42,9 +42,10 @@
 # Measured (make full-scale on 2 cores, linear roof): 481 s for mesh, solve
 # and post (solve 440 s, its setup 146 s), 2.9 GB; peak wall elevation in
 # the gap 1.537 m (left, 99.5 s; right 1.451 m at 74.5 s: out/full-scale/
-# wave_heights.csv; the roofless twin 1.366 m).  The linear roof's monitor flags a deck particle's slope
-# of 0.055 rad (above roof.rotation_limit 0.05) at 11.5 s, next to the
-# pontoon: docs/linear-roof.md.
+# wave_heights.csv; the roofless twin 1.366 m).  The linear roof's monitor
+# flags a bond strain above roof.strain_limit (0.01) at 17.5 s, next to the
+# pontoon (docs/linear-roof.md): the results after it are outside the linear
+# roof's range.
 tank:
   shape: cylinder
   radius: 21.35            # m (D = 42.7 m)
