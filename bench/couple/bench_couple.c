@@ -11,6 +11,7 @@
 #include <time.h>
 
 #include "uk_couple.h"
+#include "uk_clock.h"
 #include "uk_setup.h"
 #include "uk_error.h"
 #include "uk_excite.h"
@@ -24,13 +25,6 @@
 #ifndef M_PI
 #define M_PI 3.14159265358979323846
 #endif
-
-static double now(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
 
 #define CK(expr)                                                                     \
     do {                                                                             \
@@ -69,9 +63,9 @@ static void open_run_scaled(run_t *r, const char *path, const char *text, double
     if (opt_in) opt = *opt_in;
     else uk_setup_couple_options(r->scene, &opt);
     opt.scheme = scheme;
-    const double t0 = now();
+    const double t0 = uk_clock_seconds();
     CK(uk_setup_couple(r->scene, r->mesh, r->roof, &opt, &r->c));
-    r->setup_s = now() - t0;
+    r->setup_s = uk_clock_seconds() - t0;
     CK(uk_excite_create(r->scene, &r->ex));
     const size_t np = uk_couple_roof_count(r->c);
     r->x0 = malloc(3 * np * sizeof *r->x0);
@@ -140,18 +134,18 @@ static void case_multirate(void)
     const size_t n = (size_t)llround(t_end / 0.01), sub = (size_t)llround(0.01 / h);
     double *za = malloc((n + 1) * sizeof *za), *zb = malloc((n + 1) * sizeof *zb);
     const double *xa = uk_couple_roof_positions(a.c), *xb = uk_couple_roof_positions(b.c);
-    double t0 = now();
+    double t0 = uk_clock_seconds();
     for (size_t s = 0; s < n; s++) {
         CK(uk_couple_step(a.c, s * 0.01, 0.01, a.ex));
         za[s] = xa[3 * pa + 2] - a.x0[3 * pa + 2];
     }
-    const double wa = now() - t0;
-    t0 = now();
+    const double wa = uk_clock_seconds() - t0;
+    t0 = uk_clock_seconds();
     for (size_t s = 0; s < n; s++) {
         for (size_t k = 0; k < sub; k++) CK(uk_couple_step(b.c, s * 0.01 + k * h, h, b.ex));
         zb[s] = xb[3 * pa + 2] - b.x0[3 * pa + 2];
     }
-    const double wb = now() - t0;
+    const double wb = uk_clock_seconds() - t0;
     double peak = 0.0, err = 0.0;
     for (size_t s = 0; s < n; s++) {
         peak = fmax(peak, fabs(zb[s]));
@@ -191,7 +185,7 @@ static void stability_row(const char *name, const char *path, const char *text, 
     const double dt = 0.01;
     const size_t n = (size_t)llround(t_end / dt);
     double win[4] = {0, 0, 0, 0}, peak = 0.0;
-    const double t0 = now();
+    const double t0 = uk_clock_seconds();
     int st = UK_OK;
     size_t s = 0;
     for (; s < n && st == UK_OK; s++) {
@@ -202,7 +196,7 @@ static void stability_row(const char *name, const char *path, const char *text, 
         if (w > 3) w = 3;
         win[w] = fmax(win[w], m);
         peak = fmax(peak, m);
-        if (wall_budget > 0.0 && now() - t0 > wall_budget) {
+        if (wall_budget > 0.0 && uk_clock_seconds() - t0 > wall_budget) {
             s++;
             break;
         }
@@ -217,7 +211,7 @@ static void stability_row(const char *name, const char *path, const char *text, 
     printf("| %s | %zu | %.1f | %.3g | %.2f | %.3e | %.3e | %s | %.2f | %.3e | %s | %s | %s | %s | %.0f |\n", name,
            r.roof->n, ms, uk_couple_added_mass_ratio(r.c), r.scene->excitation.frequency, k->dt_crit, k->roof_dt,
            st != UK_OK ? "FAILED" : (reached + 1e-9 < t_end ? "bounded (cut by wall budget)" : "bounded"), reached,
-           peak, wins[0], wins[1], wins[2], wins[3], now() - t0);
+           peak, wins[0], wins[1], wins[2], wins[3], uk_clock_seconds() - t0);
     fflush(stdout);
     uk_error_clear();
     close_run(&r);
@@ -285,7 +279,7 @@ static void case_accuracy(void)
     size_t nodes[8], parts[8];
     for (size_t q = 0; q < nr; q++) {
         run_t r;
-        const double t0 = now();
+        const double t0 = uk_clock_seconds();
         open_run_scaled(&r, "scenes/seed-floating-roof.yaml", NULL, 0.0, 0.0, NULL, UK_COUPLING_IMPLICIT,
                         runs[q].scale);
         const size_t pe = particle_near(&r, 0.47, 0.0, 1);
@@ -295,7 +289,7 @@ static void case_accuracy(void)
             CK(uk_couple_step(r.c, s * runs[q].dt, runs[q].dt, r.ex));
             if ((s + 1) % every == 0) z[q * ns + (s + 1) / every - 1] = x[3 * pe + 2] - r.x0[3 * pe + 2];
         }
-        wall[q] = now() - t0;
+        wall[q] = uk_clock_seconds() - t0;
         size[q] = r.scene->mesh.size * runs[q].scale;
         nodes[q] = r.mesh->n_nodes;
         parts[q] = r.roof->n;

@@ -1,6 +1,7 @@
 /* uk_verify_roof — a plate roof of a wanted areal mass, coupled, measured
  * against the limp-roof theory.  Scheme: docs/coupling.md, section 9. */
 #include "uk_verify_roof.h"
+#include "uk_clock.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -166,13 +167,6 @@ static void contacts(const coupled *k, uk_verify_roof_result *out)
     }
 }
 
-static double now_s(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
-
 /* Zero crossings of the heave projected on the first mode: the frequency. */
 typedef struct {
     double prev, first, last;
@@ -202,7 +196,7 @@ static int run_case(const uk_verify_roof_case *c, double t_end, int free_vibrati
     out->beyond_wall = -INFINITY;
     out->first_past_t = -1.0;
     out->f = -1.0;
-    const double t0 = now_s(), dt = 0.01;
+    const double t0 = uk_clock_seconds(), dt = 0.01;
     coupled k;
     int status = coupled_build(c, &k);
     if (status != UK_OK) {
@@ -230,7 +224,7 @@ static int run_case(const uk_verify_roof_case *c, double t_end, int free_vibrati
     out->status = status;
     contacts(&k, out);
     if (free_vibration && status == UK_OK && cc.crossings >= 3) out->f = 0.5 * (cc.crossings - 1) / (cc.last - cc.first);
-    out->wall_s = now_s() - t0;
+    out->wall_s = uk_clock_seconds() - t0;
     coupled_free(&k);
     return UK_OK;
 }

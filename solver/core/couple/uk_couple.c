@@ -2,6 +2,7 @@
  * added-mass operator; queries.  The step and the fields are in
  * uk_couple_step.c.  Scheme: docs/coupling.md. */
 #include "uk_couple_impl.h"
+#include "uk_clock.h"
 
 #include <float.h>
 #include <math.h>
@@ -11,13 +12,6 @@
 
 #include "uk_dense.h"
 #include "uk_error.h"
-
-static double now_s(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
 
 size_t uk_couple_substeps(double dt, double roof_dt_max, int even)
 {
@@ -388,9 +382,9 @@ int uk_couple_create(const uk_liquid_params *p, const uk_mesh *mesh, const uk_ro
         }
     }
     {
-        const double t1 = now_s();
+        const double t1 = uk_clock_seconds();
         UK_CALL_GOTO(tabulate(c));
-        c->counters.tabulate_s = now_s() - t1;
+        c->counters.tabulate_s = uk_clock_seconds() - t1;
     }
 
     /* ---- roof ---- */

@@ -6,6 +6,7 @@
  * u = u_s + Phi q with mass-normalised modes Phi (Phi^T M Phi = I).  The
  * eigenproblem is solved in the mass-scaled form A = M^-1/2 K M^-1/2. */
 #include "uk_roof_modal_impl.h"
+#include "uk_clock.h"
 
 #include <math.h>
 #include <stdlib.h>
@@ -24,13 +25,6 @@
 #endif
 
 
-
-static double now_s(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
 
 /* ---- state ---- */
 
@@ -696,7 +690,7 @@ int uk_roof_modal_create(uk_edem *sys, const uk_roof *roof, double gravity, cons
                          uk_roof_model **out)
 {
     *out = NULL;
-    const double t0 = now_s();
+    const double t0 = uk_clock_seconds();
     int status = UK_OK;
     uk_triplets tk = {0}, tc = {0};
     uk_roof_model *model = NULL;
@@ -815,7 +809,7 @@ int uk_roof_modal_create(uk_edem *sys, const uk_roof *roof, double gravity, cons
     r->val.held = 1;
     r->val.gap_min = INFINITY;
     r->val.gap_closed_t = -1.0;
-    r->rep.setup_s = now_s() - t0;
+    r->rep.setup_s = uk_clock_seconds() - t0;
     UK_CHECK_GOTO(model = calloc(1, sizeof *model), UK_ERR_NOMEM, "linear roof: out of memory");
     model->ops = &modal_ops;
     model->impl = r;

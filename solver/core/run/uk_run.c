@@ -1,4 +1,5 @@
 #include "uk_run.h"
+#include "uk_clock.h"
 
 #include <math.h>
 #include <stdlib.h>
@@ -11,13 +12,6 @@
 #include "uk_liquid.h"
 #include "uk_record.h"
 #include "uk_setup.h"
-
-static double now_s(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return ts.tv_sec + 1e-9 * ts.tv_nsec;
-}
 
 /* The liquid model the plan asked for (no roof on it). */
 static int liquid_create(const uk_mesh *mesh, const uk_plan *plan, uk_liquid **out)
@@ -85,7 +79,7 @@ int uk_run_execute(const uk_scene *scene, const uk_mesh *mesh, const uk_roof *ro
     uk_coupler *cp = NULL;
     uk_record *rec = NULL;
     memset(sum, 0, sizeof *sum);
-    double t0 = now_s();
+    double t0 = uk_clock_seconds();
     UK_CHECK(plan->liquid || plan->hydrostatic, UK_ERR_NOTIMPL, "%s: nothing to run (no liquid and no roof)",
              scene->file);
 
@@ -101,7 +95,7 @@ int uk_run_execute(const uk_scene *scene, const uk_mesh *mesh, const uk_roof *ro
                                     plan->dt, sum->dt_limit);
         goto cleanup;
     }
-    sum->setup_s = now_s() - t0;
+    sum->setup_s = uk_clock_seconds() - t0;
     if (uk_coupler_roof_model(cp)) {
         /* seal and wall tallies from the start state on (not the settling) */
         const uk_roof_model *m = uk_coupler_roof_model(cp);
@@ -113,14 +107,14 @@ int uk_run_execute(const uk_scene *scene, const uk_mesh *mesh, const uk_roof *ro
     UK_CALL_GOTO(uk_record_create(results_path, &info, cp, &rec));
     double volume0 = 0.0, volume_last = 0.0;
     UK_CALL_GOTO(uk_record_write(rec, cp, ex, 0.0, sum, &volume0));
-    double loop0 = now_s();
+    double loop0 = uk_clock_seconds();
     for (size_t step = 1; step <= plan->n_steps; step++) {
         double t = (step - 1) * plan->dt;
         UK_CALL_GOTO(uk_coupler_step(cp, t, plan->dt, ex));
         sum->steps = step;
         if (step % plan->output_every == 0 || step == plan->n_steps)
             UK_CALL_GOTO(uk_record_write(rec, cp, ex, step * plan->dt, sum, &volume_last));
-        if (progress) progress(step * plan->dt, plan->n_steps * plan->dt, step, plan->n_steps, now_s() - loop0, ctx);
+        if (progress) progress(step * plan->dt, plan->n_steps * plan->dt, step, plan->n_steps, uk_clock_seconds() - loop0, ctx);
     }
     if (uk_coupler_has_liquid(cp)) {
         sum->volume_drift = (volume_last - volume0) / volume0;
@@ -146,6 +140,6 @@ cleanup:
     uk_record_destroy(&rec);
     uk_coupler_destroy(&cp);
     uk_excite_destroy(&ex);
-    sum->wall_s = now_s() - t0;
+    sum->wall_s = uk_clock_seconds() - t0;
     return status;
 }
