@@ -218,11 +218,54 @@ static void test_tangent_matches_forces(void **state)
     }
 }
 
+/* The monitor's bond strain is the strain the linear model carries: a
+ * free plate set turning about z as a whole (by theta = 0.2 rad) changes no
+ * bond's length in the linear kinematics, while the distance between the
+ * particles' linear positions grows by theta^2 / 2 = 0.02, twice the strain
+ * limit (what the monitor measured before it took the linear strain). */
+static void test_rigid_turn_strains_nothing(void **state)
+{
+    (void)state;
+    plate *g = calloc(1, sizeof *g);
+    plate_build(g, 10, 6, 1, 0.02);
+    uk_edem_params ep;
+    params(&ep, 0.0);
+    uk_edem *e = NULL;
+    assert_int_equal(uk_edem_create(&g->roof, &ep, &e), UK_OK);
+    uk_roof_model *lin = NULL;
+    const uk_roof_modal_options mo = {.cutoff = 200.0, .rotation_limit = 10.0};
+    assert_int_equal(uk_roof_modal_create(e, &g->roof, 0.0, &mo, &lin), UK_OK);
+    uk_roof_equilibrium eq;
+    assert_int_equal(lin->ops->equilibrate(lin->impl, &g->roof, 0.0, 0.0, 0.0, 0.0, 0, &eq), UK_OK);
+    const double omega = 1.0; /* rad/s about z through the plate's centre */
+    for (size_t i = 0; i < g->roof.n; i++) {
+        const double v[3] = {-omega * g->pos[3 * i + 1], omega * g->pos[3 * i], 0.0};
+        assert_int_equal(lin->ops->set_velocity(lin->impl, i, v), UK_OK);
+    }
+    const double dt = 0.5 * lin->ops->critical_dt(lin->impl);
+    for (double t = 0.0; t < 0.2 / omega; t += dt)
+        assert_int_equal(lin->ops->step(lin->impl, dt, NULL, NULL, NULL, NULL, lin, 0), UK_OK);
+    assert_int_equal(lin->ops->recover(lin->impl), UK_OK);
+    uk_roof_validity val;
+    lin->ops->validity(lin->impl, &val);
+    printf("# free plate turned by %.3f rad (mean rotation): largest bond strain %.3g, %s\n", val.rotation_max,
+           val.strain_max, val.held ? "held" : val.what);
+    /* the velocity field projected on the modes: the plate turns at
+     * sum m r^2 / (sum m r^2 + sum I) = 0.991 of omega (the particles' own
+     * spin starts at rest) and rings a little */
+    assert_true(fabs(val.rotation_max - 0.2) < 0.01);
+    assert_true(val.strain_max < 1e-3); /* its ringing only; theta^2 / 2 would be 0.02 */
+    assert_true(val.held);
+    uk_roof_model_destroy(&lin);
+    free(g);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_tangent_matches_forces),
         cmocka_unit_test(test_modes_ring_in_edem),
+        cmocka_unit_test(test_rigid_turn_strains_nothing),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -48,6 +48,7 @@ static void update_v(modal_roof *r)
     const int n3 = (int)(3 * r->np), nm = (int)r->nm;
     uk_dense_gemv(n3, nm, 1.0, r->phit, n3, r->qd, 0.0, r->v);
     r->v_ok = r->vw_ok = 1;
+    r->setting = 0;
 }
 
 /* The wetted particles' rows of out = base + Phi_t c (base NULL: 0). */
@@ -81,6 +82,7 @@ static const double *velocities_now(modal_roof *r)
         if (!r->vw_ok && !r->v_ok) {
             update_wet(r, r->qd, NULL, r->v);
             r->vw_ok = 1;
+            r->setting = 0;
         }
     } else {
         update_v(r);
@@ -153,6 +155,7 @@ static int op_step(void *impl, double dt, const double a[3], double *fext, uk_ro
 {
     modal_roof *r = impl;
     r->recovered = 0;
+    r->setting = 0;
     r->x_ok = r->v_ok = r->xw_ok = r->vw_ok = 0;
     for (int d = 0; d < 3; d++) r->a[d] = a ? a[d] : 0.0;
     /* a refresh at an unchanged state (the coupler's at each liquid step)
@@ -186,7 +189,13 @@ static int op_set_velocity(void *impl, size_t i, const double v[3])
 {
     modal_roof *r = impl;
     UK_CHECK(i < r->np, UK_ERR_INPUT, "linear roof: no particle %zu", i);
-    update_v(r);
+    /* the changes of one run of calls are all measured from the velocities
+     * before it (kept in r->v until they are next asked for): measured from
+     * the updated field, each call would undo part of the ones before */
+    if (!r->setting) {
+        update_v(r);
+        r->setting = 1;
+    }
     const size_t n3 = 3 * r->np;
     double dv[3];
     for (int d = 0; d < 3; d++) dv[d] = r->m[i] * (v[d] - r->v[3 * i + d]);
@@ -379,15 +388,9 @@ static void op_bond_forces(const void *impl, double *out)
     update_x(r);
     const size_t nb = uk_edem_bond_count(r->sys);
     for (size_t k = 0; k < nb; k++) {
-        size_t a = 0, b = 0;
-        double kn = 0.0, d[3], du[3];
-        uk_edem_bond(r->sys, k, &a, &b, NULL, NULL);
+        double kn = 0.0, packed = 0.0;
         uk_edem_bond_springs(r->sys, k, &kn, NULL, NULL, NULL);
-        for (int q = 0; q < 3; q++) {
-            d[q] = r->xp[3 * b + q] - r->xp[3 * a + q];
-            du[q] = (r->x[3 * b + q] - r->xp[3 * b + q]) - (r->x[3 * a + q] - r->xp[3 * a + q]);
-        }
-        out[k] = r->bond_n0[k] + kn * uk_vec_dot(d, du) / sqrt(uk_vec_dot(d, d));
+        out[k] = r->bond_n0[k] + kn * uk_roof_modal_impl_bond_extension(r, k, &packed);
     }
 }
 

@@ -46,6 +46,7 @@ typedef struct {
     /* outputs (lazy) */
     double *x, *v, *rot, *f; /* [np][3] */
     int x_ok, v_ok, recovered; /* 1: x (all rows and rot), v (all rows) valid; recovered: with the static correction */
+    int setting;               /* 1 while a run of set_velocity calls measures its changes from v as it was before them */
     int xw_ok, vw_ok;        /* 1: the wetted particles' rows of x, v valid */
     int in_step;             /* 1 while the caller's force callback runs: it reads the wetted particles only */
     size_t nw;               /* wetted (bottom-layer) particles: the coupler's forces and readings are theirs */
@@ -68,6 +69,11 @@ typedef struct {
 /* At a recovered state (x, rot): the monitor's checks (walls, bond
  * strains, rotations from rest) and the rim seal's radial forces. */
 void uk_roof_modal_impl_monitor(modal_roof *r);
+/* Bond k's length at the packed state (m) and its change since, to first
+ * order in the displacements (the linear roof's kinematics): the extension
+ * n0 . (u_b - u_a) along the packed bond's direction n0 (m).  A rigid turn
+ * changes no bond's length here; |x_b - x_a| would, by theta^2/2. */
+double uk_roof_modal_impl_bond_extension(const modal_roof *r, size_t k, double *packed_length);
 void uk_roof_modal_impl_seal_tally(modal_roof *r);
 
 #endif

@@ -16,6 +16,19 @@ static double clearance(const uk_edem_wall *w, const double *x, double radius)
     return w->radius - hypot(x[0], x[1]) - radius;
 }
 
+double uk_roof_modal_impl_bond_extension(const modal_roof *r, size_t k, double *packed_length)
+{
+    size_t a = 0, b = 0;
+    uk_edem_bond(r->sys, k, &a, &b, NULL, NULL);
+    double d[3], du[3];
+    for (int q = 0; q < 3; q++) {
+        d[q] = r->xp[3 * b + q] - r->xp[3 * a + q];
+        du[q] = (r->x[3 * b + q] - r->xp[3 * b + q]) - (r->x[3 * a + q] - r->xp[3 * a + q]);
+    }
+    *packed_length = sqrt(uk_vec_dot(d, d));
+    return uk_vec_dot(d, du) / *packed_length;
+}
+
 static void violation(modal_roof *r, size_t p, const char *what, double value, double limit)
 {
     if (!r->val.held) return;
@@ -69,12 +82,14 @@ void uk_roof_modal_impl_monitor(modal_roof *r)
     if (turn > r->opt.rotation_limit) violation(r, most, "roof rotation", turn, r->opt.rotation_limit);
     const size_t nb = uk_edem_bond_count(r->sys);
     for (size_t k = 0; k < nb; k++) {
+        /* the strain the linear model carries (its bond forces' own): from
+         * the rest length to the packed length plus the linear extension */
         size_t a = 0, b = 0;
         uk_edem_bond(r->sys, k, &a, &b, NULL, NULL);
         const double d0 = uk_edem_bond_rest_length(r->sys, k);
-        double d[3];
-        for (int q = 0; q < 3; q++) d[q] = r->x[3 * b + q] - r->x[3 * a + q];
-        const double strain = fabs(sqrt(uk_vec_dot(d, d)) - d0) / d0;
+        double packed = 0.0;
+        const double ext = uk_roof_modal_impl_bond_extension(r, k, &packed);
+        const double strain = fabs(packed + ext - d0) / d0;
         v->strain_max = fmax(v->strain_max, strain);
         if (strain > r->opt.strain_limit) violation(r, a, "bond strain", strain, r->opt.strain_limit);
     }
