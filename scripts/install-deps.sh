@@ -9,6 +9,7 @@ packages=(
   libgmsh-dev                          # mesher (gmsh C API)
   libcyaml-dev libyaml-dev             # scene files
   libhdf5-dev                          # case and results files
+  hdf5-tools                           # h5dump: scripts/roofed-frequency.py reads a case file (make bench)
   liblapacke-dev libopenblas-dev       # dense LU for the BEM
   libsuitesparse-dev libarpack2-dev    # the linear roof: sparse Cholesky (CHOLMOD), Lanczos modes (ARPACK)
   libcmocka-dev                        # unit tests

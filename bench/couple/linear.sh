@@ -55,15 +55,21 @@ field() { sed -n "s/.*$2.*/&/p" "$1" | head -1; }
   echo
 } > "$tmp/out.md"
 
+# each scene at its own amplitude and at a tenth of it (the linear range: the EDEM's own
+# finite-rotation effects shrink with the square of the amplitude, the linear ones with it)
 for case in seed-floating-roof light-single-deck; do
+for amp in 1 0.1; do
   src="scenes/$case.yaml"
-  e=$(variant "$src" edem "$case-edem"); l=$(variant "$src" linear "$case-linear")
+  tenth=""; label=""
+  if [ "$amp" != 1 ]; then tenth='s/^  amplitude: \([0-9.e+-]*\)/  amplitude: \1e-1/'; label=" at a tenth of its amplitude"; fi
+  name="$case-$amp"
+  e=$(variant "$src" edem "$name-edem" "$tenth"); l=$(variant "$src" linear "$name-linear" "$tenth")
   read -r we me < <(run "$e"); read -r wl ml < <(run "$l")
   end=$(sed -n 's/^  end: *\([0-9.e+-]*\).*/\1/p' "$src" | head -1)
-  steps=$(grep -o '[0-9]* roof sub-steps' "$tmp/$case-edem/solve.log" | head -1 | cut -d' ' -f1)
-  np=$(grep -o '[0-9]* particles' "$tmp/$case-edem/solve.log" | head -1 | cut -d' ' -f1)
+  steps=$(grep -o '[0-9]* roof sub-steps' "$tmp/$name-edem/solve.log" | head -1 | cut -d' ' -f1)
+  np=$(grep -o '[0-9]* particles' "$tmp/$name-edem/solve.log" | head -1 | cut -d' ' -f1)
   {
-    echo "## \`$src\` ($end s)"
+    echo "## \`$src\` ($end s)$label"
     echo
     echo "| model | solve wall (s) | simulated s per wall s | memory (MB) | speed-up |"
     echo "|---|---|---|---|---|"
@@ -71,15 +77,16 @@ for case in seed-floating-roof light-single-deck; do
     python3 -c "print('| linear | %.1f | %.3g | %.0f | %.0fx |' % ($wl, $end / $wl, $ml / 1024, $we / $wl))"
     echo
     echo "EDEM: $steps roof sub-steps of $np particles, $(python3 -c "print('%.3g' % ($steps * $np / $we))") particle-steps/s with the coupling."
-    echo "Linear roof: $(grep -o '[0-9]* modes from the' "$tmp/$case-linear/solve.log" | cut -d' ' -f1) modes; its monitor: $(monitor "$tmp/$case-linear")."
+    echo "Linear roof: $(grep -o '[0-9]* modes from the' "$tmp/$name-linear/solve.log" | cut -d' ' -f1) modes; its monitor: $(monitor "$tmp/$name-linear")."
     echo
     echo "| series | linear peak | EDEM peak | peak, linear vs EDEM | largest difference |"
     echo "|---|---|---|---|---|"
-    python3 "$here/compare_series.py" "$tmp/$case-linear/post" "$tmp/$case-edem/post"
+    python3 "$here/compare_series.py" "$tmp/$name-linear/post" "$tmp/$name-edem/post"
     echo
   } >> "$tmp/out.md"
-  echo "$case: EDEM $we s, linear $wl s" >&2
-  [ "$case" = seed-floating-roof ] && rate=$(python3 -c "print($steps * $np / $we)")
+  echo "$name: EDEM $we s, linear $wl s" >&2
+  [ "$name" = seed-floating-roof-1 ] && rate=$(python3 -c "print($steps * $np / $we)")
+done
 done
 
 # the full-scale tank: the linear roof over the record; the EDEM's cost from its plan
@@ -113,22 +120,47 @@ for j,n in ((1,'right'),(2,'left')): print('| %s | %.3f |' % (n, max(abs(r[j]) f
 } >> "$tmp/out.md"
 echo "full-scale: linear $wf s" >&2
 
-# the full-scale tank under a sine at 0.9 f1, with the linear roof and without
+# the full-scale tank under a sine at 0.9 f1, with the linear roof and without: at the roofless
+# f1 (the roof's mass lowers f1, so the roofed tank is nearer resonance) and at 0.9 of each tank's
+# own f1 (the roofed one's from linear theory with the roof's mass on the surface,
+# scripts/roofed-frequency.py); each tank's f1 measured from its response's free part
+# (scripts/free-frequency.py)
 f1=$(python3 -c "import math; g=9.81; R=21.35; H=18.0; k=1.841184/R; print(math.sqrt(g*k*math.tanh(k*H))/(2*math.pi))")
-sine="s/^  type: table.*/  type: sine\n  amplitude: 0.05\n  frequency: $(python3 -c "print(0.9 * $f1)")/;/^  file: records/d;s/^  end: 150.0/  end: 100.0/"
-sr=$(variant scenes/full-scale-single-deck.yaml none sine-roof "$sine")
-sn=$(variant scenes/full-scale-no-roof.yaml none sine-no-roof "$sine")
+sine() { echo "s/^  type: table.*/  type: sine\n  amplitude: 0.05\n  frequency: $1/;/^  file: records/d;s/^  end: 150.0/  end: 100.0/"; }
+F=$(python3 -c "print(0.9 * $f1)")
+sr=$(variant scenes/full-scale-single-deck.yaml none sine-roof "$(sine "$F")")
+sn=$(variant scenes/full-scale-no-roof.yaml none sine-no-roof "$(sine "$F")")
 run "$sr" > /dev/null; run "$sn" > /dev/null
+theory=$(python3 scripts/roofed-frequency.py "$tmp/sine-roof/mesh.h5" 21.35 18 700 134 --window 100)
+f1r=$(python3 scripts/roofed-frequency.py "$tmp/sine-roof/mesh.h5" 21.35 18 700 134 --f1)
+Fr=$(python3 -c "print(0.9 * $f1r)")
+so=$(variant scenes/full-scale-single-deck.yaml none sine-roof-own "$(sine "$Fr")")
+run "$so" > /dev/null
+free() { python3 scripts/free-frequency.py "$1/post/wave_heights.csv" right "$2" "$3" | sed 's/free frequency \([0-9.]*\) Hz.*/\1/'; }
+m0=$(free "$tmp/sine-no-roof" "$F" "$f1"); m1=$(free "$tmp/sine-roof" "$F" "$f1r")
 {
-  echo "## The full-scale tank under a sine at 0.9 f1 ($(python3 -c "print('%.5f' % (0.9 * $f1))") Hz, 0.05 m/s², 100 s)"
+  echo "## The full-scale tank under a sine at 0.9 f1 (0.05 m/s², 100 s from rest)"
   echo
-  echo "Wall wave heights with the linear roof against the roofless tank (the reference)."
+  echo "Linear theory, the roof a mass that follows the surface (\`scripts/roofed-frequency.py\`):"
+  echo
+  echo "$theory" | sed 's/^/    /'
+  echo
+  python3 -c "print('Measured from the free part of each response (\`scripts/free-frequency.py\`): f1 %.6f Hz without the roof, %.6f Hz with it (%+.3f %%; theory %+.3f %%).' % ($m0, $m1, 100 * ($m1 / $m0 - 1), 100 * ($f1r / $f1 - 1)))"
+  echo
+  echo "Wall wave heights with the linear roof against the roofless tank (the reference), both at"
+  python3 -c "print('0.9 of the roofless f1 (%.5f Hz):' % $F)"
   echo
   echo "| probe | with the roof | without | with vs without | largest difference |"
   echo "|---|---|---|---|---|"
   python3 "$here/compare_series.py" "$tmp/sine-roof/post" "$tmp/sine-no-roof/post" | grep -v '_dz'
   echo
-  echo "The linear roof's monitor: $(monitor "$tmp/sine-roof")."
+  python3 -c "print('The roofed tank at 0.9 of its own f1 (%.5f Hz) against the roofless at 0.9 of its own (%.5f Hz): linear theory gives the same first-mode response (the roof adds to the modal mass what it takes from the stiffness ratio):' % ($Fr, $F))"
+  echo
+  echo "| probe | with the roof | without | with vs without | largest difference |"
+  echo "|---|---|---|---|---|"
+  python3 "$here/compare_series.py" "$tmp/sine-roof-own/post" "$tmp/sine-no-roof/post" | grep -v '_dz'
+  echo
+  echo "The linear roof's monitor: at 0.9 f1 $(monitor "$tmp/sine-roof"); at 0.9 of its own $(monitor "$tmp/sine-roof-own")."
 } >> "$tmp/out.md"
 cp "$tmp/out.md" "$out"
 echo "wrote $out"
