@@ -21,9 +21,11 @@ target_include_directories(ukiyane PRIVATE ${HDF5_C_INCLUDE_DIRS} ${CHOLMOD_INCL
 # bench_edem on a loaded machine, the same state hash): square
 # roots without errno and selects in place of branches (no trapping), and no
 # contraction into fused multiply-adds, so that its vector and scalar clones
-# give the same result bit for bit.
+# give the same result bit for bit.  The kick-drift loops (uk_edem_step.c)
+# take the same options: bench_edem's CPU time 4.8 -> 4.3 s (user time of
+# `bench_edem x.md 1`, both roofs, the same state hashes).
 if(CMAKE_C_COMPILER_ID MATCHES "GNU|Clang")
-  set_source_files_properties(core/roof/uk_edem_forces.c PROPERTIES
+  set_source_files_properties(core/roof/uk_edem_forces.c core/roof/uk_edem_step.c PROPERTIES
     COMPILE_OPTIONS "-O3;-fno-math-errno;-fno-trapping-math;-ffp-contract=off")
 endif()
 target_compile_definitions(ukiyane PRIVATE ${HDF5_C_DEFINITIONS})
