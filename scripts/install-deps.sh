@@ -2,7 +2,13 @@
 # Install the Debian packages ukiyane needs, when they are missing.
 # Usage: scripts/install-deps.sh [--check]
 #   --check  only report what is missing (exit 1 if anything is).
+# A need with several providers is checked as a capability, not a package:
+# the tests need a python3 (Debian's, UK_PYTHON) that imports vtk, which
+# python3-vtk9 and python3-paraview both give (they conflict: installing one
+# removes the other).  Nothing is installed that would remove an installed
+# package: apt-get simulates first, and a removal stops the script.
 set -euo pipefail
+python="${UK_PYTHON:-/usr/bin/python3}"
 
 packages=(
   cmake make gcc pkg-config            # build
@@ -14,7 +20,7 @@ packages=(
   libsuitesparse-dev libarpack2-dev    # the linear roof: sparse Cholesky (CHOLMOD), Lanczos modes (ARPACK)
   libcmocka-dev                        # unit tests
   libplplot-dev plplot-driver-cairo    # PNG plots
-  python3 python3-vtk9                 # tests read VTK files back with VTK's own reader
+  python3                              # scripts, benchmarks
 )
 
 missing=()
@@ -23,6 +29,11 @@ for p in "${packages[@]}"; do
     missing+=("$p")
   fi
 done
+
+# tests read VTK files back with VTK's own reader: any provider of "import vtk" will do
+if ! "$python" -c 'import vtk' > /dev/null 2>&1; then
+  missing+=(python3-vtk9)
+fi
 
 if [ ${#missing[@]} -eq 0 ]; then
   exit 0
@@ -39,7 +50,14 @@ if [ "$(id -u)" -ne 0 ]; then
   exit 1
 fi
 
-echo "ukiyane: installing Debian packages: ${missing[*]}"
 export DEBIAN_FRONTEND=noninteractive
 apt-get update -qq
+# what apt would remove to install them: nothing, or stop
+removed=$(apt-get -s install --no-install-recommends "${missing[@]}" | sed -n 's/^Remv \([^ ]*\).*/\1/p' | tr '\n' ' ')
+if [ -n "$removed" ]; then
+  echo "ukiyane: installing ${missing[*]} would remove the installed package(s) ${removed% }; nothing installed" >&2
+  echo "ukiyane: install what is missing by hand (for VTK's python: python3-vtk9, or python3-paraview, which also gives it)" >&2
+  exit 1
+fi
+echo "ukiyane: installing Debian packages: ${missing[*]}"
 apt-get install -y -qq --no-install-recommends "${missing[@]}"
