@@ -8,6 +8,8 @@
 #                                              record -> out/full-scale (the linear roof, minutes)
 #   make bench / make accuracy                 measurements written to docs/
 #   make deps                                  install missing Debian packages only
+#   make build                                 configure and build into build/ (BUILD=...)
+#   make help                                  this list
 #
 # Stages are file targets: re-running does only the stages whose inputs changed.
 
@@ -23,9 +25,13 @@ MESH_BIN  := $(BIN)/ukiyane-mesh
 SOLVE_BIN := $(BIN)/ukiyane-solve
 POST_BIN  := $(BIN)/ukiyane-post
 
-.PHONY: all deps build test demo run mesh full-scale bench accuracy clean FORCE
+.PHONY: all deps build help test demo run mesh full-scale bench accuracy clean FORCE
 
 all: build
+
+# the header above, without its comment marks
+help:
+	@sed -n '2,/^$$/{/^$$/d;s/^# \{0,1\}//;p}' $(firstword $(MAKEFILE_LIST))
 
 deps:
 	@bash scripts/install-deps.sh
