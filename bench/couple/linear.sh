@@ -55,14 +55,17 @@ field() { sed -n "s/.*$2.*/&/p" "$1" | head -1; }
   echo
 } > "$tmp/out.md"
 
-# each scene at its own amplitude and at a tenth of it (the linear range: the EDEM's own
-# finite-rotation effects shrink with the square of the amplitude, the linear ones with it)
+# each scene at its own amplitude, a tenth and a hundredth of it (towards the linear range: the
+# EDEM's own finite-rotation effects shrink with the square of the amplitude, the linear ones with it)
 for case in seed-floating-roof light-single-deck; do
-for amp in 1 0.1; do
+for down in 0 1 2; do
   src="scenes/$case.yaml"
   tenth=""; label=""
-  if [ "$amp" != 1 ]; then tenth='s/^  amplitude: \([0-9.e+-]*\)/  amplitude: \1e-1/'; label=" at a tenth of its amplitude"; fi
-  name="$case-$amp"
+  if [ "$down" != 0 ]; then
+    tenth="s/^  amplitude: \([0-9.e+-]*\)/  amplitude: \1e-$down/"
+    label=" at 1/$(python3 -c "print(10 ** $down)") of its amplitude"
+  fi
+  name="$case-$down"
   e=$(variant "$src" edem "$name-edem" "$tenth"); l=$(variant "$src" linear "$name-linear" "$tenth")
   read -r we me < <(run "$e"); read -r wl ml < <(run "$l")
   end=$(sed -n 's/^  end: *\([0-9.e+-]*\).*/\1/p' "$src" | head -1)
@@ -85,7 +88,7 @@ for amp in 1 0.1; do
     echo
   } >> "$tmp/out.md"
   echo "$name: EDEM $we s, linear $wl s" >&2
-  [ "$name" = seed-floating-roof-1 ] && rate=$(python3 -c "print($steps * $np / $we)")
+  [ "$name" = seed-floating-roof-0 ] && rate=$(python3 -c "print($steps * $np / $we)")
 done
 done
 
