@@ -500,7 +500,8 @@ static int lowest_modes(const modal_roof *r, size_t n, double *val, double *vec)
 {
     const size_t nd = r->nd;
     if (nd > UK_MODAL_DENSE_MAX) {
-        int st = uk_eigs_lowest(r->A, -r->sigma, n, 0.0, val, vec);
+        /* basis vectors only: Rayleigh-Ritz with the whole K follows, so 1e-8 (not round-off) will do */
+        int st = uk_eigs_lowest(r->A, -r->sigma, n, 1e-8, val, vec);
         return st == UK_OK ? UK_OK : uk_error_prefix("linear roof: the lowest modes");
     }
     double *dense = calloc(nd * nd, sizeof *dense);
