@@ -34,16 +34,18 @@ static int fail(void)
 /* A make rule: the case file depends on the scene and the files it names. */
 static int write_depfile(const char *path, const char *target, const uk_scene *scene)
 {
-    const char *deps[3] = {scene->file, scene->tank.geo, scene->excitation.file};
+    const uk_excitation_settings *e = &scene->excitation;
+    const char *deps[6] = {scene->file, scene->tank.geo, e->file};
+    for (size_t i = 0; i < e->n_components && i < 3; i++) deps[3 + i] = e->components[i].file;
     char tmp[4096];
     snprintf(tmp, sizeof tmp, "%s.tmp", path);
     FILE *f = fopen(tmp, "w");
     UK_CHECK(f, UK_ERR_IO, "%s: cannot write the dependency file", path);
     fprintf(f, "%s:", target);
-    for (int i = 0; i < 3; i++)
+    for (int i = 0; i < 6; i++)
         if (deps[i]) fprintf(f, " %s", deps[i]);
     fprintf(f, "\n");
-    for (int i = 1; i < 3; i++) /* a deleted input must not break make */
+    for (int i = 1; i < 6; i++) /* a deleted input must not break make */
         if (deps[i]) fprintf(f, "%s:\n", deps[i]);
     int bad = fclose(f) != 0;
     if (bad || rename(tmp, path) != 0) {

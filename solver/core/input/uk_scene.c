@@ -35,7 +35,15 @@ static const key_description descriptions[] = {
     {"mesh.size", "a positive length in m"},
     {"mesh.surface_size", "a positive length in m"},
     {"mesh.gap_size", "a positive length in m"},
-    {"excitation.type", "one of none, sine, table"},
+    {"excitation.type", "one of none, sine, table, record"},
+    {"excitation.components", "a list of one to three {axis, file, format} (type record)"},
+    {"excitation.components[].axis", "one of x, y, z"},
+    {"excitation.components[].file", "the path of a record file"},
+    {"excitation.components[].format", "one of knet, peer, table"},
+    {"excitation.components[].units", "one of g, gal, m/s2 (format table only)"},
+    {"excitation.components[].scale", "a finite scale factor"},
+    {"excitation.components[].delay", "a non-negative time in s"},
+    {"excitation.components[].baseline", "one of mean, none"},
     {"excitation.axis", "x, y, z or a vector [ax, ay, az]"},
     {"excitation.amplitude", "an acceleration in m/s^2"},
     {"excitation.frequency", "a positive frequency in Hz"},
@@ -339,9 +347,60 @@ static int validate_tank(uk_scene *s)
     return UK_OK;
 }
 
+/* One recorded component: defaults, checks, then the file read and processed
+ * (so a bad record fails when the scene is read, at mesh time). */
+static int validate_component(uk_scene *s, size_t i)
+{
+    uk_record_component *c = &s->excitation.components[i];
+    char key[128], sub[160];
+#define KEY(name) (snprintf(sub, sizeof sub, "%s.%s", key, name), sub)
+    snprintf(key, sizeof key, "excitation.components[%zu]", i);
+    for (size_t j = 0; j < i; j++)
+        if (s->excitation.components[j].axis == c->axis)
+            return uk_scene_error(s, KEY("axis"), "axis %c is given twice (components %zu and %zu); expected one "
+                                  "component per axis", "xyz"[c->axis], j, i);
+    if (c->format != UK_MOTION_TABLE && present(s, KEY("units")))
+        return uk_scene_error(s, sub, "only used with format table (a K-NET record is in gal, a PEER record in g)");
+    if (!present(s, KEY("scale"))) c->scale = 1.0;
+    UK_CALL(expect_finite(s, KEY("scale"), c->scale));
+    UK_CALL(expect_nonnegative(s, KEY("delay"), c->delay));
+    if (c->baseline == UK_BASELINE_DEFAULT) c->baseline = c->format == UK_MOTION_KNET ? UK_BASELINE_MEAN : UK_BASELINE_NONE;
+    UK_CALL(resolve_path(s, &c->file));
+    UK_CALL(expect_readable_file(s, KEY("file"), c->file));
+    if (uk_motion_read(c->file, c->format, &c->motion) != UK_OK) {
+        const uk_scene_location *w = uk_scene_where(s, sub);
+        return uk_error_prefix("%s:%d:%d: %s", s->file, w ? w->line : 1, w ? w->column : 1, sub);
+    }
+    if (c->format != UK_MOTION_TABLE) c->units = c->motion->units;
+    uk_motion_process(c->motion, c->units, c->scale, c->delay, c->baseline == UK_BASELINE_MEAN);
+#undef KEY
+    return UK_OK;
+}
+
+static int validate_record(uk_scene *s)
+{
+    const uk_excitation_settings *e = &s->excitation;
+    static const char *other[] = {"excitation.axis", "excitation.file", "excitation.amplitude",
+                                  "excitation.frequency", "excitation.phase"};
+    for (int k = 0; k < 5; k++)
+        if (present(s, other[k]))
+            return uk_scene_error(s, other[k], "not used by type record (each of its components names its axis "
+                                  "and file)");
+    if (e->n_components == 0)
+        return uk_scene_error(s, "excitation.components", "missing (expected %s)", describe("excitation.components"));
+    if (e->n_components > 3)
+        return uk_scene_error(s, "excitation.components[3]", "expected at most three components (one per axis x, y, "
+                              "z), got %zu", e->n_components);
+    for (size_t i = 0; i < e->n_components; i++) UK_CALL(validate_component(s, i));
+    return UK_OK;
+}
+
 static int validate_excitation(uk_scene *s)
 {
     uk_excitation_settings *e = &s->excitation;
+    if (e->type == UK_EXCITE_RECORD) return validate_record(s);
+    if (present(s, "excitation.components"))
+        return uk_scene_error(s, "excitation.components", "only used with type record");
     UK_CALL(parse_axis(s));
     static const char *sine_keys[] = {"excitation.amplitude", "excitation.frequency", "excitation.phase"};
     switch (e->type) {
@@ -367,6 +426,7 @@ static int validate_excitation(uk_scene *s)
         UK_CALL(resolve_path(s, &e->file));
         UK_CALL(expect_readable_file(s, "excitation.file", e->file));
         break;
+    case UK_EXCITE_RECORD: break; /* validate_record above */
     }
     return UK_OK;
 }
@@ -597,6 +657,7 @@ int uk_scene_load_text(const char *text, const char *name, const char *dir, uk_s
     scene->dir = strdup(dir);
     scene->text = strdup(text);
     UK_CHECK_GOTO(scene->file && scene->dir && scene->text, UK_ERR_NOMEM, "out of memory");
+    for (size_t i = 0; i < scene->excitation.n_components; i++) scene->excitation.components[i].motion = NULL;
     if (!present(scene, "roof")) scene->roof.type = UK_ROOF_NONE;
     UK_CALL_GOTO(validate(scene));
     *out = scene;
@@ -634,6 +695,11 @@ void uk_scene_destroy(uk_scene **scene)
     free(s->text);
     free(s->tank.geo);
     free(s->excitation.file);
+    for (size_t i = 0; i < s->excitation.n_components; i++) {
+        free(s->excitation.components[i].file);
+        uk_motion_destroy(&s->excitation.components[i].motion);
+    }
+    free(s->excitation.components);
     free_points(s->output.probes, s->output.n_probes);
     free_points(s->roof.track, s->roof.n_track);
     free(s->roof.loads);

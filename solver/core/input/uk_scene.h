@@ -12,9 +12,10 @@
 
 #include <stddef.h>
 
-#include "uk_types.h" /* tank shape, surface mode, coupling, lattice, material, loads */
+#include "uk_motion.h" /* recorded components */
+#include "uk_types.h"  /* tank shape, surface mode, coupling, lattice, material, loads */
 
-typedef enum { UK_EXCITE_NONE = 0, UK_EXCITE_SINE = 1, UK_EXCITE_TABLE = 2 } uk_excite_type;
+typedef enum { UK_EXCITE_NONE = 0, UK_EXCITE_SINE = 1, UK_EXCITE_TABLE = 2, UK_EXCITE_RECORD = 3 } uk_excite_type;
 typedef enum { UK_FLUID_BEM = 0, UK_FLUID_HYDROSTATIC = 1 } uk_fluid_model;
 typedef enum { UK_ROOF_NONE = 0, UK_ROOF_PLATE = 1, UK_ROOF_SINGLE_DECK = 2, UK_ROOF_DOUBLE_DECK = 3 } uk_roof_type;
 
@@ -39,8 +40,25 @@ typedef struct {
     double gap_size;     /* m, target edge in the roof's rim gap (= surface_size if not given) */
 } uk_mesh_settings;
 
+/* excitation.components[]: one recorded component (type record). */
+typedef enum { UK_BASELINE_DEFAULT = 0, UK_BASELINE_MEAN = 1, UK_BASELINE_NONE = 2 } uk_baseline;
+typedef enum { UK_AXIS_X = 0, UK_AXIS_Y = 1, UK_AXIS_Z = 2 } uk_axis;
+
+typedef struct {
+    uk_axis axis;
+    char *file;              /* resolved against the scene's folder */
+    uk_motion_format format;
+    uk_motion_units units;   /* tables only (default m/s2); K-NET gal, PEER g */
+    double scale;            /* - (default 1) */
+    double delay;            /* s (default 0): the record's first sample at t = delay */
+    uk_baseline baseline;    /* resolved: mean (K-NET default) or none */
+    uk_motion *motion;       /* the samples after units, scale, delay, baseline (m/s^2) */
+} uk_record_component;
+
 typedef struct {
     uk_excite_type type;
+    uk_record_component *components; /* type record: 1..3, distinct axes */
+    size_t n_components;
     double axis[3];   /* unit vector of the acceleration direction */
     double amplitude; /* m/s^2 (sine) */
     double frequency; /* Hz (sine) */

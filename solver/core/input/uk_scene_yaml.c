@@ -183,7 +183,12 @@ cleanup:
 static const cyaml_strval_t shape_strings[] = {
     {"cylinder", UK_TANK_CYLINDER}, {"box", UK_TANK_BOX}, {"geo", UK_TANK_GEO}};
 static const cyaml_strval_t excite_strings[] = {
-    {"none", UK_EXCITE_NONE}, {"sine", UK_EXCITE_SINE}, {"table", UK_EXCITE_TABLE}};
+    {"none", UK_EXCITE_NONE}, {"sine", UK_EXCITE_SINE}, {"table", UK_EXCITE_TABLE}, {"record", UK_EXCITE_RECORD}};
+static const cyaml_strval_t axis_strings[] = {{"x", UK_AXIS_X}, {"y", UK_AXIS_Y}, {"z", UK_AXIS_Z}};
+static const cyaml_strval_t format_strings[] = {
+    {"knet", UK_MOTION_KNET}, {"peer", UK_MOTION_PEER}, {"table", UK_MOTION_TABLE}};
+static const cyaml_strval_t units_strings[] = {{"m/s2", UK_MOTION_M_S2}, {"g", UK_MOTION_G}, {"gal", UK_MOTION_GAL}};
+static const cyaml_strval_t baseline_strings[] = {{"mean", UK_BASELINE_MEAN}, {"none", UK_BASELINE_NONE}};
 static const cyaml_strval_t surface_strings[] = {
     {"linear", UK_SURFACE_LINEAR}, {"nonlinear", UK_SURFACE_NONLINEAR}};
 static const cyaml_strval_t fluid_strings[] = {
@@ -223,8 +228,22 @@ static const cyaml_schema_field_t mesh_fields[] = {
     CYAML_FIELD_FLOAT("gap_size", OPT, uk_mesh_settings, gap_size),
     CYAML_FIELD_END};
 
+static const cyaml_schema_field_t component_fields[] = {
+    CYAML_FIELD_ENUM("axis", CYAML_FLAG_DEFAULT, uk_record_component, axis, axis_strings, N_OF(axis_strings)),
+    CYAML_FIELD_STRING_PTR("file", CYAML_FLAG_POINTER, uk_record_component, file, 1, CYAML_UNLIMITED),
+    CYAML_FIELD_ENUM("format", CYAML_FLAG_DEFAULT, uk_record_component, format, format_strings, N_OF(format_strings)),
+    CYAML_FIELD_ENUM("units", OPT, uk_record_component, units, units_strings, N_OF(units_strings)),
+    CYAML_FIELD_FLOAT("scale", OPT, uk_record_component, scale),
+    CYAML_FIELD_FLOAT("delay", OPT, uk_record_component, delay),
+    CYAML_FIELD_ENUM("baseline", OPT, uk_record_component, baseline, baseline_strings, N_OF(baseline_strings)),
+    CYAML_FIELD_END};
+static const cyaml_schema_value_t component_schema = {
+    CYAML_VALUE_MAPPING(CYAML_FLAG_DEFAULT, uk_record_component, component_fields)};
+
 static const cyaml_schema_field_t excitation_fields[] = {
     CYAML_FIELD_ENUM("type", CYAML_FLAG_DEFAULT, uk_excitation_settings, type, excite_strings, N_OF(excite_strings)),
+    CYAML_FIELD_SEQUENCE_COUNT("components", CYAML_FLAG_POINTER | OPT, uk_excitation_settings, components,
+                               n_components, &component_schema, 0, CYAML_UNLIMITED),
     CYAML_FIELD_IGNORE("axis", OPT), /* a name or a vector: read from the locations */
     CYAML_FIELD_FLOAT("amplitude", OPT, uk_excitation_settings, amplitude),
     CYAML_FIELD_FLOAT("frequency", OPT, uk_excitation_settings, frequency),

@@ -66,6 +66,21 @@ typedef struct {
     const double *rest_length;  /* [B] m, reference centre distance */
 } uk_h5io_bonds;
 
+/* One sampled component of the base excitation as applied (a record's
+ * component after units, scale, delay and baseline; a table's rows) ->
+ * /results/excitation/<name>/{time, acceleration, axis}, attribute "source". */
+typedef struct {
+    const char *name;   /* "x", "y", "z" (record) or "table"; [A-Za-z0-9_.-]+ */
+    size_t n;           /* samples, >= 2 */
+    const double *t;    /* [n] s, increasing */
+    const double *a;    /* [n] m/s^2 along axis */
+    double axis[3];     /* direction (unit axis of a record component) */
+    const char *source; /* one line: file, format, units, scale, delay, baseline */
+} uk_h5io_excitation;
+
+#define UK_H5IO_EXCITATION "excitation" /* the group under /results (not a series) */
+#define UK_H5IO_EXCITATION_MAX 3
+
 /* What the results file records about its run (every field may be NULL). */
 typedef struct {
     const uk_mesh *mesh;    /* initial boundary mesh -> /mesh */
@@ -76,6 +91,8 @@ typedef struct {
     const uk_h5io_bonds *bonds; /* the roof's pore springs -> /roof/bonds (needs roof) */
     double time_step;       /* s, the step the run takes (0 = not recorded) -> /results attribute "time_step" */
     double roof_time_step;  /* s, the roof's step inside it (0 = no roof) -> /results attribute "roof_time_step" */
+    const uk_h5io_excitation *excitation; /* [n_excitation] -> /results/excitation (none: no group) */
+    size_t n_excitation;                  /* 0..UK_H5IO_EXCITATION_MAX */
 } uk_h5io_results_info;
 
 typedef struct uk_h5io_results uk_h5io_results;
@@ -130,6 +147,11 @@ int uk_h5io_reader_read(const uk_h5io_reader *reader, const char *name, size_t k
 /* The steps the run took (s; 0 when the file does not record them). */
 double uk_h5io_reader_time_step(const uk_h5io_reader *reader);
 double uk_h5io_reader_roof_time_step(const uk_h5io_reader *reader);
+
+/* The excitation components stored in /results/excitation (read and checked
+ * at open; owned by the reader): count, and component i (NULL when out of range). */
+size_t uk_h5io_reader_excitation_count(const uk_h5io_reader *reader);
+const uk_h5io_excitation *uk_h5io_reader_excitation(const uk_h5io_reader *reader, size_t i);
 
 /* The pore springs stored in /roof/bonds (read and checked at open; owned by
  * the reader), or NULL when the file has none. */

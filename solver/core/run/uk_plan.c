@@ -271,7 +271,17 @@ void uk_plan_describe(const uk_plan *p, const uk_scene *s, const uk_mesh *mesh, 
     } else {
         ADD("  roof       none: no particle code runs\n");
     }
-    if (p->excited)
+    if (s->excitation.type == UK_EXCITE_RECORD) {
+        ADD("  excitation record, %zu component%s (m/s^2 = units x scale, less the mean when baseline mean):\n",
+            s->excitation.n_components, s->excitation.n_components == 1 ? "" : "s");
+        for (size_t i = 0; i < s->excitation.n_components; i++) {
+            const uk_record_component *c = &s->excitation.components[i];
+            ADD("             %c: %s (%s, %zu samples, dt %.6g s, units %s, scale %g, delay %g s, baseline %s), "
+                "peak %.4g m/s^2\n", "xyz"[c->axis], c->file, uk_motion_format_name(c->format), c->motion->n,
+                c->motion->dt, uk_motion_units_name(c->units), c->scale, c->delay,
+                c->baseline == UK_BASELINE_MEAN ? "mean" : "none", uk_motion_peak(c->motion));
+        }
+    } else if (p->excited)
         ADD("  excitation %s along (%g, %g, %g)\n", s->excitation.type == UK_EXCITE_SINE ? "sine" : "table",
             s->excitation.axis[0], s->excitation.axis[1], s->excitation.axis[2]);
     else

@@ -102,8 +102,11 @@ int uk_run_execute(const uk_scene *scene, const uk_mesh *mesh, const uk_roof *ro
         UK_CALL_GOTO(m->ops->contacts_reset(m->impl));
     }
 
+    uk_h5io_excitation applied[UK_H5IO_EXCITATION_MAX];
+    uk_record_source sources[UK_H5IO_EXCITATION_MAX];
+    const size_t n_applied = uk_record_excitation(scene, ex, applied, sources);
     const uk_h5io_results_info info = {mesh, roof, scene->text, scene->file, case_path, NULL,
-                                       plan->dt, plan->roof ? plan->roof_dt : 0.0};
+                                       plan->dt, plan->roof ? plan->roof_dt : 0.0, applied, n_applied};
     UK_CALL_GOTO(uk_record_create(results_path, &info, cp, &rec));
     double volume0 = 0.0, volume_last = 0.0;
     UK_CALL_GOTO(uk_record_write(rec, cp, ex, 0.0, sum, &volume0));
