@@ -26,6 +26,29 @@ char *uk_test_write_file(const char *dir, const char *name, const char *text)
     return path;
 }
 
+char *uk_test_write_knet(const char *dir, const char *name, const long *counts, size_t n, const char *freq,
+                         const char *scale, const char *bad)
+{
+    static const char *head =
+        "Origin Time       2026/01/01 00:00:00\nLat.              42.000\nLong.             144.000\n"
+        "Depth. (km)       25\nMag.              8.0\nStation Code      TEST01\nStation Lat.      42.640\n"
+        "Station Long.     141.600\nStation Height(m) 5\nRecord Time       2026/01/01 00:00:30\n"
+        "Sampling Freq(Hz) %s\nDuration Time(s)  1\nDir.              E-W\nScale Factor      %s\n"
+        "Max. Acc. (gal)   1.0\nLast Correction   2026/01/01 00:00:30\nMemo.\n";
+    size_t cap = 4096 + 12 * n;
+    char *text = malloc(cap);
+    size_t len = (size_t)snprintf(text, cap, head, freq, scale);
+    for (size_t i = 0; i < n; i++) {
+        if (bad && i == 13) len += (size_t)snprintf(text + len, cap - len, "%8s", bad);
+        else len += (size_t)snprintf(text + len, cap - len, "%8ld", counts[i]);
+        if (i % 8 == 7 || i == n - 1) text[len++] = '\n';
+    }
+    text[len] = '\0';
+    char *path = uk_test_write_file(dir, name, text);
+    free(text);
+    return path;
+}
+
 int uk_test_run(const char *command, char **output)
 {
     FILE *p = popen(command, "r");

@@ -18,6 +18,12 @@ char *uk_test_tmpdir(void);
 /* Write text to dir/name and return the full path (malloc'ed). */
 char *uk_test_write_file(const char *dir, const char *name, const char *text);
 
+/* A K-NET ASCII record dir/name (17 header lines with `freq` like "100Hz" and
+ * `scale` like "2000(gal)/8388608", then counts[0..n-1] 8 a line); `bad`, if
+ * not NULL, replaces the token of sample 13.  Returns the path (malloc'ed). */
+char *uk_test_write_knet(const char *dir, const char *name, const long *counts, size_t n, const char *freq,
+                         const char *scale, const char *bad);
+
 /* Run a shell command, returning its exit status; output goes to *output (malloc'ed) if non-NULL. */
 int uk_test_run(const char *command, char **output);
 
