@@ -10,7 +10,9 @@
 #include "uk_fs.h"
 #include "uk_h5io.h"
 #include "uk_mesh.h"
+#include "uk_excite.h"
 #include "uk_mesher.h"
+#include "uk_record.h"
 #include "uk_roof.h"
 #include "uk_roof_pack.h"
 #include "uk_scene.h"
@@ -128,15 +130,25 @@ int main(int argc, char **argv)
     uk_roof *roof = NULL;
     uk_mesh *mesh = NULL;
     uk_mesher_report rep = {0};
+    uk_excite *ex = NULL;
+    uk_h5io_excitation applied[UK_H5IO_EXCITATION_MAX];
+    uk_record_source sources[UK_H5IO_EXCITATION_MAX];
+    size_t n_applied = 0;
     UK_CALL_GOTO(uk_scene_load(argv[optind], &scene));
     UK_CALL_GOTO(uk_roof_pack(scene, &roof));
     UK_CALL_GOTO(uk_mesher_build(scene, roof, scale, &mesh, &rep));
     UK_CALL_GOTO(uk_fs_mkdirs_for(out));
-    UK_CALL_GOTO(uk_h5io_case_write(out, mesh, roof, scene->text, scene->file));
+    /* a record's processed samples go into the case file: the solve needs no record file */
+    if (scene->excitation.type == UK_EXCITE_RECORD) {
+        UK_CALL_GOTO(uk_excite_create(scene, &ex));
+        n_applied = uk_record_excitation(scene, ex, applied, sources);
+    }
+    UK_CALL_GOTO(uk_h5io_case_write_excited(out, mesh, roof, scene->text, scene->file, applied, n_applied));
     if (depfile) UK_CALL_GOTO(write_depfile(depfile, out, scene));
     if (!quiet) print_report(scene, roof, mesh, &rep, out, scale);
 cleanup:
     if (status != UK_OK) fail();
+    uk_excite_destroy(&ex);
     uk_mesh_destroy(&mesh);
     uk_roof_destroy(&roof);
     uk_scene_destroy(&scene);

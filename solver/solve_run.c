@@ -12,6 +12,7 @@
 #include "uk_h5io.h"
 #include "uk_mesh.h"
 #include "uk_plan.h"
+#include "uk_record.h"
 #include "uk_roof.h"
 #include "uk_run.h"
 #include "uk_scene.h"
@@ -74,11 +75,14 @@ int solve_run_main(int argc, char **argv)
     char *text = NULL, *scene_file = NULL, *dir = NULL, *part = NULL;
     uk_plan plan = {0};
     uk_run_summary sum;
+    uk_h5io_excitation_list stored = {0};
 
     UK_CALL_GOTO(uk_h5io_case_read(case_path, &mesh, &roof, &text, &scene_file));
     dir = folder_of(scene_file);
     UK_CHECK_GOTO(dir, UK_ERR_NOMEM, "out of memory");
-    UK_CALL_GOTO(uk_scene_load_text(text, scene_file, dir, &scene));
+    /* a record's samples come from the case file (processed at mesh time), not its files */
+    UK_CALL_GOTO(uk_h5io_case_read_excitation(case_path, &stored));
+    UK_CALL_GOTO(uk_record_scene_load(text, scene_file, dir, stored.c, stored.n, &scene));
     UK_CALL_GOTO(uk_plan_make(scene, mesh, roof, &plan));
     if (!quiet) {
         char buf[4096];
@@ -150,6 +154,7 @@ cleanup:
     uk_scene_destroy(&scene);
     uk_mesh_destroy(&mesh);
     uk_roof_destroy(&roof);
+    uk_h5io_excitation_list_free(&stored);
     free(text);
     free(scene_file);
     free(dir);

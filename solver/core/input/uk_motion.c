@@ -230,6 +230,17 @@ static int read_peer(reader *r, uk_motion *m)
 /* ------------------------------------------------------------------------ */
 /* Two-column tables: t (s), a                                              */
 
+/* An evenly sampled series has a step (to 1e-9 of it): m->dt, else 0. */
+static void even_step(uk_motion *m)
+{
+    m->dt = 0.0;
+    if (m->n < 2) return;
+    double dt = (m->t[m->n - 1] - m->t[0]) / (double)(m->n - 1);
+    for (size_t i = 1; i < m->n; i++)
+        if (fabs(m->t[i] - m->t[i - 1] - dt) > 1e-9 * dt) return;
+    m->dt = dt;
+}
+
 /* One data line "t a" / "t,a"; 1 if it held data, 0 if blank or a comment, -1 if malformed. */
 static int table_line(char *line, double *t, double *a)
 {
@@ -260,16 +271,7 @@ static int read_table(reader *r, uk_motion *m)
         UK_CALL(push(m, &cap, t, a));
     }
     if (got < 0) return got;
-    /* an evenly sampled table has a step (to round-off of its times) */
-    if (m->n >= 2) {
-        double dt = (m->t[m->n - 1] - m->t[0]) / (double)(m->n - 1);
-        m->dt = dt;
-        for (size_t i = 1; i < m->n; i++)
-            if (fabs(m->t[i] - m->t[i - 1] - dt) > 1e-9 * dt) {
-                m->dt = 0.0;
-                break;
-            }
-    }
+    even_step(m);
     return UK_OK;
 }
 
@@ -315,6 +317,18 @@ int uk_motion_copy(const uk_motion *m, uk_motion **out)
     memcpy(c->t, m->t, m->n * sizeof *c->t);
     memcpy(c->a, m->a, m->n * sizeof *c->a);
     *out = c;
+    return UK_OK;
+}
+
+int uk_motion_from_samples(size_t n, const double *t, const double *a, uk_motion **out)
+{
+    *out = NULL;
+    UK_CHECK(n >= 2 && t && a, UK_ERR_INPUT, "a record needs at least two samples, got %zu", n);
+    for (size_t i = 1; i < n; i++)
+        UK_CHECK(t[i] > t[i - 1], UK_ERR_INPUT, "record times must increase (sample %zu)", i);
+    uk_motion view = {n, (double *)t, (double *)a, 0.0, UK_MOTION_M_S2};
+    UK_CALL(uk_motion_copy(&view, out));
+    even_step(*out);
     return UK_OK;
 }
 

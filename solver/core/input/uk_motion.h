@@ -30,6 +30,8 @@ typedef struct {
 /* Read `path` in `format` into *out (uk_motion_destroy). */
 int uk_motion_read(const char *path, uk_motion_format format, uk_motion **out);
 int uk_motion_copy(const uk_motion *m, uk_motion **out);
+/* A motion of n >= 2 samples already in m/s^2 (copied; times must increase). */
+int uk_motion_from_samples(size_t n, const double *t, const double *a, uk_motion **out);
 void uk_motion_destroy(uk_motion **m);
 
 /* a <- scale * (a in `units`, as m/s^2), less its mean when baseline_mean;

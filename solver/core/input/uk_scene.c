@@ -349,7 +349,12 @@ static int validate_tank(uk_scene *s)
 
 /* One recorded component: defaults, checks, then the file read and processed
  * (so a bad record fails when the scene is read, at mesh time). */
-static int validate_component(uk_scene *s, size_t i)
+typedef struct {
+    const uk_scene_samples *given;
+    size_t n;
+} stored_samples;
+
+static int validate_component(uk_scene *s, size_t i, const stored_samples *st)
 {
     uk_record_component *c = &s->excitation.components[i];
     char key[128], sub[160];
@@ -365,19 +370,25 @@ static int validate_component(uk_scene *s, size_t i)
     UK_CALL(expect_finite(s, KEY("scale"), c->scale));
     UK_CALL(expect_nonnegative(s, KEY("delay"), c->delay));
     if (c->baseline == UK_BASELINE_DEFAULT) c->baseline = c->format == UK_MOTION_KNET ? UK_BASELINE_MEAN : UK_BASELINE_NONE;
+    if (c->format != UK_MOTION_TABLE) c->units = c->format == UK_MOTION_KNET ? UK_MOTION_GAL : UK_MOTION_G;
     UK_CALL(resolve_path(s, &c->file));
+    for (size_t k = 0; k < st->n; k++)
+        if (st->given[k].name && st->given[k].name[0] == "xyz"[c->axis] && st->given[k].name[1] == '\0') {
+            if (uk_motion_from_samples(st->given[k].n, st->given[k].t, st->given[k].a, &c->motion) != UK_OK)
+                return uk_scene_error(s, KEY("file"), "the stored samples of this component: %s", uk_error_message());
+            return UK_OK; /* processed when the scene was first read */
+        }
     UK_CALL(expect_readable_file(s, KEY("file"), c->file));
     if (uk_motion_read(c->file, c->format, &c->motion) != UK_OK) {
         const uk_scene_location *w = uk_scene_where(s, sub);
         return uk_error_prefix("%s:%d:%d: %s", s->file, w ? w->line : 1, w ? w->column : 1, sub);
     }
-    if (c->format != UK_MOTION_TABLE) c->units = c->motion->units;
     uk_motion_process(c->motion, c->units, c->scale, c->delay, c->baseline == UK_BASELINE_MEAN);
 #undef KEY
     return UK_OK;
 }
 
-static int validate_record(uk_scene *s)
+static int validate_record(uk_scene *s, const stored_samples *st)
 {
     const uk_excitation_settings *e = &s->excitation;
     static const char *other[] = {"excitation.axis", "excitation.file", "excitation.amplitude",
@@ -391,14 +402,14 @@ static int validate_record(uk_scene *s)
     if (e->n_components > 3)
         return uk_scene_error(s, "excitation.components[3]", "expected at most three components (one per axis x, y, "
                               "z), got %zu", e->n_components);
-    for (size_t i = 0; i < e->n_components; i++) UK_CALL(validate_component(s, i));
+    for (size_t i = 0; i < e->n_components; i++) UK_CALL(validate_component(s, i, st));
     return UK_OK;
 }
 
-static int validate_excitation(uk_scene *s)
+static int validate_excitation(uk_scene *s, const stored_samples *st)
 {
     uk_excitation_settings *e = &s->excitation;
-    if (e->type == UK_EXCITE_RECORD) return validate_record(s);
+    if (e->type == UK_EXCITE_RECORD) return validate_record(s, st);
     if (present(s, "excitation.components"))
         return uk_scene_error(s, "excitation.components", "only used with type record");
     UK_CALL(parse_axis(s));
@@ -538,7 +549,7 @@ static int validate_roof(uk_scene *s)
     return UK_OK;
 }
 
-static int validate(uk_scene *s)
+static int validate(uk_scene *s, const stored_samples *st)
 {
     if (!present(s, "gravity")) s->gravity = 9.81;
     UK_CALL(expect_positive(s, "gravity", s->gravity));
@@ -561,7 +572,7 @@ static int validate(uk_scene *s)
         return uk_scene_error(s, "mesh.size", "%g m is too coarse for a tank whose smallest dimension is %g m "
                               "(expected at most half of it, %g m)", s->mesh.size, smallest, smallest / 2.0);
 
-    UK_CALL(validate_excitation(s));
+    UK_CALL(validate_excitation(s, st));
 
     UK_CALL(expect_positive(s, "time.end", s->time.end));
     if (present(s, "time.step")) {
@@ -640,6 +651,13 @@ static char *folder_of(const char *path)
 
 int uk_scene_load_text(const char *text, const char *name, const char *dir, uk_scene **out)
 {
+    return uk_scene_load_stored(text, name, dir, NULL, 0, out);
+}
+
+int uk_scene_load_stored(const char *text, const char *name, const char *dir, const uk_scene_samples *given,
+                         size_t n_given, uk_scene **out)
+{
+    const stored_samples st = {given, given ? n_given : 0};
     int status = UK_OK;
     uk_scene probe = {0}; /* file name and locations, for messages before the scene exists */
     uk_scene *scene = NULL;
@@ -659,7 +677,7 @@ int uk_scene_load_text(const char *text, const char *name, const char *dir, uk_s
     UK_CHECK_GOTO(scene->file && scene->dir && scene->text, UK_ERR_NOMEM, "out of memory");
     for (size_t i = 0; i < scene->excitation.n_components; i++) scene->excitation.components[i].motion = NULL;
     if (!present(scene, "roof")) scene->roof.type = UK_ROOF_NONE;
-    UK_CALL_GOTO(validate(scene));
+    UK_CALL_GOTO(validate(scene, &st));
     *out = scene;
     scene = NULL;
 cleanup:

@@ -164,6 +164,20 @@ int uk_scene_load(const char *path, uk_scene **out);
  * `dir` the folder relative paths are resolved against. */
 int uk_scene_load_text(const char *text, const char *name, const char *dir, uk_scene **out);
 
+/* Processed samples (m/s^2, from a case or results file) standing in for the
+ * file of the record component along axis `name` ("x", "y" or "z"). */
+typedef struct {
+    const char *name;
+    size_t n;
+    const double *t, *a; /* [n] s, m/s^2 */
+} uk_scene_samples;
+
+/* uk_scene_load_text for a scene stored with its excitation: each record
+ * component whose axis is in given[0..n_given-1] takes those samples instead
+ * of reading its file (which need not exist any more); others read theirs. */
+int uk_scene_load_stored(const char *text, const char *name, const char *dir, const uk_scene_samples *given,
+                         size_t n_given, uk_scene **out);
+
 void uk_scene_destroy(uk_scene **scene);
 
 /* Record an error located at key `path` ("file:line:col: path: message");

@@ -30,11 +30,45 @@
 
 /* ---- case files ------------------------------------------------------- */
 
+/* One sampled component of the base excitation as applied (a record's
+ * component after units, scale, delay and baseline; a table's rows) ->
+ * /results/excitation/<name>/{time, acceleration, axis}, attribute "source". */
+typedef struct {
+    const char *name;   /* "x", "y", "z" (record) or "table"; [A-Za-z0-9_.-]+ */
+    size_t n;           /* samples, >= 2 */
+    const double *t;    /* [n] s, increasing */
+    const double *a;    /* [n] m/s^2 along axis */
+    double axis[3];     /* direction (unit axis of a record component) */
+    const char *source; /* one line: file, format, units, scale, delay, baseline */
+} uk_h5io_excitation;
+
+#define UK_H5IO_EXCITATION "excitation" /* the group: /excitation in a case file, /results/excitation in results */
+#define UK_H5IO_EXCITATION_MAX 3
+
+/* Components read from a file; every pointer in c[] is owned by the list
+ * (uk_h5io_excitation_list_free). */
+typedef struct {
+    size_t n;
+    uk_h5io_excitation c[UK_H5IO_EXCITATION_MAX];
+} uk_h5io_excitation_list;
+void uk_h5io_excitation_list_free(uk_h5io_excitation_list *list);
+
+
 /* Write mesh (required), roof (NULL = no roof), the scene text (NULL = "")
  * and the scene file name (NULL = "") to the case file `path`, atomically.
  * UK_ERR_IO when the file cannot be created or renamed into place. */
 int uk_h5io_case_write(const char *path, const uk_mesh *mesh, const uk_roof *roof,
                        const char *scene_text, const char *scene_file);
+
+/* The same with the excitation as applied (a record's processed components,
+ * n = 0..UK_H5IO_EXCITATION_MAX) in /excitation, so the case file holds what
+ * the solve needs without the record files. */
+int uk_h5io_case_write_excited(const char *path, const uk_mesh *mesh, const uk_roof *roof, const char *scene_text,
+                               const char *scene_file, const uk_h5io_excitation *excitation, size_t n);
+
+/* The excitation stored in a case file (/excitation) or a results file
+ * (/results/excitation) into *out (out->n = 0 when it has none). */
+int uk_h5io_case_read_excitation(const char *path, uk_h5io_excitation_list *out);
 
 /* Read a case file (or the case part of a results file).  Every output is
  * optional (pass NULL to skip it); each one read is new and owned by the
@@ -65,21 +99,6 @@ typedef struct {
     const int32_t *pairs;       /* [B][2] zero-based particle indices a < b */
     const double *rest_length;  /* [B] m, reference centre distance */
 } uk_h5io_bonds;
-
-/* One sampled component of the base excitation as applied (a record's
- * component after units, scale, delay and baseline; a table's rows) ->
- * /results/excitation/<name>/{time, acceleration, axis}, attribute "source". */
-typedef struct {
-    const char *name;   /* "x", "y", "z" (record) or "table"; [A-Za-z0-9_.-]+ */
-    size_t n;           /* samples, >= 2 */
-    const double *t;    /* [n] s, increasing */
-    const double *a;    /* [n] m/s^2 along axis */
-    double axis[3];     /* direction (unit axis of a record component) */
-    const char *source; /* one line: file, format, units, scale, delay, baseline */
-} uk_h5io_excitation;
-
-#define UK_H5IO_EXCITATION "excitation" /* the group under /results (not a series) */
-#define UK_H5IO_EXCITATION_MAX 3
 
 /* What the results file records about its run (every field may be NULL). */
 typedef struct {
@@ -149,7 +168,8 @@ double uk_h5io_reader_time_step(const uk_h5io_reader *reader);
 double uk_h5io_reader_roof_time_step(const uk_h5io_reader *reader);
 
 /* The excitation components stored in /results/excitation (read and checked
- * at open; owned by the reader): count, and component i (NULL when out of range). */
+ * at open; owned by the reader): count, and component i (NULL when out of
+ * range; the components are one array: component i is the first's + i). */
 size_t uk_h5io_reader_excitation_count(const uk_h5io_reader *reader);
 const uk_h5io_excitation *uk_h5io_reader_excitation(const uk_h5io_reader *reader, size_t i);
 

@@ -118,6 +118,12 @@ cleanup:
 int uk_h5io_case_write(const char *path, const uk_mesh *mesh, const uk_roof *roof,
                        const char *scene_text, const char *scene_file)
 {
+    return uk_h5io_case_write_excited(path, mesh, roof, scene_text, scene_file, NULL, 0);
+}
+
+int uk_h5io_case_write_excited(const char *path, const uk_mesh *mesh, const uk_roof *roof, const char *scene_text,
+                               const char *scene_file, const uk_h5io_excitation *excitation, size_t n_excitation)
+{
     int status = UK_OK;
     char *tmp = NULL;
     hid_t fapl = -1, file = -1;
@@ -136,6 +142,7 @@ int uk_h5io_case_write(const char *path, const uk_mesh *mesh, const uk_roof *roo
     UK_CALL_GOTO(uk_h5_attr_write_string(file, "format", UK_H5_CASE_FORMAT, path));
     UK_CALL_GOTO(uk_h5_attr_write_int(file, "format_version", UK_H5_FORMAT_VERSION, path));
     UK_CALL_GOTO(uk_h5_write_case(file, mesh, roof, scene_text, scene_file, path));
+    UK_CALL_GOTO(uk_h5_excitation_write(file, "/" UK_H5IO_EXCITATION, excitation, n_excitation, path));
     herr_t rc = H5Fclose(file);
     file = -1;
     H5_CHECK_GOTO(rc >= 0, UK_ERR_IO, "%s: cannot finish writing %s", path, tmp);

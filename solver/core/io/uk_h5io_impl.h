@@ -75,19 +75,11 @@ int uk_h5_write_case(hid_t file, const uk_mesh *mesh, const uk_roof *roof, const
 
 /* ---- the applied excitation (uk_h5io_excitation.c) ---- */
 
-/* The reader's copy of /results/excitation. */
-typedef struct {
-    size_t n;
-    uk_h5io_excitation view[UK_H5IO_EXCITATION_MAX];
-    char *names[UK_H5IO_EXCITATION_MAX], *sources[UK_H5IO_EXCITATION_MAX];
-    double *t[UK_H5IO_EXCITATION_MAX], *a[UK_H5IO_EXCITATION_MAX];
-} uk_h5_excitation_r;
-
-/* Check and write components to results group g (n == 0: nothing). */
-int uk_h5_excitation_write(hid_t g, const uk_h5io_excitation *c, size_t n, const char *path);
-/* Read /results/excitation under results group g, if present. */
-int uk_h5_excitation_read(hid_t g, const char *path, uk_h5_excitation_r *out);
-void uk_h5_excitation_free(uk_h5_excitation_r *e);
+/* Check and write components as group `UK_H5IO_EXCITATION` under loc (n == 0:
+ * nothing); `where` names that group in messages ("/excitation"). */
+int uk_h5_excitation_write(hid_t loc, const char *where, const uk_h5io_excitation *c, size_t n, const char *path);
+/* Read the group under loc, if present (else out->n = 0). */
+int uk_h5_excitation_read(hid_t loc, const char *where, const char *path, uk_h5io_excitation_list *out);
 
 /* ---- time series (uk_h5io_series.c) ---- */
 

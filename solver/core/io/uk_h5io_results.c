@@ -152,7 +152,9 @@ int uk_h5io_results_create(const char *path, const uk_h5io_results_info *info,
     if (info && info->time_step > 0.0) UK_CALL_GOTO(uk_h5_attr_write_double(g, "time_step", info->time_step, path));
     if (info && info->roof_time_step > 0.0)
         UK_CALL_GOTO(uk_h5_attr_write_double(g, "roof_time_step", info->roof_time_step, path));
-    if (info) UK_CALL_GOTO(uk_h5_excitation_write(g, info->excitation, info->n_excitation, path));
+    if (info)
+        UK_CALL_GOTO(uk_h5_excitation_write(g, "/results/" UK_H5IO_EXCITATION, info->excitation, info->n_excitation,
+                                            path));
     UK_CALL_GOTO(uk_h5_series_create(g, "time", 0, NULL, "s", "time of each record", path, &res->time));
     for (size_t i = 0; i < n_series; i++) {
         res->n_series = i + 1; /* so close releases a half-made series too */
@@ -235,7 +237,7 @@ struct uk_h5io_reader {
     size_t n_series, cap;
     size_t records;
     bonds_r bonds;
-    uk_h5_excitation_r excitation;
+    uk_h5io_excitation_list excitation;
     double time_step, roof_time_step; /* s, 0 when not recorded */
 };
 
@@ -305,7 +307,7 @@ int uk_h5io_reader_open(const char *path, uk_h5io_reader **out)
     }
     H5_CHECK_GOTO(rc >= 0, UK_ERR_INPUT, "%s: cannot list /results", path);
     UK_CALL_GOTO(bonds_read(rd->file, path, &rd->bonds));
-    UK_CALL_GOTO(uk_h5_excitation_read(g, path, &rd->excitation));
+    UK_CALL_GOTO(uk_h5_excitation_read(g, "/results/" UK_H5IO_EXCITATION, path, &rd->excitation));
     rd->records = (size_t)rd->time.dims[0];
     for (size_t i = 0; i < rd->n_series; i++)
         if ((size_t)rd->s[i].dims[0] < rd->records) rd->records = (size_t)rd->s[i].dims[0];
@@ -329,7 +331,7 @@ void uk_h5io_reader_close(uk_h5io_reader **reader)
     free(rd->s);
     free(rd->bonds.pairs);
     free(rd->bonds.rest_length);
-    uk_h5_excitation_free(&rd->excitation);
+    uk_h5io_excitation_list_free(&rd->excitation);
     if (rd->file >= 0) {
         H5Fclose(rd->file); /* read-only: nothing to lose if it fails */
         H5Eclear2(H5E_DEFAULT);
@@ -423,5 +425,5 @@ size_t uk_h5io_reader_excitation_count(const uk_h5io_reader *reader)
 
 const uk_h5io_excitation *uk_h5io_reader_excitation(const uk_h5io_reader *reader, size_t i)
 {
-    return reader && i < reader->excitation.n ? &reader->excitation.view[i] : NULL;
+    return reader && i < reader->excitation.n ? &reader->excitation.c[i] : NULL;
 }

@@ -82,6 +82,15 @@ size_t uk_record_excitation(const uk_scene *scene, const uk_excite *ex,
     return n;
 }
 
+int uk_record_scene_load(const char *text, const char *name, const char *dir, const uk_h5io_excitation *c, size_t n,
+                         uk_scene **out)
+{
+    uk_scene_samples given[UK_H5IO_EXCITATION_MAX];
+    if (n > UK_H5IO_EXCITATION_MAX) n = UK_H5IO_EXCITATION_MAX;
+    for (size_t i = 0; i < n; i++) given[i] = (uk_scene_samples){c[i].name, c[i].n, c[i].t, c[i].a};
+    return uk_scene_load_stored(text, name, dir, given, n, out);
+}
+
 int uk_record_write(uk_record *rec, uk_coupler *cp, const uk_excite *ex, double t, uk_run_summary *sum,
                     double *volume)
 {
