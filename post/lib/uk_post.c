@@ -373,6 +373,31 @@ cleanup:
 }
 
 
+/* DIR/excitation.png: each sampled excitation component as applied
+ * (/results/excitation), m/s^2 against t. */
+static int excitation_plot(post_ctx *c, const char *dir)
+{
+    const size_t n = uk_h5io_reader_excitation_count(c->rd);
+    if (n == 0) return UK_OK;
+    uk_plot_series curves[UK_H5IO_EXCITATION_MAX];
+    char labels[UK_H5IO_EXCITATION_MAX][160];
+    for (size_t i = 0; i < n; i++) {
+        const uk_h5io_excitation *e = uk_h5io_reader_excitation(c->rd, i);
+        /* the label: axis and record file ("file PATH, format F, ..." in the source) */
+        char file[PATH_MAX_LEN] = "";
+        if (strncmp(e->source, "file ", 5) == 0) snprintf(file, sizeof file, "%.*s", (int)strcspn(e->source + 5, ","),
+                                                         e->source + 5);
+        snprintf(labels[i], sizeof labels[i], "%s: %.120s", e->name, base_name(file));
+        curves[i] = (uk_plot_series){labels[i], e->n, e->t, e->a, (int)i, 0, 0};
+    }
+    char path[PATH_MAX_LEN];
+    snprintf(path, sizeof path, "%s/excitation.png", dir);
+    UK_CALL(uk_plot_series_png(path, 1200, 700, "Base acceleration as applied (after units, scale, delay, baseline)",
+                               "time t (s)", "acceleration (m/s^2)", NULL, curves, n));
+    notify(c, path, "%zu excitation component%s", n, n == 1 ? "" : "s");
+    return UK_OK;
+}
+
 /* The record nearest time t. */
 static size_t record_near(const post_ctx *c, double t)
 {
@@ -654,6 +679,7 @@ int uk_post_results(const char *h5_path, const char *out_dir, const char *vtk_di
         UK_CALL_GOTO(uk_fs_mkdirs(out_dir));
         UK_CALL_GOTO(wave_heights(&c, out_dir));
         UK_CALL_GOTO(roof_displacement(&c, out_dir));
+        UK_CALL_GOTO(excitation_plot(&c, out_dir));
         UK_CALL_GOTO(profiles(&c, out_dir));
     }
     if (vtk_dir) {
