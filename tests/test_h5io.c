@@ -304,6 +304,78 @@ static void test_results(void **state)
 }
 
 /* A solve that dies without closing its results file keeps the records it flushed. */
+/* The excitation as applied: written to a case file (/excitation) and a
+ * results file (/results/excitation), read back exactly (float64 stored as
+ * float64), in name order; the results reader does not take the group for a
+ * series; bad components are refused before anything is written. */
+static void test_excitation(void **state)
+{
+    (void)state;
+    char *dir = uk_test_tmpdir();
+    char *cpath = uk_test_join(dir, "case.h5"), *rpath = uk_test_join(dir, "results.h5");
+    uk_mesh *m = tetra();
+    double ty[3] = {0.5, 0.52, 0.54}, ay[3] = {0.1, -0.2, 0.3}, tx[2] = {0.0, 0.01}, ax[2] = {1e-3, -2.5};
+    const uk_h5io_excitation exc[2] = {
+        {"y", 3, ty, ay, {0, 1, 0}, "file b.at2, format peer, units g, scale 2, delay 0.5 s, baseline none"},
+        {"x", 2, tx, ax, {1, 0, 0}, "file a.knet, format knet, units gal, scale 1, delay 0 s, baseline mean"}};
+    assert_int_equal(uk_h5io_case_write_excited(cpath, m, NULL, "x", "x.yaml", exc, 2), UK_OK);
+    uk_h5io_excitation_list got;
+    assert_int_equal(uk_h5io_case_read_excitation(cpath, &got), UK_OK);
+    assert_int_equal(got.n, 2);
+    const uk_h5io_excitation *x = &got.c[0], *y = &got.c[1]; /* by name: x first */
+    assert_string_equal(x->name, "x");
+    assert_string_equal(y->name, "y");
+    assert_int_equal(y->n, 3);
+    assert_memory_equal(y->t, ty, sizeof ty);
+    assert_memory_equal(y->a, ay, sizeof ay);
+    assert_memory_equal(x->a, ax, sizeof ax);
+    assert_true(y->axis[1] == 1.0 && y->axis[0] == 0.0);
+    assert_string_equal(y->source, exc[0].source);
+    uk_h5io_excitation_list_free(&got);
+    assert_int_equal(got.n, 0);
+
+    uk_h5io_results_info info = {m, NULL, "x", "x.yaml", NULL, NULL, 0.0, 0.0, exc, 2};
+    uk_h5io_series one = {"eta", 0, {0}, "m", "elevation"};
+    uk_h5io_results *res = NULL;
+    assert_int_equal(uk_h5io_results_create(rpath, &info, &one, 1, &res), UK_OK);
+    double v = 0.25;
+    const double *data[1] = {&v};
+    assert_int_equal(uk_h5io_results_append(res, 0.0, data), UK_OK);
+    assert_int_equal(uk_h5io_results_close(&res), UK_OK);
+    uk_h5io_reader *rd = NULL;
+    assert_int_equal(uk_h5io_reader_open(rpath, &rd), UK_OK);
+    assert_int_equal(uk_h5io_reader_series_count(rd), 1); /* the group is not a series */
+    assert_int_equal(uk_h5io_reader_excitation_count(rd), 2);
+    assert_memory_equal(uk_h5io_reader_excitation(rd, 1)->t, ty, sizeof ty);
+    assert_null(uk_h5io_reader_excitation(rd, 2));
+    uk_h5io_reader_close(&rd);
+    assert_int_equal(uk_h5io_case_read_excitation(rpath, &got), UK_OK); /* also from a results file */
+    assert_int_equal(got.n, 2);
+    uk_h5io_excitation_list_free(&got);
+
+    /* refused: times not increasing, a name given twice, too few samples */
+    char *bad = uk_test_join(dir, "bad.h5");
+    double tb[3] = {0.0, 0.02, 0.01};
+    uk_h5io_excitation wrong = {"x", 3, tb, ay, {1, 0, 0}, ""};
+    assert_int_equal(uk_h5io_case_write_excited(bad, m, NULL, "x", "x.yaml", &wrong, 1), UK_ERR_INPUT);
+    assert_non_null(strstr(uk_error_message(), "times must increase"));
+    assert_false(uk_test_exists(bad));
+    const uk_h5io_excitation twice[2] = {exc[1], exc[1]};
+    assert_int_equal(uk_h5io_case_write_excited(bad, m, NULL, "x", "x.yaml", twice, 2), UK_ERR_INPUT);
+    assert_non_null(strstr(uk_error_message(), "given twice"));
+    wrong = (uk_h5io_excitation){"x", 1, tx, ax, {1, 0, 0}, ""};
+    assert_int_equal(uk_h5io_case_write_excited(bad, m, NULL, "x", "x.yaml", &wrong, 1), UK_ERR_INPUT);
+    assert_false(uk_test_exists(bad));
+    uk_mesh_destroy(&m);
+    free(bad);
+    free(cpath);
+    free(rpath);
+    char cmd[4200];
+    snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);
+    assert_int_equal(uk_test_run(cmd, NULL), 0);
+    free(dir);
+}
+
 static void test_results_crash(void **state)
 {
     (void)state;
@@ -338,6 +410,7 @@ int main(void)
         cmocka_unit_test(test_case_errors),
         cmocka_unit_test(test_results),
         cmocka_unit_test(test_results_crash),
+        cmocka_unit_test(test_excitation),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
