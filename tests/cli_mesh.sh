@@ -1,13 +1,7 @@
 #!/usr/bin/env bash
 # ukiyane-mesh and ukiyane-post on every example scene; bad scenes fail with one
 # clear line (file:line:column: key: ...), a non-zero exit and no output file.
-set -uo pipefail
-bin="${UK_BIN_DIR:?UK_BIN_DIR not set}"
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-passed=0 failed=0
-ok()   { passed=$((passed + 1)); }
-bad()  { failed=$((failed + 1)); echo "FAIL: $*"; }
+source "$(dirname "$0")/support/cli.sh"
 
 for scene in scenes/*.yaml; do
   name=$(basename "$scene" .yaml)
@@ -50,5 +44,4 @@ expect_error "${base}roof: {type: plate, particle_radius: 0.02, density: 20000, 
 "$bin/ukiyane-mesh" scenes/seed-validation.yaml -o "$tmp/x.h5" --scale abc > /dev/null 2>&1; [ $? -eq 2 ] && ok || bad "bad --scale: expected exit 2"
 "$bin/ukiyane-post" "$tmp/none.h5" --vtk "$tmp/v" > /dev/null 2> "$tmp/err"; [ $? -eq 1 ] && ok || bad "missing h5: expected exit 1"
 
-echo "$passed passed, $failed failed"
-[ $failed -eq 0 ]
+finish

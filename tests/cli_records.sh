@@ -5,14 +5,7 @@
 # gone), the plan states each component, post plots excitation.png; a bad
 # record fails the mesher with one line (scene key, then file:line) and no
 # case file.
-set -uo pipefail
-bin="${UK_BIN_DIR:?UK_BIN_DIR not set}"
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-passed=0 failed=0
-ok()  { passed=$((passed + 1)); }
-bad() { failed=$((failed + 1)); echo "FAIL: $*"; }
-check() { if eval "$1"; then ok; else bad "$2"; fi; }
+source "$(dirname "$0")/support/cli.sh"
 
 mkdir -p "$tmp/gen" "$tmp/s/records"
 python3 scripts/records.py -d "$tmp/gen"
@@ -55,5 +48,4 @@ expect_error "synthetic-ns.at2:605: 3001 values, expected NPTS = 3002"
 sed -i 's/format: peer, scale: 1.0/format: peer, units: g/' "$tmp/s/two-component-record.yaml"
 expect_error "excitation.components[1].units: only used with format table"
 
-echo "$passed passed, $failed failed"
-[ $failed -eq 0 ]
+finish

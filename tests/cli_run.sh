@@ -2,14 +2,7 @@
 # The whole pipeline on short scenes: ukiyane-mesh -> ukiyane-solve run ->
 # ukiyane-post, for a liquid scene and a roof-only scene; bad input to the
 # solver fails with one line and leaves no results file.
-set -uo pipefail
-bin="${UK_BIN_DIR:?UK_BIN_DIR not set}"
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-passed=0 failed=0
-ok()  { passed=$((passed + 1)); }
-bad() { failed=$((failed + 1)); echo "FAIL: $*"; }
-check() { if eval "$1"; then ok; else bad "$2"; fi; }
+source "$(dirname "$0")/support/cli.sh"
 
 # liquid: the seed validation scene, 1 s, coarse mesh
 sed -e 's/  end: 10.0 .*/  end: 1.0/' -e 's/  surface_size: 0.03 .*/  surface_size: 0.06/' \
@@ -77,5 +70,4 @@ sed -e 's/^  mass_damping: .*/  time_step: 1.0e-3/' scenes/rainwater-single-deck
 check 'grep -q "roof.time_step: 0.001 s is above the roof.s stability limit" "$tmp/err"' "dt limit message: $(cat "$tmp/err")"
 check '[ ! -e "$tmp/dt/results.h5" ]' "no results after a refused time step"
 
-echo "$passed passed, $failed failed"
-[ $failed -eq 0 ]
+finish

@@ -194,10 +194,7 @@ static void test_record(void **state)
     e = scene_error(dir, "{type: record, components: [{axis: x, file: x.knet, format: knet, delay: -1}]}");
     assert_non_null(strstr(e, "excitation.components[0].delay: expected a non-negative time in s"));
 
-    char cmd[4200];
-    snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);
-    assert_int_equal(uk_test_run(cmd, NULL), 0);
-    free(dir);
+    uk_test_remove_dir(dir);
 }
 
 #define CHECK_OK(expr)                                              \
@@ -285,10 +282,7 @@ static void test_record_run(void **state)
     free(eb);
     free(pa);
     free(pb);
-    char cmd[4200];
-    snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);
-    assert_int_equal(uk_test_run(cmd, NULL), 0);
-    free(dir);
+    uk_test_remove_dir(dir);
 }
 
 int main(void)

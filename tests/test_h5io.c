@@ -370,10 +370,7 @@ static void test_excitation(void **state)
     free(bad);
     free(cpath);
     free(rpath);
-    char cmd[4200];
-    snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);
-    assert_int_equal(uk_test_run(cmd, NULL), 0);
-    free(dir);
+    uk_test_remove_dir(dir);
 }
 
 static void test_results_crash(void **state)

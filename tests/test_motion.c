@@ -24,6 +24,17 @@ static char *write_knet(const char *dir, const char *name, size_t n, const char 
     return path;
 }
 
+/* Reading `path` (freed here) in `format` fails with a message holding `want`. */
+static void expect_read_error(char *path, uk_motion_format format, const char *want)
+{
+    uk_motion *m = NULL;
+    assert_int_equal(uk_motion_read(path, format, &m), UK_ERR_INPUT);
+    assert_null(m);
+    print_message("%s\n", uk_error_message());
+    if (!strstr(uk_error_message(), want)) fail_msg("expected \"%s\" in: %s", want, uk_error_message());
+    free(path);
+}
+
 static void test_knet(void **state)
 {
     (void)state;
@@ -62,29 +73,15 @@ static void test_knet(void **state)
     free(path);
 
     /* errors name file:line and what was expected */
-    path = write_knet(dir, "b.knet", 20, "100Hz", "2000(gal)/8388608", "12.5");
-    assert_int_equal(uk_motion_read(path, UK_MOTION_KNET, &m), UK_ERR_INPUT);
-    print_message("%s\n", uk_error_message());
-    assert_non_null(strstr(uk_error_message(), "b.knet:19: expected an integer count"));
-    assert_non_null(strstr(uk_error_message(), "\"12.5\""));
-    assert_null(m);
-    free(path);
-    path = write_knet(dir, "c.knet", 20, "fast", "2000(gal)/8388608", NULL);
-    assert_int_equal(uk_motion_read(path, UK_MOTION_KNET, &m), UK_ERR_INPUT);
-    assert_non_null(strstr(uk_error_message(), "c.knet:11: Sampling Freq(Hz): expected a positive frequency"));
-    free(path);
-    path = write_knet(dir, "d.knet", 20, "100Hz", "2000/8388608", NULL);
-    assert_int_equal(uk_motion_read(path, UK_MOTION_KNET, &m), UK_ERR_INPUT);
-    assert_non_null(strstr(uk_error_message(), "d.knet:14: Scale Factor: expected a factor like 2000(gal)/8388608"));
-    free(path);
-    path = uk_test_write_file(dir, "e.knet", "Origin Time 2026/01/01\nLat. 42\nLongitude 144\n");
-    assert_int_equal(uk_motion_read(path, UK_MOTION_KNET, &m), UK_ERR_INPUT);
-    assert_non_null(strstr(uk_error_message(), "e.knet:3: K-NET header: expected \"Long.\""));
-    free(path);
-    char cmd[4200];
-    snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);
-    assert_int_equal(uk_test_run(cmd, NULL), 0);
-    free(dir);
+    expect_read_error(write_knet(dir, "b.knet", 20, "100Hz", "2000(gal)/8388608", "12.5"), UK_MOTION_KNET,
+                      "b.knet:19: expected an integer count (K-NET data, 8 a line), got \"12.5\"");
+    expect_read_error(write_knet(dir, "c.knet", 20, "fast", "2000(gal)/8388608", NULL), UK_MOTION_KNET,
+                      "c.knet:11: Sampling Freq(Hz): expected a positive frequency");
+    expect_read_error(write_knet(dir, "d.knet", 20, "100Hz", "2000/8388608", NULL), UK_MOTION_KNET,
+                      "d.knet:14: Scale Factor: expected a factor like 2000(gal)/8388608");
+    expect_read_error(uk_test_write_file(dir, "e.knet", "Origin Time 2026/01/01\nLat. 42\nLongitude 144\n"),
+                      UK_MOTION_KNET, "e.knet:3: K-NET header: expected \"Long.\"");
+    uk_test_remove_dir(dir);
 }
 
 /* A value series in g: smooth, both signs, a wide range of magnitudes. */
@@ -147,33 +144,19 @@ static void test_peer(void **state)
     free(path);
 
     /* a count that differs from NPTS: too few (the line of the last value), too many */
-    path = write_peer(dir, "c.at2", "NPTS= 12, DT= .01 SEC", 11, "%15.7E", 5);
-    assert_int_equal(uk_motion_read(path, UK_MOTION_PEER, &m), UK_ERR_INPUT);
-    print_message("%s\n", uk_error_message());
-    assert_non_null(strstr(uk_error_message(), "c.at2:7: 11 values, expected NPTS = 12"));
-    assert_null(m);
-    free(path);
-    path = write_peer(dir, "d.at2", "NPTS= 12, DT= .01 SEC", 13, "%15.7E", 5);
-    assert_int_equal(uk_motion_read(path, UK_MOTION_PEER, &m), UK_ERR_INPUT);
-    assert_non_null(strstr(uk_error_message(), "d.at2:7: more values than NPTS = 12"));
-    free(path);
+    expect_read_error(write_peer(dir, "c.at2", "NPTS= 12, DT= .01 SEC", 11, "%15.7E", 5), UK_MOTION_PEER,
+                      "c.at2:7: 11 values, expected NPTS = 12");
+    expect_read_error(write_peer(dir, "d.at2", "NPTS= 12, DT= .01 SEC", 13, "%15.7E", 5), UK_MOTION_PEER,
+                      "d.at2:7: more values than NPTS = 12");
     /* a bad line 4, units other than g, a value that is not a number */
-    path = write_peer(dir, "e.at2", "POINTS 12 STEP .01", 12, "%15.7E", 5);
-    assert_int_equal(uk_motion_read(path, UK_MOTION_PEER, &m), UK_ERR_INPUT);
-    assert_non_null(strstr(uk_error_message(), "e.at2:4: PEER header: expected NPTS and DT"));
-    free(path);
-    path = uk_test_write_file(dir, "f.at2", "A\nB\nVELOCITY TIME SERIES IN UNITS OF CM/S\nNPTS= 2, DT= .01 SEC\n1 2\n");
-    assert_int_equal(uk_motion_read(path, UK_MOTION_PEER, &m), UK_ERR_INPUT);
-    assert_non_null(strstr(uk_error_message(), "f.at2:3: PEER header: expected the units on line 3"));
-    free(path);
-    path = uk_test_write_file(dir, "g.at2", "A\nB\nIN UNITS OF G\nNPTS= 3, DT= .01 SEC\n0.1 0.2\n0.3x\n");
-    assert_int_equal(uk_motion_read(path, UK_MOTION_PEER, &m), UK_ERR_INPUT);
-    assert_non_null(strstr(uk_error_message(), "g.at2:6: expected an acceleration in g, got \"0.3x\""));
-    free(path);
-    char cmd[4200];
-    snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);
-    assert_int_equal(uk_test_run(cmd, NULL), 0);
-    free(dir);
+    expect_read_error(write_peer(dir, "e.at2", "POINTS 12 STEP .01", 12, "%15.7E", 5), UK_MOTION_PEER,
+                      "e.at2:4: PEER header: expected NPTS and DT");
+    expect_read_error(uk_test_write_file(dir, "f.at2", "A\nB\nVELOCITY TIME SERIES IN UNITS OF CM/S\n"
+                                                       "NPTS= 2, DT= .01 SEC\n1 2\n"),
+                      UK_MOTION_PEER, "f.at2:3: PEER header: expected the units on line 3");
+    expect_read_error(uk_test_write_file(dir, "g.at2", "A\nB\nIN UNITS OF G\nNPTS= 3, DT= .01 SEC\n0.1 0.2\n0.3x\n"),
+                      UK_MOTION_PEER, "g.at2:6: expected an acceleration in g, got \"0.3x\"");
+    uk_test_remove_dir(dir);
 }
 
 static void test_table(void **state)
@@ -182,7 +165,8 @@ static void test_table(void **state)
     char *dir = uk_test_tmpdir();
     char text[8192];
     size_t len = (size_t)snprintf(text, sizeof text, "# t, a\n");
-    for (int i = 0; i < 50; i++) len += (size_t)snprintf(text + len, sizeof text - len, "%.17g, %.17g\n", 0.1 * i, g_at(i));
+    for (int i = 0; i < 50; i++)
+        len += (size_t)snprintf(text + len, sizeof text - len, "%.17g, %.17g\n", 0.1 * i, g_at(i));
     char *path = uk_test_write_file(dir, "a.csv", text);
     uk_motion *m = NULL;
     assert_int_equal(uk_motion_read(path, UK_MOTION_TABLE, &m), UK_OK);
@@ -200,11 +184,7 @@ static void test_table(void **state)
     path = uk_test_write_file(dir, "c.csv", "0 0\n");
     assert_int_equal(uk_motion_read(path, UK_MOTION_TABLE, &m), UK_ERR_INPUT);
     assert_non_null(strstr(uk_error_message(), "expected at least two samples, got 1"));
-    free(path);
-    char cmd[4200];
-    snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);
-    assert_int_equal(uk_test_run(cmd, NULL), 0);
-    free(dir);
+    uk_test_remove_dir(dir);
 }
 
 int main(void)

@@ -106,3 +106,11 @@ void uk_test_roof_view(uk_roof *roof, size_t n, double *positions, double *radii
     roof->n_layers = nl;
     roof->footprint_area = footprint_area;
 }
+
+void uk_test_remove_dir(char *dir)
+{
+    char cmd[4200];
+    snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);
+    assert_int_equal(uk_test_run(cmd, NULL), 0);
+    free(dir);
+}

@@ -24,6 +24,9 @@ char *uk_test_write_file(const char *dir, const char *name, const char *text);
 char *uk_test_write_knet(const char *dir, const char *name, const long *counts, size_t n, const char *freq,
                          const char *scale, const char *bad);
 
+/* Remove the folder dir (from uk_test_tmpdir) with everything in it, and free dir. */
+void uk_test_remove_dir(char *dir);
+
 /* Run a shell command, returning its exit status; output goes to *output (malloc'ed) if non-NULL. */
 int uk_test_run(const char *command, char **output);
 
