@@ -12,7 +12,7 @@
 #include "uk_mesh.h"
 #include "uk_excite.h"
 #include "uk_mesher.h"
-#include "uk_record.h"
+#include "uk_applied.h"
 #include "uk_roof.h"
 #include "uk_roof_pack.h"
 #include "uk_scene.h"
@@ -132,7 +132,7 @@ int main(int argc, char **argv)
     uk_mesher_report rep = {0};
     uk_excite *ex = NULL;
     uk_h5io_excitation applied[UK_H5IO_EXCITATION_MAX];
-    uk_record_source sources[UK_H5IO_EXCITATION_MAX];
+    uk_applied_source sources[UK_H5IO_EXCITATION_MAX];
     size_t n_applied = 0;
     UK_CALL_GOTO(uk_scene_load(argv[optind], &scene));
     UK_CALL_GOTO(uk_roof_pack(scene, &roof));
@@ -141,7 +141,7 @@ int main(int argc, char **argv)
     /* a record's processed samples go into the case file: the solve needs no record file */
     if (scene->excitation.type == UK_EXCITE_RECORD) {
         UK_CALL_GOTO(uk_excite_create(scene, &ex));
-        n_applied = uk_record_excitation(scene, ex, applied, sources);
+        n_applied = uk_applied_excitation(scene, ex, applied, sources);
     }
     UK_CALL_GOTO(uk_h5io_case_write_excited(out, mesh, roof, scene->text, scene->file, applied, n_applied));
     if (depfile) UK_CALL_GOTO(write_depfile(depfile, out, scene));

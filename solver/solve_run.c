@@ -12,7 +12,7 @@
 #include "uk_h5io.h"
 #include "uk_mesh.h"
 #include "uk_plan.h"
-#include "uk_record.h"
+#include "uk_applied.h"
 #include "uk_roof.h"
 #include "uk_run.h"
 #include "uk_scene.h"
@@ -82,7 +82,7 @@ int solve_run_main(int argc, char **argv)
     UK_CHECK_GOTO(dir, UK_ERR_NOMEM, "out of memory");
     /* a record's samples come from the case file (processed at mesh time), not its files */
     UK_CALL_GOTO(uk_h5io_case_read_excitation(case_path, &stored));
-    UK_CALL_GOTO(uk_record_scene_load(text, scene_file, dir, stored.c, stored.n, &scene));
+    UK_CALL_GOTO(uk_applied_scene_load(text, scene_file, dir, stored.c, stored.n, &scene));
     UK_CALL_GOTO(uk_plan_make(scene, mesh, roof, &plan));
     if (!quiet) {
         char buf[4096];

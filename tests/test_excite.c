@@ -194,6 +194,20 @@ static void test_record(void **state)
     e = scene_error(dir, "{type: record, components: [{axis: x, file: x.knet, format: knet, delay: -1}]}");
     assert_non_null(strstr(e, "excitation.components[0].delay: expected a non-negative time in s"));
 
+
+    /* a stored scene takes its samples from the case file: the record file may be gone */
+    const double t[3] = {0.0, 0.5, 1.0}, av[3] = {0.0, 0.25, -0.5};
+    const uk_scene_samples given[2] = {{"y", 3, t, av}, {"table", 3, t, av}};
+    const char *text = "tank: {shape: cylinder, radius: 0.5, liquid_depth: 0.6, height: 1}\ntime: {end: 1}\n"
+                       "excitation: {type: record, components: [{axis: y, file: gone.knet, format: knet}]}\n";
+    assert_int_equal(uk_scene_load_stored(text, "mem.yaml", dir, given, 2, &s), UK_OK);
+    assert_int_equal(uk_excite_create(s, &ex), UK_OK);
+    uk_excite_eval(ex, 0.75, a); /* the stored samples as they are (processed when first read) */
+    assert_true(a[0] == 0.0 && fabs(a[1] + 0.125) < 1e-15 && a[2] == 0.0);
+    uk_excite_destroy(&ex);
+    uk_scene_destroy(&s);
+    assert_int_equal(uk_scene_load_stored(text, "mem.yaml", dir, given + 1, 1, &s), UK_ERR_INPUT); /* no "y" */
+    assert_non_null(strstr(uk_error_message(), "excitation.components[0].file: expected the path of a record file"));
     uk_test_remove_dir(dir);
 }
 

@@ -181,9 +181,8 @@ static void test_table(void **state)
     assert_true(m->dt == 0.0); /* uneven: no step */
     uk_motion_destroy(&m);
     free(path);
-    path = uk_test_write_file(dir, "c.csv", "0 0\n");
-    assert_int_equal(uk_motion_read(path, UK_MOTION_TABLE, &m), UK_ERR_INPUT);
-    assert_non_null(strstr(uk_error_message(), "expected at least two samples, got 1"));
+    expect_read_error(uk_test_write_file(dir, "c.csv", "0 0\n"), UK_MOTION_TABLE,
+                      "c.csv:1: expected at least two samples, got 1");
     uk_test_remove_dir(dir);
 }
 

@@ -13,7 +13,7 @@
 #include "uk_h5io.h"
 #include "uk_mesh.h"
 #include "uk_plot.h"
-#include "uk_record.h"
+#include "uk_applied.h"
 #include "uk_results.h"
 #include "uk_roof.h"
 #include "uk_scene.h"
@@ -183,7 +183,7 @@ static int load_scene(post_ctx *c)
         snprintf(dir, sizeof dir, ".");
     /* a record's samples as the run applied them (/results/excitation), not its files */
     const size_t n_stored = uk_h5io_reader_excitation_count(c->rd);
-    int rc = uk_record_scene_load(c->scene_text, name, dir, n_stored ? uk_h5io_reader_excitation(c->rd, 0) : NULL,
+    int rc = uk_applied_scene_load(c->scene_text, name, dir, n_stored ? uk_h5io_reader_excitation(c->rd, 0) : NULL,
                                   n_stored, &c->scene);
     if (rc != UK_OK) return uk_error_prefix("%s: the scene stored in it", c->path);
     return UK_OK;

@@ -1,12 +1,10 @@
 #include "uk_record.h"
 
 #include <math.h>
-#include <stdio.h>
 #include <stdlib.h>
 
 #include "uk_error.h"
 #include "uk_results.h"
-#include "uk_scene.h"
 
 /* Data of a record in the schema's order (uk_results_series): the liquid's
  * fields, the energy (the liquid's, or the roof's when it floats alone), the
@@ -51,44 +49,6 @@ int uk_record_create(const char *path, const uk_h5io_results_info *info_in, cons
 cleanup:
     uk_record_destroy(&rec);
     return status;
-}
-
-size_t uk_record_excitation(const uk_scene *scene, const uk_excite *ex,
-                            uk_h5io_excitation out[UK_H5IO_EXCITATION_MAX],
-                            uk_record_source source[UK_H5IO_EXCITATION_MAX])
-{
-    static const char *names[3] = {"x", "y", "z"};
-    const uk_excitation_settings *e = &scene->excitation;
-    size_t n = uk_excite_component_count(ex);
-    if (n > UK_H5IO_EXCITATION_MAX) n = UK_H5IO_EXCITATION_MAX;
-    for (size_t i = 0; i < n; i++) {
-        const uk_motion *m = uk_excite_component(ex, i, out[i].axis);
-        out[i].n = m->n;
-        out[i].t = m->t;
-        out[i].a = m->a;
-        if (e->type == UK_EXCITE_RECORD && i < e->n_components) {
-            const uk_record_component *c = &e->components[i];
-            out[i].name = names[c->axis];
-            snprintf(source[i], sizeof source[i], "file %s, format %s, units %s, scale %.17g, delay %.17g s, "
-                     "baseline %s", c->file, uk_motion_format_name(c->format), uk_motion_units_name(c->units),
-                     c->scale, c->delay, c->baseline == UK_BASELINE_MEAN ? "mean" : "none");
-        } else {
-            out[i].name = "table";
-            snprintf(source[i], sizeof source[i], "file %s, format table, units m/s2, scale 1, delay 0 s, "
-                     "baseline none", e->file ? e->file : "");
-        }
-        out[i].source = source[i];
-    }
-    return n;
-}
-
-int uk_record_scene_load(const char *text, const char *name, const char *dir, const uk_h5io_excitation *c, size_t n,
-                         uk_scene **out)
-{
-    uk_scene_samples given[UK_H5IO_EXCITATION_MAX];
-    if (n > UK_H5IO_EXCITATION_MAX) n = UK_H5IO_EXCITATION_MAX;
-    for (size_t i = 0; i < n; i++) given[i] = (uk_scene_samples){c[i].name, c[i].n, c[i].t, c[i].a};
-    return uk_scene_load_stored(text, name, dir, given, n, out);
 }
 
 int uk_record_write(uk_record *rec, uk_coupler *cp, const uk_excite *ex, double t, uk_run_summary *sum,

@@ -10,6 +10,7 @@
 #include "uk_error.h"
 #include "uk_excite.h"
 #include "uk_liquid.h"
+#include "uk_applied.h"
 #include "uk_record.h"
 #include "uk_setup.h"
 
@@ -103,8 +104,8 @@ int uk_run_execute(const uk_scene *scene, const uk_mesh *mesh, const uk_roof *ro
     }
 
     uk_h5io_excitation applied[UK_H5IO_EXCITATION_MAX];
-    uk_record_source sources[UK_H5IO_EXCITATION_MAX];
-    const size_t n_applied = uk_record_excitation(scene, ex, applied, sources);
+    uk_applied_source sources[UK_H5IO_EXCITATION_MAX];
+    const size_t n_applied = uk_applied_excitation(scene, ex, applied, sources);
     const uk_h5io_results_info info = {mesh, roof, scene->text, scene->file, case_path, NULL,
                                        plan->dt, plan->roof ? plan->roof_dt : 0.0, applied, n_applied};
     UK_CALL_GOTO(uk_record_create(results_path, &info, cp, &rec));
