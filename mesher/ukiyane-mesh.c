@@ -6,6 +6,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "uk_cli.h"
 #include "uk_error.h"
 #include "uk_fs.h"
 #include "uk_h5io.h"
@@ -24,7 +25,10 @@ static const char *usage =
     "  -o, --output FILE   case file to write (HDF5; docs/formats.md)\n"
     "  --scale S           multiply the scene's mesh sizes by S (default 1)\n"
     "  --depfile FILE      write a make rule listing the files the scene reads\n"
-    "  -q, --quiet         print nothing but errors\n";
+    "  -q, --quiet         print nothing but errors\n"
+    "  -h, --help          this text\n"
+    "  -V, --version       the version\n"
+    "Exit status: 0 done, 1 a runtime error (bad scene, meshing), 2 a usage error.\n";
 
 static int fail(void)
 {
@@ -98,11 +102,12 @@ int main(int argc, char **argv)
     static const struct option options[] = {
         {"output", required_argument, NULL, 'o'}, {"scale", required_argument, NULL, 's'},
         {"depfile", required_argument, NULL, 'd'}, {"quiet", no_argument, NULL, 'q'},
-        {"help", no_argument, NULL, 'h'},          {NULL, 0, NULL, 0}};
+        {"help", no_argument, NULL, 'h'},          {"version", no_argument, NULL, 'V'},
+        {NULL, 0, NULL, 0}};
     const char *out = NULL, *depfile = NULL;
     double scale = 1.0;
     int quiet = 0, c;
-    while ((c = getopt_long(argc, argv, "o:qh", options, NULL)) != -1) {
+    while ((c = uk_cli_getopt(argc, argv, "o:qhV", options, "ukiyane-mesh", stderr)) != -1) {
         switch (c) {
         case 'o': out = optarg; break;
         case 'd': depfile = optarg; break;
@@ -117,11 +122,15 @@ int main(int argc, char **argv)
             break;
         }
         case 'h': fputs(usage, stdout); return 0;
+        case 'V': return uk_cli_version(stdout, "ukiyane-mesh");
         default: fputs(usage, stderr); return 2;
         }
     }
     if (optind != argc - 1 || !out) {
-        fprintf(stderr, "ukiyane-mesh: %s\n%s", !out ? "missing -o OUT/mesh.h5" : "expected one scene file", usage);
+        const char *what = optind == argc        ? "missing the scene file"
+                           : optind != argc - 1 ? "expected one scene file"
+                                                : "missing -o OUT/mesh.h5";
+        fprintf(stderr, "ukiyane-mesh: %s\n%s", what, usage);
         return 2;
     }
 

@@ -4,6 +4,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "uk_cli.h"
 #include "uk_error.h"
 #include "uk_h5io.h"
 #include "uk_post.h"
@@ -15,6 +16,8 @@ static const char *usage =
     "  --vtk-format binary (default) or ascii (text, twice the size); both exact doubles\n"
     "  --out DIR   write CSV series and PNG plots into DIR (results files)\n"
     "  --quiet     print nothing but errors\n"
+    "  -h, --help  this text;  -V, --version  the version\n"
+    "Exit status: 0 done, 1 a runtime error (a file that cannot be read or written), 2 a usage error.\n"
     "Outputs, columns, arrays and units: docs/post.md.\n";
 
 /* One summary line per output written. */
@@ -31,11 +34,12 @@ int main(int argc, char **argv)
                                             {"out", required_argument, NULL, 'o'},
                                             {"quiet", no_argument, NULL, 'q'},
                                             {"help", no_argument, NULL, 'h'},
+                                            {"version", no_argument, NULL, 'V'},
                                             {NULL, 0, NULL, 0}};
     const char *vtk_dir = NULL, *out_dir = NULL;
     uk_vtk_encoding encoding = UK_VTK_BINARY;
     int quiet = 0, c;
-    while ((c = getopt_long(argc, argv, "qh", options, NULL)) != -1) {
+    while ((c = uk_cli_getopt(argc, argv, "qhV", options, "ukiyane-post", stderr)) != -1) {
         switch (c) {
         case 'v': vtk_dir = optarg; break;
         case 'f':
@@ -47,6 +51,7 @@ int main(int argc, char **argv)
             }
             break;
         case 'o': out_dir = optarg; break;
+        case 'V': return uk_cli_version(stdout, "ukiyane-post");
         case 'q': quiet = 1; break;
         case 'h': fputs(usage, stdout); return 0;
         default: fputs(usage, stderr); return 2;

@@ -11,6 +11,18 @@ foreach(folder ${UK_CORE_FOLDERS})
 endforeach()
 add_library(ukiyane STATIC ${UK_CORE_SOURCES})
 target_include_directories(ukiyane PUBLIC ${UK_CORE_INCLUDES})
+
+# The version of --version (core/base/uk_cli.c): the project version above and
+# `git describe` of the source tree, re-read at every build (the header is
+# rewritten only when it changes); without git or tags it is the version alone.
+set(UK_VERSION_DIR ${CMAKE_BINARY_DIR}/generated)
+set(UK_VERSION_ARGS -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DVERSION=${PROJECT_VERSION} -DOUT=${UK_VERSION_DIR}/uk_version.h
+    -P ${PROJECT_SOURCE_DIR}/scripts/version.cmake)
+execute_process(COMMAND ${CMAKE_COMMAND} ${UK_VERSION_ARGS})
+add_custom_target(uk_version COMMAND ${CMAKE_COMMAND} ${UK_VERSION_ARGS} BYPRODUCTS ${UK_VERSION_DIR}/uk_version.h
+                  VERBATIM)
+add_dependencies(ukiyane uk_version)
+target_include_directories(ukiyane PRIVATE ${UK_VERSION_DIR})
 target_link_libraries(ukiyane
   PUBLIC uk_build_flags m
   PRIVATE PkgConfig::CYAML PkgConfig::YAML PkgConfig::LAPACKE PkgConfig::OPENBLAS PkgConfig::ARPACK

@@ -2,11 +2,13 @@
 #include "solve_run.h"
 
 #include <getopt.h>
+#include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <unistd.h>
 
+#include "uk_cli.h"
 #include "uk_error.h"
 #include "uk_fs.h"
 #include "uk_h5io.h"
@@ -20,7 +22,45 @@
 static const char *usage =
     "usage: ukiyane-solve run CASE.h5 -o RESULTS.h5 [--quiet]\n"
     "  Runs the scene stored in the case file (from ukiyane-mesh) and writes the\n"
-    "  results file record by record (as RESULTS.h5.part until the run ends).\n";
+    "  results file record by record (as RESULTS.h5.part until the run ends).\n"
+    "  SIGINT (Ctrl-C) or SIGTERM stops the run at the next time step: the records so far\n"
+    "  stay in RESULTS.h5.part (readable by ukiyane-post), exit status 130 / 143.\n"
+    "  -o, --output FILE  results file to write (HDF5; docs/formats.md)\n"
+    "  -q, --quiet        print nothing but errors\n"
+    "  -h, --help         this text\n";
+
+const char *solve_run_usage(void)
+{
+    return usage;
+}
+
+/* The signal that asked the run to stop (0: none); set by the handler, read
+ * by the time loop at each step boundary. */
+static volatile sig_atomic_t stop_signal;
+
+static void on_stop_signal(int sig)
+{
+    stop_signal = sig;
+}
+
+/* SIGINT and SIGTERM stop the loop at the next step; a second one kills.
+ * A signal the program was started ignoring (a background job) stays ignored. */
+static void catch_stop_signals(void)
+{
+    static const int sigs[] = {SIGINT, SIGTERM};
+    struct sigaction sa, old;
+    memset(&sa, 0, sizeof sa);
+    sa.sa_handler = on_stop_signal;
+    sigemptyset(&sa.sa_mask);
+    sa.sa_flags = SA_RESTART | SA_RESETHAND;
+    for (size_t i = 0; i < sizeof sigs / sizeof sigs[0]; i++)
+        if (sigaction(sigs[i], NULL, &old) == 0 && old.sa_handler != SIG_IGN) sigaction(sigs[i], &sa, NULL);
+}
+
+static int file_exists(const char *path)
+{
+    return access(path, F_OK) == 0;
+}
 
 typedef struct {
     int tty;
@@ -53,9 +93,9 @@ int solve_run_main(int argc, char **argv)
                                             {"help", no_argument, NULL, 'h'},
                                             {NULL, 0, NULL, 0}};
     const char *out = NULL;
-    int quiet = 0, c;
+    int quiet = 0, c, rc_stopped = 0;
     optind = 1;
-    while ((c = getopt_long(argc, argv, "o:qh", options, NULL)) != -1) {
+    while ((c = uk_cli_getopt(argc, argv, "o:qh", options, "ukiyane-solve: run", stderr)) != -1) {
         switch (c) {
         case 'o': out = optarg; break;
         case 'q': quiet = 1; break;
@@ -96,14 +136,27 @@ int solve_run_main(int argc, char **argv)
     UK_CHECK_GOTO(part, UK_ERR_NOMEM, "out of memory");
     snprintf(part, n, "%s.part", out);
     progress_state ps = {isatty(STDERR_FILENO), -1.0};
+    catch_stop_signals();
     status = uk_run_execute(scene, mesh, roof, &plan, case_path, part,
-                            (!quiet && ps.tty) ? show_progress : NULL, &ps, &sum);
-    if (status != UK_OK) {
-        if (sum.records > 0)
-            uk_error_prefix("run stopped after %zu of %zu steps (%zu records so far kept in %s)", sum.steps,
-                            plan.n_steps, sum.records, part);
-        else
-            uk_error_prefix("run stopped before its first record");
+                            (!quiet && ps.tty) ? show_progress : NULL, &ps, &stop_signal, &sum);
+    if (status != UK_OK && !quiet && ps.tty) fputc('\n', stderr); /* end the progress line */
+    if (status == UK_ERR_STOPPED && file_exists(part)) {
+        fprintf(stderr, "ukiyane-solve: interrupted at t = %g s; the records so far are in %s\n",
+                sum.steps * plan.dt, part);
+        status = UK_OK; /* reported */
+        rc_stopped = 128 + stop_signal;
+        goto cleanup;
+    }
+    if (status != UK_OK) { /* name only files that exist */
+        if (sum.records > 0 && file_exists(part))
+            uk_error_prefix("run stopped after %zu of %zu steps (%zu record%s so far kept in %s)", sum.steps,
+                            plan.n_steps, sum.records, sum.records == 1 ? "" : "s", part);
+        else if (sum.records > 0)
+            uk_error_prefix("run stopped after %zu of %zu steps", sum.steps, plan.n_steps);
+        else {
+            remove(part); /* a file without records, if any: no half-written output */
+            uk_error_prefix("run stopped before its first record (no results written)");
+        }
         goto cleanup;
     }
     UK_CHECK_GOTO(rename(part, out) == 0, UK_ERR_IO, "%s: cannot rename the results into place", out);
@@ -159,5 +212,6 @@ cleanup:
     free(scene_file);
     free(dir);
     free(part);
+    if (rc_stopped) return rc_stopped;
     return status == UK_OK ? 0 : 1;
 }

@@ -5,4 +5,7 @@
 /* argv[0] is "run"; returns the process exit code. */
 int solve_run_main(int argc, char **argv);
 
+/* The subcommand's usage text (every option), for `ukiyane-solve --help`. */
+const char *solve_run_usage(void);
+
 #endif

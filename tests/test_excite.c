@@ -18,7 +18,7 @@
 #include "uk_scene.h"
 
 /* The acceleration along x (the tables' axis here), m/s^2. */
-static double signal(const uk_excite *ex, double t)
+static double accel_x(const uk_excite *ex, double t)
 {
     double a[3];
     uk_excite_eval(ex, t, a);
@@ -76,10 +76,10 @@ static void test_table(void **state)
     assert_int_equal(uk_excite_create(s, &ex), UK_OK);
     assert_int_equal(uk_excite_samples(ex), 3);
     /* linear interpolation is exact for these sample points (round-off only) */
-    assert_true(fabs(signal(ex, 0.25) - 0.5) < 1e-15);
-    assert_true(fabs(signal(ex, 0.75) - 0.0) < 1e-15);
-    assert_true(fabs(signal(ex, 1.0) + 1.0) < 1e-15);
-    assert_true(signal(ex, 1.0001) == 0.0); /* zero after the last sample */
+    assert_true(fabs(accel_x(ex, 0.25) - 0.5) < 1e-15);
+    assert_true(fabs(accel_x(ex, 0.75) - 0.0) < 1e-15);
+    assert_true(fabs(accel_x(ex, 1.0) + 1.0) < 1e-15);
+    assert_true(accel_x(ex, 1.0001) == 0.0); /* zero after the last sample */
     assert_true(uk_excite_peak(ex) == 1.0);
     uk_excite_destroy(&ex);
     uk_scene_destroy(&s);
@@ -233,7 +233,7 @@ static void run_scene(const char *dir, const char *excitation, const char *name)
     CHECK_OK(uk_mesher_build(s, NULL, 1.0, &mesh, &rep));
     CHECK_OK(uk_plan_make(s, mesh, NULL, &plan));
     char *out = uk_test_join(dir, name);
-    CHECK_OK(uk_run_execute(s, mesh, NULL, &plan, NULL, out, NULL, NULL, &sum));
+    CHECK_OK(uk_run_execute(s, mesh, NULL, &plan, NULL, out, NULL, NULL, NULL, &sum));
     uk_plan_release(&plan);
     uk_mesh_destroy(&mesh);
     uk_scene_destroy(&s);

@@ -7,11 +7,13 @@
  *    results of the roof alone and of the roof on the liquid: one bond-force
  *    routine for every composition;
  *  - a rim seal holds a shaken roof's sway (the seal force and the wall
- *    contacts in the results and the summary).
+ *    contacts in the results and the summary);
+ *  - the stop flag stops the loop at a step boundary, the records so far kept.
  */
 #include "uk_test_support.h"
 
 #include <math.h>
+#include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -101,7 +103,7 @@ static void check_plan_step_is_run_step(tank_case tank, double dt, const char *r
 
     char *dir = uk_test_tmpdir(), *out = uk_test_join(dir, "results.h5");
     uk_run_summary sum;
-    CHECK_OK(uk_run_execute(c.scene, c.mesh, c.roof, &plan, NULL, out, NULL, NULL, &sum));
+    CHECK_OK(uk_run_execute(c.scene, c.mesh, c.roof, &plan, NULL, out, NULL, NULL, NULL, &sum));
     print_message("run: %zu roof sub-steps of %.4g s\n", sum.roof_steps, sum.roof_dt);
     assert_true(sum.roof_dt == plan.roof_dt); /* exactly: one rule decides it */
     assert_int_equal(sum.roof_steps, plan.roof_substeps * plan.n_steps);
@@ -287,7 +289,7 @@ static void sway_run(const char *seal, sway_result *res)
     res->rim = plan.seal_length;
     res->mass = c.roof->mass;
     char *dir = uk_test_tmpdir(), *out = uk_test_join(dir, "results.h5");
-    CHECK_OK(uk_run_execute(c.scene, c.mesh, c.roof, &plan, NULL, out, NULL, NULL, &res->sum));
+    CHECK_OK(uk_run_execute(c.scene, c.mesh, c.roof, &plan, NULL, out, NULL, NULL, NULL, &res->sum));
     uk_h5io_reader *rd = NULL;
     CHECK_OK(uk_h5io_reader_open(out, &rd));
     const size_t P = c.roof->n, T = uk_h5io_reader_records(rd);
@@ -352,6 +354,56 @@ static void test_seal_holds_sway(void **state)
     assert_true(sealed.sum.seal_force_max < 2.0 * sealed.mass * a && sealed.sum.seal_force_max > 0.5 * sealed.mass * a);
 }
 
+/* The stop flag (what a program's signal handler sets): the loop stops at
+ * the step boundary after it is set, with every record written so far in a
+ * closed file that reads back, and says UK_ERR_STOPPED. */
+typedef struct {
+    volatile sig_atomic_t *stop;
+    size_t at_step;
+} stop_at;
+
+static void set_stop(double t, double t_end, size_t step, size_t n_steps, double elapsed, void *ctx)
+{
+    stop_at *s = ctx;
+    if (step == s->at_step) *s->stop = SIGINT;
+}
+
+static void test_run_stops_on_request(void **state)
+{
+    const char *text = "tank: {shape: cylinder, radius: 0.5, liquid_depth: 0.5, height: 1}\nmesh: {size: 0.15}\n"
+                       "excitation: {type: sine, axis: x, amplitude: 0.05, frequency: 0.8}\n"
+                       "time: {end: 0.2, step: 0.01}\noutput: {interval: 0.02}\n";
+    uk_scene *s = NULL;
+    uk_mesh *mesh = NULL;
+    uk_mesher_report rep;
+    CHECK_OK(uk_scene_load_text(text, "mem.yaml", ".", &s));
+    CHECK_OK(uk_mesher_build(s, NULL, 1.0, &mesh, &rep));
+    char *dir = uk_test_tmpdir(), *out = uk_test_join(dir, "results.h5.part");
+    for (size_t at = 0; at <= 7; at += 7) { /* set before the loop, and after step 7 */
+        volatile sig_atomic_t stop = at == 0 ? SIGTERM : 0;
+        stop_at ctx = {&stop, at};
+        uk_plan plan;
+        uk_run_summary sum;
+        CHECK_OK(uk_plan_make(s, mesh, NULL, &plan));
+        assert_int_equal(plan.n_steps, 20);
+        assert_int_equal(uk_run_execute(s, mesh, NULL, &plan, NULL, out, set_stop, &ctx, &stop, &sum), UK_ERR_STOPPED);
+        print_message("stop after step %zu: %s\n", at, uk_error_message());
+        assert_non_null(strstr(uk_error_message(), "stopped on request"));
+        /* records at t = 0 and every second step up to the stop: 1 + at / 2 */
+        assert_int_equal(sum.steps, at);
+        assert_int_equal(sum.records, 1 + at / 2);
+        uk_h5io_reader *rd = NULL;
+        CHECK_OK(uk_h5io_reader_open(out, &rd));
+        assert_int_equal(uk_h5io_reader_records(rd), sum.records);
+        uk_h5io_reader_close(&rd);
+        uk_plan_release(&plan);
+    }
+    free(out);
+    uk_test_remove_dir(dir);
+    uk_mesh_destroy(&mesh);
+    uk_scene_destroy(&s);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -360,6 +412,7 @@ int main(void)
         cmocka_unit_test(test_plan_refuses_nonlinear_full_cover),
         cmocka_unit_test(test_bond_tension_alone_and_coupled),
         cmocka_unit_test(test_seal_holds_sway),
+        cmocka_unit_test(test_run_stops_on_request),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

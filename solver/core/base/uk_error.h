@@ -28,7 +28,8 @@ enum uk_status {
     UK_ERR_NOMEM = 3,   /* allocation failed */
     UK_ERR_NUMERIC = 4, /* singular matrix, non-finite value, instability */
     UK_ERR_LIB = 5,     /* a third-party library failed */
-    UK_ERR_NOTIMPL = 6  /* a feature that is not implemented yet */
+    UK_ERR_NOTIMPL = 6, /* a feature that is not implemented yet */
+    UK_ERR_STOPPED = 7  /* the caller asked a run to stop (a signal); what was written is kept */
 };
 
 /* Record an error (printf-style message) and return `code`.  A later call

@@ -73,7 +73,7 @@ static int roof_alone_summary(const uk_coupler *cp, const uk_roof *roof, uk_run_
 
 int uk_run_execute(const uk_scene *scene, const uk_mesh *mesh, const uk_roof *roof, uk_plan *plan,
                    const char *case_path, const char *results_path, uk_run_progress progress, void *ctx,
-                   uk_run_summary *sum)
+                   const volatile sig_atomic_t *stop, uk_run_summary *sum)
 {
     int status = UK_OK;
     uk_excite *ex = NULL;
@@ -112,7 +112,12 @@ int uk_run_execute(const uk_scene *scene, const uk_mesh *mesh, const uk_roof *ro
     double volume0 = 0.0, volume_last = 0.0;
     UK_CALL_GOTO(uk_record_write(rec, cp, ex, 0.0, sum, &volume0));
     double loop0 = uk_clock_seconds();
+    int stopped = 0;
     for (size_t step = 1; step <= plan->n_steps; step++) {
+        if (stop && *stop) { /* asked to stop: at a step boundary, every record so far kept */
+            stopped = 1;
+            break;
+        }
         double t = (step - 1) * plan->dt;
         UK_CALL_GOTO(uk_coupler_step(cp, t, plan->dt, ex));
         sum->steps = step;
@@ -139,6 +144,9 @@ int uk_run_execute(const uk_scene *scene, const uk_mesh *mesh, const uk_roof *ro
         if (m->ops->validity) m->ops->validity(m->impl, &sum->validity);
     }
     UK_CALL_GOTO(uk_record_close(&rec));
+    if (stopped)
+        status = UK_ERROR(UK_ERR_STOPPED, "stopped on request at t = %g s (step %zu of %zu)", sum->steps * plan->dt,
+                          sum->steps, plan->n_steps);
 cleanup:
     summary_counters(cp, sum);
     uk_record_destroy(&rec);

@@ -3,6 +3,7 @@
 #ifndef UK_RUN_H
 #define UK_RUN_H
 
+#include <signal.h>
 #include <stddef.h>
 
 #include "uk_mesh.h"
@@ -39,11 +40,15 @@ typedef void (*uk_run_progress)(double t, double t_end, size_t step, size_t n_st
 
 /* Run scene on mesh (roof may be NULL) as planned, writing the results file
  * `results_path` (record by record, so a crash keeps what was written).
+ * When *stop becomes non-zero (stop may be NULL; a program's signal handler
+ * sets it, the library installs none) the loop stops at the next step
+ * boundary, closes the file with every record written so far and returns
+ * UK_ERR_STOPPED; summary->steps says how far it got.
  * The run takes the plan's roof model.  case_path is recorded in the
  * results file (may be NULL).  A roof alone (on the hydrostatic stand-in):
  * max_abs_eta holds the largest vertical particle displacement at the end. */
 int uk_run_execute(const uk_scene *scene, const uk_mesh *mesh, const uk_roof *roof, uk_plan *plan,
                    const char *case_path, const char *results_path, uk_run_progress progress, void *ctx,
-                   uk_run_summary *summary);
+                   const volatile sig_atomic_t *stop, uk_run_summary *summary);
 
 #endif
