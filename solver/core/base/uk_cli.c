@@ -58,13 +58,8 @@ int uk_cli_getopt(int argc, char *const argv[], const char *optstring, const str
     return '?';
 }
 
-const char *uk_cli_version_string(void)
-{
-    return UK_GIT_DESCRIBE[0] ? UK_VERSION " (git " UK_GIT_DESCRIBE ")" : UK_VERSION;
-}
-
 int uk_cli_version(FILE *f, const char *program)
 {
-    fprintf(f, "%s (ukiyane) %s\n", program, uk_cli_version_string());
+    fprintf(f, "%s (ukiyane) %s%s\n", program, UK_VERSION, UK_GIT_DESCRIBE[0] ? " (git " UK_GIT_DESCRIBE ")" : "");
     return 0;
 }

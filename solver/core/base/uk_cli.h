@@ -20,7 +20,4 @@ int uk_cli_getopt(int argc, char *const argv[], const char *optstring, const str
  * checkout, and a newline.  Returns 0 (the exit status of --version). */
 int uk_cli_version(FILE *f, const char *program);
 
-/* The version alone: "X.Y.Z" or "X.Y.Z (git DESCRIBE)". */
-const char *uk_cli_version_string(void);
-
 #endif
