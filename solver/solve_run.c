@@ -136,10 +136,12 @@ int solve_run_main(int argc, char **argv)
                 printf(", largest %.4g N at t = %.4g s", sum.wall_force_max, sum.wall_force_max_t);
             printf("\n");
             const uk_roof_validity *v = &sum.validity;
-            if (v->checked && v->held)
-                printf("         linear roof held at all %zu records: smallest wall clearance %.4g m, largest bond "
-                       "strain %.3g, largest roof rotation %.3g rad\n",
-                       v->records, v->gap_min, v->strain_max, v->rotation_max);
+            if (v->checked) {
+                if (v->held) printf("         linear roof held at all %zu records:", v->records);
+                else printf("         linear roof did not hold from t = %.4g s; over its %zu records:", v->t, v->records);
+                printf(" smallest wall clearance %.4g m, largest bond strain %.3g, largest roof rotation %.3g rad\n",
+                       v->gap_min, v->strain_max, v->rotation_max);
+            }
         }
         printf("         energy %.6g J -> %.6g J; written %s\n", sum.energy_first, sum.energy_last, out);
     }
