@@ -253,6 +253,32 @@ static void test_box_frequency(void **state)
     teardown(&f);
 }
 
+/* The discrete surface's eigenfrequencies (uk_surface_frequencies) against the
+ * box's modes omega^2 = g k tanh(k h), k = pi sqrt((m/L)^2 + (n/W)^2): the
+ * three lowest are (m, n) = (1, 0), (2, 0), (0, 1). */
+static void test_surface_frequencies(void **state)
+{
+    (void)state;
+    fixture f;
+    setup(&f, "tank: {shape: box, length: 1.0, width: 0.4, liquid_depth: 0.5, height: 0.8}\n"
+              "mesh: {size: 0.05}\ntime: {end: 10, step: 0.01}\n");
+    double omega[4];
+    size_t n = 0;
+    if (uk_surface_frequencies(f.surf, 4, omega, &n) != UK_OK) fail_msg("%s", uk_error_message());
+    assert_int_equal(n, 4);
+    const double k[3] = {M_PI, 2.0 * M_PI, M_PI / 0.4};
+    for (int i = 0; i < 3; i++) {
+        double w = sqrt(9.81 * k[i] * tanh(k[i] * 0.5));
+        printf("  box mode %d: omega %.5f rad/s, theory %.5f, error %+.3f %%\n", i + 1, omega[i], w,
+               100 * (omega[i] - w) / w);
+        /* the free-decay test's tolerance for the first mode (0.3 %); the shorter modes have
+         * fewer elements per wavelength: 1 % */
+        assert_true(fabs(omega[i] - w) / w < (i == 0 ? 0.003 : 0.01));
+    }
+    for (int i = 1; i < 4; i++) assert_true(omega[i] >= omega[i - 1]);
+    teardown(&f);
+}
+
 /* Vertical excitation at twice the first frequency (Mathieu): with
  * eta'' + mu eta' + w^2 (1 + eps sin 2wt) eta = 0 the first tongue grows at
  * eps w / 4 against the damping's mu / 2, so it grows only for eps > 2 mu / w. */
@@ -353,6 +379,7 @@ int main(void)
         cmocka_unit_test(test_damping_decay),
         cmocka_unit_test(test_seed_validation_forced),
         cmocka_unit_test(test_box_frequency),
+        cmocka_unit_test(test_surface_frequencies),
         cmocka_unit_test(test_parametric_threshold),
         cmocka_unit_test(test_dt_at_stability_limit),
         cmocka_unit_test(test_shallow_tank),

@@ -192,6 +192,17 @@ int uk_dense_sym_eig_below(int n, double *a, int lda, double vu, int max, int *m
     return UK_OK;
 }
 
+int uk_dense_eigenvalues(int n, double *a, int lda, double *wr, double *wi)
+{
+    UK_CHECK(n > 0 && lda >= n && a && wr && wi, UK_ERR_INPUT, "eigenvalues: bad arguments (n = %d, lda = %d)", n,
+             lda);
+    double dummy = 0.0;
+    lapack_int info = LAPACKE_dgeev(LAPACK_COL_MAJOR, 'N', 'N', n, a, lda, wr, wi, &dummy, 1, &dummy, 1);
+    UK_CHECK(info >= 0, UK_ERR_LIB, "LAPACKE_dgeev: argument %d is invalid", (int)-info);
+    UK_CHECK(info == 0, UK_ERR_NUMERIC, "eigenvalues of a %d x %d matrix did not converge (%d)", n, n, (int)info);
+    return UK_OK;
+}
+
 int uk_dense_sym_gen_eig(int n, double *a, int lda, double *b, int ldb, double *w)
 {
     UK_CHECK(n >= 0 && lda >= (n > 1 ? n : 1) && ldb >= (n > 1 ? n : 1) && (n == 0 || (a && b && w)), UK_ERR_INPUT,

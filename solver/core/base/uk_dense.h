@@ -55,6 +55,13 @@ int uk_dense_sym_eig_below(int n, double *a, int lda, double vu, int max, int *m
  * not positive definite or the iteration did not converge. */
 int uk_dense_sym_gen_eig(int n, double *a, int lda, double *b, int ldb, double *w);
 
+/* Eigenvalues of a general (nonsymmetric) n x n matrix a (dgeev, no
+ * vectors; a destroyed): real parts into wr [n], imaginary parts into wi [n],
+ * in LAPACK's order.  LAPACKE allocates its workspace: for setup and
+ * post-processing, not for a time loop.  UK_ERR_NUMERIC when the QR
+ * iteration did not converge. */
+int uk_dense_eigenvalues(int n, double *a, int lda, double *wr, double *wi);
+
 /* 1-norm (largest column sum of |a_ij|) of an m x n matrix. */
 double uk_dense_norm1(int m, int n, const double *a, int lda);
 

@@ -274,6 +274,49 @@ int uk_surface_stable_dt(uk_surface *s, double *dt_max)
     return UK_OK;
 }
 
+/* (real, imaginary) pairs ordered by the real part */
+static int cmp_real(const void *a, const void *b)
+{
+    double x = ((const double *)a)[0], y = ((const double *)b)[0];
+    return x < y ? -1 : x > y;
+}
+
+int uk_surface_frequencies(const uk_surface *s, size_t max, double *omega, size_t *n)
+{
+    int status = UK_OK;
+    UK_CHECK(s && omega && n && max > 0, UK_ERR_INPUT, "uk_surface_frequencies: missing argument");
+    *n = 0;
+    size_t ns = s->ns;
+    double *a = malloc(ns * ns * sizeof *a), *wr = malloc(ns * sizeof *wr), *wi = malloc(ns * sizeof *wi);
+    double *pairs = malloc(2 * ns * sizeof *pairs);
+    UK_CHECK_GOTO(a && wr && wi && pairs, UK_ERR_NOMEM, "out of memory (%zu x %zu surface operator)", ns, ns);
+    memcpy(a, s->dtn, ns * ns * sizeof *a);
+    UK_CALL_GOTO(uk_dense_eigenvalues((int)ns, a, (int)ns, wr, wi));
+    double top = 0.0;
+    for (size_t i = 0; i < ns; i++) {
+        pairs[2 * i] = wr[i];
+        pairs[2 * i + 1] = wi[i];
+        top = fmax(top, fabs(wr[i]));
+    }
+    qsort(pairs, ns, 2 * sizeof *pairs, cmp_real);
+    /* the collocation operator is not symmetric: its short waves may pair into
+     * complex eigenvalues; the lowest modes, reported here, must be real */
+    for (size_t i = 0; i < ns && *n < max; i++) {
+        double re = pairs[2 * i], im = pairs[2 * i + 1];
+        if (fabs(re) <= 1e-8 * top && fabs(im) <= 1e-8 * top) continue; /* the constant potential */
+        UK_CHECK_GOTO(re > 0.0 && fabs(im) <= 1e-6 * re, UK_ERR_NUMERIC,
+                      "the discrete free-surface operator has a low eigenvalue %g%+gi 1/m (expected real and "
+                      "positive): the mesh is too coarse for the liquid depth; reduce mesh.size", re, im);
+        omega[(*n)++] = sqrt(s->g * re);
+    }
+cleanup:
+    free(a);
+    free(wr);
+    free(wi);
+    free(pairs);
+    return status;
+}
+
 size_t uk_surface_count(const uk_surface *s) { return s->ns; }
 const double *uk_surface_elevation(const uk_surface *s) { return s->eta; }
 const uk_surface_counters *uk_surface_counters_get(const uk_surface *s) { return &s->counters; }

@@ -62,6 +62,15 @@ int uk_surface_fields_at(uk_surface *s, double t, const uk_excite *ex, uk_surfac
  * stepping (it uses the stage buffers). */
 int uk_surface_stable_dt(uk_surface *s, double *dt_max);
 
+/* The lowest sloshing frequencies of the discrete linear surface: omega_k =
+ * sqrt(g lambda_k) for the eigenvalues lambda_k of the Dirichlet-to-Neumann
+ * map on the surface nodes (eta' = D phi, phi' = -g eta), ascending, the zero
+ * eigenvalue of a constant potential left out.  Up to max of them into
+ * omega [max] (rad/s), their count into *n.  Works on a copy of the map (ns^2
+ * doubles); for post-processing.  UK_ERR_NUMERIC when an eigenvalue is
+ * negative or clearly complex (an unstable discrete surface). */
+int uk_surface_frequencies(const uk_surface *s, size_t max, double *omega, size_t *n);
+
 /* Surface nodes (BEM Dirichlet copies) and their state, for tests. */
 size_t uk_surface_count(const uk_surface *s);
 const double *uk_surface_positions(const uk_surface *s); /* [n][3] still positions */
