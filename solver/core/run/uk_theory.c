@@ -101,15 +101,19 @@ static int modal_rates(void *ctx, int stage, double t, const double *y, double *
     return UK_OK;
 }
 
-int uk_theory_elevation(const uk_scene *s, double x, double y, int n_modes, size_t n, const double *t, double *eta)
+/* The modal states at the n increasing times t from rest: out(k, state)
+ * turns the state [y, y'] of every mode (x family, then y family) at t[k]
+ * into the k-th output. */
+typedef void (*modal_out)(void *ctx, size_t k, const double *state, const mode *modes, int n_modes);
+
+static int integrate_modes(const uk_scene *s, const mode *modes, int n_modes, size_t n, const double *t,
+                           modal_out out, void *ctx)
 {
     int status = UK_OK;
     uk_excite *ex = NULL;
     uk_rk4 *rk = NULL;
-    mode *modes = calloc(2 * (size_t)n_modes, sizeof *modes);
     double *state = calloc(4 * (size_t)n_modes, sizeof *state); /* y, y' per mode per direction */
-    UK_CHECK_GOTO(modes && state, UK_ERR_NOMEM, "out of memory");
-    UK_CALL_GOTO(build_modes(s, x, y, n_modes, modes, modes + n_modes));
+    UK_CHECK_GOTO(state, UK_ERR_NOMEM, "out of memory");
     UK_CALL_GOTO(uk_excite_create(s, &ex));
     UK_CALL_GOTO(uk_rk4_create(4 * (size_t)n_modes, &rk));
 
@@ -126,15 +130,94 @@ int uk_theory_elevation(const uk_scene *s, double x, double y, int n_modes, size
             UK_CALL_GOTO(uk_rk4_step(rk, now, h, state, state, modal_rates, NULL, &mc));
             now += h;
         }
-        double e = 0.0;
-        for (int i = 0; i < 2 * n_modes; i++) e += state[2 * i] * modes[i].shape;
-        eta[k] = e;
+        out(ctx, k, state, modes, n_modes);
     }
 cleanup:
     uk_rk4_destroy(&rk);
     uk_excite_destroy(&ex);
-    free(modes);
     free(state);
+    return status;
+}
+
+static void elevation_out(void *ctx, size_t k, const double *state, const mode *modes, int n_modes)
+{
+    double *eta = ctx, e = 0.0;
+    for (int i = 0; i < 2 * n_modes; i++) e += state[2 * i] * modes[i].shape;
+    eta[k] = e;
+}
+
+int uk_theory_elevation(const uk_scene *s, double x, double y, int n_modes, size_t n, const double *t, double *eta)
+{
+    mode *modes = calloc(2 * (size_t)n_modes, sizeof *modes);
+    UK_CHECK(modes, UK_ERR_NOMEM, "out of memory");
+    int status = build_modes(s, x, y, n_modes, modes, modes + n_modes);
+    if (status == UK_OK) status = integrate_modes(s, modes, n_modes, n, t, elevation_out, eta);
+    free(modes);
+    return status;
+}
+
+/* Base shear (docs/theory.md, "Base shear"): F = -rho V a - rho sum_n c_n y_n''
+ * per direction, y_n'' from the modal equation, c_n the wall integral of the
+ * mode's potential rate per unit y_n'' (cylinder: pi R J1(eps_n) / k_n^2; box:
+ * -2 W / k_n^2 along x, -2 L / k_n^2 along y). */
+typedef struct {
+    const uk_scene *s;
+    double *force; /* [n][2] */
+    const double *c; /* [2 n_modes] */
+} shear_ctx;
+
+static void shear_out(void *ctx, size_t k, const double *state, const mode *modes, int n_modes)
+{
+    shear_ctx *sc = ctx;
+    const uk_scene *s = sc->s;
+    const double g = s->gravity, mu = s->liquid.damping, rho = s->liquid.density, h = s->tank.liquid_depth;
+    const double volume = s->tank.shape == UK_TANK_CYLINDER ? M_PI * s->tank.radius * s->tank.radius * h
+                                                             : s->tank.length * s->tank.width * h;
+    const double a[2] = {sc->force[2 * k], sc->force[2 * k + 1]}; /* a(t[k]), put there by the caller */
+    for (int d = 0; d < 2; d++) {
+        double f = -rho * volume * a[d];
+        for (int i = d * n_modes; i < (d + 1) * n_modes; i++) {
+            const mode *m = &modes[i];
+            double w2 = m->omega * m->omega;
+            double acc = -(w2 / g) * m->b * a[d] - mu * state[2 * i + 1] - w2 * state[2 * i];
+            f -= rho * sc->c[i] * acc;
+        }
+        sc->force[2 * k + d] = f;
+    }
+}
+
+int uk_theory_base_shear(const uk_scene *s, int n_modes, size_t n, const double *t, double *force)
+{
+    int status = UK_OK;
+    uk_excite *ex = NULL;
+    mode *modes = calloc(2 * (size_t)n_modes, sizeof *modes);
+    double *c = calloc(2 * (size_t)n_modes, sizeof *c);
+    UK_CHECK_GOTO(modes && c, UK_ERR_NOMEM, "out of memory");
+    UK_CALL_GOTO(build_modes(s, 0.0, 0.0, n_modes, modes, modes + n_modes));
+    for (int i = 0; i < n_modes; i++) {
+        if (s->tank.shape == UK_TANK_CYLINDER) {
+            double eps = uk_theory_j1prime_root(i + 1), k = eps / s->tank.radius;
+            c[i] = c[n_modes + i] = M_PI * s->tank.radius * j1(eps) / (k * k);
+        } else {
+            double m = 2 * i + 1, kx = m * M_PI / s->tank.length, ky = m * M_PI / s->tank.width;
+            c[i] = -2.0 * s->tank.width / (kx * kx);
+            c[n_modes + i] = -2.0 * s->tank.length / (ky * ky);
+        }
+    }
+    /* the output callback reads a(t[k]) from force[k] (filled here first) */
+    UK_CALL_GOTO(uk_excite_create(s, &ex));
+    for (size_t k = 0; k < n; k++) {
+        double a[3];
+        uk_excite_eval(ex, t[k], a);
+        force[2 * k] = a[0];
+        force[2 * k + 1] = a[1];
+    }
+    shear_ctx sc = {s, force, c};
+    UK_CALL_GOTO(integrate_modes(s, modes, n_modes, n, t, shear_out, &sc));
+cleanup:
+    uk_excite_destroy(&ex);
+    free(modes);
+    free(c);
     return status;
 }
 

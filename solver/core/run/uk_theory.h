@@ -32,6 +32,14 @@ int uk_theory_first_frequency(const uk_scene *scene, double *omega);
 int uk_theory_elevation(const uk_scene *scene, double x, double y, int n_modes,
                         size_t n, const double *t, double *eta);
 
+/* Linear-theory base shear (N) of the rigid tank under the scene's horizontal
+ * excitation from rest, at the n increasing times t (s): force[2k], force[2k+1]
+ * = the x and y force of the liquid on the tank (wall; the bottom adds no
+ * shear), impulsive -rho V a plus the sloshing modes' part (docs/theory.md,
+ * "Base shear").  Same modes and integration as uk_theory_elevation.
+ * UK_ERR_INPUT for geo tanks. */
+int uk_theory_base_shear(const uk_scene *scene, int n_modes, size_t n, const double *t, double *force);
+
 /* Limp floating roof (docs/coupling.md, section 9): a membrane of areal mass
  * m_s without stiffness over the middle of the surface, a free surface in the
  * rim gap, linear potential flow.  Plain numbers, no scene. */
