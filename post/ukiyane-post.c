@@ -21,7 +21,10 @@ static const char *usage =
 static void print_output(void *ctx, const char *path, const char *summary)
 {
     (void)ctx;
-    printf("ukiyane-post: wrote %s (%s)\n", path, summary);
+    if (path)
+        printf("ukiyane-post: wrote %s (%s)\n", path, summary);
+    else /* the run's summary in short */
+        printf("ukiyane-post: %s\n", summary);
 }
 
 int main(int argc, char **argv)

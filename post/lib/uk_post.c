@@ -11,12 +11,14 @@
 #include "uk_error.h"
 #include "uk_fs.h"
 #include "uk_h5io.h"
+#include "uk_loads.h"
 #include "uk_mesh.h"
 #include "uk_plot.h"
 #include "uk_results.h"
 #include "uk_roof.h"
 #include "uk_scene.h"
 #include "uk_series.h"
+#include "uk_summary.h"
 #include "uk_theory.h"
 #include "uk_vtk.h"
 
@@ -87,6 +89,9 @@ typedef struct {
     const int32_t *bond_pairs; /* [n_bonds][2] particles of each pore spring (roof VTK; the reader's), or NULL */
     double *bond_force;  /* [n_bonds] N, one record */
     size_t n_bonds;
+    double *probe_data; /* [n_probes][records] m, the columns of wave_heights.csv (for the summary) */
+    size_t n_probes;
+    double rho, g;      /* kg/m^3, m/s^2: the dynamic pressure */
     uk_vtk_encoding vtk_encoding;
     uk_post_notify notify;
     void *ctx;
@@ -290,6 +295,11 @@ static int wave_heights(post_ctx *c, const char *dir)
                                T, c->t, curves, n_curves));
     notify(c, path, "%zu probe%s%s", K, K == 1 ? "" : "s", with_theory ? " and the linear theory (dashed)" : "");
 cleanup:
+    if (status == UK_OK && data) { /* the summary's probe peaks are those of the CSV */
+        c->probe_data = data;
+        c->n_probes = K;
+        data = NULL;
+    }
     uk_series_probes_destroy(&probes);
     free(xy);
     free(names);
@@ -530,7 +540,11 @@ static int surface_record(post_ctx *c, size_t k, const char *path, vtk_array *ar
     uk_vtk_field fields[8];
     UK_CALL(uk_h5io_reader_read(c->rd, UK_RESULTS_NODES, k, nodes, 3 * N));
     for (size_t a = 0; a < n_arrays; a++) {
-        UK_CALL(uk_h5io_reader_read(c->rd, arrays[a].series, k, arrays[a].values, (size_t)arrays[a].components * N));
+        if (arrays[a].series)
+            UK_CALL(uk_h5io_reader_read(c->rd, arrays[a].series, k, arrays[a].values,
+                                        (size_t)arrays[a].components * N));
+        else /* pressure_dynamic, after the pressure it is made from */
+            uk_loads_dynamic_pressure(N, nodes, arrays[a - 1].values, c->rho, c->g, arrays[a].values);
         fields[a] = (uk_vtk_field){arrays[a].name, arrays[a].components, arrays[a].values};
     }
     char title[256];
@@ -582,12 +596,17 @@ static int surface_vtk(post_ctx *c, const char *dir)
                        {UK_RESULTS_Q, "q", 1, NULL},
                        {UK_RESULTS_ETA, "eta", 1, NULL},
                        {UK_RESULTS_PRESSURE, "pressure", 1, NULL},
+                       {NULL, "pressure_dynamic", 1, NULL},
                        {UK_RESULTS_VELOCITY, "velocity", 3, NULL}};
-    vtk_array arrays[5];
+    vtk_array arrays[6];
     size_t n = 0;
     double *nodes = NULL;
-    for (size_t a = 0; a < sizeof all / sizeof all[0]; a++)
-        if (has_series(c, all[a].series)) arrays[n++] = all[a];
+    const size_t n_all = sizeof all / sizeof all[0];
+    for (size_t a = 0; a < n_all; a++) {
+        if (!all[a].series || !has_series(c, all[a].series)) continue;
+        arrays[n++] = all[a];
+        if (a + 1 < n_all && !all[a + 1].series) arrays[n++] = all[a + 1]; /* computed from this one */
+    }
     if (!has_series(c, UK_RESULTS_NODES)) {
         UK_CHECK(n == 0, UK_ERR_INPUT,
                  "%s: has series '%s' but no '" UK_RESULTS_NODES "' (node positions [N,3] m), needed for the "
@@ -651,8 +670,14 @@ int uk_post_results(const char *h5_path, const char *out_dir, const char *vtk_di
         UK_CALL_GOTO(wave_heights(&c, out_dir));
         UK_CALL_GOTO(roof_displacement(&c, out_dir));
         UK_CALL_GOTO(profiles(&c, out_dir));
+        uk_summary_input in = {h5_path, c.scene_file, c.rd, c.mesh, c.roof, c.scene, c.records, c.t,
+                               c.n_probes, c.probe_data};
+        UK_CALL_GOTO(uk_summary_write(&in, out_dir, c.notify, c.ctx));
     }
     if (vtk_dir) {
+        UK_CALL_GOTO(load_scene(&c));
+        c.rho = c.scene->liquid.density;
+        c.g = c.scene->gravity;
         UK_CALL_GOTO(uk_fs_mkdirs(vtk_dir));
         UK_CALL_GOTO(surface_vtk(&c, vtk_dir));
         UK_CALL_GOTO(roof_vtk(&c, vtk_dir));
@@ -666,5 +691,6 @@ cleanup:
     free(c.scene_file);
     free(c.t);
     free(c.bond_force);
+    free(c.probe_data);
     return status;
 }
