@@ -1,0 +1,80 @@
+#!/usr/bin/env bash
+# The run's summary (ukiyane-post --out: summary.json, summary.md, the
+# response spectra, the base loads) on the seed validation tank, coarse mesh,
+# 10 s of the 0.926 f1 sine: peaks against the CSV they summarise, T1 from
+# the BEM against linear theory, the simulated peak against the linear-theory
+# first-mode estimate and the base shear against linear theory (docs/post.md).
+set -uo pipefail
+bin="${UK_BIN_DIR:?UK_BIN_DIR not set}"
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+passed=0 failed=0
+ok()  { passed=$((passed + 1)); }
+bad() { failed=$((failed + 1)); echo "FAIL: $*"; }
+check() { if eval "$1"; then ok; else bad "$2"; fi; }
+
+sed -e 's/  surface_size: 0.03 .*/  surface_size: 0.06/' -e 's/^  interval: .*/  interval: 0.05/' \
+    scenes/seed-validation.yaml > "$tmp/liquid.yaml"
+"$bin/ukiyane-mesh" "$tmp/liquid.yaml" -o "$tmp/l/mesh.h5" -q 2> "$tmp/err" || bad "mesh: $(cat "$tmp/err")"
+"$bin/ukiyane-solve" run "$tmp/l/mesh.h5" -o "$tmp/l/results.h5" > /dev/null 2> "$tmp/err" || bad "solve: $(cat "$tmp/err")"
+"$bin/ukiyane-post" "$tmp/l/results.h5" --out "$tmp/l" > "$tmp/l/post.log" 2> "$tmp/err" || bad "post: $(cat "$tmp/err")"
+for f in summary.json summary.md response_spectra.csv base_loads.csv; do
+  check '[ -s "$tmp/l/$f" ]' "$f written"
+done
+for f in response_spectra_psa.png response_spectra_psv.png base_loads.png; do
+  check '[ "$(head -c 4 "$tmp/l/$f" | od -An -c | tr -d " ")" = "211PNG" ]' "$f is a PNG"
+done
+check 'grep -q "^ukiyane-post: peak wave height" "$tmp/l/post.log"' "post prints the summary in short"
+check 'grep -q "response_spectra_psa.png" "$tmp/l/summary.md"' "summary.md shows the spectra"
+/usr/bin/python3 - "$tmp/l" > "$tmp/py.log" 2>&1 <<'PY' || bad "summary checks: $(cat "$tmp/py.log")"
+import csv, json, math, sys
+d = sys.argv[1]
+s = json.load(open(d + "/summary.json"))
+rows = list(csv.DictReader(open(d + "/wave_heights.csv")))
+# peaks: exactly the CSV's extremes (both printed with %.10g) at the CSV's times
+for p in s["probes"]:
+    col = [(float(r[p["name"]]), float(r["t"])) for r in rows]
+    hi, lo = max(col), min(col)
+    assert p["max"]["value"] == hi[0] and p["max"]["time"] == hi[1], (p, hi)
+    assert p["min"]["value"] == lo[0] and p["min"]["time"] == lo[1], (p, lo)
+cl = s["contact_line"]
+# the probes sit on the wall: the contact line's extremes bound theirs
+assert cl["max"]["value"] >= max(p["max"]["value"] for p in s["probes"]) - 1e-12
+fb = s["freeboard"]  # printed to 10 digits: the margin agrees to 1e-9 m
+assert fb["freeboard"] == 0.4 and abs(fb["margin"] - (0.4 - fb["crest"])) < 1e-9 and fb["overtopping"] is False
+# T1 from the BEM against linear theory, eps1 = 1.841184: the coarse mesh is within 0.5 %
+g, R, h = 9.81, 0.5, 0.6
+k = 1.8411837813 / R
+T1 = 2 * math.pi / math.sqrt(g * k * math.tanh(k * h))
+e = abs(s["periods"]["T"][0] - T1) / T1
+assert e < 5e-3, ("T1", s["periods"]["T"][0], T1)
+# the simulated peak within 3 % of the linear-theory first-mode estimate (the issue's target;
+# the higher modes add ~2 % at 0.926 f1)
+est = s["estimates"]
+r = abs(est["simulated_peak"] - est["linear_first_mode"]["d"]) / est["linear_first_mode"]["d"]
+assert r < 0.03, ("peak", est["simulated_peak"], est["linear_first_mode"]["d"])
+# the codes' formulas (docs/post.md) from the fields they print
+api = est["api650"]
+assert abs(api["Ks"] - 0.578 / math.sqrt(math.tanh(3.68 * h / (2 * R)))) < 1e-9
+assert abs(api["Tc"] - 1.8 * api["Ks"] * math.sqrt(2 * R)) < 1e-9
+assert abs(api["delta_s"] - 0.42 * 2 * R * api["Af"]) < 1e-9
+assert abs(est["housner_ec8"]["d"] - 0.84 * R * est["housner_ec8"]["Sa_T1"] / g) < 1e-9
+# the base shear's peak within 3 % of linear theory (impulsive plus sloshing, docs/theory.md)
+L = s["loads"]
+r = abs(L["base_shear"]["value"] - L["base_shear_theory"]["value"]) / L["base_shear_theory"]["value"]
+assert r < 0.03, ("shear", L["base_shear"], L["base_shear_theory"])
+loads = list(csv.DictReader(open(d + "/base_loads.csv")))
+# the CSV prints each component to 10 digits: its magnitude agrees to 1e-9
+assert abs(max(math.hypot(float(x["shear_x"]), float(x["shear_y"])) for x in loads) - L["base_shear"]["value"]) <= 1e-9 * L["base_shear"]["value"]
+# spectra: PSA = (2 pi / T) PSV in every row
+for x in csv.DictReader(open(d + "/response_spectra.csv")):
+    T = float(x["T"])
+    for z in ("0.5", "1"):
+        a, v = float(x["psa_x_%s%%" % z]), float(x["psv_x_%s%%" % z])
+        assert abs(a - 2 * math.pi / T * v) <= 1e-8 * a + 1e-300, (T, a, v)
+print("ok")
+PY
+check 'grep -q "^ok" "$tmp/py.log"' "summary fields"
+
+echo "cli_summary: $passed passed, $failed failed"
+[ "$failed" -eq 0 ]
