@@ -73,8 +73,15 @@ for x in csv.DictReader(open(d + "/response_spectra.csv")):
         a, v = float(x["psa_x_%s%%" % z]), float(x["psv_x_%s%%" % z])
         assert abs(a - 2 * math.pi / T * v) <= 1e-8 * a + 1e-300, (T, a, v)
 print("ok")
+print("T1 BEM %.6f s, theory %.6f s (%+.3f %%); peak %.5g m, linear first mode %.5g m (%+.2f %%); "
+      "base shear %.5g N, theory %.5g N (%+.2f %%)" % (
+      s["periods"]["T"][0], T1, 100 * (s["periods"]["T"][0] - T1) / T1, est["simulated_peak"],
+      est["linear_first_mode"]["d"], 100 * (est["simulated_peak"] / est["linear_first_mode"]["d"] - 1),
+      L["base_shear"]["value"], L["base_shear_theory"]["value"],
+      100 * (L["base_shear"]["value"] / L["base_shear_theory"]["value"] - 1)))
 PY
 check 'grep -q "^ok" "$tmp/py.log"' "summary fields"
+grep "^T1" "$tmp/py.log"
 
 echo "cli_summary: $passed passed, $failed failed"
 [ "$failed" -eq 0 ]
