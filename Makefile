@@ -42,11 +42,15 @@ test: build
 # The demo: the thesis's two scenes end to end.  The linear-theory check
 # (wave heights against theory: CSV, PNG, VTK series), then the floating roof
 # coupled with the liquid (profiles and the right-end particle's displacement,
-# the thesis's Figs. 7 and 8, plus VTK series of surface and particles).
+# the thesis's Figs. 7 and 8, plus VTK series of surface and particles); then
+# each scene's summary (peaks, freeboard, T1, spectra, code estimates, loads).
 demo: build
 	$(MAKE) --no-print-directory run SCENE=scenes/seed-validation.yaml OUT=out/seed-validation
 	$(MAKE) --no-print-directory run SCENE=scenes/seed-floating-roof.yaml OUT=out/seed-floating-roof
-	@echo "demo: see out/seed-validation/wave_heights.png, out/seed-floating-roof/profiles.png and"
+	@for d in out/seed-validation out/seed-floating-roof; do echo; cat $$d/summary.md; done
+	@echo
+	@echo "demo: the summaries above are out/*/summary.md (and summary.json); see"
+	@echo "      out/seed-validation/wave_heights.png, out/seed-floating-roof/profiles.png and"
 	@echo "      roof_displacement.png; open out/*/vtk/*.vtk.series in ParaView"
 
 # The full-size tank (issue 14): a Tomakomai-class tank, R = 21.35 m, liquid

@@ -14,6 +14,7 @@ packages=(
   libcmocka-dev                        # unit tests
   libplplot-dev plplot-driver-cairo    # PNG plots
   python3 python3-vtk9                 # tests read VTK files back with VTK's own reader
+  hdf5-tools                           # tests read results files back with h5dump
 )
 
 missing=()

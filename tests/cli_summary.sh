@@ -83,5 +83,44 @@ PY
 check 'grep -q "^ok" "$tmp/py.log"' "summary fields"
 grep "^T1" "$tmp/py.log"
 
+# a floating roof (the thesis's scene for 0.05 s, with a rim seal): the roof's peaks
+# against the results file itself (h5dump prints every double to 17 digits)
+sed -e 's/^  end: .*/  end: 0.05/' -e 's/^  interval: .*/  interval: 0.01/' \
+    -e 's/^  rim_gap: .*/  rim_gap: 0.01\n  seal: {stiffness: 1.0e4, damping: 50.0, friction: 0.3}/' \
+    scenes/seed-floating-roof.yaml > "$tmp/coupled.yaml"
+"$bin/ukiyane-mesh" "$tmp/coupled.yaml" -o "$tmp/c/mesh.h5" -q 2> "$tmp/err" || bad "roof mesh: $(cat "$tmp/err")"
+"$bin/ukiyane-solve" run "$tmp/c/mesh.h5" -o "$tmp/c/results.h5" > /dev/null 2> "$tmp/err" \
+  || bad "roof solve: $(cat "$tmp/err")"
+"$bin/ukiyane-post" "$tmp/c/results.h5" --out "$tmp/c" -q 2> "$tmp/err" || bad "roof post: $(cat "$tmp/err")"
+for d in bond_forces seal_force_max time; do
+  h5dump -m %.17g -d "/results/$d" -y -w 0 -o "$tmp/c/$d.txt" "$tmp/c/results.h5" > /dev/null 2>&1 \
+    || bad "h5dump /results/$d"
+done
+/usr/bin/python3 - "$tmp/c" > "$tmp/py.log" 2>&1 <<'PY' || bad "roof summary checks: $(cat "$tmp/py.log")"
+import json, re, sys
+d = sys.argv[1]
+def numbers(name):
+    return [float(x) for x in re.findall(r"[-+0-9.eE]+", open(d + "/" + name + ".txt").read())]
+s = json.load(open(d + "/summary.json"))
+r = s["roof"]
+t = numbers("time")
+bf = numbers("bond_forces")
+B = len(bf) // len(t)
+assert B * len(t) == len(bf)
+def same(a, b):  # the summary prints 10 digits
+    return abs(a - b) <= 1e-9 * abs(b) + 1e-300
+hi = max(range(len(bf)), key=lambda i: bf[i]); lo = min(range(len(bf)), key=lambda i: bf[i])
+assert same(r["bond_tension"]["value"], bf[hi]) and r["bond_tension"]["value"] >= 0, (r["bond_tension"], bf[hi])
+assert same(r["bond_compression"]["value"], bf[lo]) and r["bond_compression"]["value"] < 0, r["bond_compression"]
+# the same spring's force at the reported time
+k = t.index(min(t, key=lambda x: abs(x - r["bond_compression"]["time"])))
+assert same(bf[k * B + r["bond_compression"]["bond"]], bf[lo])
+seal = numbers("seal_force_max")
+assert same(r["seal_force_max"]["value"], max(seal)) and max(seal) > 0
+assert s["periods"]["source"].startswith("linear theory of the bare tank")
+print("ok")
+PY
+check 'grep -q "^ok" "$tmp/py.log"' "roof summary fields"
+
 echo "cli_summary: $passed passed, $failed failed"
 [ "$failed" -eq 0 ]
