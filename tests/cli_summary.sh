@@ -83,6 +83,33 @@ PY
 check 'grep -q "^ok" "$tmp/py.log"' "summary fields"
 grep "^T1" "$tmp/py.log"
 
+# --probe and --times resample the stored surface: a probe at the scene probe's own point
+# reads its column exactly; a time between two records is their linear interpolation
+"$bin/ukiyane-post" "$tmp/l/results.h5" --out "$tmp/p" -q --probe r2:0.5,0 --probe mid:0.25,0.1 \
+  --times 1.025,7.15 2> "$tmp/err" || bad "post --probe --times: $(cat "$tmp/err")"
+/usr/bin/python3 - "$tmp/p" > "$tmp/py.log" 2>&1 <<'PY' || bad "resample checks: $(cat "$tmp/py.log")"
+import csv, sys
+d = sys.argv[1]
+w = list(csv.DictReader(open(d + "/wave_heights.csv")))
+assert list(w[0].keys()) == ["t", "right", "left", "r2", "mid"], list(w[0].keys())
+assert all(r["right"] == r["r2"] for r in w)
+p = {float(r["t"]): r for r in csv.DictReader(open(d + "/probes_times.csv"))}
+rec = {float(r["t"]): r for r in w}
+assert p[7.15] == dict(rec[7.15], t=p[7.15]["t"])  # a record's own time: the record
+for name in ("right", "left", "mid"):  # 1.025 s: halfway between the records at 1.0 and 1.05 s
+    want = 0.5 * (float(rec[1.0][name]) + float(rec[1.05][name]))
+    assert abs(float(p[1.025][name]) - want) <= 1e-9 * abs(want) + 1e-15, (name, p[1.025][name], want)
+st = list(csv.DictReader(open(d + "/surface_times.csv")))
+assert list(st[0].keys())[:4] == ["node", "x", "y", "z"] and "eta_1.025" in st[0] and "eta_7.15" in st[0]
+print("ok")
+PY
+check 'grep -q "^ok" "$tmp/py.log"' "--probe and --times"
+"$bin/ukiyane-post" "$tmp/l/results.h5" --out "$tmp/q" --probe "a b:1,2" 2> "$tmp/err"; rc=$?
+check '[ $rc -eq 2 ] && grep -q "^ukiyane-post: --probe: expected NAME:X,Y" "$tmp/err"' "bad --probe: $(cat "$tmp/err")"
+"$bin/ukiyane-post" "$tmp/l/results.h5" --out "$tmp/q" --times 3,99 2> "$tmp/err"; rc=$?
+check '[ $rc -eq 1 ] && grep -q "t = 99 s is outside the records" "$tmp/err" && [ ! -e "$tmp/q/summary.json" ]' \
+  "--times outside the run: $(cat "$tmp/err")"
+
 # a floating roof (the thesis's scene for 0.05 s, with a rim seal): the roof's peaks
 # against the results file itself (h5dump prints every double to 17 digits)
 sed -e 's/^  end: .*/  end: 0.05/' -e 's/^  interval: .*/  interval: 0.01/' \

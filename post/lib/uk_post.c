@@ -92,6 +92,7 @@ typedef struct {
     double *probe_data; /* [n_probes][records] m, the columns of wave_heights.csv (for the summary) */
     size_t n_probes;
     double rho, g;      /* kg/m^3, m/s^2: the dynamic pressure */
+    const uk_post_resample *resample; /* --probe, --times, or NULL */
     uk_vtk_encoding vtk_encoding;
     uk_post_notify notify;
     void *ctx;
@@ -388,7 +389,35 @@ static size_t record_near(const post_ctx *c, double t)
     return best;
 }
 
-enum { PROFILE_TIMES = 4, PROFILE_SAMPLES = 121 };
+enum { PROFILE_TIMES = 4, PROFILE_MAX_TIMES = 8, PROFILE_SAMPLES = 121 };
+
+/* The --times lie within the records, increasing. */
+static int check_times(const post_ctx *c)
+{
+    const uk_post_resample *r = c->resample;
+    for (size_t i = 0; r && i < r->n_times; i++) {
+        UK_CHECK(r->times[i] >= c->t[0] && r->times[i] <= c->t[c->records - 1], UK_ERR_INPUT,
+                 "--times: t = %g s is outside the records of %s (expected %g .. %g s)", r->times[i], c->path, c->t[0],
+                 c->t[c->records - 1]);
+        UK_CHECK(i == 0 || r->times[i] > r->times[i - 1], UK_ERR_INPUT,
+                 "--times: %g s after %g s (expected increasing times)", r->times[i], r->times[i - 1]);
+    }
+    return UK_OK;
+}
+
+/* Series `name` (n values a record) at time t, linear between the neighbouring
+ * records (a record's own time reads that record exactly); work holds n. */
+static int read_at(const post_ctx *c, const char *name, double t, double *out, double *work, size_t n)
+{
+    size_t k = 0;
+    while (k + 1 < c->records && c->t[k + 1] <= t) k++;
+    UK_CALL(uk_h5io_reader_read(c->rd, name, k, out, n));
+    if (k + 1 >= c->records || c->t[k] == t) return UK_OK;
+    UK_CALL(uk_h5io_reader_read(c->rd, name, k + 1, work, n));
+    double f = (t - c->t[k]) / (c->t[k + 1] - c->t[k]);
+    for (size_t i = 0; i < n; i++) out[i] += f * (work[i] - out[i]);
+    return UK_OK;
+}
 
 /* DIR/profiles.png, the thesis's Fig. 7: the liquid surface (free rim gap and
  * roof-wetted surface) and the roof's bottom-layer particles along the x axis
@@ -398,20 +427,25 @@ static int profiles(post_ctx *c, const char *dir)
     int status = UK_OK;
     const uk_scene *s = c->scene;
     if (!has_series(c, UK_RESULTS_ETA) || !has_series(c, UK_RESULTS_NODES) || c->records < 2) return UK_OK;
+    const uk_post_resample *rs = c->resample;
+    const size_t n_times = rs && rs->n_times ? (rs->n_times < PROFILE_MAX_TIMES ? rs->n_times : PROFILE_MAX_TIMES)
+                                             : PROFILE_TIMES;
     if (s->tank.shape == UK_TANK_GEO && !(s->tank.radius > 0)) return UK_OK; /* extent unknown */
     const size_t N = c->mesh->n_nodes, P = c->roof ? c->roof->n : 0;
     const int with_roof = P > 0 && has_series(c, UK_RESULTS_ROOF_POSITIONS);
     const double half = s->tank.shape == UK_TANK_BOX ? 0.5 * s->tank.length : s->tank.radius;
     uk_series_probes *probes = NULL;
     double *xy = NULL, *nodes = NULL, *eta = NULL, *xs = NULL, *ys = NULL, *pos = NULL, *rx = NULL, *ry = NULL;
+    double *work = NULL;
     size_t *row = NULL, n_row = 0;
-    uk_plot_series curves[2 * PROFILE_TIMES];
-    char labels[2 * PROFILE_TIMES][64];
+    uk_plot_series curves[2 * PROFILE_MAX_TIMES];
+    char labels[2 * PROFILE_MAX_TIMES][64];
     UK_CHECK_GOTO((xy = malloc(2 * PROFILE_SAMPLES * sizeof *xy)) && (nodes = malloc(3 * N * sizeof *nodes)) &&
                       (eta = malloc(N * sizeof *eta)) && (xs = malloc(PROFILE_SAMPLES * sizeof *xs)) &&
-                      (ys = malloc(PROFILE_TIMES * PROFILE_SAMPLES * sizeof *ys)) &&
+                      (ys = malloc(n_times * PROFILE_SAMPLES * sizeof *ys)) &&
                       (pos = malloc((3 * P + 1) * sizeof *pos)) && (row = malloc((P + 1) * sizeof *row)) &&
-                      (rx = malloc((P + 1) * sizeof *rx)) && (ry = malloc((PROFILE_TIMES * P + 1) * sizeof *ry)),
+                      (rx = malloc((P + 1) * sizeof *rx)) && (ry = malloc((n_times * P + 1) * sizeof *ry)) &&
+                      (work = malloc((3 * (N > P ? N : P) + 1) * sizeof *work)),
                   UK_ERR_NOMEM, "out of memory");
     for (size_t i = 0; i < PROFILE_SAMPLES; i++) {
         xs[i] = -half + 2.0 * half * i / (PROFILE_SAMPLES - 1);
@@ -434,24 +468,25 @@ static int profiles(post_ctx *c, const char *dir)
     }
     const double t_end = c->t[c->records - 1];
     size_t n_curves = 0;
-    for (int m = 0; m < PROFILE_TIMES; m++) {
+    for (size_t m = 0; m < n_times; m++) {
+        /* --times as given (between records: interpolated), else the records nearest the thesis's times */
         double want = t_end >= 1.5 ? 0.5 * m : t_end * m / (PROFILE_TIMES - 1);
-        size_t k = record_near(c, want);
-        UK_CALL_GOTO(uk_h5io_reader_read(c->rd, UK_RESULTS_NODES, k, nodes, 3 * N));
-        UK_CALL_GOTO(uk_h5io_reader_read(c->rd, UK_RESULTS_ETA, k, eta, N));
+        double tm = rs && rs->n_times ? rs->times[m] : c->t[record_near(c, want)];
+        UK_CALL_GOTO(read_at(c, UK_RESULTS_NODES, tm, nodes, work, 3 * N));
+        UK_CALL_GOTO(read_at(c, UK_RESULTS_ETA, tm, eta, work, N));
         double *y = ys + m * PROFILE_SAMPLES;
         UK_CALL_GOTO(uk_series_probes_eval(probes, nodes, eta, y));
         for (size_t i = 0; i < PROFILE_SAMPLES; i++) y[i] *= 1e3;
-        snprintf(labels[n_curves], sizeof labels[0], "liquid surface, t = %.2f s", c->t[k]);
-        curves[n_curves] = (uk_plot_series){labels[n_curves], PROFILE_SAMPLES, xs, y, m, 0, 0};
+        snprintf(labels[n_curves], sizeof labels[0], "liquid surface, t = %.2f s", tm);
+        curves[n_curves] = (uk_plot_series){labels[n_curves], PROFILE_SAMPLES, xs, y, (int)m, 0, 0};
         n_curves++;
         if (with_roof && n_row >= 2) {
-            UK_CALL_GOTO(uk_h5io_reader_read(c->rd, UK_RESULTS_ROOF_POSITIONS, k, pos, 3 * P));
+            UK_CALL_GOTO(read_at(c, UK_RESULTS_ROOF_POSITIONS, tm, pos, work, 3 * P));
             double *yr = ry + m * n_row;
             for (size_t i = 0; i < n_row; i++)
                 yr[i] = 1e3 * (pos[3 * row[i] + 2] - c->roof->positions[3 * row[i] + 2]);
-            snprintf(labels[n_curves], sizeof labels[0], "roof bottom layer, t = %.2f s", c->t[k]);
-            curves[n_curves] = (uk_plot_series){labels[n_curves], n_row, rx, yr, m, 1, 1};
+            snprintf(labels[n_curves], sizeof labels[0], "roof bottom layer, t = %.2f s", tm);
+            curves[n_curves] = (uk_plot_series){labels[n_curves], n_row, rx, yr, (int)m, 1, 1};
             n_curves++;
         }
     }
@@ -461,8 +496,9 @@ static int profiles(post_ctx *c, const char *dir)
                                     with_roof ? "surface elevation and roof displacement dz (mm)"
                                               : "surface elevation (mm)",
                                     NULL, curves, n_curves));
-    notify(c, path, "%s at %d times", with_roof ? "surface and roof" : "surface", PROFILE_TIMES);
+    notify(c, path, "%s at %zu times", with_roof ? "surface and roof" : "surface", n_times);
 cleanup:
+    free(work);
     uk_series_probes_destroy(&probes);
     free(xy);
     free(nodes);
@@ -473,6 +509,96 @@ cleanup:
     free(row);
     free(rx);
     free(ry);
+    return status;
+}
+
+/* --times: DIR/surface_times.csv, the elevation at every liquid-surface node
+ * (tags surface and roof) at each time, and DIR/probes_times.csv, the probes
+ * at those times; both linear in time between the records. */
+static int surface_times(post_ctx *c, const char *dir)
+{
+    int status = UK_OK;
+    const uk_post_resample *rs = c->resample;
+    if (!rs || rs->n_times == 0 || !has_series(c, UK_RESULTS_ETA) || !has_series(c, UK_RESULTS_NODES)) return UK_OK;
+    const uk_scene *s = c->scene;
+    const size_t N = c->mesh->n_nodes, nt = rs->n_times, K = s->output.n_probes;
+    unsigned char *mark = NULL;
+    double *nodes = NULL, *eta = NULL, *work = NULL, *data = NULL, *pdata = NULL, *pv = NULL, *xy = NULL;
+    const double **cols = NULL;
+    const char **names = NULL;
+    char (*labels)[40] = NULL;
+    uk_series_probes *probes = NULL;
+    size_t n_surf = 0;
+    UK_CHECK_GOTO((mark = calloc(N ? N : 1, 1)) && (nodes = malloc(3 * N * sizeof *nodes)) &&
+                      (eta = malloc(N * sizeof *eta)) && (work = malloc(3 * N * sizeof *work)) &&
+                      (data = malloc((4 + nt) * N * sizeof *data)) && (pdata = malloc((K + 1) * nt * sizeof *pdata)) &&
+                      (pv = malloc((K + 1) * sizeof *pv)) && (xy = malloc((2 * K + 1) * sizeof *xy)) &&
+                      (cols = calloc(4 + nt + K + 1, sizeof *cols)) && (names = calloc(4 + nt + K + 1, sizeof *names)) &&
+                      (labels = calloc(nt, sizeof *labels)),
+                  UK_ERR_NOMEM, "out of memory");
+    for (size_t t = 0; t < c->mesh->n_tris; t++)
+        if (c->mesh->tags[t] == UK_TAG_SURFACE || c->mesh->tags[t] == UK_TAG_ROOF)
+            for (int k = 0; k < 3; k++) mark[c->mesh->tris[3 * t + k]] = 1;
+    for (size_t v = 0; v < N; v++)
+        if (mark[v]) {
+            data[n_surf] = (double)v;
+            for (int d = 0; d < 3; d++) data[(1 + d) * N + n_surf] = c->mesh->nodes[3 * v + d];
+            n_surf++;
+        }
+    static const char *head[4] = {"node", "x", "y", "z"};
+    for (int j = 0; j < 4; j++) {
+        names[j] = head[j];
+        cols[j] = data + j * N;
+    }
+    if (K) {
+        for (size_t i = 0; i < K; i++) {
+            xy[2 * i] = s->output.probes[i].x;
+            xy[2 * i + 1] = s->output.probes[i].y;
+        }
+        UK_CALL_GOTO(uk_series_probes_create(c->mesh, K, xy, NULL, &probes));
+    }
+    for (size_t m = 0; m < nt; m++) {
+        UK_CALL_GOTO(read_at(c, UK_RESULTS_NODES, rs->times[m], nodes, work, 3 * N));
+        UK_CALL_GOTO(read_at(c, UK_RESULTS_ETA, rs->times[m], eta, work, N));
+        double *col = data + (4 + m) * N;
+        for (size_t i = 0; i < n_surf; i++) col[i] = eta[(size_t)data[i]];
+        snprintf(labels[m], sizeof labels[0], "eta_%.9g", rs->times[m]);
+        names[4 + m] = labels[m];
+        cols[4 + m] = col;
+        pdata[m] = rs->times[m];
+        if (K) {
+            UK_CALL_GOTO(uk_series_probes_eval(probes, nodes, eta, pv));
+            for (size_t i = 0; i < K; i++) pdata[(1 + i) * nt + m] = pv[i];
+        }
+    }
+    char path[PATH_MAX_LEN];
+    snprintf(path, sizeof path, "%s/surface_times.csv", dir);
+    UK_CALL_GOTO(uk_csv_write(path, 4 + nt, names, n_surf, cols));
+    notify(c, path, "eta (m) at %zu surface nodes x %zu time%s", n_surf, nt, nt == 1 ? "" : "s");
+    if (K) {
+        names[0] = "t";
+        cols[0] = pdata;
+        for (size_t i = 0; i < K; i++) {
+            names[1 + i] = s->output.probes[i].name;
+            cols[1 + i] = pdata + (1 + i) * nt;
+        }
+        snprintf(path, sizeof path, "%s/probes_times.csv", dir);
+        UK_CALL_GOTO(uk_csv_write(path, 1 + K, names, nt, cols));
+        notify(c, path, "%zu probe%s x %zu time%s, m", K, K == 1 ? "" : "s", nt, nt == 1 ? "" : "s");
+    }
+cleanup:
+    uk_series_probes_destroy(&probes);
+    free(mark);
+    free(nodes);
+    free(eta);
+    free(work);
+    free(data);
+    free(pdata);
+    free(pv);
+    free(xy);
+    free(cols);
+    free(names);
+    free(labels);
     return status;
 }
 
@@ -650,11 +776,42 @@ cleanup:
     return status;
 }
 
+/* The --probe points appended to the scene's probes (the parsed copy post owns). */
+static int add_probes(post_ctx *c)
+{
+    const uk_post_resample *r = c->resample;
+    if (!r || r->n_probes == 0) return UK_OK;
+    uk_output_settings *o = &c->scene->output;
+    for (size_t i = 0; i < r->n_probes; i++)
+        for (size_t j = 0; j < o->n_probes; j++)
+            UK_CHECK(strcmp(r->names[i], o->probes[j].name) != 0, UK_ERR_INPUT,
+                     "--probe %s: the scene already has a probe of that name (expected a new name)", r->names[i]);
+    uk_probe *p = realloc(o->probes, (o->n_probes + r->n_probes) * sizeof *p);
+    UK_CHECK(p, UK_ERR_NOMEM, "out of memory");
+    o->probes = p;
+    for (size_t i = 0; i < r->n_probes; i++) {
+        size_t len = strlen(r->names[i]) + 1;
+        char *name = malloc(len);
+        UK_CHECK(name, UK_ERR_NOMEM, "out of memory");
+        memcpy(name, r->names[i], len);
+        p[o->n_probes++] = (uk_probe){name, r->xy[2 * i], r->xy[2 * i + 1]};
+    }
+    return UK_OK;
+}
+
 int uk_post_results(const char *h5_path, const char *out_dir, const char *vtk_dir, uk_vtk_encoding vtk_encoding,
                     uk_post_notify notify_fn, void *ctx)
 {
+    return uk_post_results_resampled(h5_path, out_dir, vtk_dir, vtk_encoding, NULL, notify_fn, ctx);
+}
+
+int uk_post_results_resampled(const char *h5_path, const char *out_dir, const char *vtk_dir,
+                              uk_vtk_encoding vtk_encoding, const uk_post_resample *resample,
+                              uk_post_notify notify_fn, void *ctx)
+{
     int status = UK_OK;
-    post_ctx c = {.path = h5_path, .vtk_encoding = vtk_encoding, .notify = notify_fn, .ctx = ctx};
+    post_ctx c = {.path = h5_path, .vtk_encoding = vtk_encoding, .notify = notify_fn, .ctx = ctx,
+                  .resample = resample};
     UK_CHECK(h5_path && *h5_path, UK_ERR_INPUT, "uk_post_results: no file name given");
     UK_CALL_GOTO(uk_h5io_reader_open(h5_path, &c.rd));
     UK_CALL_GOTO(uk_h5io_case_read(h5_path, &c.mesh, &c.roof, &c.scene_text, &c.scene_file));
@@ -666,10 +823,13 @@ int uk_post_results(const char *h5_path, const char *out_dir, const char *vtk_di
     UK_CALL_GOTO(check_series(&c));
     if (out_dir) {
         UK_CALL_GOTO(load_scene(&c));
+        UK_CALL_GOTO(add_probes(&c));
+        UK_CALL_GOTO(check_times(&c));
         UK_CALL_GOTO(uk_fs_mkdirs(out_dir));
         UK_CALL_GOTO(wave_heights(&c, out_dir));
         UK_CALL_GOTO(roof_displacement(&c, out_dir));
         UK_CALL_GOTO(profiles(&c, out_dir));
+        UK_CALL_GOTO(surface_times(&c, out_dir));
         uk_summary_input in = {h5_path, c.scene_file, c.rd, c.mesh, c.roof, c.scene, c.records, c.t,
                                c.n_probes, c.probe_data};
         UK_CALL_GOTO(uk_summary_write(&in, out_dir, c.notify, c.ctx));

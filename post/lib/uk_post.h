@@ -42,4 +42,21 @@ typedef void (*uk_post_notify)(void *ctx, const char *path, const char *summary)
 int uk_post_results(const char *h5_path, const char *out_dir, const char *vtk_dir, uk_vtk_encoding vtk_encoding,
                     uk_post_notify notify, void *ctx);
 
+/* Resampling the stored surface without solving again (ukiyane-post --probe,
+ * --times; docs/post.md).  Probes are added after the scene's own (names
+ * [A-Za-z0-9_-]+, not one of the scene's); times (s, within the records) give
+ * OUT/surface_times.csv and the profiles' times. */
+typedef struct {
+    size_t n_probes;
+    const char *const *names; /* [n_probes] */
+    const double *xy;         /* [n_probes][2] m */
+    size_t n_times;
+    const double *times;      /* [n_times] s, increasing */
+} uk_post_resample;
+
+/* uk_post_results with resampling (resample NULL: none). */
+int uk_post_results_resampled(const char *h5_path, const char *out_dir, const char *vtk_dir,
+                              uk_vtk_encoding vtk_encoding, const uk_post_resample *resample,
+                              uk_post_notify notify, void *ctx);
+
 #endif
