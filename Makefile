@@ -101,6 +101,7 @@ accuracy: build
 	bash bench/nonlinear/accuracy.sh $(BUILD)
 	bash bench/couple/accuracy.sh $(BUILD)
 	bash bench/accuracy.sh $(BUILD)
+	bash bench/summary/accuracy.sh $(BUILD)
 
 clean:
 	rm -rf $(BUILD) out

@@ -55,6 +55,7 @@ typedef struct {
     size_t n_freq;
     double omega[N_FREQ]; /* rad/s ascending */
     const char *period_source;
+    double omega_limp; /* rad/s, the first frequency with the roof as a limp membrane (0: none) */
     /* the input */
     int comp_present[N_COMP];
     double periods[N_PERIODS];
@@ -167,6 +168,15 @@ static int sloshing_periods(summary *s)
         UK_CALL(uk_theory_first_frequency(sc, &s->omega[0]));
         s->n_freq = 1;
         s->period_source = roof_tris ? "linear theory of the bare tank (the roof left out)" : "linear theory";
+        const uk_roof *r = in->roof;
+        if (r && r->footprint_area > 0 && sc->tank.liquid_depth > r->draft) {
+            /* the roof as a limp membrane of its areal mass over the footprint (docs/coupling.md, section 9) */
+            uk_theory_roof lr = {sc->tank.shape, sc->tank.shape == UK_TANK_CYLINDER ? sc->tank.radius : sc->tank.length,
+                                 sc->tank.liquid_depth - r->draft, sc->roof.rim_gap, r->mass / r->footprint_area,
+                                 sc->liquid.density, sc->gravity, 80};
+            if (uk_theory_roof_frequency(&lr, &s->omega_limp) != UK_OK)
+                return uk_error_prefix("%s: the limp-roof period", in->path);
+        }
     }
     return UK_OK;
 }
@@ -540,7 +550,9 @@ static int write_json(const summary *s)
     for (size_t i = 0; i < s->n_freq; i++) fprintf(f, "%s%.10g", i ? ", " : "", s->omega[i]);
     fputs("], \"T\": [", f);
     for (size_t i = 0; i < s->n_freq; i++) fprintf(f, "%s%.10g", i ? ", " : "", 2 * M_PI / s->omega[i]);
-    fputs("]},\n  \"spectra\": ", f);
+    fputs("], \"T1_limp_roof\": ", f);
+    num(f, s->omega_limp > 0 ? 2 * M_PI / s->omega_limp : NAN);
+    fputs("},\n  \"spectra\": ", f);
     if (s->have_spectra)
         fprintf(f, "{\"file\": \"response_spectra.csv\", \"damping\": [0.005, 0.01], \"T_min\": %g, \"T_max\": %g, "
                    "\"components\": [%s%s%s]}", T_MIN, T_MAX, s->comp_present[0] ? "\"x\"" : "",
@@ -657,6 +669,9 @@ static int write_md(const summary *s)
         fprintf(f, "From the %s:", s->period_source);
         for (size_t i = 0; i < s->n_freq; i++) fprintf(f, "%s T%zu = %.4f s", i ? "," : "", i + 1, 2 * M_PI / s->omega[i]);
         fputs(".\n", f);
+        if (s->omega_limp > 0)
+            fprintf(f, "\nWith the roof as a limp membrane of its areal mass (linear theory, docs/coupling.md section "
+                       "9): T1 = %.4f s.\n", 2 * M_PI / s->omega_limp);
     } else {
         fputs("Not computed (a geo tank with a roof).\n", f);
     }

@@ -300,11 +300,14 @@ int uk_surface_frequencies(const uk_surface *s, size_t max, double *omega, size_
     }
     qsort(pairs, ns, 2 * sizeof *pairs, cmp_real);
     /* the collocation operator is not symmetric: its short waves may pair into
-     * complex eigenvalues; the lowest modes, reported here, must be real */
+     * complex eigenvalues, and a degenerate pair of the continuous problem (a
+     * cylinder's cos and sin modes) into a conjugate pair with a tiny imaginary
+     * part (5e-5 of the real one on the seed tank); the lowest modes, reported
+     * here by their real parts, must be real to 1e-3 */
     for (size_t i = 0; i < ns && *n < max; i++) {
         double re = pairs[2 * i], im = pairs[2 * i + 1];
         if (fabs(re) <= 1e-8 * top && fabs(im) <= 1e-8 * top) continue; /* the constant potential */
-        UK_CHECK_GOTO(re > 0.0 && fabs(im) <= 1e-6 * re, UK_ERR_NUMERIC,
+        UK_CHECK_GOTO(re > 0.0 && fabs(im) <= 1e-3 * re, UK_ERR_NUMERIC,
                       "the discrete free-surface operator has a low eigenvalue %g%+gi 1/m (expected real and "
                       "positive): the mesh is too coarse for the liquid depth; reduce mesh.size", re, im);
         omega[(*n)++] = sqrt(s->g * re);

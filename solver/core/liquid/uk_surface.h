@@ -67,8 +67,9 @@ int uk_surface_stable_dt(uk_surface *s, double *dt_max);
  * map on the surface nodes (eta' = D phi, phi' = -g eta), ascending, the zero
  * eigenvalue of a constant potential left out.  Up to max of them into
  * omega [max] (rad/s), their count into *n.  Works on a copy of the map (ns^2
- * doubles); for post-processing.  UK_ERR_NUMERIC when an eigenvalue is
- * negative or clearly complex (an unstable discrete surface). */
+ * doubles); for post-processing.  Eigenvalues are taken by their real
+ * parts; UK_ERR_NUMERIC when one of the reported is negative or complex
+ * beyond 1e-3 of its real part (an unstable discrete surface). */
 int uk_surface_frequencies(const uk_surface *s, size_t max, double *omega, size_t *n);
 
 /* Surface nodes (BEM Dirichlet copies) and their state, for tests. */
