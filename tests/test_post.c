@@ -290,9 +290,8 @@ static int n_notes;
 static void count_note(void *ctx, const char *path, const char *summary)
 {
     (void)ctx;
-    (void)path;
     (void)summary;
-    n_notes++;
+    if (path) n_notes++; /* files written; the summary's short text (path NULL) is not one */
 }
 
 /* ---- uk_series on a box mesh -------------------------------------------------------- */
@@ -486,7 +485,9 @@ static void test_post_box_results(void **state)
     int rc = uk_post_results(h5, out, vtk, UK_VTK_BINARY, count_note, NULL);
     if (rc != UK_OK) fprintf(stderr, "post: %s\n", uk_error_message());
     assert_int_equal(rc, UK_OK);
-    assert_int_equal(n_notes, 4); /* csv, png, profiles png, surface series (no roof) */
+    /* csv, png, profiles png, surface series (no roof); the summary: response_spectra.csv and its
+     * two PNGs, base_loads.csv and .png, summary.json and .md */
+    assert_int_equal(n_notes, 11);
 
     char *csv = uk_test_join(out, "wave_heights.csv");
     csv_table tab;
@@ -563,7 +564,7 @@ static void test_post_roof_results(void **state)
     int rc = uk_post_results(h5, out, vtk, UK_VTK_BINARY, count_note, NULL);
     if (rc != UK_OK) fprintf(stderr, "post: %s\n", uk_error_message());
     assert_int_equal(rc, UK_OK);
-    assert_int_equal(n_notes, 7); /* 2 csv, 2 png of them, profiles png, 2 series */
+    assert_int_equal(n_notes, 14); /* 2 csv, 2 png of them, profiles png, 2 series, the summary's 7 */
 
     csv_table tab;
     char *csv = uk_test_join(out, "wave_heights.csv");
@@ -620,7 +621,9 @@ static void test_post_roof_results(void **state)
     rc = uk_post_results(h5b, outb, vtkb, UK_VTK_ASCII, count_note, NULL);
     if (rc != UK_OK) fprintf(stderr, "post: %s\n", uk_error_message());
     assert_int_equal(rc, UK_OK);
-    assert_int_equal(n_notes, 3); /* roof_displacement.csv and .png, roof series */
+    /* roof_displacement.csv and .png, roof series; the summary without loads (no pressure):
+     * response_spectra.csv and its two PNGs, summary.json and .md */
+    assert_int_equal(n_notes, 8);
     char *wb = uk_test_join(outb, "wave_heights.csv"), *sb = uk_test_join(vtkb, "surface.vtk.series"), *rb = uk_test_join(vtkb, "roof.vtk.series");
     assert_false(uk_test_exists(wb));
     assert_false(uk_test_exists(sb));
@@ -746,7 +749,9 @@ static void test_program(void **state)
     assert_int_equal(rc, 0);
     int lines = 0;
     for (char *p = text; *p; p++) lines += *p == '\n';
-    assert_int_equal(lines, 4); /* one line per output: csv, png, profiles, series */
+    /* one line per output: csv, png, profiles, series, the summary's 7 files; then the
+     * summary in short: peak and freeboard, T1, base shear (a box: no code estimates) */
+    assert_int_equal(lines, 14);
     assert_non_null(strstr(text, "wave_heights.csv"));
     assert_non_null(strstr(text, "surface.vtk.series"));
     free(text);

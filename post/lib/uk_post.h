@@ -34,8 +34,8 @@ int uk_post_file_kind_of(const char *h5_path, uk_post_file_kind *kind);
 typedef void (*uk_post_notify)(void *ctx, const char *path, const char *summary);
 
 /* Everything ukiyane-post makes of a results file.  out_dir (NULL = none):
- * wave_heights.csv, wave_heights.png and (with a tracked roof)
- * roof_displacement.csv.  vtk_dir (NULL = none): surface_NNNN.vtk +
+ * wave_heights.csv, wave_heights.png, (with a tracked roof)
+ * roof_displacement.csv, profiles.png and the summary (uk_summary.h).  vtk_dir (NULL = none): surface_NNNN.vtk +
  * surface.vtk.series, and with a roof roof_NNNN.vtk + roof.vtk.series, in
  * `vtk_encoding`.  Outputs whose series are absent from the file are skipped.  `notify` may
  * be NULL. */

@@ -12,19 +12,6 @@
 #define M_PI 3.14159265358979323846
 #endif
 
-void uk_setup_liquid_params(const uk_scene *scene, uk_liquid_params *p)
-{
-    memset(p, 0, sizeof *p);
-    p->gravity = scene->gravity;
-    p->density = scene->liquid.density;
-    p->damping = scene->liquid.damping;
-    p->shape = scene->tank.shape;
-    p->radius = scene->tank.radius;
-    p->length = scene->tank.length;
-    p->width = scene->tank.width;
-    p->liquid_depth = scene->tank.liquid_depth;
-}
-
 void uk_setup_mel_options(const uk_scene *scene, uk_mel_options *opt)
 {
     opt->smoothing_interval = scene->nonlinear.smoothing_interval;
@@ -40,13 +27,6 @@ void uk_setup_couple_options(const uk_scene *scene, uk_couple_options *opt)
     opt->surface = scene->free_surface;
     uk_setup_mel_options(scene, &opt->nonlinear);
     opt->roof_dt = scene->roof.time_step > 0.0 ? scene->roof.time_step : 0.0;
-}
-
-int uk_setup_surface(const uk_scene *scene, const uk_mesh *mesh, uk_surface **out)
-{
-    uk_liquid_params p;
-    uk_setup_liquid_params(scene, &p);
-    return uk_surface_create(&p, mesh, out);
 }
 
 int uk_setup_mel(const uk_scene *scene, const uk_mesh *mesh, const uk_mel_options *opt, uk_mel **out)
