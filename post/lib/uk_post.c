@@ -13,6 +13,7 @@
 #include "uk_h5io.h"
 #include "uk_loads.h"
 #include "uk_mesh.h"
+#include "uk_note.h"
 #include "uk_plot.h"
 #include "uk_results.h"
 #include "uk_roof.h"
@@ -157,13 +158,10 @@ static void notify(const post_ctx *c, const char *path, const char *fmt, ...)
     __attribute__((format(printf, 3, 4)));
 static void notify(const post_ctx *c, const char *path, const char *fmt, ...)
 {
-    if (!c->notify) return;
-    char line[256];
     va_list ap;
     va_start(ap, fmt);
-    vsnprintf(line, sizeof line, fmt, ap);
+    uk_note_v(c->notify, c->ctx, path, fmt, ap);
     va_end(ap);
-    c->notify(c->ctx, path, line);
 }
 
 static const char *base_name(const char *path)

@@ -11,6 +11,7 @@
 
 #include <stddef.h>
 
+#include "uk_note.h"
 #include "uk_vtk.h"
 
 /* Write the VTK view of a case file (or of a results file's initial state):
@@ -30,8 +31,9 @@ typedef enum {
 int uk_post_file_kind_of(const char *h5_path, uk_post_file_kind *kind);
 
 /* Called once per output written: its path and a one-line summary (e.g.
- * "2 probes x 501 records"). */
-typedef void (*uk_post_notify)(void *ctx, const char *path, const char *summary);
+ * "2 probes x 501 records"); then with path NULL for each line of the run's
+ * summary in short (uk_note.h). */
+typedef uk_note_fn uk_post_notify;
 
 /* Everything ukiyane-post makes of a results file.  out_dir (NULL = none):
  * wave_heights.csv, wave_heights.png, (with a tracked roof)

@@ -43,7 +43,7 @@ static void peak_min(peak *p, double v, double t)
 typedef struct {
     const uk_summary_input *in;
     const char *dir;
-    uk_summary_notify notify;
+    uk_note_fn notify;
     void *ctx;
     /* probes: max and min of each column */
     peak *probe_max, *probe_min;
@@ -84,13 +84,10 @@ static int has_series(const uk_h5io_reader *rd, const char *name)
 static void tell(const summary *s, const char *path, const char *fmt, ...) __attribute__((format(printf, 3, 4)));
 static void tell(const summary *s, const char *path, const char *fmt, ...)
 {
-    if (!s->notify) return;
-    char line[512];
     va_list ap;
     va_start(ap, fmt);
-    vsnprintf(line, sizeof line, fmt, ap);
+    uk_note_v(s->notify, s->ctx, path, fmt, ap);
     va_end(ap);
-    s->notify(s->ctx, path, line);
 }
 
 /* ---- wave heights: probes and the wall contact line ------------------------------------ */
@@ -719,7 +716,7 @@ static int write_md(const summary *s)
     return UK_OK;
 }
 
-int uk_summary_write(const uk_summary_input *in, const char *dir, uk_summary_notify notify, void *ctx)
+int uk_summary_write(const uk_summary_input *in, const char *dir, uk_note_fn notify, void *ctx)
 {
     UK_CHECK(in && in->mesh && in->scene && in->rd && in->t && in->records > 0 && dir, UK_ERR_INPUT,
              "uk_summary_write: missing input");

@@ -11,10 +11,10 @@
 
 #include "uk_h5io.h"
 #include "uk_mesh.h"
+#include "uk_note.h"
 #include "uk_roof.h"
 #include "uk_scene.h"
 
-typedef void (*uk_summary_notify)(void *ctx, const char *path, const char *text);
 
 /* What the summary reads: the open results file and what post made of it. */
 typedef struct {
@@ -32,6 +32,6 @@ typedef struct {
 
 /* Write the summary files into dir.  UK_ERR_INPUT when a series it needs has
  * the wrong shape; a table excitation's file must be readable (the spectra). */
-int uk_summary_write(const uk_summary_input *in, const char *dir, uk_summary_notify notify, void *ctx);
+int uk_summary_write(const uk_summary_input *in, const char *dir, uk_note_fn notify, void *ctx);
 
 #endif
