@@ -486,7 +486,8 @@ static void json_string(FILE *f, const char *s)
 static double node_angle(const summary *s, size_t v)
 {
     const double *x = s->in->mesh->nodes + 3 * v;
-    return atan2(x[1], x[0]) * 180.0 / M_PI;
+    double a = atan2(x[1], x[0]) * 180.0 / M_PI;
+    return fabs(a) < 1e-9 ? 0.0 : a; /* a node on the x axis reads 0, not -1e-14 */
 }
 
 /* The crest the freeboard is measured against: the highest of the contact line and the probes. */
@@ -680,7 +681,7 @@ static int write_md(const summary *s)
                    "| estimate | formula | value |\n|---|---|---|\n"
                    "| simulated | max abs(eta) on the wall contact line | %.4g m |\n"
                    "| linear theory, first mode | %.4f R omega1 Sv(T1, zeta %.3g) / g | %.4g m |\n"
-                   "| Housner / EN 1998-4 A.3 | 0.84 R Sa(T1, 0.5 %%) / g | %.4g m |\n"
+                   "| Housner / EN 1998-4 Annex A | 0.84 R Sa(T1, 0.5 %%) / g | %.4g m |\n"
                    "| API 650 E.7.2 | 0.42 D Af, Af = Sa(Tc, 0.5 %%) / g, Tc = %.3g s, Ks = %.4g | %.4g m |\n",
                 comp_name[s->comp], s->sim_peak, s->coef_linear, s->zeta1, s->d_linear, s->d_ec8, s->tc, s->ks,
                 s->delta_s);
