@@ -79,6 +79,48 @@ static void test_box_quasi_static(void **state)
     uk_scene_destroy(&s);
 }
 
+/* Base shear (uk_theory_base_shear) in its two limits, with damping to remove the
+ * start transient: a slow sine moves the whole liquid with the tank, F = -m a; a sine far
+ * above every mode leaves the impulsive mass only, F = -(m - m_c) a, with the convective
+ * mass of the cylinder m_c = m sum_n 2 tanh(eps_n h/R) R / (eps_n (eps_n^2 - 1) h)
+ * (docs/theory.md, "Base shear of a rigid tank"). */
+static void shear_ratio(double f_hz, double *ratio)
+{
+    char text[512];
+    snprintf(text, sizeof text,
+             "tank: {shape: cylinder, radius: 0.5, liquid_depth: 0.6, height: 1}\n"
+             "excitation: {type: sine, axis: x, amplitude: 0.1, frequency: %.17g}\n"
+             "liquid: {damping: 2.0}\ntime: {end: 30}\n", f_hz);
+    uk_scene *s = load(text);
+    /* a crest of a(t) after 20 s (the transients decay as e^{-mu t / 2} = e^{-20}) */
+    const double period = 1.0 / f_hz;
+    double t[1] = {(ceil(20.0 / period) + 0.25) * period}, force[2]; /* sin = 1 there */
+    assert_int_equal(uk_theory_base_shear(s, 12, 1, t, force), UK_OK);
+    double m = 1000.0 * M_PI * 0.25 * 0.6, a = 0.1 * sin(2 * M_PI * f_hz * t[0]);
+    *ratio = force[0] / (-m * a);
+    assert_true(fabs(force[1]) < 1e-12 * fabs(force[0])); /* no y force under an x sine */
+    uk_scene_destroy(&s);
+}
+
+static void test_base_shear_limits(void **state)
+{
+    (void)state;
+    double slow, fast;
+    shear_ratio(0.02, &slow); /* Omega / omega_1 = 0.02: the modes follow to (Omega / omega)^2 = 4e-4 */
+    printf("  base shear / (-m a): slow sine %.6f\n", slow);
+    assert_true(fabs(slow - 1.0) < 2e-3);
+    shear_ratio(40.0, &fast); /* Omega = 251 rad/s, above the 12th mode's 27 rad/s by 9 */
+    double mc = 0.0;
+    for (int n = 1; n <= 12; n++) {
+        double eps = uk_theory_j1prime_root(n);
+        mc += 2.0 * tanh(eps * 0.6 / 0.5) * 0.5 / (eps * (eps * eps - 1.0) * 0.6);
+    }
+    printf("  fast sine %.6f, 1 - m_c/m %.6f\n", fast, 1.0 - mc);
+    /* the modes still follow by (omega_n / Omega)^2 of their share of m_c (6e-4 of m_c for the
+     * first, which holds most of it): 1e-3 of the impulsive mass */
+    assert_true(fabs(fast - (1.0 - mc)) < 1e-3 * (1.0 - mc));
+}
+
 /* ---- limp roof (docs/coupling.md, section 9) ---- */
 
 static uk_theory_roof roof_in(uk_tank_shape shape, double size, double depth, double gap, double mass,
@@ -208,6 +250,7 @@ int main(void)
         cmocka_unit_test(test_roots),
         cmocka_unit_test(test_seed_closed_form),
         cmocka_unit_test(test_box_quasi_static),
+        cmocka_unit_test(test_base_shear_limits),
         cmocka_unit_test(test_roof_full_cover),
         cmocka_unit_test(test_roof_light_limit),
         cmocka_unit_test(test_roof_convergence),
