@@ -12,6 +12,7 @@
 #include "uk_h5io.h"
 #include "uk_mesh.h"
 #include "uk_plan.h"
+#include "uk_applied.h"
 #include "uk_roof.h"
 #include "uk_run.h"
 #include "uk_scene.h"
@@ -74,11 +75,14 @@ int solve_run_main(int argc, char **argv)
     char *text = NULL, *scene_file = NULL, *dir = NULL, *part = NULL;
     uk_plan plan = {0};
     uk_run_summary sum;
+    uk_h5io_excitation_list stored = {0};
 
     UK_CALL_GOTO(uk_h5io_case_read(case_path, &mesh, &roof, &text, &scene_file));
     dir = folder_of(scene_file);
     UK_CHECK_GOTO(dir, UK_ERR_NOMEM, "out of memory");
-    UK_CALL_GOTO(uk_scene_load_text(text, scene_file, dir, &scene));
+    /* a record's samples come from the case file (processed at mesh time), not its files */
+    UK_CALL_GOTO(uk_h5io_case_read_excitation(case_path, &stored));
+    UK_CALL_GOTO(uk_applied_scene_load(text, scene_file, dir, stored.c, stored.n, &scene));
     UK_CALL_GOTO(uk_plan_make(scene, mesh, roof, &plan));
     if (!quiet) {
         char buf[4096];
@@ -132,10 +136,12 @@ int solve_run_main(int argc, char **argv)
                 printf(", largest %.4g N at t = %.4g s", sum.wall_force_max, sum.wall_force_max_t);
             printf("\n");
             const uk_roof_validity *v = &sum.validity;
-            if (v->checked && v->held)
-                printf("         linear roof held at all %zu records: smallest wall clearance %.4g m, largest bond "
-                       "strain %.3g, largest roof rotation %.3g rad\n",
-                       v->records, v->gap_min, v->strain_max, v->rotation_max);
+            if (v->checked) {
+                if (v->held) printf("         linear roof held at all %zu records:", v->records);
+                else printf("         linear roof did not hold from t = %.4g s; over its %zu records:", v->t, v->records);
+                printf(" smallest wall clearance %.4g m, largest bond strain %.3g, largest roof rotation %.3g rad\n",
+                       v->gap_min, v->strain_max, v->rotation_max);
+            }
         }
         printf("         energy %.6g J -> %.6g J; written %s\n", sum.energy_first, sum.energy_last, out);
     }
@@ -150,6 +156,7 @@ cleanup:
     uk_scene_destroy(&scene);
     uk_mesh_destroy(&mesh);
     uk_roof_destroy(&roof);
+    uk_h5io_excitation_list_free(&stored);
     free(text);
     free(scene_file);
     free(dir);

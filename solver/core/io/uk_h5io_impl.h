@@ -73,6 +73,14 @@ int uk_h5_dataset_read_all(hid_t ds, hid_t memtype, void *buf, hsize_t count, co
 int uk_h5_write_case(hid_t file, const uk_mesh *mesh, const uk_roof *roof, const char *scene_text,
                      const char *scene_file, const char *path);
 
+/* ---- the applied excitation (uk_h5io_excitation.c) ---- */
+
+/* Check and write components as group `UK_H5IO_EXCITATION` under loc (n == 0:
+ * nothing); `where` names that group in messages ("/excitation"). */
+int uk_h5_excitation_write(hid_t loc, const char *where, const uk_h5io_excitation *c, size_t n, const char *path);
+/* Read the group under loc, if present (else out->n = 0). */
+int uk_h5_excitation_read(hid_t loc, const char *where, const char *path, uk_h5io_excitation_list *out);
+
 /* ---- time series (uk_h5io_series.c) ---- */
 
 /* A series being written: /results/<name>, float64 [T, dims...], extendible along T. */
