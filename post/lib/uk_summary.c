@@ -193,7 +193,7 @@ static int spectra(summary *s)
     const double *cols[1 + N_COMP * N_ZETA * 2];
     const char *names[1 + N_COMP * N_ZETA * 2];
     char labels[N_COMP * N_ZETA * 2][32];
-    double *data = NULL;
+    double *data = NULL, *xs[N_COMP] = {NULL, NULL};
     status = uk_excite_create(sc, &ex);
     if (status != UK_OK) return uk_error_prefix("%s: the excitation for the response spectra", in->path);
     /* the input on a grid of at most 1 ms and a tenth of the run's step (docs/post.md) */
@@ -262,8 +262,15 @@ static int spectra(summary *s)
         s->zeta1 = sc->liquid.damping / (2 * w1);
         UK_CHECK_GOTO(s->zeta1 < 1.0, UK_ERR_INPUT, "%s: liquid.damping %g 1/s is overdamped for omega_1 %g rad/s",
                       in->path, sc->liquid.damping, w1);
-        UK_CALL_GOTO(uk_spectrum_oscillator(a[s->comp], n, h, T1, s->zeta1, &p, NULL));
-        s->sv_t1 = p.psv;
+        /* both horizontal components: the first mode's x and y parts (cos and sin theta) add
+         * as a vector, the wall's largest elevation is |(x_x, x_y)| (one component: SD) */
+        UK_CHECK_GOTO(xs[0] = calloc(n, sizeof(double)), UK_ERR_NOMEM, "out of memory");
+        UK_CHECK_GOTO(xs[1] = calloc(n, sizeof(double)), UK_ERR_NOMEM, "out of memory");
+        for (int c = 0; c < N_COMP; c++)
+            if (s->comp_present[c]) UK_CALL_GOTO(uk_spectrum_oscillator(a[c], n, h, T1, s->zeta1, &p, xs[c]));
+        double sd = 0.0;
+        for (size_t i = 0; i < n; i++) sd = fmax(sd, hypot(xs[0][i], xs[1][i]));
+        s->sv_t1 = w1 * sd;
         s->coef_linear = 2.0 / (eps1 * eps1 - 1.0);
         s->d_linear = s->coef_linear * R * w1 * s->sv_t1 / g;
         s->sim_peak = s->cl_max.set ? fmax(s->cl_max.value, -s->cl_min.value) : NAN;
@@ -303,6 +310,8 @@ cleanup:
     uk_excite_destroy(&ex);
     free(a[0]);
     free(a[1]);
+    free(xs[0]);
+    free(xs[1]);
     free(data);
     return status;
 }
@@ -680,7 +689,7 @@ static int write_md(const summary *s)
         fprintf(f, "\n## Design-code estimates of the peak wave height (component %s)\n\n"
                    "| estimate | formula | value |\n|---|---|---|\n"
                    "| simulated | max abs(eta) on the wall contact line | %.4g m |\n"
-                   "| linear theory, first mode | %.4f R omega1 Sv(T1, zeta %.3g) / g | %.4g m |\n"
+                   "| linear theory, first mode (all horizontal components) | %.4f R omega1 Sv(T1, zeta %.3g) / g | %.4g m |\n"
                    "| Housner / EN 1998-4 Annex A | 0.84 R Sa(T1, 0.5 %%) / g | %.4g m |\n"
                    "| API 650 E.7.2 | 0.42 D Af, Af = Sa(Tc, 0.5 %%) / g, Tc = %.3g s, Ks = %.4g | %.4g m |\n",
                 comp_name[s->comp], s->sim_peak, s->coef_linear, s->zeta1, s->d_linear, s->d_ec8, s->tc, s->ks,
