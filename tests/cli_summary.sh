@@ -4,14 +4,7 @@
 # 10 s of the 0.926 f1 sine: peaks against the CSV they summarise, T1 from
 # the BEM against linear theory, the simulated peak against the linear-theory
 # first-mode estimate and the base shear against linear theory (docs/post.md).
-set -uo pipefail
-bin="${UK_BIN_DIR:?UK_BIN_DIR not set}"
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-passed=0 failed=0
-ok()  { passed=$((passed + 1)); }
-bad() { failed=$((failed + 1)); echo "FAIL: $*"; }
-check() { if eval "$1"; then ok; else bad "$2"; fi; }
+source "$(dirname "$0")/support/cli.sh"
 
 sed -e 's/  surface_size: 0.03 .*/  surface_size: 0.06/' -e 's/^  interval: .*/  interval: 0.05/' \
     scenes/seed-validation.yaml > "$tmp/liquid.yaml"
@@ -149,5 +142,4 @@ print("ok")
 PY
 check 'grep -q "^ok" "$tmp/py.log"' "roof summary fields"
 
-echo "cli_summary: $passed passed, $failed failed"
-[ "$failed" -eq 0 ]
+finish
