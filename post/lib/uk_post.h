@@ -11,6 +11,7 @@
 
 #include <stddef.h>
 
+#include "uk_note.h"
 #include "uk_vtk.h"
 
 /* Write the VTK view of a case file (or of a results file's initial state):
@@ -30,16 +31,35 @@ typedef enum {
 int uk_post_file_kind_of(const char *h5_path, uk_post_file_kind *kind);
 
 /* Called once per output written: its path and a one-line summary (e.g.
- * "2 probes x 501 records"). */
-typedef void (*uk_post_notify)(void *ctx, const char *path, const char *summary);
+ * "2 probes x 501 records"); then with path NULL for each line of the run's
+ * summary in short (uk_note.h). */
+typedef uk_note_fn uk_post_notify;
 
 /* Everything ukiyane-post makes of a results file.  out_dir (NULL = none):
  * wave_heights.csv, wave_heights.png, (with a sampled excitation)
- * excitation.png and (with a tracked roof) roof_displacement.csv.  vtk_dir (NULL = none): surface_NNNN.vtk +
+ * excitation.png, (with a tracked roof) roof_displacement.csv, profiles.png
+ * and the summary (uk_summary.h).  vtk_dir (NULL = none): surface_NNNN.vtk +
  * surface.vtk.series, and with a roof roof_NNNN.vtk + roof.vtk.series, in
  * `vtk_encoding`.  Outputs whose series are absent from the file are skipped.  `notify` may
  * be NULL. */
 int uk_post_results(const char *h5_path, const char *out_dir, const char *vtk_dir, uk_vtk_encoding vtk_encoding,
                     uk_post_notify notify, void *ctx);
+
+/* Resampling the stored surface without solving again (ukiyane-post --probe,
+ * --times; docs/post.md).  Probes are added after the scene's own (names
+ * [A-Za-z0-9_-]+, not one of the scene's); times (s, within the records) give
+ * OUT/surface_times.csv and the profiles' times. */
+typedef struct {
+    size_t n_probes;
+    const char *const *names; /* [n_probes] */
+    const double *xy;         /* [n_probes][2] m */
+    size_t n_times;
+    const double *times;      /* [n_times] s, increasing */
+} uk_post_resample;
+
+/* uk_post_results with resampling (resample NULL: none). */
+int uk_post_results_resampled(const char *h5_path, const char *out_dir, const char *vtk_dir,
+                              uk_vtk_encoding vtk_encoding, const uk_post_resample *resample,
+                              uk_post_notify notify, void *ctx);
 
 #endif
