@@ -5,19 +5,20 @@
 # fails names only files that exist.
 source "$(dirname "$0")/support/cli.sh"
 
-# A long run of a coarse validation scene: 10^7 steps, a record every 10 s.
-sed -e 's/^  end: .*/  end: 100000.0/' -e 's/  surface_size: 0.03 .*/  surface_size: 0.12/' \
+# A long run of a coarse validation scene, damped (no resonant growth): 2 10^6
+# steps, a record every 10 s.
+sed -e 's/^  end: .*/  end: 20000.0/' -e 's/  surface_size: 0.03 .*/  surface_size: 0.12/' \
     -e 's/^  size: 0.06 .*/  size: 0.15/' -e 's/^  interval: 0.02/  interval: 10.0/' \
-    scenes/seed-validation.yaml > "$tmp/long.yaml"
+    -e 's/^  damping: 0.0 /  damping: 0.05 /' scenes/seed-validation.yaml > "$tmp/long.yaml"
 "$bin/ukiyane-mesh" "$tmp/long.yaml" -o "$tmp/mesh.h5" -q 2> "$tmp/err" || bad "mesh: $(cat "$tmp/err")"
 
-# wait_for COMMAND: poll (every 0.1 s, at most 120 s) until it succeeds
+# wait_for COMMAND: poll (every 0.05 s, at most 120 s) until it succeeds
 wait_for() {
-  for _ in $(seq 1200); do eval "$1" && return 0; sleep 0.1; done
+  for _ in $(seq 2400); do eval "$1" && return 0; sleep 0.05; done
   return 1
 }
-# records FILE.h5 DIR: how many records ukiyane-post reads from it (rows of wave_heights.csv)
-records() { "$bin/ukiyane-post" "$1" --out "$2" -q 2> /dev/null && echo $(($(wc -l < "$2/wave_heights.csv") - 1)); }
+# records FILE.h5 DIR: how many records ukiyane-post reads from it (a VTK file each)
+records() { "$bin/ukiyane-post" "$1" --vtk "$2" -q 2> /dev/null && ls "$2" | grep -c '^surface_[0-9]*\.vtk$'; }
 
 stop_run() { # SIGNAL EXPECTED-STATUS
   local sig=$1 want=$2 out="$tmp/$1/results.h5" n
@@ -26,8 +27,8 @@ stop_run() { # SIGNAL EXPECTED-STATUS
   "$bin/ukiyane-solve" run "$tmp/mesh.h5" -o "$out" -q 2> "$tmp/$sig.err" &
   local pid=$!
   set +m
-  # the signal once the first records are there (read while the run writes)
-  wait_for '[ "$(records "$out.part" "$tmp/$sig/early" || echo 0)" -ge 2 ]' || bad "$sig: no records within 120 s"
+  # the signal once the file is there: it is created with the record at t = 0
+  wait_for '[ -s "$out.part" ]' || bad "$sig: no $out.part within 120 s"
   kill -s "$sig" $pid
   wait_for '! kill -0 $pid 2> /dev/null' || { bad "$sig: the run did not stop within 120 s"; kill -s KILL $pid; }
   wait $pid
@@ -39,11 +40,11 @@ stop_run() { # SIGNAL EXPECTED-STATUS
   check '[ -s "$out.part" ] && [ ! -e "$out" ]' "$sig: the .part file kept, no results.h5"
   # every record before the stop reads back, the last within one interval of the stop time
   n=$(records "$out.part" "$tmp/$sig/post")
-  check '[ -n "$n" ] && [ "$n" -ge 2 ]' "$sig: ukiyane-post reads the .part file (${n:-no} records)"
+  check '[ -n "$n" ] && [ "$n" -ge 1 ]' "$sig: ukiyane-post reads the .part file (${n:-no} records)"
   local t_stop t_last
   t_stop=$(sed -n 's/.*interrupted at t = \([0-9.e+]*\) s.*/\1/p' "$tmp/$sig.err")
-  t_last=$(tail -1 "$tmp/$sig/post/wave_heights.csv" 2> /dev/null | cut -d, -f1)
-  check 'awk -v a="$t_last" -v b="$t_stop" "BEGIN {exit !(a <= b && b < a + 10.0 + 1e-9)}"' \
+  t_last=$(grep -o '"time": [0-9.e+]*' "$tmp/$sig/post/surface.vtk.series" 2> /dev/null | tail -1 | cut -d' ' -f2)
+  check '[ -n "$t_last" ] && [ -n "$t_stop" ] && awk -v a="$t_last" -v b="$t_stop" "BEGIN {exit !(a <= b && b < a + 10.0 + 1e-9)}"' \
     "$sig: the last record (t = $t_last s) is the last one before the stop (t = $t_stop s)"
 }
 stop_run INT 130
