@@ -58,6 +58,9 @@ for f in profiles.png roof_displacement.png wave_heights.png; do
   check '[ "$(head -c 4 "$tmp/c/$f" | od -An -c | tr -d " ")" = "211PNG" ]' "coupled: $f is a PNG"
 done
 check '[ "$(wc -l < "$tmp/c/roof_displacement.csv")" -eq 7 ]' "coupled: 6 records of the roof displacement"
+# displacements are from the roof at rest (the first record), not from its packing
+check 'awk -F, "NR == 2 { for (i = 2; i <= NF; i++) if (\$i + 0 != 0) exit 1 }" "$tmp/c/roof_displacement.csv"' \
+  "coupled: the roof displacement at t = 0 is 0: $(sed -n 2p "$tmp/c/roof_displacement.csv")"
 
 # errors: not a case file; a time step above the roof's limit
 echo "not hdf5" > "$tmp/bad.h5"

@@ -848,6 +848,10 @@ int uk_post_results_resampled(const char *h5_path, const char *out_dir, const ch
     UK_CHECK_GOTO(c.t = malloc(c.records * sizeof *c.t), UK_ERR_NOMEM, "out of memory");
     for (size_t k = 0; k < c.records; k++) UK_CALL_GOTO(uk_h5io_reader_time(c.rd, k, &c.t[k]));
     UK_CALL_GOTO(check_series(&c));
+    /* displacements are from the roof at rest, as the solve began (after its
+     * static balance: the linear roof's sags by centimetres from the packing) */
+    if (c.roof && has_series(&c, UK_RESULTS_ROOF_POSITIONS))
+        UK_CALL_GOTO(uk_h5io_reader_read(c.rd, UK_RESULTS_ROOF_POSITIONS, 0, c.roof->positions, 3 * c.roof->n));
     if (out_dir) {
         UK_CALL_GOTO(load_scene(&c));
         UK_CALL_GOTO(add_probes(&c));
