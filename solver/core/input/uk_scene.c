@@ -220,7 +220,7 @@ static int parse_axis(uk_scene *s)
         char *end = NULL;
         errno = 0;
         double v = strtod(c->text, &end);
-        if (end == c->text || *end != '\0' || errno || !isfinite(v))
+        if (!uk_scene_yaml_number_ok(c->text, 0) || end == c->text || *end != '\0' || errno || !isfinite(v))
             return uk_scene_error(s, path, "expected a number, got \"%s\"", c->text);
         e->axis[k] = v;
         norm += v * v;

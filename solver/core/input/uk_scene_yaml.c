@@ -322,6 +322,86 @@ static const cyaml_schema_field_t scene_fields[] = {
 
 static const cyaml_schema_value_t scene_schema = {CYAML_VALUE_MAPPING(CYAML_FLAG_POINTER, uk_scene, scene_fields)};
 
+/* ------------------------------------------------------------------------ */
+/* Numbers: libcyaml takes the longest prefix strtod/strtoll accept ("1,5" is
+ * 1, "0x0.6" is 0.375, "3.7" as an integer is 3), so every number key's text
+ * is checked against YAML's own syntax before libcyaml reads it.            */
+
+static int digits(const char **p)
+{
+    const char *q = *p;
+    while (**p >= '0' && **p <= '9') (*p)++;
+    return *p > q;
+}
+
+int uk_scene_yaml_number_ok(const char *text, int integer)
+{
+    const char *p = text;
+    if (*p == '+' || *p == '-') p++;
+    if (integer) { /* [-+]?(0|[1-9][0-9]*): no octal or hex look-alikes */
+        if (p[0] == '0') return p[1] == '\0';
+        return digits(&p) && *p == '\0';
+    }
+    /* [-+]?(\.[0-9]+|[0-9]+(\.[0-9]*)?)([eE][-+]?[0-9]+)? (YAML 1.2 core schema, decimal) */
+    int whole = digits(&p), frac = 0;
+    if (*p == '.') {
+        p++;
+        frac = digits(&p);
+    }
+    if (!whole && !frac) return 0;
+    if (*p == 'e' || *p == 'E') {
+        p++;
+        if (*p == '+' || *p == '-') p++;
+        if (!digits(&p)) return 0;
+    }
+    return *p == '\0';
+}
+
+/* The schema value at a location path ("roof.loads[2].x"), NULL if none. */
+static const cyaml_schema_value_t *schema_at(const cyaml_schema_field_t *fields, const char *path)
+{
+    const cyaml_schema_value_t *v = NULL;
+    const char *p = path;
+    while (*p) {
+        if (*p == '[') { /* a sequence entry */
+            if (!v || v->type != CYAML_SEQUENCE) return NULL;
+            v = v->sequence.entry;
+            p = strchr(p, ']');
+            if (!p) return NULL;
+            p++;
+        } else {
+            if (*p == '.') p++;
+            if (v) {
+                if (v->type != CYAML_MAPPING) return NULL;
+                fields = v->mapping.fields;
+            }
+            size_t n = strcspn(p, ".[");
+            const cyaml_schema_field_t *f = fields;
+            while (f->key && !(strlen(f->key) == n && strncmp(f->key, p, n) == 0)) f++;
+            if (!f->key) return NULL;
+            v = &f->value;
+            p += n;
+        }
+    }
+    return v;
+}
+
+static int check_numbers(const cyaml_schema_field_t *fields, const uk_scene *scene,
+                         const char *(*describe)(const char *))
+{
+    for (size_t i = 0; i < scene->n_locations; i++) {
+        const uk_scene_location *l = &scene->locations[i];
+        const cyaml_schema_value_t *v = l->text ? schema_at(fields, l->path) : NULL;
+        if (!v || (v->type != CYAML_FLOAT && v->type != CYAML_INT && v->type != CYAML_UINT)) continue;
+        int integer = v->type != CYAML_FLOAT;
+        if (uk_scene_yaml_number_ok(l->text, integer)) continue;
+        const char *d = describe(l->path);
+        return uk_scene_error(scene, l->path, "expected %s, got \"%s\" (not %s)", d[0] ? d : "a number", l->text,
+                              integer ? "a whole number" : "a plain decimal number");
+    }
+    return UK_OK;
+}
+
 /* libcyaml reports through a log callback: keep the error lines. */
 typedef struct {
     char text[4096];
@@ -459,6 +539,7 @@ int uk_scene_yaml_load(const char *text, const uk_scene *scene_for_errors,
     };
     uk_scene *scene = NULL;
     *out = NULL;
+    UK_CALL(check_numbers(scene_fields, scene_for_errors, describe));
     cyaml_err_t err = cyaml_load_data((const uint8_t *)text, strlen(text), &config, &scene_schema,
                                       (cyaml_data_t **)&scene, NULL);
     if (err != CYAML_OK) {

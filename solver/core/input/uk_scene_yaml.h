@@ -23,4 +23,9 @@ void uk_scene_yaml_free_locations(uk_scene_location *locs, size_t n);
 int uk_scene_yaml_load(const char *text, const uk_scene *scene_for_errors,
                        const char *(*describe)(const char *path), uk_scene **out);
 
+/* 1 when `text` is a whole YAML number: an integer [-+]?(0|[1-9][0-9]*) when
+ * `integer`, else a decimal [-+]?(.d+|d+(.d*)?)([eE][-+]?d+)?; "1,5", "0.6 m",
+ * "0x0.6", "6e-1x" and (for integers) "3.7" are not. */
+int uk_scene_yaml_number_ok(const char *text, int integer);
+
 #endif

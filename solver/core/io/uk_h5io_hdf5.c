@@ -57,6 +57,27 @@ int uk_h5_error(int code, const char *src, int line, const char *fmt, ...)
     return uk_error_set(code, src, line, "%s", msg);
 }
 
+typedef struct {
+    const char *needle;
+    int found;
+} h5_find;
+
+static herr_t h5_find_cb(unsigned n, const H5E_error2_t *err, void *data)
+{
+    h5_find *f = data;
+    (void)n;
+    if (err && err->desc && strstr(err->desc, f->needle)) f->found = 1;
+    return 0;
+}
+
+/* 1 when a message on HDF5's error stack contains `needle`. */
+static int h5_stack_has(const char *needle)
+{
+    h5_find f = {needle, 0};
+    H5Ewalk2(H5E_DEFAULT, H5E_WALK_DOWNWARD, h5_find_cb, &f);
+    return f.found;
+}
+
 /* Silence HDF5's own printing (per thread in a thread-safe HDF5). */
 void uk_h5_quiet(void)
 {
@@ -206,11 +227,17 @@ int uk_h5_open_read(const char *path, const char *what, hid_t *out)
         return UK_ERROR(UK_ERR_INPUT, "%s is not an HDF5 file (expected a ukiyane %s)", path, what);
     H5_CHECK_GOTO((fapl = uk_h5_fapl(0)) >= 0, UK_ERR_LIB, "%s: cannot make file access properties", path);
     file = H5Fopen(path, H5F_ACC_RDONLY, fapl);
-    if (file < 0) {
+    /* Only a file marked as open for writing is retried as a SWMR reader: on
+     * a damaged file HDF5 retries each metadata read with growing sleeps (100
+     * attempts for SWMR readers, which takes hours), so the retry reads at
+     * most 10 times. */
+    if (file < 0 && h5_stack_has("already open for write")) {
         H5Eclear2(H5E_DEFAULT);
+        H5_CHECK_GOTO(H5Pset_metadata_read_attempts(fapl, 10) >= 0, UK_ERR_LIB,
+                      "%s: cannot make file access properties", path);
         file = H5Fopen(path, H5F_ACC_RDONLY | H5F_ACC_SWMR_READ, fapl);
     }
-    H5_CHECK_GOTO(file >= 0, UK_ERR_IO, "cannot open %s %s", what, path);
+    H5_CHECK_GOTO(file >= 0, UK_ERR_INPUT, "cannot open %s %s: it is damaged or truncated", what, path);
     *out = file;
 cleanup:
     uk_h5_close(fapl);
@@ -221,17 +248,27 @@ cleanup:
 int uk_h5_read_string(hid_t obj, int is_attr, const char *what, const char *file, char **out)
 {
     int status = UK_OK;
-    hid_t ftype = -1, mtype = -1;
+    hid_t ftype = -1, mtype = -1, space = -1;
     char *buf = NULL;
     *out = NULL;
     ftype = is_attr ? H5Aget_type(obj) : H5Dget_type(obj);
     H5_CHECK_GOTO(ftype >= 0, UK_ERR_INPUT, "%s: cannot read the type of %s", file, what);
     UK_CHECK_GOTO(H5Tget_class(ftype) == H5T_STRING, UK_ERR_INPUT, "%s: %s is not a string", file, what);
+    /* one string: a list of them would overrun the one buffer below */
+    space = is_attr ? H5Aget_space(obj) : H5Dget_space(obj);
+    H5_CHECK_GOTO(space >= 0, UK_ERR_INPUT, "%s: cannot read the shape of %s", file, what);
+    UK_CHECK_GOTO(H5Sget_simple_extent_npoints(space) == 1, UK_ERR_INPUT,
+                  "%s: %s holds %lld strings, expected one", file, what,
+                  (long long)H5Sget_simple_extent_npoints(space));
     htri_t vl = H5Tis_variable_str(ftype);
     H5_CHECK_GOTO(vl >= 0, UK_ERR_INPUT, "%s: cannot read the type of %s", file, what);
+    /* read in the file's character set (ASCII or UTF-8): HDF5 converts no string between the two */
+    H5T_cset_t cset = H5Tget_cset(ftype);
+    H5_CHECK_GOTO(cset >= 0, UK_ERR_INPUT, "%s: cannot read the character set of %s", file, what);
     if (vl) {
         char *p = NULL;
-        H5_CHECK_GOTO((mtype = H5Tcopy(H5T_C_S1)) >= 0 && H5Tset_size(mtype, H5T_VARIABLE) >= 0,
+        H5_CHECK_GOTO((mtype = H5Tcopy(H5T_C_S1)) >= 0 && H5Tset_size(mtype, H5T_VARIABLE) >= 0 &&
+                          H5Tset_cset(mtype, cset) >= 0,
                       UK_ERR_LIB, "%s: cannot make a string type", file);
         herr_t rc = is_attr ? H5Aread(obj, mtype, &p) : H5Dread(obj, mtype, H5S_ALL, H5S_ALL, H5P_DEFAULT, &p);
         H5_CHECK_GOTO(rc >= 0, UK_ERR_INPUT, "%s: cannot read %s", file, what);
@@ -241,7 +278,8 @@ int uk_h5_read_string(hid_t obj, int is_attr, const char *what, const char *file
     } else {
         size_t size = H5Tget_size(ftype);
         H5_CHECK_GOTO(size > 0, UK_ERR_INPUT, "%s: cannot read the size of %s", file, what);
-        H5_CHECK_GOTO((mtype = uk_h5_string_type(size)) >= 0, UK_ERR_LIB, "%s: cannot make a string type", file);
+        H5_CHECK_GOTO((mtype = uk_h5_string_type(size)) >= 0 && H5Tset_cset(mtype, cset) >= 0, UK_ERR_LIB,
+                      "%s: cannot make a string type", file);
         UK_CHECK_GOTO(buf = calloc(size + 1, 1), UK_ERR_NOMEM, "out of memory reading %s", what);
         herr_t rc = is_attr ? H5Aread(obj, mtype, buf) : H5Dread(obj, mtype, H5S_ALL, H5S_ALL, H5P_DEFAULT, buf);
         H5_CHECK_GOTO(rc >= 0, UK_ERR_INPUT, "%s: cannot read %s", file, what);
@@ -250,6 +288,7 @@ int uk_h5_read_string(hid_t obj, int is_attr, const char *what, const char *file
     buf = NULL;
 cleanup:
     free(buf);
+    uk_h5_close(space);
     uk_h5_close(mtype);
     uk_h5_close(ftype);
     return status;
@@ -315,11 +354,14 @@ int uk_h5_dataset_open_checked(hid_t loc, const char *name, const char *where, H
                   "%s: cannot read the shape of %s/%s", file, where, name);
     UK_CHECK_GOTO(H5Tget_class(type) == cls, UK_ERR_INPUT, "%s: %s/%s should hold %s numbers", file,
                   where, name, cls == H5T_FLOAT ? "floating-point" : "integer");
-    hsize_t dims[8];
-    int r = H5Sget_simple_extent_dims(space, dims, NULL);
+    /* the rank first: HDF5 writes up to H5S_MAX_RANK (32) dimensions */
+    int r = H5Sget_simple_extent_ndims(space);
     H5_CHECK_GOTO(r >= 0, UK_ERR_INPUT, "%s: cannot read the shape of %s/%s", file, where, name);
     UK_CHECK_GOTO(r == rank, UK_ERR_INPUT, "%s: %s/%s has rank %d, expected %d", file, where, name, r,
                   rank);
+    hsize_t dims[H5S_MAX_RANK];
+    H5_CHECK_GOTO(H5Sget_simple_extent_dims(space, dims, NULL) == r, UK_ERR_INPUT,
+                  "%s: cannot read the shape of %s/%s", file, where, name);
     for (int i = 0; i < rank; i++) {
         UK_CHECK_GOTO(want[i] == 0 || dims[i] == want[i], UK_ERR_INPUT,
                       "%s: %s/%s has size %llu in dimension %d, expected %llu", file, where, name,

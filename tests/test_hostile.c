@@ -1,0 +1,330 @@
+/* Hostile input (issue 18, docs/testing.md): files made by other tools or
+ * damaged on disk, malformed scene numbers, a full disk.  Each test builds its
+ * reproducer here (the HDF5 C API stands in for other tools) and asserts that
+ * the library returns an error with one line naming the file and the cause,
+ * or reads what a correct file holds. */
+#include "uk_test_support.h"
+
+#include <hdf5.h>
+#include <math.h>
+#include <signal.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include "uk_error.h"
+#include "uk_h5io.h"
+#include "uk_mesh.h"
+#include "uk_scene.h"
+
+static uk_mesh *tetra(void)
+{
+    static const double x[12] = {0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1};
+    static const int32_t t[12] = {0, 2, 1, 0, 1, 3, 0, 3, 2, 1, 2, 3};
+    uk_mesh *m = NULL;
+    assert_int_equal(uk_mesh_create(4, 4, &m), UK_OK);
+    memcpy(m->nodes, x, sizeof x);
+    memcpy(m->tris, t, sizeof t);
+    for (int i = 0; i < 4; i++) m->tags[i] = i;
+    return m;
+}
+
+/* One line, naming `path`. */
+static void expect_message(const char *path, const char *cause)
+{
+    const char *msg = uk_error_message();
+    if (!strstr(msg, path)) fail_msg("message \"%s\" does not name %s", msg, path);
+    if (cause && !strstr(msg, cause)) fail_msg("message \"%s\" lacks \"%s\"", msg, cause);
+    if (strchr(msg, '\n')) fail_msg("message \"%s\" is not one line", msg);
+}
+
+/* ---- item 1: a dataset of rank 20 (HDF5 allows 32) ------------------------- */
+
+static void test_rank_20(void **state)
+{
+    (void)state;
+    char *dir = uk_test_tmpdir();
+    char *path = uk_test_join(dir, "case.h5");
+    uk_mesh *m = tetra(), *m2 = NULL;
+    assert_int_equal(uk_h5io_case_write(path, m, NULL, "x: 1\n", "x.yaml"), UK_OK);
+    hid_t f = H5Fopen(path, H5F_ACC_RDWR, H5P_DEFAULT);
+    assert_true(f >= 0);
+    assert_true(H5Ldelete(f, "/mesh/nodes", H5P_DEFAULT) >= 0);
+    hsize_t dims[20];
+    for (int i = 0; i < 20; i++) dims[i] = 1;
+    hid_t sp = H5Screate_simple(20, dims, NULL);
+    hid_t ds = H5Dcreate2(f, "/mesh/nodes", H5T_IEEE_F64LE, sp, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+    assert_true(ds >= 0);
+    H5Dclose(ds);
+    H5Sclose(sp);
+    H5Fclose(f);
+    assert_int_equal(uk_h5io_case_read(path, &m2, NULL, NULL, NULL), UK_ERR_INPUT);
+    assert_null(m2);
+    expect_message(path, "/mesh/nodes has rank 20, expected 2");
+    remove(path);
+    rmdir(dir);
+    free(path);
+    free(dir);
+    uk_mesh_destroy(&m);
+}
+
+/* ---- item 12: variable-length UTF-8 strings (h5py's default) ---------------- */
+
+static hid_t vlen_utf8(void)
+{
+    hid_t t = H5Tcopy(H5T_C_S1);
+    assert_true(H5Tset_size(t, H5T_VARIABLE) >= 0 && H5Tset_cset(t, H5T_CSET_UTF8) >= 0);
+    return t;
+}
+
+static void test_vlen_utf8_strings(void **state)
+{
+    (void)state;
+    char *dir = uk_test_tmpdir();
+    char *path = uk_test_join(dir, "case.h5");
+    uk_mesh *m = tetra(), *m2 = NULL;
+    assert_int_equal(uk_h5io_case_write(path, m, NULL, "old\n", "x.yaml"), UK_OK);
+    /* rewrite /scene/text and tag_names as h5py writes a Python str */
+    const char *text = "tank: {shape: cylinder} # 浮き屋根\n";
+    const char *names = "roof,surface,bottom,wall"; /* reordered: the names decide */
+    hid_t f = H5Fopen(path, H5F_ACC_RDWR, H5P_DEFAULT);
+    assert_true(f >= 0);
+    hid_t t = vlen_utf8(), sp = H5Screate(H5S_SCALAR);
+    assert_true(H5Ldelete(f, "/scene/text", H5P_DEFAULT) >= 0);
+    hid_t ds = H5Dcreate2(f, "/scene/text", t, sp, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+    assert_true(ds >= 0 && H5Dwrite(ds, t, H5S_ALL, H5S_ALL, H5P_DEFAULT, &text) >= 0);
+    H5Dclose(ds);
+    ds = H5Dopen2(f, "/mesh/triangle_tags", H5P_DEFAULT);
+    assert_true(H5Adelete(ds, "tag_names") >= 0);
+    hid_t a = H5Acreate2(ds, "tag_names", t, sp, H5P_DEFAULT, H5P_DEFAULT);
+    assert_true(a >= 0 && H5Awrite(a, t, &names) >= 0);
+    H5Aclose(a);
+    H5Dclose(ds);
+    H5Sclose(sp);
+    H5Tclose(t);
+    H5Fclose(f);
+    char *got = NULL;
+    if (uk_h5io_case_read(path, &m2, NULL, &got, NULL) != UK_OK) fail_msg("%s", uk_error_message());
+    assert_string_equal(got, text);
+    for (int i = 0; i < 4; i++) assert_int_equal(m2->tags[i], 3 - i); /* stored i means names[i] */
+    free(got);
+    uk_mesh_destroy(&m2);
+
+    /* a list of strings where one is expected: an error, not an overrun */
+    f = H5Fopen(path, H5F_ACC_RDWR, H5P_DEFAULT);
+    hsize_t n = 3;
+    const char *three[3] = {"a", "b", "c"};
+    t = vlen_utf8();
+    sp = H5Screate_simple(1, &n, NULL);
+    assert_true(H5Ldelete(f, "/scene/text", H5P_DEFAULT) >= 0);
+    ds = H5Dcreate2(f, "/scene/text", t, sp, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+    assert_true(ds >= 0 && H5Dwrite(ds, t, H5S_ALL, H5S_ALL, H5P_DEFAULT, three) >= 0);
+    H5Dclose(ds);
+    H5Sclose(sp);
+    H5Tclose(t);
+    H5Fclose(f);
+    got = NULL;
+    assert_int_equal(uk_h5io_case_read(path, NULL, NULL, &got, NULL), UK_ERR_INPUT);
+    assert_null(got);
+    expect_message(path, "/scene/text holds 3 strings, expected one");
+    remove(path);
+    rmdir(dir);
+    free(path);
+    free(dir);
+    uk_mesh_destroy(&m);
+}
+
+/* ---- items 2 and 13: damaged results files end at once ---------------------- */
+
+static const uk_h5io_series series[2] = {
+    {"energy", 0, {0}, "J", "total energy"},
+    {"eta", 1, {3}, "m", "wave height"},
+};
+
+static void demo(int k, double *e, double eta[3])
+{
+    *e = 1.0 + k;
+    for (int i = 0; i < 3; i++) eta[i] = 0.25 * k + i;
+}
+
+/* Write records 0..n-1; close unless `crash` (then the child exits without closing). */
+static void write_results(const char *path, int n, int crash)
+{
+    pid_t pid = fork();
+    assert_true(pid >= 0);
+    if (pid == 0) {
+        uk_h5io_results *res = NULL;
+        if (uk_h5io_results_create(path, NULL, series, 2, &res) != UK_OK) _exit(2);
+        double e, eta[3];
+        const double *data[2] = {&e, eta};
+        for (int k = 0; k < n; k++) {
+            demo(k, &e, eta);
+            if (uk_h5io_results_append(res, 0.5 * k, data) != UK_OK) _exit(3);
+        }
+        if (!crash && uk_h5io_results_close(&res) != UK_OK) _exit(4);
+        _exit(0);
+    }
+    int st = 0;
+    assert_int_equal(waitpid(pid, &st, 0), pid);
+    assert_true(WIFEXITED(st) && WEXITSTATUS(st) == 0);
+}
+
+static unsigned char *slurp(const char *path, size_t *n)
+{
+    FILE *f = fopen(path, "rb");
+    assert_non_null(f);
+    fseek(f, 0, SEEK_END);
+    *n = (size_t)ftell(f);
+    rewind(f);
+    unsigned char *b = malloc(*n);
+    assert_true(fread(b, 1, *n, f) == *n);
+    fclose(f);
+    return b;
+}
+
+/* Open and read every record of every series: either an error naming the file, or data. */
+static int read_everything(const char *path)
+{
+    uk_h5io_reader *rd = NULL;
+    int st = uk_h5io_reader_open(path, &rd);
+    for (size_t k = 0; st == UK_OK && k < uk_h5io_reader_records(rd); k++) {
+        double t, e, eta[3];
+        st = uk_h5io_reader_time(rd, k, &t);
+        if (st == UK_OK) st = uk_h5io_reader_read(rd, "energy", k, &e, 1);
+        if (st == UK_OK) st = uk_h5io_reader_read(rd, "eta", k, eta, 3);
+    }
+    uk_h5io_reader_close(&rd);
+    if (st != UK_OK) expect_message(path, NULL);
+    return st;
+}
+
+/* About `flips` copies of src, each with one byte flipped, evenly over the file. */
+static void flip_each(const char *dir, const char *src, size_t flips, int *failures)
+{
+    size_t n = 0;
+    unsigned char *orig = slurp(src, &n);
+    size_t step = n / flips + 1;
+    char *bad = uk_test_join(dir, "bad.h5");
+    for (size_t off = 0; off < n; off += step) {
+        FILE *f = fopen(bad, "wb");
+        orig[off] ^= 0xff;
+        assert_true(fwrite(orig, 1, n, f) == n);
+        orig[off] ^= 0xff;
+        fclose(f);
+        if (read_everything(bad) != UK_OK) (*failures)++;
+    }
+    remove(bad);
+    free(bad);
+    free(orig);
+}
+
+static void test_damaged_results(void **state)
+{
+    (void)state;
+    char *dir = uk_test_tmpdir();
+    char *good = uk_test_join(dir, "good.h5"), *crashed = uk_test_join(dir, "crashed.h5");
+    write_results(good, 6, 0);
+    write_results(crashed, 6, 1);
+    assert_int_equal(read_everything(good), UK_OK);
+    assert_int_equal(read_everything(crashed), UK_OK);
+
+    /* the superblock's checksum damaged: the reproducer that hung */
+    size_t n = 0;
+    unsigned char *b = slurp(good, &n);
+    b[30] ^= 0xff;
+    b[31] ^= 0xff;
+    char *bad = uk_test_join(dir, "bad.h5");
+    FILE *f = fopen(bad, "wb");
+    assert_true(fwrite(b, 1, n, f) == n);
+    fclose(f);
+    free(b);
+    uk_h5io_reader *rd = NULL;
+    assert_int_equal(uk_h5io_reader_open(bad, &rd), UK_ERR_INPUT);
+    expect_message(bad, "damaged or truncated");
+    remove(bad);
+
+    /* 150 bytes spread over the file flipped in turn, of a closed and of a crashed file */
+    int failures = 0;
+    flip_each(dir, good, 150, &failures);
+    flip_each(dir, crashed, 150, &failures);
+    assert_true(failures > 0); /* some flips do hit checked metadata */
+    remove(good);
+    remove(crashed);
+    rmdir(dir);
+    free(bad);
+    free(good);
+    free(crashed);
+    free(dir);
+}
+
+/* ---- item 4: a scene number is a whole YAML number -------------------------- */
+
+static void scene_error(const char *key_line, const char *value, const char *expected)
+{
+    char text[1024];
+    snprintf(text, sizeof text,
+             "tank:\n  shape: cylinder\n  radius: 0.5\n  liquid_depth: 0.3\n  height: 1.0\n"
+             "time:\n  end: 1.0\nroof:\n  type: plate\n  particle_radius: 0.02\n  density: 500\n"
+             "%s: %s\n",
+             key_line, value);
+    uk_scene *s = NULL;
+    int st = uk_scene_load_text(text, "bad.yaml", ".", &s);
+    if (st == UK_OK) fail_msg("\"%s: %s\" was accepted", key_line, value);
+    assert_null(s);
+    expect_message("bad.yaml:", expected);
+}
+
+static void test_malformed_numbers(void **state)
+{
+    (void)state;
+    const char *floats[] = {"1,5", "1.0abc", "0.6.1", "6e-1x", "0.6 m", "0x0.6", "1e", ".", "--1", "1e+"};
+    for (size_t i = 0; i < sizeof floats / sizeof *floats; i++) {
+        char want[128];
+        snprintf(want, sizeof want, "bad.yaml:12:12: roof.rim_gap: expected a non-negative length in m, got \"%s\"",
+                 floats[i]);
+        scene_error("  rim_gap", floats[i], want);
+    }
+    const char *ints[] = {"3.7", "3e0", "0x3", "03", "3 layers", "+"};
+    for (size_t i = 0; i < sizeof ints / sizeof *ints; i++) {
+        char want[128];
+        snprintf(want, sizeof want, "roof.layers: expected a whole number of layers >= 1, got \"%s\" (not a whole number)",
+                 ints[i]);
+        scene_error("  layers", ints[i], want);
+    }
+    /* a time of "1,5" is not 1 s */
+    uk_scene *s = NULL;
+    assert_int_not_equal(uk_scene_load_text("tank: {shape: cylinder, radius: 0.5, liquid_depth: 0.3, height: 1}\n"
+                                            "time:\n  end: 1,5\n",
+                                            "bad.yaml", ".", &s),
+                         UK_OK);
+    expect_message("bad.yaml:3:8: time.end", "got \"1,5\"");
+    /* well-formed numbers still load, with their exact values */
+    assert_int_equal(uk_scene_load_text("tank: {shape: cylinder, radius: 5e-1, liquid_depth: .3, height: +1.}\n"
+                                        "time: {end: 1.5E0}\nroof: {type: plate, particle_radius: 0.02, "
+                                        "density: 500, layers: 2}\nexcitation: {type: none, axis: [1, -0.0, 0]}\n",
+                                        "good.yaml", ".", &s),
+                     UK_OK);
+    assert_true(s->tank.radius == 0.5 && s->tank.liquid_depth == 0.3 && s->tank.height == 1.0);
+    assert_true(s->time.end == 1.5 && s->roof.layers == 2);
+    uk_scene_destroy(&s);
+    /* the axis vector too */
+    assert_int_not_equal(uk_scene_load_text("tank: {shape: cylinder, radius: 0.5, liquid_depth: 0.3, height: 1}\n"
+                                            "time: {end: 1}\nexcitation: {type: none, axis: [0x1, 0, 0]}\n",
+                                            "bad.yaml", ".", &s),
+                         UK_OK);
+    expect_message("bad.yaml:3:", "excitation.axis[0]: expected a number, got \"0x1\"");
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_rank_20),
+        cmocka_unit_test(test_vlen_utf8_strings),
+        cmocka_unit_test(test_damaged_results),
+        cmocka_unit_test(test_malformed_numbers),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
