@@ -16,6 +16,8 @@
 #include <unistd.h>
 
 #include "uk_error.h"
+#include "uk_geo_check.h"
+#include "uk_guard.h"
 #include "uk_h5io.h"
 #include "uk_mesh.h"
 #include "uk_scene.h"
@@ -318,6 +320,94 @@ static void test_malformed_numbers(void **state)
     expect_message("bad.yaml:3:", "excitation.axis[0]: expected a number, got \"0x1\"");
 }
 
+
+/* ---- item 3: a .geo file may not run commands ------------------------------- */
+
+static void geo_refused(const char *dir, const char *text, const char *expected)
+{
+    char *main_geo = uk_test_write_file(dir, "tank.geo", text);
+    assert_int_equal(uk_geo_check(main_geo), UK_ERR_INPUT);
+    expect_message(expected, NULL);
+    free(main_geo);
+}
+
+static void test_geo_commands(void **state)
+{
+    (void)state;
+    char *dir = uk_test_tmpdir();
+    char *tank = uk_test_join(dir, "tank.geo");
+    char want[512];
+    const char *words[] = {"System", "SystemCall", "NonBlockingSystemCall", "OnelabRun", "Print", "Save",
+                           "CreateDir", "Sleep"};
+    for (size_t k = 0; k < sizeof words / sizeof *words; k++) {
+        char text[256];
+        snprintf(text, sizeof text, "// %s in a comment is fine\nPoint(1) = {0, 0, 0};\n\n  %s \"x\";\n", words[k],
+                 words[k]);
+        snprintf(want, sizeof want, "%s:4: %s ", tank, words[k]);
+        geo_refused(dir, text, want);
+    }
+    snprintf(want, sizeof want, "%s:2: Exit ends the program", tank);
+    geo_refused(dir, "a = 1; /* Exit; */\nExit;\n", want);
+    snprintf(want, sizeof want, "%s:1: Abort", tank);
+    geo_refused(dir, "Abort;\n", want);
+    snprintf(want, sizeof want, "%s:3: Printf to a file", tank);
+    geo_refused(dir, "Printf(\"a %g\", 1);\n\nPrintf(\"b (%g)\", 2) >> \"log.txt\";\n", want);
+    /* an Included file is checked, and named */
+    char *inc = uk_test_write_file(dir, "part.geo", "x = 2;\nSystemCall StrCat(\"rm \", \"-rf\");\n");
+    snprintf(want, sizeof want, "%s:2: SystemCall runs a shell command", inc);
+    geo_refused(dir, "Include \"part.geo\";\n", want);
+    snprintf(want, sizeof want, "%s:1: Merge of a computed file name", tank);
+    geo_refused(dir, "Merge StrCat(\"pa\", \"rt.geo\");\n", want);
+    geo_refused(dir, "Include \"tank.geo\";\n", "nested more than 16 deep");
+    /* geometry, options named like commands, strings and other formats pass */
+    char *ok = uk_test_write_file(dir, "ok.geo",
+                                  "Print.Width = 10; Mesh.SaveAll = 0; s = \"System\";\n"
+                                  "Printf(\"r = %g\", 0.5);\nMerge \"shape.step\";\nPoint(1) = {0, 0, 0};\n");
+    if (uk_geo_check(ok) != UK_OK) fail_msg("%s", uk_error_message());
+    remove(ok);
+    remove(inc);
+    remove(tank);
+    rmdir(dir);
+    free(ok);
+    free(inc);
+    free(tank);
+    free(dir);
+}
+
+/* ---- item 8: a blown-up run stops with a diagnosis -------------------------- */
+
+static void test_guard(void **state)
+{
+    (void)state;
+    uk_scene scene;
+    memset(&scene, 0, sizeof scene);
+    scene.file = "tank.yaml";
+    scene.tank.height = 1.0;
+    scene.tank.liquid_depth = 0.5; /* wall top 0.5 m above the still level */
+    double nodes[9] = {0, 0, 0, 0.5, 0, 0, 0, 0.5, 0}, zero[3] = {0}, eta[3] = {0.01, -0.02, 0.03}, vel[9] = {0};
+    uk_surface_fields f = {nodes, zero, zero, eta, zero, vel, {1.0, 2.0, 3.0}, 0.4};
+    uk_guard g;
+    uk_guard_init(&g, &scene);
+    assert_int_equal(uk_guard_liquid(&g, &f, 3, 0, 0.0), UK_OK);
+    f.volume = 0.4 * (1.0 + 0.009); /* within 1 % */
+    assert_int_equal(uk_guard_liquid(&g, &f, 3, 10, 0.1), UK_OK);
+    f.volume = 0.4 * (1.0 - 0.118); /* the -11.8 % of the issue */
+    assert_int_equal(uk_guard_liquid(&g, &f, 3, 20, 0.2), UK_ERR_NUMERIC);
+    expect_message("tank.yaml: step 20, t = 0.2 s: the liquid volume drifted by -11.8 %", NULL);
+    f.volume = 0.4;
+    eta[1] = 0.5001; /* above the wall top */
+    assert_int_equal(uk_guard_liquid(&g, &f, 3, 30, 0.3), UK_ERR_NUMERIC);
+    expect_message("step 30, t = 0.3 s: the wave leaves the tank: eta = 0.5001 m at node 1 (0.5, 0)", NULL);
+    eta[1] = 0.0;
+    vel[7] = NAN;
+    assert_int_equal(uk_guard_liquid(&g, &f, 3, 40, 0.4), UK_ERR_NUMERIC);
+    expect_message("step 40, t = 0.4 s: velocity at node 2 is not finite", NULL);
+    vel[7] = 0.0;
+    f.energy[0] = INFINITY;
+    assert_int_equal(uk_guard_liquid(&g, &f, 3, 50, 0.5), UK_ERR_NUMERIC);
+    expect_message("step 50, t = 0.5 s: the liquid's kinetic energy is inf J", NULL);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -325,6 +415,8 @@ int main(void)
         cmocka_unit_test(test_vlen_utf8_strings),
         cmocka_unit_test(test_damaged_results),
         cmocka_unit_test(test_malformed_numbers),
+        cmocka_unit_test(test_geo_commands),
+        cmocka_unit_test(test_guard),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

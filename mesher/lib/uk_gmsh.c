@@ -28,6 +28,7 @@
 #include <time.h>
 
 #include "uk_error.h"
+#include "uk_geo_check.h"
 #include "uk_mesher.h"
 
 #define UK_GMSH_PI 3.14159265358979323846
@@ -665,6 +666,7 @@ int uk_mesher_build(const uk_scene *scene, const uk_roof *roof, double size_scal
         FILE *f = fopen(geo, "r");
         UK_CHECK(f != NULL, UK_ERR_IO, "tank.geo: cannot open '%s': %s", geo, strerror(errno));
         fclose(f);
+        UK_CALL(uk_geo_check(geo)); /* before gmsh runs any of it */
     }
 
     /* gmsh sets the OpenMP thread count to its General.NumThreads (1) when it

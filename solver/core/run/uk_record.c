@@ -16,6 +16,7 @@ struct uk_record {
     int32_t *bond_pairs;  /* [B][2] */
     double *bond_rest;    /* [B] m */
     double contacts[4];   /* seal force, largest seal force, wall contacts, largest wall force */
+    uk_surface_fields f;  /* the last record's liquid fields (arrays of the liquid model) */
 };
 
 int uk_record_create(const char *path, const uk_h5io_results_info *info_in, const uk_coupler *cp, uk_record **out)
@@ -68,6 +69,7 @@ int uk_record_write(uk_record *rec, uk_coupler *cp, const uk_excite *ex, double 
     }
     if (rec->liquid) {
         UK_CALL(uk_coupler_fields_at(cp, t, ex, &f));
+        rec->f = f;
         const double *liquid[] = {f.nodes, f.phi, f.q, f.eta, f.pressure, f.velocity, f.energy, &f.volume};
         for (size_t i = 0; i < sizeof liquid / sizeof *liquid; i++) data[n++] = liquid[i];
         energy = f.energy;
@@ -100,6 +102,11 @@ int uk_record_write(uk_record *rec, uk_coupler *cp, const uk_excite *ex, double 
     sum->energy_last = energy[2];
     sum->records++;
     return UK_OK;
+}
+
+const uk_surface_fields *uk_record_fields(const uk_record *rec)
+{
+    return rec->liquid ? &rec->f : NULL;
 }
 
 int uk_record_close(uk_record **rec)

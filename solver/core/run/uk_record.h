@@ -19,6 +19,10 @@ int uk_record_create(const char *path, const uk_h5io_results_info *info, const u
 int uk_record_write(uk_record *rec, uk_coupler *cp, const uk_excite *ex, double t, uk_run_summary *sum,
                     double *volume);
 
+/* The liquid fields of the last record written (NULL without a liquid);
+ * valid until the coupler's next step. */
+const uk_surface_fields *uk_record_fields(const uk_record *rec);
+
 /* Close the file (an error when the last flush fails); destroy accepts a
  * record that failed half-way. */
 int uk_record_close(uk_record **rec);

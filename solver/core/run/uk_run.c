@@ -9,6 +9,7 @@
 #include "uk_coupler.h"
 #include "uk_error.h"
 #include "uk_excite.h"
+#include "uk_guard.h"
 #include "uk_liquid.h"
 #include "uk_record.h"
 #include "uk_setup.h"
@@ -70,6 +71,16 @@ static int roof_alone_summary(const uk_coupler *cp, const uk_roof *roof, uk_run_
     return UK_OK;
 }
 
+/* The record just written within the run's sanity limits (uk_guard). */
+static int guard_record(uk_guard *g, const uk_record *rec, const uk_coupler *cp, const uk_mesh *mesh, size_t step,
+                        double t)
+{
+    const uk_surface_fields *f = uk_record_fields(rec);
+    if (f) UK_CALL(uk_guard_liquid(g, f, mesh->n_nodes, step, t));
+    if (uk_coupler_roof_model(cp)) UK_CALL(uk_guard_roof(g, uk_coupler_roof_model(cp), step, t));
+    return UK_OK;
+}
+
 int uk_run_execute(const uk_scene *scene, const uk_mesh *mesh, const uk_roof *roof, uk_plan *plan,
                    const char *case_path, const char *results_path, uk_run_progress progress, void *ctx,
                    uk_run_summary *sum)
@@ -106,14 +117,19 @@ int uk_run_execute(const uk_scene *scene, const uk_mesh *mesh, const uk_roof *ro
                                        plan->dt, plan->roof ? plan->roof_dt : 0.0};
     UK_CALL_GOTO(uk_record_create(results_path, &info, cp, &rec));
     double volume0 = 0.0, volume_last = 0.0;
+    uk_guard guard;
+    uk_guard_init(&guard, scene);
     UK_CALL_GOTO(uk_record_write(rec, cp, ex, 0.0, sum, &volume0));
+    UK_CALL_GOTO(guard_record(&guard, rec, cp, mesh, 0, 0.0));
     double loop0 = uk_clock_seconds();
     for (size_t step = 1; step <= plan->n_steps; step++) {
         double t = (step - 1) * plan->dt;
         UK_CALL_GOTO(uk_coupler_step(cp, t, plan->dt, ex));
         sum->steps = step;
-        if (step % plan->output_every == 0 || step == plan->n_steps)
+        if (step % plan->output_every == 0 || step == plan->n_steps) {
             UK_CALL_GOTO(uk_record_write(rec, cp, ex, step * plan->dt, sum, &volume_last));
+            UK_CALL_GOTO(guard_record(&guard, rec, cp, mesh, step, step * plan->dt));
+        }
         if (progress) progress(step * plan->dt, plan->n_steps * plan->dt, step, plan->n_steps, uk_clock_seconds() - loop0, ctx);
     }
     if (uk_coupler_has_liquid(cp)) {
