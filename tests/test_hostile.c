@@ -408,6 +408,86 @@ static void test_guard(void **state)
     expect_message("step 50, t = 0.5 s: the liquid's kinetic energy is inf J", NULL);
 }
 
+/* ---- items 6 and 7: a full disk (a file size limit stands in for it) -------- */
+
+static void test_disk_full(void **state)
+{
+    (void)state;
+    char *dir = uk_test_tmpdir();
+    char *path = uk_test_join(dir, "full.h5");
+    /* a series of 20000 values per record: 160 kB a record, about 1.3 MB allowed */
+    static const uk_h5io_series big[1] = {{"field", 1, {20000}, "m", "a large record"}};
+    pid_t pid = fork();
+    assert_true(pid >= 0);
+    if (pid == 0) {
+        signal(SIGXFSZ, SIG_IGN); /* writes past the limit fail with EFBIG, like ENOSPC */
+        struct rlimit lim = {1300000, 1300000};
+        if (setrlimit(RLIMIT_FSIZE, &lim) != 0) _exit(10);
+        uk_h5io_results *res = NULL;
+        if (uk_h5io_results_create(path, NULL, big, 1, &res) != UK_OK) _exit(11);
+        static double field[20000];
+        const double *data[1] = {field};
+        int k = 0;
+        for (; k < 100; k++) {
+            for (int i = 0; i < 20000; i++) field[i] = k + 1e-5 * i;
+            if (uk_h5io_results_append(res, 0.5 * k, data) != UK_OK) break;
+        }
+        if (k == 100) _exit(12); /* the limit was never reached */
+        char msg[UK_ERROR_MESSAGE_MAX + 64];
+        snprintf(msg, sizeof msg, "%d\n%s", k, uk_error_message());
+        free(uk_test_write_file(dir, "msg.txt", msg));
+        uk_h5io_results_close(&res); /* may fail too; the records flushed stay */
+        _exit(0);
+    }
+    int st = 0;
+    assert_int_equal(waitpid(pid, &st, 0), pid);
+    if (!WIFEXITED(st) || WEXITSTATUS(st) != 0) fail_msg("the writer ended with status %d", st);
+    /* every record the file counts holds what was written: none is left with zeros */
+    uk_h5io_reader *rd = NULL;
+    if (uk_h5io_reader_open(path, &rd) != UK_OK) fail_msg("%s", uk_error_message());
+    size_t n = uk_h5io_reader_records(rd);
+    assert_true(n >= 1);
+    static double got[20000];
+    for (size_t k = 0; k < n; k++) {
+        double t;
+        assert_int_equal(uk_h5io_reader_time(rd, k, &t), UK_OK);
+        assert_true(t == 0.5 * (double)k);
+        assert_int_equal(uk_h5io_reader_read(rd, "field", k, got, 20000), UK_OK);
+        for (int i = 0; i < 20000; i += 997) assert_true(got[i] == (double)k + 1e-5 * i); /* exact: float64 */
+    }
+    uk_h5io_reader_close(&rd);
+    remove(path);
+    /* the writer's message: the record that did not fit, the file, the cause */
+    char *msg_path = uk_test_join(dir, "msg.txt"), *msg = NULL;
+    char cmd[4200];
+    snprintf(cmd, sizeof cmd, "cat '%s'", msg_path);
+    assert_int_equal(uk_test_run(cmd, &msg), 0);
+    char want[64];
+    snprintf(want, sizeof want, "cannot write record %zu: File too large", n);
+    if (!strstr(msg, want) || !strstr(msg, path)) fail_msg("%zu records, message: %s", n, msg);
+    remove(msg_path);
+    free(msg_path);
+    free(msg);
+
+    /* a file that cannot be started is not left behind */
+    pid = fork();
+    assert_true(pid >= 0);
+    if (pid == 0) {
+        signal(SIGXFSZ, SIG_IGN);
+        struct rlimit lim = {20000, 20000};
+        if (setrlimit(RLIMIT_FSIZE, &lim) != 0) _exit(10);
+        uk_h5io_results *res = NULL;
+        if (uk_h5io_results_create(path, NULL, big, 1, &res) == UK_OK) _exit(11);
+        _exit(strstr(uk_error_message(), path) ? 0 : 12);
+    }
+    assert_int_equal(waitpid(pid, &st, 0), pid);
+    if (!WIFEXITED(st) || WEXITSTATUS(st) != 0) fail_msg("the writer ended with status %d", st);
+    assert_false(uk_test_exists(path));
+    rmdir(dir);
+    free(path);
+    free(dir);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -417,6 +497,7 @@ int main(void)
         cmocka_unit_test(test_malformed_numbers),
         cmocka_unit_test(test_geo_commands),
         cmocka_unit_test(test_guard),
+        cmocka_unit_test(test_disk_full),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -5,16 +5,19 @@
 #include <string.h>
 
 /* One record per thread: OpenMP workers may fail independently. */
-static _Thread_local char error_message[2048];
-static _Thread_local char error_origin[256];
+static _Thread_local char error_message[UK_ERROR_MESSAGE_MAX];
+static _Thread_local char error_origin[UK_ERROR_ORIGIN_MAX];
 static _Thread_local int error_code;
 
 int uk_error_set(int code, const char *src_file, int src_line, const char *fmt, ...)
 {
+    /* formatted aside first: an argument may be uk_error_message() itself */
+    char message[sizeof error_message];
     va_list ap;
     va_start(ap, fmt);
-    vsnprintf(error_message, sizeof error_message, fmt, ap);
+    vsnprintf(message, sizeof message, fmt, ap);
     va_end(ap);
+    memcpy(error_message, message, sizeof message);
     const char *base = strrchr(src_file, '/');
     snprintf(error_origin, sizeof error_origin, "%s:%d", base ? base + 1 : src_file, src_line);
     error_code = code;
@@ -32,6 +35,20 @@ int uk_error_prefix(const char *fmt, ...)
     memcpy(old, error_message, sizeof old);
     snprintf(error_message, sizeof error_message, "%.1000s: %.1000s", prefix, old);
     return error_code;
+}
+
+void uk_error_save(uk_error_saved *s)
+{
+    memcpy(s->message, error_message, sizeof s->message);
+    memcpy(s->origin, error_origin, sizeof s->origin);
+    s->code = error_code;
+}
+
+void uk_error_restore(const uk_error_saved *s)
+{
+    memcpy(error_message, s->message, sizeof error_message);
+    memcpy(error_origin, s->origin, sizeof error_origin);
+    error_code = s->code;
 }
 
 const char *uk_error_message(void) { return error_message; }

@@ -48,6 +48,18 @@ const char *uk_error_origin(void);
 /* Forget the recorded error. */
 void uk_error_clear(void);
 
+/* The recorded error kept aside, for cleanup code that may fail too (closing
+ * a file after the error that stopped the run) and must not replace it. */
+#define UK_ERROR_MESSAGE_MAX 2048
+#define UK_ERROR_ORIGIN_MAX 256
+typedef struct {
+    char message[UK_ERROR_MESSAGE_MAX];
+    char origin[UK_ERROR_ORIGIN_MAX];
+    int code;
+} uk_error_saved;
+void uk_error_save(uk_error_saved *s);
+void uk_error_restore(const uk_error_saved *s);
+
 #define UK_ERROR(code, ...) uk_error_set((code), __FILE__, __LINE__, __VA_ARGS__)
 
 /* Return from the current function with `code` unless cond holds. */

@@ -81,6 +81,15 @@ static int h5_stack_has(const char *needle)
 /* Silence HDF5's own printing (per thread in a thread-safe HDF5). */
 void uk_h5_quiet(void)
 {
+    /* No HDF5 exit handler: after an H5Fclose that failed (a full disk) the
+     * handler closes that file again at exit and crashes.  Every file is
+     * closed by its owner; H5dont_atexit works only before HDF5's first call,
+     * which this is (every public function starts here). */
+    static int first = 1;
+    if (first) {
+        first = 0;
+        H5dont_atexit();
+    }
     H5Eset_auto2(H5E_DEFAULT, NULL, NULL);
 }
 

@@ -3,6 +3,8 @@
  * reader (also of a file still being written or left by a crash). */
 #include "uk_h5io_impl.h"
 
+#include <errno.h>
+#include <fcntl.h>
 #include <math.h>
 #include <stdint.h>
 #include <stdio.h>
@@ -104,8 +106,39 @@ struct uk_h5io_results {
     size_t n_series;
     size_t records;
     double last_t;
-    int swmr; /* 1 when the file is in SWMR-write mode */
+    int swmr;       /* 1 when the file is in SWMR-write mode */
+    hsize_t spare;  /* bytes one record can add to the file at most (reserved before each) */
 };
+
+/* Reserve `spare` bytes past the file's end before a record is written, so
+ * that a full disk fails here, with the file as the last flush left it,
+ * rather than half-way through the record's writes (a record counted with
+ * zeros, or a file whose end was never written). */
+static int reserve_space(uk_h5io_results *res, const char *what)
+{
+    hsize_t size = 0;
+    void *handle = NULL;
+    if (H5Fget_filesize(res->file, &size) < 0 || H5Fget_vfd_handle(res->file, H5P_DEFAULT, &handle) < 0 || !handle)
+        return H5_FAIL(UK_ERR_IO, "%s: cannot find the size of the file", res->path);
+    int e = posix_fallocate(*(int *)handle, 0, (off_t)(size + res->spare));
+    if (e == 0 || e == EINVAL || e == EOPNOTSUPP) return UK_OK; /* a file system that cannot reserve: write as before */
+    if (res->records == 0) return UK_ERROR(UK_ERR_IO, "%s: cannot write %s: %s", res->path, what, strerror(e));
+    return UK_ERROR(UK_ERR_IO, "%s: cannot write %s: %s (the file keeps the %zu records before it)", res->path, what,
+                    strerror(e), res->records);
+}
+
+/* The most one record adds: a new chunk per series (at most 64 KiB, or one
+ * record when that is larger) and its index entries, plus the file's own metadata. */
+static hsize_t record_spare(const uk_h5io_series *series, size_t n_series)
+{
+    hsize_t spare = 2 * 65536 + 4096; /* the time series, the superblock and group metadata */
+    for (size_t i = 0; i < n_series; i++) {
+        hsize_t per = 8;
+        for (int d = 0; d < series[i].rank; d++) per *= series[i].dims[d];
+        spare += (per > 65536 ? per : 65536) + 4096;
+    }
+    return spare;
+}
 
 int uk_h5io_results_create(const char *path, const uk_h5io_results_info *info,
                            const uk_h5io_series *series, size_t n_series, uk_h5io_results **out)
@@ -113,6 +146,7 @@ int uk_h5io_results_create(const char *path, const uk_h5io_results_info *info,
     int status = UK_OK;
     uk_h5io_results *res = NULL;
     hid_t fapl = -1, g = -1;
+    int created = 0;
     uk_h5_quiet();
     UK_CHECK(out != NULL, UK_ERR_INPUT, "uk_h5io_results_create: no output pointer");
     *out = NULL;
@@ -141,6 +175,8 @@ int uk_h5io_results_create(const char *path, const uk_h5io_results_info *info,
     H5_CHECK_GOTO((fapl = uk_h5_fapl(1)) >= 0, UK_ERR_LIB, "%s: cannot make file access properties", path);
     H5_CHECK_GOTO((res->file = H5Fcreate(path, H5F_ACC_TRUNC, H5P_DEFAULT, fapl)) >= 0, UK_ERR_IO,
                   "cannot create results file %s", path);
+    created = 1;
+    res->spare = record_spare(series, n_series);
     UK_CALL_GOTO(uk_h5_attr_write_string(res->file, "format", UK_H5_RESULTS_FORMAT, path));
     UK_CALL_GOTO(uk_h5_attr_write_int(res->file, "format_version", UK_H5_FORMAT_VERSION, path));
     UK_CALL_GOTO(uk_h5_attr_write_string(res->file, "case_file", info ? info->case_file : NULL, path));
@@ -167,15 +203,18 @@ int uk_h5io_results_create(const char *path, const uk_h5io_results_info *info,
         H5Eclear2(H5E_DEFAULT); /* plain flushes per record still keep what was written */
         H5_CHECK_GOTO(H5Fflush(res->file, H5F_SCOPE_GLOBAL) >= 0, UK_ERR_IO, "%s: cannot flush", path);
     }
+    UK_CALL_GOTO(reserve_space(res, "its first record"));
     *out = res;
     res = NULL;
 cleanup:
     uk_h5_close(g);
     uk_h5_close(fapl);
     if (res) {
-        int keep = status;
+        uk_error_saved why; /* the close of a half-made file fails too: keep the first reason */
+        uk_error_save(&why);
         uk_h5io_results_close(&res);
-        status = keep;
+        uk_error_restore(&why);
+        if (created) remove(path); /* no half-written file stays behind */
     }
     return status;
 }
@@ -190,6 +229,9 @@ int uk_h5io_results_append(uk_h5io_results *res, double t, const double *const *
     UK_CHECK(res->n_series == 0 || data != NULL, UK_ERR_INPUT, "%s: no record data given", res->path);
     for (size_t i = 0; i < res->n_series; i++)
         UK_CHECK(data[i] != NULL, UK_ERR_INPUT, "%s: no data for series '%s'", res->path, res->s[i].name);
+    char what[48];
+    snprintf(what, sizeof what, "record %zu", res->records);
+    UK_CALL(reserve_space(res, what));
     /* series first, time last: a crash in between leaves time one short, so
      * readers (which take the shortest length) never see a record without data */
     for (size_t i = 0; i < res->n_series; i++)

@@ -120,7 +120,10 @@ int uk_record_close(uk_record **rec)
 void uk_record_destroy(uk_record **rec)
 {
     if (!rec || !*rec) return;
+    uk_error_saved why; /* a destroy after a failure keeps the failure's message */
+    uk_error_save(&why);
     uk_h5io_results_close(&(*rec)->res);
+    uk_error_restore(&why);
     free((*rec)->bond_f);
     free((*rec)->bond_pairs);
     free((*rec)->bond_rest);
