@@ -74,6 +74,7 @@ int solve_run_main(int argc, char **argv)
     char *text = NULL, *scene_file = NULL, *dir = NULL, *part = NULL;
     uk_plan plan = {0};
     uk_run_summary sum;
+    int lock = -1;
 
     UK_CALL_GOTO(uk_h5io_case_read(case_path, &mesh, &roof, &text, &scene_file));
     dir = folder_of(scene_file);
@@ -87,6 +88,7 @@ int solve_run_main(int argc, char **argv)
         fflush(stdout);
     }
     UK_CALL_GOTO(uk_fs_mkdirs_for(out));
+    UK_CALL_GOTO(uk_fs_lock(out, &lock)); /* one run per output */
     size_t n = strlen(out) + 6;
     part = malloc(n);
     UK_CHECK_GOTO(part, UK_ERR_NOMEM, "out of memory");
@@ -146,6 +148,7 @@ int solve_run_main(int argc, char **argv)
                 sum.validity.t, sum.validity.what, sum.validity.particle, sum.validity.value, sum.validity.limit);
 cleanup:
     if (status != UK_OK) fprintf(stderr, "ukiyane-solve: %s\n", uk_error_message());
+    uk_fs_unlock(out, &lock);
     uk_plan_release(&plan);
     uk_scene_destroy(&scene);
     uk_mesh_destroy(&mesh);
