@@ -26,6 +26,12 @@ short scenes/seed-validation.yaml 1,5 > "$tmp/comma.yaml"
 fails_with $rc "$tmp/err" 'comma.yaml:21:8: time.end: expected a positive time in s, got "1,5"' "time.end 1,5"
 check '[ ! -e "$tmp/comma/mesh.h5" ]' "no case file for a bad scene"
 
+# item 9: work is bounded before gmsh starts (mesh.size 1e-6 kept it busy for ever)
+sed 's/^  size: .*/  size: 1.0e-6/' "$tmp/comma.yaml" | sed 's/^  end: .*/  end: 1.0/' > "$tmp/tiny.yaml"
+timeout 60 "$bin/ukiyane-mesh" "$tmp/tiny.yaml" -o "$tmp/tiny/mesh.h5" -q 2> "$tmp/err"; rc=$?
+fails_with $rc "$tmp/err" "tiny.yaml:11:9: mesh.size: 1e-06 m (surface 0.06 m) asks for about" "mesh.size 1e-6"
+check 'grep -q "more than mesh.max_elements = 100000" "$tmp/err"' "the limit's key is named: $(cat "$tmp/err")"
+
 # item 7: a full disk (a file size limit stands in for it) ends with the message, not a crash
 short scenes/seed-validation.yaml 1.0 > "$tmp/v.yaml"
 (ulimit -f 16; trap '' XFSZ; exec "$bin/ukiyane-mesh" "$tmp/v.yaml" -o "$tmp/full/mesh.h5" -q) 2> "$tmp/err"; rc=$?

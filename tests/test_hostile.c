@@ -20,6 +20,7 @@
 #include "uk_guard.h"
 #include "uk_h5io.h"
 #include "uk_mesh.h"
+#include "uk_roof_pack.h"
 #include "uk_scene.h"
 
 static uk_mesh *tetra(void)
@@ -488,6 +489,74 @@ static void test_disk_full(void **state)
     free(dir);
 }
 
+/* ---- items 9 and 10: work is bounded before it starts ----------------------- */
+
+static void test_particle_limit(void **state)
+{
+    (void)state;
+    const char *radii[] = {"1e-300", "1e-4"};
+    for (int k = 0; k < 2; k++) {
+        char text[512];
+        snprintf(text, sizeof text,
+                 "tank: {shape: cylinder, radius: 0.5, liquid_depth: 0.3, height: 1}\ntime: {end: 1}\n"
+                 "roof: {type: plate, particle_radius: %s, density: 500}\n", radii[k]);
+        uk_scene *s = NULL;
+        if (uk_scene_load_text(text, "roof.yaml", ".", &s) != UK_OK) fail_msg("%s", uk_error_message());
+        uk_roof *roof = NULL;
+        assert_int_equal(uk_roof_pack(s, &roof), UK_ERR_INPUT);
+        assert_null(roof);
+        /* 1e-4 m: pi 0.5^2 / (2e-4)^2 = 1.96e7 particles in one layer */
+        expect_message("roof.yaml:3:", k == 0 ? "1e-300 m packs about inf particles" : "0.0001 m packs about 1.96e+07");
+        expect_message("roof.max_particles = 100000", NULL);
+        /* the limit is a key */
+        uk_scene_destroy(&s);
+    }
+    uk_scene *s = NULL;
+    assert_int_equal(uk_scene_load_text("tank: {shape: cylinder, radius: 0.5, liquid_depth: 0.3, height: 1}\n"
+                                        "time: {end: 1}\nroof: {type: plate, particle_radius: 0.05, density: 500, "
+                                        "max_particles: 10}\n", "roof.yaml", ".", &s), UK_OK);
+    uk_roof *roof = NULL;
+    assert_int_equal(uk_roof_pack(s, &roof), UK_ERR_INPUT); /* pi 0.45^2 / 0.1^2 = 64 > 10 */
+    expect_message("more than roof.max_particles = 10", NULL);
+    uk_scene_destroy(&s);
+}
+
+/* 64k probes: the reader's lookups and the repeated-name check are not pairwise any more */
+static void test_many_probes(void **state)
+{
+    (void)state;
+    const size_t n = 65536;
+    size_t cap = 128 + 40 * n, len = 0;
+    char *text = malloc(cap);
+    len += (size_t)snprintf(text + len, cap - len, "tank: {shape: cylinder, radius: 0.5, liquid_depth: 0.3, "
+                            "height: 1}\ntime: {end: 1}\noutput:\n  probes:\n");
+    for (size_t i = 0; i < n; i++)
+        len += (size_t)snprintf(text + len, cap - len, "    - {name: p%zu, x: 0.0, y: %.3f}\n",
+                                i == n - 1 ? (size_t)7 : i, 0.4 * (double)i / (double)n);
+    uk_scene *s = NULL;
+    assert_int_not_equal(uk_scene_load_text(text, "probes.yaml", ".", &s), UK_OK);
+    /* the last probe repeats p7: named at its own line (the header is 4 lines) */
+    char want[128];
+    snprintf(want, sizeof want, "probes.yaml:%zu:14: output.probes[%zu].name: the name \"p7\" is used twice", n + 4,
+             n - 1);
+    expect_message(want, NULL);
+    /* renamed, all load, and each probe reads back at its place */
+    char *last = strstr(text + len - 40, "name: p7,");
+    assert_non_null(last);
+    memcpy(last, "name: q7,", 9);
+    if (uk_scene_load_text(text, "probes.yaml", ".", &s) != UK_OK) fail_msg("%s", uk_error_message());
+    assert_int_equal(s->output.n_probes, n);
+    assert_string_equal(s->output.probes[12345].name, "p12345");
+    char y[32];
+    snprintf(y, sizeof y, "%.3f", 0.4 * 12345.0 / (double)n);
+    assert_true(s->output.probes[12345].y == strtod(y, NULL)); /* exact: the same decimal text */
+    const uk_scene_location *w = uk_scene_where(s, "output.probes[40000].y");
+    assert_non_null(w);
+    assert_int_equal(w->line, 40000 + 5);
+    uk_scene_destroy(&s);
+    free(text);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -498,6 +567,8 @@ int main(void)
         cmocka_unit_test(test_geo_commands),
         cmocka_unit_test(test_guard),
         cmocka_unit_test(test_disk_full),
+        cmocka_unit_test(test_particle_limit),
+        cmocka_unit_test(test_many_probes),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -552,6 +552,29 @@ cleanup:
  * sizes are clipped to [min, max] of the three.  geom_eps (m) is the geometric
  * tolerance for finding the liquid surface at z = 0; it depends on the tank's
  * size only, never on the mesh sizes. */
+/* The triangles the mesh will have, roughly, before gmsh makes them (a mesh
+ * size of 1e-6 m would keep it busy for ever): two per size^2 of the model's
+ * bounding box, its top (the free surface) at surface_size and the rim gap's
+ * strip at gap_size.  Above mesh.max_elements it is an error naming the keys. */
+static int check_element_count(const uk_scene *scene, double size, double ssize, double gsize, double gap_width)
+{
+    double x0, y0, z0, x1, y1, z1;
+    int gm_ierr_ = 0;
+    gmshModelGetBoundingBox(-1, -1, &x0, &y0, &z0, &x1, &y1, &z1, &gm_ierr_);
+    if (gm_ierr_) return gmsh_fail("reading the model's bounding box", gm_ierr_);
+    const double dx = x1 - x0, dy = y1 - y0, dz = z1 - z0;
+    const double top = dx * dy, rest = dx * dy + 2.0 * dz * (dx + dy), strip = 2.0 * (dx + dy) * gap_width;
+    const double estimate = 2.0 * rest / (size * size) + 2.0 * (top - strip) / (ssize * ssize) +
+                            (gap_width > 0.0 ? 2.0 * strip / (gsize * gsize) : 0.0);
+    const int limit = scene->mesh.max_elements > 0 ? scene->mesh.max_elements : UK_SCENE_MAX_ELEMENTS; /* 0: a scene made in code */
+    if (!(estimate <= (double)limit))
+        return uk_scene_error(scene, "mesh.size",
+                              "%g m (surface %g m) asks for about %.3g triangles on %.4g m^2 of tank, more than "
+                              "mesh.max_elements = %d: use a coarser mesh.size or mesh.surface_size, or raise "
+                              "mesh.max_elements", size, ssize, estimate, rest + top, limit);
+    return UK_OK;
+}
+
 static int set_mesh_options(double size, double surface_size, double gap_size, double gap_width,
                             double geom_eps)
 {
@@ -692,6 +715,7 @@ int uk_mesher_build(const uk_scene *scene, const uk_roof *roof, double size_scal
     }
     double gap_width = info.has_roof && !info.full_cover ? scene->roof.rim_gap : 0.0;
     double gsize = (scene->mesh.gap_size > 0 ? scene->mesh.gap_size : ssize / size_scale) * size_scale;
+    UK_CALL_GOTO(check_element_count(scene, size, ssize, gsize, gap_width));
     UK_CALL_GOTO(set_mesh_options(size, ssize, gsize, gap_width, 1e-6 * info.scale));
     GM("meshing the surfaces", gmshModelMeshGenerate(2, IERR));
 

@@ -168,6 +168,17 @@ int uk_roof_pack(const uk_scene *scene, uk_roof **out)
                               hmin, ring_width);
     }
 
+    /* the particles to expect, before any is made: one per lattice cell of the
+     * footprint in each layer (a tiny radius would overflow the lattice's indices) */
+    const double cell = 2.0 * r * (rs->lattice == UK_LATTICE_HEX ? sqrt(3.0) * r : 2.0 * r);
+    const double area = rect ? 4.0 * hx * hy : ROOF_PI * hx * hx;
+    const double expected = (double)rs->layers * area / cell;
+    const int limit = rs->max_particles > 0 ? rs->max_particles : UK_SCENE_MAX_PARTICLES; /* 0: a scene made in code */
+    if (!(expected <= (double)limit))
+        return roof_error(scene, "roof.particle_radius",
+                          "%g m packs about %.3g particles (%d layers over %.4g m^2), more than roof.max_particles = "
+                          "%d: use a larger radius or raise roof.max_particles",
+                          r, expected, rs->layers, area, limit);
     size_t n_sites = 0;
     UK_CALL_GOTO(layer_sites(rect, hx, hy, r, rs->lattice, ring_width, &sites, &n_sites));
     if (n_sites == 0) {

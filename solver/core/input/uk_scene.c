@@ -35,6 +35,7 @@ static const key_description descriptions[] = {
     {"mesh.size", "a positive length in m"},
     {"mesh.surface_size", "a positive length in m"},
     {"mesh.gap_size", "a positive length in m"},
+    {"mesh.max_elements", "a whole number of triangles >= 1 (the mesher's limit)"},
     {"excitation.type", "one of none, sine, table"},
     {"excitation.axis", "x, y, z or a vector [ax, ay, az]"},
     {"excitation.amplitude", "an acceleration in m/s^2"},
@@ -84,6 +85,7 @@ static const key_description descriptions[] = {
     {"roof.cutoff_frequency", "a positive frequency in Hz (the linear roof's highest mode)"},
     {"roof.strain_limit", "a positive bond strain (the linear roof's validity limit)"},
     {"roof.rotation_limit", "a positive rotation in rad (the linear roof's validity limit)"},
+    {"roof.max_particles", "a whole number of particles >= 1 (the packing's limit)"},
     {"roof.seal", "a section {stiffness, damping, friction}"},
     {"roof.seal.stiffness", "a positive stiffness in N/m^2 (per metre of rim)"},
     {"roof.seal.damping", "a non-negative damping in N s/m^2 (per metre of rim)"},
@@ -118,10 +120,41 @@ static const char *describe(const char *path)
 /* ------------------------------------------------------------------------ */
 /* Locations and errors                                                     */
 
+/* Sort order of the locations: by path, then by place in the file (the first of a repeated key first). */
+static const uk_scene_location *sorting;
+static int by_path(const void *a, const void *b)
+{
+    size_t i = *(const size_t *)a, j = *(const size_t *)b;
+    int c = strcmp(sorting[i].path, sorting[j].path);
+    return c ? c : (i > j) - (i < j);
+}
+
+static int index_locations(uk_scene *s)
+{
+    free(s->location_order);
+    s->location_order = malloc((s->n_locations ? s->n_locations : 1) * sizeof *s->location_order);
+    UK_CHECK(s->location_order, UK_ERR_NOMEM, "out of memory reading %s", s->file);
+    for (size_t i = 0; i < s->n_locations; i++) s->location_order[i] = i;
+    sorting = s->locations; /* not re-entrant: scenes are read one at a time */
+    qsort(s->location_order, s->n_locations, sizeof *s->location_order, by_path);
+    return UK_OK;
+}
+
 const uk_scene_location *uk_scene_where(const uk_scene *scene, const char *path)
 {
-    for (size_t i = 0; i < scene->n_locations; i++)
-        if (strcmp(scene->locations[i].path, path) == 0) return &scene->locations[i];
+    if (!scene->location_order) { /* not indexed (a scene made in code) */
+        for (size_t i = 0; i < scene->n_locations; i++)
+            if (strcmp(scene->locations[i].path, path) == 0) return &scene->locations[i];
+        return NULL;
+    }
+    size_t lo = 0, hi = scene->n_locations; /* the first entry >= path */
+    while (lo < hi) {
+        size_t mid = lo + (hi - lo) / 2;
+        if (strcmp(scene->locations[scene->location_order[mid]].path, path) < 0) lo = mid + 1;
+        else hi = mid;
+    }
+    if (lo < scene->n_locations && strcmp(scene->locations[scene->location_order[lo]].path, path) == 0)
+        return &scene->locations[scene->location_order[lo]];
     return NULL;
 }
 
@@ -282,6 +315,30 @@ static int inside_cross_section(const uk_scene *s, double x, double y, double to
     return hypot(x, y) <= hx + tol;
 }
 
+static const uk_probe *sorting_points;
+static int by_name(const void *a, const void *b)
+{
+    size_t i = *(const size_t *)a, j = *(const size_t *)b;
+    int c = strcmp(sorting_points[i].name, sorting_points[j].name);
+    return c ? c : (i > j) - (i < j);
+}
+
+/* The first point (in file order) whose name an earlier point has, n if none: by sorting, not pairs. */
+static int first_repeated(const uk_probe *points, size_t n, size_t *first)
+{
+    *first = n;
+    if (n < 2) return UK_OK;
+    size_t *order = malloc(n * sizeof *order);
+    UK_CHECK(order, UK_ERR_NOMEM, "out of memory checking %zu names", n);
+    for (size_t i = 0; i < n; i++) order[i] = i;
+    sorting_points = points;
+    qsort(order, n, sizeof *order, by_name);
+    for (size_t k = 1; k < n; k++)
+        if (strcmp(points[order[k]].name, points[order[k - 1]].name) == 0 && order[k] < *first) *first = order[k];
+    free(order);
+    return UK_OK;
+}
+
 static int validate_points(const uk_scene *s, const char *section, const uk_probe *points, size_t n)
 {
     for (size_t i = 0; i < n; i++) {
@@ -289,9 +346,13 @@ static int validate_points(const uk_scene *s, const char *section, const uk_prob
         snprintf(key, sizeof key, "%s[%zu].name", section, i);
         if (!valid_name(points[i].name))
             return uk_scene_error(s, key, "expected %s, got \"%s\"", describe(key), points[i].name);
-        for (size_t j = 0; j < i; j++)
-            if (strcmp(points[i].name, points[j].name) == 0)
-                return uk_scene_error(s, key, "the name \"%s\" is used twice", points[i].name);
+    }
+    size_t twice = n;
+    UK_CALL(first_repeated(points, n, &twice));
+    for (size_t i = 0; i < n; i++) {
+        char key[128];
+        snprintf(key, sizeof key, "%s[%zu].name", section, i);
+        if (i == twice) return uk_scene_error(s, key, "the name \"%s\" is used twice", points[i].name);
         snprintf(key, sizeof key, "%s[%zu].x", section, i);
         UK_CALL(expect_finite(s, key, points[i].x));
         snprintf(key, sizeof key, "%s[%zu].y", section, i);
@@ -398,6 +459,8 @@ static int validate_roof(uk_scene *s)
         return UK_OK;
     }
     if (!present(s, "roof.layers")) r->layers = r->type == UK_ROOF_PLATE ? 1 : 3;
+    if (!present(s, "roof.max_particles")) r->max_particles = UK_SCENE_MAX_PARTICLES;
+    UK_CALL(expect(s, "roof.max_particles", r->max_particles >= 1, r->max_particles));
     if (!present(s, "roof.material.young")) r->material.young = 2.06e11;
     if (!present(s, "roof.material.poisson")) r->material.poisson = 0.3;
     UK_CALL(expect_positive(s, "roof.particle_radius", r->particle_radius));
@@ -494,6 +557,8 @@ static int validate(uk_scene *s)
     UK_CALL(expect_positive(s, "mesh.surface_size", s->mesh.surface_size));
     if (!present(s, "mesh.gap_size")) s->mesh.gap_size = s->mesh.surface_size;
     UK_CALL(expect_positive(s, "mesh.gap_size", s->mesh.gap_size));
+    if (!present(s, "mesh.max_elements")) s->mesh.max_elements = UK_SCENE_MAX_ELEMENTS;
+    UK_CALL(expect(s, "mesh.max_elements", s->mesh.max_elements >= 1, s->mesh.max_elements));
     double smallest = s->tank.liquid_depth;
     if (s->tank.shape == UK_TANK_CYLINDER) smallest = fmin(smallest, 2.0 * s->tank.radius);
     if (s->tank.shape == UK_TANK_BOX) smallest = fmin(smallest, fmin(s->tank.length, s->tank.width));
@@ -587,12 +652,15 @@ int uk_scene_load_text(const char *text, const char *name, const char *dir, uk_s
 
     probe.file = (char *)name;
     UK_CALL_GOTO(uk_scene_yaml_locate(text, name, &probe.locations, &probe.n_locations));
+    UK_CALL_GOTO(index_locations(&probe));
     UK_CALL_GOTO(uk_scene_yaml_load(text, &probe, describe, &scene));
 
     scene->locations = probe.locations;
     scene->n_locations = probe.n_locations;
+    scene->location_order = probe.location_order;
     probe.locations = NULL;
     probe.n_locations = 0;
+    probe.location_order = NULL;
     scene->file = strdup(name);
     scene->dir = strdup(dir);
     scene->text = strdup(text);
@@ -603,6 +671,7 @@ int uk_scene_load_text(const char *text, const char *name, const char *dir, uk_s
     scene = NULL;
 cleanup:
     uk_scene_yaml_free_locations(probe.locations, probe.n_locations);
+    free(probe.location_order);
     uk_scene_destroy(&scene);
     return status;
 }
@@ -638,6 +707,7 @@ void uk_scene_destroy(uk_scene **scene)
     free_points(s->roof.track, s->roof.n_track);
     free(s->roof.loads);
     uk_scene_yaml_free_locations(s->locations, s->n_locations);
+    free(s->location_order);
     free(s);
     *scene = NULL;
 }

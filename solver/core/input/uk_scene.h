@@ -37,7 +37,12 @@ typedef struct {
     double size;         /* m, target triangle edge */
     double surface_size; /* m, target edge on the liquid surface (= size if not given) */
     double gap_size;     /* m, target edge in the roof's rim gap (= surface_size if not given) */
+    int max_elements;    /* the most triangles the mesher may be asked for (default UK_SCENE_MAX_ELEMENTS) */
 } uk_mesh_settings;
+
+/* Defaults of mesh.max_elements and roof.max_particles: work a run can do in hours, not years. */
+#define UK_SCENE_MAX_ELEMENTS 100000
+#define UK_SCENE_MAX_PARTICLES 100000
 
 typedef struct {
     uk_excite_type type;
@@ -102,6 +107,7 @@ typedef struct {
     double time_step;             /* roof.time_step: s, EDEM step (0 = 0.5 of the stability limit) */
     double mass_damping;          /* roof.mass_damping: 1/s, global damping -c m v to settle static load cases (0 = off) */
     uk_seal_settings seal;        /* roof.seal (seal.on = 0: none) */
+    int max_particles;            /* roof.max_particles: the most particles packing may make (default UK_SCENE_MAX_PARTICLES) */
 } uk_roof_settings;
 
 typedef struct {
@@ -135,6 +141,7 @@ typedef struct uk_scene {
     uk_nonlinear_settings nonlinear; /* free_surface: nonlinear only */
     uk_scene_location *locations; /* every key seen in the file */
     size_t n_locations;
+    size_t *location_order;       /* indices of locations sorted by path, for uk_scene_where */
 } uk_scene;
 
 /* Load and validate a scene file.  *out receives a new scene owned by the

@@ -221,6 +221,7 @@ static const cyaml_schema_field_t mesh_fields[] = {
     CYAML_FIELD_FLOAT("size", OPT, uk_mesh_settings, size),
     CYAML_FIELD_FLOAT("surface_size", OPT, uk_mesh_settings, surface_size),
     CYAML_FIELD_FLOAT("gap_size", OPT, uk_mesh_settings, gap_size),
+    CYAML_FIELD_INT("max_elements", OPT, uk_mesh_settings, max_elements),
     CYAML_FIELD_END};
 
 static const cyaml_schema_field_t excitation_fields[] = {
@@ -297,6 +298,7 @@ static const cyaml_schema_field_t roof_fields[] = {
     CYAML_FIELD_FLOAT("cutoff_frequency", OPT, uk_roof_settings, cutoff_frequency),
     CYAML_FIELD_FLOAT("strain_limit", OPT, uk_roof_settings, strain_limit),
     CYAML_FIELD_FLOAT("rotation_limit", OPT, uk_roof_settings, rotation_limit),
+    CYAML_FIELD_INT("max_particles", OPT, uk_roof_settings, max_particles),
     CYAML_FIELD_END};
 
 static const cyaml_schema_field_t nonlinear_fields[] = {
