@@ -557,6 +557,34 @@ static void test_many_probes(void **state)
     free(text);
 }
 
+/* ---- item 13: messages keep their location and stay one printable line ------ */
+
+static void test_messages(void **state)
+{
+    (void)state;
+    const char *base = "tank:\n  shape: cylinder\n  radius: 0.5\n  liquid_depth: 0.3\n  height: 1\ntime:\n  end: 1\n";
+    size_t cap = strlen(base) + 6000;
+    char *text = malloc(cap);
+    int n = snprintf(text, cap, "%sfluid: ", base);
+    memset(text + n, 'x', 5000); /* a 5 kB value */
+    snprintf(text + n + 5000, cap - (size_t)n - 5000, "\n");
+    uk_scene *s = NULL;
+    assert_int_equal(uk_scene_load_text(text, "long.yaml", ".", &s), UK_ERR_INPUT);
+    expect_message("long.yaml:8:8: fluid: expected one of bem, hydrostatic, got \"xxxx", NULL);
+    /* a newline and a bell in a value are escaped, not echoed */
+    snprintf(text, cap, "%sgravity: \"1\\n2\\a\"\n", base);
+    assert_int_equal(uk_scene_load_text(text, "nl.yaml", ".", &s), UK_ERR_INPUT);
+    expect_message("nl.yaml:8:10: gravity: expected a positive acceleration in m/s^2, got \"1\\n2\\x07\"", NULL);
+    free(text);
+    /* generally: every message is one line, whatever its arguments hold */
+    uk_error_set(UK_ERR_INPUT, __FILE__, __LINE__, "a\tb\r\n%s", "c\x01");
+    assert_string_equal(uk_error_message(), "a\\tb\\r\\nc\\x01");
+    /* and a message may quote the message before it (it was formatted into its own buffer) */
+    uk_error_set(UK_ERR_INPUT, __FILE__, __LINE__, "first reason");
+    uk_error_set(UK_ERR_NUMERIC, __FILE__, __LINE__, "stage 2: %s (%s)", uk_error_message(), uk_error_message());
+    assert_string_equal(uk_error_message(), "stage 2: first reason (first reason)");
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -569,6 +597,7 @@ int main(void)
         cmocka_unit_test(test_disk_full),
         cmocka_unit_test(test_particle_limit),
         cmocka_unit_test(test_many_probes),
+        cmocka_unit_test(test_messages),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -9,6 +9,22 @@ static _Thread_local char error_message[UK_ERROR_MESSAGE_MAX];
 static _Thread_local char error_origin[UK_ERROR_ORIGIN_MAX];
 static _Thread_local int error_code;
 
+/* The message as one printable line: control bytes a file brought in (a
+ * newline in a scene value, a bell) are written as \n, \t, \r or \xNN. */
+static void escape_controls(const char *in, char *out, size_t cap)
+{
+    size_t n = 0;
+    for (const unsigned char *p = (const unsigned char *)in; *p && n + 5 < cap; p++) {
+        if (*p >= 0x20 && *p != 0x7f) {
+            out[n++] = (char)*p;
+            continue;
+        }
+        const char *named = *p == '\n' ? "\\n" : *p == '\t' ? "\\t" : *p == '\r' ? "\\r" : NULL;
+        n += (size_t)(named ? snprintf(out + n, cap - n, "%s", named) : snprintf(out + n, cap - n, "\\x%02x", *p));
+    }
+    out[n] = '\0';
+}
+
 int uk_error_set(int code, const char *src_file, int src_line, const char *fmt, ...)
 {
     /* formatted aside first: an argument may be uk_error_message() itself */
@@ -17,7 +33,7 @@ int uk_error_set(int code, const char *src_file, int src_line, const char *fmt, 
     va_start(ap, fmt);
     vsnprintf(message, sizeof message, fmt, ap);
     va_end(ap);
-    memcpy(error_message, message, sizeof message);
+    escape_controls(message, error_message, sizeof error_message);
     const char *base = strrchr(src_file, '/');
     snprintf(error_origin, sizeof error_origin, "%s:%d", base ? base + 1 : src_file, src_line);
     error_code = code;

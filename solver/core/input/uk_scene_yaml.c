@@ -414,8 +414,13 @@ static void collect_log(cyaml_log_t level, void *ctx, const char *fmt, va_list a
 {
     log_buffer *b = ctx;
     if (level < CYAML_LOG_ERROR || b->len >= sizeof b->text - 1) return;
-    int n = vsnprintf(b->text + b->len, sizeof b->text - b->len, fmt, args);
-    if (n > 0) b->len += (size_t)n;
+    /* each line at most 255 bytes: a long value must not push the backtrace
+     * (the key's path, hence its location) out of the buffer */
+    char line[256];
+    int n = vsnprintf(line, sizeof line, fmt, args);
+    if (n < 0) return;
+    if ((size_t)n >= sizeof line) line[sizeof line - 2] = '\n';
+    b->len += (size_t)snprintf(b->text + b->len, sizeof b->text - b->len, "%s", line);
     if (b->len > sizeof b->text - 1) b->len = sizeof b->text - 1;
 }
 
