@@ -585,6 +585,69 @@ static void test_messages(void **state)
     assert_string_equal(uk_error_message(), "stage 2: first reason (first reason)");
 }
 
+/* ---- item 14: Fletcher-32 checksums: a damaged value fails to read ----------- */
+
+/* File offset of the first chunk of dataset `name` in `path`. */
+static haddr_t chunk_address(const char *path, const char *name)
+{
+    hid_t f = H5Fopen(path, H5F_ACC_RDONLY, H5P_DEFAULT);
+    hid_t ds = H5Dopen2(f, name, H5P_DEFAULT);
+    hid_t dcpl = H5Dget_create_plist(ds);
+    assert_true(H5Pget_nfilters(dcpl) == 1); /* the checksum */
+    hsize_t off[4];
+    unsigned mask = 0;
+    haddr_t addr = 0;
+    hsize_t size = 0;
+    hid_t sp = H5Dget_space(ds);
+    assert_true(H5Dget_chunk_info(ds, sp, 0, off, &mask, &addr, &size) >= 0);
+    H5Sclose(sp);
+    H5Pclose(dcpl);
+    H5Dclose(ds);
+    H5Fclose(f);
+    return addr;
+}
+
+static void flip_at(const char *path, haddr_t at)
+{
+    FILE *f = fopen(path, "r+b");
+    assert_non_null(f);
+    assert_int_equal(fseek(f, (long)at, SEEK_SET), 0);
+    int c = fgetc(f);
+    assert_int_equal(fseek(f, (long)at, SEEK_SET), 0);
+    fputc(c ^ 0x10, f);
+    fclose(f);
+}
+
+static void test_checksums(void **state)
+{
+    (void)state;
+    char *dir = uk_test_tmpdir();
+    char *path = uk_test_join(dir, "case.h5");
+    uk_mesh *m = tetra(), *m2 = NULL;
+    assert_int_equal(uk_h5io_case_write(path, m, NULL, "x: 1\n", "x.yaml"), UK_OK);
+    flip_at(path, chunk_address(path, "/mesh/nodes") + 9); /* one bit of node 0's y */
+    assert_int_equal(uk_h5io_case_read(path, &m2, NULL, NULL, NULL), UK_ERR_INPUT);
+    assert_null(m2);
+    expect_message(path, "cannot read /mesh/nodes");
+    remove(path);
+
+    char *res = uk_test_join(dir, "results.h5");
+    write_results(res, 4, 0);
+    flip_at(res, chunk_address(res, "/results/eta") + 8 * 3 * 2 + 1); /* record 2 */
+    uk_h5io_reader *rd = NULL;
+    if (uk_h5io_reader_open(res, &rd) != UK_OK) fail_msg("%s", uk_error_message());
+    double eta[3];
+    assert_int_equal(uk_h5io_reader_read(rd, "eta", 2, eta, 3), UK_ERR_INPUT);
+    expect_message(res, "cannot read record 2 of series 'eta'");
+    uk_h5io_reader_close(&rd);
+    remove(res);
+    rmdir(dir);
+    free(res);
+    free(path);
+    free(dir);
+    uk_mesh_destroy(&m);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -598,6 +661,7 @@ int main(void)
         cmocka_unit_test(test_particle_limit),
         cmocka_unit_test(test_many_probes),
         cmocka_unit_test(test_messages),
+        cmocka_unit_test(test_checksums),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

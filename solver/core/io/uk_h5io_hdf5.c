@@ -183,13 +183,18 @@ int uk_h5_dataset_write(hid_t loc, const char *name, hid_t filetype, hid_t memty
                         const hsize_t *dims, const void *buf, const char *file, hid_t *out_ds)
 {
     int status = UK_OK;
-    hid_t space = -1, ds = -1;
+    hid_t space = -1, ds = -1, dcpl = -1;
     hsize_t count = 1;
     for (int i = 0; i < rank; i++) count *= dims[i];
     H5_CHECK_GOTO((space = H5Screate_simple(rank, dims, NULL)) >= 0, UK_ERR_LIB,
                   "%s: cannot make a dataspace for '%s'", file, name);
-    H5_CHECK_GOTO((ds = H5Dcreate2(loc, name, filetype, space, H5P_DEFAULT, H5P_DEFAULT,
-                                   H5P_DEFAULT)) >= 0,
+    /* one chunk holding the whole dataset, with a Fletcher-32 checksum: a
+     * damaged case file fails to read instead of reading wrong (HDF5 can
+     * chunk no empty dataset: those stay contiguous) */
+    H5_CHECK_GOTO((dcpl = H5Pcreate(H5P_DATASET_CREATE)) >= 0 &&
+                      (count == 0 || (H5Pset_chunk(dcpl, rank, dims) >= 0 && H5Pset_fletcher32(dcpl) >= 0)),
+                  UK_ERR_LIB, "%s: cannot set the checksum of '%s'", file, name);
+    H5_CHECK_GOTO((ds = H5Dcreate2(loc, name, filetype, space, H5P_DEFAULT, dcpl, H5P_DEFAULT)) >= 0,
                   UK_ERR_IO, "%s: cannot create dataset '%s'", file, name);
     if (count > 0)
         H5_CHECK_GOTO(H5Dwrite(ds, memtype, H5S_ALL, H5S_ALL, H5P_DEFAULT, buf) >= 0, UK_ERR_IO,
@@ -199,6 +204,7 @@ int uk_h5_dataset_write(hid_t loc, const char *name, hid_t filetype, hid_t memty
         ds = -1;
     }
 cleanup:
+    uk_h5_close(dcpl);
     uk_h5_close(ds);
     uk_h5_close(space);
     return status;
