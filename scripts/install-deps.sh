@@ -14,6 +14,8 @@ packages=(
   libcmocka-dev                        # unit tests
   libplplot-dev plplot-driver-cairo    # PNG plots
   python3 python3-vtk9                 # tests read VTK files back with VTK's own reader
+  hdf5-tools                           # h5diff: scripts/thread-dependence.sh
+  clang libclang-rt-14-dev             # libFuzzer targets (fuzz/run.sh)
 )
 
 missing=()
