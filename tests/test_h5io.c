@@ -15,17 +15,11 @@
 #include "uk_roof.h"
 
 
-/* A tetrahedron, outward oriented, one triangle per tag. */
+/* The support's tetrahedron with a value that needs all 17 digits. */
 static uk_mesh *tetra(void)
 {
-    static const double x[12] = {0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1};
-    static const int32_t t[12] = {0, 2, 1, 0, 1, 3, 0, 3, 2, 1, 2, 3};
-    uk_mesh *m = NULL;
-    assert_int_equal(uk_mesh_create(4, 4, &m), UK_OK);
-    memcpy(m->nodes, x, sizeof x);
-    memcpy(m->tris, t, sizeof t);
-    for (int i = 0; i < 4; i++) m->tags[i] = i; /* wall, bottom, surface, roof */
-    m->nodes[1] = 1.0 / 3.0; /* a value that needs all 17 digits */
+    uk_mesh *m = uk_test_tetra();
+    m->nodes[1] = 1.0 / 3.0;
     return m;
 }
 

@@ -23,17 +23,6 @@
 #include "uk_roof_pack.h"
 #include "uk_scene.h"
 
-static uk_mesh *tetra(void)
-{
-    static const double x[12] = {0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1};
-    static const int32_t t[12] = {0, 2, 1, 0, 1, 3, 0, 3, 2, 1, 2, 3};
-    uk_mesh *m = NULL;
-    assert_int_equal(uk_mesh_create(4, 4, &m), UK_OK);
-    memcpy(m->nodes, x, sizeof x);
-    memcpy(m->tris, t, sizeof t);
-    for (int i = 0; i < 4; i++) m->tags[i] = i;
-    return m;
-}
 
 /* One line, naming `path`. */
 static void expect_message(const char *path, const char *cause)
@@ -51,7 +40,7 @@ static void test_rank_20(void **state)
     (void)state;
     char *dir = uk_test_tmpdir();
     char *path = uk_test_join(dir, "case.h5");
-    uk_mesh *m = tetra(), *m2 = NULL;
+    uk_mesh *m = uk_test_tetra(), *m2 = NULL;
     assert_int_equal(uk_h5io_case_write(path, m, NULL, "x: 1\n", "x.yaml"), UK_OK);
     hid_t f = H5Fopen(path, H5F_ACC_RDWR, H5P_DEFAULT);
     assert_true(f >= 0);
@@ -88,7 +77,7 @@ static void test_vlen_utf8_strings(void **state)
     (void)state;
     char *dir = uk_test_tmpdir();
     char *path = uk_test_join(dir, "case.h5");
-    uk_mesh *m = tetra(), *m2 = NULL;
+    uk_mesh *m = uk_test_tetra(), *m2 = NULL;
     assert_int_equal(uk_h5io_case_write(path, m, NULL, "old\n", "x.yaml"), UK_OK);
     /* rewrite /scene/text and tag_names as h5py writes a Python str */
     const char *text = "tank: {shape: cylinder} # 浮き屋根\n";
@@ -623,7 +612,7 @@ static void test_checksums(void **state)
     (void)state;
     char *dir = uk_test_tmpdir();
     char *path = uk_test_join(dir, "case.h5");
-    uk_mesh *m = tetra(), *m2 = NULL;
+    uk_mesh *m = uk_test_tetra(), *m2 = NULL;
     assert_int_equal(uk_h5io_case_write(path, m, NULL, "x: 1\n", "x.yaml"), UK_OK);
     flip_at(path, chunk_address(path, "/mesh/nodes") + 9); /* one bit of node 0's y */
     assert_int_equal(uk_h5io_case_read(path, &m2, NULL, NULL, NULL), UK_ERR_INPUT);

@@ -83,3 +83,15 @@ void uk_test_roof_view(uk_roof *roof, size_t n, double *positions, double *radii
     roof->n_layers = nl;
     roof->footprint_area = footprint_area;
 }
+
+uk_mesh *uk_test_tetra(void)
+{
+    static const double x[12] = {0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1};
+    static const int32_t t[12] = {0, 2, 1, 0, 1, 3, 0, 3, 2, 1, 2, 3};
+    uk_mesh *m = NULL;
+    assert_int_equal(uk_mesh_create(4, 4, &m), 0);
+    memcpy(m->nodes, x, sizeof x);
+    memcpy(m->tris, t, sizeof t);
+    for (int i = 0; i < 4; i++) m->tags[i] = i;
+    return m;
+}

@@ -5,12 +5,16 @@
 #include <stddef.h>
 #include <stdint.h>
 
+#include "uk_mesh.h"
 #include "uk_roof.h"
 
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
 #include <cmocka.h>
+
+/* A unit tetrahedron, outward oriented, one triangle per tag (wall, bottom, surface, roof). */
+uk_mesh *uk_test_tetra(void);
 
 /* A fresh empty folder under the system temp dir; the returned string is static per call site copy. */
 char *uk_test_tmpdir(void);
