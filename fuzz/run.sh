@@ -12,7 +12,7 @@ mkdir -p "$out/corpus-scene" "$out/corpus-excite"
 flags=(-g -O1 -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined -std=c11 -D_GNU_SOURCE
        -Isolver/core/base -Isolver/core/input)
 lib=(solver/core/base/uk_error.c solver/core/input/uk_scene.c solver/core/input/uk_scene_yaml.c
-     solver/core/input/uk_excite.c)
+     solver/core/input/uk_excite.c solver/core/input/uk_motion.c)
 for t in scene excite; do
   "$cc" "${flags[@]}" "fuzz/fuzz_$t.c" "${lib[@]}" -lcyaml -lyaml -lm -o "$out/fuzz_$t"
 done

@@ -2,19 +2,25 @@
 # Install the Debian packages ukiyane needs, when they are missing.
 # Usage: scripts/install-deps.sh [--check]
 #   --check  only report what is missing (exit 1 if anything is).
+# A need with several providers is checked as a capability, not a package:
+# the tests need a python3 (Debian's, UK_PYTHON) that imports vtk, which
+# python3-vtk9 and python3-paraview both give (they conflict: installing one
+# removes the other).  Nothing is installed that would remove an installed
+# package: apt-get simulates first, and a removal stops the script.
 set -euo pipefail
+python="${UK_PYTHON:-/usr/bin/python3}"
 
 packages=(
   cmake make gcc pkg-config            # build
   libgmsh-dev                          # mesher (gmsh C API)
   libcyaml-dev libyaml-dev             # scene files
   libhdf5-dev                          # case and results files
+  hdf5-tools                           # h5dump, h5diff: scripts/roofed-frequency.py (make bench), scripts/thread-dependence.sh
   liblapacke-dev libopenblas-dev       # dense LU for the BEM
   libsuitesparse-dev libarpack2-dev    # the linear roof: sparse Cholesky (CHOLMOD), Lanczos modes (ARPACK)
   libcmocka-dev                        # unit tests
   libplplot-dev plplot-driver-cairo    # PNG plots
-  python3 python3-vtk9                 # tests read VTK files back with VTK's own reader
-  hdf5-tools                           # h5diff: scripts/thread-dependence.sh
+  python3                              # scripts, benchmarks
   clang libclang-rt-14-dev             # libFuzzer targets (fuzz/run.sh)
 )
 
@@ -24,6 +30,11 @@ for p in "${packages[@]}"; do
     missing+=("$p")
   fi
 done
+
+# tests read VTK files back with VTK's own reader: any provider of "import vtk" will do
+if ! "$python" -c 'import vtk' > /dev/null 2>&1; then
+  missing+=(python3-vtk9)
+fi
 
 if [ ${#missing[@]} -eq 0 ]; then
   exit 0
@@ -40,7 +51,14 @@ if [ "$(id -u)" -ne 0 ]; then
   exit 1
 fi
 
-echo "ukiyane: installing Debian packages: ${missing[*]}"
 export DEBIAN_FRONTEND=noninteractive
 apt-get update -qq
+# what apt would remove to install them: nothing, or stop
+removed=$(apt-get -s install --no-install-recommends "${missing[@]}" | sed -n 's/^Remv \([^ ]*\).*/\1/p' | tr '\n' ' ')
+if [ -n "$removed" ]; then
+  echo "ukiyane: installing ${missing[*]} would remove the installed package(s) ${removed% }; nothing installed" >&2
+  echo "ukiyane: install what is missing by hand (for VTK's python: python3-vtk9, or python3-paraview, which also gives it)" >&2
+  exit 1
+fi
+echo "ukiyane: installing Debian packages: ${missing[*]}"
 apt-get install -y -qq --no-install-recommends "${missing[@]}"
