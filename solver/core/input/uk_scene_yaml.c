@@ -3,6 +3,7 @@
 #include <cyaml/cyaml.h>
 #include <yaml.h>
 
+#include <malloc.h>
 #include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -443,11 +444,19 @@ static void collect_log(cyaml_log_t level, void *ctx, const char *fmt, va_list a
     if (b->len > sizeof b->text - 1) b->len = sizeof b->text - 1;
 }
 
+/* libcyaml grows a sequence one entry at a time: a block that has room is
+ * kept, one that has none at least doubles, so a list of n entries costs O(n)
+ * copying rather than O(n^2) (64k probes) whatever realloc does. */
 static void *plain_alloc(void *ctx, void *ptr, size_t size)
 {
     if (size == 0) {
         free(ptr);
         return NULL;
+    }
+    if (ptr) {
+        size_t have = malloc_usable_size(ptr);
+        if (size <= have) return ptr;
+        if (size < 2 * have) size = 2 * have;
     }
     return realloc(ptr, size);
 }
