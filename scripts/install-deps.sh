@@ -15,12 +15,13 @@ packages=(
   libgmsh-dev                          # mesher (gmsh C API)
   libcyaml-dev libyaml-dev             # scene files
   libhdf5-dev                          # case and results files
-  hdf5-tools                           # h5dump: scripts/roofed-frequency.py reads a case file (make bench), tests/cli_summary.sh a results file
+  hdf5-tools                           # h5dump, h5diff: scripts/roofed-frequency.py (make bench), tests/cli_summary.sh, scripts/thread-dependence.sh
   liblapacke-dev libopenblas-dev       # dense LU for the BEM
   libsuitesparse-dev libarpack2-dev    # the linear roof: sparse Cholesky (CHOLMOD), Lanczos modes (ARPACK)
   libcmocka-dev                        # unit tests
   libplplot-dev plplot-driver-cairo    # PNG plots
   python3                              # scripts, benchmarks
+  clang libclang-rt-14-dev             # libFuzzer targets (fuzz/run.sh)
 )
 
 missing=()

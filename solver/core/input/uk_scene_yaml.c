@@ -3,6 +3,7 @@
 #include <cyaml/cyaml.h>
 #include <yaml.h>
 
+#include <malloc.h>
 #include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -226,6 +227,7 @@ static const cyaml_schema_field_t mesh_fields[] = {
     CYAML_FIELD_FLOAT("size", OPT, uk_mesh_settings, size),
     CYAML_FIELD_FLOAT("surface_size", OPT, uk_mesh_settings, surface_size),
     CYAML_FIELD_FLOAT("gap_size", OPT, uk_mesh_settings, gap_size),
+    CYAML_FIELD_INT("max_elements", OPT, uk_mesh_settings, max_elements),
     CYAML_FIELD_END};
 
 static const cyaml_schema_field_t component_fields[] = {
@@ -316,6 +318,7 @@ static const cyaml_schema_field_t roof_fields[] = {
     CYAML_FIELD_FLOAT("cutoff_frequency", OPT, uk_roof_settings, cutoff_frequency),
     CYAML_FIELD_FLOAT("strain_limit", OPT, uk_roof_settings, strain_limit),
     CYAML_FIELD_FLOAT("rotation_limit", OPT, uk_roof_settings, rotation_limit),
+    CYAML_FIELD_INT("max_particles", OPT, uk_roof_settings, max_particles),
     CYAML_FIELD_END};
 
 static const cyaml_schema_field_t nonlinear_fields[] = {
@@ -341,6 +344,86 @@ static const cyaml_schema_field_t scene_fields[] = {
 
 static const cyaml_schema_value_t scene_schema = {CYAML_VALUE_MAPPING(CYAML_FLAG_POINTER, uk_scene, scene_fields)};
 
+/* ------------------------------------------------------------------------ */
+/* Numbers: libcyaml takes the longest prefix strtod/strtoll accept ("1,5" is
+ * 1, "0x0.6" is 0.375, "3.7" as an integer is 3), so every number key's text
+ * is checked against YAML's own syntax before libcyaml reads it.            */
+
+static int digits(const char **p)
+{
+    const char *q = *p;
+    while (**p >= '0' && **p <= '9') (*p)++;
+    return *p > q;
+}
+
+int uk_scene_yaml_number_ok(const char *text, int integer)
+{
+    const char *p = text;
+    if (*p == '+' || *p == '-') p++;
+    if (integer) { /* [-+]?(0|[1-9][0-9]*): no octal or hex look-alikes */
+        if (p[0] == '0') return p[1] == '\0';
+        return digits(&p) && *p == '\0';
+    }
+    /* [-+]?(\.[0-9]+|[0-9]+(\.[0-9]*)?)([eE][-+]?[0-9]+)? (YAML 1.2 core schema, decimal) */
+    int whole = digits(&p), frac = 0;
+    if (*p == '.') {
+        p++;
+        frac = digits(&p);
+    }
+    if (!whole && !frac) return 0;
+    if (*p == 'e' || *p == 'E') {
+        p++;
+        if (*p == '+' || *p == '-') p++;
+        if (!digits(&p)) return 0;
+    }
+    return *p == '\0';
+}
+
+/* The schema value at a location path ("roof.loads[2].x"), NULL if none. */
+static const cyaml_schema_value_t *schema_at(const cyaml_schema_field_t *fields, const char *path)
+{
+    const cyaml_schema_value_t *v = NULL;
+    const char *p = path;
+    while (*p) {
+        if (*p == '[') { /* a sequence entry */
+            if (!v || v->type != CYAML_SEQUENCE) return NULL;
+            v = v->sequence.entry;
+            p = strchr(p, ']');
+            if (!p) return NULL;
+            p++;
+        } else {
+            if (*p == '.') p++;
+            if (v) {
+                if (v->type != CYAML_MAPPING) return NULL;
+                fields = v->mapping.fields;
+            }
+            size_t n = strcspn(p, ".[");
+            const cyaml_schema_field_t *f = fields;
+            while (f->key && !(strlen(f->key) == n && strncmp(f->key, p, n) == 0)) f++;
+            if (!f->key) return NULL;
+            v = &f->value;
+            p += n;
+        }
+    }
+    return v;
+}
+
+static int check_numbers(const cyaml_schema_field_t *fields, const uk_scene *scene,
+                         const char *(*describe)(const char *))
+{
+    for (size_t i = 0; i < scene->n_locations; i++) {
+        const uk_scene_location *l = &scene->locations[i];
+        const cyaml_schema_value_t *v = l->text ? schema_at(fields, l->path) : NULL;
+        if (!v || (v->type != CYAML_FLOAT && v->type != CYAML_INT && v->type != CYAML_UINT)) continue;
+        int integer = v->type != CYAML_FLOAT;
+        if (uk_scene_yaml_number_ok(l->text, integer)) continue;
+        const char *d = describe(l->path);
+        return uk_scene_error(scene, l->path, "expected %s, got \"%s\" (not %s)", d[0] ? d : "a number", l->text,
+                              integer ? "a whole number" : "a plain decimal number");
+    }
+    return UK_OK;
+}
+
 /* libcyaml reports through a log callback: keep the error lines. */
 typedef struct {
     char text[4096];
@@ -351,16 +434,29 @@ static void collect_log(cyaml_log_t level, void *ctx, const char *fmt, va_list a
 {
     log_buffer *b = ctx;
     if (level < CYAML_LOG_ERROR || b->len >= sizeof b->text - 1) return;
-    int n = vsnprintf(b->text + b->len, sizeof b->text - b->len, fmt, args);
-    if (n > 0) b->len += (size_t)n;
+    /* each line at most 255 bytes: a long value must not push the backtrace
+     * (the key's path, hence its location) out of the buffer */
+    char line[256];
+    int n = vsnprintf(line, sizeof line, fmt, args);
+    if (n < 0) return;
+    if ((size_t)n >= sizeof line) line[sizeof line - 2] = '\n';
+    b->len += (size_t)snprintf(b->text + b->len, sizeof b->text - b->len, "%s", line);
     if (b->len > sizeof b->text - 1) b->len = sizeof b->text - 1;
 }
 
+/* libcyaml grows a sequence one entry at a time: a block that has room is
+ * kept, one that has none at least doubles, so a list of n entries costs O(n)
+ * copying rather than O(n^2) (64k probes) whatever realloc does. */
 static void *plain_alloc(void *ctx, void *ptr, size_t size)
 {
     if (size == 0) {
         free(ptr);
         return NULL;
+    }
+    if (ptr) {
+        size_t have = malloc_usable_size(ptr);
+        if (size <= have) return ptr;
+        if (size < 2 * have) size = 2 * have;
     }
     return realloc(ptr, size);
 }
@@ -478,6 +574,7 @@ int uk_scene_yaml_load(const char *text, const uk_scene *scene_for_errors,
     };
     uk_scene *scene = NULL;
     *out = NULL;
+    UK_CALL(check_numbers(scene_fields, scene_for_errors, describe));
     cyaml_err_t err = cyaml_load_data((const uint8_t *)text, strlen(text), &config, &scene_schema,
                                       (cyaml_data_t **)&scene, NULL);
     if (err != CYAML_OK) {
