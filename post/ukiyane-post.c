@@ -6,6 +6,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "uk_cli.h"
 #include "uk_error.h"
 #include "uk_h5io.h"
 #include "uk_post.h"
@@ -20,6 +21,8 @@ static const char *usage =
     "  --probe NAME:X,Y  one more wave-height probe at (X, Y) m, read from the stored surface\n"
     "  --times T1,T2,... the surface at these times (s): surface_times.csv, probes_times.csv, profiles\n"
     "  --quiet     print nothing but errors\n"
+    "  -h, --help  this text;  -V, --version  the version\n"
+    "Exit status: 0 done, 1 a runtime error (a file that cannot be read or written), 2 a usage error.\n"
     "Outputs, columns, arrays and units: docs/post.md.\n";
 
 /* "NAME:X,Y" -> name (in place), xy; 0 on success. */
@@ -84,6 +87,7 @@ int main(int argc, char **argv)
                                             {"probe", required_argument, NULL, 'p'},
                                             {"times", required_argument, NULL, 't'},
                                             {"help", no_argument, NULL, 'h'},
+                                            {"version", no_argument, NULL, 'V'},
                                             {NULL, 0, NULL, 0}};
     const char *vtk_dir = NULL, *out_dir = NULL;
     uk_vtk_encoding encoding = UK_VTK_BINARY;
@@ -97,7 +101,7 @@ int main(int argc, char **argv)
         fprintf(stderr, "ukiyane-post: out of memory\n");
         return 1;
     }
-    while ((c = getopt_long(argc, argv, "qh", options, NULL)) != -1) {
+    while ((c = uk_cli_getopt(argc, argv, "qhV", options, "ukiyane-post", stderr)) != -1) {
         switch (c) {
         case 'p':
             snprintf(given, sizeof given, "%s", optarg); /* parse_probe cuts optarg at the colon */
@@ -129,6 +133,7 @@ int main(int argc, char **argv)
             }
             break;
         case 'o': out_dir = optarg; break;
+        case 'V': uk_cli_version(stdout, "ukiyane-post"); goto done;
         case 'q': quiet = 1; break;
         case 'h': fputs(usage, stdout); goto done;
         default: fputs(usage, stderr); rc = 2; goto done;
