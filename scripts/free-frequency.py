@@ -17,24 +17,21 @@ plus 5 % of a 0.24 Hz tone) it finds 0.1395 Hz within 1.5e-4, relatively (python
 the same bias in two runs cancels in their ratio.
 No dependencies beyond python3.
 """
-import csv
+import importlib.util
 import math
+import os
 import sys
 
 
 def load(path, column, t0):
-    with open(path) as f:
-        rows = csv.reader(line for line in f if not line.startswith("#"))
-        head = next(rows)
-        if column not in head:
-            sys.exit(f"{path}: no column {column!r} (columns: {', '.join(head[1:])})")
-        j = head.index(column)
-        t, y = [], []
-        for r in rows:
-            if float(r[0]) >= t0:
-                t.append(float(r[0]))
-                y.append(float(r[j]))
-    return t, y
+    """The series of one column from t0 on (the reader of scripts/first-frequency.py)."""
+    here = os.path.dirname(os.path.abspath(__file__))
+    spec = importlib.util.spec_from_file_location("first_frequency", os.path.join(here, "first-frequency.py"))
+    ff = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(ff)
+    t, y = ff.load(path, column)
+    keep = [i for i, s in enumerate(t) if s >= t0]
+    return [t[i] for i in keep], [y[i] for i in keep]
 
 
 def solve4(A, b):
