@@ -43,9 +43,10 @@
 # and post (solve 440 s, its setup 146 s), 2.9 GB; peak wall elevation in
 # the gap 1.537 m (left, 99.5 s; right 1.451 m at 74.5 s: out/full-scale/
 # wave_heights.csv; the roofless twin 1.366 m).  The linear roof's monitor
-# flags a bond strain above roof.strain_limit (0.01) at 17.5 s, next to the
-# pontoon (docs/linear-roof.md): the results after it are outside the linear
-# roof's range.
+# flags the roof's rotation as a whole above roof.rotation_limit (0.05 rad)
+# at 64 s (docs/linear-roof.md): the 1.5 m waves tilt the roof by up to
+# 0.072 rad (ukiyane-post's summary, pitch), where the linear kinematics put
+# its rim R theta^2 / 2 = 5 cm too far out; the bond strains stay small.
 tank:
   shape: cylinder
   radius: 21.35            # m (D = 42.7 m)
