@@ -79,6 +79,23 @@ static void test_knet(void **state)
                       "c.knet:11: Sampling Freq(Hz): expected a positive frequency");
     expect_read_error(write_knet(dir, "d.knet", 20, "100Hz", "2000/8388608", NULL), UK_MOTION_KNET,
                       "d.knet:14: Scale Factor: expected a factor like 2000(gal)/8388608");
+    /* the header's duration and peak must be the data's: a file cut short, a wrong scale factor */
+    long *c = malloc(2000 * sizeof *c);
+    for (size_t i = 0; i < 2000; i++) c[i] = count_at(i);
+    expect_read_error(uk_test_write_knet_header(dir, "f.knet", c, 1200, "100Hz", "2000(gal)/8388608", NULL, "20", NULL),
+                      UK_MOTION_KNET, "f.knet:12: Duration Time(s) says 20 s, the data has 1200 samples at 100 Hz = 12 s");
+    expect_read_error(uk_test_write_knet_header(dir, "g.knet", c, 2000, "100Hz", "2000(gal)/8388608", NULL, NULL,
+                                                "812.5"),
+                      UK_MOTION_KNET, "g.knet:15: Max. Acc. (gal) says 812.5 gal, the counts times the Scale Factor");
+    expect_read_error(uk_test_write_knet_header(dir, "h.knet", c, 20, "100Hz", "2000(gal)/8388608", NULL, "short",
+                                                NULL),
+                      UK_MOTION_KNET, "h.knet:12: Duration Time(s): expected a number >= 0, got \"short\"");
+    /* within the header's rounding: the duration to a second, the peak raw or with the mean removed */
+    char *ok = uk_test_write_knet_header(dir, "i.knet", c, 1250, "100Hz", "2000(gal)/8388608", NULL, "13", NULL);
+    assert_int_equal(uk_motion_read(ok, UK_MOTION_KNET, &m), UK_OK);
+    uk_motion_destroy(&m);
+    free(ok);
+    free(c);
     expect_read_error(uk_test_write_file(dir, "e.knet", "Origin Time 2026/01/01\nLat. 42\nLongitude 144\n"),
                       UK_MOTION_KNET, "e.knet:3: K-NET header: expected \"Long.\"");
     uk_test_remove_dir(dir);

@@ -29,15 +29,31 @@ char *uk_test_write_file(const char *dir, const char *name, const char *text)
 char *uk_test_write_knet(const char *dir, const char *name, const long *counts, size_t n, const char *freq,
                          const char *scale, const char *bad)
 {
+    return uk_test_write_knet_header(dir, name, counts, n, freq, scale, bad, NULL, NULL);
+}
+
+char *uk_test_write_knet_header(const char *dir, const char *name, const long *counts, size_t n, const char *freq,
+                                const char *scale, const char *bad, const char *duration, const char *max_acc)
+{
+    /* the header's duration and peak from the data (a malformed freq or scale: 100 Hz, 1 gal a count) */
+    double f = strtod(freq, NULL), num = 1.0, den = 1.0, mean = 0.0, peak = 0.0;
+    if (!(f > 0)) f = 100.0;
+    if (sscanf(scale, "%lf(gal)/%lf", &num, &den) != 2 || !(num > 0 && den > 0)) num = den = 1.0;
+    for (size_t i = 0; i < n; i++) mean += (double)counts[i] / (double)(n ? n : 1);
+    for (size_t i = 0; i < n; i++) peak = fmax(peak, fabs((double)counts[i] - mean) * num / den);
+    char dur_text[32], acc_text[32];
+    snprintf(dur_text, sizeof dur_text, "%.0f", (double)n / f);
+    snprintf(acc_text, sizeof acc_text, "%.3f", peak);
     static const char *head =
         "Origin Time       2026/01/01 00:00:00\nLat.              42.000\nLong.             144.000\n"
         "Depth. (km)       25\nMag.              8.0\nStation Code      TEST01\nStation Lat.      42.640\n"
         "Station Long.     141.600\nStation Height(m) 5\nRecord Time       2026/01/01 00:00:30\n"
-        "Sampling Freq(Hz) %s\nDuration Time(s)  1\nDir.              E-W\nScale Factor      %s\n"
-        "Max. Acc. (gal)   1.0\nLast Correction   2026/01/01 00:00:30\nMemo.\n";
+        "Sampling Freq(Hz) %s\nDuration Time(s)  %s\nDir.              E-W\nScale Factor      %s\n"
+        "Max. Acc. (gal)   %s\nLast Correction   2026/01/01 00:00:30\nMemo.\n";
     size_t cap = 4096 + 12 * n;
     char *text = malloc(cap);
-    size_t len = (size_t)snprintf(text, cap, head, freq, scale);
+    size_t len = (size_t)snprintf(text, cap, head, freq, duration ? duration : dur_text, scale,
+                                  max_acc ? max_acc : acc_text);
     for (size_t i = 0; i < n; i++) {
         if (bad && i == 13) len += (size_t)snprintf(text + len, cap - len, "%8s", bad);
         else len += (size_t)snprintf(text + len, cap - len, "%8ld", counts[i]);

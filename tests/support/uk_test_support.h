@@ -27,6 +27,10 @@ char *uk_test_write_file(const char *dir, const char *name, const char *text);
  * not NULL, replaces the token of sample 13.  Returns the path (malloc'ed). */
 char *uk_test_write_knet(const char *dir, const char *name, const long *counts, size_t n, const char *freq,
                          const char *scale, const char *bad);
+/* The same with the header's `Duration Time(s)` and `Max. Acc. (gal)` given
+ * (text, NULL: the data's own, n / f and the peak with the mean removed). */
+char *uk_test_write_knet_header(const char *dir, const char *name, const long *counts, size_t n, const char *freq,
+                                const char *scale, const char *bad, const char *duration, const char *max_acc);
 
 /* Remove the folder dir (from uk_test_tmpdir) with everything in it, and free dir. */
 void uk_test_remove_dir(char *dir);

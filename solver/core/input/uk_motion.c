@@ -83,9 +83,38 @@ static const char *const knet_labels[17] = {
     "Station Height(m)", "Record Time", "Sampling Freq(Hz)", "Duration Time(s)", "Dir.", "Scale Factor",
     "Max. Acc. (gal)", "Last Correction", "Memo."};
 
+/* The header's Duration Time and Max. Acc. against the counts read: a file
+ * cut short, or a Scale Factor that is not the data's, fails here rather than
+ * driving a run with a wrong record.  NIED prints the duration in whole
+ * seconds (1 s + one sample of slack) and the peak to 0.001 gal, of the
+ * record with its mean (offset) removed; the raw peak is accepted as well
+ * (2 % + 0.01 gal). */
+static int knet_header_agrees(const reader *r, const uk_motion *m, double duration, int duration_line,
+                              double max_acc, int max_acc_line)
+{
+    const double span = (double)m->n * m->dt;
+    UK_CHECK(fabs(span - duration) <= 1.0 + m->dt, UK_ERR_INPUT,
+             "%s:%d: Duration Time(s) says %g s, the data has %zu samples at %g Hz = %g s (a file cut short, or a "
+             "wrong header)", r->path, duration_line, duration, m->n, 1.0 / m->dt, span);
+    double mean = 0.0, raw = 0.0, centred = 0.0;
+    for (size_t i = 0; i < m->n; i++) mean += m->a[i];
+    mean /= (double)(m->n ? m->n : 1);
+    for (size_t i = 0; i < m->n; i++) {
+        raw = fmax(raw, fabs(m->a[i]));
+        centred = fmax(centred, fabs(m->a[i] - mean));
+    }
+    const double tol = 0.02 * max_acc + 0.01;
+    UK_CHECK(fabs(centred - max_acc) <= tol || fabs(raw - max_acc) <= tol, UK_ERR_INPUT,
+             "%s:%d: Max. Acc. (gal) says %g gal, the counts times the Scale Factor peak at %.4g gal (%.4g with the "
+             "mean removed): the Scale Factor or the data is not this record's", r->path, max_acc_line, max_acc, raw,
+             centred);
+    return UK_OK;
+}
+
 static int read_knet(reader *r, uk_motion *m)
 {
-    double freq = 0.0, num = 0.0, den = 0.0;
+    double freq = 0.0, num = 0.0, den = 0.0, duration = 0.0, max_acc = 0.0;
+    int duration_line = 0, max_acc_line = 0;
     for (int k = 0; k < 17; k++) {
         int got = next_line(r);
         if (got < 0) return got;
@@ -115,6 +144,12 @@ static int read_knet(reader *r, uk_motion *m)
             }
             UK_CHECK(ok, UK_ERR_INPUT, "%s:%d: Scale Factor: expected a factor like 2000(gal)/8388608, got \"%s\"",
                      r->path, r->lineno, v);
+        } else if (k == 11 || k == 14) { /* Duration Time(s) "300", Max. Acc. (gal) "812.345": checked below */
+            double x;
+            UK_CHECK(whole_double(v, &x) && x >= 0, UK_ERR_INPUT, "%s:%d: %s: expected a number >= 0, got \"%s\"",
+                     r->path, r->lineno, knet_labels[k], v);
+            if (k == 11) duration = x, duration_line = r->lineno;
+            else max_acc = x, max_acc_line = r->lineno;
         }
     }
     m->dt = 1.0 / freq;
@@ -134,7 +169,8 @@ static int read_knet(reader *r, uk_motion *m)
             UK_CALL(push(m, &cap, (double)m->n * m->dt, (double)c * factor));
         }
     }
-    return got;
+    if (got < 0) return got;
+    return knet_header_agrees(r, m, duration, duration_line, max_acc, max_acc_line);
 }
 
 /* ------------------------------------------------------------------------ */
