@@ -137,7 +137,15 @@ k = t.index(min(t, key=lambda x: abs(x - r["bond_compression"]["time"])))
 assert same(bf[k * B + r["bond_compression"]["bond"]], bf[lo])
 seal = numbers("seal_force_max")
 assert same(r["seal_force_max"]["value"], max(seal)) and max(seal) > 0
-assert s["periods"]["source"].startswith("linear theory of the bare tank")
+# T1 from the BEM with the roof's mass on the surface: the heavy seed roof lengthens it by
+# 9 % over the bare tank's; against the limp-membrane theory (uniform areal mass) within 1 %
+p = s["periods"]
+assert p["source"].startswith("BEM") and "roof's mass" in p["source"], p["source"]
+import math
+k, h, g = 1.841183781 / 0.5, 0.5, 9.81
+bare = 2 * math.pi / math.sqrt(g * k * math.tanh(k * h))
+assert p["T"][0] > 1.05 * bare, (p["T"][0], bare)
+assert abs(p["T"][0] - p["T1_limp_roof"]) < 0.01 * p["T1_limp_roof"], (p["T"][0], p["T1_limp_roof"])
 print("ok")
 PY
 check 'grep -q "^ok" "$tmp/py.log"' "roof summary fields"

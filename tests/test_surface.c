@@ -279,6 +279,42 @@ static void test_surface_frequencies(void **state)
     teardown(&f);
 }
 
+/* A limp mass m (kg/m^2) over the whole surface (uk_surface_frequencies_loaded):
+ * rho (phi_t + g eta) = -m eta_tt gives omega^2 = g k tanh(k h) / (1 + (m / rho)
+ * k tanh(k h)) for each mode of the box; m = 40 kg/m^2 lowers the first by 5.6 %. */
+static void test_surface_frequencies_loaded(void **state)
+{
+    (void)state;
+    fixture f;
+    setup(&f, "tank: {shape: box, length: 1.0, width: 0.4, liquid_depth: 0.5, height: 0.8}\n"
+              "mesh: {size: 0.05}\ntime: {end: 10, step: 0.01}\n");
+    const size_t ns = uk_surface_count(f.surf);
+    double *m = malloc(ns * sizeof *m), omega[4], bare[4];
+    for (size_t i = 0; i < ns; i++) m[i] = 40.0;
+    size_t n = 0, nb = 0;
+    if (uk_surface_frequencies_loaded(f.surf, m, 4, omega, &n) != UK_OK) fail_msg("%s", uk_error_message());
+    assert_int_equal(uk_surface_frequencies(f.surf, 4, bare, &nb), UK_OK);
+    assert_int_equal(n, 4);
+    const double k[3] = {M_PI, 2.0 * M_PI, M_PI / 0.4}, rho = f.scene->liquid.density;
+    for (int i = 0; i < 3; i++) {
+        double kt = k[i] * tanh(k[i] * 0.5), w = sqrt(9.81 * kt / (1.0 + 40.0 / rho * kt));
+        printf("  loaded box mode %d: omega %.5f rad/s, theory %.5f, error %+.3f %% (bare %.5f)\n", i + 1, omega[i], w,
+               100 * (omega[i] - w) / w, bare[i]);
+        /* the bare surface's tolerances (above): the mass changes the weighting, not the mesh */
+        assert_true(fabs(omega[i] - w) / w < (i == 0 ? 0.003 : 0.01));
+        assert_true(omega[i] < bare[i]);
+    }
+    /* a massless load is the bare surface exactly */
+    for (size_t i = 0; i < ns; i++) m[i] = 0.0;
+    assert_int_equal(uk_surface_frequencies_loaded(f.surf, m, 4, omega, &n), UK_OK);
+    for (int i = 0; i < 4; i++) assert_true(fabs(omega[i] - bare[i]) <= 1e-12 * bare[i]);
+    /* a negative mass is refused */
+    m[3] = -1.0;
+    assert_int_equal(uk_surface_frequencies_loaded(f.surf, m, 4, omega, &n), UK_ERR_INPUT);
+    free(m);
+    teardown(&f);
+}
+
 /* Vertical excitation at twice the first frequency (Mathieu): with
  * eta'' + mu eta' + w^2 (1 + eps sin 2wt) eta = 0 the first tongue grows at
  * eps w / 4 against the damping's mu / 2, so it grows only for eps > 2 mu / w. */
@@ -380,6 +416,7 @@ int main(void)
         cmocka_unit_test(test_seed_validation_forced),
         cmocka_unit_test(test_box_frequency),
         cmocka_unit_test(test_surface_frequencies),
+        cmocka_unit_test(test_surface_frequencies_loaded),
         cmocka_unit_test(test_parametric_threshold),
         cmocka_unit_test(test_dt_at_stability_limit),
         cmocka_unit_test(test_shallow_tank),

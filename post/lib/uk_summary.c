@@ -56,6 +56,7 @@ typedef struct {
     double omega[N_FREQ]; /* rad/s ascending */
     const char *period_source;
     double omega_limp; /* rad/s, the first frequency with the roof as a limp membrane (0: none) */
+    double omega_bare; /* rad/s, the bare tank's first frequency, the code estimates' (0: none) */
     /* the input */
     int comp_present[N_COMP];
     double periods[N_PERIODS];
@@ -143,6 +144,113 @@ cleanup:
 
 /* ---- sloshing periods -------------------------------------------------------------------- */
 
+/* The roofed mesh for the loaded-surface eigenproblem: the roof's wetted
+ * bottom (|n_z| > 1/2) becomes surface carrying the roof's mass, its edge a
+ * fixed wall (the roof's sway left out).  Each particle's mass goes to the
+ * bottom triangle under it, shared by its barycentric weights (the nearest
+ * bottom node when it lies over none); node masses over node areas (a third
+ * of each bottom triangle's horizontal area) give areal_mass [n_nodes]. */
+static int roof_loaded_mesh(const uk_mesh *mesh, const uk_roof *roof, double density, uk_mesh **out,
+                            double **areal_mass)
+{
+    int status = UK_OK;
+    uk_mesh *m = NULL;
+    const size_t N = mesh->n_nodes;
+    double *area = calloc(N, sizeof *area), *mass = calloc(N, sizeof *mass);
+    *areal_mass = NULL;
+    UK_CHECK_GOTO(area && mass, UK_ERR_NOMEM, "out of memory");
+    UK_CALL_GOTO(uk_mesh_create(N, mesh->n_tris, &m));
+    memcpy(m->nodes, mesh->nodes, 3 * N * sizeof *m->nodes);
+    memcpy(m->tris, mesh->tris, 3 * mesh->n_tris * sizeof *m->tris);
+    for (size_t t = 0; t < mesh->n_tris; t++) {
+        m->tags[t] = mesh->tags[t];
+        if (mesh->tags[t] != UK_TAG_ROOF) continue;
+        double n[3], a;
+        uk_mesh_triangle_normal(mesh, t, n, &a);
+        int bottom = fabs(n[2]) > 0.5;
+        m->tags[t] = bottom ? UK_TAG_SURFACE : UK_TAG_WALL;
+        for (int k = 0; bottom && k < 3; k++) area[mesh->tris[3 * t + k]] += a * fabs(n[2]) / 3.0;
+    }
+    for (size_t i = 0; i < roof->n; i++) {
+        const double px = roof->positions[3 * i], py = roof->positions[3 * i + 1];
+        const double mi = uk_roof_particle_mass(density, roof->radii[i]);
+        int placed = 0;
+        for (size_t t = 0; t < mesh->n_tris && !placed; t++) {
+            if (mesh->tags[t] != UK_TAG_ROOF || m->tags[t] != UK_TAG_SURFACE) continue;
+            const int32_t *v = mesh->tris + 3 * t;
+            const double *a = mesh->nodes + 3 * v[0], *b = mesh->nodes + 3 * v[1], *c = mesh->nodes + 3 * v[2];
+            double det = (b[0] - a[0]) * (c[1] - a[1]) - (c[0] - a[0]) * (b[1] - a[1]);
+            if (det == 0.0) continue;
+            double l1 = ((px - a[0]) * (c[1] - a[1]) - (c[0] - a[0]) * (py - a[1])) / det;
+            double l2 = ((b[0] - a[0]) * (py - a[1]) - (px - a[0]) * (b[1] - a[1])) / det, l0 = 1.0 - l1 - l2;
+            const double eps = -1e-12;
+            if (l0 < eps || l1 < eps || l2 < eps) continue;
+            mass[v[0]] += mi * l0;
+            mass[v[1]] += mi * l1;
+            mass[v[2]] += mi * l2;
+            placed = 1;
+        }
+        if (placed) continue;
+        size_t best = N;
+        double d_best = INFINITY;
+        for (size_t j = 0; j < N; j++) {
+            if (area[j] <= 0.0) continue;
+            double dx = mesh->nodes[3 * j] - px, dy = mesh->nodes[3 * j + 1] - py, d = dx * dx + dy * dy;
+            if (d < d_best) d_best = d, best = j;
+        }
+        UK_CHECK_GOTO(best < N, UK_ERR_INPUT, "the roof triangles have no bottom to carry the roof's mass");
+        mass[best] += mi;
+    }
+    for (size_t j = 0; j < N; j++) mass[j] = area[j] > 0.0 ? mass[j] / area[j] : 0.0;
+    *out = m;
+    m = NULL;
+    *areal_mass = mass;
+    mass = NULL;
+cleanup:
+    uk_mesh_destroy(&m);
+    free(area);
+    free(mass);
+    return status;
+}
+
+/* The lowest frequencies of the BEM surface, with the roof's mass on it when
+ * there is a roof (uk_surface_frequencies_loaded). */
+static int bem_frequencies(summary *s, int roofed)
+{
+    const uk_summary_input *in = s->in;
+    int status = UK_OK;
+    uk_mesh *loaded = NULL;
+    uk_surface *surf = NULL;
+    double *node_mass = NULL, *surface_mass = NULL;
+    if (roofed) UK_CALL_GOTO(roof_loaded_mesh(in->mesh, in->roof, in->scene->roof.density, &loaded, &node_mass));
+    UK_CALL_GOTO(uk_setup_surface(in->scene, roofed ? loaded : in->mesh, &surf));
+    if (roofed) {
+        /* the surface nodes are copies of mesh nodes: the areal mass of the node at the same place */
+        const size_t ns = uk_surface_count(surf);
+        const double *xs = uk_surface_positions(surf);
+        UK_CHECK_GOTO((surface_mass = calloc(ns, sizeof *surface_mass)) != NULL, UK_ERR_NOMEM, "out of memory");
+        for (size_t k = 0; k < ns; k++)
+            for (size_t j = 0; j < loaded->n_nodes; j++) {
+                const double *x = loaded->nodes + 3 * j;
+                if (x[0] == xs[3 * k] && x[1] == xs[3 * k + 1] && x[2] == xs[3 * k + 2]) {
+                    surface_mass[k] = node_mass[j];
+                    break;
+                }
+            }
+    }
+    UK_CALL_GOTO(uk_surface_frequencies_loaded(surf, surface_mass, N_FREQ, s->omega, &s->n_freq));
+    s->period_source = roofed ? "BEM: eigenvalues of the discrete linear surface operator with the roof's mass on "
+                                "its wetted bottom (its stiffness and sway left out)"
+                              : "BEM: eigenvalues of the discrete linear surface operator";
+cleanup:
+    uk_surface_destroy(&surf);
+    uk_mesh_destroy(&loaded);
+    free(node_mass);
+    free(surface_mass);
+    if (status != UK_OK) return uk_error_prefix("%s: the sloshing periods from the BEM", in->path);
+    return UK_OK;
+}
+
 static int sloshing_periods(summary *s)
 {
     const uk_summary_input *in = s->in;
@@ -152,19 +260,16 @@ static int sloshing_periods(summary *s)
         roof_tris += in->mesh->tags[t] == UK_TAG_ROOF;
         surface_tris += in->mesh->tags[t] == UK_TAG_SURFACE;
     }
-    if (sc->fluid == UK_FLUID_BEM && !roof_tris && surface_tris) {
-        uk_surface *surf = NULL;
-        int status = uk_setup_surface(sc, in->mesh, &surf);
-        if (status == UK_OK) status = uk_surface_frequencies(surf, N_FREQ, s->omega, &s->n_freq);
-        uk_surface_destroy(&surf);
-        if (status != UK_OK) return uk_error_prefix("%s: the sloshing periods from the BEM", in->path);
-        s->period_source = "BEM: eigenvalues of the discrete linear surface operator";
-        return UK_OK;
-    }
+    if (sc->fluid == UK_FLUID_BEM && (surface_tris || roof_tris) && (!roof_tris || in->roof))
+        UK_CALL(bem_frequencies(s, roof_tris > 0));
+    if (s->n_freq && !roof_tris) s->omega_bare = s->omega[0];
     if (sc->tank.shape == UK_TANK_CYLINDER || sc->tank.shape == UK_TANK_BOX) {
-        UK_CALL(uk_theory_first_frequency(sc, &s->omega[0]));
-        s->n_freq = 1;
-        s->period_source = roof_tris ? "linear theory of the bare tank (the roof left out)" : "linear theory";
+        if (!s->omega_bare) UK_CALL(uk_theory_first_frequency(sc, &s->omega_bare));
+        if (!s->n_freq) {
+            s->omega[0] = s->omega_bare;
+            s->n_freq = 1;
+            s->period_source = roof_tris ? "linear theory of the bare tank (the roof left out)" : "linear theory";
+        }
         const uk_roof *r = in->roof;
         if (r && r->footprint_area > 0 && sc->tank.liquid_depth > r->draft) {
             /* the roof as a limp membrane of its areal mass over the footprint (docs/coupling.md, section 9) */
@@ -238,9 +343,10 @@ static int spectra(summary *s)
          T_MAX);
 
     /* the code estimates: cylinders (the formulas' tank) */
-    if (sc->tank.shape == UK_TANK_CYLINDER && s->n_freq > 0) {
+    if (sc->tank.shape == UK_TANK_CYLINDER && s->omega_bare > 0) {
+        /* the codes' T1 is the bare tank's, roof or not */
         const double R = sc->tank.radius, D = 2 * R, H = sc->tank.liquid_depth, g = sc->gravity;
-        const double w1 = s->omega[0], T1 = 2 * M_PI / w1;
+        const double w1 = s->omega_bare, T1 = 2 * M_PI / w1;
         const double eps1 = uk_theory_j1prime_root(1);
         uk_spectrum_point best = {0}, p;
         for (int c = 0; c < N_COMP; c++) {
@@ -552,13 +658,15 @@ static int write_json(const summary *s)
     num(f, isfinite(c) ? free0 - c : NAN);
     fprintf(f, ", \"overtopping\": %s},\n", isfinite(c) && c > free0 ? "true" : "false");
     fputs("  \"periods\": {\"source\": ", f);
-    json_string(f, s->n_freq ? s->period_source : "none (a geo tank with a roof)");
+    json_string(f, s->n_freq ? s->period_source : "none (no BEM liquid, and not a cylinder or a box)");
     fputs(", \"omega\": [", f);
     for (size_t i = 0; i < s->n_freq; i++) fprintf(f, "%s%.10g", i ? ", " : "", s->omega[i]);
     fputs("], \"T\": [", f);
     for (size_t i = 0; i < s->n_freq; i++) fprintf(f, "%s%.10g", i ? ", " : "", 2 * M_PI / s->omega[i]);
     fputs("], \"T1_limp_roof\": ", f);
     num(f, s->omega_limp > 0 ? 2 * M_PI / s->omega_limp : NAN);
+    fputs(", \"T1_bare\": ", f);
+    num(f, s->omega_bare > 0 ? 2 * M_PI / s->omega_bare : NAN);
     fputs("},\n  \"spectra\": ", f);
     if (s->have_spectra)
         fprintf(f, "{\"file\": \"response_spectra.csv\", \"damping\": [0.005, 0.01], \"T_min\": %g, \"T_max\": %g, "
@@ -569,7 +677,7 @@ static int write_json(const summary *s)
     fputs(",\n  \"estimates\": ", f);
     if (s->have_estimates) {
         fprintf(f, "{\n    \"component\": \"%s\", \"T1\": %.10g, \"simulated_peak\": ", comp_name[s->comp],
-                2 * M_PI / s->omega[0]);
+                2 * M_PI / s->omega_bare);
         num(f, s->sim_peak);
         fprintf(f, ",\n    \"api650\": {\"Ks\": %.10g, \"Tc\": %.10g, \"Af\": %.10g, \"delta_s\": %.10g},\n", s->ks,
                 s->tc, s->af, s->delta_s);
@@ -679,8 +787,11 @@ static int write_md(const summary *s)
         if (s->omega_limp > 0)
             fprintf(f, "\nWith the roof as a limp membrane of its areal mass (linear theory, docs/coupling.md section "
                        "9): T1 = %.4f s.\n", 2 * M_PI / s->omega_limp);
+        if (s->omega_bare > 0 && s->omega_bare != s->omega[0])
+            fprintf(f, "\nThe bare tank (linear theory, the code estimates' period): T1 = %.4f s.\n",
+                    2 * M_PI / s->omega_bare);
     } else {
-        fputs("Not computed (a geo tank with a roof).\n", f);
+        fputs("Not computed (no BEM liquid, and not a cylinder or a box).\n", f);
     }
     if (s->have_spectra)
         fputs("\n## Response spectra of the input\n\n`response_spectra.csv`: PSA and PSV at 0.5 % and 1 % damping, "

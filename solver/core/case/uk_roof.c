@@ -1,6 +1,7 @@
 /* uk_roof — the packed roof's particle data (the packing itself is the mesher's: mesher/lib/uk_roof_pack.c). */
 #include "uk_roof.h"
 
+#include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -49,4 +50,14 @@ size_t uk_roof_count_layer(const uk_roof *roof, int layer)
     for (size_t i = 0; i < roof->n; i++)
         if (roof->layer[i] == layer) c++;
     return c;
+}
+
+double uk_roof_particle_mass(double density, double radius)
+{
+    return 4.0 * M_PI * density * radius * radius * radius / 3.0;
+}
+
+double uk_roof_particle_inertia(double density, double radius)
+{
+    return 8.0 * M_PI * density * radius * radius * radius * radius * radius / 15.0;
 }

@@ -27,6 +27,11 @@ typedef struct uk_roof {
     int n_layers;      /* layers in the packing */
 } uk_roof;
 
+/* kg and kg m^2: a solid sphere of the roof's density (kg/m^3) and radius (m),
+ * the particles' mass and moment of inertia. */
+double uk_roof_particle_mass(double density, double radius);
+double uk_roof_particle_inertia(double density, double radius);
+
 /* Allocate an empty roof for n particles. */
 int uk_roof_create(size_t n, uk_roof **out);
 void uk_roof_destroy(uk_roof **roof);

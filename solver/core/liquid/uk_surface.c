@@ -283,14 +283,36 @@ static int cmp_real(const void *a, const void *b)
 
 int uk_surface_frequencies(const uk_surface *s, size_t max, double *omega, size_t *n)
 {
+    return uk_surface_frequencies_loaded(s, NULL, max, omega, n);
+}
+
+int uk_surface_frequencies_loaded(const uk_surface *s, const double *areal_mass, size_t max, double *omega,
+                                  size_t *n)
+{
     int status = UK_OK;
     UK_CHECK(s && omega && n && max > 0, UK_ERR_INPUT, "uk_surface_frequencies: missing argument");
     *n = 0;
     size_t ns = s->ns;
     double *a = malloc(ns * ns * sizeof *a), *wr = malloc(ns * sizeof *wr), *wi = malloc(ns * sizeof *wi);
-    double *pairs = malloc(2 * ns * sizeof *pairs);
+    double *pairs = malloc(2 * ns * sizeof *pairs), *b = NULL;
+    int *ipiv = NULL;
     UK_CHECK_GOTO(a && wr && wi && pairs, UK_ERR_NOMEM, "out of memory (%zu x %zu surface operator)", ns, ns);
     memcpy(a, s->dtn, ns * ns * sizeof *a);
+    if (areal_mass) {
+        /* a mass m on the surface: rho (phi' + g eta) = -m eta'' with eta' = D phi
+         * gives g D phi = omega^2 (I + (m/rho) D) phi, so the eigenvalues of
+         * (I + S D)^-1 D, S = diag(m/rho), are omega^2/g */
+        b = malloc(ns * ns * sizeof *b);
+        ipiv = malloc(ns * sizeof *ipiv);
+        UK_CHECK_GOTO(b && ipiv, UK_ERR_NOMEM, "out of memory (%zu x %zu loaded surface operator)", ns, ns);
+        for (size_t i = 0; i < ns; i++)
+            UK_CHECK_GOTO(isfinite(areal_mass[i]) && areal_mass[i] >= 0.0, UK_ERR_INPUT,
+                          "uk_surface_frequencies_loaded: areal mass %g kg/m^2 at surface node %zu", areal_mass[i], i);
+        for (size_t j = 0; j < ns; j++)
+            for (size_t i = 0; i < ns; i++) b[j * ns + i] = (i == j) + areal_mass[i] / s->rho * s->dtn[j * ns + i];
+        UK_CALL_GOTO(uk_dense_lu_factor((int)ns, b, (int)ns, ipiv));
+        UK_CALL_GOTO(uk_dense_lu_solve((int)ns, (int)ns, b, (int)ns, ipiv, a, (int)ns));
+    }
     UK_CALL_GOTO(uk_dense_eigenvalues((int)ns, a, (int)ns, wr, wi));
     double top = 0.0;
     for (size_t i = 0; i < ns; i++) {
@@ -314,6 +336,8 @@ int uk_surface_frequencies(const uk_surface *s, size_t max, double *omega, size_
     }
 cleanup:
     free(a);
+    free(b);
+    free(ipiv);
     free(wr);
     free(wi);
     free(pairs);

@@ -72,6 +72,13 @@ int uk_surface_stable_dt(uk_surface *s, double *dt_max);
  * beyond 1e-3 of its real part (an unstable discrete surface). */
 int uk_surface_frequencies(const uk_surface *s, size_t max, double *omega, size_t *n);
 
+/* The same with a mass areal_mass [ns] (kg/m^2, >= 0, in the order of
+ * uk_surface_positions) riding on the surface nodes without stiffness (a limp
+ * membrane: a floating roof's mass, not its bending): the eigenvalues of
+ * (I + (m/rho) D)^-1 D.  areal_mass NULL: uk_surface_frequencies. */
+int uk_surface_frequencies_loaded(const uk_surface *s, const double *areal_mass, size_t max, double *omega,
+                                  size_t *n);
+
 /* Surface nodes (BEM Dirichlet copies) and their state, for tests. */
 size_t uk_surface_count(const uk_surface *s);
 const double *uk_surface_positions(const uk_surface *s); /* [n][3] still positions */

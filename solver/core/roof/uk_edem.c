@@ -297,8 +297,8 @@ int uk_edem_create(const uk_roof *roof, const uk_edem_params *params, uk_edem **
         for (int d = 0; d < 3; d++)
             UK_CHECK_GOTO(isfinite(s->x[3 * i + d]), UK_ERR_INPUT, "edem: particle %zu has a non-finite position", i);
         s->r[i] = r;
-        s->m[i] = 4.0 * M_PI * params->density * r * r * r / 3.0;
-        s->I[i] = 8.0 * M_PI * params->density * r * r * r * r * r / 15.0;
+        s->m[i] = uk_roof_particle_mass(params->density, r);
+        s->I[i] = uk_roof_particle_inertia(params->density, r);
         s->inv_m[i] = 1.0 / s->m[i];
         s->inv_I[i] = 1.0 / s->I[i];
         if (r < s->r_min) s->r_min = r;
