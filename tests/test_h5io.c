@@ -153,9 +153,9 @@ static void test_case_errors(void **state)
 }
 
 static const uk_h5io_series demo_series[3] = {
-    {"energy", 0, {0}, "J", "total energy"},
-    {"eta", 1, {3}, "m", "wave height at the probes"},
-    {"velocity", 2, {2, 3}, "m/s", "particle velocities"},
+    {"energy", 0, {0}, "J", "total energy", 0},
+    {"eta", 1, {3}, "m", "wave height at the probes", 0},
+    {"velocity", 2, {2, 3}, "m/s", "particle velocities", 0},
 };
 
 /* The demo values of record k. */
@@ -276,7 +276,7 @@ static void test_results(void **state)
     free(bpath);
 
     /* bad series declarations */
-    uk_h5io_series bad[2] = {{"eta", 1, {3}, "m", NULL}, {"eta", 0, {0}, "m", NULL}};
+    uk_h5io_series bad[2] = {{"eta", 1, {3}, "m", NULL, 0}, {"eta", 0, {0}, "m", NULL, 0}};
     assert_int_equal(uk_h5io_results_create(path, NULL, bad, 2, &res), UK_ERR_INPUT);
     assert_non_null(strstr(uk_error_message(), "declared twice"));
     bad[1].name = "time";
@@ -329,7 +329,7 @@ static void test_excitation(void **state)
     assert_int_equal(got.n, 0);
 
     uk_h5io_results_info info = {m, NULL, "x", "x.yaml", NULL, NULL, 0.0, 0.0, exc, 2};
-    uk_h5io_series one = {"eta", 0, {0}, "m", "elevation"};
+    uk_h5io_series one = {"eta", 0, {0}, "m", "elevation", 0};
     uk_h5io_results *res = NULL;
     assert_int_equal(uk_h5io_results_create(rpath, &info, &one, 1, &res), UK_OK);
     double v = 0.25;

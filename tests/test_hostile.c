@@ -132,8 +132,8 @@ static void test_vlen_utf8_strings(void **state)
 /* ---- items 2 and 13: damaged results files end at once ---------------------- */
 
 static const uk_h5io_series series[2] = {
-    {"energy", 0, {0}, "J", "total energy"},
-    {"eta", 1, {3}, "m", "wave height"},
+    {"energy", 0, {0}, "J", "total energy", 0},
+    {"eta", 1, {3}, "m", "wave height", 0},
 };
 
 static void demo(int k, double *e, double eta[3])
@@ -400,13 +400,24 @@ static void test_guard(void **state)
 
 /* ---- items 6 and 7: a full disk (a file size limit stands in for it) -------- */
 
+/* Value i of record k: k plus random bits (a splitmix64 hash of k and i), so
+ * that the filters cannot compress the records below their 160 kB. */
+static double noisy(int k, int i)
+{
+    uint64_t z = (uint64_t)k * 0x9e3779b97f4a7c15u + (uint64_t)i * 0xbf58476d1ce4e5b9u + 1u;
+    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9u;
+    z = (z ^ (z >> 27)) * 0x94d049bb133111ebu;
+    z ^= z >> 31;
+    return k + (double)(z >> 11) * 0x1p-53;
+}
+
 static void test_disk_full(void **state)
 {
     (void)state;
     char *dir = uk_test_tmpdir();
     char *path = uk_test_join(dir, "full.h5");
     /* a series of 20000 values per record: 160 kB a record, about 1.3 MB allowed */
-    static const uk_h5io_series big[1] = {{"field", 1, {20000}, "m", "a large record"}};
+    static const uk_h5io_series big[1] = {{"field", 1, {20000}, "m", "a large record", 0}};
     pid_t pid = fork();
     assert_true(pid >= 0);
     if (pid == 0) {
@@ -419,7 +430,7 @@ static void test_disk_full(void **state)
         const double *data[1] = {field};
         int k = 0;
         for (; k < 100; k++) {
-            for (int i = 0; i < 20000; i++) field[i] = k + 1e-5 * i;
+            for (int i = 0; i < 20000; i++) field[i] = noisy(k, i);
             if (uk_h5io_results_append(res, 0.5 * k, data) != UK_OK) break;
         }
         if (k == 100) _exit(12); /* the limit was never reached */
@@ -443,7 +454,7 @@ static void test_disk_full(void **state)
         assert_int_equal(uk_h5io_reader_time(rd, k, &t), UK_OK);
         assert_true(t == 0.5 * (double)k);
         assert_int_equal(uk_h5io_reader_read(rd, "field", k, got, 20000), UK_OK);
-        for (int i = 0; i < 20000; i += 997) assert_true(got[i] == (double)k + 1e-5 * i); /* exact: float64 */
+        for (int i = 0; i < 20000; i += 997) assert_true(got[i] == noisy((int)k, i)); /* exact: float64 */
     }
     uk_h5io_reader_close(&rd);
     remove(path);
@@ -576,13 +587,17 @@ static void test_messages(void **state)
 
 /* ---- item 14: Fletcher-32 checksums: a damaged value fails to read ----------- */
 
-/* File offset of the first chunk of dataset `name` in `path`. */
-static haddr_t chunk_address(const char *path, const char *name)
+/* File offset of the middle of the first chunk of dataset `name` in `path`
+ * (its bytes are compressed: any byte of them is one of the values'). */
+static haddr_t chunk_middle(const char *path, const char *name)
 {
     hid_t f = H5Fopen(path, H5F_ACC_RDONLY, H5P_DEFAULT);
     hid_t ds = H5Dopen2(f, name, H5P_DEFAULT);
     hid_t dcpl = H5Dget_create_plist(ds);
-    assert_true(H5Pget_nfilters(dcpl) == 1); /* the checksum */
+    const int nf = H5Pget_nfilters(dcpl); /* (shuffle, deflate,) then the checksum */
+    unsigned flags = 0, cd[4];
+    size_t ncd = 4;
+    assert_true(nf >= 1 && H5Pget_filter2(dcpl, (unsigned)nf - 1, &flags, &ncd, cd, 0, NULL, NULL) == H5Z_FILTER_FLETCHER32);
     hsize_t off[4];
     unsigned mask = 0;
     haddr_t addr = 0;
@@ -593,7 +608,8 @@ static haddr_t chunk_address(const char *path, const char *name)
     H5Pclose(dcpl);
     H5Dclose(ds);
     H5Fclose(f);
-    return addr;
+    assert_true(size > 8);
+    return addr + size / 2;
 }
 
 static void flip_at(const char *path, haddr_t at)
@@ -614,7 +630,7 @@ static void test_checksums(void **state)
     char *path = uk_test_join(dir, "case.h5");
     uk_mesh *m = uk_test_tetra(), *m2 = NULL;
     assert_int_equal(uk_h5io_case_write(path, m, NULL, "x: 1\n", "x.yaml"), UK_OK);
-    flip_at(path, chunk_address(path, "/mesh/nodes") + 9); /* one bit of node 0's y */
+    flip_at(path, chunk_middle(path, "/mesh/nodes")); /* one bit of the nodes */
     assert_int_equal(uk_h5io_case_read(path, &m2, NULL, NULL, NULL), UK_ERR_INPUT);
     assert_null(m2);
     expect_message(path, "cannot read /mesh/nodes");
@@ -622,7 +638,7 @@ static void test_checksums(void **state)
 
     char *res = uk_test_join(dir, "results.h5");
     write_results(res, 4, 0);
-    flip_at(res, chunk_address(res, "/results/eta") + 8 * 3 * 2 + 1); /* record 2 */
+    flip_at(res, chunk_middle(res, "/results/eta")); /* the chunk of records 0..3 */
     uk_h5io_reader *rd = NULL;
     if (uk_h5io_reader_open(res, &rd) != UK_OK) fail_msg("%s", uk_error_message());
     double eta[3];

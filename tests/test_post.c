@@ -167,16 +167,16 @@ static void write_results(const char *path, const char *text, const uk_mesh *m, 
 {
     size_t N = m->n_nodes, P = roof ? roof->n : 0, B = roof && P > 1 ? P - 1 : 0;
     uk_h5io_series all[] = {
-        {UK_RESULTS_NODES, 2, {N, 3}, "m", "node positions"},
-        {UK_RESULTS_PHI, 1, {N}, "m^2/s", "potential"},
-        {UK_RESULTS_ETA, 1, {N}, "m", "elevation"},
-        {UK_RESULTS_PRESSURE, 1, {N}, "Pa", "pressure"},
-        {UK_RESULTS_VELOCITY, 2, {N, 3}, "m/s", "velocity"},
-        {UK_RESULTS_ACCELERATION, 1, {3}, "m/s^2", "base acceleration"},
-        {UK_RESULTS_ROOF_POSITIONS, 2, {P, 3}, "m", "roof positions"},
-        {UK_RESULTS_ROOF_VELOCITIES, 2, {P, 3}, "m/s", "roof velocities"},
-        {UK_RESULTS_ROOF_FORCES, 2, {P, 3}, "N", "roof forces"},
-        {UK_RESULTS_BOND_FORCES, 1, {B}, "N", "bond forces"},
+        {UK_RESULTS_NODES, 2, {N, 3}, "m", "node positions", 0},
+        {UK_RESULTS_PHI, 1, {N}, "m^2/s", "potential", 0},
+        {UK_RESULTS_ETA, 1, {N}, "m", "elevation", 0},
+        {UK_RESULTS_PRESSURE, 1, {N}, "Pa", "pressure", 0},
+        {UK_RESULTS_VELOCITY, 2, {N, 3}, "m/s", "velocity", 0},
+        {UK_RESULTS_ACCELERATION, 1, {3}, "m/s^2", "base acceleration", 0},
+        {UK_RESULTS_ROOF_POSITIONS, 2, {P, 3}, "m", "roof positions", 0},
+        {UK_RESULTS_ROOF_VELOCITIES, 2, {P, 3}, "m/s", "roof velocities", 0},
+        {UK_RESULTS_ROOF_FORCES, 2, {P, 3}, "N", "roof forces", 0},
+        {UK_RESULTS_BOND_FORCES, 1, {B}, "N", "bond forces", 0},
     };
     uk_h5io_series series[10];
     double *bufs[10];

@@ -83,13 +83,14 @@ int uk_h5io_case_read(const char *path, uk_mesh **mesh, uk_roof **roof, char **s
 
 #define UK_H5IO_MAX_RANK 3 /* per-record rank of a series */
 
-/* One series: a float64 dataset /results/<name> of shape [T, dims...]. */
+/* One series: a float64 (or float32) dataset /results/<name> of shape [T, dims...]. */
 typedef struct {
     const char *name;        /* [A-Za-z0-9_.-]+, not "time", unique */
     int rank;                /* per-record rank, 0 (one number per record) .. 3 */
     size_t dims[UK_H5IO_MAX_RANK]; /* per-record shape (first `rank` entries) */
     const char *unit;        /* SI unit, e.g. "m", "Pa", "m^2/s"; NULL = "" */
     const char *description; /* one line; NULL = "" */
+    int float32;             /* 1: stored as IEEE float32 (read back as double), 0: float64 */
 } uk_h5io_series;
 
 /* The roof's pore springs (bonds), in the roof model's order: what a reader

@@ -177,6 +177,31 @@ int uk_h5_attr_write_int(hid_t obj, const char *name, int v, const char *file)
     return attr_write_scalar(obj, name, H5T_STD_I32LE, H5T_NATIVE_INT32, &x, file);
 }
 
+int uk_h5_set_filters(hid_t dcpl, int compress, const char *name, const char *file)
+{
+    /* deflate is HDF5's optional zlib filter: check it once, with one clear line */
+    static int checked = 0;
+    if (compress && !checked) {
+        unsigned info = 0;
+        if (H5Zfilter_avail(H5Z_FILTER_DEFLATE) <= 0 || H5Zget_filter_info(H5Z_FILTER_DEFLATE, &info) < 0 ||
+            !(info & H5Z_FILTER_CONFIG_ENCODE_ENABLED)) {
+            H5Eclear2(H5E_DEFAULT);
+            return UK_ERROR(UK_ERR_LIB, "%s: cannot write '%s': this HDF5 library has no deflate (zlib) filter, "
+                            "which ukiyane's files use (install a libhdf5 built with zlib)", file, name);
+        }
+        checked = 1;
+    }
+    if ((compress && (H5Pset_shuffle(dcpl) < 0 || H5Pset_deflate(dcpl, UK_H5_DEFLATE_LEVEL) < 0)) ||
+        H5Pset_fletcher32(dcpl) < 0)
+        return H5_FAIL(UK_ERR_LIB, "%s: cannot set the filters of '%s'", file, name);
+    return UK_OK;
+}
+
+hsize_t uk_h5_chunk_bound(hsize_t raw)
+{
+    return raw + raw / 1000 + 64; /* zlib's bound (0.1 % + a few bytes), the checksum */
+}
+
 /* Create dataset loc/name of `rank` dims and write buf (unless it has no elements).
  * *out_ds receives the open dataset when non-NULL (else it is closed). */
 int uk_h5_dataset_write(hid_t loc, const char *name, hid_t filetype, hid_t memtype, int rank,
@@ -188,12 +213,12 @@ int uk_h5_dataset_write(hid_t loc, const char *name, hid_t filetype, hid_t memty
     for (int i = 0; i < rank; i++) count *= dims[i];
     H5_CHECK_GOTO((space = H5Screate_simple(rank, dims, NULL)) >= 0, UK_ERR_LIB,
                   "%s: cannot make a dataspace for '%s'", file, name);
-    /* one chunk holding the whole dataset, with a Fletcher-32 checksum: a
-     * damaged case file fails to read instead of reading wrong (HDF5 can
-     * chunk no empty dataset: those stay contiguous) */
-    H5_CHECK_GOTO((dcpl = H5Pcreate(H5P_DATASET_CREATE)) >= 0 &&
-                      (count == 0 || (H5Pset_chunk(dcpl, rank, dims) >= 0 && H5Pset_fletcher32(dcpl) >= 0)),
-                  UK_ERR_LIB, "%s: cannot set the checksum of '%s'", file, name);
+    /* one chunk holding the whole dataset, compressed, with a Fletcher-32
+     * checksum: a damaged case file fails to read instead of reading wrong
+     * (HDF5 can chunk no empty dataset: those stay contiguous) */
+    H5_CHECK_GOTO((dcpl = H5Pcreate(H5P_DATASET_CREATE)) >= 0 && (count == 0 || H5Pset_chunk(dcpl, rank, dims) >= 0),
+                  UK_ERR_LIB, "%s: cannot set the chunk of '%s'", file, name);
+    if (count > 0) UK_CALL_GOTO(uk_h5_set_filters(dcpl, 1, name, file));
     H5_CHECK_GOTO((ds = H5Dcreate2(loc, name, filetype, space, H5P_DEFAULT, dcpl, H5P_DEFAULT)) >= 0,
                   UK_ERR_IO, "%s: cannot create dataset '%s'", file, name);
     if (count > 0)

@@ -45,6 +45,16 @@ hid_t uk_h5_string_type(size_t len);
 int uk_h5_attr_write_string(hid_t obj, const char *name, const char *value, const char *file);
 int uk_h5_attr_write_double(hid_t obj, const char *name, double v, const char *file);
 int uk_h5_attr_write_int(hid_t obj, const char *name, int v, const char *file);
+/* The filters of a chunked dataset, on dcpl: when `compress`, byte shuffle
+ * and deflate at UK_H5_DEFLATE_LEVEL (docs/formats.md has the measurement
+ * that chose it); always the Fletcher-32 checksum, last, so that it covers
+ * the bytes on disk.  UK_ERR_LIB naming `name` when this HDF5 has no deflate. */
+#define UK_H5_DEFLATE_LEVEL 1
+int uk_h5_set_filters(hid_t dcpl, int compress, const char *name, const char *file);
+/* The most a chunk of `raw` bytes takes on disk after the filters (deflate
+ * may grow incompressible data a little; a chunk it cannot shrink is stored
+ * unfiltered but for the checksum). */
+hsize_t uk_h5_chunk_bound(hsize_t raw);
 /* Create dataset loc/name of `rank` dims and write buf (unless it has no elements).
  * *out_ds receives the open dataset when non-NULL (else it is closed). */
 int uk_h5_dataset_write(hid_t loc, const char *name, hid_t filetype, hid_t memtype, int rank, const hsize_t *dims,
@@ -104,9 +114,15 @@ typedef struct {
 
 /* 1..63 characters of [A-Za-z0-9_.-], not "time". */
 int uk_h5_series_name_ok(const char *name);
-/* Create an extendible [0, dims...] float64 dataset under group g. */
-int uk_h5_series_create(hid_t g, const char *name, int rank, const size_t *dims, const char *unit,
-                        const char *desc, const char *path, uk_h5_series_w *s);
+/* Bytes of one record of `decl` in the file (4 or 8 per value), and the
+ * records one chunk of it holds. */
+hsize_t uk_h5_series_record_bytes(const uk_h5io_series *decl);
+hsize_t uk_h5_series_chunk_records(hsize_t record_bytes);
+/* Records of at least this many bytes are compressed, one record per chunk. */
+#define UK_H5_SERIES_COMPRESS_MIN 4096
+/* Create the extendible [0, dims...] dataset of `decl` under group g
+ * (float64, or float32 when decl->float32). */
+int uk_h5_series_create(hid_t g, const uk_h5io_series *decl, const char *path, uk_h5_series_w *s);
 void uk_h5_series_release(uk_h5_series_w *s);
 /* Extend series s to records + 1 and write one record at index `records`. */
 int uk_h5_series_append(uk_h5_series_w *s, size_t records, const double *data, const char *path);

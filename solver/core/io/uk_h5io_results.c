@@ -127,15 +127,18 @@ static int reserve_space(uk_h5io_results *res, const char *what)
                     strerror(e), res->records);
 }
 
-/* The most one record adds: a new chunk per series (at most 64 KiB, or one
- * record when that is larger) and its index entries, plus the file's own metadata. */
+/* The most one record adds: a new chunk per series (its filtered size at
+ * most uk_h5_chunk_bound of its raw bytes: a partly filled chunk is
+ * compressed again and may move to the file's end at each flush) and its
+ * index entries, plus the file's own metadata. */
 static hsize_t record_spare(const uk_h5io_series *series, size_t n_series)
 {
-    hsize_t spare = 2 * 65536 + 4096; /* the time series, the superblock and group metadata */
+    const uk_h5io_series time = {"time", 0, {0}, "s", NULL, 0};
+    hsize_t per = uk_h5_series_record_bytes(&time);
+    hsize_t spare = 2 * uk_h5_chunk_bound(per * uk_h5_series_chunk_records(per)) + 4096; /* time, superblock, groups */
     for (size_t i = 0; i < n_series; i++) {
-        hsize_t per = 8;
-        for (int d = 0; d < series[i].rank; d++) per *= series[i].dims[d];
-        spare += (per > 65536 ? per : 65536) + 4096;
+        per = uk_h5_series_record_bytes(&series[i]);
+        spare += uk_h5_chunk_bound(per * uk_h5_series_chunk_records(per)) + 4096;
     }
     return spare;
 }
@@ -191,11 +194,11 @@ int uk_h5io_results_create(const char *path, const uk_h5io_results_info *info,
     if (info)
         UK_CALL_GOTO(uk_h5_excitation_write(g, "/results/" UK_H5IO_EXCITATION, info->excitation, info->n_excitation,
                                             path));
-    UK_CALL_GOTO(uk_h5_series_create(g, "time", 0, NULL, "s", "time of each record", path, &res->time));
+    const uk_h5io_series time = {"time", 0, {0}, "s", "time of each record", 0}; /* float64 always */
+    UK_CALL_GOTO(uk_h5_series_create(g, &time, path, &res->time));
     for (size_t i = 0; i < n_series; i++) {
         res->n_series = i + 1; /* so close releases a half-made series too */
-        UK_CALL_GOTO(uk_h5_series_create(g, series[i].name, series[i].rank, series[i].dims, series[i].unit,
-                                         series[i].description, path, &res->s[i]));
+        UK_CALL_GOTO(uk_h5_series_create(g, &series[i], path, &res->s[i]));
     }
     uk_h5_close(g);
     g = -1;

@@ -1,6 +1,6 @@
 /* uk_h5io_series — one time series of a results file: /results/<name>,
- * float64 [T, dims...], chunked and extendible along T; attributes `unit` and
- * `description`.  The writer extends it by one record per append, the reader
+ * float64 or float32 [T, dims...], chunked (shuffle, deflate, Fletcher-32) and
+ * extendible along T; attributes `unit` and `description`.  The writer extends it by one record per append, the reader
  * reads one record at a time. */
 #include "uk_h5io_impl.h"
 
@@ -25,38 +25,54 @@ int uk_h5_series_name_ok(const char *name)
     return strcmp(name, "time") != 0;
 }
 
-/* Create an extendible [0, dims...] float64 dataset under group g. */
-int uk_h5_series_create(hid_t g, const char *name, int rank, const size_t *dims, const char *unit,
-                        const char *desc, const char *path, uk_h5_series_w *s)
+hsize_t uk_h5_series_record_bytes(const uk_h5io_series *decl)
+{
+    hsize_t per = decl->float32 ? 4 : 8;
+    for (int i = 0; i < decl->rank; i++) per *= decl->dims[i];
+    return per;
+}
+
+hsize_t uk_h5_series_chunk_records(hsize_t record_bytes)
+{
+    /* A record of 4 KiB or more (fields on nodes, particles, springs) is one
+     * compressed chunk, written once.  Smaller records share chunks of about
+     * 64 KiB (at most 1024 records), not compressed: a partly filled chunk is
+     * written again at every flush, which costs nothing in place, but a
+     * compressed one grows and moves to the file's end each time (500
+     * records of the seed validation left 4.7 MB of such holes). */
+    if (record_bytes >= UK_H5_SERIES_COMPRESS_MIN) return 1;
+    hsize_t k = record_bytes > 0 ? 65536 / record_bytes : 1;
+    return k < 1 ? 1 : (k > 1024 ? 1024 : k);
+}
+
+int uk_h5_series_create(hid_t g, const uk_h5io_series *decl, const char *path, uk_h5_series_w *s)
 {
     int status = UK_OK;
     hid_t space = -1, dcpl = -1;
     hsize_t cur[UK_H5IO_MAX_RANK + 1], max[UK_H5IO_MAX_RANK + 1], chunk[UK_H5IO_MAX_RANK + 1];
-    hsize_t per = 1;
+    const char *name = decl->name;
+    const int rank = decl->rank;
     snprintf(s->name, sizeof s->name, "%s", name);
     s->ds = s->mspace = -1;
     s->rank = rank;
     cur[0] = 0;
     max[0] = H5S_UNLIMITED;
-    for (int i = 0; i < rank; i++) {
-        cur[i + 1] = max[i + 1] = chunk[i + 1] = dims[i];
-        per *= dims[i];
-    }
-    UK_CHECK_GOTO(per > 0, UK_ERR_INPUT, "%s: series '%s' has an empty record shape", path, name);
-    /* records per chunk: about 64 KiB per chunk, at least 1, at most 1024 */
-    hsize_t k = (hsize_t)(65536 / (per * 8));
-    chunk[0] = k < 1 ? 1 : (k > 1024 ? 1024 : k);
+    for (int i = 0; i < rank; i++) cur[i + 1] = max[i + 1] = chunk[i + 1] = decl->dims[i];
+    const hsize_t bytes = uk_h5_series_record_bytes(decl);
+    UK_CHECK_GOTO(bytes > 0, UK_ERR_INPUT, "%s: series '%s' has an empty record shape", path, name);
+    chunk[0] = uk_h5_series_chunk_records(bytes);
     for (int i = 0; i <= rank; i++) s->dims[i] = cur[i];
     H5_CHECK_GOTO((space = H5Screate_simple(rank + 1, cur, max)) >= 0, UK_ERR_LIB,
                   "%s: cannot make a dataspace for series '%s'", path, name);
-    /* Fletcher-32 per chunk: a damaged record fails to read instead of reading wrong */
-    H5_CHECK_GOTO((dcpl = H5Pcreate(H5P_DATASET_CREATE)) >= 0 && H5Pset_chunk(dcpl, rank + 1, chunk) >= 0 &&
-                      H5Pset_fletcher32(dcpl) >= 0,
+    /* compressed, with Fletcher-32 per chunk: a damaged record fails to read instead of reading wrong */
+    H5_CHECK_GOTO((dcpl = H5Pcreate(H5P_DATASET_CREATE)) >= 0 && H5Pset_chunk(dcpl, rank + 1, chunk) >= 0,
                   UK_ERR_LIB, "%s: cannot set chunking of series '%s'", path, name);
-    H5_CHECK_GOTO((s->ds = H5Dcreate2(g, name, H5T_IEEE_F64LE, space, H5P_DEFAULT, dcpl, H5P_DEFAULT)) >= 0,
+    UK_CALL_GOTO(uk_h5_set_filters(dcpl, bytes >= UK_H5_SERIES_COMPRESS_MIN, name, path));
+    H5_CHECK_GOTO((s->ds = H5Dcreate2(g, name, decl->float32 ? H5T_IEEE_F32LE : H5T_IEEE_F64LE, space, H5P_DEFAULT,
+                                      dcpl, H5P_DEFAULT)) >= 0,
                   UK_ERR_IO, "%s: cannot create series /results/%s", path, name);
-    UK_CALL_GOTO(uk_h5_attr_write_string(s->ds, "unit", unit, path));
-    UK_CALL_GOTO(uk_h5_attr_write_string(s->ds, "description", desc, path));
+    UK_CALL_GOTO(uk_h5_attr_write_string(s->ds, "unit", decl->unit, path));
+    UK_CALL_GOTO(uk_h5_attr_write_string(s->ds, "description", decl->description, path));
     if (rank == 0)
         s->mspace = H5Screate(H5S_SCALAR);
     else
