@@ -130,8 +130,9 @@ static const char *roof_text =
 #define N_RECORDS 5
 #define DT 0.25 /* s between records */
 
-/* Which series a synthetic results file gets (NO_BONDS: roof series without /roof/bonds). */
-enum { WITH_LIQUID = 1, WITH_NODES = 2, WITH_ROOF = 4, NO_BONDS = 8 };
+/* Which series a synthetic results file gets (NO_BONDS: roof series without
+ * /roof/bonds; NO_ETA: the liquid's series but eta). */
+enum { WITH_LIQUID = 1, WITH_NODES = 2, WITH_ROOF = 4, NO_BONDS = 8, NO_ETA = 16 };
 
 /* Synthetic pore springs: particle i to i + 1, rest length their distance. */
 static uk_h5io_bonds *chain_bonds(const uk_roof *roof)
@@ -181,7 +182,7 @@ static void write_results(const char *path, const char *text, const uk_mesh *m, 
     uk_h5io_series series[10];
     double *bufs[10];
     size_t n = 0;
-    int pick[10] = {what & WITH_NODES, what & WITH_LIQUID, what & WITH_LIQUID, what & WITH_LIQUID,
+    int pick[10] = {what & WITH_NODES, what & WITH_LIQUID, (what & WITH_LIQUID) && !(what & NO_ETA), what & WITH_LIQUID,
                     what & WITH_LIQUID, 1, what & WITH_ROOF, what & WITH_ROOF, what & WITH_ROOF, (what & WITH_ROOF) && B};
     int slot[10];
     for (int i = 0; i < 10; i++) {
@@ -659,14 +660,43 @@ static void test_post_roof_results(void **state)
     uk_scene_destroy(&s);
 }
 
-/* No "nodes": a clear error, and nothing written. */
+/* No "nodes" but eta (a linear run's file): the positions are the mesh's
+ * with z + eta, and every output is the same, byte for byte, as from the file
+ * that has them (write_results moves the nodes by eta exactly so). */
+static void test_post_nodes_from_eta(void **state)
+{
+    (void)state;
+    uk_scene *s = scene_of(box_text);
+    uk_mesh *m = box_mesh(s);
+    char *dir = uk_test_tmpdir(), cmd[8192], *text = NULL;
+    const char *outs[2][3] = {{"a.h5", "a", "a/vtk"}, {"b.h5", "b", "b/vtk"}};
+    for (int f = 0; f < 2; f++) {
+        char *h5 = uk_test_join(dir, outs[f][0]), *out = uk_test_join(dir, outs[f][1]), *vtk = uk_test_join(dir, outs[f][2]);
+        write_results(h5, box_text, m, NULL, f == 0 ? WITH_LIQUID | WITH_NODES : WITH_LIQUID);
+        if (uk_post_results(h5, out, vtk, UK_VTK_BINARY, NULL, NULL) != UK_OK) fail_msg("%s", uk_error_message());
+        free(h5);
+        free(out);
+        free(vtk);
+    }
+    const char *same[] = {"wave_heights.csv", "base_loads.csv", "vtk/surface_0000.vtk", "vtk/surface_0004.vtk"};
+    for (size_t i = 0; i < sizeof same / sizeof *same; i++) {
+        snprintf(cmd, sizeof cmd, "cmp '%s/a/%s' '%s/b/%s' 2>&1", dir, same[i], dir, same[i]);
+        if (uk_test_run(cmd, &text) != 0) fail_msg("%s differs: %s", same[i], text);
+        free(text);
+    }
+    remove_dir(dir);
+    uk_mesh_destroy(&m);
+    uk_scene_destroy(&s);
+}
+
+/* Neither "nodes" nor eta: a clear error, and nothing written. */
 static void test_post_missing_nodes(void **state)
 {
     (void)state;
     uk_scene *s = scene_of(box_text);
     uk_mesh *m = box_mesh(s);
     char *dir = uk_test_tmpdir(), *h5 = uk_test_join(dir, "results.h5"), *out = uk_test_join(dir, "out"), *vtk = uk_test_join(dir, "vtk");
-    write_results(h5, box_text, m, NULL, WITH_LIQUID);
+    write_results(h5, box_text, m, NULL, WITH_LIQUID | NO_ETA);
     assert_int_equal(uk_post_results(h5, out, NULL, UK_VTK_BINARY, NULL, NULL), UK_ERR_INPUT);
     assert_non_null(strstr(uk_error_message(), "no series 'nodes'"));
     assert_non_null(strstr(uk_error_message(), "results.h5"));
@@ -797,6 +827,7 @@ int main(void)
         cmocka_unit_test(test_plot),
         cmocka_unit_test(test_post_box_results),
         cmocka_unit_test(test_post_roof_results),
+        cmocka_unit_test(test_post_nodes_from_eta),
         cmocka_unit_test(test_post_missing_nodes),
         cmocka_unit_test(test_post_vtk_failure_halfway),
         cmocka_unit_test(test_program),

@@ -188,7 +188,7 @@ static double recorded_bond_force(uk_coupler *cp, const case_data *c)
     uk_record *rec = NULL;
     uk_run_summary sum = {0};
     double volume;
-    CHECK_OK(uk_record_create(out, &info, cp, &rec));
+    CHECK_OK(uk_record_create(out, &info, cp, NULL, &rec));
     CHECK_OK(uk_record_write(rec, cp, ex, 0.0, &sum, &volume));
     CHECK_OK(uk_record_close(&rec));
     uk_h5io_reader *rd = NULL;

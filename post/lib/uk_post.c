@@ -131,7 +131,7 @@ static int check_series(const post_ctx *c)
                  c->path, name);
     }
     const uk_results_run run = !c->roof ? UK_RESULTS_RUN_LIQUID
-                               : has_series(c, UK_RESULTS_NODES) ? UK_RESULTS_RUN_COUPLED
+                               : has_series(c, UK_RESULTS_NODES) ? UK_RESULTS_RUN_COUPLED /* a roof: nodes move */
                                                                  : UK_RESULTS_RUN_ROOF;
     uk_h5io_series want[UK_RESULTS_ID_COUNT];
     size_t n_want = 0;
@@ -207,7 +207,7 @@ static int wave_heights(post_ctx *c, const char *dir)
     uk_plot_curve *curves = NULL;
     char (*labels)[96] = NULL;
     if (K == 0) return UK_OK;
-    if (!has_series(c, UK_RESULTS_NODES)) {
+    if (!uk_results_has_nodes(c->rd)) {
         if (s->fluid == UK_FLUID_HYDROSTATIC) return UK_OK; /* no liquid computed: no waves */
         return UK_ERROR(UK_ERR_INPUT,
                         "%s: no series '" UK_RESULTS_NODES "' (surface node positions [N,3] m), needed for the "
@@ -236,7 +236,7 @@ static int wave_heights(post_ctx *c, const char *dir)
         goto cleanup;
     }
     for (size_t k = 0; k < T; k++) {
-        UK_CALL_GOTO(uk_h5io_reader_read(c->rd, UK_RESULTS_NODES, k, nodes, 3 * N));
+        UK_CALL_GOTO(uk_results_read_nodes(c->rd, c->mesh, k, nodes));
         if (use_eta)
             UK_CALL_GOTO(uk_h5io_reader_read(c->rd, UK_RESULTS_ETA, k, values, N));
         else
@@ -434,13 +434,19 @@ static int check_times(const post_ctx *c)
 
 /* Series `name` (n values a record) at time t, linear between the neighbouring
  * records (a record's own time reads that record exactly); work holds n. */
+static int read_record(const post_ctx *c, const char *name, size_t k, double *out, size_t n)
+{
+    if (strcmp(name, UK_RESULTS_NODES) == 0) return uk_results_read_nodes(c->rd, c->mesh, k, out); /* also from eta */
+    return uk_h5io_reader_read(c->rd, name, k, out, n);
+}
+
 static int read_at(const post_ctx *c, const char *name, double t, double *out, double *work, size_t n)
 {
     size_t k = 0;
     while (k + 1 < c->records && c->t[k + 1] <= t) k++;
-    UK_CALL(uk_h5io_reader_read(c->rd, name, k, out, n));
+    UK_CALL(read_record(c, name, k, out, n));
     if (k + 1 >= c->records || c->t[k] == t) return UK_OK;
-    UK_CALL(uk_h5io_reader_read(c->rd, name, k + 1, work, n));
+    UK_CALL(read_record(c, name, k + 1, work, n));
     double f = (t - c->t[k]) / (c->t[k + 1] - c->t[k]);
     for (size_t i = 0; i < n; i++) out[i] += f * (work[i] - out[i]);
     return UK_OK;
@@ -453,7 +459,7 @@ static int profiles(post_ctx *c, const char *dir)
 {
     int status = UK_OK;
     const uk_scene *s = c->scene;
-    if (!has_series(c, UK_RESULTS_ETA) || !has_series(c, UK_RESULTS_NODES) || c->records < 2) return UK_OK;
+    if (!has_series(c, UK_RESULTS_ETA) || !uk_results_has_nodes(c->rd) || c->records < 2) return UK_OK;
     const uk_post_resample *rs = c->resample;
     const size_t n_times = rs && rs->n_times ? (rs->n_times < PROFILE_MAX_TIMES ? rs->n_times : PROFILE_MAX_TIMES)
                                              : PROFILE_TIMES;
@@ -546,7 +552,7 @@ static int surface_times(post_ctx *c, const char *dir)
 {
     int status = UK_OK;
     const uk_post_resample *rs = c->resample;
-    if (!rs || rs->n_times == 0 || !has_series(c, UK_RESULTS_ETA) || !has_series(c, UK_RESULTS_NODES)) return UK_OK;
+    if (!rs || rs->n_times == 0 || !has_series(c, UK_RESULTS_ETA) || !uk_results_has_nodes(c->rd)) return UK_OK;
     const uk_scene *s = c->scene;
     const size_t N = c->mesh->n_nodes, nt = rs->n_times, K = s->output.n_probes;
     unsigned char *mark = NULL;
@@ -691,7 +697,7 @@ static int surface_record(post_ctx *c, size_t k, const char *path, vtk_array *ar
 {
     size_t N = c->mesh->n_nodes;
     uk_vtk_field fields[8];
-    UK_CALL(uk_h5io_reader_read(c->rd, UK_RESULTS_NODES, k, nodes, 3 * N));
+    UK_CALL(uk_results_read_nodes(c->rd, c->mesh, k, nodes));
     for (size_t a = 0; a < n_arrays; a++) {
         if (arrays[a].series)
             UK_CALL(uk_h5io_reader_read(c->rd, arrays[a].series, k, arrays[a].values,
@@ -760,7 +766,7 @@ static int surface_vtk(post_ctx *c, const char *dir)
         arrays[n++] = all[a];
         if (a + 1 < n_all && !all[a + 1].series) arrays[n++] = all[a + 1]; /* computed from this one */
     }
-    if (!has_series(c, UK_RESULTS_NODES)) {
+    if (!uk_results_has_nodes(c->rd)) {
         UK_CHECK(n == 0, UK_ERR_INPUT,
                  "%s: has series '%s' but no '" UK_RESULTS_NODES "' (node positions [N,3] m), needed for the "
                  "surface VTK series",

@@ -57,6 +57,7 @@ static const key_description descriptions[] = {
     {"time.end", "a positive time in s"},
     {"time.step", "a positive time in s"},
     {"output.interval", "a positive time in s"},
+    {"output.precision", "one of float64, float32"},
     {"output.probes", "a list of {name, x, y}"},
     {"output.probes[].name", "a probe name (letters, digits, _ or -)"},
     {"output.probes[].x", "a coordinate in m"},

@@ -81,10 +81,14 @@ typedef struct {
     double x, y; /* m */
 } uk_probe;
 
+/* output.precision: how the results file stores the fields (docs/formats.md). */
+typedef enum { UK_PRECISION_FLOAT64 = 0, UK_PRECISION_FLOAT32 = 1 } uk_precision;
+
 typedef struct {
     double interval; /* s */
     uk_probe *probes;
     size_t n_probes;
+    uk_precision precision; /* float64 (default) or float32 */
 } uk_output_settings;
 
 /* roof.seal: the rim seal between the roof edge and the wall (docs/scenes.md). */

@@ -192,6 +192,7 @@ static const cyaml_strval_t units_strings[] = {{"m/s2", UK_MOTION_M_S2}, {"g", U
 static const cyaml_strval_t baseline_strings[] = {{"mean", UK_BASELINE_MEAN}, {"none", UK_BASELINE_NONE}};
 static const cyaml_strval_t surface_strings[] = {
     {"linear", UK_SURFACE_LINEAR}, {"nonlinear", UK_SURFACE_NONLINEAR}};
+static const cyaml_strval_t precision_strings[] = {{"float64", UK_PRECISION_FLOAT64}, {"float32", UK_PRECISION_FLOAT32}};
 static const cyaml_strval_t fluid_strings[] = {
     {"bem", UK_FLUID_BEM}, {"hydrostatic", UK_FLUID_HYDROSTATIC}};
 static const cyaml_strval_t coupling_strings[] = {
@@ -267,6 +268,7 @@ static const cyaml_schema_value_t probe_schema = {CYAML_VALUE_MAPPING(CYAML_FLAG
 
 static const cyaml_schema_field_t output_fields[] = {
     CYAML_FIELD_FLOAT("interval", OPT, uk_output_settings, interval),
+    CYAML_FIELD_ENUM("precision", OPT, uk_output_settings, precision, precision_strings, N_OF(precision_strings)),
     CYAML_FIELD_SEQUENCE_COUNT("probes", CYAML_FLAG_POINTER | OPT, uk_output_settings, probes, n_probes,
                                &probe_schema, 0, CYAML_UNLIMITED),
     CYAML_FIELD_END};

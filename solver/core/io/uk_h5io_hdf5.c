@@ -441,9 +441,11 @@ int uk_h5_check_format(hid_t file, const char *path, const char *what, const cha
                   "%s is a '%s' file, not a ukiyane %s (format '%s')", path, fmt, what, f1);
     int32_t version = 0;
     UK_CALL_GOTO(uk_h5_attr_read_number(file, "format_version", H5T_NATIVE_INT32, &version, "/", path));
-    UK_CHECK_GOTO(version >= 1 && version <= UK_H5_FORMAT_VERSION, UK_ERR_INPUT,
+    /* a results file of version 1 reads as before: every version 2 adds is optional */
+    const int newest = strcmp(fmt, UK_H5_RESULTS_FORMAT) == 0 ? UK_H5_RESULTS_FORMAT_VERSION : UK_H5_FORMAT_VERSION;
+    UK_CHECK_GOTO(version >= 1 && version <= newest, UK_ERR_INPUT,
                   "%s: format_version %d, this build reads versions 1..%d (written by a newer ukiyane?)",
-                  path, (int)version, UK_H5_FORMAT_VERSION);
+                  path, (int)version, newest);
 cleanup:
     free(fmt);
     return status;

@@ -181,7 +181,7 @@ int uk_h5io_results_create(const char *path, const uk_h5io_results_info *info,
     created = 1;
     res->spare = record_spare(series, n_series);
     UK_CALL_GOTO(uk_h5_attr_write_string(res->file, "format", UK_H5_RESULTS_FORMAT, path));
-    UK_CALL_GOTO(uk_h5_attr_write_int(res->file, "format_version", UK_H5_FORMAT_VERSION, path));
+    UK_CALL_GOTO(uk_h5_attr_write_int(res->file, "format_version", UK_H5_RESULTS_FORMAT_VERSION, path));
     UK_CALL_GOTO(uk_h5_attr_write_string(res->file, "case_file", info ? info->case_file : NULL, path));
     UK_CALL_GOTO(uk_h5_write_case(res->file, info ? info->mesh : NULL, info ? info->roof : NULL,
                                   info ? info->scene_text : NULL, info ? info->scene_file : NULL, path));

@@ -86,3 +86,36 @@ const char *uk_results_dim_meaning(int dim)
     default: return "";
     }
 }
+
+void uk_results_nodes_from_eta(const uk_mesh *mesh, const double *eta, double *nodes)
+{
+    /* from the last node down, so that eta may be stored at the start of `nodes` */
+    for (size_t i = mesh->n_nodes; i-- > 0;) {
+        const double e = eta[i];
+        nodes[3 * i] = mesh->nodes[3 * i];
+        nodes[3 * i + 1] = mesh->nodes[3 * i + 1];
+        nodes[3 * i + 2] = mesh->nodes[3 * i + 2] + e;
+    }
+}
+
+static int has(const uk_h5io_reader *rd, const char *name)
+{
+    for (size_t i = 0; i < uk_h5io_reader_series_count(rd); i++)
+        if (strcmp(uk_h5io_reader_series_name(rd, i), name) == 0) return 1;
+    return 0;
+}
+
+int uk_results_has_nodes(const uk_h5io_reader *rd)
+{
+    return has(rd, UK_RESULTS_NODES) || has(rd, UK_RESULTS_ETA);
+}
+
+int uk_results_read_nodes(const uk_h5io_reader *rd, const uk_mesh *mesh, size_t k, double *nodes)
+{
+    const size_t n_nodes = mesh->n_nodes;
+    if (has(rd, UK_RESULTS_NODES) || !has(rd, UK_RESULTS_ETA))
+        return uk_h5io_reader_read(rd, UK_RESULTS_NODES, k, nodes, 3 * n_nodes); /* names the missing series */
+    UK_CALL(uk_h5io_reader_read(rd, UK_RESULTS_ETA, k, nodes, n_nodes)); /* eta in nodes[0..N-1], expanded in place */
+    uk_results_nodes_from_eta(mesh, nodes, nodes);
+    return UK_OK;
+}

@@ -14,7 +14,7 @@
 #include "uk_h5io.h"
 
 /* Liquid (every scene with fluid: bem) */
-#define UK_RESULTS_NODES "nodes"           /* [N,3] m, boundary node positions (surface nodes moved) */
+#define UK_RESULTS_NODES "nodes"           /* [N,3] m, boundary node positions (surface nodes moved); not in linear liquid runs (below) */
 #define UK_RESULTS_PHI "phi"               /* [N] m^2/s, velocity potential (tank frame) */
 #define UK_RESULTS_Q "q"                   /* [N] m/s, dphi/dn (outward); at multiple nodes the surface copy's */
 #define UK_RESULTS_ETA "eta"               /* [N] m, elevation above the still level (surface and roof nodes; 0 elsewhere) */
@@ -92,5 +92,22 @@ int uk_results_series(uk_results_run run, size_t N, size_t P, size_t B, uk_h5io_
 
 /* "N = mesh nodes" etc.: what a UK_RESULTS_DIM_* extent counts ("" for a fixed extent). */
 const char *uk_results_dim_meaning(int dim);
+
+/* ---- the node positions of a record ----
+ * A linear liquid run without a roof moves its nodes only by eta, along z
+ * (the display of the free surface; the geometry the BEM solves on is
+ * fixed): its results file has no `nodes` series, and a record's positions
+ * are /mesh/nodes with z + eta.  Every other liquid run writes `nodes`. */
+
+/* nodes[N][3] = mesh nodes with z + eta[n]: the positions a file without `nodes` stands for. */
+void uk_results_nodes_from_eta(const uk_mesh *mesh, const double *eta, double *nodes);
+
+/* 1 when the file gives node positions: a `nodes` series, or `eta` (the positions from the mesh). */
+int uk_results_has_nodes(const uk_h5io_reader *rd);
+
+/* The positions of record k into nodes[3 * mesh->n_nodes] (m): the `nodes`
+ * series, or (no such series) `mesh` (the file's /mesh) with z + eta.
+ * UK_ERR_INPUT when the file has neither. */
+int uk_results_read_nodes(const uk_h5io_reader *rd, const uk_mesh *mesh, size_t k, double *nodes);
 
 #endif

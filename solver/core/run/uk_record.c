@@ -2,6 +2,7 @@
 
 #include <math.h>
 #include <stdlib.h>
+#include <string.h>
 
 #include "uk_error.h"
 #include "uk_results.h"
@@ -12,6 +13,9 @@
 struct uk_record {
     uk_h5io_results *res;
     int liquid, roof;
+    int fixed_nodes;      /* no `nodes` series: the mesh's positions with z + eta */
+    const uk_mesh *mesh;  /* the run's mesh (fixed_nodes) */
+    double *nodes_check;  /* [N][3] (fixed_nodes) */
     double *bond_f;       /* [B] N */
     int32_t *bond_pairs;  /* [B][2] */
     double *bond_rest;    /* [B] m */
@@ -19,7 +23,8 @@ struct uk_record {
     uk_surface_fields f;  /* the last record's liquid fields (arrays of the liquid model) */
 };
 
-int uk_record_create(const char *path, const uk_h5io_results_info *info_in, const uk_coupler *cp, uk_record **out)
+int uk_record_create(const char *path, const uk_h5io_results_info *info_in, const uk_coupler *cp,
+                     const uk_record_options *opt, uk_record **out)
 {
     int status = UK_OK;
     *out = NULL;
@@ -38,6 +43,22 @@ int uk_record_create(const char *path, const uk_h5io_results_info *info_in, cons
     uk_h5io_series series[UK_RESULTS_ID_COUNT];
     size_t n = 0;
     UK_CALL_GOTO(uk_results_series(run, N, P, B, series, &n));
+    rec->fixed_nodes = opt && opt->fixed_nodes && run == UK_RESULTS_RUN_LIQUID && info_in->mesh;
+    if (rec->fixed_nodes) {
+        /* nodes is the table's first series: left out, the rest keep their order */
+        UK_CHECK_GOTO(n > 0 && strcmp(series[0].name, UK_RESULTS_NODES) == 0, UK_ERR_INPUT,
+                      "uk_record_create: the results table does not start with '%s'", UK_RESULTS_NODES);
+        memmove(series, series + 1, (n - 1) * sizeof *series);
+        n--;
+        rec->mesh = info_in->mesh;
+        UK_CHECK_GOTO(rec->nodes_check = malloc(3 * N * sizeof *rec->nodes_check), UK_ERR_NOMEM, "out of memory");
+    }
+    for (size_t i = 0; opt && opt->float32 && i < n; i++) {
+        /* the fields (an N, P or B extent) are the bulk of a file; scalars, [3] and time stay float64 */
+        const uk_results_entry *e = uk_results_find(series[i].name);
+        for (int d = 0; e && d < e->rank; d++)
+            if (e->dims[d] < 0) series[i].float32 = 1;
+    }
     uk_h5io_results_info info = *info_in;
     uk_h5io_bonds bonds = {B, rec->bond_pairs, rec->bond_rest};
     if (roof) {
@@ -71,7 +92,15 @@ int uk_record_write(uk_record *rec, uk_coupler *cp, const uk_excite *ex, double 
         UK_CALL(uk_coupler_fields_at(cp, t, ex, &f));
         rec->f = f;
         const double *liquid[] = {f.nodes, f.phi, f.q, f.eta, f.pressure, f.velocity, f.energy, &f.volume};
-        for (size_t i = 0; i < sizeof liquid / sizeof *liquid; i++) data[n++] = liquid[i];
+        if (rec->fixed_nodes) {
+            /* the file stands for these positions by the mesh's and eta: make sure they are those, exactly */
+            uk_results_nodes_from_eta(rec->mesh, f.eta, rec->nodes_check);
+            for (size_t i = 0; i < 3 * rec->mesh->n_nodes; i++)
+                UK_CHECK(rec->nodes_check[i] == f.nodes[i], UK_ERR_NUMERIC,
+                         "t = %g s: node %zu of the liquid is not at the mesh's position with z + eta, which a "
+                         "linear run's results file stands for", t, i / 3);
+        }
+        for (size_t i = rec->fixed_nodes ? 1 : 0; i < sizeof liquid / sizeof *liquid; i++) data[n++] = liquid[i];
         energy = f.energy;
         *volume = f.volume;
     } else {
@@ -127,6 +156,7 @@ void uk_record_destroy(uk_record **rec)
     free((*rec)->bond_f);
     free((*rec)->bond_pairs);
     free((*rec)->bond_rest);
+    free((*rec)->nodes_check);
     free(*rec);
     *rec = NULL;
 }

@@ -10,9 +10,16 @@
 
 typedef struct uk_record uk_record;
 
+/* How the records are stored (docs/formats.md). */
+typedef struct {
+    int fixed_nodes; /* 1: a linear liquid run without a roof: no `nodes` series (the mesh's, z + eta) */
+    int float32;     /* 1: the series on nodes, particles and springs as float32 (output.precision) */
+} uk_record_options;
+
 /* Create the results file `path` (case info) with the series the coupler's
- * composition writes. */
-int uk_record_create(const char *path, const uk_h5io_results_info *info, const uk_coupler *cp, uk_record **out);
+ * composition writes; opt NULL = every series, float64. */
+int uk_record_create(const char *path, const uk_h5io_results_info *info, const uk_coupler *cp,
+                     const uk_record_options *opt, uk_record **out);
 
 /* One record at time t: fields, roof state, energy, acceleration; updates the
  * summary (records, energy, max |eta|) and *volume (m^3, 0 without a liquid). */

@@ -119,7 +119,9 @@ int uk_run_execute(const uk_scene *scene, const uk_mesh *mesh, const uk_roof *ro
     const size_t n_applied = uk_applied_excitation(scene, ex, applied, sources);
     const uk_h5io_results_info info = {mesh, roof, scene->text, scene->file, case_path, NULL,
                                        plan->dt, plan->roof ? plan->roof_dt : 0.0, applied, n_applied};
-    UK_CALL_GOTO(uk_record_create(results_path, &info, cp, &rec));
+    const uk_record_options record_opt = {plan->surface == UK_SURFACE_LINEAR,
+                                          scene->output.precision == UK_PRECISION_FLOAT32};
+    UK_CALL_GOTO(uk_record_create(results_path, &info, cp, &record_opt, &rec));
     double volume0 = 0.0, volume_last = 0.0;
     uk_guard guard;
     uk_guard_init(&guard, scene);
