@@ -1,6 +1,7 @@
 /* Tests of uk_h5io: case file round trip, results records, error paths. */
 #include "uk_test_support.h"
 
+#include <hdf5.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -394,6 +395,97 @@ static void test_results_crash(void **state)
     free(dir);
 }
 
+/* The filters of dataset `name` (count, and whether shuffle and deflate come
+ * before a last Fletcher-32), its type's size and its bytes on disk. */
+static void dataset_layout(const char *path, const char *name, int *n_filters, int *compressed, size_t *type_size,
+                           hsize_t *storage)
+{
+    hid_t f = H5Fopen(path, H5F_ACC_RDONLY, H5P_DEFAULT);
+    hid_t ds = H5Dopen2(f, name, H5P_DEFAULT);
+    hid_t dcpl = H5Dget_create_plist(ds), type = H5Dget_type(ds);
+    assert_true(f >= 0 && ds >= 0 && dcpl >= 0 && type >= 0);
+    *n_filters = H5Pget_nfilters(dcpl);
+    H5Z_filter_t id[3] = {-1, -1, -1};
+    for (int i = 0; i < *n_filters && i < 3; i++) {
+        unsigned flags = 0, cd[8];
+        size_t ncd = 8;
+        id[i] = H5Pget_filter2(dcpl, (unsigned)i, &flags, &ncd, cd, 0, NULL, NULL);
+    }
+    *compressed = *n_filters == 3 && id[0] == H5Z_FILTER_SHUFFLE && id[1] == H5Z_FILTER_DEFLATE &&
+                  id[2] == H5Z_FILTER_FLETCHER32;
+    if (*n_filters == 1) assert_int_equal(id[0], H5Z_FILTER_FLETCHER32);
+    *type_size = H5Tget_size(type);
+    *storage = H5Dget_storage_size(ds);
+    H5Tclose(type);
+    H5Pclose(dcpl);
+    H5Dclose(ds);
+    H5Fclose(f);
+}
+
+/* Fields (records of 4 KiB or more) are compressed, one record a chunk, and
+ * read back exactly; float32 series read back as the float32 of what was
+ * written; small series carry the checksum only. */
+static void test_results_filters_precision(void **state)
+{
+    (void)state;
+    enum { M = 1100, T = 6 }; /* float32 records of 4400 bytes: compressed too */
+    char *dir = uk_test_tmpdir(), *path = uk_test_join(dir, "r.h5");
+    const uk_h5io_series series[3] = {{"wide", 1, {M}, "m", "quarters: compressible", 0},
+                                      {"thin", 1, {M}, "m", "thirds, as float32", 1},
+                                      {"small", 0, {0}, "J", "one number", 0}};
+    uk_h5io_results *res = NULL;
+    if (uk_h5io_results_create(path, NULL, series, 3, &res) != UK_OK) fail_msg("%s", uk_error_message());
+    static double wide[M], thin[M];
+    double small;
+    for (int k = 0; k < T; k++) {
+        for (int i = 0; i < M; i++) {
+            wide[i] = k + 0.25 * i;
+            thin[i] = k + i / 3.0;
+        }
+        small = 1.0 / (k + 3.0);
+        const double *data[3] = {wide, thin, &small};
+        assert_int_equal(uk_h5io_results_append(res, 0.1 * k, data), UK_OK);
+    }
+    assert_int_equal(uk_h5io_results_close(&res), UK_OK);
+
+    uk_h5io_reader *rd = NULL;
+    if (uk_h5io_reader_open(path, &rd) != UK_OK) fail_msg("%s", uk_error_message());
+    assert_int_equal(uk_h5io_reader_records(rd), T);
+    int rounded = 0;
+    for (int k = 0; k < T; k++) {
+        assert_int_equal(uk_h5io_reader_read(rd, "wide", (size_t)k, wide, M), UK_OK);
+        assert_int_equal(uk_h5io_reader_read(rd, "thin", (size_t)k, thin, M), UK_OK);
+        assert_int_equal(uk_h5io_reader_read(rd, "small", (size_t)k, &small, 1), UK_OK);
+        for (int i = 0; i < M; i++) {
+            assert_true(wide[i] == k + 0.25 * i); /* exact through the filters */
+            const double v = k + i / 3.0;
+            assert_true(thin[i] == (double)(float)v); /* float32's rounding, nothing more */
+            rounded += thin[i] != v;
+        }
+        assert_true(small == 1.0 / (k + 3.0));
+    }
+    assert_true(rounded > M); /* float32 really was stored */
+    uk_h5io_reader_close(&rd);
+
+    int nf = 0, compressed = 0;
+    size_t size = 0;
+    hsize_t storage = 0;
+    dataset_layout(path, "/results/wide", &nf, &compressed, &size, &storage);
+    assert_true(compressed && size == 8);
+    assert_true(storage < (hsize_t)T * M * 8 / 2); /* quarters shrink to under half */
+    dataset_layout(path, "/results/thin", &nf, &compressed, &size, &storage);
+    assert_true(compressed && size == 4);
+    assert_true(storage <= (hsize_t)T * (M * 4 + M * 4 / 1000 + 64));
+    dataset_layout(path, "/results/small", &nf, &compressed, &size, &storage);
+    assert_true(nf == 1 && !compressed && size == 8);
+    dataset_layout(path, "/results/time", &nf, &compressed, &size, &storage);
+    assert_true(nf == 1 && size == 8); /* time stays float64 */
+    remove(path);
+    rmdir(dir);
+    free(path);
+    free(dir);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -401,6 +493,7 @@ int main(void)
         cmocka_unit_test(test_case_errors),
         cmocka_unit_test(test_results),
         cmocka_unit_test(test_results_crash),
+        cmocka_unit_test(test_results_filters_precision),
         cmocka_unit_test(test_excitation),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

@@ -131,8 +131,9 @@ static const char *roof_text =
 #define DT 0.25 /* s between records */
 
 /* Which series a synthetic results file gets (NO_BONDS: roof series without
- * /roof/bonds; NO_ETA: the liquid's series but eta). */
-enum { WITH_LIQUID = 1, WITH_NODES = 2, WITH_ROOF = 4, NO_BONDS = 8, NO_ETA = 16 };
+ * /roof/bonds; NO_ETA: the liquid's series but eta; FLOAT32: the fields on
+ * nodes, particles and springs stored as float32, as output.precision float32 does). */
+enum { WITH_LIQUID = 1, WITH_NODES = 2, WITH_ROOF = 4, NO_BONDS = 8, NO_ETA = 16, FLOAT32 = 32 };
 
 /* Synthetic pore springs: particle i to i + 1, rest length their distance. */
 static uk_h5io_bonds *chain_bonds(const uk_roof *roof)
@@ -190,6 +191,7 @@ static void write_results(const char *path, const char *text, const uk_mesh *m, 
         if (!pick[i]) continue;
         slot[i] = (int)n;
         series[n] = all[i];
+        series[n].float32 = (what & FLOAT32) && all[i].rank > 0 && all[i].dims[0] != 3;
         size_t count = 1;
         for (int d = 0; d < all[i].rank; d++) count *= all[i].dims[d];
         bufs[n] = calloc(count ? count : 1, sizeof(double));
@@ -689,6 +691,50 @@ static void test_post_nodes_from_eta(void **state)
     uk_scene_destroy(&s);
 }
 
+/* A float32 file (output.precision: float32): the VTK arrays are floats
+ * holding exactly the stored values; the derived pressure_dynamic is a float
+ * too; the wave heights are within float32's rounding of the field. */
+static void test_post_float32(void **state)
+{
+    (void)state;
+    uk_scene *s = scene_of(box_text);
+    uk_mesh *m = box_mesh(s);
+    char *dir = uk_test_tmpdir(), *h5 = uk_test_join(dir, "results.h5"), *out = uk_test_join(dir, "out"),
+         *vtk = uk_test_join(dir, "vtk");
+    write_results(h5, box_text, m, NULL, WITH_LIQUID | FLOAT32);
+    if (uk_post_results(h5, out, vtk, UK_VTK_BINARY, NULL, NULL) != UK_OK) fail_msg("%s", uk_error_message());
+    unsigned char *mark = surface_nodes(m);
+    size_t v = 0;
+    while (!mark[v]) v++;
+    const double x0 = m->nodes[3 * v], y0 = m->nodes[3 * v + 1], t4 = DT * 4;
+    const double phi = x0 + 2.0 * y0 + t4, eta = eta_of(x0, y0, t4);
+    assert_true((double)(float)phi != phi || (double)(float)eta != eta); /* the check below can tell */
+    char args[8192], *f4 = uk_test_join(vtk, "surface_0004.vtk");
+    snprintf(args, sizeof args,
+             "%s --points %zu --value eta:%zu:%.17g --value phi:%zu:%.17g --type phi:float --type eta:float "
+             "--type pressure:float --type pressure_dynamic:float --type velocity:float --type tag:int",
+             f4, m->n_nodes, v, (double)(float)eta, v, (double)(float)phi);
+    assert_int_equal(vtk_check(args), 0);
+    csv_table tab;
+    char *csv = uk_test_join(out, "wave_heights.csv");
+    read_csv(csv, &tab);
+    for (int k = 0; k < N_RECORDS; k++)
+        for (int i = 0; i < 3; i++) {
+            const double want = eta_of(s->output.probes[i].x, s->output.probes[i].y, DT * k);
+            /* float32 rounds eta by 6e-8 relative, the CSV's %.10g by 5e-13 m more */
+            assert_true(fabs(tab.v[k][1 + i] - want) <= 1.2e-7 * fabs(want) + 1e-12);
+        }
+    free(mark);
+    free(csv);
+    free(f4);
+    free(h5);
+    free(out);
+    free(vtk);
+    remove_dir(dir);
+    uk_mesh_destroy(&m);
+    uk_scene_destroy(&s);
+}
+
 /* Neither "nodes" nor eta: a clear error, and nothing written. */
 static void test_post_missing_nodes(void **state)
 {
@@ -828,6 +874,7 @@ int main(void)
         cmocka_unit_test(test_post_box_results),
         cmocka_unit_test(test_post_roof_results),
         cmocka_unit_test(test_post_nodes_from_eta),
+        cmocka_unit_test(test_post_float32),
         cmocka_unit_test(test_post_missing_nodes),
         cmocka_unit_test(test_post_vtk_failure_halfway),
         cmocka_unit_test(test_program),

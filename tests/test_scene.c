@@ -200,6 +200,24 @@ static void test_wrong_type(void **state)
     char text[2048];
     snprintf(text, sizeof text, "%soutput:\n  probes:\n    - {name: a, x: 0.1, y: oops}\n", base_scene);
     expect_error(text, "bad.yaml:10:28: output.probes[0].y: expected a coordinate in m, got \"oops\"");
+    snprintf(text, sizeof text, "%soutput:\n  precision: double\n", base_scene);
+    expect_error(text, "bad.yaml:9:14: output.precision: expected one of float64, float32, got \"double\"");
+}
+
+/* output.precision: float64 unless float32 is asked for. */
+static void test_output_precision(void **state)
+{
+    (void)state;
+    char text[2048];
+    const char *given[3] = {"", "output:\n  precision: float32\n", "output:\n  precision: float64\n"};
+    const uk_precision want[3] = {UK_PRECISION_FLOAT64, UK_PRECISION_FLOAT32, UK_PRECISION_FLOAT64};
+    for (int i = 0; i < 3; i++) {
+        snprintf(text, sizeof text, "%s%s", base_scene, given[i]);
+        uk_scene *s = NULL;
+        if (uk_scene_load_text(text, "p.yaml", ".", &s) != UK_OK) fail_msg("%s", uk_error_message());
+        assert_int_equal(s->output.precision, want[i]);
+        uk_scene_destroy(&s);
+    }
 }
 
 static void test_unknown_key(void **state)
@@ -314,7 +332,8 @@ int main(void)
         cmocka_unit_test(test_example_scenes_load), cmocka_unit_test(test_seed_validation_values),
         cmocka_unit_test(test_defaults),            cmocka_unit_test(test_axis_vector),
         cmocka_unit_test(test_roof_defaults),       cmocka_unit_test(test_roof_seal),
-        cmocka_unit_test(test_wrong_type),          cmocka_unit_test(test_unknown_key),
+        cmocka_unit_test(test_wrong_type),
+        cmocka_unit_test(test_output_precision),          cmocka_unit_test(test_unknown_key),
         cmocka_unit_test(test_missing_key),         cmocka_unit_test(test_out_of_range),
         cmocka_unit_test(test_inconsistent_geometry), cmocka_unit_test(test_missing_geo_file),
         cmocka_unit_test(test_malformed_yaml),      cmocka_unit_test(test_duplicate_key),

@@ -69,21 +69,23 @@ static void test_mesh(void **state)
     for (int i = 0; i < 24; i++) vel[i] = -0.5 * i;
     for (int k = 0; k < 12; k++) p[k] = 1000.0 * k;
     /* two scalars and two vectors: the second of each goes to a FIELD block */
-    uk_vtk_field pf[4] = {{"phi", 1, phi}, {"velocity", 3, vel}, {"eta", 1, phi}, {"displacement", 3, vel}};
-    uk_vtk_field cf[1] = {{"pressure", 1, p}};
+    /* eta as float (a float32 series): the float of each value, exactly */
+    uk_vtk_field pf[4] = {{"phi", 1, phi, 0}, {"velocity", 3, vel, 0}, {"eta", 1, phi, 1}, {"displacement", 3, vel, 0}};
+    uk_vtk_field cf[1] = {{"pressure", 1, p, 0}};
     char *path = uk_test_join(dir, "mesh.vtk"), *tmp = uk_test_join(dir, "mesh.vtk.tmp");
     for (int enc = 0; enc < 2; enc++) {
         uk_vtk_style style = {"cube\nwith a newline", enc ? UK_VTK_ASCII : UK_VTK_BINARY};
         assert_int_equal(uk_vtk_write_mesh(path, m, NULL, pf, 4, cf, 1, &style), UK_OK);
         assert_false(uk_test_exists(tmp));
         assert_string_equal(header_encoding(path), enc ? "ASCII" : "BINARY");
-        /* both encodings: 1/3 + 0.1 comes back bit for bit */
-        char args[512];
+        /* both encodings: 1/3 + 0.1 comes back bit for bit (as a double; its float as a float) */
+        char args[768];
+        assert_true((double)(float)phi[1] != phi[1]);
         snprintf(args, sizeof args,
                  "--points 8 --cells 12 --arrays tag,phi,velocity,pressure --point-arrays phi,velocity,eta,displacement "
                  "--cell-arrays tag,pressure --cell-types 5 --value phi:1:%.17g --value eta:1:%.17g --value tag:0:1 "
-                 "--value pressure:11:11000",
-                 phi[1], phi[1]);
+                 "--value pressure:11:11000 --type phi:double --type eta:float --type velocity:double --type tag:int",
+                 phi[1], (double)(float)phi[1]);
         vtk_check(path, args);
     }
 
@@ -100,9 +102,9 @@ static void test_mesh(void **state)
     assert_int_equal(uk_vtk_write_mesh(bad, m, NULL, pf, 2, NULL, 0, NULL), UK_ERR_NUMERIC);
     assert_non_null(strstr(uk_error_message(), "'phi'"));
     phi[3] = 0.0;
-    uk_vtk_field spaced = {"wave height", 1, phi};
+    uk_vtk_field spaced = {"wave height", 1, phi, 0};
     assert_int_equal(uk_vtk_write_mesh(bad, m, NULL, &spaced, 1, NULL, 0, NULL), UK_ERR_INPUT);
-    uk_vtk_field taken = {"tag", 1, p};
+    uk_vtk_field taken = {"tag", 1, p, 0};
     assert_int_equal(uk_vtk_write_mesh(bad, m, NULL, NULL, 0, &taken, 1, NULL), UK_ERR_INPUT);
     char *nodir = uk_test_join(dir, "no-such-folder/mesh.vtk");
     assert_int_equal(uk_vtk_write_mesh(nodir, m, NULL, NULL, 0, NULL, 0, NULL), UK_ERR_IO);
@@ -136,7 +138,7 @@ static void test_particles(void **state)
     }
     double v[15];
     for (int i = 0; i < 15; i++) v[i] = 0.01 * i;
-    uk_vtk_field pf[1] = {{"velocity", 3, v}};
+    uk_vtk_field pf[1] = {{"velocity", 3, v, 0}};
     char *path = uk_test_join(dir, "roof.vtk");
     assert_int_equal(uk_vtk_write_particles(path, r, NULL, pf, 1, NULL, NULL), UK_OK);
     vtk_check(path, "--points 5 --cells 5 --cell-types 1 --point-arrays radius,layer,part,velocity "
@@ -145,7 +147,7 @@ static void test_particles(void **state)
     /* with 4 bonds between neighbours and a bond force */
     int32_t pairs[8] = {0, 1, 1, 2, 2, 3, 3, 4};
     double force[4] = {1.5, -2.0, 0.0, 3.25};
-    uk_vtk_field bf[1] = {{"bond_force", 1, force}};
+    uk_vtk_field bf[1] = {{"bond_force", 1, force, 0}};
     uk_vtk_bonds bonds = {pairs, 4, bf, 1};
     for (int enc = 0; enc < 2; enc++) {
         uk_vtk_style style = {"roof at t = 0 s", enc ? UK_VTK_ASCII : UK_VTK_BINARY};

@@ -704,7 +704,10 @@ static int surface_record(post_ctx *c, size_t k, const char *path, vtk_array *ar
                                         (size_t)arrays[a].components * N));
         else /* pressure_dynamic, after the pressure it is made from */
             uk_loads_dynamic_pressure(N, nodes, arrays[a - 1].values, c->rho, c->g, arrays[a].values);
-        fields[a] = (uk_vtk_field){arrays[a].name, arrays[a].components, arrays[a].values};
+        /* each array in the precision of the series it comes from (float32 ones exactly) */
+        const char *from = arrays[a].series ? arrays[a].series : arrays[a - 1].series;
+        fields[a] = (uk_vtk_field){arrays[a].name, arrays[a].components, arrays[a].values,
+                                   uk_h5io_reader_float32(c->rd, from)};
     }
     char title[256];
     snprintf(title, sizeof title, "ukiyane liquid boundary at t = %.9g s of %.200s", c->t[k],
@@ -723,12 +726,14 @@ static int roof_record(post_ctx *c, size_t k, const char *path, vtk_array *array
             UK_CALL(uk_h5io_reader_read(c->rd, arrays[a].series, k, arrays[a].values, 3 * P));
         else /* displacement from the initial roof */
             for (size_t i = 0; i < 3 * P; i++) arrays[a].values[i] = pos[i] - c->roof->positions[i];
-        fields[a] = (uk_vtk_field){arrays[a].name, arrays[a].components, arrays[a].values};
+        const char *from = arrays[a].series ? arrays[a].series : UK_RESULTS_ROOF_POSITIONS;
+        fields[a] = (uk_vtk_field){arrays[a].name, arrays[a].components, arrays[a].values,
+                                   uk_h5io_reader_float32(c->rd, from)};
     }
     char title[256];
     snprintf(title, sizeof title, "ukiyane roof particles at t = %.9g s of %.200s", c->t[k],
              c->scene_file && *c->scene_file ? c->scene_file : c->path);
-    uk_vtk_field bond_field = {"bond_force", 1, c->bond_force};
+    uk_vtk_field bond_field = {"bond_force", 1, c->bond_force, uk_h5io_reader_float32(c->rd, UK_RESULTS_BOND_FORCES)};
     uk_vtk_bonds bonds = {c->bond_pairs, c->n_bonds, &bond_field, 1};
     if (c->bond_pairs) UK_CALL(uk_h5io_reader_read(c->rd, UK_RESULTS_BOND_FORCES, k, c->bond_force, c->n_bonds));
     uk_vtk_style style = {title, c->vtk_encoding};

@@ -90,6 +90,17 @@ static void put_f64(vtk_w *w, double v, int last)
     }
 }
 
+static void put_f32(vtk_w *w, float v, int last)
+{
+    if (w->binary) {
+        uint32_t bits;
+        memcpy(&bits, &v, sizeof bits);
+        put_be(w, bits, 4);
+    } else {
+        fprintf(w->f, last ? "%.9g\n" : "%.9g ", (double)v); /* 9 digits round-trip a float */
+    }
+}
+
 static void put_i32(vtk_w *w, int32_t v, int last)
 {
     if (w->binary) put_be(w, (uint32_t)v, 4);
@@ -188,18 +199,21 @@ typedef struct {
     const int32_t *i; /* int values (when d == NULL), or NULL: every value is `fill` */
     size_t pad, n;
     int fill;
+    int f32; /* double values written as float */
 } vtk_array;
 
 static void write_tuples(vtk_w *w, const vtk_array *a)
 {
     const size_t nc = (size_t)a->ncomp;
     for (size_t k = 0; k < a->pad * nc; k++) {
-        if (a->d) put_f64(w, 0.0, k % nc == nc - 1);
+        if (a->d && a->f32) put_f32(w, 0.0f, k % nc == nc - 1);
+        else if (a->d) put_f64(w, 0.0, k % nc == nc - 1);
         else put_i32(w, 0, k % nc == nc - 1);
     }
     for (size_t k = 0; k < a->n * nc; k++) {
         const int last = k % nc == nc - 1;
-        if (a->d) put_f64(w, a->d[k], last);
+        if (a->d && a->f32) put_f32(w, (float)a->d[k], last);
+        else if (a->d) put_f64(w, a->d[k], last);
         else put_i32(w, a->i ? a->i[k] : a->fill, last); /* no values: every one is `fill` */
     }
     end_block(w);
@@ -210,6 +224,11 @@ static void write_tuples(vtk_w *w, const vtk_array *a)
  * (vtkDataReader::ReadAllScalars is off by default), so the first scalar
  * array is written as SCALARS (the active scalars), the first vector array as
  * VECTORS, and every other array in one FIELD block, which is always read in full. */
+static const char *type_name(const vtk_array *a)
+{
+    return !a->d ? "int" : a->f32 ? "float" : "double";
+}
+
 static void write_arrays(vtk_w *w, const vtk_array *a, size_t n)
 {
     FILE *f = w->f;
@@ -220,18 +239,18 @@ static void write_arrays(vtk_w *w, const vtk_array *a, size_t n)
         else n_field++;
     }
     if (first_s < n) {
-        fprintf(f, "SCALARS %s %s 1\nLOOKUP_TABLE default\n", a[first_s].name, a[first_s].d ? "double" : "int");
+        fprintf(f, "SCALARS %s %s 1\nLOOKUP_TABLE default\n", a[first_s].name, type_name(&a[first_s]));
         write_tuples(w, &a[first_s]);
     }
     if (first_v < n) {
-        fprintf(f, "VECTORS %s %s\n", a[first_v].name, a[first_v].d ? "double" : "int");
+        fprintf(f, "VECTORS %s %s\n", a[first_v].name, type_name(&a[first_v]));
         write_tuples(w, &a[first_v]);
     }
     if (n_field == 0) return;
     fprintf(f, "FIELD FieldData %zu\n", n_field);
     for (size_t k = 0; k < n; k++) {
         if (k == first_s || k == first_v) continue;
-        fprintf(f, "%s %d %zu %s\n", a[k].name, a[k].ncomp, a[k].pad + a[k].n, a[k].d ? "double" : "int");
+        fprintf(f, "%s %d %zu %s\n", a[k].name, a[k].ncomp, a[k].pad + a[k].n, type_name(&a[k]));
         write_tuples(w, &a[k]);
     }
 }
@@ -256,13 +275,13 @@ int uk_vtk_write_mesh(const char *path, const uk_mesh *mesh, const double *nodes
     vtk_array *arr = malloc((n_cell + n_point_fields) * sizeof *arr);
     UK_CHECK(arr, UK_ERR_NOMEM, "out of memory writing %s", path);
     vtk_array *ca = arr, *pa = arr + n_cell;
-    ca[0] = (vtk_array){"tag", 1, NULL, mesh->tags, 0, mesh->n_tris, 0};
+    ca[0] = (vtk_array){"tag", 1, NULL, mesh->tags, 0, mesh->n_tris, 0, 0};
     for (size_t i = 0; i < n_cell_fields; i++)
         ca[1 + i] = (vtk_array){cell_fields[i].name, cell_fields[i].components, cell_fields[i].values, NULL, 0,
-                                mesh->n_tris, 0};
+                                mesh->n_tris, 0, cell_fields[i].float32};
     for (size_t i = 0; i < n_point_fields; i++)
         pa[i] = (vtk_array){point_fields[i].name, point_fields[i].components, point_fields[i].values, NULL, 0,
-                            mesh->n_nodes, 0};
+                            mesh->n_nodes, 0, point_fields[i].float32};
     vtk_w w;
     int status = begin_file(&o, &w, path, style, "ukiyane mesh", "POLYDATA", xyz, mesh->n_nodes);
     if (status != UK_OK) {
@@ -314,15 +333,16 @@ int uk_vtk_write_particles(const char *path, const uk_roof *roof, const double *
     UK_CHECK(arr, UK_ERR_NOMEM, "out of memory writing %s", path);
     vtk_array *ca = arr, *pa = arr + n_cell;
     /* cell_kind: 0 on the n particle cells (pad), 1 on the bonds */
-    ca[0] = (vtk_array){"cell_kind", 1, NULL, NULL, n, nb, 1};
+    ca[0] = (vtk_array){"cell_kind", 1, NULL, NULL, n, nb, 1, 0};
     for (size_t i = 0; i < n_bf; i++)
         ca[1 + i] = (vtk_array){bonds->fields[i].name, bonds->fields[i].components, bonds->fields[i].values, NULL,
-                                n, nb, 0};
-    pa[0] = (vtk_array){"radius", 1, roof->radii, NULL, 0, n, 0};
-    pa[1] = (vtk_array){"layer", 1, NULL, roof->layer, 0, n, 0};
-    pa[2] = (vtk_array){"part", 1, NULL, roof->part, 0, n, 0};
+                                n, nb, 0, bonds->fields[i].float32};
+    pa[0] = (vtk_array){"radius", 1, roof->radii, NULL, 0, n, 0, 0};
+    pa[1] = (vtk_array){"layer", 1, NULL, roof->layer, 0, n, 0, 0};
+    pa[2] = (vtk_array){"part", 1, NULL, roof->part, 0, n, 0, 0};
     for (size_t i = 0; i < n_fields; i++)
-        pa[3 + i] = (vtk_array){fields[i].name, fields[i].components, fields[i].values, NULL, 0, n, 0};
+        pa[3 + i] = (vtk_array){fields[i].name, fields[i].components, fields[i].values, NULL, 0, n, 0,
+                                fields[i].float32};
     vtk_w w;
     int status = begin_file(&o, &w, path, style, "ukiyane roof particles", "UNSTRUCTURED_GRID", xyz, n);
     if (status != UK_OK) {

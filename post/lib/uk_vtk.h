@@ -2,8 +2,8 @@
  *
  * Every writer writes "<path>.tmp" and renames it to <path> when complete, so a
  * failed write leaves no half-written file.  Data are binary (big-endian
- * float64/int32, the default) or ASCII with %.17g: both round-trip doubles
- * exactly (docs/formats.md).  Non-finite values are
+ * float64/float32/int32, the default) or ASCII with %.17g (float arrays
+ * %.9g): both round-trip their values exactly (docs/formats.md).  Non-finite values are
  * refused (UK_ERR_NUMERIC naming the array and index): the legacy reader
  * cannot parse "nan"/"inf".  Array names must be 1..63 characters without
  * whitespace (the legacy format separates tokens by blanks).
@@ -29,12 +29,15 @@ typedef struct {
     uk_vtk_encoding encoding;
 } uk_vtk_style;
 
-/* A named float64 data array: `components` = 1 (SCALARS) or 3 (VECTORS);
- * values[n][components], n = number of points (point data) or cells (cell data). */
+/* A named data array: `components` = 1 (SCALARS) or 3 (VECTORS);
+ * values[n][components], n = number of points (point data) or cells (cell
+ * data).  Written as double, or as float when `float32` (values that were
+ * stored as float32 come out exactly; others are rounded to float). */
 typedef struct {
     const char *name;
     int components;
     const double *values;
+    int float32;
 } uk_vtk_field;
 
 /* The boundary mesh as POLYDATA (triangles as POLYGONS).  Cell data: "tag"

@@ -157,6 +157,10 @@ int uk_h5io_reader_shape(const uk_h5io_reader *reader, const char *name, int *ra
 /* Unit attribute of series `name` ("" when absent; owned by the reader), NULL if no such series. */
 const char *uk_h5io_reader_unit(const uk_h5io_reader *reader, const char *name);
 
+/* 1 when series `name` is stored as float32 (its values are float32 numbers,
+ * read as double), 0 for float64 or no such series. */
+int uk_h5io_reader_float32(const uk_h5io_reader *reader, const char *name);
+
 /* Time of record k, s. */
 int uk_h5io_reader_time(const uk_h5io_reader *reader, size_t k, double *t);
 

@@ -111,6 +111,7 @@ typedef struct {
     int rank; /* per-record */
     hsize_t dims[UK_H5IO_MAX_RANK + 1];
     size_t count; /* values per record */
+    int float32;  /* stored as 4-byte floats */
 } uk_h5_series_r;
 
 /* 1..63 characters of [A-Za-z0-9_.-], not "time". */

@@ -444,6 +444,12 @@ const char *uk_h5io_reader_unit(const uk_h5io_reader *reader, const char *name)
 }
 
 
+int uk_h5io_reader_float32(const uk_h5io_reader *reader, const char *name)
+{
+    const uk_h5_series_r *s = find_series(reader, name);
+    return s ? s->float32 : 0;
+}
+
 int uk_h5io_reader_time(const uk_h5io_reader *reader, size_t k, double *t)
 {
     UK_CHECK(reader != NULL && t != NULL, UK_ERR_INPUT, "uk_h5io_reader_time: no reader or output");

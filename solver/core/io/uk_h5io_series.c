@@ -138,6 +138,7 @@ int uk_h5_series_open(hid_t g, const char *name, const char *path, uk_h5_series_
                   "%s: cannot read the shape of /results/%s", path, name);
     UK_CHECK_GOTO(H5Tget_class(type) == H5T_FLOAT, UK_ERR_INPUT, "%s: /results/%s is not floating-point",
                   path, name);
+    s->float32 = H5Tget_size(type) <= 4;
     int nd = H5Sget_simple_extent_ndims(space);
     UK_CHECK_GOTO(nd >= 1 && nd <= UK_H5IO_MAX_RANK + 1, UK_ERR_INPUT,
                   "%s: /results/%s has rank %d, expected 1..%d", path, name, nd, UK_H5IO_MAX_RANK + 1);
