@@ -100,6 +100,7 @@ bench: build
 	{ echo; cat $(BUILD)/performance-edem.md; } >> docs/performance.md
 	@echo "appended the EDEM throughput to docs/performance.md"
 	bash bench/couple/linear.sh $(BUILD) docs/linear-roof.md
+	bash bench/files/sizes.sh $(BUILD) docs/file-sizes.md
 
 accuracy: build
 	cmake --build $(BUILD) -j $(JOBS) --target accuracy
