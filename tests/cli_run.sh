@@ -23,6 +23,33 @@ check '[ -s "$tmp/l/vtk/surface.vtk.series" ] && [ -s "$tmp/l/vtk/surface_0050.v
 # the wave at the right wall goes down first when the tank accelerates towards +x
 check 'awk -F, "NR==3 {exit !(\$2 < 0 && \$3 > 0)}" "$tmp/l/wave_heights.csv"' "right wall moves down first"
 
+# the fixed geometry is stored once: a linear run has no nodes series (post takes
+# the mesh's with z + eta), a nonlinear one has it; float64 unless float32 is asked for
+series_of() { h5ls "$1/results" 2> /dev/null | awk '{print $1}' | tr '\n' ' '; }
+type_of() { h5dump -H -d "/results/$2" "$1" 2> /dev/null | awk '/DATATYPE/ {print $2; exit}'; }
+check '! series_of "$tmp/l/results.h5" | grep -qw nodes && series_of "$tmp/l/results.h5" | grep -qw eta' \
+  "a linear run writes no nodes series: $(series_of "$tmp/l/results.h5")"
+check '[ "$(type_of "$tmp/l/results.h5" phi)" = H5T_IEEE_F64LE ]' "phi is float64 by default"
+sed -e 's/^free_surface: linear.*/free_surface: nonlinear/' -e 's/  end: 1.0/  end: 0.05/' "$tmp/liquid.yaml" > "$tmp/nl.yaml"
+"$bin/ukiyane-mesh" "$tmp/nl.yaml" -o "$tmp/n/mesh.h5" -q 2> "$tmp/err" || bad "nonlinear mesh: $(cat "$tmp/err")"
+"$bin/ukiyane-solve" run "$tmp/n/mesh.h5" -o "$tmp/n/results.h5" > /dev/null 2> "$tmp/err" \
+  || bad "nonlinear solve: $(cat "$tmp/err")"
+check 'series_of "$tmp/n/results.h5" | grep -qw nodes' "a nonlinear run writes nodes: $(series_of "$tmp/n/results.h5")"
+awk '{ print } /^output:/ { print "  precision: float32" }' "$tmp/liquid.yaml" > "$tmp/f32.yaml"
+"$bin/ukiyane-mesh" "$tmp/f32.yaml" -o "$tmp/f/mesh.h5" -q 2> "$tmp/err" || bad "float32 mesh: $(cat "$tmp/err")"
+"$bin/ukiyane-solve" run "$tmp/f/mesh.h5" -o "$tmp/f/results.h5" > /dev/null 2> "$tmp/err" \
+  || bad "float32 solve: $(cat "$tmp/err")"
+check '[ "$(type_of "$tmp/f/results.h5" phi)" = H5T_IEEE_F32LE ] && [ "$(type_of "$tmp/f/results.h5" velocity)" = H5T_IEEE_F32LE ]' \
+  "output.precision float32: phi is $(type_of "$tmp/f/results.h5" phi)"
+check '[ "$(type_of "$tmp/f/results.h5" time)" = H5T_IEEE_F64LE ] && [ "$(type_of "$tmp/f/results.h5" energy)" = H5T_IEEE_F64LE ]' \
+  "time and energy stay float64"
+"$bin/ukiyane-post" "$tmp/f/results.h5" --out "$tmp/f" -q 2> "$tmp/err" || bad "float32 post: $(cat "$tmp/err")"
+# the same wave heights to float32's precision: within 1e-7 of the largest (plus the CSV's 10 digits)
+check 'paste -d, "$tmp/l/wave_heights.csv" "$tmp/f/wave_heights.csv" | awk -F, "NR > 1 {
+         for (i = 2; i <= 3; i++) { d = \$i - \$(i + 3); if (d < 0) d = -d; if (d > dmax) dmax = d;
+                                    a = \$i < 0 ? -\$i : \$i; if (a > amax) amax = a } }
+         END { exit !(amax > 0 && dmax <= 1e-7 * amax + 1e-12) }"' "float32 wave heights differ from float64 beyond 1e-7"
+
 # roof only on the hydrostatic stand-in: a few hundred steps
 sed -e 's/^  end: .*/  end: 2.0e-4/' -e 's/  interval: 0.02/  interval: 5.0e-5/' \
     scenes/rainwater-single-deck.yaml > "$tmp/roof.yaml"
