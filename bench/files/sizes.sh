@@ -60,7 +60,7 @@ done
   echo "# File sizes"
   echo
   echo "Written by \`bash bench/files/sizes.sh $build $out\` (\`make bench\`) on $(getconf _NPROCESSORS_ONLN) cores,"
-  echo "$(git log -1 --format='commit %h, %cd' --date=short 2>/dev/null || echo 'no git')."
+  echo "$(date -u +%Y-%m-%d), with $("$bin/ukiyane-solve" --version)."
   echo "Each scene runs mesh -> solve -> post as \`make run\` does (binary legacy VTK),"
   echo "with \`output.precision\` float64 (the default) and float32. MB = 10^6 bytes;"
   echo "vtk/ is the whole folder post writes (every record's surface and roof files)."

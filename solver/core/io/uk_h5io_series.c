@@ -38,8 +38,8 @@ hsize_t uk_h5_series_chunk_records(hsize_t record_bytes)
      * compressed chunk, written once.  Smaller records share chunks of about
      * 64 KiB (at most 1024 records), not compressed: a partly filled chunk is
      * written again at every flush, which costs nothing in place, but a
-     * compressed one grows and moves to the file's end each time (500
-     * records of the seed validation left 4.7 MB of such holes). */
+     * compressed one grows and moves to the file's end each time, leaving
+     * holes (megabytes in the seed validation's 500 records). */
     if (record_bytes >= UK_H5_SERIES_COMPRESS_MIN) return 1;
     hsize_t k = record_bytes > 0 ? 65536 / record_bytes : 1;
     return k < 1 ? 1 : (k > 1024 ? 1024 : k);
