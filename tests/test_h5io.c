@@ -486,6 +486,59 @@ static void test_results_filters_precision(void **state)
     free(dir);
 }
 
+/* Overwrite the root attribute format_version of `path` (as an older or newer writer would have). */
+static void set_version(const char *path, int v)
+{
+    hid_t f = H5Fopen(path, H5F_ACC_RDWR, H5P_DEFAULT);
+    hid_t a = H5Aopen(f, "format_version", H5P_DEFAULT);
+    assert_true(f >= 0 && a >= 0);
+    int32_t x = v;
+    assert_true(H5Awrite(a, H5T_NATIVE_INT32, &x) >= 0);
+    H5Aclose(a);
+    H5Fclose(f);
+}
+
+/* Results files are version 2 (float32 series, no nodes in linear runs);
+ * version 1 files read as before; a newer one is refused; case files stay version 1. */
+static void test_format_versions(void **state)
+{
+    (void)state;
+    char *dir = uk_test_tmpdir(), *res = uk_test_join(dir, "r.h5"), *cas = uk_test_join(dir, "c.h5");
+    const uk_h5io_series one = {"eta", 0, {0}, "m", "elevation", 0};
+    uk_h5io_results *w = NULL;
+    assert_int_equal(uk_h5io_results_create(res, NULL, &one, 1, &w), UK_OK);
+    const double v = 0.5, *data[1] = {&v};
+    assert_int_equal(uk_h5io_results_append(w, 0.0, data), UK_OK);
+    assert_int_equal(uk_h5io_results_close(&w), UK_OK);
+    uk_h5io_reader *rd = NULL;
+    for (int version = 1; version <= 3; version++) {
+        set_version(res, version);
+        const int rc = uk_h5io_reader_open(res, &rd);
+        if (version <= 2) {
+            if (rc != UK_OK) fail_msg("version %d: %s", version, uk_error_message());
+            assert_int_equal(uk_h5io_reader_records(rd), 1);
+            uk_h5io_reader_close(&rd);
+        } else {
+            assert_int_equal(rc, UK_ERR_INPUT);
+            assert_non_null(strstr(uk_error_message(), "format_version 3, this build reads versions 1..2"));
+        }
+    }
+    uk_mesh *m = tetra();
+    assert_int_equal(uk_h5io_case_write(cas, m, NULL, "x: 1\n", "x.yaml"), UK_OK);
+    set_version(cas, 2);
+    uk_mesh *back = NULL;
+    assert_int_equal(uk_h5io_case_read(cas, &back, NULL, NULL, NULL), UK_ERR_INPUT);
+    assert_non_null(strstr(uk_error_message(), "format_version 2, this build reads versions 1..1"));
+    assert_null(back);
+    uk_mesh_destroy(&m);
+    remove(res);
+    remove(cas);
+    rmdir(dir);
+    free(res);
+    free(cas);
+    free(dir);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -494,6 +547,7 @@ int main(void)
         cmocka_unit_test(test_results),
         cmocka_unit_test(test_results_crash),
         cmocka_unit_test(test_results_filters_precision),
+        cmocka_unit_test(test_format_versions),
         cmocka_unit_test(test_excitation),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
