@@ -13,7 +13,7 @@ trap 'rm -rf "$tmp"' EXIT
 sed -e 's/^  end: .*/  end: 1.0/' scenes/seed-validation.yaml > "$tmp/linear.yaml"
 sed -e 's/^  end: .*/  end: 0.1/' -e 's/^  interval: .*/  interval: 0.01/' scenes/seed-floating-roof.yaml > "$tmp/roof.yaml"
 run() { # scene omp blas
-  OMP_NUM_THREADS=$2 OPENBLAS_NUM_THREADS=$3 "$bin/ukiyane-solve" run "$tmp/$1/case.h5" -o "$tmp/$1/o$2b$3.h5" -q
+  OMP_NUM_THREADS=$2 OPENBLAS_NUM_THREADS=$3 "$bin/ukiyane-solve" run "$tmp/$1/mesh.h5" -o "$tmp/$1/o$2b$3.h5" -q
 }
 values() { # file: the number of values in /results
   h5dump -H -g /results "$1" | grep -o 'DATASPACE  SIMPLE { ( [0-9, ]* )' | grep -o '[0-9][0-9, ]*' |
@@ -25,7 +25,7 @@ differ() { # a b p: values of /results differing by more than relative p
 echo "| scene | threads varied | values | > 1e-12 | > 1e-9 | > 1e-6 |"
 echo "|---|---|---:|---:|---:|---:|"
 for s in linear roof; do
-  "$bin/ukiyane-mesh" "$tmp/$s.yaml" -o "$tmp/$s/case.h5" -q
+  "$bin/ukiyane-mesh" "$tmp/$s.yaml" -o "$tmp/$s/mesh.h5" -q
   run $s 1 1; run $s 2 1; run $s 1 2
   for cmp in "OpenMP 1 -> 2:o2b1" "OpenBLAS 1 -> 2:o1b2"; do
     other="$tmp/$s/${cmp#*:}.h5"

@@ -1,4 +1,4 @@
-/* ukiyane-solve run CASE.h5 -o RESULTS.h5 — the time-step loop of a meshed scene. */
+/* ukiyane-solve run MESH.h5 -o RESULTS.h5 — the time-step loop of a meshed scene. */
 #include "solve_run.h"
 
 #include <getopt.h>
@@ -20,7 +20,7 @@
 #include "uk_scene.h"
 
 static const char *usage =
-    "usage: ukiyane-solve run CASE.h5 -o RESULTS.h5 [--quiet]\n"
+    "usage: ukiyane-solve run MESH.h5 -o RESULTS.h5 [--quiet]\n"
     "  Runs the scene stored in the case file (from ukiyane-mesh) and writes the\n"
     "  results file record by record (as RESULTS.h5.part until the run ends).\n"
     "  SIGINT (Ctrl-C) or SIGTERM stops the run at the next time step: the records so far\n"

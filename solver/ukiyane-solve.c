@@ -1,5 +1,5 @@
 /* ukiyane-solve — the solver program.  Subcommands:
- *   run CASE.h5 -o RESULTS.h5 [--quiet]             the time-step loop (solve_run.c)
+ *   run MESH.h5 -o RESULTS.h5 [--quiet]             the time-step loop (solve_run.c)
  *   verify SCENE [--refine K] [--format text|csv]   BEM accuracy check (solver/verify)
  * Usage errors exit with status 2, runtime errors with 1 (GNU conventions). */
 #include <stdio.h>

@@ -44,8 +44,11 @@ help_has_options ukiyane-mesh mesher/ukiyane-mesh.c
 help_has_options ukiyane-solve solver/ukiyane-solve.c solver/solve_run.c
 help_has_options ukiyane-post post/ukiyane-post.c
 "$bin/ukiyane-solve" --help > "$tmp/help"
-check 'grep -q "^usage: ukiyane-solve run CASE.h5" "$tmp/help" && grep -q "^usage: ukiyane-solve verify SCENE" "$tmp/help"' \
+check 'grep -q "^usage: ukiyane-solve run MESH.h5" "$tmp/help" && grep -q "^usage: ukiyane-solve verify SCENE" "$tmp/help"' \
   "ukiyane-solve --help: the usage of run and of verify"
+# the case file is mesh.h5, as make writes it, in every doc and message
+named=$(grep -rl 'case\.h5' README.md docs mesher/*.c solver/*.c post/*.c 2>/dev/null | tr '\n' ' ')
+check '[ -z "$named" ]' "files naming the case file case.h5 (make writes mesh.h5): $named"
 
 # ukiyane-solve: no command, an unknown one, the commands' --help
 run ukiyane-solve
