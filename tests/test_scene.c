@@ -246,6 +246,15 @@ static void test_inconsistent_geometry(void **state)
     snprintf(text, sizeof text, "%sroof:\n  type: plate\n  particle_radius: 0.02\n  density: 950\n  rim_gap: 0.49\n",
              base_scene);
     expect_error(text, "roof.rim_gap: the roof does not fit");
+    expect_error(text, "expected a gap from 0 to 0.46 m");
+    /* a particle wider than the tank is the radius's fault, not the gap's */
+    snprintf(text, sizeof text, "%sroof:\n  type: plate\n  particle_radius: 0.6\n  density: 950\n  rim_gap: 0.01\n",
+             base_scene);
+    expect_error(text, "bad.yaml:10:20: roof.particle_radius: 0.6 m is too large for the tank (half size 0.5 m): "
+                 "expected a positive length up to 0.245 m");
+    snprintf(text, sizeof text, "%sroof:\n  type: single-deck\n  particle_radius: 0.15\n  density: 300\n"
+             "  rim_gap: 0.01\n", base_scene);
+    expect_error(text, "bad.yaml:10:20: roof.particle_radius: 0.15 m leaves no room for a pontoon ring");
     snprintf(text, sizeof text, "%soutput:\n  probes:\n    - {name: far, x: 0.9, y: 0}\n", base_scene);
     expect_error(text, "output.probes[0]: the point (0.9, 0) m lies outside the tank");
     snprintf(text, sizeof text, "%smesh:\n  size: 0.9\n", base_scene);

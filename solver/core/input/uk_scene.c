@@ -574,9 +574,20 @@ static int validate_roof(uk_scene *s)
         return uk_scene_error(s, "tank.radius", "a roof in a geo tank needs tank.radius (the roof's outer radius + rim gap)");
     tank_half_extent(s, &hx, &hy);
     double half = fmin(hx, hy) - r->rim_gap;
+    /* blame the key that is out of range on its own: a particle wider than
+     * the tank is the radius's fault, whatever the gap */
+    if (2.0 * r->particle_radius > fmin(hx, hy))
+        return uk_scene_error(s, "roof.particle_radius", "%g m is too large for the tank (half size %g m): expected a "
+                              "positive length up to %g m (half the roof's half size %g m, with roof.rim_gap %g m)",
+                              r->particle_radius, fmin(hx, hy), fmax(half, 0.0) / 2.0, half, r->rim_gap);
     if (half < 2.0 * r->particle_radius)
-        return uk_scene_error(s, "roof.rim_gap", "the roof does not fit: %g m gap leaves %g m for particles of radius %g m",
-                              r->rim_gap, half, r->particle_radius);
+        return uk_scene_error(s, "roof.rim_gap", "the roof does not fit: %g m gap leaves %g m for particles of radius "
+                              "%g m; expected a gap from 0 to %g m", r->rim_gap, half, r->particle_radius,
+                              fmin(hx, hy) - 2.0 * r->particle_radius);
+    if (r->type != UK_ROOF_PLATE && half < 4.0 * r->particle_radius)
+        return uk_scene_error(s, "roof.particle_radius", "%g m leaves no room for a pontoon ring and a deck of one "
+                              "particle each on a %s roof of half size %g m: expected at most %g m",
+                              r->particle_radius, uk_roof_type_name(r->type), half, half / 4.0);
     if (r->type != UK_ROOF_PLATE) {
         if (!present(s, "roof.pontoon_width")) r->pontoon_width = 0.2 * half;
         UK_CALL(expect_positive(s, "roof.pontoon_width", r->pontoon_width));
