@@ -147,8 +147,9 @@ int main(int argc, char **argv)
     UK_CALL_GOTO(uk_roof_pack(scene, &roof));
     UK_CALL_GOTO(uk_mesher_build(scene, roof, scale, &mesh, &rep));
     UK_CALL_GOTO(uk_fs_mkdirs_for(out));
-    /* a record's processed samples go into the case file: the solve needs no record file */
-    if (scene->excitation.type == UK_EXCITE_RECORD) {
+    /* a table's rows and a record's processed samples go into the case file:
+     * the solve needs neither file */
+    if (scene->excitation.type == UK_EXCITE_RECORD || scene->excitation.type == UK_EXCITE_TABLE) {
         UK_CALL_GOTO(uk_excite_create(scene, &ex));
         n_applied = uk_applied_excitation(scene, ex, applied, sources);
     }

@@ -66,6 +66,8 @@ static void test_none(void **state)
     uk_scene_destroy(&s);
 }
 
+static const char *scene_error(const char *dir, const char *excitation);
+
 static void test_table(void **state)
 {
     (void)state;
@@ -84,18 +86,20 @@ static void test_table(void **state)
     uk_excite_destroy(&ex);
     uk_scene_destroy(&s);
 
+    /* a bad table fails when the scene is read (at mesh time), naming the
+     * scene's key and the table's line */
     free(uk_test_write_file(dir, "bad.csv", "0 0\n0.1 x\n"));
-    s = scene_with(dir, "{type: table, axis: x, file: bad.csv}");
-    assert_int_equal(uk_excite_create(s, &ex), UK_ERR_INPUT);
-    assert_non_null(strstr(uk_error_message(), "bad.csv:2: expected two numbers"));
-    assert_null(ex);
-    uk_scene_destroy(&s);
-
+    const char *msg = scene_error(dir, "{type: table, axis: x, file: bad.csv}");
+    assert_non_null(strstr(msg, "mem.yaml:3:"));
+    assert_non_null(strstr(msg, "excitation.file: "));
+    assert_non_null(strstr(msg, "bad.csv:2: expected two numbers"));
     free(uk_test_write_file(dir, "order.csv", "0 0\n0.2 1\n0.1 2\n"));
-    s = scene_with(dir, "{type: table, axis: x, file: order.csv}");
-    assert_int_equal(uk_excite_create(s, &ex), UK_ERR_INPUT);
-    assert_non_null(strstr(uk_error_message(), "order.csv:3: times must increase"));
-    uk_scene_destroy(&s);
+    msg = scene_error(dir, "{type: table, axis: x, file: order.csv}");
+    assert_non_null(strstr(msg, "excitation.file: "));
+    assert_non_null(strstr(msg, "order.csv:3: times must increase"));
+    free(uk_test_write_file(dir, "one.csv", "# t a\n0 1\n"));
+    msg = scene_error(dir, "{type: table, axis: x, file: one.csv}");
+    assert_non_null(strstr(msg, "one.csv:2: expected at least two samples"));
 
     char cmd[4200];
     snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);

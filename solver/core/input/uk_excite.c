@@ -29,7 +29,8 @@ int uk_excite_create(const uk_scene *scene, uk_excite **out)
     ex->omega = 2.0 * M_PI * s->frequency;
     ex->phase = s->phase;
     if (s->type == UK_EXCITE_TABLE) {
-        UK_CALL_GOTO(uk_motion_read(s->file, UK_MOTION_TABLE, &ex->c[0]));
+        UK_CHECK_GOTO(s->table, UK_ERR_INPUT, "%s: the excitation table was not read", scene->file);
+        UK_CALL_GOTO(uk_motion_copy(s->table, &ex->c[0]));
         memcpy(ex->c_axis[0], s->axis, sizeof ex->c_axis[0]);
         ex->n = 1;
     } else if (s->type == UK_EXCITE_RECORD) {

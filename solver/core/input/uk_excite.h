@@ -16,8 +16,8 @@ struct uk_scene;
 
 typedef struct uk_excite uk_excite;
 
-/* Build a(t) from the scene's excitation section (reads the table file;
- * copies a record's processed samples). */
+/* Build a(t) from the scene's excitation section (copies the table's rows
+ * and a record's processed samples, both read with the scene). */
 int uk_excite_create(const struct uk_scene *scene, uk_excite **out);
 void uk_excite_destroy(uk_excite **ex);
 

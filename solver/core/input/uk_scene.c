@@ -415,6 +415,14 @@ typedef struct {
     size_t n;
 } stored_samples;
 
+/* The stored samples named `name`, or NULL. */
+static const uk_scene_samples *stored(const stored_samples *st, const char *name)
+{
+    for (size_t k = 0; k < st->n; k++)
+        if (st->given[k].name && strcmp(st->given[k].name, name) == 0) return &st->given[k];
+    return NULL;
+}
+
 static int validate_component(uk_scene *s, size_t i, const stored_samples *st)
 {
     uk_record_component *c = &s->excitation.components[i];
@@ -433,12 +441,13 @@ static int validate_component(uk_scene *s, size_t i, const stored_samples *st)
     if (c->baseline == UK_BASELINE_DEFAULT) c->baseline = c->format == UK_MOTION_KNET ? UK_BASELINE_MEAN : UK_BASELINE_NONE;
     if (c->format != UK_MOTION_TABLE) c->units = c->format == UK_MOTION_KNET ? UK_MOTION_GAL : UK_MOTION_G;
     UK_CALL(resolve_path(s, &c->file));
-    for (size_t k = 0; k < st->n; k++)
-        if (st->given[k].name && st->given[k].name[0] == "xyz"[c->axis] && st->given[k].name[1] == '\0') {
-            if (uk_motion_from_samples(st->given[k].n, st->given[k].t, st->given[k].a, &c->motion) != UK_OK)
-                return uk_scene_error(s, KEY("file"), "the stored samples of this component: %s", uk_error_message());
-            return UK_OK; /* processed when the scene was first read */
-        }
+    const char axis_name[2] = {"xyz"[c->axis], '\0'};
+    const uk_scene_samples *given = stored(st, axis_name);
+    if (given) {
+        if (uk_motion_from_samples(given->n, given->t, given->a, &c->motion) != UK_OK)
+            return uk_scene_error(s, KEY("file"), "the stored samples of this component: %s", uk_error_message());
+        return UK_OK; /* processed when the scene was first read */
+    }
     UK_CALL(expect_readable_file(s, KEY("file"), c->file));
     if (uk_motion_read(c->file, c->format, &c->motion) != UK_OK) {
         const uk_scene_location *w = uk_scene_where(s, sub);
@@ -464,6 +473,25 @@ static int validate_record(uk_scene *s, const stored_samples *st)
         return uk_scene_error(s, "excitation.components[3]", "expected at most three components (one per axis x, y, "
                               "z), got %zu", e->n_components);
     for (size_t i = 0; i < e->n_components; i++) UK_CALL(validate_component(s, i, st));
+    return UK_OK;
+}
+
+/* type table: its rows read and checked with the scene (at mesh time, with
+ * the file's line in any error), or the samples stored in a case file. */
+static int read_table(uk_scene *s, const stored_samples *st)
+{
+    uk_excitation_settings *e = &s->excitation;
+    const uk_scene_samples *given = stored(st, "table");
+    if (given) {
+        if (uk_motion_from_samples(given->n, given->t, given->a, &e->table) != UK_OK)
+            return uk_scene_error(s, "excitation.file", "the stored samples of the table: %s", uk_error_message());
+        return UK_OK;
+    }
+    UK_CALL(expect_readable_file(s, "excitation.file", e->file));
+    if (uk_motion_read(e->file, UK_MOTION_TABLE, &e->table) != UK_OK) {
+        const uk_scene_location *w = uk_scene_where(s, "excitation.file");
+        return uk_error_prefix("%s:%d:%d: excitation.file", s->file, w ? w->line : 1, w ? w->column : 1);
+    }
     return UK_OK;
 }
 
@@ -496,7 +524,7 @@ static int validate_excitation(uk_scene *s, const stored_samples *st)
         for (int k = 0; k < 3; k++)
             if (present(s, sine_keys[k])) return uk_scene_error(s, sine_keys[k], "only used with type sine");
         UK_CALL(resolve_path(s, &e->file));
-        UK_CALL(expect_readable_file(s, "excitation.file", e->file));
+        UK_CALL(read_table(s, st));
         break;
     case UK_EXCITE_RECORD: break; /* validate_record above */
     }
@@ -755,6 +783,7 @@ int uk_scene_load_stored(const char *text, const char *name, const char *dir, co
     scene->text = strdup(text);
     UK_CHECK_GOTO(scene->file && scene->dir && scene->text, UK_ERR_NOMEM, "out of memory");
     for (size_t i = 0; i < scene->excitation.n_components; i++) scene->excitation.components[i].motion = NULL;
+    scene->excitation.table = NULL;
     if (!present(scene, "roof")) scene->roof.type = UK_ROOF_NONE;
     UK_CALL_GOTO(validate(scene, &st));
     *out = scene;
@@ -793,6 +822,7 @@ void uk_scene_destroy(uk_scene **scene)
     free(s->text);
     free(s->tank.geo);
     free(s->excitation.file);
+    uk_motion_destroy(&s->excitation.table);
     for (size_t i = 0; i < s->excitation.n_components; i++) {
         free(s->excitation.components[i].file);
         uk_motion_destroy(&s->excitation.components[i].motion);

@@ -69,6 +69,7 @@ typedef struct {
     double frequency; /* Hz (sine) */
     double phase;     /* rad (sine): a(t) = amplitude * sin(2 pi f t + phase) */
     char *file;       /* table path resolved against the scene's folder, or NULL */
+    uk_motion *table; /* type table: its rows (t in s, a in m/s^2), read with the scene */
 } uk_excitation_settings;
 
 typedef struct {
@@ -172,7 +173,8 @@ int uk_scene_load(const char *path, uk_scene **out);
 int uk_scene_load_text(const char *text, const char *name, const char *dir, uk_scene **out);
 
 /* Processed samples (m/s^2, from a case or results file) standing in for the
- * file of the record component along axis `name` ("x", "y" or "z"). */
+ * file of the record component along axis `name` ("x", "y" or "z"), or of
+ * the type table excitation (`name` "table"). */
 typedef struct {
     const char *name;
     size_t n;
@@ -180,8 +182,9 @@ typedef struct {
 } uk_scene_samples;
 
 /* uk_scene_load_text for a scene stored with its excitation: each record
- * component whose axis is in given[0..n_given-1] takes those samples instead
- * of reading its file (which need not exist any more); others read theirs. */
+ * component whose axis is in given[0..n_given-1] (and a table, given as
+ * "table") takes those samples instead of reading its file (which need not
+ * exist any more); others read theirs. */
 int uk_scene_load_stored(const char *text, const char *name, const char *dir, const uk_scene_samples *given,
                          size_t n_given, uk_scene **out);
 

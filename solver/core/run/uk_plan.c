@@ -281,6 +281,11 @@ void uk_plan_describe(const uk_plan *p, const uk_scene *s, const uk_mesh *mesh, 
                 c->motion->dt, uk_motion_units_name(c->units), c->scale, c->delay,
                 c->baseline == UK_BASELINE_MEAN ? "mean" : "none", uk_motion_peak(c->motion));
         }
+    } else if (s->excitation.type == UK_EXCITE_TABLE && s->excitation.table) {
+        const uk_motion *m = s->excitation.table;
+        ADD("  excitation table %s (%zu rows, t %g to %g s, as stored at mesh time), peak %.4g m/s^2, along "
+            "(%g, %g, %g)\n", s->excitation.file, m->n, m->t[0], m->t[m->n - 1], uk_motion_peak(m),
+            s->excitation.axis[0], s->excitation.axis[1], s->excitation.axis[2]);
     } else if (p->excited)
         ADD("  excitation %s along (%g, %g, %g)\n", s->excitation.type == UK_EXCITE_SINE ? "sine" : "table",
             s->excitation.axis[0], s->excitation.axis[1], s->excitation.axis[2]);
