@@ -404,6 +404,43 @@ static void test_run_stops_on_request(void **state)
     uk_scene_destroy(&s);
 }
 
+/* A step the plan chooses (no time.step) is shortened so that output.interval
+ * is a whole number of steps; output.round: nearest keeps the step and rounds
+ * the interval (the plan says so). */
+static void test_plan_step_divides_interval(void **state)
+{
+    (void)state;
+    const char *fmt = "tank: {shape: cylinder, radius: 0.5, liquid_depth: 0.5, height: 1}\nmesh: {size: 0.15}\n"
+                      "excitation: {type: sine, axis: x, amplitude: 0.05, frequency: 0.8}\n"
+                      "time: {end: 1.0}\noutput: {interval: 0.02%s}\n";
+    for (int nearest = 0; nearest <= 1; nearest++) {
+        char text[1024];
+        snprintf(text, sizeof text, fmt, nearest ? ", round: nearest" : "");
+        uk_scene *s = NULL;
+        uk_mesh *mesh = NULL;
+        uk_mesher_report rep;
+        CHECK_OK(uk_scene_load_text(text, "mem.yaml", ".", &s));
+        CHECK_OK(uk_mesher_build(s, NULL, 1.0, &mesh, &rep));
+        uk_plan plan;
+        CHECK_OK(uk_plan_make(s, mesh, NULL, &plan));
+        const double dt0 = plan.first_period / 100.0, every = (double)plan.output_every * plan.dt;
+        char buf[4096];
+        uk_plan_describe(&plan, s, mesh, buf, sizeof buf);
+        print_message("%s", strstr(buf, "  time"));
+        assert_true(plan.dt <= dt0 * (1.0 + 1e-12));
+        if (!nearest) {
+            assert_true(fabs(every - 0.02) < 1e-12);
+            assert_non_null(strstr(buf, "shortened to divide output.interval"));
+        } else {
+            assert_true(plan.dt == dt0 && fabs(every - 0.02) > 1e-6); /* this tank's step does not divide 0.02 s */
+            assert_non_null(strstr(buf, "output.interval 0.02 s rounded to the nearest whole number of steps"));
+        }
+        uk_plan_release(&plan);
+        uk_mesh_destroy(&mesh);
+        uk_scene_destroy(&s);
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -413,6 +450,7 @@ int main(void)
         cmocka_unit_test(test_bond_tension_alone_and_coupled),
         cmocka_unit_test(test_seal_holds_sway),
         cmocka_unit_test(test_run_stops_on_request),
+        cmocka_unit_test(test_plan_step_divides_interval),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

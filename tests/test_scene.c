@@ -264,6 +264,36 @@ static void test_inconsistent_geometry(void **state)
     expect_error(text, "bad.yaml:9:13: mesh.gap_size: needs a rim gap to refine, but roof.rim_gap is 0");
 }
 
+/* output.interval against the step the scene gives: a whole number of steps,
+ * or an error naming both values and the nearest intervals (unless
+ * output.round: nearest); floating-point multiples like 0.3 / 0.1 pass. */
+static void test_output_interval(void **state)
+{
+    (void)state;
+    const char *fmt = "tank: {shape: cylinder, radius: 0.5, liquid_depth: 0.6, height: 1}\n"
+                      "time: {end: 1, step: %s}\noutput: {interval: %s%s}\n";
+    char text[1024];
+    snprintf(text, sizeof text, fmt, "0.01", "0.025", "");
+    expect_error(text, "bad.yaml:3:20: output.interval: 0.025 s is not a whole number of steps (time.step = 0.01 s, "
+                 "2.5 steps); expected a multiple of the step: the nearest are 0.02 s (2 steps) and 0.03 s (3 steps), "
+                 "or output.round: nearest");
+    snprintf(text, sizeof text, fmt, "0.01", "0.005", "");
+    expect_error(text, "output.interval: 0.005 s is shorter than one step (time.step = 0.01 s)");
+    snprintf(text, sizeof text, fmt, "0.01", "0.025", ", round: sometimes");
+    expect_error(text, "output.round: expected one of exact, nearest");
+    const char *fine[][3] = {{"0.01", "0.025", ", round: nearest"}, {"0.1", "0.3", ""}, {"0.01", "0.02", ""},
+                             {"0.05", "0.25", ""}, {"0.01", "0.01", ""}};
+    for (size_t k = 0; k < sizeof fine / sizeof fine[0]; k++) {
+        snprintf(text, sizeof text, fmt, fine[k][0], fine[k][1], fine[k][2]);
+        uk_scene *s = NULL;
+        if (uk_scene_load_text(text, "ok.yaml", ".", &s) != UK_OK) fail_msg("%s: %s", text, uk_error_message());
+        size_t every = 0;
+        assert_int_equal(uk_scene_output_every(s, s->time.step, "time.step", &every), UK_OK);
+        assert_int_equal(every, k == 0 ? 3 : (size_t)lround(s->output.interval / s->time.step));
+        uk_scene_destroy(&s);
+    }
+}
+
 static void test_missing_geo_file(void **state)
 {
     (void)state;
@@ -325,7 +355,8 @@ int main(void)
         cmocka_unit_test(test_roof_defaults),       cmocka_unit_test(test_roof_seal),
         cmocka_unit_test(test_wrong_type),          cmocka_unit_test(test_unknown_key),
         cmocka_unit_test(test_missing_key),         cmocka_unit_test(test_out_of_range),
-        cmocka_unit_test(test_inconsistent_geometry), cmocka_unit_test(test_missing_geo_file),
+        cmocka_unit_test(test_inconsistent_geometry), cmocka_unit_test(test_output_interval),
+        cmocka_unit_test(test_missing_geo_file),
         cmocka_unit_test(test_malformed_yaml),      cmocka_unit_test(test_duplicate_key),
         cmocka_unit_test(test_missing_file),        cmocka_unit_test(test_relative_paths),
     };

@@ -57,6 +57,7 @@ static const key_description descriptions[] = {
     {"time.end", "a positive time in s"},
     {"time.step", "a positive time in s"},
     {"output.interval", "a positive time in s"},
+    {"output.round", "one of exact, nearest"},
     {"output.probes", "a list of {name, x, y}"},
     {"output.probes[].name", "a probe name (letters, digits, _ or -)"},
     {"output.probes[].x", "a coordinate in m"},
@@ -687,6 +688,13 @@ static int validate(uk_scene *s, const stored_samples *st)
     }
     if (!present(s, "output.interval")) s->output.interval = s->time.step > 0.0 ? s->time.step : s->time.end / 500.0;
     UK_CALL(expect_positive(s, "output.interval", s->output.interval));
+    /* the step known now (time.step; roof.time_step on the hydrostatic
+     * stand-in) must divide the interval; a step the plan chooses is
+     * shortened to divide it (uk_plan) */
+    const int alone = s->fluid == UK_FLUID_HYDROSTATIC;
+    const double known = alone ? s->roof.time_step : s->time.step;
+    size_t every;
+    if (known > 0.0) UK_CALL(uk_scene_output_every(s, known, alone ? "roof.time_step" : "time.step", &every));
     UK_CALL(validate_points(s, "output.probes", s->output.probes, s->output.n_probes));
 
     UK_CALL(validate_roof(s));
@@ -705,6 +713,25 @@ static int validate(uk_scene *s, const stored_samples *st)
     if (present(s, "nonlinear") && s->free_surface != UK_SURFACE_NONLINEAR)
         return uk_scene_error(s, "nonlinear", "only used with free_surface: nonlinear");
     return UK_OK;
+}
+
+int uk_scene_output_every(const uk_scene *s, double dt, const char *step_key, size_t *every)
+{
+    const double interval = s->output.interval, k = interval / dt;
+    const double lo = floor(k), hi = ceil(k);
+    const double nearest = fmax(1.0, floor(k + 0.5));
+    *every = (size_t)nearest;
+    if (fabs(k - nearest) <= 1e-9 * k || s->output.round == UK_ROUND_NEAREST || !present(s, "output.interval"))
+        return UK_OK;
+    char buf[64];
+    const char *got = written(s, "output.interval", interval, buf, sizeof buf);
+    if (lo < 1.0)
+        return uk_scene_error(s, "output.interval", "%s s is shorter than one step (%s = %.9g s); expected a whole "
+                              "number of steps: the nearest is %.9g s (1 step), or output.round: nearest",
+                              got, step_key, dt, dt);
+    return uk_scene_error(s, "output.interval", "%s s is not a whole number of steps (%s = %.9g s, %.9g steps); "
+                          "expected a multiple of the step: the nearest are %.9g s (%.0f steps) and %.9g s (%.0f "
+                          "steps), or output.round: nearest", got, step_key, dt, k, lo * dt, lo, hi * dt, hi);
 }
 
 /* ------------------------------------------------------------------------ */

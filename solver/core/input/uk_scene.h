@@ -82,8 +82,13 @@ typedef struct {
     double x, y; /* m */
 } uk_probe;
 
+/* output.round: an output interval that is not a whole number of steps is an
+ * error (exact) or rounded to the nearest whole number of steps (nearest). */
+typedef enum { UK_ROUND_EXACT = 0, UK_ROUND_NEAREST = 1 } uk_output_round;
+
 typedef struct {
     double interval; /* s */
+    uk_output_round round;
     uk_probe *probes;
     size_t n_probes;
 } uk_output_settings;
@@ -189,6 +194,13 @@ int uk_scene_load_stored(const char *text, const char *name, const char *dir, co
                          size_t n_given, uk_scene **out);
 
 void uk_scene_destroy(uk_scene **scene);
+
+/* Output records every round(output.interval / dt) steps.  With output.round
+ * exact, an interval given in the scene that is not a whole number of steps
+ * dt (to 1e-9 of it) is an error at output.interval naming both values and
+ * the nearest achievable intervals; `step_key` names where dt comes from
+ * ("time.step", or the plan's choice).  *every >= 1. */
+int uk_scene_output_every(const uk_scene *scene, double dt, const char *step_key, size_t *every);
 
 /* Record an error located at key `path` ("file:line:col: path: message");
  * when the key is absent, the nearest present parent key is used. Returns UK_ERR_INPUT. */

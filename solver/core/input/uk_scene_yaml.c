@@ -202,6 +202,7 @@ static const cyaml_strval_t roof_model_strings[] = {
     {"auto", UK_ROOF_MODEL_AUTO}, {"edem", UK_ROOF_MODEL_EDEM}, {"linear", UK_ROOF_MODEL_LINEAR}};
 static const cyaml_strval_t lattice_strings[] = {
     {"square", UK_LATTICE_SQUARE}, {"hex", UK_LATTICE_HEX}};
+static const cyaml_strval_t round_strings[] = {{"exact", UK_ROUND_EXACT}, {"nearest", UK_ROUND_NEAREST}};
 static const cyaml_strval_t load_strings[] = {
     {"uniform", UK_LOAD_UNIFORM}, {"point", UK_LOAD_POINT}};
 
@@ -267,6 +268,7 @@ static const cyaml_schema_value_t probe_schema = {CYAML_VALUE_MAPPING(CYAML_FLAG
 
 static const cyaml_schema_field_t output_fields[] = {
     CYAML_FIELD_FLOAT("interval", OPT, uk_output_settings, interval),
+    CYAML_FIELD_ENUM("round", OPT, uk_output_settings, round, round_strings, N_OF(round_strings)),
     CYAML_FIELD_SEQUENCE_COUNT("probes", CYAML_FLAG_POINTER | OPT, uk_output_settings, probes, n_probes,
                                &probe_schema, 0, CYAML_UNLIMITED),
     CYAML_FIELD_END};

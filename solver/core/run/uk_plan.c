@@ -32,13 +32,13 @@ static double first_period(const uk_scene *s, const uk_mesh *mesh)
     return 2.0 * M_PI / sqrt(s->gravity * k * tanh(k * s->tank.liquid_depth));
 }
 
-/* Steps and output records for a run at step dt. */
-static int plan_steps(const uk_scene *s, uk_plan *p, double dt)
+/* Steps and output records for a run at step dt (from the scene's key
+ * step_key, or NULL when the plan chose it). */
+static int plan_steps(const uk_scene *s, uk_plan *p, double dt, const char *step_key)
 {
     p->dt = dt;
     p->n_steps = (size_t)ceil(s->time.end / dt - 1e-9);
-    double every = s->output.interval / dt;
-    p->output_every = every < 1.0 ? 1 : (size_t)floor(every + 0.5);
+    UK_CALL(uk_scene_output_every(s, dt, step_key ? step_key : "the plan's step", &p->output_every));
     p->n_records = p->n_steps / p->output_every + 1 + (p->n_steps % p->output_every != 0);
     return UK_OK;
 }
@@ -112,7 +112,7 @@ static int plan_roof_alone(const uk_scene *s, uk_plan *p)
     if (p->roof_dt > p->roof_dt_crit) return roof_step_above_limit(s, p, p->roof_dt);
     p->roof_substeps = 1;
     p->roof_dt_max = p->roof_dt;
-    return plan_steps(s, p, p->roof_dt);
+    return plan_steps(s, p, p->roof_dt, p->roof_dt_from_scene ? "roof.time_step" : NULL);
 }
 
 /* The roof inside each liquid step: sub-steps of at most roof.time_step (or
@@ -168,9 +168,13 @@ static int plan_make(const uk_scene *s, const uk_mesh *mesh, const uk_roof *roof
         UK_CHECK(p->first_period > 0.0, UK_ERR_INPUT,
                  "%s: time.step: cannot choose a default step for this tank; give time.step in s", s->file);
         p->dt = p->first_period / 100.0;
+        /* shortened so that output.interval is a whole number of steps
+         * (output.round: nearest keeps it and rounds the interval) */
+        if (s->output.round == UK_ROUND_EXACT) p->dt = s->output.interval / ceil(s->output.interval / p->dt - 1e-9);
+        p->dt_shortened = s->output.round == UK_ROUND_EXACT;
     }
     if (p->roof) UK_CALL(plan_roof_substeps(s, p));
-    return plan_steps(s, p, p->dt);
+    return plan_steps(s, p, p->dt, p->dt_from_scene ? "time.step" : NULL);
 }
 
 int uk_plan_make(const uk_scene *s, const uk_mesh *mesh, const uk_roof *roof, uk_plan *p)
@@ -300,10 +304,14 @@ void uk_plan_describe(const uk_plan *p, const uk_scene *s, const uk_mesh *mesh, 
     else if (p->dt_from_scene)
         ADD("  time       %zu steps of %g s (time.step)", p->n_steps, p->dt);
     else
-        ADD("  time       %zu steps of %g s (default: 1/100 of the first period %.4g s)", p->n_steps, p->dt,
-            p->first_period);
+        ADD("  time       %zu steps of %.6g s (default: 1/100 of the first period %.4g s%s)", p->n_steps, p->dt,
+            p->first_period, p->dt_shortened ? ", shortened to divide output.interval" : "");
     if (p->first_period > 0.0 && !p->hydrostatic) ADD(", %.0f steps per first period", p->first_period / p->dt);
-    ADD("\n  output     %zu records, every %zu steps (%g s)\n", p->n_records, p->output_every,
+    ADD("\n  output     %zu records, every %zu steps (%.9g s", p->n_records, p->output_every,
         p->output_every * p->dt);
+    if (fabs(p->output_every * p->dt - s->output.interval) > 1e-9 * s->output.interval)
+        ADD("; output.interval %.9g s rounded to the nearest whole number of steps, output.round: nearest",
+            s->output.interval);
+    ADD(")\n");
 #undef ADD
 }

@@ -23,7 +23,8 @@ typedef struct uk_plan {
     int hydrostatic;       /* the roof floats on the hydrostatic stand-in */
     int excited;           /* a(t) is not identically zero */
     double dt;             /* s, liquid time step */
-    int dt_from_scene;     /* 1 when time.step was given */
+    int dt_from_scene;     /* 1 when time.step was given (roof.time_step on the hydrostatic stand-in) */
+    int dt_shortened;      /* 1 when the default step was shortened to divide output.interval */
     double first_period;   /* s, estimate of the first sloshing period (0 if unknown) */
     size_t n_steps;        /* steps to reach time.end */
     size_t output_every;   /* steps between output records */
