@@ -157,7 +157,10 @@ int main(int argc, char **argv)
     if (depfile) UK_CALL_GOTO(write_depfile(depfile, out, scene));
     if (!quiet) print_report(scene, roof, mesh, &rep, out, scale);
 cleanup:
-    if (status != UK_OK) fail();
+    if (status != UK_OK) {
+        fail();
+        uk_fs_remove_created(); /* no empty output folder left behind */
+    }
     uk_excite_destroy(&ex);
     uk_mesh_destroy(&mesh);
     uk_roof_destroy(&roof);

@@ -7,6 +7,7 @@
 #include <string.h>
 
 #include "uk_cli.h"
+#include "uk_fs.h"
 #include "uk_error.h"
 #include "uk_h5io.h"
 #include "uk_post.h"
@@ -181,6 +182,7 @@ int main(int argc, char **argv)
     }
     if (!quiet) printf("ukiyane-post: %s -> %d VTK file%s in %s\n", h5, n, n == 1 ? "" : "s", vtk_dir);
 done:
+    if (rc == 1) uk_fs_remove_created(); /* no empty output folder left behind */
     free(probe_names);
     free(probe_xy);
     free(times);

@@ -208,6 +208,7 @@ int solve_run_main(int argc, char **argv)
 cleanup:
     if (status != UK_OK) fprintf(stderr, "ukiyane-solve: %s\n", uk_error_message());
     uk_fs_unlock(out, &lock);
+    if (status != UK_OK) uk_fs_remove_created(); /* no empty output folder left behind */
     uk_plan_release(&plan);
     uk_scene_destroy(&scene);
     uk_mesh_destroy(&mesh);

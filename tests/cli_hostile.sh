@@ -36,7 +36,7 @@ check 'grep -q "more than mesh.max_elements = 100000" "$tmp/err"' "the limit's k
 short scenes/seed-validation.yaml 1.0 > "$tmp/v.yaml"
 (ulimit -f 16; trap '' XFSZ; exec "$bin/ukiyane-mesh" "$tmp/v.yaml" -o "$tmp/full/mesh.h5" -q) 2> "$tmp/err"; rc=$?
 fails_with $rc "$tmp/err" "cannot finish writing $tmp/full/mesh.h5.tmp: File too large" "mesh on a full disk"
-check '[ -z "$(ls -A "$tmp/full")" ]' "mesh on a full disk leaves nothing: $(ls "$tmp/full")"
+check '[ ! -e "$tmp/full" ]' "mesh on a full disk leaves nothing, not even its folder: $(ls "$tmp/full" 2>&1)"
 
 # item 3: a .geo may not run commands, also in a file it includes
 mkdir -p "$tmp/geo/geometries" "$tmp/geo/scenes"

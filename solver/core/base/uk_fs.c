@@ -11,6 +11,20 @@
 
 #include "uk_error.h"
 
+/* The folders this process created (programs create a few; more are not remembered). */
+#define UK_FS_CREATED_MAX 32
+static char *created[UK_FS_CREATED_MAX];
+static size_t n_created;
+
+void uk_fs_remove_created(void)
+{
+    while (n_created > 0) {
+        char *d = created[--n_created];
+        rmdir(d); /* fails, as it should, on a folder with anything in it */
+        free(d);
+    }
+}
+
 int uk_fs_mkdirs(const char *dir)
 {
     char buf[4096];
@@ -20,8 +34,11 @@ int uk_fs_mkdirs(const char *dir)
         if (*p != '/' && *p != '\0') continue;
         char saved = *p;
         *p = '\0';
-        if (mkdir(buf, 0777) != 0 && errno != EEXIST)
+        if (mkdir(buf, 0777) == 0) {
+            if (n_created < UK_FS_CREATED_MAX && (created[n_created] = strdup(buf)) != NULL) n_created++;
+        } else if (errno != EEXIST) {
             return UK_ERROR(UK_ERR_IO, "%s: cannot create the folder: %s", buf, strerror(errno));
+        }
         struct stat st;
         if (stat(buf, &st) != 0 || !S_ISDIR(st.st_mode))
             return UK_ERROR(UK_ERR_IO, "%s: exists and is not a folder", buf);

@@ -4,8 +4,14 @@
 
 #include <stdio.h>
 
-/* Create folder `dir` and its parents (like mkdir -p). */
+/* Create folder `dir` and its parents (like mkdir -p).  The folders it
+ * creates are remembered, for uk_fs_remove_created. */
 int uk_fs_mkdirs(const char *dir);
+
+/* Remove the folders uk_fs_mkdirs created in this process, newest first, each
+ * only if empty (rmdir): a program that fails leaves no empty output folder
+ * behind, and never removes what it did not create. */
+void uk_fs_remove_created(void);
 
 /* Create the folder that will hold file `path` (nothing for a bare file name). */
 int uk_fs_mkdirs_for(const char *path);
