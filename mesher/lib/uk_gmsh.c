@@ -29,6 +29,7 @@
 
 #include "uk_error.h"
 #include "uk_geo_check.h"
+#include "uk_mesh_fit.h"
 #include "uk_mesher.h"
 
 #define UK_GMSH_PI 3.14159265358979323846
@@ -829,6 +830,7 @@ int uk_mesher_build(const uk_scene *scene, const uk_roof *roof, double size_scal
                         is_geo ? "'" : "");
         goto cleanup;
     }
+    UK_CALL_GOTO(uk_mesh_fit_check_level(scene, mesh));
     if (report) {
         const uk_tank_settings *t = &scene->tank;
         if (t->shape == UK_TANK_CYLINDER) {
