@@ -13,6 +13,7 @@
 #include "uk_mesh.h"
 #include "uk_excite.h"
 #include "uk_mesher.h"
+#include "uk_mesh_fit.h"
 #include "uk_applied.h"
 #include "uk_roof.h"
 #include "uk_roof_pack.h"
@@ -146,6 +147,9 @@ int main(int argc, char **argv)
     UK_CALL_GOTO(uk_scene_load(argv[optind], &scene));
     UK_CALL_GOTO(uk_roof_pack(scene, &roof));
     UK_CALL_GOTO(uk_mesher_build(scene, roof, scale, &mesh, &rep));
+    char warning[768];
+    if (uk_mesh_fit_angle_warning(scene, mesh, scale, warning, sizeof warning))
+        fprintf(stderr, "ukiyane-mesh: warning: %s\n", warning); /* a warning, not an error: the mesh is written */
     UK_CALL_GOTO(uk_fs_mkdirs_for(out));
     /* a table's rows and a record's processed samples go into the case file:
      * the solve needs neither file */

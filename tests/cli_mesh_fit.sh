@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
 # The mesh against its scene (mesher/lib/uk_mesh_fit.c): a .geo tank whose
 # depth is not tank.liquid_depth, or whose "surface" is not at z = 0, is an
-# error naming the key and both values, with no case file.
+# error naming the key and both values, with no case file; a smallest
+# triangle angle below 10 deg is a warning on stderr naming the value, the
+# place and the key to change, and the mesh is still written.
 source "$(dirname "$0")/support/cli.sh"
 
 mkdir -p "$tmp/g"
@@ -34,5 +36,19 @@ printf 'tank: {shape: geo, geo: high.geo, liquid_depth: 0.4, height: 1}\nmesh: {
 check '[ $rc -eq 1 ] && [ ! -e "$tmp/g/high.h5" ] &&
        grep -qF "high.yaml:1:25: tank.geo: '"'$tmp/g/high.geo'"': its physical surface \"surface\" lies at z = 0.1 to 0.1 m, expected the still level z = 0" "$tmp/err"' \
   "a surface at z = 0.1: rc $rc, $(cat "$tmp/err")"
+
+# slivers: the seed roof's 1 cm rim gap under 0.1 m elements
+"$bin/ukiyane-mesh" scenes/seed-floating-roof.yaml -o "$tmp/s/mesh.h5" > "$tmp/out" 2> "$tmp/err"; rc=$?
+check '[ $rc -eq 0 ] && [ -s "$tmp/s/mesh.h5" ] && [ "$(wc -l < "$tmp/err")" -eq 1 ] &&
+       grep -Eq "^ukiyane-mesh: warning: smallest triangle angle [0-9.]+ deg \(below 10 deg\) at \([-0-9.e, ]+\) m in the rim gap: mesh.gap_size \(now 0.1 m\) below the gap.s 0.01 m, or a wider roof.rim_gap, evens it$" "$tmp/err"' \
+  "the seed roof's slivers: rc $rc, $(cat "$tmp/err")"
+angle=$(sed -n 's/.*min angle \([0-9.]*\) deg.*/\1/p' "$tmp/out")
+check 'grep -q "angle $angle deg" "$tmp/err"' "the warning's angle is the report's ($angle): $(cat "$tmp/err")"
+# with mesh.gap_size at the gap, the warning goes
+sed 's/^  size: 0.1 .*/  size: 0.1\n  gap_size: 0.01/' scenes/seed-floating-roof.yaml > "$tmp/gap.yaml"
+"$bin/ukiyane-mesh" "$tmp/gap.yaml" -o "$tmp/s/gap.h5" -q 2> "$tmp/err"
+check '[ ! -s "$tmp/err" ]' "mesh.gap_size 0.01: no warning expected: $(cat "$tmp/err")"
+"$bin/ukiyane-mesh" scenes/seed-validation.yaml -o "$tmp/s/v.h5" -q 2> "$tmp/err"
+check '[ ! -s "$tmp/err" ]' "seed-validation: no warning expected: $(cat "$tmp/err")"
 
 finish

@@ -226,7 +226,10 @@ int uk_mesh_stats_compute(const uk_mesh *mesh, uk_mesh_stats *stats)
         stats->n_tris_by_tag[mesh->tags[t]]++;
         stats->area_by_tag[mesh->tags[t]] += area;
         if (triangle_degenerate(a, b, c, &ang)) stats->n_degenerate++;
-        if (ang < stats->min_angle_deg) stats->min_angle_deg = ang;
+        if (ang < stats->min_angle_deg) {
+            stats->min_angle_deg = ang;
+            stats->min_angle_tri = t;
+        }
     }
     stats->volume = vol / 6.0;
     uk_mesh_edge_report rep;

@@ -32,6 +32,7 @@ typedef struct {
     size_t n_nodes, n_tris;
     size_t n_tris_by_tag[UK_TAG_COUNT];
     double min_angle_deg;    /* smallest interior angle of any triangle */
+    size_t min_angle_tri;    /* the triangle that has it */
     double volume;           /* enclosed volume by the divergence theorem, m^3 */
     double area_by_tag[UK_TAG_COUNT];
     size_t n_open_edges;     /* edges used by one triangle only */
