@@ -24,10 +24,11 @@ import sys
 def load(path, column):
     with open(path) as f:
         rows = csv.reader(line for line in f if not line.startswith("#"))
-        head = next(rows)
-        if column not in head:
+        # ukiyane-post heads its columns "name (unit)": match the name with or without it
+        head = [h.split(" (")[0] for h in next(rows)]
+        if column.split(" (")[0] not in head:
             sys.exit(f"{path}: no column {column!r} (columns: {', '.join(head[1:])})")
-        j = head.index(column)
+        j = head.index(column.split(" (")[0])
         t, x = [], []
         for row in rows:
             t.append(float(row[0]))

@@ -16,7 +16,7 @@ check 'grep -q "no particle code runs" "$tmp/l/solve.log"' "a scene without a ro
 check 'grep -q "^summary: 100 steps, 51 records" "$tmp/l/solve.log"' "summary: $(grep summary "$tmp/l/solve.log")"
 check '[ -s "$tmp/l/results.h5" ] && [ ! -e "$tmp/l/results.h5.part" ]' "results.h5 in place"
 "$bin/ukiyane-post" "$tmp/l/results.h5" --out "$tmp/l" --vtk "$tmp/l/vtk" -q 2> "$tmp/err" || bad "post: $(cat "$tmp/err")"
-check '[ "$(head -1 "$tmp/l/wave_heights.csv")" = "t,right,left" ]' "wave_heights.csv header"
+check '[ "$(head -1 "$tmp/l/wave_heights.csv")" = "t (s),right (m),left (m)" ]' "wave_heights.csv header with units"
 check '[ "$(wc -l < "$tmp/l/wave_heights.csv")" -eq 52 ]' "wave_heights.csv: 51 records"
 check '[ "$(head -c 4 "$tmp/l/wave_heights.png" | od -An -c | tr -d " ")" = "211PNG" ]' "wave_heights.png is a PNG"
 check '[ -s "$tmp/l/vtk/surface.vtk.series" ] && [ -s "$tmp/l/vtk/surface_0050.vtk" ]' "surface VTK series"
@@ -35,7 +35,7 @@ check 'grep -q "seal       none (roof free to sway up to the rim gap of 0.02 m" 
 check 'grep -q "^         roof: no seal; wall contacts: 0 events" "$tmp/r/solve.log"' \
   "roof summary line: $(grep "roof:" "$tmp/r/solve.log")"
 "$bin/ukiyane-post" "$tmp/r/results.h5" --out "$tmp/r" --vtk "$tmp/r/vtk" -q 2> "$tmp/err" || bad "roof post: $(cat "$tmp/err")"
-check '[ "$(head -1 "$tmp/r/roof_displacement.csv")" = "t,center_dx,center_dy,center_dz,rim_dx,rim_dy,rim_dz" ]' \
+check '[ "$(head -1 "$tmp/r/roof_displacement.csv")" = "t (s),center_dx (m),center_dy (m),center_dz (m),rim_dx (m),rim_dy (m),rim_dz (m)" ]' \
   "roof_displacement.csv header: $(head -1 "$tmp/r/roof_displacement.csv" 2>/dev/null)"
 check '[ -s "$tmp/r/vtk/roof.vtk.series" ]' "roof VTK series"
 check '/usr/bin/python3 tests/support/vtk_check.py "$tmp/r/vtk/roof_0004.vtk" --cell-arrays bond_force,cell_kind --point-arrays displacement,velocity,force > /dev/null' \

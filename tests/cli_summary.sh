@@ -21,9 +21,13 @@ check 'grep -q "^ukiyane-post: peak wave height" "$tmp/l/post.log"' "post prints
 check 'grep -q "response_spectra_psa.png" "$tmp/l/summary.md"' "summary.md shows the spectra"
 /usr/bin/python3 - "$tmp/l" > "$tmp/py.log" 2>&1 <<'PY' || bad "summary checks: $(cat "$tmp/py.log")"
 import csv, json, math, sys
+def table(path):  # rows keyed by column name without its unit ("right (m)" -> "right")
+    return [{k.split(" (")[0]: v for k, v in r.items()} for r in csv.DictReader(open(path))]
+def header(path):
+    return next(csv.reader(open(path)))
 d = sys.argv[1]
 s = json.load(open(d + "/summary.json"))
-rows = list(csv.DictReader(open(d + "/wave_heights.csv")))
+rows = table(d + "/wave_heights.csv")
 # peaks: exactly the CSV's extremes (both printed with %.10g) at the CSV's times
 for p in s["probes"]:
     col = [(float(r[p["name"]]), float(r["t"])) for r in rows]
@@ -56,11 +60,16 @@ assert abs(est["housner_ec8"]["d"] - 0.84 * R * est["housner_ec8"]["Sa_T1"] / g)
 L = s["loads"]
 r = abs(L["base_shear"]["value"] - L["base_shear_theory"]["value"]) / L["base_shear_theory"]["value"]
 assert r < 0.03, ("shear", L["base_shear"], L["base_shear_theory"])
-loads = list(csv.DictReader(open(d + "/base_loads.csv")))
+loads = table(d + "/base_loads.csv")
+assert header(d + "/base_loads.csv") == ["t (s)", "shear_x (N)", "shear_y (N)", "moment_x (N m)", "moment_y (N m)",
+                                         "moment_wall_x (N m)", "moment_wall_y (N m)", "shear_x_theory (N)",
+                                         "shear_y_theory (N)"], header(d + "/base_loads.csv")
+assert header(d + "/response_spectra.csv")[:3] == ["T (s)", "psa_x_0.5% (m/s^2)", "psv_x_0.5% (m/s)"], \
+    header(d + "/response_spectra.csv")
 # the CSV prints each component to 10 digits: its magnitude agrees to 1e-9
 assert abs(max(math.hypot(float(x["shear_x"]), float(x["shear_y"])) for x in loads) - L["base_shear"]["value"]) <= 1e-9 * L["base_shear"]["value"]
 # spectra: PSA = (2 pi / T) PSV in every row
-for x in csv.DictReader(open(d + "/response_spectra.csv")):
+for x in table(d + "/response_spectra.csv"):
     T = float(x["T"])
     for z in ("0.5", "1"):
         a, v = float(x["psa_x_%s%%" % z]), float(x["psv_x_%s%%" % z])
@@ -82,18 +91,24 @@ grep "^T1" "$tmp/py.log"
   --times 1.025,7.15 2> "$tmp/err" || bad "post --probe --times: $(cat "$tmp/err")"
 /usr/bin/python3 - "$tmp/p" > "$tmp/py.log" 2>&1 <<'PY' || bad "resample checks: $(cat "$tmp/py.log")"
 import csv, sys
+def table(path):  # rows keyed by column name without its unit ("right (m)" -> "right")
+    return [{k.split(" (")[0]: v for k, v in r.items()} for r in csv.DictReader(open(path))]
+def header(path):
+    return next(csv.reader(open(path)))
 d = sys.argv[1]
-w = list(csv.DictReader(open(d + "/wave_heights.csv")))
-assert list(w[0].keys()) == ["t", "right", "left", "r2", "mid"], list(w[0].keys())
+w = table(d + "/wave_heights.csv")
+assert header(d + "/wave_heights.csv") == ["t (s)", "right (m)", "left (m)", "r2 (m)", "mid (m)"], list(w[0].keys())
 assert all(r["right"] == r["r2"] for r in w)
-p = {float(r["t"]): r for r in csv.DictReader(open(d + "/probes_times.csv"))}
+p = {float(r["t"]): r for r in table(d + "/probes_times.csv")}
+assert header(d + "/probes_times.csv") == ["t (s)", "right (m)", "left (m)", "r2 (m)", "mid (m)"]
 rec = {float(r["t"]): r for r in w}
 assert p[7.15] == dict(rec[7.15], t=p[7.15]["t"])  # a record's own time: the record
 for name in ("right", "left", "mid"):  # 1.025 s: halfway between the records at 1.0 and 1.05 s
     want = 0.5 * (float(rec[1.0][name]) + float(rec[1.05][name]))
     assert abs(float(p[1.025][name]) - want) <= 1e-9 * abs(want) + 1e-15, (name, p[1.025][name], want)
-st = list(csv.DictReader(open(d + "/surface_times.csv")))
-assert list(st[0].keys())[:4] == ["node", "x", "y", "z"] and "eta_1.025" in st[0] and "eta_7.15" in st[0]
+st = table(d + "/surface_times.csv")
+assert header(d + "/surface_times.csv") == ["node", "x (m)", "y (m)", "z (m)", "eta_1.025 (m)", "eta_7.15 (m)"]
+assert "eta_1.025" in st[0] and "eta_7.15" in st[0]
 print("ok")
 PY
 check 'grep -q "^ok" "$tmp/py.log"' "--probe and --times"

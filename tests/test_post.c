@@ -494,9 +494,9 @@ static void test_post_box_results(void **state)
     read_csv(csv, &tab);
     assert_int_equal(tab.n_cols, 4);
     assert_int_equal(tab.n_rows, N_RECORDS);
-    assert_string_equal(tab.names[0], "t");
-    assert_string_equal(tab.names[1], "mid");
-    assert_string_equal(tab.names[3], "right");
+    assert_string_equal(tab.names[0], "t (s)");
+    assert_string_equal(tab.names[1], "mid (m)");
+    assert_string_equal(tab.names[3], "right (m)");
     for (int k = 0; k < N_RECORDS; k++) {
         double t = DT * k;
         assert_true(fabs(tab.v[k][0] - t) <= 1e-12);
@@ -573,26 +573,26 @@ static void test_post_roof_results(void **state)
     for (int k = 0; k < N_RECORDS; k++) {
         double t = DT * k;
         /* "under" reads the roof bottom, "gap" the free annulus: exact (1e-12 m, as above) */
-        assert_true(fabs(tab.v[k][column(&tab, "under")] - eta_of(0.1, 0.05, t)) <= 1e-12);
-        assert_true(fabs(tab.v[k][column(&tab, "gap")] - eta_of(0.0, 0.48, t)) <= 1e-12);
+        assert_true(fabs(tab.v[k][column(&tab, "under (m)")] - eta_of(0.1, 0.05, t)) <= 1e-12);
+        assert_true(fabs(tab.v[k][column(&tab, "gap (m)")] - eta_of(0.0, 0.48, t)) <= 1e-12);
         /* on the wall: within |grad eta| x chord sag (h^2/(8R) ~ 4e-3 m) */
-        assert_true(fabs(tab.v[k][column(&tab, "right")] - eta_of(0.5, 0.0, t)) <= 0.0101 * 4e-3 + 1e-12);
+        assert_true(fabs(tab.v[k][column(&tab, "right (m)")] - eta_of(0.5, 0.0, t)) <= 0.0101 * 4e-3 + 1e-12);
     }
 
     char *rcsv = uk_test_join(out, "roof_displacement.csv");
     read_csv(rcsv, &tab);
     assert_int_equal(tab.n_cols, 7);
-    assert_string_equal(tab.names[1], "centre_dx");
-    assert_string_equal(tab.names[6], "edge_dz");
+    assert_string_equal(tab.names[1], "centre_dx (m)");
+    assert_string_equal(tab.names[6], "edge_dz (m)");
     size_t ic = 0, ie = 0;
     assert_int_equal(uk_series_track_nearest(roof, 0.0, 0.0, &ic), UK_OK);
     assert_int_equal(uk_series_track_nearest(roof, 0.4, 0.0, &ie), UK_OK);
     for (int k = 0; k < N_RECORDS; k++) {
         /* 1e-12 m: displacements <= 0.02 m printed with 10 digits, and (x0 + d) - x0 rounds by ~1e-17 m */
-        assert_true(fabs(tab.v[k][column(&tab, "centre_dx")] - 0.001 * k) <= 1e-12);
-        assert_true(fabs(tab.v[k][column(&tab, "centre_dy")] + 0.002 * k) <= 1e-12);
-        assert_true(fabs(tab.v[k][column(&tab, "centre_dz")] - 0.01 * k * roof->positions[3 * ic]) <= 1e-12);
-        assert_true(fabs(tab.v[k][column(&tab, "edge_dz")] - 0.01 * k * roof->positions[3 * ie]) <= 1e-12);
+        assert_true(fabs(tab.v[k][column(&tab, "centre_dx (m)")] - 0.001 * k) <= 1e-12);
+        assert_true(fabs(tab.v[k][column(&tab, "centre_dy (m)")] + 0.002 * k) <= 1e-12);
+        assert_true(fabs(tab.v[k][column(&tab, "centre_dz (m)")] - 0.01 * k * roof->positions[3 * ic]) <= 1e-12);
+        assert_true(fabs(tab.v[k][column(&tab, "edge_dz (m)")] - 0.01 * k * roof->positions[3 * ie]) <= 1e-12);
     }
     /* the tracked particle is on top of its column */
     assert_int_equal(roof->layer[ic], roof->n_layers - 1);

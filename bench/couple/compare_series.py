@@ -11,7 +11,8 @@ import sys
 
 def load(path):
     rows = list(csv.reader(open(path)))
-    head, data = rows[0], [[float(v) for v in r] for r in rows[1:]]
+    # ukiyane-post heads its columns "name (unit)": the names without the unit
+    head, data = [h.split(" (")[0] for h in rows[0]], [[float(v) for v in r] for r in rows[1:]]
     return head, data
 
 

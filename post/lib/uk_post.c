@@ -193,6 +193,15 @@ static int load_scene(post_ctx *c)
     return UK_OK;
 }
 
+/* CSV units: "s" for column 0 (time), `rest` for the others (uk_csv_write's units). */
+static const char **csv_units(size_t n, const char *first, const char *rest)
+{
+    const char **u = calloc(n ? n : 1, sizeof *u);
+    if (!u) return NULL;
+    for (size_t i = 0; i < n; i++) u[i] = i ? rest : first;
+    return u;
+}
+
 /* DIR/wave_heights.csv and DIR/wave_heights.png. */
 static int wave_heights(post_ctx *c, const char *dir)
 {
@@ -250,7 +259,11 @@ static int wave_heights(post_ctx *c, const char *dir)
     }
     char path[PATH_MAX_LEN];
     snprintf(path, sizeof path, "%s/wave_heights.csv", dir);
-    UK_CALL_GOTO(uk_csv_write(path, K + 1, names, T, cols));
+    const char **units = csv_units(K + 1, "s", "m");
+    UK_CHECK_GOTO(units, UK_ERR_NOMEM, "out of memory");
+    status = uk_csv_write(path, K + 1, names, units, T, cols);
+    free(units);
+    if (status != UK_OK) goto cleanup;
     notify(c, path, "%zu probe%s x %zu record%s, m, interpolated from '%s'", K, K == 1 ? "" : "s", T,
            T == 1 ? "" : "s", use_eta ? UK_RESULTS_ETA : "z of " UK_RESULTS_NODES);
 
@@ -355,7 +368,11 @@ static int roof_displacement(post_ctx *c, const char *dir)
     }
     char path[PATH_MAX_LEN];
     snprintf(path, sizeof path, "%s/roof_displacement.csv", dir);
-    UK_CALL_GOTO(uk_csv_write(path, 3 * K + 1, names, T, cols));
+    const char **units = csv_units(3 * K + 1, "s", "m");
+    UK_CHECK_GOTO(units, UK_ERR_NOMEM, "out of memory");
+    status = uk_csv_write(path, 3 * K + 1, names, units, T, cols);
+    free(units);
+    if (status != UK_OK) goto cleanup;
     notify(c, path, "%zu tracked particle%s x %zu record%s, m", K, K == 1 ? "" : "s", T, T == 1 ? "" : "s");
     if (T >= 2) {
         /* the thesis's Fig. 8: displacement of the tracked particles over time, mm */
@@ -600,7 +617,11 @@ static int surface_times(post_ctx *c, const char *dir)
     }
     char path[PATH_MAX_LEN];
     snprintf(path, sizeof path, "%s/surface_times.csv", dir);
-    UK_CALL_GOTO(uk_csv_write(path, 4 + nt, names, n_surf, cols));
+    const char **units = csv_units(4 + nt, "", "m"); /* node (an index), x, y, z, eta_T in m */
+    UK_CHECK_GOTO(units, UK_ERR_NOMEM, "out of memory");
+    status = uk_csv_write(path, 4 + nt, names, units, n_surf, cols);
+    free(units);
+    if (status != UK_OK) goto cleanup;
     notify(c, path, "eta (m) at %zu surface nodes x %zu time%s", n_surf, nt, nt == 1 ? "" : "s");
     if (K) {
         names[0] = "t";
@@ -610,7 +631,11 @@ static int surface_times(post_ctx *c, const char *dir)
             cols[1 + i] = pdata + (1 + i) * nt;
         }
         snprintf(path, sizeof path, "%s/probes_times.csv", dir);
-        UK_CALL_GOTO(uk_csv_write(path, 1 + K, names, nt, cols));
+        units = csv_units(1 + K, "s", "m");
+        UK_CHECK_GOTO(units, UK_ERR_NOMEM, "out of memory");
+        status = uk_csv_write(path, 1 + K, names, units, nt, cols);
+        free(units);
+        if (status != UK_OK) goto cleanup;
         notify(c, path, "%zu probe%s x %zu time%s, m", K, K == 1 ? "" : "s", nt, nt == 1 ? "" : "s");
     }
 cleanup:

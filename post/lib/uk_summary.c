@@ -191,7 +191,7 @@ static int spectra(summary *s)
     uk_excite *ex = NULL;
     double *a[N_COMP] = {NULL, NULL};
     const double *cols[1 + N_COMP * N_ZETA * 2];
-    const char *names[1 + N_COMP * N_ZETA * 2];
+    const char *names[1 + N_COMP * N_ZETA * 2], *units[1 + N_COMP * N_ZETA * 2];
     char labels[N_COMP * N_ZETA * 2][32];
     double *data = NULL, *xs[N_COMP] = {NULL, NULL};
     status = uk_excite_create(sc, &ex);
@@ -214,6 +214,7 @@ static int spectra(summary *s)
     UK_CALL_GOTO(uk_spectrum_periods(T_MIN, T_MAX, N_PERIODS, s->periods));
     size_t nc = 0;
     names[nc] = "T";
+    units[nc] = "s";
     cols[nc++] = s->periods;
     UK_CHECK_GOTO(data = malloc(N_COMP * N_ZETA * 2 * N_PERIODS * sizeof *data), UK_ERR_NOMEM, "out of memory");
     for (int c = 0; c < N_COMP; c++) {
@@ -226,6 +227,7 @@ static int spectra(summary *s)
                 snprintf(labels[nc - 1], sizeof labels[0], "%s_%s_%g%%", q ? "psv" : "psa", comp_name[c],
                          100 * ZETAS[z]);
                 names[nc] = labels[nc - 1];
+                units[nc] = q ? "m/s" : "m/s^2";
                 cols[nc++] = col;
             }
         }
@@ -233,7 +235,7 @@ static int spectra(summary *s)
     s->have_spectra = 1;
     char path[PATH_LEN];
     snprintf(path, sizeof path, "%s/response_spectra.csv", s->dir);
-    UK_CALL_GOTO(uk_csv_write(path, nc, names, N_PERIODS, cols));
+    UK_CALL_GOTO(uk_csv_write(path, nc, names, units, N_PERIODS, cols));
     tell(s, path, "PSA (m/s^2) and PSV (m/s) at 0.5 %% and 1 %% damping, %d periods %g..%g s", N_PERIODS, T_MIN,
          T_MAX);
 
@@ -348,6 +350,7 @@ static int loads(summary *s)
     s->have_loads = 1;
     const char *names[9] = {"t", "shear_x", "shear_y", "moment_x", "moment_y", "moment_wall_x", "moment_wall_y",
                             "shear_x_theory", "shear_y_theory"};
+    static const char *units[9] = {"s", "N", "N", "N m", "N m", "N m", "N m", "N", "N"};
     const double *cols[9] = {in->t, data, data + T, data + 2 * T, data + 3 * T, data + 4 * T, data + 5 * T,
                              data + 6 * T, data + 7 * T};
     size_t nc = 7;
@@ -363,7 +366,7 @@ static int loads(summary *s)
     }
     char path[PATH_LEN];
     snprintf(path, sizeof path, "%s/base_loads.csv", s->dir);
-    UK_CALL_GOTO(uk_csv_write(path, nc, names, T, cols));
+    UK_CALL_GOTO(uk_csv_write(path, nc, names, units, T, cols));
     tell(s, path, "base shear (N) and overturning moment (N m) from the dynamic pressure, %zu records%s", T,
          s->have_theory_shear ? ", linear-theory shear" : "");
     if (T >= 2) {
