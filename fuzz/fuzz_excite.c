@@ -1,6 +1,7 @@
-/* libFuzzer target: the excitation table reader (uk_excite_create on a
- * `type: table` scene) with arbitrary bytes as the table file.  Any input
- * must end in UK_OK (with finite samples) or an error with one line. */
+/* libFuzzer target: the excitation table reader (a `type: table` scene, which
+ * reads its table, then uk_excite_create) with arbitrary bytes as the table
+ * file.  Any input must end in UK_OK (with finite samples) or an error with
+ * one line. */
 #include <math.h>
 #include <stdint.h>
 #include <stdio.h>
@@ -38,17 +39,17 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     if (!f) abort();
     if (size && fwrite(data, 1, size, f) != size) abort();
     fclose(f);
+    /* the table is read with the scene: a bad one fails there, with one line */
     uk_scene *s = NULL;
-    if (uk_scene_load_text(scene_text, "fuzz.yaml", ".", &s) != UK_OK) abort(); /* the scene itself is valid */
-    uk_excite *ex = NULL;
-    int st = uk_excite_create(s, &ex);
-    if (st == UK_OK) {
-        double a[3];
-        uk_excite_eval(ex, 0.5, a);
-        if (!isfinite(a[0]) || !isfinite(uk_excite_peak(ex))) abort();
-    } else if (ex != NULL || strchr(uk_error_message(), '\n') != NULL) {
-        abort();
+    if (uk_scene_load_text(scene_text, "fuzz.yaml", ".", &s) != UK_OK) {
+        if (s != NULL || strchr(uk_error_message(), '\n') != NULL) abort();
+        return 0;
     }
+    uk_excite *ex = NULL;
+    if (uk_excite_create(s, &ex) != UK_OK) abort(); /* a table the scene read builds a(t) */
+    double a[3];
+    uk_excite_eval(ex, 0.5, a);
+    if (!isfinite(a[0]) || !isfinite(uk_excite_peak(ex))) abort();
     uk_excite_destroy(&ex);
     uk_scene_destroy(&s);
     return 0;
