@@ -45,7 +45,7 @@ static uk_scene *make_box(double length, double width, double depth, double size
 
 static uk_scene *make_geo(const char *path, double size)
 {
-    uk_scene *s = make_cylinder(0, 0, size);
+    uk_scene *s = make_cylinder(0, 0.6, size); /* both shipped .geo tanks are 0.6 m deep */
     s->tank.shape = UK_TANK_GEO;
     s->tank.geo = strdup(path);
     assert_non_null(s->tank.geo);
@@ -499,6 +499,7 @@ static void test_geo_errors(void **state)
                                      "Physical Surface(\"bottom\") = {5};\n"
                                      "Physical Surface(\"surface\") = {6};\n");
     s = make_geo(path2, 0.2);
+    s->tank.liquid_depth = 0.5; /* the box's depth: another is an error (tests/cli_mesh_fit.sh) */
     m = build_ok(s, NULL, 1.0, &rep);
     uk_mesh_stats st;
     assert_closed(m, &st);
