@@ -157,4 +157,11 @@ print("ok")
 PY
 check 'grep -q "^ok" "$tmp/py.log"' "roof summary fields"
 
+# no time.step (the plan chooses it): the spectra on a grid from the run's own step
+sed -e 's/^  end: .*/  end: 1.0/' -e '/^  step: /d' "$tmp/liquid.yaml" > "$tmp/nostep.yaml"
+"$bin/ukiyane-mesh" "$tmp/nostep.yaml" -o "$tmp/n/mesh.h5" -q 2> "$tmp/err" || bad "mesh nostep: $(cat "$tmp/err")"
+"$bin/ukiyane-solve" run "$tmp/n/mesh.h5" -o "$tmp/n/results.h5" -q 2> "$tmp/err" || bad "solve nostep: $(cat "$tmp/err")"
+"$bin/ukiyane-post" "$tmp/n/results.h5" --out "$tmp/n" -q 2> "$tmp/err" || bad "post nostep: $(cat "$tmp/err")"
+check '[ "$(wc -l < "$tmp/n/response_spectra.csv")" -eq 201 ]' "no time.step: no response spectra ($(ls "$tmp/n"))"
+
 finish

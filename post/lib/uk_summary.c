@@ -197,7 +197,9 @@ static int spectra(summary *s)
     status = uk_excite_create(sc, &ex);
     if (status != UK_OK) return uk_error_prefix("%s: the excitation for the response spectra", in->path);
     /* the input on a grid of at most 1 ms and a tenth of the run's step (docs/post.md) */
-    double t_end = sc->time.end, h = fmin(sc->time.step / 10.0, 1e-3);
+    /* the step the run took when the scene leaves it to the plan (time.step 0 gave h = 0: no spectra) */
+    const double step = sc->time.step > 0.0 ? sc->time.step : uk_h5io_reader_time_step(in->rd);
+    double t_end = sc->time.end, h = step > 0.0 ? fmin(step / 10.0, 1e-3) : 1e-3;
     size_t n = (size_t)floor(t_end / h) + 1;
     if (n < 2) n = 2;
     UK_CHECK_GOTO((a[0] = malloc(n * sizeof(double))) && (a[1] = malloc(n * sizeof(double))), UK_ERR_NOMEM,
