@@ -13,6 +13,7 @@
 #include "uk_mesh.h"
 #include "uk_excite.h"
 #include "uk_mesher.h"
+#include "uk_mesh_fit.h"
 #include "uk_applied.h"
 #include "uk_roof.h"
 #include "uk_roof_pack.h"
@@ -146,9 +147,13 @@ int main(int argc, char **argv)
     UK_CALL_GOTO(uk_scene_load(argv[optind], &scene));
     UK_CALL_GOTO(uk_roof_pack(scene, &roof));
     UK_CALL_GOTO(uk_mesher_build(scene, roof, scale, &mesh, &rep));
+    char warning[768];
+    if (uk_mesh_fit_angle_warning(scene, mesh, scale, warning, sizeof warning))
+        fprintf(stderr, "ukiyane-mesh: warning: %s\n", warning); /* a warning, not an error: the mesh is written */
     UK_CALL_GOTO(uk_fs_mkdirs_for(out));
-    /* a record's processed samples go into the case file: the solve needs no record file */
-    if (scene->excitation.type == UK_EXCITE_RECORD) {
+    /* a table's rows and a record's processed samples go into the case file:
+     * the solve needs neither file */
+    if (scene->excitation.type == UK_EXCITE_RECORD || scene->excitation.type == UK_EXCITE_TABLE) {
         UK_CALL_GOTO(uk_excite_create(scene, &ex));
         n_applied = uk_applied_excitation(scene, ex, applied, sources);
     }
@@ -156,7 +161,10 @@ int main(int argc, char **argv)
     if (depfile) UK_CALL_GOTO(write_depfile(depfile, out, scene));
     if (!quiet) print_report(scene, roof, mesh, &rep, out, scale);
 cleanup:
-    if (status != UK_OK) fail();
+    if (status != UK_OK) {
+        fail();
+        uk_fs_remove_created(); /* no empty output folder left behind */
+    }
     uk_excite_destroy(&ex);
     uk_mesh_destroy(&mesh);
     uk_roof_destroy(&roof);

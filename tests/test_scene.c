@@ -264,6 +264,15 @@ static void test_inconsistent_geometry(void **state)
     snprintf(text, sizeof text, "%sroof:\n  type: plate\n  particle_radius: 0.02\n  density: 950\n  rim_gap: 0.49\n",
              base_scene);
     expect_error(text, "roof.rim_gap: the roof does not fit");
+    expect_error(text, "expected a gap from 0 to 0.46 m");
+    /* a particle wider than the tank is the radius's fault, not the gap's */
+    snprintf(text, sizeof text, "%sroof:\n  type: plate\n  particle_radius: 0.6\n  density: 950\n  rim_gap: 0.01\n",
+             base_scene);
+    expect_error(text, "bad.yaml:10:20: roof.particle_radius: 0.6 m is too large for the tank (half size 0.5 m): "
+                 "expected a positive length up to 0.245 m");
+    snprintf(text, sizeof text, "%sroof:\n  type: single-deck\n  particle_radius: 0.15\n  density: 300\n"
+             "  rim_gap: 0.01\n", base_scene);
+    expect_error(text, "bad.yaml:10:20: roof.particle_radius: 0.15 m leaves no room for a pontoon ring");
     snprintf(text, sizeof text, "%soutput:\n  probes:\n    - {name: far, x: 0.9, y: 0}\n", base_scene);
     expect_error(text, "output.probes[0]: the point (0.9, 0) m lies outside the tank");
     snprintf(text, sizeof text, "%smesh:\n  size: 0.9\n", base_scene);
@@ -271,6 +280,36 @@ static void test_inconsistent_geometry(void **state)
     snprintf(text, sizeof text, "%smesh:\n  gap_size: 0.01\nroof:\n  type: plate\n  particle_radius: 0.02\n"
              "  density: 300\n  rim_gap: 0\n", base_scene);
     expect_error(text, "bad.yaml:9:13: mesh.gap_size: needs a rim gap to refine, but roof.rim_gap is 0");
+}
+
+/* output.interval against the step the scene gives: a whole number of steps,
+ * or an error naming both values and the nearest intervals (unless
+ * output.round: nearest); floating-point multiples like 0.3 / 0.1 pass. */
+static void test_output_interval(void **state)
+{
+    (void)state;
+    const char *fmt = "tank: {shape: cylinder, radius: 0.5, liquid_depth: 0.6, height: 1}\n"
+                      "time: {end: 1, step: %s}\noutput: {interval: %s%s}\n";
+    char text[1024];
+    snprintf(text, sizeof text, fmt, "0.01", "0.025", "");
+    expect_error(text, "bad.yaml:3:20: output.interval: 0.025 s is not a whole number of steps (time.step = 0.01 s, "
+                 "2.5 steps); expected a multiple of the step: the nearest are 0.02 s (2 steps) and 0.03 s (3 steps), "
+                 "or output.round: nearest");
+    snprintf(text, sizeof text, fmt, "0.01", "0.005", "");
+    expect_error(text, "output.interval: 0.005 s is shorter than one step (time.step = 0.01 s)");
+    snprintf(text, sizeof text, fmt, "0.01", "0.025", ", round: sometimes");
+    expect_error(text, "output.round: expected one of exact, nearest");
+    const char *fine[][3] = {{"0.01", "0.025", ", round: nearest"}, {"0.1", "0.3", ""}, {"0.01", "0.02", ""},
+                             {"0.05", "0.25", ""}, {"0.01", "0.01", ""}};
+    for (size_t k = 0; k < sizeof fine / sizeof fine[0]; k++) {
+        snprintf(text, sizeof text, fmt, fine[k][0], fine[k][1], fine[k][2]);
+        uk_scene *s = NULL;
+        if (uk_scene_load_text(text, "ok.yaml", ".", &s) != UK_OK) fail_msg("%s: %s", text, uk_error_message());
+        size_t every = 0;
+        assert_int_equal(uk_scene_output_every(s, s->time.step, "time.step", &every), UK_OK);
+        assert_int_equal(every, k == 0 ? 3 : (size_t)lround(s->output.interval / s->time.step));
+        uk_scene_destroy(&s);
+    }
 }
 
 static void test_missing_geo_file(void **state)
@@ -335,7 +374,8 @@ int main(void)
         cmocka_unit_test(test_wrong_type),
         cmocka_unit_test(test_output_precision),          cmocka_unit_test(test_unknown_key),
         cmocka_unit_test(test_missing_key),         cmocka_unit_test(test_out_of_range),
-        cmocka_unit_test(test_inconsistent_geometry), cmocka_unit_test(test_missing_geo_file),
+        cmocka_unit_test(test_inconsistent_geometry), cmocka_unit_test(test_output_interval),
+        cmocka_unit_test(test_missing_geo_file),
         cmocka_unit_test(test_malformed_yaml),      cmocka_unit_test(test_duplicate_key),
         cmocka_unit_test(test_missing_file),        cmocka_unit_test(test_relative_paths),
     };

@@ -58,6 +58,7 @@ static const key_description descriptions[] = {
     {"time.step", "a positive time in s"},
     {"output.interval", "a positive time in s"},
     {"output.precision", "one of float64, float32"},
+    {"output.round", "one of exact, nearest"},
     {"output.probes", "a list of {name, x, y}"},
     {"output.probes[].name", "a probe name (letters, digits, _ or -)"},
     {"output.probes[].x", "a coordinate in m"},
@@ -416,6 +417,14 @@ typedef struct {
     size_t n;
 } stored_samples;
 
+/* The stored samples named `name`, or NULL. */
+static const uk_scene_samples *stored(const stored_samples *st, const char *name)
+{
+    for (size_t k = 0; k < st->n; k++)
+        if (st->given[k].name && strcmp(st->given[k].name, name) == 0) return &st->given[k];
+    return NULL;
+}
+
 static int validate_component(uk_scene *s, size_t i, const stored_samples *st)
 {
     uk_record_component *c = &s->excitation.components[i];
@@ -434,12 +443,13 @@ static int validate_component(uk_scene *s, size_t i, const stored_samples *st)
     if (c->baseline == UK_BASELINE_DEFAULT) c->baseline = c->format == UK_MOTION_KNET ? UK_BASELINE_MEAN : UK_BASELINE_NONE;
     if (c->format != UK_MOTION_TABLE) c->units = c->format == UK_MOTION_KNET ? UK_MOTION_GAL : UK_MOTION_G;
     UK_CALL(resolve_path(s, &c->file));
-    for (size_t k = 0; k < st->n; k++)
-        if (st->given[k].name && st->given[k].name[0] == "xyz"[c->axis] && st->given[k].name[1] == '\0') {
-            if (uk_motion_from_samples(st->given[k].n, st->given[k].t, st->given[k].a, &c->motion) != UK_OK)
-                return uk_scene_error(s, KEY("file"), "the stored samples of this component: %s", uk_error_message());
-            return UK_OK; /* processed when the scene was first read */
-        }
+    const char axis_name[2] = {"xyz"[c->axis], '\0'};
+    const uk_scene_samples *given = stored(st, axis_name);
+    if (given) {
+        if (uk_motion_from_samples(given->n, given->t, given->a, &c->motion) != UK_OK)
+            return uk_scene_error(s, KEY("file"), "the stored samples of this component: %s", uk_error_message());
+        return UK_OK; /* processed when the scene was first read */
+    }
     UK_CALL(expect_readable_file(s, KEY("file"), c->file));
     if (uk_motion_read(c->file, c->format, &c->motion) != UK_OK) {
         const uk_scene_location *w = uk_scene_where(s, sub);
@@ -465,6 +475,25 @@ static int validate_record(uk_scene *s, const stored_samples *st)
         return uk_scene_error(s, "excitation.components[3]", "expected at most three components (one per axis x, y, "
                               "z), got %zu", e->n_components);
     for (size_t i = 0; i < e->n_components; i++) UK_CALL(validate_component(s, i, st));
+    return UK_OK;
+}
+
+/* type table: its rows read and checked with the scene (at mesh time, with
+ * the file's line in any error), or the samples stored in a case file. */
+static int read_table(uk_scene *s, const stored_samples *st)
+{
+    uk_excitation_settings *e = &s->excitation;
+    const uk_scene_samples *given = stored(st, "table");
+    if (given) {
+        if (uk_motion_from_samples(given->n, given->t, given->a, &e->table) != UK_OK)
+            return uk_scene_error(s, "excitation.file", "the stored samples of the table: %s", uk_error_message());
+        return UK_OK;
+    }
+    UK_CALL(expect_readable_file(s, "excitation.file", e->file));
+    if (uk_motion_read(e->file, UK_MOTION_TABLE, &e->table) != UK_OK) {
+        const uk_scene_location *w = uk_scene_where(s, "excitation.file");
+        return uk_error_prefix("%s:%d:%d: excitation.file", s->file, w ? w->line : 1, w ? w->column : 1);
+    }
     return UK_OK;
 }
 
@@ -497,7 +526,7 @@ static int validate_excitation(uk_scene *s, const stored_samples *st)
         for (int k = 0; k < 3; k++)
             if (present(s, sine_keys[k])) return uk_scene_error(s, sine_keys[k], "only used with type sine");
         UK_CALL(resolve_path(s, &e->file));
-        UK_CALL(expect_readable_file(s, "excitation.file", e->file));
+        UK_CALL(read_table(s, st));
         break;
     case UK_EXCITE_RECORD: break; /* validate_record above */
     }
@@ -575,9 +604,20 @@ static int validate_roof(uk_scene *s)
         return uk_scene_error(s, "tank.radius", "a roof in a geo tank needs tank.radius (the roof's outer radius + rim gap)");
     tank_half_extent(s, &hx, &hy);
     double half = fmin(hx, hy) - r->rim_gap;
+    /* blame the key that is out of range on its own: a particle wider than
+     * the tank is the radius's fault, whatever the gap */
+    if (2.0 * r->particle_radius > fmin(hx, hy))
+        return uk_scene_error(s, "roof.particle_radius", "%g m is too large for the tank (half size %g m): expected a "
+                              "positive length up to %g m (half the roof's half size %g m, with roof.rim_gap %g m)",
+                              r->particle_radius, fmin(hx, hy), fmax(half, 0.0) / 2.0, half, r->rim_gap);
     if (half < 2.0 * r->particle_radius)
-        return uk_scene_error(s, "roof.rim_gap", "the roof does not fit: %g m gap leaves %g m for particles of radius %g m",
-                              r->rim_gap, half, r->particle_radius);
+        return uk_scene_error(s, "roof.rim_gap", "the roof does not fit: %g m gap leaves %g m for particles of radius "
+                              "%g m; expected a gap from 0 to %g m", r->rim_gap, half, r->particle_radius,
+                              fmin(hx, hy) - 2.0 * r->particle_radius);
+    if (r->type != UK_ROOF_PLATE && half < 4.0 * r->particle_radius)
+        return uk_scene_error(s, "roof.particle_radius", "%g m leaves no room for a pontoon ring and a deck of one "
+                              "particle each on a %s roof of half size %g m: expected at most %g m",
+                              r->particle_radius, uk_roof_type_name(r->type), half, half / 4.0);
     if (r->type != UK_ROOF_PLATE) {
         if (!present(s, "roof.pontoon_width")) r->pontoon_width = 0.2 * half;
         UK_CALL(expect_positive(s, "roof.pontoon_width", r->pontoon_width));
@@ -649,6 +689,13 @@ static int validate(uk_scene *s, const stored_samples *st)
     }
     if (!present(s, "output.interval")) s->output.interval = s->time.step > 0.0 ? s->time.step : s->time.end / 500.0;
     UK_CALL(expect_positive(s, "output.interval", s->output.interval));
+    /* the step known now (time.step; roof.time_step on the hydrostatic
+     * stand-in) must divide the interval; a step the plan chooses is
+     * shortened to divide it (uk_plan) */
+    const int alone = s->fluid == UK_FLUID_HYDROSTATIC;
+    const double known = alone ? s->roof.time_step : s->time.step;
+    size_t every;
+    if (known > 0.0) UK_CALL(uk_scene_output_every(s, known, alone ? "roof.time_step" : "time.step", &every));
     UK_CALL(validate_points(s, "output.probes", s->output.probes, s->output.n_probes));
 
     UK_CALL(validate_roof(s));
@@ -667,6 +714,25 @@ static int validate(uk_scene *s, const stored_samples *st)
     if (present(s, "nonlinear") && s->free_surface != UK_SURFACE_NONLINEAR)
         return uk_scene_error(s, "nonlinear", "only used with free_surface: nonlinear");
     return UK_OK;
+}
+
+int uk_scene_output_every(const uk_scene *s, double dt, const char *step_key, size_t *every)
+{
+    const double interval = s->output.interval, k = interval / dt;
+    const double lo = floor(k), hi = ceil(k);
+    const double nearest = fmax(1.0, floor(k + 0.5));
+    *every = (size_t)nearest;
+    if (fabs(k - nearest) <= 1e-9 * k || s->output.round == UK_ROUND_NEAREST || !present(s, "output.interval"))
+        return UK_OK;
+    char buf[64];
+    const char *got = written(s, "output.interval", interval, buf, sizeof buf);
+    if (lo < 1.0)
+        return uk_scene_error(s, "output.interval", "%s s is shorter than one step (%s = %.9g s); expected a whole "
+                              "number of steps: the nearest is %.9g s (1 step), or output.round: nearest",
+                              got, step_key, dt, dt);
+    return uk_scene_error(s, "output.interval", "%s s is not a whole number of steps (%s = %.9g s, %.9g steps); "
+                          "expected a multiple of the step: the nearest are %.9g s (%.0f steps) and %.9g s (%.0f "
+                          "steps), or output.round: nearest", got, step_key, dt, k, lo * dt, lo, hi * dt, hi);
 }
 
 /* ------------------------------------------------------------------------ */
@@ -745,6 +811,7 @@ int uk_scene_load_stored(const char *text, const char *name, const char *dir, co
     scene->text = strdup(text);
     UK_CHECK_GOTO(scene->file && scene->dir && scene->text, UK_ERR_NOMEM, "out of memory");
     for (size_t i = 0; i < scene->excitation.n_components; i++) scene->excitation.components[i].motion = NULL;
+    scene->excitation.table = NULL;
     if (!present(scene, "roof")) scene->roof.type = UK_ROOF_NONE;
     UK_CALL_GOTO(validate(scene, &st));
     *out = scene;
@@ -783,6 +850,7 @@ void uk_scene_destroy(uk_scene **scene)
     free(s->text);
     free(s->tank.geo);
     free(s->excitation.file);
+    uk_motion_destroy(&s->excitation.table);
     for (size_t i = 0; i < s->excitation.n_components; i++) {
         free(s->excitation.components[i].file);
         uk_motion_destroy(&s->excitation.components[i].motion);

@@ -69,6 +69,7 @@ typedef struct {
     double frequency; /* Hz (sine) */
     double phase;     /* rad (sine): a(t) = amplitude * sin(2 pi f t + phase) */
     char *file;       /* table path resolved against the scene's folder, or NULL */
+    uk_motion *table; /* type table: its rows (t in s, a in m/s^2), read with the scene */
 } uk_excitation_settings;
 
 typedef struct {
@@ -83,9 +84,13 @@ typedef struct {
 
 /* output.precision: how the results file stores the fields (docs/formats.md). */
 typedef enum { UK_PRECISION_FLOAT64 = 0, UK_PRECISION_FLOAT32 = 1 } uk_precision;
+/* output.round: an output interval that is not a whole number of steps is an
+ * error (exact) or rounded to the nearest whole number of steps (nearest). */
+typedef enum { UK_ROUND_EXACT = 0, UK_ROUND_NEAREST = 1 } uk_output_round;
 
 typedef struct {
     double interval; /* s */
+    uk_output_round round;
     uk_probe *probes;
     size_t n_probes;
     uk_precision precision; /* float64 (default) or float32 */
@@ -176,7 +181,8 @@ int uk_scene_load(const char *path, uk_scene **out);
 int uk_scene_load_text(const char *text, const char *name, const char *dir, uk_scene **out);
 
 /* Processed samples (m/s^2, from a case or results file) standing in for the
- * file of the record component along axis `name` ("x", "y" or "z"). */
+ * file of the record component along axis `name` ("x", "y" or "z"), or of
+ * the type table excitation (`name` "table"). */
 typedef struct {
     const char *name;
     size_t n;
@@ -184,12 +190,20 @@ typedef struct {
 } uk_scene_samples;
 
 /* uk_scene_load_text for a scene stored with its excitation: each record
- * component whose axis is in given[0..n_given-1] takes those samples instead
- * of reading its file (which need not exist any more); others read theirs. */
+ * component whose axis is in given[0..n_given-1] (and a table, given as
+ * "table") takes those samples instead of reading its file (which need not
+ * exist any more); others read theirs. */
 int uk_scene_load_stored(const char *text, const char *name, const char *dir, const uk_scene_samples *given,
                          size_t n_given, uk_scene **out);
 
 void uk_scene_destroy(uk_scene **scene);
+
+/* Output records every round(output.interval / dt) steps.  With output.round
+ * exact, an interval given in the scene that is not a whole number of steps
+ * dt (to 1e-9 of it) is an error at output.interval naming both values and
+ * the nearest achievable intervals; `step_key` names where dt comes from
+ * ("time.step", or the plan's choice).  *every >= 1. */
+int uk_scene_output_every(const uk_scene *scene, double dt, const char *step_key, size_t *every);
 
 /* Record an error located at key `path` ("file:line:col: path: message");
  * when the key is absent, the nearest present parent key is used. Returns UK_ERR_INPUT. */
