@@ -46,7 +46,7 @@ int uk_h5_write_case(hid_t file, const uk_mesh *mesh, const uk_roof *roof,
     int status = UK_OK;
     hid_t g = -1, ds = -1;
     if (mesh) {
-        H5_CHECK_GOTO((g = H5Gcreate2(file, "mesh", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT)) >= 0,
+        H5_CHECK_GOTO((g = uk_h5_group_create(file, "mesh")) >= 0,
                       UK_ERR_IO, "%s: cannot create group /mesh", path);
         hsize_t dn[2] = {mesh->n_nodes, 3}, dt[2] = {mesh->n_tris, 3}, d1[1] = {mesh->n_tris};
         UK_CALL_GOTO(uk_h5_dataset_write(g, "nodes", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, 2, dn, mesh->nodes,
@@ -65,7 +65,7 @@ int uk_h5_write_case(hid_t file, const uk_mesh *mesh, const uk_roof *roof,
         g = -1;
     }
     if (roof) {
-        H5_CHECK_GOTO((g = H5Gcreate2(file, "roof", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT)) >= 0,
+        H5_CHECK_GOTO((g = uk_h5_group_create(file, "roof")) >= 0,
                       UK_ERR_IO, "%s: cannot create group /roof", path);
         hsize_t d3[2] = {roof->n, 3}, d1[1] = {roof->n};
         UK_CALL_GOTO(uk_h5_dataset_write(g, "positions", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, 2, d3,
@@ -93,13 +93,14 @@ int uk_h5_write_case(hid_t file, const uk_mesh *mesh, const uk_roof *roof,
         g = -1;
     }
     {
-        H5_CHECK_GOTO((g = H5Gcreate2(file, "scene", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT)) >= 0,
+        H5_CHECK_GOTO((g = uk_h5_group_create(file, "scene")) >= 0,
                       UK_ERR_IO, "%s: cannot create group /scene", path);
         const char *text = scene_text ? scene_text : "";
         size_t len = strlen(text);
-        hid_t type = uk_h5_string_type(len), space = H5Screate(H5S_SCALAR);
-        if (type >= 0 && space >= 0)
-            ds = H5Dcreate2(g, "text", type, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+        hid_t type = uk_h5_string_type(len), space = H5Screate(H5S_SCALAR), dcpl = uk_h5_dcpl();
+        if (type >= 0 && space >= 0 && dcpl >= 0)
+            ds = H5Dcreate2(g, "text", type, space, H5P_DEFAULT, dcpl, H5P_DEFAULT);
+        uk_h5_close(dcpl);
         int ok = ds >= 0 && H5Dwrite(ds, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, len ? text : "\0") >= 0;
         uk_h5_close(type);
         uk_h5_close(space);
@@ -136,7 +137,7 @@ int uk_h5io_case_write_excited(const char *path, const uk_mesh *mesh, const uk_r
     snprintf(tmp, n, "%s.tmp", path);
 
     H5_CHECK_GOTO((fapl = uk_h5_fapl(0)) >= 0, UK_ERR_LIB, "%s: cannot make file access properties", path);
-    H5_CHECK_GOTO((file = H5Fcreate(tmp, H5F_ACC_TRUNC, H5P_DEFAULT, fapl)) >= 0, UK_ERR_IO,
+    H5_CHECK_GOTO((file = uk_h5_file_create(tmp, fapl)) >= 0, UK_ERR_IO,
                   "cannot create case file %s (writing %s first)", path, tmp);
     created = 1;
     UK_CALL_GOTO(uk_h5_attr_write_string(file, "format", UK_H5_CASE_FORMAT, path));

@@ -40,11 +40,11 @@ int uk_h5_excitation_write(hid_t g, const char *where, const uk_h5io_excitation 
             UK_CHECK(strcmp(c[i].name, c[j].name) != 0, UK_ERR_INPUT, "%s: excitation component '%s' given twice",
                      path, c[i].name);
     }
-    H5_CHECK_GOTO((e = H5Gcreate2(g, UK_H5IO_EXCITATION, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT)) >= 0, UK_ERR_IO,
+    H5_CHECK_GOTO((e = uk_h5_group_create(g, UK_H5IO_EXCITATION)) >= 0, UK_ERR_IO,
                   "%s: cannot create group %s", path, where);
     UK_CALL_GOTO(uk_h5_attr_write_string(e, "description", "the base acceleration as applied, per component", path));
     for (size_t i = 0; i < n; i++) {
-        H5_CHECK_GOTO((cg = H5Gcreate2(e, c[i].name, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT)) >= 0, UK_ERR_IO,
+        H5_CHECK_GOTO((cg = uk_h5_group_create(e, c[i].name)) >= 0, UK_ERR_IO,
                       "%s: cannot create group %s/%s", path, where, c[i].name);
         UK_CALL_GOTO(uk_h5_attr_write_string(cg, "source", c[i].source, path));
         const hsize_t dn[1] = {c[i].n}, d3[1] = {3};

@@ -191,7 +191,7 @@ int uk_h5_dataset_write(hid_t loc, const char *name, hid_t filetype, hid_t memty
     /* one chunk holding the whole dataset, with a Fletcher-32 checksum: a
      * damaged case file fails to read instead of reading wrong (HDF5 can
      * chunk no empty dataset: those stay contiguous) */
-    H5_CHECK_GOTO((dcpl = H5Pcreate(H5P_DATASET_CREATE)) >= 0 &&
+    H5_CHECK_GOTO((dcpl = uk_h5_dcpl()) >= 0 &&
                       (count == 0 || (H5Pset_chunk(dcpl, rank, dims) >= 0 && H5Pset_fletcher32(dcpl) >= 0)),
                   UK_ERR_LIB, "%s: cannot set the checksum of '%s'", file, name);
     H5_CHECK_GOTO((ds = H5Dcreate2(loc, name, filetype, space, H5P_DEFAULT, dcpl, H5P_DEFAULT)) >= 0,
@@ -208,6 +208,36 @@ cleanup:
     uk_h5_close(ds);
     uk_h5_close(space);
     return status;
+}
+
+/* No modification times in object headers: a file is a function of what was
+ * written (two runs of a scene, or a resumed run, give the same bytes). */
+hid_t uk_h5_dcpl(void)
+{
+    hid_t dcpl = H5Pcreate(H5P_DATASET_CREATE);
+    if (dcpl >= 0 && H5Pset_obj_track_times(dcpl, 0) < 0) {
+        H5Pclose(dcpl);
+        return -1;
+    }
+    return dcpl;
+}
+
+hid_t uk_h5_file_create(const char *path, hid_t fapl)
+{
+    hid_t fcpl = H5Pcreate(H5P_FILE_CREATE); /* its track times are the root group's */
+    if (fcpl < 0) return -1;
+    hid_t f = H5Pset_obj_track_times(fcpl, 0) >= 0 ? H5Fcreate(path, H5F_ACC_TRUNC, fcpl, fapl) : -1;
+    H5Pclose(fcpl);
+    return f;
+}
+
+hid_t uk_h5_group_create(hid_t loc, const char *name)
+{
+    hid_t gcpl = H5Pcreate(H5P_GROUP_CREATE);
+    if (gcpl < 0) return -1;
+    hid_t g = H5Pset_obj_track_times(gcpl, 0) >= 0 ? H5Gcreate2(loc, name, H5P_DEFAULT, gcpl, H5P_DEFAULT) : -1;
+    H5Pclose(gcpl);
+    return g;
 }
 
 hid_t uk_h5_fapl(int latest)

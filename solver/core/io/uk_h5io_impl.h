@@ -37,6 +37,12 @@ void uk_h5_close(hid_t id);
 char *uk_h5_strdup(const char *s);
 /* File access properties: strong close degree, and the latest format when `latest` (SWMR needs it). */
 hid_t uk_h5_fapl(int latest);
+/* Dataset creation properties and groups without modification times (files
+ * are reproducible byte for byte). */
+hid_t uk_h5_dcpl(void);
+hid_t uk_h5_group_create(hid_t loc, const char *name);
+/* H5Fcreate (truncating) with a root group without modification times. */
+hid_t uk_h5_file_create(const char *path, hid_t fapl);
 
 /* ---- writing ---- */
 

@@ -36,7 +36,7 @@ static int bonds_write(hid_t file, const uk_h5io_bonds *b, const char *path)
     int status = UK_OK;
     hid_t g = -1, ds = -1;
     hsize_t d2[2] = {b->n, 2}, d1[1] = {b->n};
-    H5_CHECK_GOTO((g = H5Gcreate2(file, "roof/bonds", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT)) >= 0, UK_ERR_IO,
+    H5_CHECK_GOTO((g = uk_h5_group_create(file, "roof/bonds")) >= 0, UK_ERR_IO,
                   "%s: cannot create group /roof/bonds", path);
     UK_CALL_GOTO(uk_h5_dataset_write(g, "pairs", H5T_STD_I32LE, H5T_NATIVE_INT32, 2, d2, b->pairs, path, NULL));
     UK_CALL_GOTO(uk_h5_dataset_write(g, "rest_length", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, 1, d1, b->rest_length,
@@ -173,7 +173,7 @@ int uk_h5io_results_create(const char *path, const uk_h5io_results_info *info,
 
     /* SWMR needs the latest file format */
     H5_CHECK_GOTO((fapl = uk_h5_fapl(1)) >= 0, UK_ERR_LIB, "%s: cannot make file access properties", path);
-    H5_CHECK_GOTO((res->file = H5Fcreate(path, H5F_ACC_TRUNC, H5P_DEFAULT, fapl)) >= 0, UK_ERR_IO,
+    H5_CHECK_GOTO((res->file = uk_h5_file_create(path, fapl)) >= 0, UK_ERR_IO,
                   "cannot create results file %s", path);
     created = 1;
     res->spare = record_spare(series, n_series);
@@ -183,7 +183,7 @@ int uk_h5io_results_create(const char *path, const uk_h5io_results_info *info,
     UK_CALL_GOTO(uk_h5_write_case(res->file, info ? info->mesh : NULL, info ? info->roof : NULL,
                                   info ? info->scene_text : NULL, info ? info->scene_file : NULL, path));
     if (info && info->bonds) UK_CALL_GOTO(bonds_write(res->file, info->bonds, path));
-    H5_CHECK_GOTO((g = H5Gcreate2(res->file, "results", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT)) >= 0,
+    H5_CHECK_GOTO((g = uk_h5_group_create(res->file, "results")) >= 0,
                   UK_ERR_IO, "%s: cannot create group /results", path);
     if (info && info->time_step > 0.0) UK_CALL_GOTO(uk_h5_attr_write_double(g, "time_step", info->time_step, path));
     if (info && info->roof_time_step > 0.0)

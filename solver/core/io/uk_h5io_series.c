@@ -50,7 +50,7 @@ int uk_h5_series_create(hid_t g, const char *name, int rank, const size_t *dims,
     H5_CHECK_GOTO((space = H5Screate_simple(rank + 1, cur, max)) >= 0, UK_ERR_LIB,
                   "%s: cannot make a dataspace for series '%s'", path, name);
     /* Fletcher-32 per chunk: a damaged record fails to read instead of reading wrong */
-    H5_CHECK_GOTO((dcpl = H5Pcreate(H5P_DATASET_CREATE)) >= 0 && H5Pset_chunk(dcpl, rank + 1, chunk) >= 0 &&
+    H5_CHECK_GOTO((dcpl = uk_h5_dcpl()) >= 0 && H5Pset_chunk(dcpl, rank + 1, chunk) >= 0 &&
                       H5Pset_fletcher32(dcpl) >= 0,
                   UK_ERR_LIB, "%s: cannot set chunking of series '%s'", path, name);
     H5_CHECK_GOTO((s->ds = H5Dcreate2(g, name, H5T_IEEE_F64LE, space, H5P_DEFAULT, dcpl, H5P_DEFAULT)) >= 0,
