@@ -20,12 +20,16 @@
 #include "uk_scene.h"
 
 static const char *usage =
-    "usage: ukiyane-solve run CASE.h5 -o RESULTS.h5 [--quiet]\n"
+    "usage: ukiyane-solve run CASE.h5 -o RESULTS.h5 [--resume] [--quiet]\n"
     "  Runs the scene stored in the case file (from ukiyane-mesh) and writes the\n"
-    "  results file record by record (as RESULTS.h5.part until the run ends).\n"
+    "  results file record by record (as RESULTS.h5.part until the run ends), with a\n"
+    "  checkpoint of the run's state every output.checkpoint_every records.\n"
     "  SIGINT (Ctrl-C) or SIGTERM stops the run at the next time step: the records so far\n"
     "  stay in RESULTS.h5.part (readable by ukiyane-post), exit status 130 / 143.\n"
     "  -o, --output FILE  results file to write (HDF5; docs/formats.md)\n"
+    "  -r, --resume       continue the run that RESULTS.h5.part holds (stopped, or killed)\n"
+    "                     from its last checkpoint; the finished file is the one an\n"
+    "                     uninterrupted run writes (linear surface without a roof only)\n"
     "  -q, --quiet        print nothing but errors\n"
     "  -h, --help         this text\n";
 
@@ -63,13 +67,28 @@ static int file_exists(const char *path)
 }
 
 typedef struct {
-    int tty;
+    int show; /* print the progress line (a terminal, not --quiet) */
     double last_print;
 } progress_state;
+
+/* Test hook (docs/testing.md): UKIYANE_TEST_SIGNAL="SIG:STEP" raises signal
+ * SIG in the process once step STEP is done (9: a kill at a known point). */
+static void test_signal(size_t step)
+{
+    static int sig = -1;
+    static unsigned long at;
+    if (sig < 0) {
+        const char *e = getenv("UKIYANE_TEST_SIGNAL");
+        if (!e || sscanf(e, "%d:%lu", &sig, &at) != 2) sig = 0;
+    }
+    if (sig > 0 && step == at) raise(sig);
+}
 
 static void show_progress(double t, double t_end, size_t step, size_t n_steps, double elapsed, void *ctx)
 {
     progress_state *ps = ctx;
+    test_signal(step);
+    if (!ps->show) return;
     if (elapsed - ps->last_print < 0.25 && step != n_steps) return;
     ps->last_print = elapsed;
     double rate = elapsed > 0 ? step / elapsed : 0.0;
@@ -90,15 +109,17 @@ int solve_run_main(int argc, char **argv)
 {
     static const struct option options[] = {{"output", required_argument, NULL, 'o'},
                                             {"quiet", no_argument, NULL, 'q'},
+                                            {"resume", no_argument, NULL, 'r'},
                                             {"help", no_argument, NULL, 'h'},
                                             {NULL, 0, NULL, 0}};
     const char *out = NULL;
-    int quiet = 0, c, rc_stopped = 0;
+    int quiet = 0, resume = 0, c, rc_stopped = 0;
     optind = 1;
-    while ((c = uk_cli_getopt(argc, argv, "o:qh", options, "ukiyane-solve: run", stderr)) != -1) {
+    while ((c = uk_cli_getopt(argc, argv, "o:qrh", options, "ukiyane-solve: run", stderr)) != -1) {
         switch (c) {
         case 'o': out = optarg; break;
         case 'q': quiet = 1; break;
+        case 'r': resume = 1; break;
         case 'h': fputs(usage, stdout); return 0;
         default: fputs(usage, stderr); return 2;
         }
@@ -112,7 +133,7 @@ int solve_run_main(int argc, char **argv)
     uk_mesh *mesh = NULL;
     uk_roof *roof = NULL;
     uk_scene *scene = NULL;
-    char *text = NULL, *scene_file = NULL, *dir = NULL, *part = NULL;
+    char *text = NULL, *scene_file = NULL, *dir = NULL, *part = NULL, *source = NULL;
     uk_plan plan = {0};
     uk_run_summary sum;
     int lock = -1;
@@ -133,18 +154,38 @@ int solve_run_main(int argc, char **argv)
     }
     UK_CALL_GOTO(uk_fs_mkdirs_for(out));
     UK_CALL_GOTO(uk_fs_lock(out, &lock)); /* one run per output */
-    size_t n = strlen(out) + 6;
+    size_t n = strlen(out) + 16;
     part = malloc(n);
-    UK_CHECK_GOTO(part, UK_ERR_NOMEM, "out of memory");
+    source = malloc(n);
+    UK_CHECK_GOTO(part && source, UK_ERR_NOMEM, "out of memory");
     snprintf(part, n, "%s.part", out);
-    progress_state ps = {isatty(STDERR_FILENO), -1.0};
+    /* a resume reads the interrupted run's file under this name while it writes the new .part */
+    snprintf(source, n, "%s.part.resume", out);
+    if (resume && !file_exists(source)) { /* (it exists when a resume was itself cut short in its copy) */
+        UK_CHECK_GOTO(file_exists(part), UK_ERR_INPUT, "%s: no such file: no interrupted run to resume (run without "
+                      "--resume)", part);
+        UK_CHECK_GOTO(rename(part, source) == 0, UK_ERR_IO, "%s: cannot rename it to resume from it", part);
+    } else if (!resume) {
+        remove(source); /* left by a resume cut short: a new run replaces it */
+    }
+    progress_state ps = {!quiet && isatty(STDERR_FILENO), -1.0};
     catch_stop_signals();
-    status = uk_run_execute(scene, mesh, roof, &plan, case_path, part,
-                            (!quiet && ps.tty) ? show_progress : NULL, &ps, &stop_signal, &sum);
-    if (status != UK_OK && !quiet && ps.tty) fputc('\n', stderr); /* end the progress line */
+    status = uk_run_resume(scene, mesh, roof, &plan, case_path, part, resume ? source : NULL,
+                           show_progress, &ps, &stop_signal, &sum);
+    if (status != UK_OK && ps.show) fputc('\n', stderr); /* end the progress line */
+    if (status != UK_OK && status != UK_ERR_STOPPED && resume && file_exists(source)) {
+        /* the resume failed before it took over: the interrupted run's file back as it was */
+        remove(part);
+        if (rename(source, part) != 0) uk_error_prefix("%s is in %s", part, source);
+        goto cleanup;
+    }
     if (status == UK_ERR_STOPPED && file_exists(part)) {
-        fprintf(stderr, "ukiyane-solve: interrupted at t = %g s; the records so far are in %s\n",
-                sum.steps * plan.dt, part);
+        if (sum.resumable)
+            fprintf(stderr, "ukiyane-solve: interrupted at t = %g s; the records so far are in %s; resume with "
+                    "ukiyane-solve run %s -o %s --resume\n", sum.steps * plan.dt, part, case_path, out);
+        else
+            fprintf(stderr, "ukiyane-solve: interrupted at t = %g s; the records so far are in %s\n",
+                    sum.steps * plan.dt, part);
         status = UK_OK; /* reported */
         rc_stopped = 128 + stop_signal;
         goto cleanup;
@@ -217,6 +258,7 @@ cleanup:
     free(scene_file);
     free(dir);
     free(part);
+    free(source);
     if (rc_stopped) return rc_stopped;
     return status == UK_OK ? 0 : 1;
 }

@@ -224,7 +224,7 @@ static void test_results(void **state)
     const int32_t pairs[4] = {0, 1, 1, 2};
     const double rest[2] = {0.04 * sqrt(2.0), 0.1 / 3.0}; /* m; not checked against the positions */
     uk_h5io_bonds bonds = {2, pairs, rest};
-    uk_h5io_results_info info = {m, r, scene_text, "scenes/seed.yaml", "build/seed.h5", &bonds, 0.01, 2.5e-5, NULL, 0};
+    uk_h5io_results_info info = {m, r, scene_text, "scenes/seed.yaml", "build/seed.h5", &bonds, 0.01, 2.5e-5, NULL, 0, 0};
     uk_h5io_results *res = NULL;
     assert_int_equal(uk_h5io_results_create(path, &info, demo_series, 3, &res), UK_OK);
     write_records(res, 0, 5);
@@ -261,7 +261,7 @@ static void test_results(void **state)
     uk_roof_destroy(&r2);
 
     /* pore springs need a roof and particle indices of it; no file is made */
-    uk_h5io_results_info no_roof = {m, NULL, scene_text, NULL, NULL, &bonds, 0.0, 0.0, NULL, 0};
+    uk_h5io_results_info no_roof = {m, NULL, scene_text, NULL, NULL, &bonds, 0.0, 0.0, NULL, 0, 0};
     char *bpath = uk_test_join(dir, "bonds.h5");
     assert_int_equal(uk_h5io_results_create(bpath, &no_roof, demo_series, 3, &res), UK_ERR_INPUT);
     assert_non_null(strstr(uk_error_message(), "without a roof"));
@@ -328,7 +328,7 @@ static void test_excitation(void **state)
     uk_h5io_excitation_list_free(&got);
     assert_int_equal(got.n, 0);
 
-    uk_h5io_results_info info = {m, NULL, "x", "x.yaml", NULL, NULL, 0.0, 0.0, exc, 2};
+    uk_h5io_results_info info = {m, NULL, "x", "x.yaml", NULL, NULL, 0.0, 0.0, exc, 2, 0};
     uk_h5io_series one = {"eta", 0, {0}, "m", "elevation"};
     uk_h5io_results *res = NULL;
     assert_int_equal(uk_h5io_results_create(rpath, &info, &one, 1, &res), UK_OK);

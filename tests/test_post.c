@@ -196,7 +196,7 @@ static void write_results(const char *path, const char *text, const uk_mesh *m, 
         n++;
     }
     uk_h5io_bonds *bonds = roof && B && !(what & NO_BONDS) ? chain_bonds(roof) : NULL;
-    uk_h5io_results_info info = {m, roof, text, "scenes/test-scene.yaml", "case.h5", bonds, 0.0, 0.0, NULL, 0};
+    uk_h5io_results_info info = {m, roof, text, "scenes/test-scene.yaml", "case.h5", bonds, 0.0, 0.0, NULL, 0, 0};
     uk_h5io_results *res = NULL;
     int rc = uk_h5io_results_create(path, &info, series, n, &res);
     if (rc != UK_OK) fprintf(stderr, "results: %s\n", uk_error_message());

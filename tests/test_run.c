@@ -184,7 +184,7 @@ static double recorded_bond_force(uk_coupler *cp, const case_data *c)
     char *dir = uk_test_tmpdir(), *out = uk_test_join(dir, "results.h5");
     uk_excite *ex = NULL;
     CHECK_OK(uk_excite_create(c->scene, &ex));
-    const uk_h5io_results_info info = {c->mesh, c->roof, c->scene->text, c->scene->file, NULL, NULL, 0.0, 0.0, NULL, 0};
+    const uk_h5io_results_info info = {c->mesh, c->roof, c->scene->text, c->scene->file, NULL, NULL, 0.0, 0.0, NULL, 0, 0};
     uk_record *rec = NULL;
     uk_run_summary sum = {0};
     double volume;

@@ -130,3 +130,15 @@ void uk_coupler_counters_get(const uk_coupler *cp, uk_coupler_counters *out)
         out->roof_dt = c->roof_dt;
     }
 }
+
+int uk_coupler_checkpoint(uk_coupler *cp, uk_ckpt *c)
+{
+    switch (cp->kind) {
+    case LIQUID_ALONE:
+        UK_CHECK(cp->liquid->ops->checkpoint, UK_ERR_NOTIMPL, "a run of the %s free surface cannot be checkpointed "
+                 "yet (only the linear one)", cp->liquid->ops->name);
+        return cp->liquid->ops->checkpoint(cp->liquid->impl, c);
+    case LIQUID_WITH_ROOF: return UK_ERROR(UK_ERR_NOTIMPL, "a run of a liquid with a roof cannot be checkpointed yet");
+    default: return UK_ERROR(UK_ERR_NOTIMPL, "a run of the roof alone cannot be checkpointed yet");
+    }
+}

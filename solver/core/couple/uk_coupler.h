@@ -15,6 +15,7 @@
 
 #include <stddef.h>
 
+#include "uk_ckpt.h"
 #include "uk_couple.h"
 #include "uk_excite.h"
 #include "uk_liquid.h"
@@ -59,5 +60,11 @@ const double *uk_coupler_roof_forces(const uk_coupler *cp);
 uk_couple *uk_coupler_couple(const uk_coupler *cp);
 
 void uk_coupler_counters_get(const uk_coupler *cp, uk_coupler_counters *out);
+
+/* Save or restore (uk_ckpt.h) every state its steps and records read, so
+ * that a restored coupler steps on bit for bit as the saved one would.
+ * UK_ERR_NOTIMPL (one line saying what) for a composition or model that
+ * cannot be checkpointed yet. */
+int uk_coupler_checkpoint(uk_coupler *cp, uk_ckpt *c);
 
 #endif

@@ -58,6 +58,7 @@ static const key_description descriptions[] = {
     {"time.step", "a positive time in s"},
     {"output.interval", "a positive time in s"},
     {"output.probes", "a list of {name, x, y}"},
+    {"output.checkpoint_every", "a whole number of records >= 1"},
     {"output.probes[].name", "a probe name (letters, digits, _ or -)"},
     {"output.probes[].x", "a coordinate in m"},
     {"output.probes[].y", "a coordinate in m"},
@@ -649,6 +650,8 @@ static int validate(uk_scene *s, const stored_samples *st)
     if (!present(s, "output.interval")) s->output.interval = s->time.step > 0.0 ? s->time.step : s->time.end / 500.0;
     UK_CALL(expect_positive(s, "output.interval", s->output.interval));
     UK_CALL(validate_points(s, "output.probes", s->output.probes, s->output.n_probes));
+    if (!present(s, "output.checkpoint_every")) s->output.checkpoint_every = 1;
+    UK_CALL(expect(s, "output.checkpoint_every", s->output.checkpoint_every >= 1, s->output.checkpoint_every));
 
     UK_CALL(validate_roof(s));
 

@@ -85,6 +85,7 @@ typedef struct {
     double interval; /* s */
     uk_probe *probes;
     size_t n_probes;
+    int checkpoint_every; /* records between checkpoints of the run's state (default 1) */
 } uk_output_settings;
 
 /* roof.seal: the rim seal between the roof edge and the wall (docs/scenes.md). */

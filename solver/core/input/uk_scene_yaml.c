@@ -269,6 +269,7 @@ static const cyaml_schema_field_t output_fields[] = {
     CYAML_FIELD_FLOAT("interval", OPT, uk_output_settings, interval),
     CYAML_FIELD_SEQUENCE_COUNT("probes", CYAML_FLAG_POINTER | OPT, uk_output_settings, probes, n_probes,
                                &probe_schema, 0, CYAML_UNLIMITED),
+    CYAML_FIELD_INT("checkpoint_every", OPT, uk_output_settings, checkpoint_every),
     CYAML_FIELD_END};
 
 static const cyaml_schema_field_t material_fields[] = {

@@ -112,6 +112,7 @@ typedef struct {
     double roof_time_step;  /* s, the roof's step inside it (0 = no roof) -> /results attribute "roof_time_step" */
     const uk_h5io_excitation *excitation; /* [n_excitation] -> /results/excitation (none: no group) */
     size_t n_excitation;                  /* 0..UK_H5IO_EXCITATION_MAX */
+    size_t checkpoint_bytes; /* > 0: /checkpoint/state with two slots of this many bytes (0: none) */
 } uk_h5io_results_info;
 
 typedef struct uk_h5io_results uk_h5io_results;
@@ -128,6 +129,14 @@ int uk_h5io_results_append(uk_h5io_results *res, double t, const double *const *
 
 /* Records appended so far. */
 size_t uk_h5io_results_records(const uk_h5io_results *res);
+
+/* Overwrite checkpoint slot 0 or 1 (info.checkpoint_bytes bytes of data) and
+ * flush the file. */
+int uk_h5io_results_checkpoint(uk_h5io_results *res, int slot, const void *data);
+
+/* Both checkpoint slots of a results file (complete or still being
+ * written): *slots (malloc'ed) holds 2 * *slot_bytes bytes. */
+int uk_h5io_checkpoint_read(const char *path, size_t *slot_bytes, unsigned char **slots);
 
 /* Close the file (accepts NULL; sets *res to NULL).  Returns the status of the final flush. */
 int uk_h5io_results_close(uk_h5io_results **res);

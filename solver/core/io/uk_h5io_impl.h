@@ -87,6 +87,13 @@ int uk_h5_excitation_write(hid_t loc, const char *where, const uk_h5io_excitatio
 /* Read the group under loc, if present (else out->n = 0). */
 int uk_h5_excitation_read(hid_t loc, const char *where, const char *path, uk_h5io_excitation_list *out);
 
+/* ---- the checkpoint (uk_h5io_checkpoint.c) ---- */
+
+/* /checkpoint/state uint8 [2, slot_bytes], allocated now (before SWMR writing starts). */
+int uk_h5_checkpoint_create(hid_t file, size_t slot_bytes, const char *path, hid_t *out);
+/* Overwrite slot 0 or 1 with slot_bytes of data (no flush). */
+int uk_h5_checkpoint_write(hid_t ds, size_t slot_bytes, int slot, const void *data, const char *path);
+
 /* ---- time series (uk_h5io_series.c) ---- */
 
 /* A series being written: /results/<name>, float64 [T, dims...], extendible along T. */

@@ -108,6 +108,8 @@ struct uk_h5io_results {
     double last_t;
     int swmr;       /* 1 when the file is in SWMR-write mode */
     hsize_t spare;  /* bytes one record can add to the file at most (reserved before each) */
+    hid_t checkpoint;         /* /checkpoint/state, or -1 */
+    size_t checkpoint_bytes;  /* bytes of one of its slots */
 };
 
 /* Reserve `spare` bytes past the file's end before a record is written, so
@@ -165,7 +167,7 @@ int uk_h5io_results_create(const char *path, const uk_h5io_results_info *info,
     }
     if (info && info->bonds) UK_CALL(bonds_check(info->bonds, info->roof, path));
     UK_CHECK_GOTO(res = calloc(1, sizeof *res), UK_ERR_NOMEM, "out of memory");
-    res->file = -1;
+    res->file = res->checkpoint = -1;
     res->time.ds = res->time.mspace = -1;
     UK_CHECK_GOTO(res->path = uk_h5_strdup(path), UK_ERR_NOMEM, "out of memory");
     UK_CHECK_GOTO(res->s = calloc(n_series ? n_series : 1, sizeof *res->s), UK_ERR_NOMEM, "out of memory");
@@ -199,6 +201,10 @@ int uk_h5io_results_create(const char *path, const uk_h5io_results_info *info,
     }
     uk_h5_close(g);
     g = -1;
+    if (info && info->checkpoint_bytes > 0) {
+        UK_CALL_GOTO(uk_h5_checkpoint_create(res->file, info->checkpoint_bytes, path, &res->checkpoint));
+        res->checkpoint_bytes = info->checkpoint_bytes;
+    }
     /* From here on the file stays consistent on disk between flushes. */
     if (H5Fstart_swmr_write(res->file) >= 0) {
         res->swmr = 1;
@@ -252,6 +258,17 @@ size_t uk_h5io_results_records(const uk_h5io_results *res)
     return res ? res->records : 0;
 }
 
+int uk_h5io_results_checkpoint(uk_h5io_results *res, int slot, const void *data)
+{
+    UK_CHECK(res != NULL && res->checkpoint >= 0 && (slot == 0 || slot == 1) && data, UK_ERR_INPUT,
+             "uk_h5io_results_checkpoint: no checkpoint in this file, or no slot %d", slot);
+    uk_h5_quiet();
+    UK_CALL(uk_h5_checkpoint_write(res->checkpoint, res->checkpoint_bytes, slot, data, res->path));
+    if (H5Fflush(res->file, H5F_SCOPE_GLOBAL) < 0)
+        return H5_FAIL(UK_ERR_IO, "%s: cannot flush the checkpoint", res->path);
+    return UK_OK;
+}
+
 int uk_h5io_results_close(uk_h5io_results **res)
 {
     int status = UK_OK;
@@ -260,6 +277,7 @@ int uk_h5io_results_close(uk_h5io_results **res)
     uk_h5_quiet();
     for (size_t i = 0; i < r->n_series; i++) uk_h5_series_release(&r->s[i]);
     uk_h5_series_release(&r->time);
+    uk_h5_close(r->checkpoint);
     if (r->file >= 0 && H5Fclose(r->file) < 0)
         status = H5_FAIL(UK_ERR_IO, "%s: cannot close the results file", r->path);
     free(r->s);

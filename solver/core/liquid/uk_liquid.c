@@ -20,8 +20,10 @@ static void lin_destroy(void *impl)
     uk_surface_destroy(&s);
 }
 
+static int lin_checkpoint(void *impl, uk_ckpt *c) { return uk_surface_checkpoint(impl, c); }
+
 static const uk_liquid_ops linear_ops = {"linear", lin_step, lin_fields, lin_stable_dt, lin_count,
-                                         lin_eta, lin_counters, lin_destroy};
+                                         lin_eta, lin_counters, lin_destroy, lin_checkpoint};
 
 static int mel_step(void *impl, double t, double dt, const uk_excite *ex) { return uk_mel_step(impl, t, dt, ex); }
 static int mel_fields(void *impl, double t, const uk_excite *ex, uk_surface_fields *out)
@@ -40,7 +42,7 @@ static void mel_destroy(void *impl)
 }
 
 static const uk_liquid_ops nonlinear_ops = {"nonlinear (MEL)", mel_step, mel_fields, mel_stable_dt, mel_count,
-                                            mel_eta, mel_counters, mel_destroy};
+                                            mel_eta, mel_counters, mel_destroy, NULL};
 
 static int wrap(const uk_liquid_ops *ops, void *impl, uk_liquid **out)
 {

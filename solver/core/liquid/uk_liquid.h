@@ -26,6 +26,9 @@ typedef struct {
     const double *(*surface_elevation)(const void *impl); /* [n] m */
     const uk_surface_counters *(*counters)(const void *impl);
     void (*destroy)(void *impl);
+    /* Save or restore the state a step reads (uk_ckpt.h); NULL: the model
+     * cannot be checkpointed (yet). */
+    int (*checkpoint)(void *impl, uk_ckpt *c);
 } uk_liquid_ops;
 
 typedef struct uk_liquid {

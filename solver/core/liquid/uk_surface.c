@@ -325,3 +325,14 @@ const double *uk_surface_elevation(const uk_surface *s) { return s->eta; }
 const uk_surface_counters *uk_surface_counters_get(const uk_surface *s) { return &s->counters; }
 
 const double *uk_surface_positions(const uk_surface *s) { return s->xs; }
+
+int uk_surface_checkpoint(uk_surface *s, uk_ckpt *c)
+{
+    size_t ns = s->ns;
+    UK_CALL(uk_ckpt_size(c, &ns));
+    UK_CHECK(ns == s->ns, UK_ERR_INPUT, "checkpoint: %zu surface nodes, the mesh has %zu", ns, s->ns);
+    UK_CALL(uk_ckpt_doubles(c, s->y, 2 * s->ns));
+    UK_CALL(uk_ckpt_size(c, &s->counters.factorizations));
+    UK_CALL(uk_ckpt_size(c, &s->counters.solves));
+    return uk_ckpt_size(c, &s->counters.products);
+}

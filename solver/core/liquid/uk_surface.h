@@ -15,6 +15,7 @@
 
 #include <stddef.h>
 
+#include "uk_ckpt.h"
 #include "uk_excite.h"
 #include "uk_mesh.h"
 #include "uk_types.h"
@@ -78,5 +79,9 @@ const double *uk_surface_positions(const uk_surface *s); /* [n][3] still positio
 const double *uk_surface_elevation(const uk_surface *s); /* [n] m */
 
 const uk_surface_counters *uk_surface_counters_get(const uk_surface *s);
+
+/* Save or restore (uk_ckpt.h) what a step reads: eta, phi and the counters
+ * (the rest is set up once from the mesh, or scratch within a step). */
+int uk_surface_checkpoint(uk_surface *s, uk_ckpt *c);
 
 #endif

@@ -40,6 +40,7 @@ static int plan_steps(const uk_scene *s, uk_plan *p, double dt)
     double every = s->output.interval / dt;
     p->output_every = every < 1.0 ? 1 : (size_t)floor(every + 0.5);
     p->n_records = p->n_steps / p->output_every + 1 + (p->n_steps % p->output_every != 0);
+    p->checkpoint_every = s->output.checkpoint_every >= 1 ? (size_t)s->output.checkpoint_every : 1;
     return UK_OK;
 }
 

@@ -28,6 +28,7 @@ typedef struct uk_plan {
     size_t n_steps;        /* steps to reach time.end */
     size_t output_every;   /* steps between output records */
     size_t n_records;      /* output records including t = 0 */
+    size_t checkpoint_every; /* records between checkpoints (output.checkpoint_every) */
     /* roof (when roof = 1) */
     size_t n_particles, n_bonds;
     double roof_dt;        /* s, the step the roof takes: dt / roof_substeps with the liquid, dt alone */

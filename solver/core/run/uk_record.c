@@ -17,6 +17,8 @@ struct uk_record {
     double *bond_rest;    /* [B] m */
     double contacts[4];   /* seal force, largest seal force, wall contacts, largest wall force */
     uk_surface_fields f;  /* the last record's liquid fields (arrays of the liquid model) */
+    uk_h5io_series series[UK_RESULTS_ID_COUNT]; /* what a record holds, in the file's order */
+    size_t n_series;
 };
 
 int uk_record_create(const char *path, const uk_h5io_results_info *info_in, const uk_coupler *cp, uk_record **out)
@@ -35,9 +37,10 @@ int uk_record_create(const char *path, const uk_h5io_results_info *info_in, cons
                       (rec->bond_rest = calloc(B ? B : 1, sizeof *rec->bond_rest)) != NULL,
                   UK_ERR_NOMEM, "out of memory");
     const uk_results_run run = !rec->liquid ? UK_RESULTS_RUN_ROOF : rec->roof ? UK_RESULTS_RUN_COUPLED : UK_RESULTS_RUN_LIQUID;
-    uk_h5io_series series[UK_RESULTS_ID_COUNT];
+    uk_h5io_series *series = rec->series;
     size_t n = 0;
     UK_CALL_GOTO(uk_results_series(run, N, P, B, series, &n));
+    rec->n_series = n;
     uk_h5io_results_info info = *info_in;
     uk_h5io_bonds bonds = {B, rec->bond_pairs, rec->bond_rest};
     if (roof) {
@@ -102,6 +105,46 @@ int uk_record_write(uk_record *rec, uk_coupler *cp, const uk_excite *ex, double 
     sum->energy_last = energy[2];
     sum->records++;
     return UK_OK;
+}
+
+int uk_record_checkpoint(uk_record *rec, int slot, const void *data)
+{
+    return uk_h5io_results_checkpoint(rec->res, slot, data);
+}
+
+int uk_record_replay(uk_record *rec, const char *from, size_t records)
+{
+    int status = UK_OK;
+    uk_h5io_reader *rd = NULL;
+    double *buf[UK_RESULTS_ID_COUNT] = {NULL};
+    const double *data[UK_RESULTS_ID_COUNT];
+    UK_CALL_GOTO(uk_h5io_reader_open(from, &rd));
+    UK_CHECK_GOTO(uk_h5io_reader_records(rd) >= records, UK_ERR_INPUT, "%s: has %zu records, its checkpoint needs %zu",
+                  from, uk_h5io_reader_records(rd), records);
+    for (size_t i = 0; i < rec->n_series; i++) {
+        size_t want = 1, count = 0;
+        for (int d = 0; d < rec->series[i].rank; d++) want *= rec->series[i].dims[d];
+        UK_CALL_GOTO(uk_h5io_reader_shape(rd, rec->series[i].name, NULL, NULL, &count));
+        UK_CHECK_GOTO(count == want, UK_ERR_INPUT, "%s: series '%s' has %zu values per record, this run writes %zu",
+                      from, rec->series[i].name, count, want);
+        UK_CHECK_GOTO((buf[i] = malloc(want * sizeof *buf[i])) != NULL, UK_ERR_NOMEM, "out of memory");
+        data[i] = buf[i];
+    }
+    /* the same values, appended as the run did: the same file */
+    for (size_t k = 0; k < records; k++) {
+        double t;
+        UK_CALL_GOTO(uk_h5io_reader_time(rd, k, &t));
+        for (size_t i = 0; i < rec->n_series; i++) {
+            size_t want = 1;
+            for (int d = 0; d < rec->series[i].rank; d++) want *= rec->series[i].dims[d];
+            UK_CALL_GOTO(uk_h5io_reader_read(rd, rec->series[i].name, k, buf[i], want));
+        }
+        UK_CALL_GOTO(uk_h5io_results_append(rec->res, t, data));
+    }
+cleanup:
+    for (size_t i = 0; i < rec->n_series; i++) free(buf[i]);
+    uk_h5io_reader_close(&rd);
+    return status;
 }
 
 const uk_surface_fields *uk_record_fields(const uk_record *rec)

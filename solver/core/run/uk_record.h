@@ -19,6 +19,14 @@ int uk_record_create(const char *path, const uk_h5io_results_info *info, const u
 int uk_record_write(uk_record *rec, uk_coupler *cp, const uk_excite *ex, double t, uk_run_summary *sum,
                     double *volume);
 
+/* Overwrite checkpoint slot 0 or 1 of the file (the size given at create
+ * in info.checkpoint_bytes) and flush. */
+int uk_record_checkpoint(uk_record *rec, int slot, const void *data);
+
+/* Append the first `records` records of the results file `from` (a run of
+ * the same scene) as they are, each flushed as a run flushes it. */
+int uk_record_replay(uk_record *rec, const char *from, size_t records);
+
 /* The liquid fields of the last record written (NULL without a liquid);
  * valid until the coupler's next step. */
 const uk_surface_fields *uk_record_fields(const uk_record *rec);

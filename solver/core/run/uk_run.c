@@ -2,6 +2,7 @@
 #include "uk_clock.h"
 
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <time.h>
@@ -12,6 +13,8 @@
 #include "uk_guard.h"
 #include "uk_liquid.h"
 #include "uk_applied.h"
+#include "uk_checkpoint.h"
+#include "uk_ckpt.h"
 #include "uk_record.h"
 #include "uk_setup.h"
 
@@ -82,14 +85,114 @@ static int guard_record(uk_guard *g, const uk_record *rec, const uk_coupler *cp,
     return UK_OK;
 }
 
+/* What the loop carries from step to step besides the coupler: saved with it at each checkpoint. */
+typedef struct {
+    size_t step;      /* steps done */
+    size_t ordinal;   /* checkpoints taken at records so far (the next one's slot: ordinal % 2) */
+    double volume0, volume_last;
+} loop_state;
+
+static int loop_checkpoint_io(uk_ckpt *c, loop_state *ls, uk_run_summary *sum, uk_guard *g, uk_coupler *cp)
+{
+    UK_CALL(uk_ckpt_size(c, &ls->step));
+    UK_CALL(uk_ckpt_size(c, &ls->ordinal));
+    UK_CALL(uk_ckpt_doubles(c, &ls->volume0, 1));
+    UK_CALL(uk_ckpt_doubles(c, &ls->volume_last, 1));
+    UK_CALL(uk_ckpt_size(c, &sum->steps));
+    UK_CALL(uk_ckpt_size(c, &sum->records));
+    UK_CALL(uk_ckpt_doubles(c, &sum->max_abs_eta, 1));
+    UK_CALL(uk_ckpt_doubles(c, &sum->energy_first, 1));
+    UK_CALL(uk_ckpt_doubles(c, &sum->energy_last, 1));
+    UK_CALL(uk_ckpt_doubles(c, &g->volume0, 1));
+    return uk_coupler_checkpoint(cp, c);
+}
+
+/* The run's checkpoints: the slot buffer and what names the run. */
+typedef struct {
+    size_t bytes;          /* of a slot; 0: this run cannot be checkpointed */
+    unsigned char *slot;   /* [bytes] */
+    uint64_t fingerprint;
+    size_t every;          /* records between checkpoints */
+} checkpoints;
+
+/* Save the loop's state into slot (ordinal % 2) of the file, the slot the
+ * next checkpoint at a record takes (the other holds the last one).  A
+ * checkpoint at a record counts (`at_record`); one at a stop does not, so
+ * that a resumed run uses its slots in the uninterrupted run's order. */
+static int checkpoint_write(checkpoints *ck, uk_record *rec, loop_state *ls, uk_run_summary *sum, uk_guard *g,
+                            uk_coupler *cp, int at_record)
+{
+    const size_t head = sizeof(uk_checkpoint_header);
+    const int slot = (int)(ls->ordinal % 2);
+    if (at_record) ls->ordinal++;
+    memset(ck->slot, 0, ck->bytes);
+    uk_ckpt c = {0, ck->slot + head, ck->bytes - head, 0};
+    UK_CALL(loop_checkpoint_io(&c, ls, sum, g, cp));
+    uk_checkpoint_seal(ck->slot, (uk_checkpoint_header){.fingerprint = ck->fingerprint, .records = sum->records,
+                                                        .step = ls->step, .ordinal = ls->ordinal, .bytes = c.pos});
+    return uk_record_checkpoint(rec, slot, ck->slot);
+}
+
+/* The slot size of this run (0 when its coupler cannot be checkpointed). */
+static size_t checkpoint_size(uk_coupler *cp)
+{
+    loop_state ls = {0};
+    uk_run_summary sum = {0};
+    uk_guard g = {0};
+    uk_ckpt c = {0, NULL, 0, 0};
+    if (loop_checkpoint_io(&c, &ls, &sum, &g, cp) != UK_OK) return 0; /* the reason stays the last error */
+    return sizeof(uk_checkpoint_header) + c.pos;
+}
+
+/* Continue the run whose results file `from` holds: its records up to its
+ * last whole checkpoint into rec, the state restored; `from` removed once
+ * the new file holds all it had (a kill after that resumes from the new). */
+static int resume(checkpoints *ck, const char *from, uk_record *rec, loop_state *ls, uk_run_summary *sum, uk_guard *g,
+                  uk_coupler *cp)
+{
+    int status = UK_OK;
+    unsigned char *slots = NULL;
+    size_t bytes = 0;
+    uk_h5io_reader *rd = NULL;
+    UK_CALL_GOTO(uk_h5io_checkpoint_read(from, &bytes, &slots));
+    UK_CHECK_GOTO(bytes == ck->bytes, UK_ERR_INPUT, "%s: was written from another mesh, scene or build than this case "
+                  "file (its checkpoint has %zu bytes, this run's %zu): run without --resume to start over", from,
+                  bytes, ck->bytes);
+    UK_CALL_GOTO(uk_h5io_reader_open(from, &rd));
+    int which = 0;
+    uk_checkpoint_header h;
+    UK_CALL_GOTO(uk_checkpoint_pick(slots, bytes, ck->fingerprint, uk_h5io_reader_records(rd), from, &which, &h));
+    uk_h5io_reader_close(&rd);
+    UK_CALL_GOTO(uk_record_replay(rec, from, (size_t)h.records));
+    uk_ckpt c = {1, slots + (size_t)which * bytes + sizeof h, (size_t)h.bytes, 0};
+    UK_CALL_GOTO(loop_checkpoint_io(&c, ls, sum, g, cp));
+    UK_CHECK_GOTO(c.pos == h.bytes && ls->step == h.step && sum->records == h.records, UK_ERR_INPUT,
+                  "%s: its checkpoint does not read back as this run's state", from);
+    /* both slots as they were: the file ends as the uninterrupted run's */
+    for (int k = 0; k < 2; k++) UK_CALL_GOTO(uk_record_checkpoint(rec, k, slots + (size_t)k * bytes));
+    remove(from);
+cleanup:
+    uk_h5io_reader_close(&rd);
+    free(slots);
+    return status;
+}
+
 int uk_run_execute(const uk_scene *scene, const uk_mesh *mesh, const uk_roof *roof, uk_plan *plan,
                    const char *case_path, const char *results_path, uk_run_progress progress, void *ctx,
                    const volatile sig_atomic_t *stop, uk_run_summary *sum)
+{
+    return uk_run_resume(scene, mesh, roof, plan, case_path, results_path, NULL, progress, ctx, stop, sum);
+}
+
+int uk_run_resume(const uk_scene *scene, const uk_mesh *mesh, const uk_roof *roof, uk_plan *plan,
+                  const char *case_path, const char *results_path, const char *resume_from, uk_run_progress progress,
+                  void *ctx, const volatile sig_atomic_t *stop, uk_run_summary *sum)
 {
     int status = UK_OK;
     uk_excite *ex = NULL;
     uk_coupler *cp = NULL;
     uk_record *rec = NULL;
+    checkpoints ck = {0};
     memset(sum, 0, sizeof *sum);
     double t0 = uk_clock_seconds();
     UK_CHECK(plan->liquid || plan->hydrostatic, UK_ERR_NOTIMPL, "%s: nothing to run (no liquid and no roof)",
@@ -113,36 +216,54 @@ int uk_run_execute(const uk_scene *scene, const uk_mesh *mesh, const uk_roof *ro
         const uk_roof_model *m = uk_coupler_roof_model(cp);
         UK_CALL_GOTO(m->ops->contacts_reset(m->impl));
     }
+    ck.bytes = checkpoint_size(cp);
+    if (resume_from && ck.bytes == 0) {
+        status = uk_error_prefix("%s: cannot be resumed", scene->file);
+        goto cleanup;
+    }
+    ck.every = plan->checkpoint_every;
+    sum->resumable = ck.bytes > 0;
+    ck.fingerprint = uk_checkpoint_fingerprint(mesh, scene, plan, ck.bytes);
+    UK_CHECK_GOTO(!ck.bytes || (ck.slot = calloc(ck.bytes, 1)) != NULL, UK_ERR_NOMEM, "out of memory");
 
     uk_h5io_excitation applied[UK_H5IO_EXCITATION_MAX];
     uk_applied_source sources[UK_H5IO_EXCITATION_MAX];
     const size_t n_applied = uk_applied_excitation(scene, ex, applied, sources);
     const uk_h5io_results_info info = {mesh, roof, scene->text, scene->file, case_path, NULL,
-                                       plan->dt, plan->roof ? plan->roof_dt : 0.0, applied, n_applied};
+                                       plan->dt, plan->roof ? plan->roof_dt : 0.0, applied, n_applied, ck.bytes};
     UK_CALL_GOTO(uk_record_create(results_path, &info, cp, &rec));
-    double volume0 = 0.0, volume_last = 0.0;
+    loop_state ls = {0};
     uk_guard guard;
     uk_guard_init(&guard, scene);
-    UK_CALL_GOTO(uk_record_write(rec, cp, ex, 0.0, sum, &volume0));
-    UK_CALL_GOTO(guard_record(&guard, rec, cp, mesh, 0, 0.0));
+    if (resume_from) {
+        UK_CALL_GOTO(resume(&ck, resume_from, rec, &ls, sum, &guard, cp));
+    } else {
+        UK_CALL_GOTO(uk_record_write(rec, cp, ex, 0.0, sum, &ls.volume0));
+        UK_CALL_GOTO(guard_record(&guard, rec, cp, mesh, 0, 0.0));
+        if (ck.bytes) UK_CALL_GOTO(checkpoint_write(&ck, rec, &ls, sum, &guard, cp, 1));
+    }
     double loop0 = uk_clock_seconds();
     int stopped = 0;
-    for (size_t step = 1; step <= plan->n_steps; step++) {
+    for (size_t step = ls.step + 1; step <= plan->n_steps; step++) {
         if (stop && *stop) { /* asked to stop: at a step boundary, every record so far kept */
             stopped = 1;
+            /* the state now, into the slot the next checkpoint takes (the other keeps the last one) */
+            if (ck.bytes) UK_CALL_GOTO(checkpoint_write(&ck, rec, &ls, sum, &guard, cp, 0));
             break;
         }
         double t = (step - 1) * plan->dt;
         UK_CALL_GOTO(uk_coupler_step(cp, t, plan->dt, ex));
-        sum->steps = step;
+        sum->steps = ls.step = step;
         if (step % plan->output_every == 0 || step == plan->n_steps) {
-            UK_CALL_GOTO(uk_record_write(rec, cp, ex, step * plan->dt, sum, &volume_last));
+            UK_CALL_GOTO(uk_record_write(rec, cp, ex, step * plan->dt, sum, &ls.volume_last));
             UK_CALL_GOTO(guard_record(&guard, rec, cp, mesh, step, step * plan->dt));
+            if (ck.bytes && ((sum->records - 1) % ck.every == 0 || step == plan->n_steps))
+                UK_CALL_GOTO(checkpoint_write(&ck, rec, &ls, sum, &guard, cp, 1));
         }
         if (progress) progress(step * plan->dt, plan->n_steps * plan->dt, step, plan->n_steps, uk_clock_seconds() - loop0, ctx);
     }
     if (uk_coupler_has_liquid(cp)) {
-        sum->volume_drift = (volume_last - volume0) / volume0;
+        sum->volume_drift = (ls.volume_last - ls.volume0) / ls.volume0;
     } else {
         UK_CALL_GOTO(roof_alone_summary(cp, roof, sum));
     }
@@ -164,6 +285,7 @@ int uk_run_execute(const uk_scene *scene, const uk_mesh *mesh, const uk_roof *ro
         status = UK_ERROR(UK_ERR_STOPPED, "stopped on request at t = %g s (step %zu of %zu)", sum->steps * plan->dt,
                           sum->steps, plan->n_steps);
 cleanup:
+    free(ck.slot);
     summary_counters(cp, sum);
     uk_record_destroy(&rec);
     uk_coupler_destroy(&cp);

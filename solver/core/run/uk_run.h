@@ -33,6 +33,7 @@ typedef struct {
     size_t wall_events;    /* particle-wall contacts made during the run */
     double wall_force_max, wall_force_max_t; /* N, s: largest particle-wall contact force and when */
     uk_roof_validity validity; /* the linear roof's monitor (validity.checked = 0 for the EDEM) */
+    int resumable;         /* 1 when the results file holds checkpoints (uk_run_resume continues it) */
 } uk_run_summary;
 
 /* Called after every step; `elapsed` is wall time since the loop began, s. */
@@ -50,5 +51,18 @@ typedef void (*uk_run_progress)(double t, double t_end, size_t step, size_t n_st
 int uk_run_execute(const uk_scene *scene, const uk_mesh *mesh, const uk_roof *roof, uk_plan *plan,
                    const char *case_path, const char *results_path, uk_run_progress progress, void *ctx,
                    const volatile sig_atomic_t *stop, uk_run_summary *summary);
+
+/* The same, continuing the run whose results file `resume_from` (not
+ * results_path) holds, from its last whole checkpoint: its records up to
+ * there are copied into results_path and resume_from is removed, then the
+ * loop goes on.  The finished file is the one the uninterrupted run writes,
+ * byte for byte.  Each checkpoint (output.checkpoint_every records, the last
+ * record, and a stop) saves the whole state of the loop in the file.
+ * UK_ERR_INPUT when resume_from is not a run of this mesh and scene, or has
+ * no whole checkpoint; UK_ERR_NOTIMPL when this run cannot be checkpointed
+ * (uk_coupler_checkpoint: a roof, the nonlinear surface). */
+int uk_run_resume(const uk_scene *scene, const uk_mesh *mesh, const uk_roof *roof, uk_plan *plan,
+                  const char *case_path, const char *results_path, const char *resume_from, uk_run_progress progress,
+                  void *ctx, const volatile sig_atomic_t *stop, uk_run_summary *summary);
 
 #endif
