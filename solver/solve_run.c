@@ -133,7 +133,7 @@ int solve_run_main(int argc, char **argv)
     uk_mesh *mesh = NULL;
     uk_roof *roof = NULL;
     uk_scene *scene = NULL;
-    char *text = NULL, *scene_file = NULL, *dir = NULL, *part = NULL, *source = NULL;
+    char *text = NULL, *scene_file = NULL, *dir = NULL, *part = NULL;
     uk_plan plan = {0};
     uk_run_summary sum;
     int lock = -1;
@@ -154,31 +154,16 @@ int solve_run_main(int argc, char **argv)
     }
     UK_CALL_GOTO(uk_fs_mkdirs_for(out));
     UK_CALL_GOTO(uk_fs_lock(out, &lock)); /* one run per output */
-    size_t n = strlen(out) + 16;
+    size_t n = strlen(out) + 6;
     part = malloc(n);
-    source = malloc(n);
-    UK_CHECK_GOTO(part && source, UK_ERR_NOMEM, "out of memory");
+    UK_CHECK_GOTO(part, UK_ERR_NOMEM, "out of memory");
     snprintf(part, n, "%s.part", out);
-    /* a resume reads the interrupted run's file under this name while it writes the new .part */
-    snprintf(source, n, "%s.part.resume", out);
-    if (resume && !file_exists(source)) { /* (it exists when a resume was itself cut short in its copy) */
-        UK_CHECK_GOTO(file_exists(part), UK_ERR_INPUT, "%s: no such file: no interrupted run to resume (run without "
-                      "--resume)", part);
-        UK_CHECK_GOTO(rename(part, source) == 0, UK_ERR_IO, "%s: cannot rename it to resume from it", part);
-    } else if (!resume) {
-        remove(source); /* left by a resume cut short: a new run replaces it */
-    }
     progress_state ps = {!quiet && isatty(STDERR_FILENO), -1.0};
     catch_stop_signals();
-    status = uk_run_resume(scene, mesh, roof, &plan, case_path, part, resume ? source : NULL,
-                           show_progress, &ps, &stop_signal, &sum);
+    status = uk_run_resume(scene, mesh, roof, &plan, case_path, part, resume, show_progress, &ps, &stop_signal, &sum);
     if (status != UK_OK && ps.show) fputc('\n', stderr); /* end the progress line */
-    if (status != UK_OK && status != UK_ERR_STOPPED && resume && file_exists(source)) {
-        /* the resume failed before it took over: the interrupted run's file back as it was */
-        remove(part);
-        if (rename(source, part) != 0) uk_error_prefix("%s is in %s", part, source);
-        goto cleanup;
-    }
+    if (status != UK_OK && status != UK_ERR_STOPPED && resume && sum.records == 0)
+        goto cleanup; /* the resume failed before it replaced the interrupted run's file: that file stays */
     if (status == UK_ERR_STOPPED && file_exists(part)) {
         if (sum.resumable)
             fprintf(stderr, "ukiyane-solve: interrupted at t = %g s; the records so far are in %s; resume with "
@@ -258,7 +243,6 @@ cleanup:
     free(scene_file);
     free(dir);
     free(part);
-    free(source);
     if (rc_stopped) return rc_stopped;
     return status == UK_OK ? 0 : 1;
 }

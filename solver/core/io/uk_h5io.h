@@ -130,6 +130,10 @@ int uk_h5io_results_append(uk_h5io_results *res, double t, const double *const *
 /* Records appended so far. */
 size_t uk_h5io_results_records(const uk_h5io_results *res);
 
+/* Rename the file being written to `path` (replacing a file of that name),
+ * and name it so in messages from then on. */
+int uk_h5io_results_rename(uk_h5io_results *res, const char *path);
+
 /* Overwrite checkpoint slot 0 or 1 (info.checkpoint_bytes bytes of data) and
  * flush the file. */
 int uk_h5io_results_checkpoint(uk_h5io_results *res, int slot, const void *data);

@@ -258,6 +258,20 @@ size_t uk_h5io_results_records(const uk_h5io_results *res)
     return res ? res->records : 0;
 }
 
+int uk_h5io_results_rename(uk_h5io_results *res, const char *path)
+{
+    UK_CHECK(res != NULL && path, UK_ERR_INPUT, "uk_h5io_results_rename: no results file or name");
+    char *copy = uk_h5_strdup(path);
+    UK_CHECK(copy, UK_ERR_NOMEM, "out of memory");
+    if (rename(res->path, path) != 0) {
+        free(copy);
+        return UK_ERROR(UK_ERR_IO, "%s: cannot rename it to %s: %s", res->path, path, strerror(errno));
+    }
+    free(res->path);
+    res->path = copy;
+    return UK_OK;
+}
+
 int uk_h5io_results_checkpoint(uk_h5io_results *res, int slot, const void *data)
 {
     UK_CHECK(res != NULL && res->checkpoint >= 0 && (slot == 0 || slot == 1) && data, UK_ERR_INPUT,

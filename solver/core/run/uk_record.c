@@ -107,6 +107,11 @@ int uk_record_write(uk_record *rec, uk_coupler *cp, const uk_excite *ex, double 
     return UK_OK;
 }
 
+int uk_record_rename(uk_record *rec, const char *path)
+{
+    return uk_h5io_results_rename(rec->res, path);
+}
+
 int uk_record_checkpoint(uk_record *rec, int slot, const void *data)
 {
     return uk_h5io_results_checkpoint(rec->res, slot, data);

@@ -19,6 +19,9 @@ int uk_record_create(const char *path, const uk_h5io_results_info *info, const u
 int uk_record_write(uk_record *rec, uk_coupler *cp, const uk_excite *ex, double t, uk_run_summary *sum,
                     double *volume);
 
+/* Rename the file being written (replacing a file of that name). */
+int uk_record_rename(uk_record *rec, const char *path);
+
 /* Overwrite checkpoint slot 0 or 1 of the file (the size given at create
  * in info.checkpoint_bytes) and flush. */
 int uk_record_checkpoint(uk_record *rec, int slot, const void *data);

@@ -6,6 +6,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <time.h>
+#include <unistd.h>
 
 #include "uk_coupler.h"
 #include "uk_error.h"
@@ -144,51 +145,61 @@ static size_t checkpoint_size(uk_coupler *cp)
     return sizeof(uk_checkpoint_header) + c.pos;
 }
 
-/* Continue the run whose results file `from` holds: its records up to its
- * last whole checkpoint into rec, the state restored; `from` removed once
- * the new file holds all it had (a kill after that resumes from the new). */
-static int resume(checkpoints *ck, const char *from, uk_record *rec, loop_state *ls, uk_run_summary *sum, uk_guard *g,
-                  uk_coupler *cp)
+/* The interrupted run a resume continues: both slots of its file and the one to start from. */
+typedef struct {
+    unsigned char *slots; /* [2][bytes] */
+    int which;
+    uk_checkpoint_header h;
+} resume_source;
+
+/* Read and check the checkpoint of `from` (a run of this mesh and scene, a whole slot). */
+static int resume_load(const checkpoints *ck, const char *from, resume_source *src)
 {
     int status = UK_OK;
-    unsigned char *slots = NULL;
     size_t bytes = 0;
     uk_h5io_reader *rd = NULL;
-    UK_CALL_GOTO(uk_h5io_checkpoint_read(from, &bytes, &slots));
+    UK_CALL_GOTO(uk_h5io_checkpoint_read(from, &bytes, &src->slots));
     UK_CHECK_GOTO(bytes == ck->bytes, UK_ERR_INPUT, "%s: was written from another mesh, scene or build than this case "
                   "file (its checkpoint has %zu bytes, this run's %zu): run without --resume to start over", from,
                   bytes, ck->bytes);
     UK_CALL_GOTO(uk_h5io_reader_open(from, &rd));
-    int which = 0;
-    uk_checkpoint_header h;
-    UK_CALL_GOTO(uk_checkpoint_pick(slots, bytes, ck->fingerprint, uk_h5io_reader_records(rd), from, &which, &h));
-    uk_h5io_reader_close(&rd);
-    UK_CALL_GOTO(uk_record_replay(rec, from, (size_t)h.records));
-    uk_ckpt c = {1, slots + (size_t)which * bytes + sizeof h, (size_t)h.bytes, 0};
-    UK_CALL_GOTO(loop_checkpoint_io(&c, ls, sum, g, cp));
-    UK_CHECK_GOTO(c.pos == h.bytes && ls->step == h.step && sum->records == h.records, UK_ERR_INPUT,
-                  "%s: its checkpoint does not read back as this run's state", from);
-    /* both slots as they were: the file ends as the uninterrupted run's */
-    for (int k = 0; k < 2; k++) UK_CALL_GOTO(uk_record_checkpoint(rec, k, slots + (size_t)k * bytes));
-    remove(from);
+    UK_CALL_GOTO(uk_checkpoint_pick(src->slots, bytes, ck->fingerprint, uk_h5io_reader_records(rd), from, &src->which,
+                                    &src->h));
 cleanup:
     uk_h5io_reader_close(&rd);
-    free(slots);
     return status;
+}
+
+/* The records of `from` up to its checkpoint into rec, the state restored,
+ * both slots copied as they were (the file then ends as the uninterrupted
+ * run's), and rec renamed to `from`, replacing it: a kill before that leaves
+ * `from` as it was, one after it resumes from the new file. */
+static int resume_apply(const checkpoints *ck, const char *from, const resume_source *src, uk_record *rec,
+                        loop_state *ls, uk_run_summary *sum, uk_guard *g, uk_coupler *cp)
+{
+    UK_CALL(uk_record_replay(rec, from, (size_t)src->h.records));
+    uk_ckpt c = {1, src->slots + (size_t)src->which * ck->bytes + sizeof src->h, (size_t)src->h.bytes, 0};
+    UK_CALL(loop_checkpoint_io(&c, ls, sum, g, cp));
+    UK_CHECK(c.pos == src->h.bytes && ls->step == src->h.step && sum->records == src->h.records, UK_ERR_INPUT,
+             "%s: its checkpoint does not read back as this run's state", from);
+    for (int k = 0; k < 2; k++) UK_CALL(uk_record_checkpoint(rec, k, src->slots + (size_t)k * ck->bytes));
+    return uk_record_rename(rec, from);
 }
 
 int uk_run_execute(const uk_scene *scene, const uk_mesh *mesh, const uk_roof *roof, uk_plan *plan,
                    const char *case_path, const char *results_path, uk_run_progress progress, void *ctx,
                    const volatile sig_atomic_t *stop, uk_run_summary *sum)
 {
-    return uk_run_resume(scene, mesh, roof, plan, case_path, results_path, NULL, progress, ctx, stop, sum);
+    return uk_run_resume(scene, mesh, roof, plan, case_path, results_path, 0, progress, ctx, stop, sum);
 }
 
 int uk_run_resume(const uk_scene *scene, const uk_mesh *mesh, const uk_roof *roof, uk_plan *plan,
-                  const char *case_path, const char *results_path, const char *resume_from, uk_run_progress progress,
+                  const char *case_path, const char *results_path, int resume_it, uk_run_progress progress,
                   void *ctx, const volatile sig_atomic_t *stop, uk_run_summary *sum)
 {
     int status = UK_OK;
+    resume_source src = {0};
+    char *fresh = NULL; /* a resume writes its file under this name until it holds the interrupted one's records */
     uk_excite *ex = NULL;
     uk_coupler *cp = NULL;
     uk_record *rec = NULL;
@@ -217,7 +228,7 @@ int uk_run_resume(const uk_scene *scene, const uk_mesh *mesh, const uk_roof *roo
         UK_CALL_GOTO(m->ops->contacts_reset(m->impl));
     }
     ck.bytes = checkpoint_size(cp);
-    if (resume_from && ck.bytes == 0) {
+    if (resume_it && ck.bytes == 0) {
         status = uk_error_prefix("%s: cannot be resumed", scene->file);
         goto cleanup;
     }
@@ -225,18 +236,28 @@ int uk_run_resume(const uk_scene *scene, const uk_mesh *mesh, const uk_roof *roo
     sum->resumable = ck.bytes > 0;
     ck.fingerprint = uk_checkpoint_fingerprint(mesh, scene, plan, ck.bytes);
     UK_CHECK_GOTO(!ck.bytes || (ck.slot = calloc(ck.bytes, 1)) != NULL, UK_ERR_NOMEM, "out of memory");
+    if (resume_it) {
+        UK_CHECK_GOTO(access(results_path, F_OK) == 0, UK_ERR_INPUT, "%s: no such file: no interrupted run to resume "
+                      "(run without --resume)", results_path);
+        UK_CALL_GOTO(resume_load(&ck, results_path, &src));
+        const size_t n = strlen(results_path) + 5;
+        UK_CHECK_GOTO((fresh = malloc(n)) != NULL, UK_ERR_NOMEM, "out of memory");
+        snprintf(fresh, n, "%s.new", results_path);
+    }
 
     uk_h5io_excitation applied[UK_H5IO_EXCITATION_MAX];
     uk_applied_source sources[UK_H5IO_EXCITATION_MAX];
     const size_t n_applied = uk_applied_excitation(scene, ex, applied, sources);
     const uk_h5io_results_info info = {mesh, roof, scene->text, scene->file, case_path, NULL,
                                        plan->dt, plan->roof ? plan->roof_dt : 0.0, applied, n_applied, ck.bytes};
-    UK_CALL_GOTO(uk_record_create(results_path, &info, cp, &rec));
+    UK_CALL_GOTO(uk_record_create(fresh ? fresh : results_path, &info, cp, &rec));
     loop_state ls = {0};
     uk_guard guard;
     uk_guard_init(&guard, scene);
-    if (resume_from) {
-        UK_CALL_GOTO(resume(&ck, resume_from, rec, &ls, sum, &guard, cp));
+    if (resume_it) {
+        UK_CALL_GOTO(resume_apply(&ck, results_path, &src, rec, &ls, sum, &guard, cp));
+        free(fresh);
+        fresh = NULL;
     } else {
         UK_CALL_GOTO(uk_record_write(rec, cp, ex, 0.0, sum, &ls.volume0));
         UK_CALL_GOTO(guard_record(&guard, rec, cp, mesh, 0, 0.0));
@@ -285,6 +306,13 @@ int uk_run_resume(const uk_scene *scene, const uk_mesh *mesh, const uk_roof *roo
         status = UK_ERROR(UK_ERR_STOPPED, "stopped on request at t = %g s (step %zu of %zu)", sum->steps * plan->dt,
                           sum->steps, plan->n_steps);
 cleanup:
+    if (fresh) { /* a resume that failed before it replaced the interrupted run's file: that file stays */
+        uk_record_destroy(&rec);
+        remove(fresh);
+        free(fresh);
+        memset(sum, 0, sizeof *sum);
+    }
+    free(src.slots);
     free(ck.slot);
     summary_counters(cp, sum);
     uk_record_destroy(&rec);

@@ -52,17 +52,19 @@ int uk_run_execute(const uk_scene *scene, const uk_mesh *mesh, const uk_roof *ro
                    const char *case_path, const char *results_path, uk_run_progress progress, void *ctx,
                    const volatile sig_atomic_t *stop, uk_run_summary *summary);
 
-/* The same, continuing the run whose results file `resume_from` (not
- * results_path) holds, from its last whole checkpoint: its records up to
- * there are copied into results_path and resume_from is removed, then the
- * loop goes on.  The finished file is the one the uninterrupted run writes,
- * byte for byte.  Each checkpoint (output.checkpoint_every records, the last
- * record, and a stop) saves the whole state of the loop in the file.
- * UK_ERR_INPUT when resume_from is not a run of this mesh and scene, or has
- * no whole checkpoint; UK_ERR_NOTIMPL when this run cannot be checkpointed
- * (uk_coupler_checkpoint: a roof, the nonlinear surface). */
+/* The same; with resume_it, continuing the run whose results file
+ * results_path is (stopped or killed) from its last whole checkpoint: its
+ * records up to there are copied into a new file (results_path.new), which
+ * then replaces it, and the loop goes on; the finished file is the one the
+ * uninterrupted run writes, byte for byte.  Each checkpoint (every
+ * output.checkpoint_every records, at the last record and at a stop) saves
+ * the whole state of the loop in the file.  UK_ERR_INPUT when results_path
+ * is missing, not a run of this mesh and scene, or without a whole
+ * checkpoint; UK_ERR_NOTIMPL when this run cannot be checkpointed
+ * (uk_coupler_checkpoint).  A resume that fails before it replaced
+ * results_path leaves it as it was (summary->records = 0). */
 int uk_run_resume(const uk_scene *scene, const uk_mesh *mesh, const uk_roof *roof, uk_plan *plan,
-                  const char *case_path, const char *results_path, const char *resume_from, uk_run_progress progress,
+                  const char *case_path, const char *results_path, int resume_it, uk_run_progress progress,
                   void *ctx, const volatile sig_atomic_t *stop, uk_run_summary *summary);
 
 #endif
