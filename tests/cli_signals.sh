@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Runs that stop before their end: SIGINT / SIGTERM stop `ukiyane-solve run`
 # at a step boundary with exit 130 / 143, one line naming the .part file that
-# holds the records so far, and that file reads in ukiyane-post; a run that
+# holds the records so far and the command that resumes it (tests/cli_resume.sh),
+# and that file reads in ukiyane-post; a run that
 # fails names only files that exist.
 source "$(dirname "$0")/support/cli.sh"
 
@@ -34,9 +35,9 @@ stop_run() { # SIGNAL EXPECTED-STATUS
   wait $pid
   local rc=$?
   check '[ $rc -eq $want ]' "$sig: exit $want (got $rc)"
-  local line="ukiyane-solve: interrupted at t = [0-9.e+]+ s; the records so far are in $out.part"
+  local line="ukiyane-solve: interrupted at t = [0-9.e+]+ s; the records so far are in $out.part; resume with ukiyane-solve run $tmp/mesh.h5 -o $out --resume"
   check '[ "$(wc -l < "$tmp/$sig.err")" -eq 1 ] && grep -Eq "^$line\$" "$tmp/$sig.err"' \
-    "$sig: one line naming the .part file: $(cat "$tmp/$sig.err")"
+    "$sig: one line naming the .part file and the command that resumes it: $(cat "$tmp/$sig.err")"
   check '[ -s "$out.part" ] && [ ! -e "$out" ]' "$sig: the .part file kept, no results.h5"
   # every record before the stop reads back, the last within one interval of the stop time
   n=$(records "$out.part" "$tmp/$sig/post")
