@@ -38,6 +38,7 @@
 
 #include <stddef.h>
 
+#include "uk_ckpt.h"
 #include "uk_excite.h"
 #include "uk_mesh.h"
 #include "uk_roof.h"
@@ -136,5 +137,10 @@ size_t uk_couple_roof_node_count(const uk_couple *c);
 double uk_couple_added_mass_ratio(uk_couple *c);
 
 const uk_couple_counters *uk_couple_counters_get(const uk_couple *c);
+
+/* Save or restore (uk_ckpt.h) the state of the coupled problem and of its
+ * roof model (uk_couple_checkpoint.c); UK_ERR_NOTIMPL for the nonlinear mode
+ * and a roof model without a checkpoint. */
+int uk_couple_checkpoint(uk_couple *c, uk_ckpt *k);
 
 #endif

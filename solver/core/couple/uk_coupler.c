@@ -138,7 +138,10 @@ int uk_coupler_checkpoint(uk_coupler *cp, uk_ckpt *c)
         UK_CHECK(cp->liquid->ops->checkpoint, UK_ERR_NOTIMPL, "a run of the %s free surface cannot be checkpointed "
                  "yet (only the linear one)", cp->liquid->ops->name);
         return cp->liquid->ops->checkpoint(cp->liquid->impl, c);
-    case LIQUID_WITH_ROOF: return UK_ERROR(UK_ERR_NOTIMPL, "a run of a liquid with a roof cannot be checkpointed yet");
-    default: return UK_ERROR(UK_ERR_NOTIMPL, "a run of the roof alone cannot be checkpointed yet");
+    case LIQUID_WITH_ROOF: return uk_couple_checkpoint(cp->couple, c);
+    default:
+        UK_CHECK(cp->roof->ops->checkpoint, UK_ERR_NOTIMPL, "a run of the %s roof cannot be checkpointed yet",
+                 cp->roof->ops->name);
+        return cp->roof->ops->checkpoint(cp->roof->impl, c);
     }
 }

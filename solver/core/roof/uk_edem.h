@@ -31,6 +31,7 @@
 #include <stddef.h>
 #include <stdint.h>
 
+#include "uk_ckpt.h"
 #include "uk_roof.h"
 #include "uk_sparse.h"
 #include "uk_types.h"
@@ -285,5 +286,9 @@ void uk_edem_energy_get(const uk_edem *sys, uk_edem_energy *e);
 /* Linear momentum (kg m/s) and angular momentum about the origin (kg m^2/s),
  * particle spins included. */
 void uk_edem_momentum(const uk_edem *sys, double p[3], double l[3]);
+
+/* Save or restore (uk_ckpt.h) everything of the system that changes after
+ * creation, so that a restored system steps on bit for bit (uk_edem_checkpoint.c). */
+int uk_edem_checkpoint(uk_edem *sys, uk_ckpt *c);
 
 #endif

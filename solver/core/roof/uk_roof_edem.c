@@ -224,7 +224,10 @@ static void op_destroy(void *impl)
     free(r);
 }
 
+static int op_checkpoint(void *impl, uk_ckpt *c) { return uk_edem_checkpoint(((edem_roof *)impl)->sys, c); }
+
 static const uk_roof_ops edem_ops = {
+    .checkpoint = op_checkpoint,
     .name = "EDEM",
     .count = op_count,
     .time = op_time,

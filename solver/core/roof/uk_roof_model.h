@@ -13,6 +13,7 @@
 #include <stddef.h>
 #include <stdint.h>
 
+#include "uk_ckpt.h"
 #include "uk_roof.h"
 
 typedef struct uk_roof_model uk_roof_model;
@@ -109,6 +110,9 @@ typedef struct {
     int (*recover)(void *impl);
     /* The validity monitor's findings (may be NULL: nothing is checked). */
     void (*validity)(const void *impl, uk_roof_validity *out);
+    /* Save or restore everything a step or a record reads (uk_ckpt.h); NULL:
+     * the model cannot be checkpointed (yet). */
+    int (*checkpoint)(void *impl, uk_ckpt *c);
     void (*destroy)(void *impl);
 } uk_roof_ops;
 
