@@ -466,7 +466,10 @@ static void modal_free(modal_roof *r)
 
 static void op_destroy(void *impl) { modal_free(impl); }
 
+static int op_checkpoint(void *impl, uk_ckpt *c) { return uk_roof_modal_impl_checkpoint(impl, c); }
+
 static const uk_roof_ops modal_ops = {
+    .checkpoint = op_checkpoint,
     .name = "linear",
     .count = op_count,
     .time = op_time,

@@ -76,4 +76,7 @@ void uk_roof_modal_impl_monitor(modal_roof *r);
 double uk_roof_modal_impl_bond_extension(const modal_roof *r, size_t k, double *packed_length);
 void uk_roof_modal_impl_seal_tally(modal_roof *r);
 
+/* Save or restore the model's state (uk_roof_modal_checkpoint.c). */
+int uk_roof_modal_impl_checkpoint(modal_roof *r, uk_ckpt *c);
+
 #endif
