@@ -41,8 +41,10 @@ static void mel_destroy(void *impl)
     uk_mel_destroy(&m);
 }
 
+static int mel_checkpoint(void *impl, uk_ckpt *c) { return uk_mel_checkpoint(impl, c); }
+
 static const uk_liquid_ops nonlinear_ops = {"nonlinear (MEL)", mel_step, mel_fields, mel_stable_dt, mel_count,
-                                            mel_eta, mel_counters, mel_destroy, NULL};
+                                            mel_eta, mel_counters, mel_destroy, mel_checkpoint};
 
 static int wrap(const uk_liquid_ops *ops, void *impl, uk_liquid **out)
 {

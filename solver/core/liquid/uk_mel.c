@@ -330,3 +330,18 @@ int uk_mel_diagnostics_get(const uk_mel *m, uk_mel_diagnostics *d)
     d->steps = m->steps;
     return UK_OK;
 }
+
+int uk_mel_checkpoint(uk_mel *m, uk_ckpt *c)
+{
+    size_t ns = m->ns;
+    UK_CALL(uk_ckpt_size(c, &ns));
+    UK_CHECK(ns == m->ns, UK_ERR_INPUT, "checkpoint: %zu surface nodes, the mesh has %zu", ns, m->ns);
+    UK_CALL(uk_ckpt_doubles(c, m->Y, 4 * ns));
+    UK_CALL(uk_ckpt_doubles(c, m->eta, ns));
+    double *d[] = {&m->flux, &m->flux_scale, &m->vol_corr};
+    for (size_t k = 0; k < sizeof d / sizeof *d; k++) UK_CALL(uk_ckpt_doubles(c, d[k], 1));
+    size_t *n[] = {&m->steps, &m->smoothings, &m->counters.factorizations, &m->counters.solves, &m->counters.products};
+    for (size_t k = 0; k < sizeof n / sizeof *n; k++) UK_CALL(uk_ckpt_size(c, n[k]));
+    if (c->restore) uk_mel_geom_apply(&m->geo, m->X); /* the moved mesh follows the state */
+    return UK_OK;
+}

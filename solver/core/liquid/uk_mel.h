@@ -30,6 +30,7 @@
 
 #include <stddef.h>
 
+#include "uk_ckpt.h"
 #include "uk_excite.h"
 #include "uk_mesh.h"
 #include "uk_types.h"
@@ -94,5 +95,10 @@ int uk_mel_stable_dt(uk_mel *m, double a_z, double *dt_max);
 
 int uk_mel_diagnostics_get(const uk_mel *m, uk_mel_diagnostics *d);
 const uk_surface_counters *uk_mel_counters_get(const uk_mel *m);
+
+/* Save or restore (uk_ckpt.h) the state a step reads: node positions, phi,
+ * the step and smoothing counts, the volume correction, the counters (the
+ * BEM system is assembled again from the positions at each stage). */
+int uk_mel_checkpoint(uk_mel *m, uk_ckpt *c);
 
 #endif
