@@ -4,6 +4,9 @@
 # checkpoint in RESULTS.part, and the finished file is byte for byte the one
 # of the uninterrupted run (cmp); a kill loses at most one checkpoint
 # interval; what cannot be resumed is refused in one line, the .part kept.
+# Scenes: the linear liquid alone (and with output.checkpoint_every), the
+# EDEM and the linear roof coupled to it, the EDEM roof alone, the nonlinear
+# surface alone.
 # UKIYANE_TEST_SIGNAL=SIG:STEP (docs/testing.md) raises SIG once step STEP is
 # done, for stops at known steps.
 source "$(dirname "$0")/support/cli.sh"
@@ -134,15 +137,44 @@ echo "not hdf5" > "$tmp/junk.h5.part"
 rc=$?
 check '[ $rc -eq 1 ] && [ "$(wc -l < "$tmp/err")" -eq 1 ] && grep -q "junk.h5.part" "$tmp/err" && [ "$(cat "$tmp/junk.h5.part")" = "not hdf5" ]' \
   "junk .part: rc $rc: $(cat "$tmp/err")"
-# ... a scene that cannot be resumed yet (the roof alone): one line, exit 1
-sed -e 's/^  end: .*/  end: 2.0e-4/' -e 's/  interval: 0.02/  interval: 5.0e-5/' \
-    scenes/rainwater-single-deck.yaml > "$tmp/roof.yaml"
-"$bin/ukiyane-mesh" "$tmp/roof.yaml" -o "$tmp/r/mesh.h5" -q 2> /dev/null || bad "roof mesh"
-"$bin/ukiyane-solve" run "$tmp/r/mesh.h5" -o "$tmp/r/r.h5" --resume -q 2> "$tmp/err"
+# ... a scene that cannot be resumed yet (the nonlinear surface with a roof): one line, exit 1
+sed -e 's/^  end: .*/  end: 0.05/' -e 's/^  interval: .*/  interval: 0.02/' \
+    -e 's/^  rim_gap: .*/  rim_gap: 0.01\n  seal: {stiffness: 1.0e4, damping: 50.0, friction: 0.3}/' \
+    scenes/seed-floating-roof.yaml > "$tmp/c.yaml"
+sed -e 's/^free_surface: .*/free_surface: nonlinear/' "$tmp/c.yaml" > "$tmp/cn.yaml"
+"$bin/ukiyane-mesh" "$tmp/cn.yaml" -o "$tmp/cn/mesh.h5" -q 2> /dev/null || bad "cn mesh"
+"$bin/ukiyane-solve" run "$tmp/cn/mesh.h5" -o "$tmp/cn/r.h5" --resume -q 2> "$tmp/err"
 rc=$?
-check '[ $rc -eq 1 ] && [ "$(wc -l < "$tmp/err")" -eq 1 ] && grep -q "cannot be resumed" "$tmp/err"' \
-  "roof: refused: rc $rc: $(cat "$tmp/err")"
-check '[ ! -e "$tmp/r/r.h5" ] && [ ! -e "$tmp/r/r.h5.part" ]' "roof: nothing written"
+check '[ $rc -eq 1 ] && [ "$(wc -l < "$tmp/err")" -eq 1 ] && grep -q "cannot be resumed: a run of the nonlinear surface with a roof cannot be checkpointed yet" "$tmp/err"' \
+  "nonlinear with a roof: refused: rc $rc: $(cat "$tmp/err")"
+check '[ ! -e "$tmp/cn/r.h5" ] && [ ! -e "$tmp/cn/r.h5.part" ]' "nonlinear with a roof: nothing written"
+
+# Roofs and the nonlinear surface: uninterrupted, then stopped (SIGKILL
+# after a record, SIGINT between records) and resumed, cmp.
+# c: the seed roof coupled to the linear liquid, EDEM, a rim seal with
+# friction, 5 liquid steps of thousands of roof sub-steps, a record every 2;
+# cm: the same roof linearised (roof.model: linear); r: the EDEM roof alone
+# on the hydrostatic stand-in, 620 steps; n: the nonlinear surface, 20 steps
+# (a smoothing every 10).
+sed -e 's/^roof:/roof:\n  model: linear/' "$tmp/c.yaml" > "$tmp/cm.yaml"
+sed -e 's/^  end: .*/  end: 2.0e-4/' -e 's/  interval: 0.02/  interval: 5.0e-5/' \
+    scenes/rainwater-single-deck.yaml > "$tmp/r.yaml"
+sed -e 's/^free_surface: .*/free_surface: nonlinear/' -e 's/  end: 1.0/  end: 0.2/' "$tmp/l.yaml" > "$tmp/n.yaml"
+for s in c cm r n; do
+  "$bin/ukiyane-mesh" "$tmp/$s.yaml" -o "$tmp/$s/mesh.h5" -q 2> "$tmp/err" || bad "mesh $s: $(cat "$tmp/err")"
+  "$bin/ukiyane-solve" run "$tmp/$s/mesh.h5" -o "$tmp/$s/full.h5" -q 2> "$tmp/err" || bad "run $s: $(cat "$tmp/err")"
+done
+interrupt c 9 2
+check '[ $? -eq 137 ]' "c: SIGKILL: exit 137"
+interrupt c 2 3
+check '[ $? -eq 130 ]' "c: SIGINT: exit 130"
+interrupt cm 9 4
+interrupt cm 2 1
+interrupt r 9 311
+interrupt r 2 400
+interrupt n 9 10
+interrupt n 2 13
+
 # a bad output.checkpoint_every: the scene reader's one line
 sed -e 's/checkpoint_every: 5/checkpoint_every: 0/' "$tmp/l5.yaml" > "$tmp/bad.yaml"
 "$bin/ukiyane-mesh" "$tmp/bad.yaml" -o "$tmp/bad/mesh.h5" -q 2> "$tmp/err"
