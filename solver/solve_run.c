@@ -29,7 +29,7 @@ static const char *usage =
     "  -o, --output FILE  results file to write (HDF5; docs/formats.md)\n"
     "  -r, --resume       continue the run that RESULTS.h5.part holds (stopped, or killed)\n"
     "                     from its last checkpoint; the finished file is the one an\n"
-    "                     uninterrupted run writes (linear surface without a roof only)\n"
+    "                     uninterrupted run writes (not yet: the nonlinear surface with a roof)\n"
     "  -q, --quiet        print nothing but errors\n"
     "  -h, --help         this text\n";
 
