@@ -1023,9 +1023,18 @@ typedef struct {
     size_t broken, contacts, n;
 } thread_run;
 
-static void thread_case(int threads, thread_run *out)
+/* A crowd of nx x nx x 3 particles (radius 1 cm) in a cylinder on a floor,
+ * with a rim seal with friction, brittle pore springs and contacts: what
+ * every part of the force loop has to do.  Its arrays in *keep (freed by
+ * crowd_free). */
+typedef struct {
+    double *pos, *rad;
+    int32_t *layer;
+} crowd;
+
+static uk_edem *crowd_create(int nx, crowd *keep)
 {
-    const int nx = 42, nl = 3;
+    const int nl = 3;
     const double r = 0.01, L = 2 * r, c0 = 0.5 * (nx - 1) * L;
     const size_t n = (size_t)nx * nx * nl;
     uk_roof roof;
@@ -1070,15 +1079,33 @@ static void thread_case(int threads, thread_run *out)
     p.seal.stiffness = 1e6;
     p.seal.damping = 1e3;
     p.seal.friction = 0.3;
-    omp_set_num_threads(threads);
     uk_edem *s = NULL;
     assert_int_equal(uk_edem_create(&roof, &p, &s), UK_OK);
+    keep->pos = pos;
+    keep->rad = rad;
+    keep->layer = layer;
     unsigned seed = 11;
     for (size_t i = 0; i < n; i++) {
         const double v[3] = {0.05 * frand(&seed), 0.05 * frand(&seed), 0.05 * frand(&seed)};
         const double w[3] = {2 * frand(&seed), 2 * frand(&seed), 2 * frand(&seed)};
         assert_int_equal(uk_edem_set_velocity(s, i, v, w), UK_OK);
     }
+    return s;
+}
+
+static void crowd_free(crowd *c)
+{
+    free(c->pos);
+    free(c->rad);
+    free(c->layer);
+}
+
+static void thread_case(int threads, thread_run *out)
+{
+    omp_set_num_threads(threads);
+    crowd keep;
+    uk_edem *s = crowd_create(42, &keep);
+    const size_t n = uk_edem_count(s);
     const double dt = 0.5 * uk_edem_critical_dt(s), a[3] = {0.3, -0.2, 0.1};
     for (int it = 0; it < 200; it++) assert_int_equal(uk_edem_step(s, dt, a, NULL), UK_OK);
     out->n = n;
@@ -1094,9 +1121,7 @@ static void thread_case(int threads, thread_run *out)
     out->broken = uk_edem_broken_count(s);
     out->contacts = uk_edem_contact_count(s);
     uk_edem_destroy(&s);
-    free(pos);
-    free(rad);
-    free(layer);
+    crowd_free(&keep);
 }
 
 static void thread_run_free(thread_run *t)
@@ -1133,6 +1158,51 @@ static void test_threads_same_result(void **state)
     thread_run_free(&two);
 }
 
+/* Save after 150 steps, step on; a new system restored from the save steps
+ * on to the same state bit for bit and saves the same bytes.  The slot
+ * measured at the start has room for the contact lists at any fill. */
+static void test_checkpoint_round_trip(void **state)
+{
+    (void)state;
+    crowd ka, kb;
+    uk_edem *a = crowd_create(12, &ka), *b = crowd_create(12, &kb);
+    uk_ckpt m = {0, NULL, 0, 0};
+    assert_int_equal(uk_edem_checkpoint(a, &m), UK_OK);
+    const size_t cap = m.pos;
+    unsigned char *s1 = calloc(cap, 1), *s2 = calloc(cap, 1), *s3 = calloc(cap, 1);
+    assert_true(s1 && s2 && s3);
+    const double dt = 0.5 * uk_edem_critical_dt(a), acc[3] = {0.3, -0.2, 0.1};
+    const size_t contacts0 = uk_edem_contact_count(a);
+    for (int it = 0; it < 150; it++) assert_int_equal(uk_edem_step(a, dt, acc, NULL), UK_OK);
+    uk_ckpt c1 = {0, s1, cap, 0};
+    assert_int_equal(uk_edem_checkpoint(a, &c1), UK_OK);
+    const size_t contacts1 = uk_edem_contact_count(a);
+    for (int it = 0; it < 150; it++) assert_int_equal(uk_edem_step(a, dt, acc, NULL), UK_OK);
+    uk_ckpt r = {1, s1, c1.pos, 0};
+    assert_int_equal(uk_edem_checkpoint(b, &r), UK_OK);
+    assert_int_equal(r.pos, c1.pos);
+    for (int it = 0; it < 150; it++) assert_int_equal(uk_edem_step(b, dt, acc, NULL), UK_OK);
+    uk_ckpt c2 = {0, s2, cap, 0}, c3 = {0, s3, cap, 0};
+    assert_int_equal(uk_edem_checkpoint(a, &c2), UK_OK);
+    assert_int_equal(uk_edem_checkpoint(b, &c3), UK_OK);
+    printf("  checkpoint of %zu particles: %zu bytes of %zu reserved; contacts %zu -> %zu -> %zu, %zu springs broken\n",
+           uk_edem_count(a), c1.pos, cap, contacts0, contacts1, uk_edem_contact_count(a), uk_edem_broken_count(a));
+    assert_true(contacts1 != uk_edem_contact_count(a) && uk_edem_broken_count(a) > 0); /* the lists changed */
+    assert_int_equal(c2.pos, c3.pos);
+    assert_memory_equal(s2, s3, c2.pos);
+    assert_memory_equal(uk_edem_positions(a), uk_edem_positions(b), 3 * uk_edem_count(a) * sizeof(double));
+    /* a buffer too short is an error, not an overrun */
+    uk_ckpt small = {0, s3, c2.pos - 1, 0};
+    assert_int_equal(uk_edem_checkpoint(a, &small), UK_ERR_INPUT);
+    free(s1);
+    free(s2);
+    free(s3);
+    uk_edem_destroy(&a);
+    uk_edem_destroy(&b);
+    crowd_free(&ka);
+    crowd_free(&kb);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -1152,6 +1222,7 @@ int main(void)
         cmocka_unit_test(test_seal_friction),
         cmocka_unit_test(test_step_limit_wall_and_seal),
         cmocka_unit_test(test_threads_same_result),
+        cmocka_unit_test(test_checkpoint_round_trip),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

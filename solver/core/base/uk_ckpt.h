@@ -24,6 +24,13 @@ int uk_ckpt_bytes(uk_ckpt *c, void *p, size_t n);
 
 static inline int uk_ckpt_doubles(uk_ckpt *c, double *p, size_t n) { return uk_ckpt_bytes(c, p, n * sizeof *p); }
 
+/* Room for n more bytes that the state may take later (a list that grows
+ * up to its capacity): counted when measuring, nothing otherwise. */
+static inline void uk_ckpt_reserve(uk_ckpt *c, size_t n)
+{
+    if (!c->restore && !c->buf) c->pos += n;
+}
+
 /* A count, as 64 bits whatever size_t is. */
 int uk_ckpt_size(uk_ckpt *c, size_t *n);
 

@@ -60,6 +60,9 @@ int uk_edem_checkpoint(uk_edem *s, uk_ckpt *c)
         s->n_pairs_old = npo;
         UK_CALL(pairs_io(c, s->pairs, np));
         UK_CALL(pairs_io(c, s->pairs_old, npo));
+        /* the slot is sized once: room for both lists full */
+        const size_t per = 3 * sizeof(int32_t) + 3 * sizeof(double);
+        uk_ckpt_reserve(c, (2 * s->cap_pairs - np - npo) * per);
         UK_CALL(uk_ckpt_bytes(c, s->pair_start, (n + 1) * sizeof *s->pair_start));
         UK_CALL(uk_ckpt_bytes(c, s->pair_start_old, (n + 1) * sizeof *s->pair_start_old));
     }
