@@ -130,3 +130,18 @@ void uk_coupler_counters_get(const uk_coupler *cp, uk_coupler_counters *out)
         out->roof_dt = c->roof_dt;
     }
 }
+
+int uk_coupler_checkpoint(uk_coupler *cp, uk_ckpt *c)
+{
+    switch (cp->kind) {
+    case LIQUID_ALONE:
+        UK_CHECK(cp->liquid->ops->checkpoint, UK_ERR_NOTIMPL, "a run of the %s free surface cannot be checkpointed "
+                 "yet (only the linear one)", cp->liquid->ops->name);
+        return cp->liquid->ops->checkpoint(cp->liquid->impl, c);
+    case LIQUID_WITH_ROOF: return uk_couple_checkpoint(cp->couple, c);
+    default:
+        UK_CHECK(cp->roof->ops->checkpoint, UK_ERR_NOTIMPL, "a run of the %s roof cannot be checkpointed yet",
+                 cp->roof->ops->name);
+        return cp->roof->ops->checkpoint(cp->roof->impl, c);
+    }
+}

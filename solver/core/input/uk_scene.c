@@ -60,6 +60,7 @@ static const key_description descriptions[] = {
     {"output.precision", "one of float64, float32"},
     {"output.round", "one of exact, nearest"},
     {"output.probes", "a list of {name, x, y}"},
+    {"output.checkpoint_every", "a whole number of records >= 1"},
     {"output.probes[].name", "a probe name (letters, digits, _ or -)"},
     {"output.probes[].x", "a coordinate in m"},
     {"output.probes[].y", "a coordinate in m"},
@@ -697,6 +698,8 @@ static int validate(uk_scene *s, const stored_samples *st)
     size_t every;
     if (known > 0.0) UK_CALL(uk_scene_output_every(s, known, alone ? "roof.time_step" : "time.step", &every));
     UK_CALL(validate_points(s, "output.probes", s->output.probes, s->output.n_probes));
+    if (!present(s, "output.checkpoint_every")) s->output.checkpoint_every = 1;
+    UK_CALL(expect(s, "output.checkpoint_every", s->output.checkpoint_every >= 1, s->output.checkpoint_every));
 
     UK_CALL(validate_roof(s));
 

@@ -94,6 +94,7 @@ typedef struct {
     uk_probe *probes;
     size_t n_probes;
     uk_precision precision; /* float64 (default) or float32 */
+    int checkpoint_every; /* records between checkpoints of the run's state (default 1) */
 } uk_output_settings;
 
 /* roof.seal: the rim seal between the roof edge and the wall (docs/scenes.md). */

@@ -38,6 +38,12 @@ void uk_h5_close(hid_t id);
 char *uk_h5_strdup(const char *s);
 /* File access properties: strong close degree, and the latest format when `latest` (SWMR needs it). */
 hid_t uk_h5_fapl(int latest);
+/* Dataset creation properties and groups without modification times (files
+ * are reproducible byte for byte). */
+hid_t uk_h5_dcpl(void);
+hid_t uk_h5_group_create(hid_t loc, const char *name);
+/* H5Fcreate (truncating) with a root group without modification times. */
+hid_t uk_h5_file_create(const char *path, hid_t fapl);
 
 /* ---- writing ---- */
 
@@ -91,6 +97,13 @@ int uk_h5_write_case(hid_t file, const uk_mesh *mesh, const uk_roof *roof, const
 int uk_h5_excitation_write(hid_t loc, const char *where, const uk_h5io_excitation *c, size_t n, const char *path);
 /* Read the group under loc, if present (else out->n = 0). */
 int uk_h5_excitation_read(hid_t loc, const char *where, const char *path, uk_h5io_excitation_list *out);
+
+/* ---- the checkpoint (uk_h5io_checkpoint.c) ---- */
+
+/* /checkpoint/state uint8 [2, slot_bytes], allocated now (before SWMR writing starts). */
+int uk_h5_checkpoint_create(hid_t file, size_t slot_bytes, const char *path, hid_t *out);
+/* Overwrite slot 0 or 1 with slot_bytes of data (no flush). */
+int uk_h5_checkpoint_write(hid_t ds, size_t slot_bytes, int slot, const void *data, const char *path);
 
 /* ---- time series (uk_h5io_series.c) ---- */
 

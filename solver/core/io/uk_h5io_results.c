@@ -36,7 +36,7 @@ static int bonds_write(hid_t file, const uk_h5io_bonds *b, const char *path)
     int status = UK_OK;
     hid_t g = -1, ds = -1;
     hsize_t d2[2] = {b->n, 2}, d1[1] = {b->n};
-    H5_CHECK_GOTO((g = H5Gcreate2(file, "roof/bonds", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT)) >= 0, UK_ERR_IO,
+    H5_CHECK_GOTO((g = uk_h5_group_create(file, "roof/bonds")) >= 0, UK_ERR_IO,
                   "%s: cannot create group /roof/bonds", path);
     UK_CALL_GOTO(uk_h5_dataset_write(g, "pairs", H5T_STD_I32LE, H5T_NATIVE_INT32, 2, d2, b->pairs, path, NULL));
     UK_CALL_GOTO(uk_h5_dataset_write(g, "rest_length", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, 1, d1, b->rest_length,
@@ -108,6 +108,8 @@ struct uk_h5io_results {
     double last_t;
     int swmr;       /* 1 when the file is in SWMR-write mode */
     hsize_t spare;  /* bytes one record can add to the file at most (reserved before each) */
+    hid_t checkpoint;         /* /checkpoint/state, or -1 */
+    size_t checkpoint_bytes;  /* bytes of one of its slots */
 };
 
 /* Reserve `spare` bytes past the file's end before a record is written, so
@@ -168,7 +170,7 @@ int uk_h5io_results_create(const char *path, const uk_h5io_results_info *info,
     }
     if (info && info->bonds) UK_CALL(bonds_check(info->bonds, info->roof, path));
     UK_CHECK_GOTO(res = calloc(1, sizeof *res), UK_ERR_NOMEM, "out of memory");
-    res->file = -1;
+    res->file = res->checkpoint = -1;
     res->time.ds = res->time.mspace = -1;
     UK_CHECK_GOTO(res->path = uk_h5_strdup(path), UK_ERR_NOMEM, "out of memory");
     UK_CHECK_GOTO(res->s = calloc(n_series ? n_series : 1, sizeof *res->s), UK_ERR_NOMEM, "out of memory");
@@ -176,7 +178,7 @@ int uk_h5io_results_create(const char *path, const uk_h5io_results_info *info,
 
     /* SWMR needs the latest file format */
     H5_CHECK_GOTO((fapl = uk_h5_fapl(1)) >= 0, UK_ERR_LIB, "%s: cannot make file access properties", path);
-    H5_CHECK_GOTO((res->file = H5Fcreate(path, H5F_ACC_TRUNC, H5P_DEFAULT, fapl)) >= 0, UK_ERR_IO,
+    H5_CHECK_GOTO((res->file = uk_h5_file_create(path, fapl)) >= 0, UK_ERR_IO,
                   "cannot create results file %s", path);
     created = 1;
     res->spare = record_spare(series, n_series);
@@ -186,7 +188,7 @@ int uk_h5io_results_create(const char *path, const uk_h5io_results_info *info,
     UK_CALL_GOTO(uk_h5_write_case(res->file, info ? info->mesh : NULL, info ? info->roof : NULL,
                                   info ? info->scene_text : NULL, info ? info->scene_file : NULL, path));
     if (info && info->bonds) UK_CALL_GOTO(bonds_write(res->file, info->bonds, path));
-    H5_CHECK_GOTO((g = H5Gcreate2(res->file, "results", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT)) >= 0,
+    H5_CHECK_GOTO((g = uk_h5_group_create(res->file, "results")) >= 0,
                   UK_ERR_IO, "%s: cannot create group /results", path);
     if (info && info->time_step > 0.0) UK_CALL_GOTO(uk_h5_attr_write_double(g, "time_step", info->time_step, path));
     if (info && info->roof_time_step > 0.0)
@@ -202,6 +204,10 @@ int uk_h5io_results_create(const char *path, const uk_h5io_results_info *info,
     }
     uk_h5_close(g);
     g = -1;
+    if (info && info->checkpoint_bytes > 0) {
+        UK_CALL_GOTO(uk_h5_checkpoint_create(res->file, info->checkpoint_bytes, path, &res->checkpoint));
+        res->checkpoint_bytes = info->checkpoint_bytes;
+    }
     /* From here on the file stays consistent on disk between flushes. */
     if (H5Fstart_swmr_write(res->file) >= 0) {
         res->swmr = 1;
@@ -255,6 +261,31 @@ size_t uk_h5io_results_records(const uk_h5io_results *res)
     return res ? res->records : 0;
 }
 
+int uk_h5io_results_rename(uk_h5io_results *res, const char *path)
+{
+    UK_CHECK(res != NULL && path, UK_ERR_INPUT, "uk_h5io_results_rename: no results file or name");
+    char *copy = uk_h5_strdup(path);
+    UK_CHECK(copy, UK_ERR_NOMEM, "out of memory");
+    if (rename(res->path, path) != 0) {
+        free(copy);
+        return UK_ERROR(UK_ERR_IO, "%s: cannot rename it to %s: %s", res->path, path, strerror(errno));
+    }
+    free(res->path);
+    res->path = copy;
+    return UK_OK;
+}
+
+int uk_h5io_results_checkpoint(uk_h5io_results *res, int slot, const void *data)
+{
+    UK_CHECK(res != NULL && res->checkpoint >= 0 && (slot == 0 || slot == 1) && data, UK_ERR_INPUT,
+             "uk_h5io_results_checkpoint: no checkpoint in this file, or no slot %d", slot);
+    uk_h5_quiet();
+    UK_CALL(uk_h5_checkpoint_write(res->checkpoint, res->checkpoint_bytes, slot, data, res->path));
+    if (H5Fflush(res->file, H5F_SCOPE_GLOBAL) < 0)
+        return H5_FAIL(UK_ERR_IO, "%s: cannot flush the checkpoint", res->path);
+    return UK_OK;
+}
+
 int uk_h5io_results_close(uk_h5io_results **res)
 {
     int status = UK_OK;
@@ -263,6 +294,7 @@ int uk_h5io_results_close(uk_h5io_results **res)
     uk_h5_quiet();
     for (size_t i = 0; i < r->n_series; i++) uk_h5_series_release(&r->s[i]);
     uk_h5_series_release(&r->time);
+    uk_h5_close(r->checkpoint);
     if (r->file >= 0 && H5Fclose(r->file) < 0)
         status = H5_FAIL(UK_ERR_IO, "%s: cannot close the results file", r->path);
     free(r->s);

@@ -40,6 +40,7 @@ static int plan_steps(const uk_scene *s, uk_plan *p, double dt, const char *step
     p->n_steps = (size_t)ceil(s->time.end / dt - 1e-9);
     UK_CALL(uk_scene_output_every(s, dt, step_key ? step_key : "the plan's step", &p->output_every));
     p->n_records = p->n_steps / p->output_every + 1 + (p->n_steps % p->output_every != 0);
+    p->checkpoint_every = s->output.checkpoint_every >= 1 ? (size_t)s->output.checkpoint_every : 1;
     return UK_OK;
 }
 

@@ -33,6 +33,7 @@ typedef struct {
     size_t wall_events;    /* particle-wall contacts made during the run */
     double wall_force_max, wall_force_max_t; /* N, s: largest particle-wall contact force and when */
     uk_roof_validity validity; /* the linear roof's monitor (validity.checked = 0 for the EDEM) */
+    int resumable;         /* 1 when the results file holds checkpoints (uk_run_resume continues it) */
 } uk_run_summary;
 
 /* Called after every step; `elapsed` is wall time since the loop began, s. */
@@ -50,5 +51,20 @@ typedef void (*uk_run_progress)(double t, double t_end, size_t step, size_t n_st
 int uk_run_execute(const uk_scene *scene, const uk_mesh *mesh, const uk_roof *roof, uk_plan *plan,
                    const char *case_path, const char *results_path, uk_run_progress progress, void *ctx,
                    const volatile sig_atomic_t *stop, uk_run_summary *summary);
+
+/* The same; with resume_it, continuing the run whose results file
+ * results_path is (stopped or killed) from its last whole checkpoint: its
+ * records up to there are copied into a new file (results_path.new), which
+ * then replaces it, and the loop goes on; the finished file is the one the
+ * uninterrupted run writes, byte for byte.  Each checkpoint (every
+ * output.checkpoint_every records, at the last record and at a stop) saves
+ * the whole state of the loop in the file.  UK_ERR_INPUT when results_path
+ * is missing, not a run of this mesh and scene, or without a whole
+ * checkpoint; UK_ERR_NOTIMPL when this run cannot be checkpointed
+ * (uk_coupler_checkpoint).  A resume that fails before it replaced
+ * results_path leaves it as it was (summary->records = 0). */
+int uk_run_resume(const uk_scene *scene, const uk_mesh *mesh, const uk_roof *roof, uk_plan *plan,
+                  const char *case_path, const char *results_path, int resume_it, uk_run_progress progress,
+                  void *ctx, const volatile sig_atomic_t *stop, uk_run_summary *summary);
 
 #endif
