@@ -521,7 +521,9 @@ static void test_post_box_results(void **state)
 
     /* VTK: the whole boundary with the record's arrays; eta of node 0 at the last record */
     char args[8192], *f0 = uk_test_join(vtk, "surface_0000.vtk"), *f4 = uk_test_join(vtk, "surface_0004.vtk");
-    snprintf(args, sizeof args, "%s --points %zu --cells %zu --point-arrays phi,eta,pressure,velocity --cell-arrays tag",
+    snprintf(args, sizeof args,
+             "%s --points %zu --cells %zu --point-arrays phi,eta,pressure,velocity --cell-arrays tag "
+             "--points-type double --type phi:double --type pressure_dynamic:double",
              f0, m->n_nodes, m->n_tris);
     assert_int_equal(vtk_check(args), 0);
     size_t v_surf = 0;
@@ -712,7 +714,8 @@ static void test_post_float32(void **state)
     char args[8192], *f4 = uk_test_join(vtk, "surface_0004.vtk");
     snprintf(args, sizeof args,
              "%s --points %zu --value eta:%zu:%.17g --value phi:%zu:%.17g --type phi:float --type eta:float "
-             "--type pressure:float --type pressure_dynamic:float --type velocity:float --type tag:int",
+             "--type pressure:float --type pressure_dynamic:float --type velocity:float --type tag:int "
+             "--points-type float",
              f4, m->n_nodes, v, (double)(float)eta, v, (double)(float)phi);
     assert_int_equal(vtk_check(args), 0);
     csv_table tab;

@@ -74,7 +74,7 @@ static void test_mesh(void **state)
     uk_vtk_field cf[1] = {{"pressure", 1, p, 0}};
     char *path = uk_test_join(dir, "mesh.vtk"), *tmp = uk_test_join(dir, "mesh.vtk.tmp");
     for (int enc = 0; enc < 2; enc++) {
-        uk_vtk_style style = {"cube\nwith a newline", enc ? UK_VTK_ASCII : UK_VTK_BINARY};
+        uk_vtk_style style = {"cube\nwith a newline", enc ? UK_VTK_ASCII : UK_VTK_BINARY, 0};
         assert_int_equal(uk_vtk_write_mesh(path, m, NULL, pf, 4, cf, 1, &style), UK_OK);
         assert_false(uk_test_exists(tmp));
         assert_string_equal(header_encoding(path), enc ? "ASCII" : "BINARY");
@@ -84,7 +84,8 @@ static void test_mesh(void **state)
         snprintf(args, sizeof args,
                  "--points 8 --cells 12 --arrays tag,phi,velocity,pressure --point-arrays phi,velocity,eta,displacement "
                  "--cell-arrays tag,pressure --cell-types 5 --value phi:1:%.17g --value eta:1:%.17g --value tag:0:1 "
-                 "--value pressure:11:11000 --type phi:double --type eta:float --type velocity:double --type tag:int",
+                 "--value pressure:11:11000 --type phi:double --type eta:float --type velocity:double --type tag:int "
+                 "--points-type double",
                  phi[1], (double)(float)phi[1]);
         vtk_check(path, args);
     }
@@ -93,7 +94,13 @@ static void test_mesh(void **state)
     double moved[24];
     for (int i = 0; i < 24; i++) moved[i] = m->nodes[i] * 2.0;
     assert_int_equal(uk_vtk_write_mesh(path, m, moved, NULL, 0, NULL, 0, NULL), UK_OK);
-    vtk_check(path, "--points 8 --cells 12 --cell-arrays tag");
+    vtk_check(path, "--points 8 --cells 12 --cell-arrays tag --points-type double");
+    /* float points (positions from float32 data), both encodings */
+    for (int enc = 0; enc < 2; enc++) {
+        uk_vtk_style f32 = {NULL, enc ? UK_VTK_ASCII : UK_VTK_BINARY, 1};
+        assert_int_equal(uk_vtk_write_mesh(path, m, moved, NULL, 0, NULL, 0, &f32), UK_OK);
+        vtk_check(path, "--points 8 --cells 12 --cell-arrays tag --points-type float");
+    }
 
     /* errors: nothing (not even the .tmp) is left behind */
     char *bad = uk_test_join(dir, "bad.vtk"), *badtmp = uk_test_join(dir, "bad.vtk.tmp");
@@ -150,7 +157,7 @@ static void test_particles(void **state)
     uk_vtk_field bf[1] = {{"bond_force", 1, force, 0}};
     uk_vtk_bonds bonds = {pairs, 4, bf, 1};
     for (int enc = 0; enc < 2; enc++) {
-        uk_vtk_style style = {"roof at t = 0 s", enc ? UK_VTK_ASCII : UK_VTK_BINARY};
+        uk_vtk_style style = {"roof at t = 0 s", enc ? UK_VTK_ASCII : UK_VTK_BINARY, 0};
         assert_int_equal(uk_vtk_write_particles(path, r, NULL, pf, 1, &bonds, &style), UK_OK);
         assert_string_equal(header_encoding(path), enc ? "ASCII" : "BINARY");
         vtk_check(path, "--points 5 --cells 9 --cell-types 1,3 --point-arrays radius,layer,velocity "

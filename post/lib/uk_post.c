@@ -38,7 +38,7 @@ int uk_post_case_vtk(const char *h5_path, const char *dir, uk_vtk_encoding encod
     UK_CALL_GOTO(uk_h5io_case_read(h5_path, &mesh, &roof, NULL, &scene_file));
     UK_CALL_GOTO(uk_fs_mkdirs(dir));
     char title[256];
-    uk_vtk_style style = {title, encoding};
+    uk_vtk_style style = {title, encoding, 0};
     snprintf(title, sizeof title, "ukiyane boundary mesh of %.200s", scene_file);
     snprintf(path, sizeof path, "%s/mesh.vtk", dir);
     UK_CALL_GOTO(uk_vtk_write_mesh(path, mesh, NULL, NULL, 0, NULL, 0, &style));
@@ -712,7 +712,10 @@ static int surface_record(post_ctx *c, size_t k, const char *path, vtk_array *ar
     char title[256];
     snprintf(title, sizeof title, "ukiyane liquid boundary at t = %.9g s of %.200s", c->t[k],
              c->scene_file && *c->scene_file ? c->scene_file : c->path);
-    uk_vtk_style style = {title, c->vtk_encoding};
+    /* float points when the positions come from float32 data (nodes, or eta in a file without nodes) */
+    const int f32 = uk_h5io_reader_float32(c->rd, UK_RESULTS_NODES) ||
+                    (!has_series(c, UK_RESULTS_NODES) && uk_h5io_reader_float32(c->rd, UK_RESULTS_ETA));
+    uk_vtk_style style = {title, c->vtk_encoding, f32};
     return uk_vtk_write_mesh(path, c->mesh, nodes, fields, n_arrays, NULL, 0, &style);
 }
 
@@ -736,7 +739,7 @@ static int roof_record(post_ctx *c, size_t k, const char *path, vtk_array *array
     uk_vtk_field bond_field = {"bond_force", 1, c->bond_force, uk_h5io_reader_float32(c->rd, UK_RESULTS_BOND_FORCES)};
     uk_vtk_bonds bonds = {c->bond_pairs, c->n_bonds, &bond_field, 1};
     if (c->bond_pairs) UK_CALL(uk_h5io_reader_read(c->rd, UK_RESULTS_BOND_FORCES, k, c->bond_force, c->n_bonds));
-    uk_vtk_style style = {title, c->vtk_encoding};
+    uk_vtk_style style = {title, c->vtk_encoding, uk_h5io_reader_float32(c->rd, UK_RESULTS_ROOF_POSITIONS)};
     return uk_vtk_write_particles(path, c->roof, pos, fields, n_arrays, c->bond_pairs ? &bonds : NULL, &style);
 }
 

@@ -170,10 +170,13 @@ static int check_finite(const char *path, const char *what, const double *v, siz
     return UK_OK;
 }
 
-static void write_points(vtk_w *w, const double *xyz, size_t n)
+static void write_points(vtk_w *w, const double *xyz, size_t n, int f32)
 {
-    fprintf(w->f, "POINTS %zu double\n", n);
-    for (size_t k = 0; k < 3 * n; k++) put_f64(w, xyz[k], k % 3 == 2);
+    fprintf(w->f, "POINTS %zu %s\n", n, f32 ? "float" : "double");
+    for (size_t k = 0; k < 3 * n; k++) {
+        if (f32) put_f32(w, (float)xyz[k], k % 3 == 2);
+        else put_f64(w, xyz[k], k % 3 == 2);
+    }
     end_block(w);
 }
 
@@ -185,7 +188,7 @@ static int begin_file(vtk_out *o, vtk_w *w, const char *path, const uk_vtk_style
     w->f = o->f;
     w->binary = (style ? style->encoding : UK_VTK_BINARY) == UK_VTK_BINARY;
     write_header(w, style, fallback, dataset);
-    write_points(w, xyz, n);
+    write_points(w, xyz, n, style && style->points_float32);
     return UK_OK;
 }
 

@@ -23,10 +23,13 @@ typedef enum {
 } uk_vtk_encoding;
 
 /* How a file is written: the header's title line (NULL = the writer's
- * default) and the encoding.  A NULL style = default title, binary. */
+ * default), the encoding, and the points' type (double, or float when
+ * points_float32: positions from float32 data).  A NULL style = default
+ * title, binary, double points. */
 typedef struct {
     const char *title;
     uk_vtk_encoding encoding;
+    int points_float32;
 } uk_vtk_style;
 
 /* A named data array: `components` = 1 (SCALARS) or 3 (VECTORS);

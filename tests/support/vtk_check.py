@@ -4,13 +4,13 @@
     vtk_check.py FILE.vtk [--points N] [--cells M] [--arrays a,b,...]
                           [--point-arrays a,...] [--cell-arrays a,...]
                           [--cell-types 1,3] [--value NAME:INDEX:VALUE ...]
-                          [--type NAME:float|double|int ...]
+                          [--type NAME:float|double|int ...] [--points-type float|double]
     vtk_check.py FILE.vtk.series [--files K]
 
 --arrays: names that must exist as point or cell data; --point-arrays /
 --cell-arrays: where exactly.  --value checks component 0 of tuple INDEX of
 array NAME equals VALUE (relative 1e-15: the files use %.17g); --type checks
-the array's data type as VTK read it.  A .series file
+the array's data type as VTK read it, --points-type that of the points.  A .series file
 is parsed as JSON; every listed file must exist next to it, read with VTK, and
 times must increase.  Prints "vtk_check: OK ..." and exits 0, or one line
 "vtk_check: FAIL <file>: <what>" and exits 1.
@@ -93,6 +93,7 @@ def main():
     p.add_argument("--cell-types", default="")
     p.add_argument("--value", action="append", default=[])
     p.add_argument("--type", action="append", default=[])
+    p.add_argument("--points-type")
     p.add_argument("--files", type=int)
     args = p.parse_args()
     path = args.file
@@ -146,6 +147,8 @@ def main():
             fail(path, f"no array '{name}' for --type")
         if a.GetDataTypeAsString() != want:
             fail(path, f"{name} is {a.GetDataTypeAsString()}, expected {want}")
+    if args.points_type and out.GetPoints().GetData().GetDataTypeAsString() != args.points_type:
+        fail(path, f"points are {out.GetPoints().GetData().GetDataTypeAsString()}, expected {args.points_type}")
     print(f"vtk_check: OK {path}: {n_points} points, {n_cells} cells, "
           f"point data {pnames}, cell data {cnames}")
 
