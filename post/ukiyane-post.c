@@ -16,7 +16,7 @@ static const char *usage =
     "                    [--times T1,T2,...]] [--quiet]\n"
     "  FILE.h5 is a case file (from ukiyane-mesh) or a results file (from ukiyane-solve).\n"
     "  --vtk DIR   write legacy VTK files for ParaView into DIR\n"
-    "  --vtk-format binary (default) or ascii (text, twice the size); both exact doubles\n"
+    "  --vtk-format binary (default) or ascii (text, twice the size); both exact (float32 results as floats)\n"
     "  --out DIR   write CSV series, PNG plots and the summary into DIR (results files)\n"
     "  --probe NAME:X,Y  one more wave-height probe at (X, Y) m, read from the stored surface\n"
     "  --times T1,T2,... the surface at these times (s): surface_times.csv, probes_times.csv, profiles\n"
