@@ -11,6 +11,9 @@
  *   written to "<path>.tmp" and renamed to <path> when complete, so a failed
  *   write never leaves a half-written <path> (and removes the .tmp).
  *
+ * Every chunked dataset carries a Fletcher-32 checksum; case datasets and
+ * the larger series are also shuffled and deflated (docs/formats.md).
+ *
  * Results file (written by ukiyane-solve, read by ukiyane-post):
  *   created with every series declared up front; each uk_h5io_results_append
  *   adds one record to every series and flushes the file, so after a crash the

@@ -1,7 +1,8 @@
 /* uk_results — the time series of a results file: one table (name, shape,
  * unit, description, which runs write it), the contract between ukiyane-solve
  * (writer) and ukiyane-post (reader).  Storage is uk_h5io's results file:
- * /results/<name> float64 [T, ...] with /results/time [T] in s; the initial
+ * /results/<name> float64 [T, ...] (the fields float32 with output.precision:
+ * float32) with /results/time [T] in s; the initial
  * case (/mesh, /roof, /scene) and the roof's pore springs (/roof/bonds) are in
  * the same file.  Counts: N = mesh nodes, P = roof particles, B = pore springs.
  * docs/formats.md has the table as a user reads it.
