@@ -19,7 +19,7 @@ typedef struct {
     uint64_t fingerprint; /* uk_checkpoint_fingerprint of the run */
     uint64_t records;     /* records in the file when the state was taken */
     uint64_t step;        /* the steps done */
-    uint64_t ordinal;     /* checkpoints at records so far, this one included */
+    uint64_t ordinal;     /* checkpoints at records so far (this one included when it is at a record) */
     uint64_t bytes;       /* bytes of state after the header */
     uint64_t checksum;    /* FNV-1a of the fields above and the state */
     uint64_t spare;
