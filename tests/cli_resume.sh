@@ -175,6 +175,11 @@ interrupt r 2 400
 interrupt n 9 10
 interrupt n 2 13
 
+# a .part.new left by a resume killed in its copy: a new run removes it
+echo "left over" > "$tmp/l/stale.h5.part.new"
+"$bin/ukiyane-solve" run "$tmp/l/mesh.h5" -o "$tmp/l/stale.h5" -q 2> /dev/null || bad "stale: run"
+check '[ ! -e "$tmp/l/stale.h5.part.new" ] && cmp -s "$tmp/l/full.h5" "$tmp/l/stale.h5"' "stale .part.new: not removed"
+
 # a bad output.checkpoint_every: the scene reader's one line
 sed -e 's/checkpoint_every: 5/checkpoint_every: 0/' "$tmp/l5.yaml" > "$tmp/bad.yaml"
 "$bin/ukiyane-mesh" "$tmp/bad.yaml" -o "$tmp/bad/mesh.h5" -q 2> "$tmp/err"

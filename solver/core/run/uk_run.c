@@ -236,13 +236,19 @@ int uk_run_resume(const uk_scene *scene, const uk_mesh *mesh, const uk_roof *roo
     sum->resumable = ck.bytes > 0;
     ck.fingerprint = uk_checkpoint_fingerprint(mesh, scene, plan, ck.bytes);
     UK_CHECK_GOTO(!ck.bytes || (ck.slot = calloc(ck.bytes, 1)) != NULL, UK_ERR_NOMEM, "out of memory");
+    {
+        const size_t n = strlen(results_path) + 5;
+        UK_CHECK_GOTO((fresh = malloc(n)) != NULL, UK_ERR_NOMEM, "out of memory");
+        snprintf(fresh, n, "%s.new", results_path);
+    }
     if (resume_it) {
         UK_CHECK_GOTO(access(results_path, F_OK) == 0, UK_ERR_INPUT, "%s: no such file: no interrupted run to resume "
                       "(run without --resume)", results_path);
         UK_CALL_GOTO(resume_load(&ck, results_path, &src));
-        const size_t n = strlen(results_path) + 5;
-        UK_CHECK_GOTO((fresh = malloc(n)) != NULL, UK_ERR_NOMEM, "out of memory");
-        snprintf(fresh, n, "%s.new", results_path);
+    } else {
+        remove(fresh); /* left by a resume that was killed in its copy */
+        free(fresh);
+        fresh = NULL;
     }
 
     uk_h5io_excitation applied[UK_H5IO_EXCITATION_MAX];
