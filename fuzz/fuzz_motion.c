@@ -1,5 +1,6 @@
-/* libFuzzer target: the record readers (uk_motion_read) with arbitrary bytes
- * as a K-NET file and as a PEER .AT2 file.  Any input must end in UK_OK (at
+/* libFuzzer target: the record readers (uk_motion_read_stream, the reader of
+ * uk_motion_read, on the bytes in memory) with arbitrary bytes as a K-NET
+ * file and as a PEER .AT2 file.  Any input must end in UK_OK (at
  * least two finite samples at increasing times, still finite after the
  * processing) or an error with one line and no motion. */
 #include <math.h>
@@ -7,31 +8,21 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <unistd.h>
 
 #include "uk_error.h"
 #include "uk_motion.h"
 
-int LLVMFuzzerInitialize(int *argc, char ***argv);
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
 
-static char record[64];
-
-int LLVMFuzzerInitialize(int *argc, char ***argv)
+static void read_as(const uint8_t *data, size_t size, uk_motion_format format)
 {
-    (void)argc;
-    (void)argv;
-    snprintf(record, sizeof record, "/tmp/uk-fuzz-record-XXXXXX");
-    int fd = mkstemp(record);
-    if (fd < 0) abort();
-    close(fd);
-    return 0;
-}
-
-static void read_as(uk_motion_format format)
-{
+    /* fmemopen of 0 bytes fails: an empty input is read from a 1-byte newline */
+    static const uint8_t empty[] = "\n";
+    FILE *f = fmemopen((void *)(size ? data : empty), size ? size : 1, "r");
+    if (!f) abort();
     uk_motion *m = NULL;
-    int st = uk_motion_read(record, format, &m);
+    int st = uk_motion_read_stream(f, "fuzz.rec", format, &m);
+    fclose(f);
     if (st != UK_OK) {
         if (m != NULL || strchr(uk_error_message(), '\n') != NULL) abort();
         return;
@@ -48,11 +39,7 @@ static void read_as(uk_motion_format format)
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 {
-    FILE *f = fopen(record, "wb");
-    if (!f) abort();
-    if (size && fwrite(data, 1, size, f) != size) abort();
-    fclose(f);
-    read_as(UK_MOTION_KNET);
-    read_as(UK_MOTION_PEER);
+    read_as(data, size, UK_MOTION_KNET);
+    read_as(data, size, UK_MOTION_PEER);
     return 0;
 }

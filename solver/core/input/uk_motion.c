@@ -315,10 +315,19 @@ static int read_table(reader *r, uk_motion *m)
 
 int uk_motion_read(const char *path, uk_motion_format format, uk_motion **out)
 {
+    *out = NULL;
+    FILE *f = fopen(path, "r");
+    UK_CHECK(f, UK_ERR_IO, "%s: cannot open the record: %s", path, strerror(errno));
+    int status = uk_motion_read_stream(f, path, format, out);
+    fclose(f);
+    return status;
+}
+
+int uk_motion_read_stream(FILE *f, const char *path, uk_motion_format format, uk_motion **out)
+{
     int status = UK_OK;
     *out = NULL;
-    reader r = {path, fopen(path, "r"), NULL, 0, 0};
-    UK_CHECK(r.f, UK_ERR_IO, "%s: cannot open the record: %s", path, strerror(errno));
+    reader r = {path, f, NULL, 0, 0};
     uk_motion *m = calloc(1, sizeof *m);
     UK_CHECK_GOTO(m, UK_ERR_NOMEM, "out of memory");
     switch (format) {
@@ -333,7 +342,6 @@ int uk_motion_read(const char *path, uk_motion_format format, uk_motion **out)
     m = NULL;
 cleanup:
     free(r.line);
-    fclose(r.f);
     uk_motion_destroy(&m);
     return status;
 }

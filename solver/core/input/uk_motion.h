@@ -13,6 +13,7 @@
 #define UK_MOTION_H
 
 #include <stddef.h>
+#include <stdio.h>
 
 #define UK_STANDARD_GRAVITY 9.80665 /* m/s^2, what the unit g means (whatever the scene's gravity) */
 
@@ -29,6 +30,8 @@ typedef struct {
 
 /* Read `path` in `format` into *out (uk_motion_destroy). */
 int uk_motion_read(const char *path, uk_motion_format format, uk_motion **out);
+/* The same from an open stream f (left open), `path` naming it in messages. */
+int uk_motion_read_stream(FILE *f, const char *path, uk_motion_format format, uk_motion **out);
 int uk_motion_copy(const uk_motion *m, uk_motion **out);
 /* A motion of n >= 2 samples already in m/s^2 (copied; times must increase). */
 int uk_motion_from_samples(size_t n, const double *t, const double *a, uk_motion **out);
