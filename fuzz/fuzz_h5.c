@@ -1,0 +1,86 @@
+/* libFuzzer target: the case and results readers (uk_h5io_case_read,
+ * uk_h5io_reader_*) with arbitrary bytes as the file.  Any input must end in
+ * UK_OK (a mesh uk_mesh_check can judge, every record read or refused)
+ * or an error with one line and no output; never a crash or a hang (the
+ * readers must not sleep-retry on a damaged file). */
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include "uk_error.h"
+#include "uk_h5io.h"
+#include "uk_mesh.h"
+#include "uk_roof.h"
+
+int LLVMFuzzerInitialize(int *argc, char ***argv);
+int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
+
+static char file[64];
+
+int LLVMFuzzerInitialize(int *argc, char ***argv)
+{
+    (void)argc;
+    (void)argv;
+    snprintf(file, sizeof file, "/tmp/uk-fuzz-h5-XXXXXX");
+    int fd = mkstemp(file);
+    if (fd < 0) abort();
+    close(fd);
+    return 0;
+}
+
+static void one_line(int status)
+{
+    if (status != UK_OK && strchr(uk_error_message(), '\n') != NULL) abort();
+}
+
+static void read_case(void)
+{
+    uk_mesh *mesh = NULL;
+    uk_roof *roof = NULL;
+    char *text = NULL, *name = NULL;
+    int st = uk_h5io_case_read(file, &mesh, &roof, &text, &name);
+    one_line(st);
+    if (st != UK_OK && (mesh || roof || text || name)) abort();
+    if (st == UK_OK) one_line(uk_mesh_check(mesh)); /* what the solver does next: any mesh, no crash */
+    uk_mesh_destroy(&mesh);
+    uk_roof_destroy(&roof);
+    free(text);
+    free(name);
+}
+
+static void read_results(void)
+{
+    uk_h5io_reader *rd = NULL;
+    int st = uk_h5io_reader_open(file, &rd);
+    one_line(st);
+    if (st != UK_OK) {
+        if (rd) abort();
+        return;
+    }
+    size_t records = uk_h5io_reader_records(rd), ns = uk_h5io_reader_series_count(rd);
+    double t;
+    for (size_t k = 0; k < records && k < 4; k++) one_line(uk_h5io_reader_time(rd, k, &t));
+    for (size_t i = 0; i < ns; i++) {
+        const char *nm = uk_h5io_reader_series_name(rd, i);
+        size_t count = 0;
+        if (uk_h5io_reader_shape(rd, nm, NULL, NULL, &count) != UK_OK || count == 0 || count > (1u << 20)) continue;
+        double *buf = malloc(count * sizeof *buf);
+        if (!buf) abort();
+        for (size_t k = 0; k < records && k < 4; k++) one_line(uk_h5io_reader_read(rd, nm, k, buf, count));
+        free(buf);
+    }
+    uk_h5io_reader_close(&rd);
+}
+
+int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
+{
+    FILE *f = fopen(file, "wb");
+    if (!f) abort();
+    if (size && fwrite(data, 1, size, f) != size) abort();
+    fclose(f);
+    read_case();
+    read_results();
+    return 0;
+}
