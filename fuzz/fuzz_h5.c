@@ -1,8 +1,9 @@
 /* libFuzzer target: the case and results readers (uk_h5io_case_read,
  * uk_h5io_reader_*) with arbitrary bytes as the file.  Any input must end in
  * UK_OK (a mesh uk_mesh_check can judge, every record read or refused)
- * or an error with one line and no output; never a crash or a hang (the
- * readers must not sleep-retry on a damaged file). */
+ * or an error with one line and no output, and no HDF5 object left open;
+ * never a crash or a hang (the readers must not sleep-retry on a damaged
+ * file). */
 #include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -82,5 +83,6 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     fclose(f);
     read_case();
     read_results();
+    if (uk_h5io_open_objects() != 0) abort(); /* an error path left an HDF5 object open */
     return 0;
 }

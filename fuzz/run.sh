@@ -37,11 +37,12 @@ export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 for t in scene excite motion h5; do
   echo "fuzz: $t for $seconds s"
   rc=0
-  # libhdf5 itself leaks a few hundred bytes opening some damaged files (docs/testing.md):
-  # leak detection is off for the HDF5 target only; its inputs are whole files (the results seed ~0.8 MB)
-  leaks=1 len=8192
-  [ "$t" = h5 ] && leaks=0 len=1000000
-  (cd "$out" && ASAN_OPTIONS=detect_leaks=$leaks "./fuzz_$t" -max_total_time="$seconds" -max_len=$len -timeout=10 \
+  # the HDF5 target (docs/testing.md): libhdf5 itself leaks a few hundred bytes opening some
+  # damaged files, and asks malloc for sizes read from damaged bytes (as without ASan: NULL,
+  # and HDF5 fails); its inputs are whole files (the results seed ~0.8 MB)
+  asan=detect_leaks=1 len=8192
+  [ "$t" = h5 ] && asan=detect_leaks=0:allocator_may_return_null=1 len=1000000
+  (cd "$out" && ASAN_OPTIONS=$asan "./fuzz_$t" -max_total_time="$seconds" -max_len=$len -timeout=10 \
      -rss_limit_mb=2048 -artifact_prefix="./crash-$t-" "corpus-$t" > "fuzz_$t.log" 2>&1) || rc=$?
   tail -1 "$out/fuzz_$t.log"
   if [ "$rc" -ne 0 ] || ls "$out"/crash-"$t"-* > /dev/null 2>&1; then

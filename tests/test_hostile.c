@@ -56,6 +56,7 @@ static void test_rank_20(void **state)
     assert_int_equal(uk_h5io_case_read(path, &m2, NULL, NULL, NULL), UK_ERR_INPUT);
     assert_null(m2);
     expect_message(path, "/mesh/nodes has rank 20, expected 2");
+    assert_int_equal(uk_h5io_open_objects(), 0);
     remove(path);
     rmdir(dir);
     free(path);
@@ -243,6 +244,8 @@ static void test_damaged_results(void **state)
     flip_each(dir, good, 150, &failures);
     flip_each(dir, crashed, 150, &failures);
     assert_true(failures > 0); /* some flips do hit checked metadata */
+    /* every error path closed what it opened (tests/lsan.supp leaves libhdf5's own leaks out) */
+    assert_int_equal(uk_h5io_open_objects(), 0);
     remove(good);
     remove(crashed);
     rmdir(dir);

@@ -198,4 +198,9 @@ const uk_h5io_excitation *uk_h5io_reader_excitation(const uk_h5io_reader *reader
  * the reader), or NULL when the file has none. */
 const uk_h5io_bonds *uk_h5io_reader_bonds(const uk_h5io_reader *reader);
 
+/* HDF5 files, groups, datasets, datatypes and attributes open in this process
+ * (0 between calls of this adapter: every call closes what it opened, also on
+ * its error paths); for the tests and the fuzz targets. */
+size_t uk_h5io_open_objects(void);
+
 #endif

@@ -93,6 +93,12 @@ void uk_h5_quiet(void)
     H5Eset_auto2(H5E_DEFAULT, NULL, NULL);
 }
 
+size_t uk_h5io_open_objects(void)
+{
+    ssize_t n = H5Fget_obj_count((hid_t)H5F_OBJ_ALL, H5F_OBJ_ALL);
+    return n > 0 ? (size_t)n : 0;
+}
+
 void uk_h5_close(hid_t id)
 {
     if (id < 0) return;
