@@ -64,6 +64,46 @@ static void test_rank_20(void **state)
     uk_mesh_destroy(&m);
 }
 
+/* ---- found by fuzz/fuzz_h5.c: a chunk shorter than its dataset's shape ------- */
+
+/* A damaged file whose /mesh/triangle_tags lost its filter pipeline keeps a
+ * 32-byte compressed chunk for 4 x n_tris bytes: libhdf5 1.10 copies the whole
+ * chunk size from it (a heap over-read under ASan, garbage tags without).
+ * Made here with a direct chunk write of a short chunk into an unfiltered
+ * dataset; the reader must refuse it in one line. */
+static void test_short_chunk(void **state)
+{
+    (void)state;
+    char *dir = uk_test_tmpdir();
+    char *path = uk_test_join(dir, "case.h5");
+    uk_mesh *m = uk_test_tetra(), *m2 = NULL;
+    assert_int_equal(uk_h5io_case_write(path, m, NULL, "x: 1\n", "x.yaml"), UK_OK);
+    hid_t f = H5Fopen(path, H5F_ACC_RDWR, H5P_DEFAULT);
+    assert_true(f >= 0);
+    assert_true(H5Ldelete(f, "/mesh/triangle_tags", H5P_DEFAULT) >= 0);
+    hsize_t n = m->n_tris;
+    hid_t sp = H5Screate_simple(1, &n, NULL), dcpl = H5Pcreate(H5P_DATASET_CREATE);
+    assert_true(H5Pset_chunk(dcpl, 1, &n) >= 0);
+    hid_t ds = H5Dcreate2(f, "/mesh/triangle_tags", H5T_STD_I32LE, sp, H5P_DEFAULT, dcpl, H5P_DEFAULT);
+    assert_true(ds >= 0);
+    const hsize_t offset[1] = {0};
+    const unsigned char shorter[2] = {0, 0};
+    assert_true(H5Dwrite_chunk(ds, H5P_DEFAULT, 0, offset, sizeof shorter, shorter) >= 0);
+    H5Dclose(ds);
+    H5Pclose(dcpl);
+    H5Sclose(sp);
+    H5Fclose(f);
+    assert_int_equal(uk_h5io_case_read(path, &m2, NULL, NULL, NULL), UK_ERR_INPUT);
+    assert_null(m2);
+    expect_message(path, "/mesh/triangle_tags is damaged: chunk 0 holds 2 bytes unfiltered");
+    assert_int_equal(uk_h5io_open_objects(), 0);
+    remove(path);
+    rmdir(dir);
+    free(path);
+    free(dir);
+    uk_mesh_destroy(&m);
+}
+
 /* ---- item 12: variable-length UTF-8 strings (h5py's default) ---------------- */
 
 static hid_t vlen_utf8(void)
@@ -660,6 +700,7 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_rank_20),
+        cmocka_unit_test(test_short_chunk),
         cmocka_unit_test(test_vlen_utf8_strings),
         cmocka_unit_test(test_damaged_results),
         cmocka_unit_test(test_malformed_numbers),

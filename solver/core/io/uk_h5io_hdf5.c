@@ -336,6 +336,7 @@ int uk_h5_read_string(hid_t obj, int is_attr, const char *what, const char *file
     UK_CHECK_GOTO(H5Sget_simple_extent_npoints(space) == 1, UK_ERR_INPUT,
                   "%s: %s holds %lld strings, expected one", file, what,
                   (long long)H5Sget_simple_extent_npoints(space));
+    if (!is_attr) UK_CALL_GOTO(uk_h5_storage_check(obj, what, file));
     htri_t vl = H5Tis_variable_str(ftype);
     H5_CHECK_GOTO(vl >= 0, UK_ERR_INPUT, "%s: cannot read the type of %s", file, what);
     /* read in the file's character set (ASCII or UTF-8): HDF5 converts no string between the two */
@@ -453,10 +454,62 @@ cleanup:
     return status;
 }
 
+int uk_h5_storage_check(hid_t ds, const char *what, const char *file)
+{
+    /* libhdf5 1.10 copies a dataset's full size from its storage whatever the
+     * storage holds, so a damaged layout reads past its buffer (found by
+     * fuzz/fuzz_h5.c: a chunk's filter pipeline gone, its 40 compressed bytes
+     * read as 864).  The stored bytes must cover the shape: every chunk of an
+     * unfiltered chunked dataset, a compact dataset's header data.  (Filtered
+     * chunks are sized by their filters, which fail on damage.) */
+    int status = UK_OK;
+    hid_t dcpl = -1, space = -1, type = -1;
+    H5_CHECK_GOTO((dcpl = H5Dget_create_plist(ds)) >= 0, UK_ERR_INPUT, "%s: cannot read the layout of %s", file,
+                  what);
+    H5D_layout_t layout = H5Pget_layout(dcpl);
+    H5_CHECK_GOTO(layout >= 0, UK_ERR_INPUT, "%s: cannot read the layout of %s", file, what);
+    if (layout == H5D_CHUNKED && H5Pget_nfilters(dcpl) == 0) {
+        /* without filters every stored chunk is the chunk's bytes; libhdf5
+         * copies that many from a shorter one too (a pipeline lost to damage) */
+        hsize_t cdims[H5S_MAX_RANK], chunk_bytes = 1;
+        int cr = H5Pget_chunk(dcpl, H5S_MAX_RANK, cdims);
+        H5_CHECK_GOTO(cr > 0 && (type = H5Dget_type(ds)) >= 0, UK_ERR_INPUT, "%s: cannot read the chunks of %s",
+                      file, what);
+        for (int i = 0; i < cr; i++) chunk_bytes *= cdims[i];
+        chunk_bytes *= H5Tget_size(type);
+        hsize_t n = 0;
+        H5_CHECK_GOTO((space = H5Dget_space(ds)) >= 0 && H5Dget_num_chunks(ds, space, &n) >= 0, UK_ERR_INPUT,
+                      "%s: cannot read the chunks of %s", file, what);
+        for (hsize_t i = 0; i < n; i++) {
+            hsize_t got = 0;
+            H5_CHECK_GOTO(H5Dget_chunk_info(ds, space, i, NULL, NULL, NULL, &got) >= 0, UK_ERR_INPUT,
+                          "%s: cannot read the chunks of %s", file, what);
+            UK_CHECK_GOTO(got >= chunk_bytes, UK_ERR_INPUT,
+                          "%s: %s is damaged: chunk %llu holds %llu bytes unfiltered, a chunk is %llu", file, what,
+                          (unsigned long long)i, (unsigned long long)got, (unsigned long long)chunk_bytes);
+        }
+    } else if (layout == H5D_COMPACT) {
+        H5_CHECK_GOTO((space = H5Dget_space(ds)) >= 0 && (type = H5Dget_type(ds)) >= 0, UK_ERR_INPUT,
+                      "%s: cannot read the shape of %s", file, what);
+        hssize_t points = H5Sget_simple_extent_npoints(space);
+        size_t size = H5Tget_size(type);
+        hsize_t stored = H5Dget_storage_size(ds);
+        UK_CHECK_GOTO(points >= 0 && size > 0 && stored >= (hsize_t)points * size, UK_ERR_INPUT,
+                      "%s: %s is damaged: its compact storage holds %llu bytes, its shape needs %llu", file, what,
+                      (unsigned long long)stored, (unsigned long long)((hsize_t)(points > 0 ? points : 0) * size));
+    }
+cleanup:
+    uk_h5_close(type);
+    uk_h5_close(space);
+    uk_h5_close(dcpl);
+    return status;
+}
+
 int uk_h5_dataset_read_all(hid_t ds, hid_t memtype, void *buf, hsize_t count, const char *what,
                            const char *file)
 {
     if (count == 0) return UK_OK;
+    UK_CALL(uk_h5_storage_check(ds, what, file));
     if (H5Dread(ds, memtype, H5S_ALL, H5S_ALL, H5P_DEFAULT, buf) < 0)
         return H5_FAIL(UK_ERR_INPUT, "%s: cannot read %s", file, what);
     return UK_OK;

@@ -82,6 +82,10 @@ int uk_h5_attr_read_number(hid_t obj, const char *name, hid_t memtype, void *out
  * equal to want[i] unless want[i] == 0 (then any; the size goes to got[i]). */
 int uk_h5_dataset_open_checked(hid_t loc, const char *name, const char *where, H5T_class_t cls, int rank,
                                const hsize_t *want, hsize_t *got, const char *file, hid_t *out);
+/* UK_ERR_INPUT when dataset ds stores fewer bytes than its shape needs (an
+ * unfiltered chunk or compact data shorter than it should be: libhdf5 would
+ * read past its buffer); `what` names it. */
+int uk_h5_storage_check(hid_t ds, const char *what, const char *file);
 int uk_h5_dataset_read_all(hid_t ds, hid_t memtype, void *buf, hsize_t count, const char *what, const char *file);
 
 /* ---- case groups (uk_h5io_case.c) ---- */

@@ -134,6 +134,11 @@ int uk_h5_series_open(hid_t g, const char *name, const char *path, uk_h5_series_
     UK_CHECK_GOTO(s->name = uk_h5_strdup(name), UK_ERR_NOMEM, "out of memory");
     H5_CHECK_GOTO((s->ds = H5Dopen2(g, name, H5P_DEFAULT)) >= 0, UK_ERR_INPUT,
                   "%s: cannot open /results/%s", path, name);
+    {
+        char what[UK_H5_SERIES_NAME_MAX + 16];
+        snprintf(what, sizeof what, "/results/%s", name);
+        UK_CALL_GOTO(uk_h5_storage_check(s->ds, what, path));
+    }
     H5_CHECK_GOTO((space = H5Dget_space(s->ds)) >= 0 && (type = H5Dget_type(s->ds)) >= 0, UK_ERR_INPUT,
                   "%s: cannot read the shape of /results/%s", path, name);
     UK_CHECK_GOTO(H5Tget_class(type) == H5T_FLOAT, UK_ERR_INPUT, "%s: /results/%s is not floating-point",
