@@ -152,7 +152,34 @@ typedef struct {
     uk_checkpoint_header h;
 } resume_source;
 
-/* Read and check the checkpoint of `from` (a run of this mesh and scene, a whole slot). */
+/* The leading records of rd, up to n, whose time and every series read back
+ * (a kill can leave the last records' data unreadable though counted). */
+static size_t readable_records(const uk_h5io_reader *rd, size_t n)
+{
+    size_t most = 1, ns = uk_h5io_reader_series_count(rd);
+    for (size_t i = 0; i < ns; i++) {
+        size_t c = 0;
+        if (uk_h5io_reader_shape(rd, uk_h5io_reader_series_name(rd, i), NULL, NULL, &c) == UK_OK && c > most) most = c;
+    }
+    double *buf = malloc(most * sizeof *buf), t;
+    if (!buf) return 0;
+    size_t k = 0;
+    for (; k < n; k++) {
+        int ok = uk_h5io_reader_time(rd, k, &t) == UK_OK;
+        for (size_t i = 0; ok && i < ns; i++) {
+            const char *name = uk_h5io_reader_series_name(rd, i);
+            size_t c = 0;
+            ok = uk_h5io_reader_shape(rd, name, NULL, NULL, &c) == UK_OK &&
+                 uk_h5io_reader_read(rd, name, k, buf, c) == UK_OK;
+        }
+        if (!ok) break;
+    }
+    free(buf);
+    return k;
+}
+
+/* Read and check the checkpoint of `from` (a run of this mesh and scene, a
+ * whole slot whose records all read back; else the other slot). */
 static int resume_load(const checkpoints *ck, const char *from, resume_source *src)
 {
     int status = UK_OK;
@@ -165,6 +192,11 @@ static int resume_load(const checkpoints *ck, const char *from, resume_source *s
     UK_CALL_GOTO(uk_h5io_reader_open(from, &rd));
     UK_CALL_GOTO(uk_checkpoint_pick(src->slots, bytes, ck->fingerprint, uk_h5io_reader_records(rd), from, &src->which,
                                     &src->h));
+    {
+        const size_t readable = readable_records(rd, (size_t)src->h.records);
+        if (readable < src->h.records) /* the older slot, if its records read back */
+            UK_CALL_GOTO(uk_checkpoint_pick(src->slots, bytes, ck->fingerprint, readable, from, &src->which, &src->h));
+    }
 cleanup:
     uk_h5io_reader_close(&rd);
     return status;
