@@ -33,35 +33,57 @@ static void expect_message(const char *path, const char *cause)
     if (strchr(msg, '\n')) fail_msg("message \"%s\" is not one line", msg);
 }
 
+/* A damaged case file made in place: the shared tetrahedron written by the
+ * case writer, reopened with the HDF5 C API and `dataset` deleted, for the
+ * test to write its damaged version into *f (then H5Fclose and case_refused). */
+typedef struct {
+    char *dir, *path;
+    hid_t f;
+} damaged_case;
+
+static void case_without(const char *dataset, damaged_case *c)
+{
+    c->dir = uk_test_tmpdir();
+    c->path = uk_test_join(c->dir, "case.h5");
+    uk_mesh *m = uk_test_tetra();
+    assert_int_equal(uk_h5io_case_write(c->path, m, NULL, "x: 1\n", "x.yaml"), UK_OK);
+    uk_mesh_destroy(&m);
+    c->f = H5Fopen(c->path, H5F_ACC_RDWR, H5P_DEFAULT);
+    assert_true(c->f >= 0);
+    assert_true(H5Ldelete(c->f, dataset, H5P_DEFAULT) >= 0);
+}
+
+/* The case reader refuses the damaged file in one line holding `cause`, with
+ * no mesh out and no HDF5 object left open; the file goes. */
+static void case_refused(damaged_case *c, const char *cause)
+{
+    assert_true(H5Fclose(c->f) >= 0);
+    uk_mesh *m = NULL;
+    assert_int_equal(uk_h5io_case_read(c->path, &m, NULL, NULL, NULL), UK_ERR_INPUT);
+    assert_null(m);
+    expect_message(c->path, cause);
+    assert_int_equal(uk_h5io_open_objects(), 0);
+    remove(c->path);
+    rmdir(c->dir);
+    free(c->path);
+    free(c->dir);
+}
+
 /* ---- item 1: a dataset of rank 20 (HDF5 allows 32) ------------------------- */
 
 static void test_rank_20(void **state)
 {
     (void)state;
-    char *dir = uk_test_tmpdir();
-    char *path = uk_test_join(dir, "case.h5");
-    uk_mesh *m = uk_test_tetra(), *m2 = NULL;
-    assert_int_equal(uk_h5io_case_write(path, m, NULL, "x: 1\n", "x.yaml"), UK_OK);
-    hid_t f = H5Fopen(path, H5F_ACC_RDWR, H5P_DEFAULT);
-    assert_true(f >= 0);
-    assert_true(H5Ldelete(f, "/mesh/nodes", H5P_DEFAULT) >= 0);
+    damaged_case c;
+    case_without("/mesh/nodes", &c);
     hsize_t dims[20];
     for (int i = 0; i < 20; i++) dims[i] = 1;
     hid_t sp = H5Screate_simple(20, dims, NULL);
-    hid_t ds = H5Dcreate2(f, "/mesh/nodes", H5T_IEEE_F64LE, sp, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+    hid_t ds = H5Dcreate2(c.f, "/mesh/nodes", H5T_IEEE_F64LE, sp, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
     assert_true(ds >= 0);
     H5Dclose(ds);
     H5Sclose(sp);
-    H5Fclose(f);
-    assert_int_equal(uk_h5io_case_read(path, &m2, NULL, NULL, NULL), UK_ERR_INPUT);
-    assert_null(m2);
-    expect_message(path, "/mesh/nodes has rank 20, expected 2");
-    assert_int_equal(uk_h5io_open_objects(), 0);
-    remove(path);
-    rmdir(dir);
-    free(path);
-    free(dir);
-    uk_mesh_destroy(&m);
+    case_refused(&c, "/mesh/nodes has rank 20, expected 2");
 }
 
 /* ---- found by fuzz/fuzz_h5.c: a chunk shorter than its dataset's shape ------- */
@@ -74,17 +96,14 @@ static void test_rank_20(void **state)
 static void test_short_chunk(void **state)
 {
     (void)state;
-    char *dir = uk_test_tmpdir();
-    char *path = uk_test_join(dir, "case.h5");
-    uk_mesh *m = uk_test_tetra(), *m2 = NULL;
-    assert_int_equal(uk_h5io_case_write(path, m, NULL, "x: 1\n", "x.yaml"), UK_OK);
-    hid_t f = H5Fopen(path, H5F_ACC_RDWR, H5P_DEFAULT);
-    assert_true(f >= 0);
-    assert_true(H5Ldelete(f, "/mesh/triangle_tags", H5P_DEFAULT) >= 0);
+    damaged_case c;
+    case_without("/mesh/triangle_tags", &c);
+    uk_mesh *m = uk_test_tetra();
     hsize_t n = m->n_tris;
+    uk_mesh_destroy(&m);
     hid_t sp = H5Screate_simple(1, &n, NULL), dcpl = H5Pcreate(H5P_DATASET_CREATE);
     assert_true(H5Pset_chunk(dcpl, 1, &n) >= 0);
-    hid_t ds = H5Dcreate2(f, "/mesh/triangle_tags", H5T_STD_I32LE, sp, H5P_DEFAULT, dcpl, H5P_DEFAULT);
+    hid_t ds = H5Dcreate2(c.f, "/mesh/triangle_tags", H5T_STD_I32LE, sp, H5P_DEFAULT, dcpl, H5P_DEFAULT);
     assert_true(ds >= 0);
     const hsize_t offset[1] = {0};
     const unsigned char shorter[2] = {0, 0};
@@ -92,16 +111,7 @@ static void test_short_chunk(void **state)
     H5Dclose(ds);
     H5Pclose(dcpl);
     H5Sclose(sp);
-    H5Fclose(f);
-    assert_int_equal(uk_h5io_case_read(path, &m2, NULL, NULL, NULL), UK_ERR_INPUT);
-    assert_null(m2);
-    expect_message(path, "/mesh/triangle_tags is damaged: chunk 0 holds 2 bytes unfiltered");
-    assert_int_equal(uk_h5io_open_objects(), 0);
-    remove(path);
-    rmdir(dir);
-    free(path);
-    free(dir);
-    uk_mesh_destroy(&m);
+    case_refused(&c, "/mesh/triangle_tags is damaged: chunk 0 holds 2 bytes unfiltered");
 }
 
 /* ---- item 12: variable-length UTF-8 strings (h5py's default) ---------------- */
