@@ -159,11 +159,8 @@ static int roof_loaded_mesh(const uk_mesh *mesh, const uk_roof *roof, double den
     double *area = calloc(N, sizeof *area), *mass = calloc(N, sizeof *mass);
     *areal_mass = NULL;
     UK_CHECK_GOTO(area && mass, UK_ERR_NOMEM, "out of memory");
-    UK_CALL_GOTO(uk_mesh_create(N, mesh->n_tris, &m));
-    memcpy(m->nodes, mesh->nodes, 3 * N * sizeof *m->nodes);
-    memcpy(m->tris, mesh->tris, 3 * mesh->n_tris * sizeof *m->tris);
+    UK_CALL_GOTO(uk_mesh_copy(mesh, &m));
     for (size_t t = 0; t < mesh->n_tris; t++) {
-        m->tags[t] = mesh->tags[t];
         if (mesh->tags[t] != UK_TAG_ROOF) continue;
         double n[3], a;
         uk_mesh_triangle_normal(mesh, t, n, &a);

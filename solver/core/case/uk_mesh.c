@@ -37,6 +37,15 @@ cleanup:
     return status;
 }
 
+int uk_mesh_copy(const uk_mesh *src, uk_mesh **out)
+{
+    UK_CALL(uk_mesh_create(src->n_nodes, src->n_tris, out));
+    memcpy((*out)->nodes, src->nodes, 3 * src->n_nodes * sizeof *src->nodes);
+    memcpy((*out)->tris, src->tris, 3 * src->n_tris * sizeof *src->tris);
+    memcpy((*out)->tags, src->tags, src->n_tris * sizeof *src->tags);
+    return UK_OK;
+}
+
 void uk_mesh_destroy(uk_mesh **mesh)
 {
     if (!mesh || !*mesh) return;

@@ -42,6 +42,8 @@ typedef struct {
 
 /* Allocate a mesh with room for n_nodes and n_tris (contents zeroed). */
 int uk_mesh_create(size_t n_nodes, size_t n_tris, uk_mesh **out);
+/* A copy of src (nodes, triangles, tags) into *out (uk_mesh_destroy). */
+int uk_mesh_copy(const uk_mesh *src, uk_mesh **out);
 void uk_mesh_destroy(uk_mesh **mesh);
 
 /* Fill stats: edge topology, orientation, volume, areas, min angle. */

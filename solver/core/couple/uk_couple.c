@@ -333,10 +333,7 @@ int uk_couple_create(const uk_liquid_params *p, const uk_mesh *mesh, const uk_ro
     c->roof_mass = roof->mass;
     c->nl = c->opt.surface == UK_SURFACE_NONLINEAR;
     if (c->nl) { /* the nodes move: a private copy of the mesh */
-        UK_CALL_GOTO(uk_mesh_create(mesh->n_nodes, mesh->n_tris, &c->own_mesh));
-        memcpy(c->own_mesh->nodes, mesh->nodes, 3 * mesh->n_nodes * sizeof *mesh->nodes);
-        memcpy(c->own_mesh->tris, mesh->tris, 3 * mesh->n_tris * sizeof *mesh->tris);
-        memcpy(c->own_mesh->tags, mesh->tags, mesh->n_tris * sizeof *mesh->tags);
+        UK_CALL_GOTO(uk_mesh_copy(mesh, &c->own_mesh));
         mesh = c->own_mesh;
         c->mesh = mesh;
     }

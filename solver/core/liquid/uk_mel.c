@@ -133,10 +133,7 @@ int uk_mel_create(const uk_liquid_params *p, const uk_mesh *mesh, const uk_mel_o
     m->mu = p->damping;
     m->depth = p->liquid_depth;
     m->N = mesh->n_nodes;
-    UK_CALL_GOTO(uk_mesh_create(mesh->n_nodes, mesh->n_tris, &m->mesh));
-    memcpy(m->mesh->nodes, mesh->nodes, 3 * mesh->n_nodes * sizeof *mesh->nodes);
-    memcpy(m->mesh->tris, mesh->tris, 3 * mesh->n_tris * sizeof *mesh->tris);
-    memcpy(m->mesh->tags, mesh->tags, mesh->n_tris * sizeof *mesh->tags);
+    UK_CALL_GOTO(uk_mesh_copy(mesh, &m->mesh));
 
     const uk_bc bc[UK_TAG_COUNT] = {[UK_TAG_WALL] = UK_BC_NEUMANN, [UK_TAG_BOTTOM] = UK_BC_NEUMANN,
                                     [UK_TAG_SURFACE] = UK_BC_DIRICHLET, [UK_TAG_ROOF] = UK_BC_NEUMANN};
