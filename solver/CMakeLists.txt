@@ -50,5 +50,11 @@ add_library(ukverify STATIC ${UK_VERIFY_SOURCES})
 target_include_directories(ukverify PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/verify)
 target_link_libraries(ukverify PUBLIC ukiyane ukmesher PRIVATE OpenMP::OpenMP_C)
 
+# `ukiyane-solve verify` runs ukiyane-solve-verify from the same folder: the
+# solver itself does not link the mesher (gmsh's libraries took a quarter of a
+# second to load at every run).
 add_executable(ukiyane-solve ukiyane-solve.c solve_run.c)
-target_link_libraries(ukiyane-solve PRIVATE ukverify ukmesher ukiyane)
+target_link_libraries(ukiyane-solve PRIVATE ukiyane)
+add_executable(ukiyane-solve-verify ukiyane-solve-verify.c)
+target_link_libraries(ukiyane-solve-verify PRIVATE ukverify ukmesher ukiyane)
+add_dependencies(ukiyane-solve ukiyane-solve-verify)

@@ -41,7 +41,7 @@ help_has_options() { # PROGRAM SOURCE...
   check '[ -n "$opts" ] && [ -z "$missing" ]' "$p --help misses:$missing (options found: $(echo $opts))"
 }
 help_has_options ukiyane-mesh mesher/ukiyane-mesh.c
-help_has_options ukiyane-solve solver/ukiyane-solve.c solver/solve_run.c
+help_has_options ukiyane-solve solver/ukiyane-solve.c solver/solve_run.c solver/ukiyane-solve-verify.c
 help_has_options ukiyane-post post/ukiyane-post.c
 "$bin/ukiyane-solve" --help > "$tmp/help"
 check 'grep -q "^usage: ukiyane-solve run MESH.h5" "$tmp/help" && grep -q "^usage: ukiyane-solve verify SCENE" "$tmp/help"' \
@@ -97,5 +97,12 @@ check '[ $rc -eq 1 ] && [ "$(wc -l < "$tmp/err")" -eq 1 ] && first_err | grep -q
   "mesh of a missing scene: exit 1, one line (rc $rc: $(cat "$tmp/err"))"
 run ukiyane-solve verify "$tmp/none.yaml"
 check '[ $rc -eq 1 ] && first_err | grep -q "^ukiyane-solve: "' "verify of a missing scene: exit 1 (rc $rc: $(first_err))"
+
+# the solver does not load the mesher: verify is ukiyane-solve-verify beside it
+check '! ldd "$bin/ukiyane-solve" | grep -q libgmsh' "ukiyane-solve links no gmsh ($(ldd "$bin/ukiyane-solve" | grep -o 'libgmsh[^ ]*'))"
+mkdir -p "$tmp/alone" && cp "$bin/ukiyane-solve" "$tmp/alone/"
+"$tmp/alone/ukiyane-solve" verify "$tmp/none.yaml" > "$tmp/out" 2> "$tmp/err"; rc=$?
+check '[ $rc -eq 1 ] && [ "$(first_err)" = "ukiyane-solve: verify: cannot run $tmp/alone/ukiyane-solve-verify: No such file or directory" ]' \
+  "verify without ukiyane-solve-verify beside the solver: exit 1, naming it (rc $rc: $(first_err))"
 
 finish
