@@ -260,12 +260,50 @@ static void test_rigid_turn_strains_nothing(void **state)
     free(g);
 }
 
+/* Several right-hand sides in one solve: the 1-D Laplacian's tridiagonal
+ * [-1 2 -1] (n = 50, shifted by 0.5) on known solutions, each column against
+ * its exact value and against the one-column solve. */
+static void test_solve_many_matches_exact(void **state)
+{
+    (void)state;
+    enum { N = 50, K = 4 };
+    const double shift = 0.5;
+    uk_triplets t;
+    assert_int_equal(uk_triplets_init(&t, N, 3 * N), UK_OK);
+    for (size_t i = 0; i < N; i++) { /* the upper triangle (symmetric storage) */
+        assert_int_equal(uk_triplets_add(&t, i, i, 2.0), UK_OK);
+        if (i + 1 < N) assert_int_equal(uk_triplets_add(&t, i, i + 1, -1.0), UK_OK);
+    }
+    uk_sparse *a = NULL;
+    uk_sparse_factor *f = NULL;
+    assert_int_equal(uk_sparse_create(&t, &a), UK_OK);
+    uk_triplets_free(&t);
+    assert_int_equal(uk_sparse_factor_create(a, shift, &f), UK_OK);
+    double x[K][N], b[K][N];
+    for (size_t k = 0; k < K; k++)
+        for (size_t i = 0; i < N; i++) x[k][i] = sin(0.1 * (double)((k + 1) * (i + 1))) + (double)k;
+    for (size_t k = 0; k < K; k++) /* b = (A + shift) x by hand */
+        for (size_t i = 0; i < N; i++)
+            b[k][i] = (2.0 + shift) * x[k][i] - (i > 0 ? x[k][i - 1] : 0.0) - (i + 1 < N ? x[k][i + 1] : 0.0);
+    double single[K][N];
+    for (size_t k = 0; k < K; k++) assert_int_equal(uk_sparse_solve(f, b[k], single[k]), UK_OK);
+    assert_int_equal(uk_sparse_solve_many(f, K, &b[0][0]), UK_OK);
+    for (size_t k = 0; k < K; k++)
+        for (size_t i = 0; i < N; i++) {
+            assert_true(fabs(b[k][i] - x[k][i]) < 1e-12 * (1.0 + fabs(x[k][i])));
+            assert_true(fabs(b[k][i] - single[k][i]) < 1e-13 * (1.0 + fabs(x[k][i])));
+        }
+    uk_sparse_factor_destroy(&f);
+    uk_sparse_destroy(&a);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_tangent_matches_forces),
         cmocka_unit_test(test_modes_ring_in_edem),
         cmocka_unit_test(test_rigid_turn_strains_nothing),
+        cmocka_unit_test(test_solve_many_matches_exact),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

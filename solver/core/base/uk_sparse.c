@@ -183,6 +183,20 @@ int uk_sparse_solve(uk_sparse_factor *f, const double *b, double *x)
     return UK_OK;
 }
 
+int uk_sparse_solve_many(uk_sparse_factor *f, size_t k, double *B)
+{
+    if (k == 0) return UK_OK;
+    /* B wrapped as CHOLMOD's dense matrix (not copied in); the solution out of its own */
+    cholmod_dense b = {.nrow = f->n, .ncol = k, .nzmax = f->n * k, .d = f->n, .x = B, .z = NULL,
+                       .xtype = CHOLMOD_REAL, .dtype = CHOLMOD_DOUBLE};
+    cholmod_dense *x = cholmod_solve(CHOLMOD_A, f->l, &b, &f->cm);
+    UK_CHECK(x, f->cm.status == CHOLMOD_OUT_OF_MEMORY ? UK_ERR_NOMEM : UK_ERR_LIB,
+             "sparse: solve of %zu right-hand sides failed (CHOLMOD status %d)", k, f->cm.status);
+    memcpy(B, x->x, f->n * k * sizeof *B);
+    cholmod_free_dense(&x, &f->cm);
+    return UK_OK;
+}
+
 size_t uk_sparse_factor_nonzeros(const uk_sparse_factor *f)
 {
     cholmod_factor *l = f->l;

@@ -43,6 +43,10 @@ int uk_sparse_factor_create(const uk_sparse *a, double shift, uk_sparse_factor *
 void uk_sparse_factor_destroy(uk_sparse_factor **f);
 /* x = (A + shift I)^-1 b (x and b may be the same array). */
 int uk_sparse_solve(uk_sparse_factor *f, const double *b, double *x);
+/* The same for k right-hand sides at once, in place: column j of B (n x k,
+ * column-major, leading dimension n) becomes (A + shift I)^-1 B_j.  One
+ * solve of k columns runs the factor's triangles as matrix products. */
+int uk_sparse_solve_many(uk_sparse_factor *f, size_t k, double *B);
 /* Nonzeros of the factor (its fill). */
 size_t uk_sparse_factor_nonzeros(const uk_sparse_factor *f);
 

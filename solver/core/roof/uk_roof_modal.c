@@ -583,8 +583,8 @@ static int reduce(modal_roof *r, const uk_roof *roof, double lambda_c)
                 y[6 * p + (q - n_patch)] = r->msq[6 * p + (q - n_patch)]; /* M e_d / M^1/2 */
             }
         }
-        UK_CALL_GOTO(uk_sparse_solve(r->fac, y, y));
     }
+    UK_CALL_GOTO(uk_sparse_solve_many(r->fac, k - n_low, &V[n_low * nd])); /* all loads in one solve */
     nv = k;
     /* orthonormalise (the Gram matrix's eigenvectors; dependent vectors dropped) */
     int lwork = 0;
