@@ -1,11 +1,32 @@
+/* nftw */
+#define _XOPEN_SOURCE 700
 #include "uk_test_support.h"
 
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <math.h>
+#include <ftw.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
+
+/* The folders made by uk_test_tmpdir, removed when the test program exits
+ * (a test that fails part-way leaves nothing behind either). */
+enum { UK_TEST_DIRS_MAX = 256 };
+static char uk_test_dirs[UK_TEST_DIRS_MAX][4096];
+static int uk_test_n_dirs;
+
+static int remove_entry(const char *path, const struct stat *st, int flag, struct FTW *ftw)
+{
+    (void)st, (void)flag, (void)ftw;
+    remove(path);
+    return 0;
+}
+
+static void remove_test_dirs(void)
+{
+    for (int k = 0; k < uk_test_n_dirs; k++) nftw(uk_test_dirs[k], remove_entry, 16, FTW_DEPTH | FTW_PHYS);
+}
 
 char *uk_test_tmpdir(void)
 {
@@ -13,6 +34,8 @@ char *uk_test_tmpdir(void)
     char *tmpl = malloc(4096);
     snprintf(tmpl, 4096, "%s/uktest-XXXXXX", base && *base ? base : "/tmp");
     if (!mkdtemp(tmpl)) { free(tmpl); return NULL; }
+    if (uk_test_n_dirs == 0) atexit(remove_test_dirs);
+    if (uk_test_n_dirs < UK_TEST_DIRS_MAX) snprintf(uk_test_dirs[uk_test_n_dirs++], 4096, "%s", tmpl);
     return tmpl;
 }
 

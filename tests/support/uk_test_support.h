@@ -16,7 +16,8 @@
 /* A unit tetrahedron, outward oriented, one triangle per tag (wall, bottom, surface, roof). */
 uk_mesh *uk_test_tetra(void);
 
-/* A fresh empty folder under the system temp dir; the returned string is static per call site copy. */
+/* A fresh empty folder under $TMPDIR (or /tmp), malloc'ed; removed with its
+ * contents when the test program exits. */
 char *uk_test_tmpdir(void);
 
 /* Write text to dir/name and return the full path (malloc'ed). */
