@@ -471,7 +471,9 @@ static int read_at(const post_ctx *c, const char *name, double t, double *out, d
 
 /* DIR/profiles.png, the thesis's Fig. 7: the liquid surface (free rim gap and
  * roof-wetted surface) and the roof's bottom-layer particles along the x axis
- * (y = 0) at t = 0, 0.5, 1.0, 1.5 s (or four even times of a shorter run). */
+ * (y = 0; a .geo tank: the line y = const through the surface's centroid) at
+ * t = 0, 0.5, 1.0, 1.5 s (or four even times of a shorter run), over the
+ * surface's extent along that line in the mesh. */
 static int profiles(post_ctx *c, const char *dir)
 {
     int status = UK_OK;
@@ -480,11 +482,16 @@ static int profiles(post_ctx *c, const char *dir)
     const uk_post_resample *rs = c->resample;
     const size_t n_times = rs && rs->n_times ? (rs->n_times < PROFILE_MAX_TIMES ? rs->n_times : PROFILE_MAX_TIMES)
                                              : PROFILE_TIMES;
-    if (s->tank.shape == UK_TANK_GEO && !(s->tank.radius > 0)) return UK_OK; /* extent unknown */
     const size_t N = c->mesh->n_nodes, P = c->roof ? c->roof->n : 0;
     const int with_roof = P > 0 && has_series(c, UK_RESULTS_ROOF_POSITIONS);
-    const double half = s->tank.shape == UK_TANK_BOX ? 0.5 * s->tank.length : s->tank.radius;
+    double y0 = 0.0, x_min, x_max, unused;
     uk_series_probes *probes = NULL;
+    UK_CALL(uk_series_probes_create(c->mesh, 0, NULL, NULL, &probes)); /* the surface alone: the line */
+    if (s->tank.shape == UK_TANK_GEO) uk_series_probes_centroid(probes, c->mesh->nodes, &unused, &y0);
+    status = uk_series_probes_line(probes, c->mesh->nodes, y0, &x_min, &x_max);
+    uk_series_probes_destroy(&probes);
+    UK_CALL(status);
+    if (fabs(y0) < 1e-9 * (x_max - x_min)) y0 = 0.0; /* a symmetric surface's round-off: the x axis */
     double *xy = NULL, *nodes = NULL, *eta = NULL, *xs = NULL, *ys = NULL, *pos = NULL, *rx = NULL, *ry = NULL;
     double *work = NULL;
     size_t *row = NULL, n_row = 0;
@@ -498,16 +505,16 @@ static int profiles(post_ctx *c, const char *dir)
                       (work = malloc((3 * (N > P ? N : P) + 1) * sizeof *work)),
                   UK_ERR_NOMEM, "out of memory");
     for (size_t i = 0; i < PROFILE_SAMPLES; i++) {
-        xs[i] = -half + 2.0 * half * i / (PROFILE_SAMPLES - 1);
+        xs[i] = x_min + (x_max - x_min) * i / (PROFILE_SAMPLES - 1);
         xy[2 * i] = xs[i];
-        xy[2 * i + 1] = 0.0;
+        xy[2 * i + 1] = y0;
     }
     UK_CALL_GOTO(uk_series_probes_create(c->mesh, PROFILE_SAMPLES, xy, NULL, &probes));
     if (with_roof) {
         /* the bottom-layer row on the x axis, sorted by x */
         double r = c->roof->radii[0];
         for (size_t i = 0; i < P; i++)
-            if (c->roof->layer[i] == 0 && fabs(c->roof->positions[3 * i + 1]) < 0.5 * r) row[n_row++] = i;
+            if (c->roof->layer[i] == 0 && fabs(c->roof->positions[3 * i + 1] - y0) < 0.5 * r) row[n_row++] = i;
         for (size_t i = 1; i < n_row; i++)
             for (size_t j = i; j > 0 && c->roof->positions[3 * row[j]] < c->roof->positions[3 * row[j - 1]]; j--) {
                 size_t tmp = row[j];
@@ -542,7 +549,9 @@ static int profiles(post_ctx *c, const char *dir)
     }
     char path[PATH_MAX_LEN];
     snprintf(path, sizeof path, "%s/profiles.png", dir);
-    UK_CALL_GOTO(uk_plot_series_png(path, 1200, 700, "Profiles along the x axis (y = 0)", "x (m)",
+    char title[128] = "Profiles along the x axis (y = 0)";
+    if (y0 != 0.0) snprintf(title, sizeof title, "Profiles along the line y = %.4g m (through the surface's centroid)", y0);
+    UK_CALL_GOTO(uk_plot_series_png(path, 1200, 700, title, "x (m)",
                                     with_roof ? "surface elevation and roof displacement dz (mm)"
                                               : "surface elevation (mm)",
                                     NULL, curves, n_curves));

@@ -323,3 +323,41 @@ int uk_series_track_nearest(const uk_roof *roof, double x, double y, size_t *ind
     *index = best;
     return UK_OK;
 }
+
+void uk_series_probes_centroid(const uk_series_probes *p, const double *nodes, double *x, double *y)
+{
+    double sa = 0.0, sx = 0.0, sy = 0.0;
+    for (size_t t = 0; t < p->n_tris; t++) {
+        const int32_t *v = p->tris + 3 * t;
+        const double *a = nodes + 3 * v[0], *b = nodes + 3 * v[1], *c = nodes + 3 * v[2];
+        double area = 0.5 * fabs((b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0]));
+        sa += area;
+        sx += area * (a[0] + b[0] + c[0]) / 3.0;
+        sy += area * (a[1] + b[1] + c[1]) / 3.0;
+    }
+    *x = sa > 0.0 ? sx / sa : 0.0;
+    *y = sa > 0.0 ? sy / sa : 0.0;
+}
+
+int uk_series_probes_line(const uk_series_probes *p, const double *nodes, double y0, double *x_min, double *x_max)
+{
+    double lo = INFINITY, hi = -INFINITY;
+    for (size_t t = 0; t < p->n_tris; t++)
+        for (int k = 0; k < 3; k++) {
+            const double *a = nodes + 3 * p->tris[3 * t + k], *b = nodes + 3 * p->tris[3 * t + (k + 1) % 3];
+            if ((a[1] - y0) * (b[1] - y0) > 0.0) continue; /* the edge lies on one side */
+            double x0, x1;
+            if (a[1] == b[1]) { /* along the line */
+                x0 = a[0];
+                x1 = b[0];
+            } else {
+                x0 = x1 = a[0] + (y0 - a[1]) / (b[1] - a[1]) * (b[0] - a[0]);
+            }
+            lo = fmin(lo, fmin(x0, x1));
+            hi = fmax(hi, fmax(x0, x1));
+        }
+    UK_CHECK(lo < hi, UK_ERR_INPUT, "the line y = %g m misses the liquid surface", y0);
+    *x_min = lo;
+    *x_max = hi;
+    return UK_OK;
+}

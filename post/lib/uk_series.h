@@ -57,6 +57,16 @@ uk_series_where uk_series_probes_where(const uk_series_probes *probes, size_t i,
  * that does not move horizontally is searched once per probe). */
 size_t uk_series_probes_searches(const uk_series_probes *probes);
 
+/* The probes' surface (its triangles, at node positions nodes[n_nodes][3],
+ * m) seen from above: its area-weighted centroid (x, y), and the x range of
+ * its intersection with the line y = y0 (the smallest and largest x of the
+ * triangles' crossings, so the ends lie on the surface's edge; a surface
+ * that the line crosses in several pieces gets the range of all of them).
+ * UK_ERR_INPUT when the line misses the surface. */
+void uk_series_probes_centroid(const uk_series_probes *probes, const double *nodes, double *x, double *y);
+int uk_series_probes_line(const uk_series_probes *probes, const double *nodes, double y0, double *x_min,
+                          double *x_max);
+
 /* The roof particle tracked for the point (x, y) (m): the particle nearest
  * in xy; among particles at that same xy distance (a column of layers,
  * within 1e-6 of the particle radius) the highest one (largest z), so that a

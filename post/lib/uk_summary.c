@@ -10,6 +10,7 @@
 #include "uk_error.h"
 #include "uk_excite.h"
 #include "uk_fs.h"
+#include "uk_hoop.h"
 #include "uk_loads.h"
 #include "uk_plot.h"
 #include "uk_results.h"
@@ -24,6 +25,11 @@ static const double ZETAS[N_ZETA] = {0.005, 0.01}; /* the spectra's damping rati
 #define T_MIN 0.1                                  /* s, the spectra's period range */
 #define T_MAX 20.0
 #define API_SA_DAMPING 0.005 /* API 650 E.4.6.1 and EN 1998-4 A.3.2: the convective response at 0.5 % */
+/* The roof's spring groups by the parts of their two particles (docs/post.md, "Roof"). */
+enum { GROUP_DECK = 0, GROUP_PONTOON = 1, GROUP_JOINT = 2, N_GROUPS = 3 };
+static const char *const group_key[N_GROUPS] = {"deck", "pontoon", "deck_pontoon_joint"};
+static const char *const group_name[N_GROUPS] = {"deck", "pontoon", "deck-pontoon joint"};
+enum { N_CUTS = 8 }; /* the hoop force's radial cuts, every 45 deg from the x axis */
 
 typedef struct {
     double value, time;
@@ -73,6 +79,13 @@ typedef struct {
     int have_roof, have_bonds, have_seal, have_walls;
     peak heave, sway, tilt, tension, compression, seal, wall_force;
     size_t tension_bond, compression_bond, contact_rises;
+    peak g_tension[N_GROUPS], g_compression[N_GROUPS]; /* by spring group */
+    size_t g_tension_bond[N_GROUPS], g_compression_bond[N_GROUPS], g_bonds[N_GROUPS];
+    /* the pontoon's hoop force: have_hoop, or hoop_absent says why not */
+    int have_hoop;
+    const char *hoop_absent;
+    peak hoop_max, hoop_min;
+    double hoop_max_deg, hoop_min_deg;
 } summary;
 
 static int has_series(const uk_h5io_reader *rd, const char *name)
@@ -495,6 +508,71 @@ cleanup:
 
 /* ---- the roof ------------------------------------------------------------------------------------ */
 
+/* The radial cuts of a ring pontoon (uk_hoop): a cylinder tank whose springs
+ * with a pontoon particle (use: on a square lattice the pontoon's staircase
+ * ring closes through deck particles at its diagonal corners) cross every
+ * cut.  *out stays NULL, with hoop_absent saying why, when there is no ring. */
+static int hoop_cuts(summary *s, size_t n_bonds, const unsigned char *use, double angles[N_CUTS], uk_hoop **out)
+{
+    const uk_summary_input *in = s->in;
+    *out = NULL;
+    for (int c = 0; c < N_CUTS; c++) angles[c] = 360.0 * c / N_CUTS;
+    if (in->scene->tank.shape != UK_TANK_CYLINDER) {
+        s->hoop_absent = "not a cylinder tank: the roof has no ring pontoon";
+        return UK_OK;
+    }
+    if (!s->have_bonds || s->g_bonds[GROUP_PONTOON] + s->g_bonds[GROUP_JOINT] == 0) {
+        s->hoop_absent = s->have_bonds ? "the roof has no pontoon springs" : "the results file has no bond_forces";
+        return UK_OK;
+    }
+    uk_hoop *h = NULL;
+    UK_CALL(uk_hoop_create(n_bonds, uk_h5io_reader_bonds(in->rd)->pairs, use, in->roof->positions, N_CUTS, angles, &h));
+    for (int c = 0; c < N_CUTS; c++)
+        if (uk_hoop_crossings(h, (size_t)c) == 0) {
+            uk_hoop_destroy(&h);
+            s->hoop_absent = "the pontoon's springs do not close a ring around the tank's axis";
+            /* (a cut that no spring with a pontoon particle crosses) */
+            return UK_OK;
+        }
+    *out = h;
+    return UK_OK;
+}
+
+/* OUT/roof_hoop_forces.csv and .png: the hoop force hoop[N_CUTS][records] at each cut. */
+static int hoop_write(summary *s, const double angles[N_CUTS], const double *hoop)
+{
+    const uk_summary_input *in = s->in;
+    const size_t T = in->records;
+    char labels[N_CUTS][32], path[PATH_LEN];
+    const char *names[1 + N_CUTS], *units[1 + N_CUTS];
+    const double *cols[1 + N_CUTS];
+    names[0] = "t";
+    units[0] = "s";
+    cols[0] = in->t;
+    for (int c = 0; c < N_CUTS; c++) {
+        snprintf(labels[c], sizeof labels[c], "hoop_%gdeg", angles[c]);
+        names[1 + c] = labels[c];
+        units[1 + c] = "N";
+        cols[1 + c] = hoop + c * T;
+    }
+    snprintf(path, sizeof path, "%s/roof_hoop_forces.csv", s->dir);
+    UK_CALL(uk_csv_write(path, 1 + N_CUTS, names, units, T, cols));
+    tell(s, path, "the pontoon's hoop force (N) through %d radial cuts, %zu records", N_CUTS, T);
+    s->have_hoop = 1;
+    if (T < 2) return UK_OK;
+    uk_plot_curve curves[N_CUTS];
+    char legend[N_CUTS][32];
+    for (int c = 0; c < N_CUTS; c++) {
+        snprintf(legend[c], sizeof legend[c], "cut at %g deg", angles[c]);
+        curves[c] = (uk_plot_curve){legend[c], hoop + c * T, c, 0};
+    }
+    snprintf(path, sizeof path, "%s/roof_hoop_forces.png", s->dir);
+    UK_CALL(uk_plot_lines(path, 1200, 700, "Pontoon hoop force through radial cuts", "time t (s)",
+                          "hoop force, tension > 0 (N)", T, in->t, curves, N_CUTS));
+    tell(s, path, "the pontoon's hoop force against t");
+    return UK_OK;
+}
+
 static int roof_peaks(summary *s)
 {
     const uk_summary_input *in = s->in;
@@ -507,8 +585,20 @@ static int roof_peaks(summary *s)
     s->have_bonds = bonds && bonds->n > 0 && has_series(rd, UK_RESULTS_BOND_FORCES);
     s->have_seal = has_series(rd, UK_RESULTS_SEAL_FORCE_MAX);
     s->have_walls = has_series(rd, UK_RESULTS_WALL_CONTACTS) && has_series(rd, UK_RESULTS_WALL_FORCE_MAX);
-    double *pos = malloc(3 * P * sizeof *pos), *bf = malloc((s->have_bonds ? bonds->n : 1) * sizeof *bf);
-    UK_CHECK_GOTO(pos && bf, UK_ERR_NOMEM, "out of memory");
+    const size_t B = s->have_bonds ? bonds->n : 0;
+    double *pos = malloc(3 * P * sizeof *pos), *bf = malloc((B ? B : 1) * sizeof *bf), *hoop = NULL;
+    unsigned char *group = malloc(B ? B : 1), *use = malloc(B ? B : 1);
+    uk_hoop *cuts = NULL;
+    double angles[N_CUTS];
+    UK_CHECK_GOTO(pos && bf && group && use, UK_ERR_NOMEM, "out of memory");
+    for (size_t b = 0; b < B; b++) {
+        int pa = r->part[bonds->pairs[2 * b]] == UK_PART_PONTOON, pb = r->part[bonds->pairs[2 * b + 1]] == UK_PART_PONTOON;
+        group[b] = pa && pb ? GROUP_PONTOON : pa || pb ? GROUP_JOINT : GROUP_DECK;
+        use[b] = group[b] != GROUP_DECK; /* the ring: the pontoon's springs and its joints to the deck */
+        s->g_bonds[group[b]]++;
+    }
+    UK_CALL_GOTO(hoop_cuts(s, B, use, angles, &cuts));
+    if (cuts) UK_CHECK_GOTO(hoop = malloc(N_CUTS * (T ? T : 1) * sizeof *hoop), UK_ERR_NOMEM, "out of memory");
     /* the tilt: least squares dz = c0 + cx (x - xm) + cy (y - ym) over the particles (initial x, y) */
     double xm = 0, ym = 0, sxx = 0, sxy = 0, syy = 0;
     for (size_t i = 0; i < P; i++) {
@@ -543,6 +633,22 @@ static int roof_peaks(summary *s)
                 peak_max(&s->tension, bf[b], in->t[k]);
                 if (!s->compression.set || bf[b] < s->compression.value) s->compression_bond = b;
                 peak_min(&s->compression, bf[b], in->t[k]);
+                const int g = group[b];
+                if (!s->g_tension[g].set || bf[b] > s->g_tension[g].value) s->g_tension_bond[g] = b;
+                peak_max(&s->g_tension[g], bf[b], in->t[k]);
+                if (!s->g_compression[g].set || bf[b] < s->g_compression[g].value) s->g_compression_bond[g] = b;
+                peak_min(&s->g_compression[g], bf[b], in->t[k]);
+            }
+            if (cuts) {
+                double h[N_CUTS];
+                uk_hoop_eval(cuts, pos, bf, h);
+                for (int c = 0; c < N_CUTS; c++) {
+                    hoop[c * T + k] = h[c];
+                    if (!s->hoop_max.set || h[c] > s->hoop_max.value) s->hoop_max_deg = angles[c];
+                    peak_max(&s->hoop_max, h[c], in->t[k]);
+                    if (!s->hoop_min.set || h[c] < s->hoop_min.value) s->hoop_min_deg = angles[c];
+                    peak_min(&s->hoop_min, h[c], in->t[k]);
+                }
             }
         }
         if (s->have_seal) {
@@ -560,9 +666,14 @@ static int roof_peaks(summary *s)
         }
     }
     s->have_roof = 1;
+    if (cuts) UK_CALL_GOTO(hoop_write(s, angles, hoop));
 cleanup:
+    uk_hoop_destroy(&cuts);
     free(pos);
     free(bf);
+    free(group);
+    free(use);
+    free(hoop);
     return status;
 }
 
@@ -613,6 +724,28 @@ static double crest(const summary *s)
     double c = s->cl_max.set ? s->cl_max.value : -INFINITY;
     for (size_t i = 0; s->probe_max && i < s->in->n_probes; i++) c = fmax(c, s->probe_max[i].value);
     return c;
+}
+
+/* The midpoint of spring b at rest (m). */
+static void bond_midpoint(const summary *s, size_t b, int32_t pr[2], double mid[3])
+{
+    const int32_t *p = uk_h5io_reader_bonds(s->in->rd)->pairs + 2 * b;
+    const double *x0 = s->in->roof->positions + 3 * p[0], *x1 = s->in->roof->positions + 3 * p[1];
+    pr[0] = p[0];
+    pr[1] = p[1];
+    for (int d = 0; d < 3; d++) mid[d] = 0.5 * (x0[d] + x1[d]);
+}
+
+/* A spring's peak: value, time, the spring, its particles and its midpoint at rest. */
+static void json_bond_peak(const summary *s, FILE *f, const char *key, const peak *p, size_t b)
+{
+    char tail[256];
+    int32_t pr[2];
+    double mid[3];
+    bond_midpoint(s, b, pr, mid);
+    snprintf(tail, sizeof tail, ", \"bond\": %zu, \"particles\": [%d, %d], \"x\": %.10g, \"y\": %.10g, \"z\": %.10g",
+             b, (int)pr[0], (int)pr[1], mid[0], mid[1], mid[2]);
+    json_peak(f, key, p, tail);
 }
 
 static int write_json(const summary *s)
@@ -714,18 +847,37 @@ static int write_json(const summary *s)
         fputs(", ", f);
         json_peak(f, "tilt_rad", &s->tilt, NULL);
         if (s->have_bonds) {
-            const uk_h5io_bonds *b = uk_h5io_reader_bonds(in->rd);
-            const peak *pk[2] = {&s->tension, &s->compression};
-            size_t idx[2] = {s->tension_bond, s->compression_bond};
-            for (int q = 0; q < 2; q++) {
-                const int32_t *pr = b->pairs + 2 * idx[q];
-                const double *x0 = in->roof->positions + 3 * pr[0], *x1 = in->roof->positions + 3 * pr[1];
-                snprintf(tail, sizeof tail, ", \"bond\": %zu, \"particles\": [%d, %d], \"x\": %.10g, \"y\": %.10g, "
-                         "\"z\": %.10g", idx[q], (int)pr[0], (int)pr[1], 0.5 * (x0[0] + x1[0]), 0.5 * (x0[1] + x1[1]),
-                         0.5 * (x0[2] + x1[2]));
+            fputs(", ", f);
+            json_bond_peak(s, f, "bond_tension", &s->tension, s->tension_bond);
+            fputs(", ", f);
+            json_bond_peak(s, f, "bond_compression", &s->compression, s->compression_bond);
+            fputs(",\n    \"bonds\": {", f);
+            for (int g = 0, first = 1; g < N_GROUPS; g++) {
+                if (!s->g_bonds[g]) continue;
+                fprintf(f, "%s\n      \"%s\": {\"springs\": %zu, ", first ? "" : ",", group_key[g], s->g_bonds[g]);
+                json_bond_peak(s, f, "tension", &s->g_tension[g], s->g_tension_bond[g]);
                 fputs(", ", f);
-                json_peak(f, q ? "bond_compression" : "bond_tension", pk[q], tail);
+                json_bond_peak(s, f, "compression", &s->g_compression[g], s->g_compression_bond[g]);
+                fputs("}", f);
+                first = 0;
             }
+            fputs("}", f);
+        }
+        fputs(",\n    \"hoop\": ", f);
+        if (s->have_hoop) {
+            fputs("{\"file\": \"roof_hoop_forces.csv\", \"cuts_deg\": [", f);
+            for (int q = 0; q < N_CUTS; q++) fprintf(f, "%s%g", q ? ", " : "", 360.0 * q / N_CUTS);
+            fputs("], ", f);
+            snprintf(tail, sizeof tail, ", \"angle_deg\": %g", s->hoop_max_deg);
+            json_peak(f, "max", &s->hoop_max, tail);
+            fputs(", ", f);
+            snprintf(tail, sizeof tail, ", \"angle_deg\": %g", s->hoop_min_deg);
+            json_peak(f, "min", &s->hoop_min, tail);
+            fputs("}", f);
+        } else {
+            fputs("{\"file\": null, \"absent\": ", f);
+            json_string(f, s->hoop_absent);
+            fputs("}", f);
         }
         if (s->have_seal) {
             fputs(", ", f);
@@ -749,6 +901,17 @@ static void md_peak(FILE *f, const char *what, const peak *p, const char *unit, 
 {
     if (!p->set) return;
     fprintf(f, "| %s | %.6g %s | %.4g s | %s |\n", what, p->value, unit, p->time, extra ? extra : "");
+}
+
+static void md_bond_peak(const summary *s, FILE *f, const char *what, const peak *p, size_t b)
+{
+    char where[160];
+    int32_t pr[2];
+    double mid[3];
+    bond_midpoint(s, b, pr, mid);
+    snprintf(where, sizeof where, "spring %zu, particles %d-%d, midpoint (%.4g, %.4g, %.4g) m", b, (int)pr[0], (int)pr[1],
+             mid[0], mid[1], mid[2]);
+    md_peak(f, what, p, "N", where);
 }
 
 static int write_md(const summary *s)
@@ -822,17 +985,31 @@ static int write_md(const summary *s)
         md_peak(f, "sway (mean horizontal displacement)", &s->sway, "m", "");
         md_peak(f, "pitch (tilt of the fitted plane)", &s->tilt, "rad", "");
         if (s->have_bonds) {
-            snprintf(where, sizeof where, "bond %zu", s->tension_bond);
-            md_peak(f, "bond tension", &s->tension, "N", where);
-            snprintf(where, sizeof where, "bond %zu", s->compression_bond);
-            md_peak(f, "bond compression", &s->compression, "N", where);
+            md_bond_peak(s, f, "bond tension (any spring)", &s->tension, s->tension_bond);
+            md_bond_peak(s, f, "bond compression (any spring)", &s->compression, s->compression_bond);
+            for (int g = 0; g < N_GROUPS; g++) {
+                if (!s->g_bonds[g]) continue;
+                char what[96];
+                snprintf(what, sizeof what, "bond tension, %s (%zu springs)", group_name[g], s->g_bonds[g]);
+                md_bond_peak(s, f, what, &s->g_tension[g], s->g_tension_bond[g]);
+                snprintf(what, sizeof what, "bond compression, %s", group_name[g]);
+                md_bond_peak(s, f, what, &s->g_compression[g], s->g_compression_bond[g]);
+            }
+        }
+        if (s->have_hoop) {
+            snprintf(where, sizeof where, "cut at %g deg", s->hoop_max_deg);
+            md_peak(f, "pontoon hoop force, largest", &s->hoop_max, "N", where);
+            snprintf(where, sizeof where, "cut at %g deg", s->hoop_min_deg);
+            md_peak(f, "pontoon hoop force, smallest", &s->hoop_min, "N", where);
         }
         if (s->have_seal) md_peak(f, "seal force (one particle)", &s->seal, "N", "");
         if (s->have_walls) {
             snprintf(where, sizeof where, "%zu rises of the recorded contact count", s->contact_rises);
             md_peak(f, "roof-wall contact force", &s->wall_force, "N", where);
         }
+        if (!s->have_hoop) fprintf(f, "\nNo pontoon hoop force: %s.\n", s->hoop_absent);
         fputs("\n![roof displacement](roof_displacement.png)\n", f);
+        if (s->have_hoop && in->records >= 2) fputs("![pontoon hoop force](roof_hoop_forces.png)\n", f);
     }
     UK_CALL(uk_fs_tmp_commit(path, f, tmp));
     tell(s, path, "the same with the plots");
