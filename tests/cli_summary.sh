@@ -161,9 +161,112 @@ k, h, g = 1.841183781 / 0.5, 0.5, 9.81
 bare = 2 * math.pi / math.sqrt(g * k * math.tanh(k * h))
 assert p["T"][0] > 1.05 * bare, (p["T"][0], bare)
 assert abs(p["T"][0] - p["T1_limp_roof"]) < 0.01 * p["T1_limp_roof"], (p["T"][0], p["T1_limp_roof"])
+# a plate roof is all deck: one spring group, the same peaks; no pontoon, no hoop force
+assert list(r["bonds"]) == ["deck"] and r["bonds"]["deck"]["springs"] == B, r["bonds"]
+assert r["bonds"]["deck"]["tension"] == r["bond_tension"] and r["bonds"]["deck"]["compression"] == r["bond_compression"]
+assert r["hoop"] == {"file": None, "absent": "the roof has no pontoon"}, r["hoop"]
 print("ok")
 PY
 check 'grep -q "^ok" "$tmp/py.log"' "roof summary fields"
+check '[ ! -e "$tmp/c/roof_hoop_forces.csv" ] && grep -q "Pontoon hoop force: none (the roof has no pontoon)" "$tmp/c/summary.md"' \
+  "a plate roof: no hoop force, and the summary says why"
+
+# a single-deck roof (pontoon ring of 2 layers, square lattice) for 0.1 s: the spring groups'
+# peaks against /results/bond_forces split by /roof/part, and the hoop force through the
+# 8 cuts recomputed here from the results file's own records (docs/post.md, "Roof")
+sed -e 's/^  end: .*/  end: 0.1/' -e 's/^  interval: .*/  interval: 0.01/' scenes/light-single-deck.yaml > "$tmp/deck.yaml"
+"$bin/ukiyane-mesh" "$tmp/deck.yaml" -o "$tmp/d/mesh.h5" -q 2> "$tmp/err" || bad "deck mesh: $(cat "$tmp/err")"
+"$bin/ukiyane-solve" run "$tmp/d/mesh.h5" -o "$tmp/d/results.h5" -q 2> "$tmp/err" || bad "deck solve: $(cat "$tmp/err")"
+"$bin/ukiyane-post" "$tmp/d/results.h5" --out "$tmp/d" > "$tmp/d/post.log" 2> "$tmp/err" || bad "deck post: $(cat "$tmp/err")"
+for d in /results/bond_forces /results/roof_positions /results/time /roof/part /roof/positions /roof/bonds/pairs; do
+  h5dump -m %.17g -d "$d" -y -w 0 -o "$tmp/d/$(echo "${d#/}" | tr / _).txt" "$tmp/d/results.h5" > /dev/null 2>&1 \
+    || bad "h5dump $d"
+done
+check 'grep -q "roof_hoop_forces.png" "$tmp/d/post.log" && grep -q "roof_hoop_forces.png" "$tmp/d/summary.md"' \
+  "the hoop force is plotted and shown"
+/usr/bin/python3 - "$tmp/d" > "$tmp/py.log" 2>&1 <<'PY' || bad "hoop checks: $(cat "$tmp/py.log")"
+import csv, json, math, re, sys
+d = sys.argv[1]
+def numbers(name):
+    return [float(x) for x in re.findall(r"[-+0-9.eE]+", open(d + "/" + name + ".txt").read())]
+t, bf, rp = numbers("results_time"), numbers("results_bond_forces"), numbers("results_roof_positions")
+part, x0, pairs = [int(v) for v in numbers("roof_part")], numbers("roof_positions"), [int(v) for v in numbers("roof_bonds_pairs")]
+T, P, B = len(t), len(part), len(pairs) // 2
+assert len(bf) == T * B and len(rp) == 3 * T * P
+s = json.load(open(d + "/summary.json"))
+r = s["roof"]
+def same(a, b):  # the summary and the CSV print 10 digits
+    return abs(a - b) <= 1e-9 * abs(b) + 1e-12
+# the groups: both particles deck (part 0), both pontoon (1), one of each (the joint)
+group = ["pontoon" if part[a] == 1 and part[b] == 1 else "deck_pontoon_joint" if 1 in (part[a], part[b]) else "deck"
+         for a, b in zip(pairs[0::2], pairs[1::2])]
+for g in ("deck", "pontoon", "deck_pontoon_joint"):
+    idx = [j for j in range(B) if group[j] == g]
+    assert r["bonds"][g]["springs"] == len(idx) > 0, (g, r["bonds"][g])
+    vals = [bf[k * B + j] for k in range(T) for j in idx]
+    assert same(r["bonds"][g]["tension"]["value"], max(vals)), (g, r["bonds"][g]["tension"], max(vals))
+    assert same(r["bonds"][g]["compression"]["value"], min(vals)), (g, r["bonds"][g]["compression"], min(vals))
+    j = r["bonds"][g]["tension"]["bond"]
+    assert group[j] == g and r["bonds"][g]["tension"]["particles"] == pairs[2 * j:2 * j + 2]
+# the hoop force: springs with a pontoon particle that cross the half-plane at theta (at rest),
+# their normal force projected on e_theta along the spring's direction at the record
+def hoop(k, th):
+    et, er, total = (-math.sin(th), math.cos(th)), (math.cos(th), math.sin(th)), 0.0
+    for j in range(B):
+        a, b = pairs[2 * j], pairs[2 * j + 1]
+        if group[j] == "deck":
+            continue
+        sa = x0[3 * a] * et[0] + x0[3 * a + 1] * et[1]
+        sb = x0[3 * b] * et[0] + x0[3 * b + 1] * et[1]
+        if (sa >= 0) == (sb >= 0):
+            continue
+        f = sa / (sa - sb)
+        if (x0[3 * a] + f * (x0[3 * b] - x0[3 * a])) * er[0] + (x0[3 * a + 1] + f * (x0[3 * b + 1] - x0[3 * a + 1])) * er[1] <= 0:
+            continue
+        pa, pb = rp[3 * (k * P + a):3 * (k * P + a) + 3], rp[3 * (k * P + b):3 * (k * P + b) + 3]
+        dv = [pb[i] - pa[i] for i in range(3)]
+        total += bf[k * B + j] * (dv[0] * et[0] + dv[1] * et[1]) / math.sqrt(sum(v * v for v in dv)) * (1 if sb >= 0 else -1)
+    return total
+rows = list(csv.reader(open(d + "/roof_hoop_forces.csv")))
+assert rows[0] == ["t (s)"] + ["hoop_%ddeg (N)" % a for a in range(0, 360, 45)], rows[0]
+assert len(rows) == T + 1
+scale = max(abs(float(v)) for row in rows[1:] for v in row[1:])
+for k in range(T):
+    for c in range(8):
+        want = hoop(k, math.radians(45 * c))
+        assert abs(float(rows[k + 1][1 + c]) - want) <= 1e-9 * scale, (k, c, rows[k + 1][1 + c], want)
+h = r["hoop"]
+vals = [(float(row[1 + c]), float(row[0]), 45 * c) for row in rows[1:] for c in range(8)]
+hi, lo = max(vals), min(vals)
+assert h["file"] == "roof_hoop_forces.csv" and h["cuts_deg"] == list(range(0, 360, 45))
+assert h["max"]["value"] == hi[0] and h["max"]["time"] == hi[1] and h["max"]["angle_deg"] == hi[2], (h["max"], hi)
+assert h["min"]["value"] == lo[0] and h["min"]["time"] == lo[1] and h["min"]["angle_deg"] == lo[2], (h["min"], lo)
+print("ok")
+print("hoop force at rest %s N" % ", ".join(rows[1][1:]))
+PY
+check 'grep -q "^ok" "$tmp/py.log"' "spring groups and hoop force"
+grep "^hoop" "$tmp/py.log"
+
+# a box tank's single deck: no ring, the summary says so and writes no hoop file
+sed -e 's/^  end: .*/  end: 0.02/' -e 's/^  interval: .*/  interval: 0.01/' -e "s#file: records/#file: $PWD/scenes/records/#" \
+  scenes/slab-single-deck.yaml > "$tmp/slab.yaml"
+"$bin/ukiyane-mesh" "$tmp/slab.yaml" -o "$tmp/s/mesh.h5" -q 2> "$tmp/err" || bad "slab mesh: $(cat "$tmp/err")"
+"$bin/ukiyane-solve" run "$tmp/s/mesh.h5" -o "$tmp/s/results.h5" -q 2> "$tmp/err" || bad "slab solve: $(cat "$tmp/err")"
+"$bin/ukiyane-post" "$tmp/s/results.h5" --out "$tmp/s" -q 2> "$tmp/err" || bad "slab post: $(cat "$tmp/err")"
+check '[ ! -e "$tmp/s/roof_hoop_forces.csv" ] && grep -q "Pontoon hoop force: none (not a cylinder tank" "$tmp/s/summary.md" &&
+       grep -q "\"absent\": \"not a cylinder tank" "$tmp/s/summary.json"' "a box tank: no hoop force, and the summary says why"
+
+# a .geo tank (no radius in the scene): profiles.png from the surface's extent in the mesh, also at --times
+sed -e 's/^  end: .*/  end: 0.2/' -e 's/^  interval: .*/  interval: 0.05/' -e 's/^  size: .*/  size: 0.1/' \
+    -e "s#geo: ../geometries/#geo: $PWD/geometries/#" scenes/baffled.yaml > "$tmp/geo.yaml"
+"$bin/ukiyane-mesh" "$tmp/geo.yaml" -o "$tmp/g/mesh.h5" -q 2> "$tmp/err" || bad "geo mesh: $(cat "$tmp/err")"
+"$bin/ukiyane-solve" run "$tmp/g/mesh.h5" -o "$tmp/g/results.h5" -q 2> "$tmp/err" || bad "geo solve: $(cat "$tmp/err")"
+"$bin/ukiyane-post" "$tmp/g/results.h5" --out "$tmp/g" > "$tmp/g/post.log" 2> "$tmp/err" || bad "geo post: $(cat "$tmp/err")"
+check 'grep -q "profiles.png (surface at 4 times)" "$tmp/g/post.log" &&
+       [ "$(head -c 4 "$tmp/g/profiles.png" | od -An -c | tr -d " ")" = "211PNG" ]' "a .geo tank gets profiles.png"
+"$bin/ukiyane-post" "$tmp/g/results.h5" --out "$tmp/g2" --times 0.05,0.125 > "$tmp/g/post2.log" 2> "$tmp/err" \
+  || bad "geo post --times: $(cat "$tmp/err")"
+check 'grep -q "profiles.png (surface at 2 times)" "$tmp/g/post2.log"' "a .geo tank's profiles at --times"
 
 # no time.step (the plan chooses it): the spectra on a grid from the run's own step
 sed -e 's/^  end: .*/  end: 1.0/' -e '/^  step: /d' "$tmp/liquid.yaml" > "$tmp/nostep.yaml"

@@ -423,6 +423,46 @@ static void test_probes_cylinder_wall(void **state)
     uk_scene_destroy(&s);
 }
 
+/* The profile line (uk_series_probes_centroid, _line): on the box's surface
+ * moved to be centred at (0.3, -0.1), the centroid is that point and the line
+ * through it spans the box's length, x in [-0.2, 0.8], to round-off (1e-12 m);
+ * a line beside the surface is an error.  On the cylinder's chordal polygon
+ * the line y = 0.3 spans x = +-sqrt(R^2 - 0.3^2) less at most the chord's
+ * sag h^2 / (8 R) (h <= 0.12 m: 3.6e-3 m). */
+static void test_profile_line(void **state)
+{
+    (void)state;
+    uk_scene *s = scene_of(box_text);
+    uk_mesh *m = box_mesh(s);
+    for (size_t v = 0; v < m->n_nodes; v++) {
+        m->nodes[3 * v] += 0.3;
+        m->nodes[3 * v + 1] -= 0.1;
+    }
+    uk_series_probes *p = NULL;
+    assert_int_equal(uk_series_probes_create(m, 0, NULL, NULL, &p), UK_OK);
+    double cx, cy, lo, hi;
+    uk_series_probes_centroid(p, m->nodes, &cx, &cy);
+    assert_true(fabs(cx - 0.3) <= 1e-12 && fabs(cy + 0.1) <= 1e-12);
+    assert_int_equal(uk_series_probes_line(p, m->nodes, cy, &lo, &hi), UK_OK);
+    assert_true(fabs(lo + 0.2) <= 1e-12 && fabs(hi - 0.8) <= 1e-12);
+    assert_int_equal(uk_series_probes_line(p, m->nodes, 0.15, &lo, &hi), UK_ERR_INPUT);
+    assert_non_null(strstr(uk_error_message(), "misses the liquid surface"));
+    uk_series_probes_destroy(&p);
+    uk_mesh_destroy(&m);
+    uk_scene_destroy(&s);
+
+    s = scene_of("tank: {shape: cylinder, radius: 0.5, liquid_depth: 0.3, height: 0.5}\n"
+                 "mesh: {size: 0.12}\ntime: {end: 1.0}\n");
+    m = mesh_of(s, NULL);
+    assert_int_equal(uk_series_probes_create(m, 0, NULL, NULL, &p), UK_OK);
+    const double half = sqrt(0.25 - 0.09), sag = 0.12 * 0.12 / (8 * 0.5);
+    assert_int_equal(uk_series_probes_line(p, m->nodes, 0.3, &lo, &hi), UK_OK);
+    assert_true(hi <= half + 1e-12 && hi >= half - sag && lo >= -half - 1e-12 && lo <= -half + sag);
+    uk_series_probes_destroy(&p);
+    uk_mesh_destroy(&m);
+    uk_scene_destroy(&s);
+}
+
 static void test_track_nearest(void **state)
 {
     (void)state;
@@ -872,6 +912,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_probes_box),
         cmocka_unit_test(test_probes_cylinder_wall),
+        cmocka_unit_test(test_profile_line),
         cmocka_unit_test(test_track_nearest),
         cmocka_unit_test(test_plot),
         cmocka_unit_test(test_post_box_results),
