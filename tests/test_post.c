@@ -449,6 +449,19 @@ static void test_profile_line(void **state)
     assert_non_null(strstr(uk_error_message(), "misses the liquid surface"));
     uk_series_probes_destroy(&p);
     uk_mesh_destroy(&m);
+    /* a strip of the surface taken out (centroids at x in 0.1 .. 0.25 m): two pieces, the
+     * longer one from the wall at x = -0.5 to the strip's edge (>= 0.1 - 0.1, the element size) */
+    m = box_mesh(s);
+    for (size_t t = 0; t < m->n_tris; t++) {
+        double xc = 0.0;
+        for (int k = 0; k < 3; k++) xc += m->nodes[3 * m->tris[3 * t + k]] / 3.0;
+        if (m->tags[t] == UK_TAG_SURFACE && xc > 0.1 && xc < 0.25) m->tags[t] = UK_TAG_WALL;
+    }
+    assert_int_equal(uk_series_probes_create(m, 0, NULL, NULL, &p), UK_OK);
+    assert_int_equal(uk_series_probes_line(p, m->nodes, 0.05, &lo, &hi), UK_OK);
+    assert_true(fabs(lo + 0.5) <= 1e-12 && hi >= 0.0 && hi <= 0.25);
+    uk_series_probes_destroy(&p);
+    uk_mesh_destroy(&m);
     uk_scene_destroy(&s);
 
     s = scene_of("tank: {shape: cylinder, radius: 0.5, liquid_depth: 0.3, height: 0.5}\n"

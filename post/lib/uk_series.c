@@ -339,25 +339,46 @@ void uk_series_probes_centroid(const uk_series_probes *p, const double *nodes, d
     *y = sa > 0.0 ? sy / sa : 0.0;
 }
 
+static int cmp_interval(const void *a, const void *b)
+{
+    const double *x = a, *y = b;
+    return x[0] < y[0] ? -1 : x[0] > y[0];
+}
+
 int uk_series_probes_line(const uk_series_probes *p, const double *nodes, double y0, double *x_min, double *x_max)
 {
-    double lo = INFINITY, hi = -INFINITY;
-    for (size_t t = 0; t < p->n_tris; t++)
+    /* each triangle's crossing [lo, hi], merged where they overlap or touch; the longest piece */
+    double *iv = malloc((p->n_tris ? p->n_tris : 1) * 2 * sizeof *iv);
+    UK_CHECK(iv, UK_ERR_NOMEM, "out of memory");
+    size_t n = 0;
+    for (size_t t = 0; t < p->n_tris; t++) {
+        double lo = INFINITY, hi = -INFINITY;
         for (int k = 0; k < 3; k++) {
             const double *a = nodes + 3 * p->tris[3 * t + k], *b = nodes + 3 * p->tris[3 * t + (k + 1) % 3];
             if ((a[1] - y0) * (b[1] - y0) > 0.0) continue; /* the edge lies on one side */
-            double x0, x1;
-            if (a[1] == b[1]) { /* along the line */
-                x0 = a[0];
-                x1 = b[0];
-            } else {
-                x0 = x1 = a[0] + (y0 - a[1]) / (b[1] - a[1]) * (b[0] - a[0]);
-            }
+            double x0 = a[0], x1 = b[0];                   /* an edge along the line */
+            if (a[1] != b[1]) x0 = x1 = a[0] + (y0 - a[1]) / (b[1] - a[1]) * (b[0] - a[0]);
             lo = fmin(lo, fmin(x0, x1));
             hi = fmax(hi, fmax(x0, x1));
         }
-    UK_CHECK(lo < hi, UK_ERR_INPUT, "the line y = %g m misses the liquid surface", y0);
-    *x_min = lo;
-    *x_max = hi;
+        if (lo <= hi) {
+            iv[2 * n] = lo;
+            iv[2 * n + 1] = hi;
+            n++;
+        }
+    }
+    qsort(iv, n, 2 * sizeof *iv, cmp_interval);
+    double best_lo = 0.0, best_hi = 0.0;
+    for (size_t i = 0; i < n;) {
+        double lo = iv[2 * i], hi = iv[2 * i + 1];
+        size_t j = i + 1;
+        for (; j < n && iv[2 * j] <= hi + 1e-12 * (fabs(hi) + 1.0); j++) hi = fmax(hi, iv[2 * j + 1]);
+        if (hi - lo > best_hi - best_lo) best_lo = lo, best_hi = hi;
+        i = j;
+    }
+    free(iv);
+    UK_CHECK(best_lo < best_hi, UK_ERR_INPUT, "the line y = %g m misses the liquid surface", y0);
+    *x_min = best_lo;
+    *x_max = best_hi;
     return UK_OK;
 }

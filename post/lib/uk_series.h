@@ -59,10 +59,10 @@ size_t uk_series_probes_searches(const uk_series_probes *probes);
 
 /* The probes' surface (its triangles, at node positions nodes[n_nodes][3],
  * m) seen from above: its area-weighted centroid (x, y), and the x range of
- * its intersection with the line y = y0 (the smallest and largest x of the
- * triangles' crossings, so the ends lie on the surface's edge; a surface
- * that the line crosses in several pieces gets the range of all of them).
- * UK_ERR_INPUT when the line misses the surface. */
+ * its intersection with the line y = y0: the triangles' crossings joined
+ * where they touch, so the ends lie on the surface's edge; of several pieces
+ * (a surface round a central column) the longest.  UK_ERR_INPUT when the
+ * line misses the surface. */
 void uk_series_probes_centroid(const uk_series_probes *probes, const double *nodes, double *x, double *y);
 int uk_series_probes_line(const uk_series_probes *probes, const double *nodes, double y0, double *x_min,
                           double *x_max);

@@ -518,11 +518,11 @@ static int hoop_cuts(summary *s, size_t n_bonds, const unsigned char *use, doubl
     *out = NULL;
     for (int c = 0; c < N_CUTS; c++) angles[c] = 360.0 * c / N_CUTS;
     if (in->scene->tank.shape != UK_TANK_CYLINDER) {
-        s->hoop_absent = "not a cylinder tank: the roof has no ring pontoon";
+        s->hoop_absent = "not a cylinder tank, so no ring pontoon";
         return UK_OK;
     }
     if (!s->have_bonds || s->g_bonds[GROUP_PONTOON] + s->g_bonds[GROUP_JOINT] == 0) {
-        s->hoop_absent = s->have_bonds ? "the roof has no pontoon springs" : "the results file has no bond_forces";
+        s->hoop_absent = s->have_bonds ? "the roof has no pontoon" : "the results file has no bond_forces";
         return UK_OK;
     }
     uk_hoop *h = NULL;
@@ -985,14 +985,14 @@ static int write_md(const summary *s)
         md_peak(f, "sway (mean horizontal displacement)", &s->sway, "m", "");
         md_peak(f, "pitch (tilt of the fitted plane)", &s->tilt, "rad", "");
         if (s->have_bonds) {
-            md_bond_peak(s, f, "bond tension (any spring)", &s->tension, s->tension_bond);
-            md_bond_peak(s, f, "bond compression (any spring)", &s->compression, s->compression_bond);
+            md_bond_peak(s, f, "bond force, largest (tension > 0), any spring", &s->tension, s->tension_bond);
+            md_bond_peak(s, f, "bond force, smallest (compression < 0), any spring", &s->compression, s->compression_bond);
             for (int g = 0; g < N_GROUPS; g++) {
                 if (!s->g_bonds[g]) continue;
                 char what[96];
-                snprintf(what, sizeof what, "bond tension, %s (%zu springs)", group_name[g], s->g_bonds[g]);
+                snprintf(what, sizeof what, "bond force, largest, %s (%zu springs)", group_name[g], s->g_bonds[g]);
                 md_bond_peak(s, f, what, &s->g_tension[g], s->g_tension_bond[g]);
-                snprintf(what, sizeof what, "bond compression, %s", group_name[g]);
+                snprintf(what, sizeof what, "bond force, smallest, %s", group_name[g]);
                 md_bond_peak(s, f, what, &s->g_compression[g], s->g_compression_bond[g]);
             }
         }
@@ -1007,7 +1007,7 @@ static int write_md(const summary *s)
             snprintf(where, sizeof where, "%zu rises of the recorded contact count", s->contact_rises);
             md_peak(f, "roof-wall contact force", &s->wall_force, "N", where);
         }
-        if (!s->have_hoop) fprintf(f, "\nNo pontoon hoop force: %s.\n", s->hoop_absent);
+        if (!s->have_hoop) fprintf(f, "\nPontoon hoop force: none (%s).\n", s->hoop_absent);
         fputs("\n![roof displacement](roof_displacement.png)\n", f);
         if (s->have_hoop && in->records >= 2) fputs("![pontoon hoop force](roof_hoop_forces.png)\n", f);
     }
