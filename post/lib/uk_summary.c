@@ -1,4 +1,5 @@
 #include "uk_summary.h"
+#include "uk_summary_impl.h"
 
 #include <math.h>
 #include <stdarg.h>
@@ -10,7 +11,6 @@
 #include "uk_error.h"
 #include "uk_excite.h"
 #include "uk_fs.h"
-#include "uk_hoop.h"
 #include "uk_loads.h"
 #include "uk_plot.h"
 #include "uk_results.h"
@@ -19,32 +19,11 @@
 #include "uk_surface.h"
 #include "uk_theory.h"
 
-#define PATH_LEN 4096
 enum { N_FREQ = 6, N_PERIODS = 200, N_COMP = 2, N_ZETA = 2 };
 static const double ZETAS[N_ZETA] = {0.005, 0.01}; /* the spectra's damping ratios */
 #define T_MIN 0.1                                  /* s, the spectra's period range */
 #define T_MAX 20.0
 #define API_SA_DAMPING 0.005 /* API 650 E.4.6.1 and EN 1998-4 A.3.2: the convective response at 0.5 % */
-/* The roof's spring groups by the parts of their two particles (docs/post.md, "Roof"). */
-enum { GROUP_DECK = 0, GROUP_PONTOON = 1, GROUP_JOINT = 2, N_GROUPS = 3 };
-static const char *const group_key[N_GROUPS] = {"deck", "pontoon", "deck_pontoon_joint"};
-static const char *const group_name[N_GROUPS] = {"deck", "pontoon", "deck-pontoon joint"};
-enum { N_CUTS = 8 }; /* the hoop force's radial cuts, every 45 deg from the x axis */
-
-typedef struct {
-    double value, time;
-    int set;
-} peak;
-
-static void peak_max(peak *p, double v, double t)
-{
-    if (!p->set || v > p->value) *p = (peak){v, t, 1};
-}
-
-static void peak_min(peak *p, double v, double t)
-{
-    if (!p->set || v < p->value) *p = (peak){v, t, 1};
-}
 
 typedef struct {
     const uk_summary_input *in;
@@ -52,10 +31,10 @@ typedef struct {
     uk_note_fn notify;
     void *ctx;
     /* probes: max and min of each column */
-    peak *probe_max, *probe_min;
+    uk_peak *probe_max, *probe_min;
     /* the wall contact line */
     size_t n_contact;
-    peak cl_max, cl_min;
+    uk_peak cl_max, cl_min;
     size_t cl_max_node, cl_min_node;
     /* periods */
     size_t n_freq;
@@ -74,21 +53,11 @@ typedef struct {
     double sim_peak, ks, tc, af, delta_s, sa_t1, d_ec8, zeta1, sv_t1, d_linear, coef_linear;
     /* loads */
     int have_loads, have_theory_shear;
-    peak shear, moment, moment_wall, shear_theory;
-    /* roof */
-    int have_roof, have_bonds, have_seal, have_walls;
-    peak heave, sway, tilt, tension, compression, seal, wall_force;
-    size_t tension_bond, compression_bond, contact_rises;
-    peak g_tension[N_GROUPS], g_compression[N_GROUPS]; /* by spring group */
-    size_t g_tension_bond[N_GROUPS], g_compression_bond[N_GROUPS], g_bonds[N_GROUPS];
-    /* the pontoon's hoop force: have_hoop, or hoop_absent says why not */
-    int have_hoop;
-    const char *hoop_absent;
-    peak hoop_max, hoop_min;
-    double hoop_max_deg, hoop_min_deg;
+    uk_peak shear, moment, moment_wall, shear_theory;
+    uk_summary_roof roof;
 } summary;
 
-static int has_series(const uk_h5io_reader *rd, const char *name)
+int uk_summary_has_series(const uk_h5io_reader *rd, const char *name)
 {
     for (size_t i = 0; i < uk_h5io_reader_series_count(rd); i++)
         if (strcmp(uk_h5io_reader_series_name(rd, i), name) == 0) return 1;
@@ -125,7 +94,7 @@ static int wave_peaks(summary *s)
                 peak_min(&s->probe_min[i], in->probes[i * T + k], in->t[k]);
             }
     }
-    if (!has_series(in->rd, UK_RESULTS_ETA)) return UK_OK;
+    if (!uk_summary_has_series(in->rd, UK_RESULTS_ETA)) return UK_OK;
     /* contact line: nodes of a surface triangle that are also nodes of a wall triangle */
     UK_CHECK_GOTO((mark = calloc(N ? N : 1, 1)) && (cl = malloc((N ? N : 1) * sizeof *cl)) &&
                       (eta = malloc((N ? N : 1) * sizeof *eta)),
@@ -141,11 +110,8 @@ static int wave_peaks(summary *s)
     for (size_t k = 0; k < T && s->n_contact; k++) {
         UK_CALL_GOTO(uk_h5io_reader_read(in->rd, UK_RESULTS_ETA, k, eta, N));
         for (size_t i = 0; i < s->n_contact; i++) {
-            double v = eta[cl[i]];
-            if (!s->cl_max.set || v > s->cl_max.value) s->cl_max_node = cl[i];
-            peak_max(&s->cl_max, v, in->t[k]);
-            if (!s->cl_min.set || v < s->cl_min.value) s->cl_min_node = cl[i];
-            peak_min(&s->cl_min, v, in->t[k]);
+            peak_max_at(&s->cl_max, &s->cl_max_node, cl[i], eta[cl[i]], in->t[k]);
+            peak_min_at(&s->cl_min, &s->cl_min_node, cl[i], eta[cl[i]], in->t[k]);
         }
     }
 cleanup:
@@ -444,7 +410,7 @@ static int loads(summary *s)
 {
     const uk_summary_input *in = s->in;
     const uk_scene *sc = in->scene;
-    if (!has_series(in->rd, UK_RESULTS_PRESSURE) || !uk_results_has_nodes(in->rd)) return UK_OK;
+    if (!uk_summary_has_series(in->rd, UK_RESULTS_PRESSURE) || !uk_results_has_nodes(in->rd)) return UK_OK;
     int status = UK_OK;
     size_t T = in->records, N = in->mesh->n_nodes;
     double *nodes = NULL, *p = NULL, *pd = NULL, *data = NULL, *theory = NULL;
@@ -506,178 +472,11 @@ cleanup:
     return status;
 }
 
-/* ---- the roof ------------------------------------------------------------------------------------ */
-
-/* The radial cuts of a ring pontoon (uk_hoop): a cylinder tank whose springs
- * with a pontoon particle (use: on a square lattice the pontoon's staircase
- * ring closes through deck particles at its diagonal corners) cross every
- * cut.  *out stays NULL, with hoop_absent saying why, when there is no ring. */
-static int hoop_cuts(summary *s, size_t n_bonds, const unsigned char *use, double angles[N_CUTS], uk_hoop **out)
-{
-    const uk_summary_input *in = s->in;
-    *out = NULL;
-    for (int c = 0; c < N_CUTS; c++) angles[c] = 360.0 * c / N_CUTS;
-    if (in->scene->tank.shape != UK_TANK_CYLINDER) {
-        s->hoop_absent = "not a cylinder tank, so no ring pontoon";
-        return UK_OK;
-    }
-    if (!s->have_bonds || s->g_bonds[GROUP_PONTOON] + s->g_bonds[GROUP_JOINT] == 0) {
-        s->hoop_absent = s->have_bonds ? "the roof has no pontoon" : "the results file has no bond_forces";
-        return UK_OK;
-    }
-    uk_hoop *h = NULL;
-    UK_CALL(uk_hoop_create(n_bonds, uk_h5io_reader_bonds(in->rd)->pairs, use, in->roof->positions, N_CUTS, angles, &h));
-    for (int c = 0; c < N_CUTS; c++)
-        if (uk_hoop_crossings(h, (size_t)c) == 0) {
-            uk_hoop_destroy(&h);
-            s->hoop_absent = "the pontoon's springs do not close a ring around the tank's axis";
-            /* (a cut that no spring with a pontoon particle crosses) */
-            return UK_OK;
-        }
-    *out = h;
-    return UK_OK;
-}
-
-/* OUT/roof_hoop_forces.csv and .png: the hoop force hoop[N_CUTS][records] at each cut. */
-static int hoop_write(summary *s, const double angles[N_CUTS], const double *hoop)
-{
-    const uk_summary_input *in = s->in;
-    const size_t T = in->records;
-    char labels[N_CUTS][32], path[PATH_LEN];
-    const char *names[1 + N_CUTS], *units[1 + N_CUTS];
-    const double *cols[1 + N_CUTS];
-    names[0] = "t";
-    units[0] = "s";
-    cols[0] = in->t;
-    for (int c = 0; c < N_CUTS; c++) {
-        snprintf(labels[c], sizeof labels[c], "hoop_%gdeg", angles[c]);
-        names[1 + c] = labels[c];
-        units[1 + c] = "N";
-        cols[1 + c] = hoop + c * T;
-    }
-    snprintf(path, sizeof path, "%s/roof_hoop_forces.csv", s->dir);
-    UK_CALL(uk_csv_write(path, 1 + N_CUTS, names, units, T, cols));
-    tell(s, path, "the pontoon's hoop force (N) through %d radial cuts, %zu records", N_CUTS, T);
-    s->have_hoop = 1;
-    if (T < 2) return UK_OK;
-    uk_plot_curve curves[N_CUTS];
-    char legend[N_CUTS][32];
-    for (int c = 0; c < N_CUTS; c++) {
-        snprintf(legend[c], sizeof legend[c], "cut at %g deg", angles[c]);
-        curves[c] = (uk_plot_curve){legend[c], hoop + c * T, c, 0};
-    }
-    snprintf(path, sizeof path, "%s/roof_hoop_forces.png", s->dir);
-    UK_CALL(uk_plot_lines(path, 1200, 700, "Pontoon hoop force through radial cuts", "time t (s)",
-                          "hoop force, tension > 0 (N)", T, in->t, curves, N_CUTS));
-    tell(s, path, "the pontoon's hoop force against t");
-    return UK_OK;
-}
-
-static int roof_peaks(summary *s)
-{
-    const uk_summary_input *in = s->in;
-    const uk_roof *r = in->roof;
-    const uk_h5io_reader *rd = in->rd;
-    if (!r || r->n == 0 || !has_series(rd, UK_RESULTS_ROOF_POSITIONS)) return UK_OK;
-    int status = UK_OK;
-    size_t P = r->n, T = in->records;
-    const uk_h5io_bonds *bonds = uk_h5io_reader_bonds(rd);
-    s->have_bonds = bonds && bonds->n > 0 && has_series(rd, UK_RESULTS_BOND_FORCES);
-    s->have_seal = has_series(rd, UK_RESULTS_SEAL_FORCE_MAX);
-    s->have_walls = has_series(rd, UK_RESULTS_WALL_CONTACTS) && has_series(rd, UK_RESULTS_WALL_FORCE_MAX);
-    const size_t B = s->have_bonds ? bonds->n : 0;
-    double *pos = malloc(3 * P * sizeof *pos), *bf = malloc((B ? B : 1) * sizeof *bf), *hoop = NULL;
-    unsigned char *group = malloc(B ? B : 1), *use = malloc(B ? B : 1);
-    uk_hoop *cuts = NULL;
-    double angles[N_CUTS];
-    UK_CHECK_GOTO(pos && bf && group && use, UK_ERR_NOMEM, "out of memory");
-    for (size_t b = 0; b < B; b++) {
-        int pa = r->part[bonds->pairs[2 * b]] == UK_PART_PONTOON, pb = r->part[bonds->pairs[2 * b + 1]] == UK_PART_PONTOON;
-        group[b] = pa && pb ? GROUP_PONTOON : pa || pb ? GROUP_JOINT : GROUP_DECK;
-        use[b] = group[b] != GROUP_DECK; /* the ring: the pontoon's springs and its joints to the deck */
-        s->g_bonds[group[b]]++;
-    }
-    UK_CALL_GOTO(hoop_cuts(s, B, use, angles, &cuts));
-    if (cuts) UK_CHECK_GOTO(hoop = malloc(N_CUTS * (T ? T : 1) * sizeof *hoop), UK_ERR_NOMEM, "out of memory");
-    /* the tilt: least squares dz = c0 + cx (x - xm) + cy (y - ym) over the particles (initial x, y) */
-    double xm = 0, ym = 0, sxx = 0, sxy = 0, syy = 0;
-    for (size_t i = 0; i < P; i++) {
-        xm += r->positions[3 * i] / P;
-        ym += r->positions[3 * i + 1] / P;
-    }
-    for (size_t i = 0; i < P; i++) {
-        double x = r->positions[3 * i] - xm, y = r->positions[3 * i + 1] - ym;
-        sxx += x * x;
-        sxy += x * y;
-        syy += y * y;
-    }
-    double det = sxx * syy - sxy * sxy;
-    double prev_contacts = 0.0;
-    for (size_t k = 0; k < T; k++) {
-        UK_CALL_GOTO(uk_h5io_reader_read(rd, UK_RESULTS_ROOF_POSITIONS, k, pos, 3 * P));
-        double d[3] = {0, 0, 0}, sxz = 0, syz = 0;
-        for (size_t i = 0; i < P; i++) {
-            double dz = pos[3 * i + 2] - r->positions[3 * i + 2];
-            for (int c = 0; c < 3; c++) d[c] += (pos[3 * i + c] - r->positions[3 * i + c]) / P;
-            sxz += (r->positions[3 * i] - xm) * dz;
-            syz += (r->positions[3 * i + 1] - ym) * dz;
-        }
-        double cx = det > 0 ? (syy * sxz - sxy * syz) / det : 0.0, cy = det > 0 ? (sxx * syz - sxy * sxz) / det : 0.0;
-        peak_max(&s->heave, fabs(d[2]), in->t[k]);
-        peak_max(&s->sway, hypot(d[0], d[1]), in->t[k]);
-        peak_max(&s->tilt, atan(hypot(cx, cy)), in->t[k]);
-        if (s->have_bonds) {
-            UK_CALL_GOTO(uk_h5io_reader_read(rd, UK_RESULTS_BOND_FORCES, k, bf, bonds->n));
-            for (size_t b = 0; b < bonds->n; b++) {
-                if (!s->tension.set || bf[b] > s->tension.value) s->tension_bond = b;
-                peak_max(&s->tension, bf[b], in->t[k]);
-                if (!s->compression.set || bf[b] < s->compression.value) s->compression_bond = b;
-                peak_min(&s->compression, bf[b], in->t[k]);
-                const int g = group[b];
-                if (!s->g_tension[g].set || bf[b] > s->g_tension[g].value) s->g_tension_bond[g] = b;
-                peak_max(&s->g_tension[g], bf[b], in->t[k]);
-                if (!s->g_compression[g].set || bf[b] < s->g_compression[g].value) s->g_compression_bond[g] = b;
-                peak_min(&s->g_compression[g], bf[b], in->t[k]);
-            }
-            if (cuts) {
-                double h[N_CUTS];
-                uk_hoop_eval(cuts, pos, bf, h);
-                for (int c = 0; c < N_CUTS; c++) {
-                    hoop[c * T + k] = h[c];
-                    if (!s->hoop_max.set || h[c] > s->hoop_max.value) s->hoop_max_deg = angles[c];
-                    peak_max(&s->hoop_max, h[c], in->t[k]);
-                    if (!s->hoop_min.set || h[c] < s->hoop_min.value) s->hoop_min_deg = angles[c];
-                    peak_min(&s->hoop_min, h[c], in->t[k]);
-                }
-            }
-        }
-        if (s->have_seal) {
-            double v;
-            UK_CALL_GOTO(uk_h5io_reader_read(rd, UK_RESULTS_SEAL_FORCE_MAX, k, &v, 1));
-            peak_max(&s->seal, v, in->t[k]);
-        }
-        if (s->have_walls) {
-            double n_contacts, v;
-            UK_CALL_GOTO(uk_h5io_reader_read(rd, UK_RESULTS_WALL_CONTACTS, k, &n_contacts, 1));
-            UK_CALL_GOTO(uk_h5io_reader_read(rd, UK_RESULTS_WALL_FORCE_MAX, k, &v, 1));
-            if (k > 0 && n_contacts > prev_contacts) s->contact_rises += (size_t)(n_contacts - prev_contacts);
-            prev_contacts = n_contacts;
-            peak_max(&s->wall_force, v, in->t[k]);
-        }
-    }
-    s->have_roof = 1;
-    if (cuts) UK_CALL_GOTO(hoop_write(s, angles, hoop));
-cleanup:
-    uk_hoop_destroy(&cuts);
-    free(pos);
-    free(bf);
-    free(group);
-    free(use);
-    free(hoop);
-    return status;
-}
-
 /* ---- writing ---------------------------------------------------------------------------------------- */
+
+/* the spring groups' JSON keys and table names (UK_SUMMARY_DECK ...) */
+static const char *const group_key[UK_SUMMARY_GROUPS] = {"deck", "pontoon", "deck_pontoon_joint"};
+static const char *const group_name[UK_SUMMARY_GROUPS] = {"deck", "pontoon", "deck-pontoon joint"};
 
 /* %.10g, as the CSV files print (so that a peak reads back as the CSV's value); null when not finite */
 static void num(FILE *f, double v)
@@ -688,7 +487,7 @@ static void num(FILE *f, double v)
         fputs("null", f);
 }
 
-static void json_peak(FILE *f, const char *key, const peak *p, const char *tail)
+static void json_peak(FILE *f, const char *key, const uk_peak *p, const char *tail)
 {
     fprintf(f, "\"%s\": {\"value\": ", key);
     num(f, p->set ? p->value : NAN);
@@ -737,7 +536,7 @@ static void bond_midpoint(const summary *s, size_t b, int32_t pr[2], double mid[
 }
 
 /* A spring's peak: value, time, the spring, its particles and its midpoint at rest. */
-static void json_bond_peak(const summary *s, FILE *f, const char *key, const peak *p, size_t b)
+static void json_bond_peak(const summary *s, FILE *f, const char *key, const uk_peak *p, size_t b)
 {
     char tail[256];
     int32_t pr[2];
@@ -839,53 +638,53 @@ static int write_json(const summary *s)
         fputs("null", f);
     }
     fputs(",\n  \"roof\": ", f);
-    if (s->have_roof) {
+    if (s->roof.have_roof) {
         fputs("{", f);
-        json_peak(f, "heave", &s->heave, NULL);
+        json_peak(f, "heave", &s->roof.heave, NULL);
         fputs(", ", f);
-        json_peak(f, "sway", &s->sway, NULL);
+        json_peak(f, "sway", &s->roof.sway, NULL);
         fputs(", ", f);
-        json_peak(f, "tilt_rad", &s->tilt, NULL);
-        if (s->have_bonds) {
+        json_peak(f, "tilt_rad", &s->roof.tilt, NULL);
+        if (s->roof.have_bonds) {
             fputs(", ", f);
-            json_bond_peak(s, f, "bond_tension", &s->tension, s->tension_bond);
+            json_bond_peak(s, f, "bond_tension", &s->roof.tension, s->roof.tension_bond);
             fputs(", ", f);
-            json_bond_peak(s, f, "bond_compression", &s->compression, s->compression_bond);
+            json_bond_peak(s, f, "bond_compression", &s->roof.compression, s->roof.compression_bond);
             fputs(",\n    \"bonds\": {", f);
-            for (int g = 0, first = 1; g < N_GROUPS; g++) {
-                if (!s->g_bonds[g]) continue;
-                fprintf(f, "%s\n      \"%s\": {\"springs\": %zu, ", first ? "" : ",", group_key[g], s->g_bonds[g]);
-                json_bond_peak(s, f, "tension", &s->g_tension[g], s->g_tension_bond[g]);
+            for (int g = 0, first = 1; g < UK_SUMMARY_GROUPS; g++) {
+                if (!s->roof.g_bonds[g]) continue;
+                fprintf(f, "%s\n      \"%s\": {\"springs\": %zu, ", first ? "" : ",", group_key[g], s->roof.g_bonds[g]);
+                json_bond_peak(s, f, "tension", &s->roof.g_tension[g], s->roof.g_tension_bond[g]);
                 fputs(", ", f);
-                json_bond_peak(s, f, "compression", &s->g_compression[g], s->g_compression_bond[g]);
+                json_bond_peak(s, f, "compression", &s->roof.g_compression[g], s->roof.g_compression_bond[g]);
                 fputs("}", f);
                 first = 0;
             }
             fputs("}", f);
         }
         fputs(",\n    \"hoop\": ", f);
-        if (s->have_hoop) {
+        if (s->roof.have_hoop) {
             fputs("{\"file\": \"roof_hoop_forces.csv\", \"cuts_deg\": [", f);
-            for (int q = 0; q < N_CUTS; q++) fprintf(f, "%s%g", q ? ", " : "", 360.0 * q / N_CUTS);
+            for (size_t q = 0; q < UK_SUMMARY_CUTS; q++) fprintf(f, "%s%g", q ? ", " : "", uk_summary_cut_deg(q));
             fputs("], ", f);
-            snprintf(tail, sizeof tail, ", \"angle_deg\": %g", s->hoop_max_deg);
-            json_peak(f, "max", &s->hoop_max, tail);
+            snprintf(tail, sizeof tail, ", \"angle_deg\": %g", uk_summary_cut_deg(s->roof.hoop_max_cut));
+            json_peak(f, "max", &s->roof.hoop_max, tail);
             fputs(", ", f);
-            snprintf(tail, sizeof tail, ", \"angle_deg\": %g", s->hoop_min_deg);
-            json_peak(f, "min", &s->hoop_min, tail);
+            snprintf(tail, sizeof tail, ", \"angle_deg\": %g", uk_summary_cut_deg(s->roof.hoop_min_cut));
+            json_peak(f, "min", &s->roof.hoop_min, tail);
             fputs("}", f);
         } else {
             fputs("{\"file\": null, \"absent\": ", f);
-            json_string(f, s->hoop_absent);
+            json_string(f, s->roof.hoop_absent);
             fputs("}", f);
         }
-        if (s->have_seal) {
+        if (s->roof.have_seal) {
             fputs(", ", f);
-            json_peak(f, "seal_force_max", &s->seal, NULL);
+            json_peak(f, "seal_force_max", &s->roof.seal, NULL);
         }
-        if (s->have_walls) {
-            fprintf(f, ", \"wall_contact_rises\": %zu, ", s->contact_rises);
-            json_peak(f, "wall_force_max", &s->wall_force, NULL);
+        if (s->roof.have_walls) {
+            fprintf(f, ", \"wall_contact_rises\": %zu, ", s->roof.contact_rises);
+            json_peak(f, "wall_force_max", &s->roof.wall_force, NULL);
         }
         fputs("}", f);
     } else {
@@ -893,17 +692,17 @@ static int write_json(const summary *s)
     }
     fputs("\n}\n", f);
     UK_CALL(uk_fs_tmp_commit(path, f, tmp));
-    tell(s, path, "peaks, freeboard, periods, code estimates, loads%s", s->have_roof ? ", roof" : "");
+    tell(s, path, "peaks, freeboard, periods, code estimates, loads%s", s->roof.have_roof ? ", roof" : "");
     return UK_OK;
 }
 
-static void md_peak(FILE *f, const char *what, const peak *p, const char *unit, const char *extra)
+static void md_peak(FILE *f, const char *what, const uk_peak *p, const char *unit, const char *extra)
 {
     if (!p->set) return;
     fprintf(f, "| %s | %.6g %s | %.4g s | %s |\n", what, p->value, unit, p->time, extra ? extra : "");
 }
 
-static void md_bond_peak(const summary *s, FILE *f, const char *what, const peak *p, size_t b)
+static void md_bond_peak(const summary *s, FILE *f, const char *what, const uk_peak *p, size_t b)
 {
     char where[160];
     int32_t pr[2];
@@ -979,37 +778,37 @@ static int write_md(const summary *s)
         md_peak(f, "overturning moment (wall only)", &s->moment_wall, "N m", "");
         fputs("\n![base shear](base_loads.png)\n", f);
     }
-    if (s->have_roof) {
+    if (s->roof.have_roof) {
         fputs("\n## Roof\n\n| quantity | peak | time | |\n|---|---|---|---|\n", f);
-        md_peak(f, "heave (mean abs dz)", &s->heave, "m", "");
-        md_peak(f, "sway (mean horizontal displacement)", &s->sway, "m", "");
-        md_peak(f, "pitch (tilt of the fitted plane)", &s->tilt, "rad", "");
-        if (s->have_bonds) {
-            md_bond_peak(s, f, "bond force, largest (tension > 0), any spring", &s->tension, s->tension_bond);
-            md_bond_peak(s, f, "bond force, smallest (compression < 0), any spring", &s->compression, s->compression_bond);
-            for (int g = 0; g < N_GROUPS; g++) {
-                if (!s->g_bonds[g]) continue;
+        md_peak(f, "heave (mean abs dz)", &s->roof.heave, "m", "");
+        md_peak(f, "sway (mean horizontal displacement)", &s->roof.sway, "m", "");
+        md_peak(f, "pitch (tilt of the fitted plane)", &s->roof.tilt, "rad", "");
+        if (s->roof.have_bonds) {
+            md_bond_peak(s, f, "bond force, largest (tension > 0), any spring", &s->roof.tension, s->roof.tension_bond);
+            md_bond_peak(s, f, "bond force, smallest (compression < 0), any spring", &s->roof.compression, s->roof.compression_bond);
+            for (int g = 0; g < UK_SUMMARY_GROUPS; g++) {
+                if (!s->roof.g_bonds[g]) continue;
                 char what[96];
-                snprintf(what, sizeof what, "bond force, largest, %s (%zu springs)", group_name[g], s->g_bonds[g]);
-                md_bond_peak(s, f, what, &s->g_tension[g], s->g_tension_bond[g]);
+                snprintf(what, sizeof what, "bond force, largest, %s (%zu springs)", group_name[g], s->roof.g_bonds[g]);
+                md_bond_peak(s, f, what, &s->roof.g_tension[g], s->roof.g_tension_bond[g]);
                 snprintf(what, sizeof what, "bond force, smallest, %s", group_name[g]);
-                md_bond_peak(s, f, what, &s->g_compression[g], s->g_compression_bond[g]);
+                md_bond_peak(s, f, what, &s->roof.g_compression[g], s->roof.g_compression_bond[g]);
             }
         }
-        if (s->have_hoop) {
-            snprintf(where, sizeof where, "cut at %g deg", s->hoop_max_deg);
-            md_peak(f, "pontoon hoop force, largest", &s->hoop_max, "N", where);
-            snprintf(where, sizeof where, "cut at %g deg", s->hoop_min_deg);
-            md_peak(f, "pontoon hoop force, smallest", &s->hoop_min, "N", where);
+        if (s->roof.have_hoop) {
+            snprintf(where, sizeof where, "cut at %g deg", uk_summary_cut_deg(s->roof.hoop_max_cut));
+            md_peak(f, "pontoon hoop force, largest", &s->roof.hoop_max, "N", where);
+            snprintf(where, sizeof where, "cut at %g deg", uk_summary_cut_deg(s->roof.hoop_min_cut));
+            md_peak(f, "pontoon hoop force, smallest", &s->roof.hoop_min, "N", where);
         }
-        if (s->have_seal) md_peak(f, "seal force (one particle)", &s->seal, "N", "");
-        if (s->have_walls) {
-            snprintf(where, sizeof where, "%zu rises of the recorded contact count", s->contact_rises);
-            md_peak(f, "roof-wall contact force", &s->wall_force, "N", where);
+        if (s->roof.have_seal) md_peak(f, "seal force (one particle)", &s->roof.seal, "N", "");
+        if (s->roof.have_walls) {
+            snprintf(where, sizeof where, "%zu rises of the recorded contact count", s->roof.contact_rises);
+            md_peak(f, "roof-wall contact force", &s->roof.wall_force, "N", where);
         }
-        if (!s->have_hoop) fprintf(f, "\nPontoon hoop force: none (%s).\n", s->hoop_absent);
+        if (!s->roof.have_hoop) fprintf(f, "\nPontoon hoop force: none (%s).\n", s->roof.hoop_absent);
         fputs("\n![roof displacement](roof_displacement.png)\n", f);
-        if (s->have_hoop && in->records >= 2) fputs("![pontoon hoop force](roof_hoop_forces.png)\n", f);
+        if (s->roof.have_hoop && in->records >= 2) fputs("![pontoon hoop force](roof_hoop_forces.png)\n", f);
     }
     UK_CALL(uk_fs_tmp_commit(path, f, tmp));
     tell(s, path, "the same with the plots");
@@ -1028,7 +827,7 @@ int uk_summary_write(const uk_summary_input *in, const char *dir, uk_note_fn not
     UK_CALL_GOTO(sloshing_periods(s));
     UK_CALL_GOTO(spectra(s));
     UK_CALL_GOTO(loads(s));
-    UK_CALL_GOTO(roof_peaks(s));
+    UK_CALL_GOTO(uk_summary_roof_compute(in, dir, notify, ctx, &s->roof));
     UK_CALL_GOTO(write_json(s));
     UK_CALL_GOTO(write_md(s));
     /* the short text */
