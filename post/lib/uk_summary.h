@@ -1,6 +1,7 @@
 /* uk_summary — the run's summary: OUT/summary.json and OUT/summary.md, the
  * input's response spectra (response_spectra.csv, .png), the tank loads
- * (base_loads.csv, .png) and the roof's peaks.  What each field means, its
+ * (base_loads.csv, .png), the roof's peaks and the pontoon's hoop force
+ * (roof_hoop_forces.csv, .png; uk_summary_roof.c).  What each field means, its
  * unit and the formulas with their sources: docs/post.md, "Summary".
  * Library code: prints nothing; `notify` is told of each output and gets the
  * summary's short text (path NULL). */

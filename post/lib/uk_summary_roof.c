@@ -88,7 +88,7 @@ static int hoop_write(const roof_ctx *x, uk_summary_roof *s, const double *hoop)
 int uk_summary_roof_compute(const uk_summary_input *in, const char *dir, uk_note_fn notify, void *ctx,
                             uk_summary_roof *s)
 {
-    const roof_ctx x = {in, dir, notify, ctx};
+    const roof_ctx rc = {in, dir, notify, ctx};
     *s = (uk_summary_roof){0};
     const uk_roof *r = in->roof;
     const uk_h5io_reader *rd = in->rd;
@@ -98,7 +98,8 @@ int uk_summary_roof_compute(const uk_summary_input *in, const char *dir, uk_note
     const uk_h5io_bonds *bonds = uk_h5io_reader_bonds(rd);
     s->have_bonds = bonds && bonds->n > 0 && uk_summary_has_series(rd, UK_RESULTS_BOND_FORCES);
     s->have_seal = uk_summary_has_series(rd, UK_RESULTS_SEAL_FORCE_MAX);
-    s->have_walls = uk_summary_has_series(rd, UK_RESULTS_WALL_CONTACTS) && uk_summary_has_series(rd, UK_RESULTS_WALL_FORCE_MAX);
+    s->have_walls =
+        uk_summary_has_series(rd, UK_RESULTS_WALL_CONTACTS) && uk_summary_has_series(rd, UK_RESULTS_WALL_FORCE_MAX);
     const size_t B = s->have_bonds ? bonds->n : 0;
     double *pos = malloc(3 * P * sizeof *pos), *bf = malloc((B ? B : 1) * sizeof *bf), *hoop = NULL;
     unsigned char *group = malloc(B ? B : 1), *use = malloc(B ? B : 1);
@@ -110,8 +111,9 @@ int uk_summary_roof_compute(const uk_summary_input *in, const char *dir, uk_note
         use[b] = group[b] != UK_SUMMARY_DECK; /* the ring: the pontoon's springs and its joints to the deck */
         s->g_bonds[group[b]]++;
     }
-    UK_CALL_GOTO(hoop_cuts(&x, s, B, use, &cuts));
-    if (cuts) UK_CHECK_GOTO(hoop = malloc(UK_SUMMARY_CUTS * (T ? T : 1) * sizeof *hoop), UK_ERR_NOMEM, "out of memory");
+    UK_CALL_GOTO(hoop_cuts(&rc, s, B, use, &cuts));
+    if (cuts)
+        UK_CHECK_GOTO(hoop = malloc(UK_SUMMARY_CUTS * (T ? T : 1) * sizeof *hoop), UK_ERR_NOMEM, "out of memory");
     /* the tilt: least squares dz = c0 + cx (x - xm) + cy (y - ym) over the particles (initial x, y) */
     double xm = 0, ym = 0, sxx = 0, sxy = 0, syy = 0;
     for (size_t i = 0; i < P; i++) {
@@ -173,7 +175,7 @@ int uk_summary_roof_compute(const uk_summary_input *in, const char *dir, uk_note
         }
     }
     s->have_roof = 1;
-    if (cuts) UK_CALL_GOTO(hoop_write(&x, s, hoop));
+    if (cuts) UK_CALL_GOTO(hoop_write(&rc, s, hoop));
 cleanup:
     uk_hoop_destroy(&cuts);
     free(pos);
