@@ -1,4 +1,5 @@
 #include "uk_summary.h"
+#include "uk_summary_impl.h"
 
 #include <math.h>
 #include <stdarg.h>
@@ -18,7 +19,6 @@
 #include "uk_surface.h"
 #include "uk_theory.h"
 
-#define PATH_LEN 4096
 enum { N_FREQ = 6, N_PERIODS = 200, N_COMP = 2, N_ZETA = 2 };
 static const double ZETAS[N_ZETA] = {0.005, 0.01}; /* the spectra's damping ratios */
 #define T_MIN 0.1                                  /* s, the spectra's period range */
@@ -26,30 +26,15 @@ static const double ZETAS[N_ZETA] = {0.005, 0.01}; /* the spectra's damping rati
 #define API_SA_DAMPING 0.005 /* API 650 E.4.6.1 and EN 1998-4 A.3.2: the convective response at 0.5 % */
 
 typedef struct {
-    double value, time;
-    int set;
-} peak;
-
-static void peak_max(peak *p, double v, double t)
-{
-    if (!p->set || v > p->value) *p = (peak){v, t, 1};
-}
-
-static void peak_min(peak *p, double v, double t)
-{
-    if (!p->set || v < p->value) *p = (peak){v, t, 1};
-}
-
-typedef struct {
     const uk_summary_input *in;
     const char *dir;
     uk_note_fn notify;
     void *ctx;
     /* probes: max and min of each column */
-    peak *probe_max, *probe_min;
+    uk_peak *probe_max, *probe_min;
     /* the wall contact line */
     size_t n_contact;
-    peak cl_max, cl_min;
+    uk_peak cl_max, cl_min;
     size_t cl_max_node, cl_min_node;
     /* periods */
     size_t n_freq;
@@ -68,14 +53,11 @@ typedef struct {
     double sim_peak, ks, tc, af, delta_s, sa_t1, d_ec8, zeta1, sv_t1, d_linear, coef_linear;
     /* loads */
     int have_loads, have_theory_shear;
-    peak shear, moment, moment_wall, shear_theory;
-    /* roof */
-    int have_roof, have_bonds, have_seal, have_walls;
-    peak heave, sway, tilt, tension, compression, seal, wall_force;
-    size_t tension_bond, compression_bond, contact_rises;
+    uk_peak shear, moment, moment_wall, shear_theory;
+    uk_summary_roof roof;
 } summary;
 
-static int has_series(const uk_h5io_reader *rd, const char *name)
+int uk_summary_has_series(const uk_h5io_reader *rd, const char *name)
 {
     for (size_t i = 0; i < uk_h5io_reader_series_count(rd); i++)
         if (strcmp(uk_h5io_reader_series_name(rd, i), name) == 0) return 1;
@@ -112,7 +94,7 @@ static int wave_peaks(summary *s)
                 peak_min(&s->probe_min[i], in->probes[i * T + k], in->t[k]);
             }
     }
-    if (!has_series(in->rd, UK_RESULTS_ETA)) return UK_OK;
+    if (!uk_summary_has_series(in->rd, UK_RESULTS_ETA)) return UK_OK;
     /* contact line: nodes of a surface triangle that are also nodes of a wall triangle */
     UK_CHECK_GOTO((mark = calloc(N ? N : 1, 1)) && (cl = malloc((N ? N : 1) * sizeof *cl)) &&
                       (eta = malloc((N ? N : 1) * sizeof *eta)),
@@ -128,11 +110,8 @@ static int wave_peaks(summary *s)
     for (size_t k = 0; k < T && s->n_contact; k++) {
         UK_CALL_GOTO(uk_h5io_reader_read(in->rd, UK_RESULTS_ETA, k, eta, N));
         for (size_t i = 0; i < s->n_contact; i++) {
-            double v = eta[cl[i]];
-            if (!s->cl_max.set || v > s->cl_max.value) s->cl_max_node = cl[i];
-            peak_max(&s->cl_max, v, in->t[k]);
-            if (!s->cl_min.set || v < s->cl_min.value) s->cl_min_node = cl[i];
-            peak_min(&s->cl_min, v, in->t[k]);
+            peak_max_at(&s->cl_max, &s->cl_max_node, cl[i], eta[cl[i]], in->t[k]);
+            peak_min_at(&s->cl_min, &s->cl_min_node, cl[i], eta[cl[i]], in->t[k]);
         }
     }
 cleanup:
@@ -431,7 +410,7 @@ static int loads(summary *s)
 {
     const uk_summary_input *in = s->in;
     const uk_scene *sc = in->scene;
-    if (!has_series(in->rd, UK_RESULTS_PRESSURE) || !uk_results_has_nodes(in->rd)) return UK_OK;
+    if (!uk_summary_has_series(in->rd, UK_RESULTS_PRESSURE) || !uk_results_has_nodes(in->rd)) return UK_OK;
     int status = UK_OK;
     size_t T = in->records, N = in->mesh->n_nodes;
     double *nodes = NULL, *p = NULL, *pd = NULL, *data = NULL, *theory = NULL;
@@ -493,80 +472,11 @@ cleanup:
     return status;
 }
 
-/* ---- the roof ------------------------------------------------------------------------------------ */
-
-static int roof_peaks(summary *s)
-{
-    const uk_summary_input *in = s->in;
-    const uk_roof *r = in->roof;
-    const uk_h5io_reader *rd = in->rd;
-    if (!r || r->n == 0 || !has_series(rd, UK_RESULTS_ROOF_POSITIONS)) return UK_OK;
-    int status = UK_OK;
-    size_t P = r->n, T = in->records;
-    const uk_h5io_bonds *bonds = uk_h5io_reader_bonds(rd);
-    s->have_bonds = bonds && bonds->n > 0 && has_series(rd, UK_RESULTS_BOND_FORCES);
-    s->have_seal = has_series(rd, UK_RESULTS_SEAL_FORCE_MAX);
-    s->have_walls = has_series(rd, UK_RESULTS_WALL_CONTACTS) && has_series(rd, UK_RESULTS_WALL_FORCE_MAX);
-    double *pos = malloc(3 * P * sizeof *pos), *bf = malloc((s->have_bonds ? bonds->n : 1) * sizeof *bf);
-    UK_CHECK_GOTO(pos && bf, UK_ERR_NOMEM, "out of memory");
-    /* the tilt: least squares dz = c0 + cx (x - xm) + cy (y - ym) over the particles (initial x, y) */
-    double xm = 0, ym = 0, sxx = 0, sxy = 0, syy = 0;
-    for (size_t i = 0; i < P; i++) {
-        xm += r->positions[3 * i] / P;
-        ym += r->positions[3 * i + 1] / P;
-    }
-    for (size_t i = 0; i < P; i++) {
-        double x = r->positions[3 * i] - xm, y = r->positions[3 * i + 1] - ym;
-        sxx += x * x;
-        sxy += x * y;
-        syy += y * y;
-    }
-    double det = sxx * syy - sxy * sxy;
-    double prev_contacts = 0.0;
-    for (size_t k = 0; k < T; k++) {
-        UK_CALL_GOTO(uk_h5io_reader_read(rd, UK_RESULTS_ROOF_POSITIONS, k, pos, 3 * P));
-        double d[3] = {0, 0, 0}, sxz = 0, syz = 0;
-        for (size_t i = 0; i < P; i++) {
-            double dz = pos[3 * i + 2] - r->positions[3 * i + 2];
-            for (int c = 0; c < 3; c++) d[c] += (pos[3 * i + c] - r->positions[3 * i + c]) / P;
-            sxz += (r->positions[3 * i] - xm) * dz;
-            syz += (r->positions[3 * i + 1] - ym) * dz;
-        }
-        double cx = det > 0 ? (syy * sxz - sxy * syz) / det : 0.0, cy = det > 0 ? (sxx * syz - sxy * sxz) / det : 0.0;
-        peak_max(&s->heave, fabs(d[2]), in->t[k]);
-        peak_max(&s->sway, hypot(d[0], d[1]), in->t[k]);
-        peak_max(&s->tilt, atan(hypot(cx, cy)), in->t[k]);
-        if (s->have_bonds) {
-            UK_CALL_GOTO(uk_h5io_reader_read(rd, UK_RESULTS_BOND_FORCES, k, bf, bonds->n));
-            for (size_t b = 0; b < bonds->n; b++) {
-                if (!s->tension.set || bf[b] > s->tension.value) s->tension_bond = b;
-                peak_max(&s->tension, bf[b], in->t[k]);
-                if (!s->compression.set || bf[b] < s->compression.value) s->compression_bond = b;
-                peak_min(&s->compression, bf[b], in->t[k]);
-            }
-        }
-        if (s->have_seal) {
-            double v;
-            UK_CALL_GOTO(uk_h5io_reader_read(rd, UK_RESULTS_SEAL_FORCE_MAX, k, &v, 1));
-            peak_max(&s->seal, v, in->t[k]);
-        }
-        if (s->have_walls) {
-            double n_contacts, v;
-            UK_CALL_GOTO(uk_h5io_reader_read(rd, UK_RESULTS_WALL_CONTACTS, k, &n_contacts, 1));
-            UK_CALL_GOTO(uk_h5io_reader_read(rd, UK_RESULTS_WALL_FORCE_MAX, k, &v, 1));
-            if (k > 0 && n_contacts > prev_contacts) s->contact_rises += (size_t)(n_contacts - prev_contacts);
-            prev_contacts = n_contacts;
-            peak_max(&s->wall_force, v, in->t[k]);
-        }
-    }
-    s->have_roof = 1;
-cleanup:
-    free(pos);
-    free(bf);
-    return status;
-}
-
 /* ---- writing ---------------------------------------------------------------------------------------- */
+
+/* the spring groups' JSON keys and table names (UK_SUMMARY_DECK ...) */
+static const char *const group_key[UK_SUMMARY_GROUPS] = {"deck", "pontoon", "deck_pontoon_joint"};
+static const char *const group_name[UK_SUMMARY_GROUPS] = {"deck", "pontoon", "deck-pontoon joint"};
 
 /* %.10g, as the CSV files print (so that a peak reads back as the CSV's value); null when not finite */
 static void num(FILE *f, double v)
@@ -577,7 +487,7 @@ static void num(FILE *f, double v)
         fputs("null", f);
 }
 
-static void json_peak(FILE *f, const char *key, const peak *p, const char *tail)
+static void json_peak(FILE *f, const char *key, const uk_peak *p, const char *tail)
 {
     fprintf(f, "\"%s\": {\"value\": ", key);
     num(f, p->set ? p->value : NAN);
@@ -613,6 +523,28 @@ static double crest(const summary *s)
     double c = s->cl_max.set ? s->cl_max.value : -INFINITY;
     for (size_t i = 0; s->probe_max && i < s->in->n_probes; i++) c = fmax(c, s->probe_max[i].value);
     return c;
+}
+
+/* The midpoint of spring b at rest (m). */
+static void bond_midpoint(const summary *s, size_t b, int32_t pr[2], double mid[3])
+{
+    const int32_t *p = uk_h5io_reader_bonds(s->in->rd)->pairs + 2 * b;
+    const double *x0 = s->in->roof->positions + 3 * p[0], *x1 = s->in->roof->positions + 3 * p[1];
+    pr[0] = p[0];
+    pr[1] = p[1];
+    for (int d = 0; d < 3; d++) mid[d] = 0.5 * (x0[d] + x1[d]);
+}
+
+/* A spring's peak: value, time, the spring, its particles and its midpoint at rest. */
+static void json_bond_peak(const summary *s, FILE *f, const char *key, const uk_peak *p, size_t b)
+{
+    char tail[256];
+    int32_t pr[2];
+    double mid[3];
+    bond_midpoint(s, b, pr, mid);
+    snprintf(tail, sizeof tail, ", \"bond\": %zu, \"particles\": [%d, %d], \"x\": %.10g, \"y\": %.10g, \"z\": %.10g",
+             b, (int)pr[0], (int)pr[1], mid[0], mid[1], mid[2]);
+    json_peak(f, key, p, tail);
 }
 
 static int write_json(const summary *s)
@@ -706,34 +638,53 @@ static int write_json(const summary *s)
         fputs("null", f);
     }
     fputs(",\n  \"roof\": ", f);
-    if (s->have_roof) {
+    if (s->roof.have_roof) {
         fputs("{", f);
-        json_peak(f, "heave", &s->heave, NULL);
+        json_peak(f, "heave", &s->roof.heave, NULL);
         fputs(", ", f);
-        json_peak(f, "sway", &s->sway, NULL);
+        json_peak(f, "sway", &s->roof.sway, NULL);
         fputs(", ", f);
-        json_peak(f, "tilt_rad", &s->tilt, NULL);
-        if (s->have_bonds) {
-            const uk_h5io_bonds *b = uk_h5io_reader_bonds(in->rd);
-            const peak *pk[2] = {&s->tension, &s->compression};
-            size_t idx[2] = {s->tension_bond, s->compression_bond};
-            for (int q = 0; q < 2; q++) {
-                const int32_t *pr = b->pairs + 2 * idx[q];
-                const double *x0 = in->roof->positions + 3 * pr[0], *x1 = in->roof->positions + 3 * pr[1];
-                snprintf(tail, sizeof tail, ", \"bond\": %zu, \"particles\": [%d, %d], \"x\": %.10g, \"y\": %.10g, "
-                         "\"z\": %.10g", idx[q], (int)pr[0], (int)pr[1], 0.5 * (x0[0] + x1[0]), 0.5 * (x0[1] + x1[1]),
-                         0.5 * (x0[2] + x1[2]));
-                fputs(", ", f);
-                json_peak(f, q ? "bond_compression" : "bond_tension", pk[q], tail);
-            }
-        }
-        if (s->have_seal) {
+        json_peak(f, "tilt_rad", &s->roof.tilt, NULL);
+        if (s->roof.have_bonds) {
             fputs(", ", f);
-            json_peak(f, "seal_force_max", &s->seal, NULL);
+            json_bond_peak(s, f, "bond_tension", &s->roof.tension, s->roof.tension_bond);
+            fputs(", ", f);
+            json_bond_peak(s, f, "bond_compression", &s->roof.compression, s->roof.compression_bond);
+            fputs(",\n    \"bonds\": {", f);
+            for (int g = 0, first = 1; g < UK_SUMMARY_GROUPS; g++) {
+                if (!s->roof.g_bonds[g]) continue;
+                fprintf(f, "%s\n      \"%s\": {\"springs\": %zu, ", first ? "" : ",", group_key[g], s->roof.g_bonds[g]);
+                json_bond_peak(s, f, "tension", &s->roof.g_tension[g], s->roof.g_tension_bond[g]);
+                fputs(", ", f);
+                json_bond_peak(s, f, "compression", &s->roof.g_compression[g], s->roof.g_compression_bond[g]);
+                fputs("}", f);
+                first = 0;
+            }
+            fputs("}", f);
         }
-        if (s->have_walls) {
-            fprintf(f, ", \"wall_contact_rises\": %zu, ", s->contact_rises);
-            json_peak(f, "wall_force_max", &s->wall_force, NULL);
+        fputs(",\n    \"hoop\": ", f);
+        if (s->roof.have_hoop) {
+            fputs("{\"file\": \"roof_hoop_forces.csv\", \"cuts_deg\": [", f);
+            for (size_t q = 0; q < UK_SUMMARY_CUTS; q++) fprintf(f, "%s%g", q ? ", " : "", uk_summary_cut_deg(q));
+            fputs("], ", f);
+            snprintf(tail, sizeof tail, ", \"angle_deg\": %g", uk_summary_cut_deg(s->roof.hoop_max_cut));
+            json_peak(f, "max", &s->roof.hoop_max, tail);
+            fputs(", ", f);
+            snprintf(tail, sizeof tail, ", \"angle_deg\": %g", uk_summary_cut_deg(s->roof.hoop_min_cut));
+            json_peak(f, "min", &s->roof.hoop_min, tail);
+            fputs("}", f);
+        } else {
+            fputs("{\"file\": null, \"absent\": ", f);
+            json_string(f, s->roof.hoop_absent);
+            fputs("}", f);
+        }
+        if (s->roof.have_seal) {
+            fputs(", ", f);
+            json_peak(f, "seal_force_max", &s->roof.seal, NULL);
+        }
+        if (s->roof.have_walls) {
+            fprintf(f, ", \"wall_contact_rises\": %zu, ", s->roof.contact_rises);
+            json_peak(f, "wall_force_max", &s->roof.wall_force, NULL);
         }
         fputs("}", f);
     } else {
@@ -741,14 +692,25 @@ static int write_json(const summary *s)
     }
     fputs("\n}\n", f);
     UK_CALL(uk_fs_tmp_commit(path, f, tmp));
-    tell(s, path, "peaks, freeboard, periods, code estimates, loads%s", s->have_roof ? ", roof" : "");
+    tell(s, path, "peaks, freeboard, periods, code estimates, loads%s", s->roof.have_roof ? ", roof" : "");
     return UK_OK;
 }
 
-static void md_peak(FILE *f, const char *what, const peak *p, const char *unit, const char *extra)
+static void md_peak(FILE *f, const char *what, const uk_peak *p, const char *unit, const char *extra)
 {
     if (!p->set) return;
     fprintf(f, "| %s | %.6g %s | %.4g s | %s |\n", what, p->value, unit, p->time, extra ? extra : "");
+}
+
+static void md_bond_peak(const summary *s, FILE *f, const char *what, const uk_peak *p, size_t b)
+{
+    char where[160];
+    int32_t pr[2];
+    double mid[3];
+    bond_midpoint(s, b, pr, mid);
+    snprintf(where, sizeof where, "spring %zu, particles %d-%d, midpoint (%.4g, %.4g, %.4g) m", b, (int)pr[0], (int)pr[1],
+             mid[0], mid[1], mid[2]);
+    md_peak(f, what, p, "N", where);
 }
 
 static int write_md(const summary *s)
@@ -816,23 +778,37 @@ static int write_md(const summary *s)
         md_peak(f, "overturning moment (wall only)", &s->moment_wall, "N m", "");
         fputs("\n![base shear](base_loads.png)\n", f);
     }
-    if (s->have_roof) {
+    if (s->roof.have_roof) {
         fputs("\n## Roof\n\n| quantity | peak | time | |\n|---|---|---|---|\n", f);
-        md_peak(f, "heave (mean abs dz)", &s->heave, "m", "");
-        md_peak(f, "sway (mean horizontal displacement)", &s->sway, "m", "");
-        md_peak(f, "pitch (tilt of the fitted plane)", &s->tilt, "rad", "");
-        if (s->have_bonds) {
-            snprintf(where, sizeof where, "bond %zu", s->tension_bond);
-            md_peak(f, "bond tension", &s->tension, "N", where);
-            snprintf(where, sizeof where, "bond %zu", s->compression_bond);
-            md_peak(f, "bond compression", &s->compression, "N", where);
+        md_peak(f, "heave (mean abs dz)", &s->roof.heave, "m", "");
+        md_peak(f, "sway (mean horizontal displacement)", &s->roof.sway, "m", "");
+        md_peak(f, "pitch (tilt of the fitted plane)", &s->roof.tilt, "rad", "");
+        if (s->roof.have_bonds) {
+            md_bond_peak(s, f, "bond force, largest (tension > 0), any spring", &s->roof.tension, s->roof.tension_bond);
+            md_bond_peak(s, f, "bond force, smallest (compression < 0), any spring", &s->roof.compression, s->roof.compression_bond);
+            for (int g = 0; g < UK_SUMMARY_GROUPS; g++) {
+                if (!s->roof.g_bonds[g]) continue;
+                char what[96];
+                snprintf(what, sizeof what, "bond force, largest, %s (%zu springs)", group_name[g], s->roof.g_bonds[g]);
+                md_bond_peak(s, f, what, &s->roof.g_tension[g], s->roof.g_tension_bond[g]);
+                snprintf(what, sizeof what, "bond force, smallest, %s", group_name[g]);
+                md_bond_peak(s, f, what, &s->roof.g_compression[g], s->roof.g_compression_bond[g]);
+            }
         }
-        if (s->have_seal) md_peak(f, "seal force (one particle)", &s->seal, "N", "");
-        if (s->have_walls) {
-            snprintf(where, sizeof where, "%zu rises of the recorded contact count", s->contact_rises);
-            md_peak(f, "roof-wall contact force", &s->wall_force, "N", where);
+        if (s->roof.have_hoop) {
+            snprintf(where, sizeof where, "cut at %g deg", uk_summary_cut_deg(s->roof.hoop_max_cut));
+            md_peak(f, "pontoon hoop force, largest", &s->roof.hoop_max, "N", where);
+            snprintf(where, sizeof where, "cut at %g deg", uk_summary_cut_deg(s->roof.hoop_min_cut));
+            md_peak(f, "pontoon hoop force, smallest", &s->roof.hoop_min, "N", where);
         }
+        if (s->roof.have_seal) md_peak(f, "seal force (one particle)", &s->roof.seal, "N", "");
+        if (s->roof.have_walls) {
+            snprintf(where, sizeof where, "%zu rises of the recorded contact count", s->roof.contact_rises);
+            md_peak(f, "roof-wall contact force", &s->roof.wall_force, "N", where);
+        }
+        if (!s->roof.have_hoop) fprintf(f, "\nPontoon hoop force: none (%s).\n", s->roof.hoop_absent);
         fputs("\n![roof displacement](roof_displacement.png)\n", f);
+        if (s->roof.have_hoop && in->records >= 2) fputs("![pontoon hoop force](roof_hoop_forces.png)\n", f);
     }
     UK_CALL(uk_fs_tmp_commit(path, f, tmp));
     tell(s, path, "the same with the plots");
@@ -851,7 +827,7 @@ int uk_summary_write(const uk_summary_input *in, const char *dir, uk_note_fn not
     UK_CALL_GOTO(sloshing_periods(s));
     UK_CALL_GOTO(spectra(s));
     UK_CALL_GOTO(loads(s));
-    UK_CALL_GOTO(roof_peaks(s));
+    UK_CALL_GOTO(uk_summary_roof_compute(in, dir, notify, ctx, &s->roof));
     UK_CALL_GOTO(write_json(s));
     UK_CALL_GOTO(write_md(s));
     /* the short text */
