@@ -208,12 +208,35 @@ static void test_edem_ring(void **state)
     uk_edem_destroy(&s);
 }
 
+/* Particles on a cut's plane: a row along the x axis (the 0 deg cut) with
+ * y = 0, +1e-17 or -1e-17 (a settled state's round-off) gives the same
+ * springs: the ones from the row to the side y < 0, each counted once. */
+static void test_row_on_the_cut(void **state)
+{
+    (void)state;
+    const int32_t pairs[] = {0, 1, 1, 2, 3, 4, 4, 5}; /* (y<0 -> row), (row -> y>0), twice */
+    const double ys[] = {0.0, 1e-17, -1e-17};
+    for (int v = 0; v < 3; v++) {
+        const double pos[] = {0.45, -0.05, 0, 0.45, ys[v], 0, 0.45, 0.05, 0, 0.40, -0.05, 0, 0.40, -ys[v], 0, 0.40, 0.05, 0};
+        uk_hoop *hp = NULL;
+        const double cut0[] = {0.0};
+        assert_int_equal(uk_hoop_create(4, pairs, NULL, pos, 1, cut0, &hp), UK_OK);
+        assert_int_equal(uk_hoop_crossings(hp, 0), 2);
+        const double force[] = {1.0, 10.0, 100.0, 1000.0};
+        double h = 0.0;
+        uk_hoop_eval(hp, pos, force, &h);
+        assert_true(fabs(h - 101.0) < 1e-9); /* springs 0 and 2, along +e_theta */
+        uk_hoop_destroy(&hp);
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_polygon_ring),
         cmocka_unit_test(test_open_arc),
         cmocka_unit_test(test_edem_ring),
+        cmocka_unit_test(test_row_on_the_cut),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

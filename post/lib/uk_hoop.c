@@ -31,6 +31,12 @@ void uk_hoop_destroy(uk_hoop **hoop)
 static double crossing(const double *a, const double *b, const double e_r[2], const double e_t[2])
 {
     double sa = a[0] * e_t[0] + a[1] * e_t[1], sb = b[0] * e_t[0] + b[1] * e_t[1];
+    /* a particle on the plane (a row of the lattice along the cut) is on
+     * its positive side, whatever the sign of its round-off: the settled
+     * state puts it at +-1e-17 m, which would pick one spring or its mirror */
+    const double on = 1e-9 * (hypot(a[0], a[1]) + hypot(b[0], b[1]));
+    if (fabs(sa) <= on) sa = 0.0;
+    if (fabs(sb) <= on) sb = 0.0;
     if ((sa >= 0.0) == (sb >= 0.0)) return 0.0;
     double f = sa / (sa - sb); /* where the segment meets the plane through the axis */
     double r = (a[0] + f * (b[0] - a[0])) * e_r[0] + (a[1] + f * (b[1] - a[1])) * e_r[1];
