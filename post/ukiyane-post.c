@@ -1,5 +1,7 @@
 /* ukiyane-post FILE.h5 --vtk DIR [--out DIR] — VTK views, CSV series and plots. */
 #include <ctype.h>
+#include <errno.h>
+#include <stdint.h>
 #include <getopt.h>
 #include <math.h>
 #include <stdio.h>
@@ -13,11 +15,15 @@
 #include "uk_post.h"
 
 static const char *usage =
-    "usage: ukiyane-post FILE.h5 [--vtk DIR [--vtk-format binary|ascii]] [--out DIR [--probe NAME:X,Y]...\n"
-    "                    [--times T1,T2,...]] [--quiet]\n"
+    "usage: ukiyane-post FILE.h5 [--vtk DIR [--vtk-format binary|ascii] [--vtk-every K] [--vtk-double]]\n"
+    "                    [--out DIR [--probe NAME:X,Y]... [--times T1,T2,...]] [--quiet]\n"
     "  FILE.h5 is a case file (from ukiyane-mesh) or a results file (from ukiyane-solve).\n"
     "  --vtk DIR   write legacy VTK files for ParaView into DIR\n"
-    "  --vtk-format binary (default) or ascii (text, twice the size); both exact (float32 results as floats)\n"
+    "  --vtk-format binary (default) or ascii (text, twice the size)\n"
+    "  --vtk-every K  a frame every K records from record 0 (files numbered by record); default: K for\n"
+    "              about 100 frames (every record when there are at most 101); 1 writes all\n"
+    "  --vtk-double   frames in the results' precision (float64 unless float32 results); default float32\n"
+    "              (for viewing: results.h5 keeps full precision)\n"
     "  --out DIR   write CSV series, PNG plots and the summary into DIR (results files)\n"
     "  --probe NAME:X,Y  one more wave-height probe at (X, Y) m, read from the stored surface\n"
     "  --times T1,T2,... the surface at these times (s): surface_times.csv, probes_times.csv, profiles\n"
@@ -83,6 +89,8 @@ int main(int argc, char **argv)
 {
     static const struct option options[] = {{"vtk", required_argument, NULL, 'v'},
                                             {"vtk-format", required_argument, NULL, 'f'},
+                                            {"vtk-every", required_argument, NULL, 'e'},
+                                            {"vtk-double", no_argument, NULL, 'd'},
                                             {"out", required_argument, NULL, 'o'},
                                             {"quiet", no_argument, NULL, 'q'},
                                             {"probe", required_argument, NULL, 'p'},
@@ -91,7 +99,7 @@ int main(int argc, char **argv)
                                             {"version", no_argument, NULL, 'V'},
                                             {NULL, 0, NULL, 0}};
     const char *vtk_dir = NULL, *out_dir = NULL;
-    uk_vtk_encoding encoding = UK_VTK_BINARY;
+    uk_post_vtk_options vtk = {UK_VTK_BINARY, 0, 0}; /* the default cadence, float32 frames */
     int quiet = 0, c, rc = 0;
     char given[256];
     /* --probe and --times (at most one probe per argument) */
@@ -125,14 +133,28 @@ int main(int argc, char **argv)
             break;
         case 'v': vtk_dir = optarg; break;
         case 'f':
-            if (strcmp(optarg, "binary") == 0) encoding = UK_VTK_BINARY;
-            else if (strcmp(optarg, "ascii") == 0) encoding = UK_VTK_ASCII;
+            if (strcmp(optarg, "binary") == 0) vtk.encoding = UK_VTK_BINARY;
+            else if (strcmp(optarg, "ascii") == 0) vtk.encoding = UK_VTK_ASCII;
             else {
                 fprintf(stderr, "ukiyane-post: --vtk-format: expected binary or ascii, got \"%s\"\n", optarg);
                 rc = 2;
                 goto done;
             }
             break;
+        case 'e': {
+            char *end = NULL;
+            errno = 0;
+            unsigned long long k = strtoull(optarg, &end, 10);
+            if (!isdigit((unsigned char)optarg[0]) || *end != '\0' || errno || k == 0 || k > SIZE_MAX) {
+                fprintf(stderr, "ukiyane-post: --vtk-every: expected a whole number of records >= 1, got \"%s\"\n",
+                        optarg);
+                rc = 2;
+                goto done;
+            }
+            vtk.every = (size_t)k;
+            break;
+        }
+        case 'd': vtk.exact = 1; break;
         case 'o': out_dir = optarg; break;
         case 'V': uk_cli_version(stdout, "ukiyane-post"); goto done;
         case 'q': quiet = 1; break;
@@ -158,8 +180,7 @@ int main(int argc, char **argv)
         goto done;
     }
     if (kind == UK_POST_RESULTS_FILE) {
-        if (uk_post_results_resampled(h5, out_dir, vtk_dir, encoding, &resample, quiet ? NULL : print_output, NULL) !=
-            UK_OK) {
+        if (uk_post_results_with(h5, out_dir, vtk_dir, &vtk, &resample, quiet ? NULL : print_output, NULL) != UK_OK) {
             fprintf(stderr, "ukiyane-post: %s\n", uk_error_message());
             rc = 1;
         }
@@ -175,7 +196,7 @@ int main(int argc, char **argv)
         goto done;
     }
     int n = 0;
-    if (uk_post_case_vtk(h5, vtk_dir, encoding, &n) != UK_OK) {
+    if (uk_post_case_vtk(h5, vtk_dir, vtk.encoding, &n) != UK_OK) {
         fprintf(stderr, "ukiyane-post: %s\n", uk_error_message());
         rc = 1;
         goto done;

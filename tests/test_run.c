@@ -8,7 +8,8 @@
  *    routine for every composition;
  *  - a rim seal holds a shaken roof's sway (the seal force and the wall
  *    contacts in the results and the summary);
- *  - the stop flag stops the loop at a step boundary, the records so far kept.
+ *  - the stop flag stops the loop at a step boundary, the records so far kept;
+ *  - a linear run's file derives velocity and gauge pressure as the solver had them.
  */
 #include "uk_test_support.h"
 
@@ -23,6 +24,7 @@
 #include "uk_error.h"
 #include "uk_excite.h"
 #include "uk_h5io.h"
+#include "uk_liquid.h"
 #include "uk_mesher.h"
 #include "uk_plan.h"
 #include "uk_record.h"
@@ -441,6 +443,124 @@ static void test_plan_step_divides_interval(void **state)
     }
 }
 
+/* A linear run without a roof stores neither `velocity` nor the gauge
+ * pressure: the velocity a reader derives from the stored phi and q
+ * (uk_results_read_velocity) is the one the solver computed on its BEM
+ * copies, and the stored dynamic pressure minus rho g z of the record's
+ * nodes (uk_results_read_pressure) is the solver's gauge pressure, to
+ * round-off, on a box and a cylinder.  Independent of the solver's numbers:
+ * at rest (t = 0, a(0) = 0) the gauge pressure is the hydrostatic one, so the
+ * dynamic pressure is 0; on the flat free surface away from the walls the
+ * velocity's z component is q (every triangle there has the normal +z). */
+static void test_record_derived_fields(void **state)
+{
+    (void)state;
+    static const char *tanks[2] = {"{shape: box, length: 1.0, width: 0.4, liquid_depth: 0.5, height: 0.8}",
+                                   "{shape: cylinder, radius: 0.5, liquid_depth: 0.5, height: 1}"};
+    enum { RECORDS = 6 };
+    for (int kind = 0; kind < 2; kind++) {
+        char text[1024];
+        snprintf(text, sizeof text,
+                 "tank: %s\nmesh: {size: 0.12}\nexcitation: {type: sine, axis: x, amplitude: 0.5, frequency: 0.8}\n"
+                 "time: {end: 1, step: 0.02}\n",
+                 tanks[kind]);
+        uk_scene *s = NULL;
+        uk_mesh *mesh = NULL;
+        uk_mesher_report rep;
+        CHECK_OK(uk_scene_load_text(text, "mem.yaml", ".", &s));
+        CHECK_OK(uk_mesher_build(s, NULL, 1.0, &mesh, &rep));
+        uk_surface *surf = NULL;
+        uk_liquid *liquid = NULL;
+        uk_coupler *cp = NULL;
+        uk_excite *ex = NULL;
+        CHECK_OK(uk_setup_surface(s, mesh, &surf));
+        CHECK_OK(uk_liquid_linear(surf, &liquid));
+        CHECK_OK(uk_coupler_liquid(liquid, &cp));
+        CHECK_OK(uk_excite_create(s, &ex));
+        const size_t N = mesh->n_nodes;
+        const double rho = s->liquid.density, g = s->gravity, dt = s->time.step;
+        double *vel = malloc(RECORDS * 3 * N * sizeof *vel), *p = malloc(RECORDS * N * sizeof *p),
+               *q = malloc(RECORDS * N * sizeof *q), *nodes = malloc(3 * N * sizeof *nodes),
+               *got = malloc(3 * N * sizeof *got), *work = malloc(3 * N * sizeof *work);
+        assert_true(vel && p && q && nodes && got && work);
+        char *dir = uk_test_tmpdir(), *out = uk_test_join(dir, "results.h5");
+        const uk_h5io_results_info info = {mesh, NULL, s->text, s->file, NULL, NULL, dt, 0.0, NULL, 0, 0};
+        const uk_record_options opt = {1, 0, rho, g};
+        uk_record *rec = NULL;
+        uk_run_summary sum = {0};
+        double volume;
+        CHECK_OK(uk_record_create(out, &info, cp, &opt, &rec));
+        for (int k = 0; k < RECORDS; k++) {
+            if (k) /* 5 steps a record: 0.1 s, the liquid well in motion by the last */
+                for (int j = 0; j < 5; j++) CHECK_OK(uk_coupler_step(cp, ((k - 1) * 5 + j) * dt, dt, ex));
+            CHECK_OK(uk_record_write(rec, cp, ex, 5 * k * dt, &sum, &volume));
+            const uk_surface_fields *f = uk_record_fields(rec);
+            memcpy(vel + k * 3 * N, f->velocity, 3 * N * sizeof *vel);
+            memcpy(p + k * N, f->pressure, N * sizeof *p);
+            memcpy(q + k * N, f->q, N * sizeof *q);
+        }
+        CHECK_OK(uk_record_close(&rec));
+        /* the surface nodes whose triangles are all free surface: z component = q */
+        unsigned char *wet = calloc(N, 1), *other = calloc(N, 1);
+        assert_true(wet && other);
+        for (size_t t = 0; t < mesh->n_tris; t++)
+            for (int c = 0; c < 3; c++) (mesh->tags[t] == UK_TAG_SURFACE ? wet : other)[mesh->tris[3 * t + c]] = 1;
+        uk_h5io_reader *rd = NULL;
+        CHECK_OK(uk_h5io_reader_open(out, &rd));
+        assert_int_equal(uk_h5io_reader_shape(rd, UK_RESULTS_VELOCITY, NULL, NULL, NULL), UK_ERR_INPUT);
+        assert_int_equal(uk_h5io_reader_shape(rd, UK_RESULTS_PRESSURE, NULL, NULL, NULL), UK_ERR_INPUT);
+        double dv = 0.0, vmax = 0.0, dp = 0.0, pmax = 0.0, rest = 0.0, dz = 0.0, qmax = 0.0;
+        size_t n_inner = 0;
+        for (int k = 0; k < RECORDS; k++) {
+            CHECK_OK(uk_results_read_nodes(rd, mesh, (size_t)k, nodes));
+            CHECK_OK(uk_results_read_velocity(rd, mesh, (size_t)k, got, work));
+            for (size_t i = 0; i < 3 * N; i++) {
+                dv = fmax(dv, fabs(got[i] - vel[k * 3 * N + i]));
+                vmax = fmax(vmax, fabs(vel[k * 3 * N + i]));
+            }
+            for (size_t i = 0; i < N; i++)
+                if (wet[i] && !other[i]) {
+                    dz = fmax(dz, fabs(got[3 * i + 2] - q[k * N + i]));
+                    qmax = fmax(qmax, fabs(q[k * N + i]));
+                    n_inner += k == 0;
+                }
+            CHECK_OK(uk_results_read_pressure(rd, (size_t)k, nodes, rho, g, 0, got));
+            for (size_t i = 0; i < N; i++) {
+                dp = fmax(dp, fabs(got[i] - p[k * N + i]));
+                pmax = fmax(pmax, fabs(p[k * N + i]));
+            }
+            CHECK_OK(uk_results_read_pressure(rd, (size_t)k, nodes, rho, g, 1, got));
+            if (k == 0)
+                for (size_t i = 0; i < N; i++) rest = fmax(rest, fabs(got[i]));
+        }
+        uk_h5io_reader_close(&rd);
+        const double depth = s->tank.liquid_depth;
+        print_message("%s: velocity derived - solver's max %.3g m/s (of %.3g); v_z - q %.3g m/s (of %.3g, %zu nodes); "
+                      "pressure dynamic - rho g z - solver's %.3g Pa (of %.3g); dynamic at rest %.3g Pa\n",
+                      kind ? "cylinder" : "box", dv, vmax, dz, qmax, n_inner, dp, pmax, rest);
+        assert_true(vmax > 1e-3 && qmax > 1e-4 && n_inner > 10); /* the comparisons can tell */
+        assert_true(dv <= 1e-14 * vmax);                         /* the same function on the same values */
+        assert_true(dz <= 1e-12 * qmax);                         /* area weights summing to 1, round-off */
+        /* p + rho g z - rho g z: the round-off of rho g z (5e3 Pa here), a few ulps */
+        assert_true(dp <= 1e-12 * rho * g * depth);
+        assert_true(rest <= 1e-12 * rho * g * depth);
+        free(wet);
+        free(other);
+        free(vel);
+        free(p);
+        free(q);
+        free(nodes);
+        free(got);
+        free(work);
+        free(out);
+        uk_test_remove_dir(dir);
+        uk_excite_destroy(&ex);
+        uk_coupler_destroy(&cp);
+        uk_mesh_destroy(&mesh);
+        uk_scene_destroy(&s);
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -451,6 +571,7 @@ int main(void)
         cmocka_unit_test(test_seal_holds_sway),
         cmocka_unit_test(test_run_stops_on_request),
         cmocka_unit_test(test_plan_step_divides_interval),
+        cmocka_unit_test(test_record_derived_fields),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

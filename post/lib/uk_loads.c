@@ -2,9 +2,11 @@
 
 #include <string.h>
 
+#include "uk_results.h"
+
 void uk_loads_dynamic_pressure(size_t n, const double *nodes, const double *p, double rho, double g, double *p_dyn)
 {
-    for (size_t i = 0; i < n; i++) p_dyn[i] = p[i] + rho * g * nodes[3 * i + 2];
+    uk_results_pressure_dynamic(n, nodes, p, rho, g, p_dyn); /* the formula the results file stores */
 }
 
 static void cross(const double a[3], const double b[3], double c[3])

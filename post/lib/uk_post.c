@@ -11,7 +11,6 @@
 #include "uk_error.h"
 #include "uk_fs.h"
 #include "uk_h5io.h"
-#include "uk_loads.h"
 #include "uk_mesh.h"
 #include "uk_note.h"
 #include "uk_plot.h"
@@ -95,7 +94,8 @@ typedef struct {
     size_t n_probes;
     double rho, g;      /* kg/m^3, m/s^2: the dynamic pressure */
     const uk_post_resample *resample; /* --probe, --times, or NULL */
-    uk_vtk_encoding vtk_encoding;
+    uk_post_vtk_options vtk;
+    double *vtk_work;   /* [N][3] (uk_results_read_velocity) */
     uk_post_notify notify;
     void *ctx;
 } post_ctx;
@@ -660,9 +660,19 @@ cleanup:
     return status;
 }
 
-/* One point array of a VTK series, read from a results series when present. */
+/* Where a point array of a VTK series comes from. */
+typedef enum {
+    FROM_SERIES,      /* the results series `series` as stored */
+    FROM_PRESSURE,    /* the gauge pressure, hydrostatic included (uk_results_read_pressure) */
+    FROM_PRESSURE_DYN,/* the dynamic pressure (uk_results_read_pressure) */
+    FROM_VELOCITY,    /* the liquid velocity: the series, or derived from phi and q (uk_results_read_velocity) */
+    FROM_DISPLACEMENT /* the roof's positions minus the initial roof's */
+} vtk_source;
+
+/* One point array of a VTK series. */
 typedef struct {
-    const char *series; /* results series name, NULL = computed */
+    vtk_source from;
+    const char *series; /* the results series it is read from (FROM_SERIES), else the one whose precision it has */
     const char *name;   /* VTK array name */
     int components;
     double *values;     /* [n][components], allocated once */
@@ -683,7 +693,21 @@ static int remove_stale(const char *path)
     return UK_OK;
 }
 
-/* DIR/<stem>_NNNN.vtk for every record, then DIR/<stem>.vtk.series. */
+size_t uk_post_vtk_every(size_t records, size_t every)
+{
+    if (every > 0) return every;
+    if (records <= UK_POST_VTK_FRAMES + 1) return 1;
+    return (records - 1 + UK_POST_VTK_FRAMES - 1) / UK_POST_VTK_FRAMES; /* ceil: at most 101 frames, 0 and the cadence's last */
+}
+
+/* 1 when a value of series `name` goes to VTK as float: float32 frames, or the series stored as float32. */
+static int as_float(const post_ctx *c, const char *name)
+{
+    return !c->vtk.exact || (name && uk_h5io_reader_float32(c->rd, name));
+}
+
+/* DIR/<stem>_KKKK.vtk for every vtk_every-th record k (the number is the
+ * record's), then DIR/<stem>.vtk.series listing exactly those. */
 typedef int (*write_record_fn)(post_ctx *c, size_t k, const char *path, vtk_array *arrays, size_t n_arrays,
                                double *work);
 
@@ -691,30 +715,50 @@ static int write_series(post_ctx *c, const char *dir, const char *stem, vtk_arra
                         double *work, write_record_fn write_record)
 {
     int status = UK_OK;
-    size_t T = c->records;
+    const size_t T = c->records, every = uk_post_vtk_every(T, c->vtk.every);
+    const size_t n_frames = (T - 1) / every + 1;
     char (*files)[64] = NULL;
     const char **names = NULL;
+    double *times = NULL;
     char series[PATH_MAX_LEN], path[PATH_MAX_LEN];
     snprintf(series, sizeof series, "%s/%s.vtk.series", dir, stem);
     UK_CALL(remove_stale(series)); /* a failure below must not leave an old series naming new files */
-    UK_CHECK_GOTO((files = calloc(T, sizeof *files)) && (names = calloc(T, sizeof *names)), UK_ERR_NOMEM,
-                  "out of memory");
-    int w = index_width(T);
-    for (size_t k = 0; k < T; k++) {
-        snprintf(files[k], sizeof files[k], "%s_%0*zu.vtk", stem, w, k);
-        names[k] = files[k];
-        snprintf(path, sizeof path, "%s/%s", dir, files[k]);
+    UK_CHECK_GOTO((files = calloc(n_frames, sizeof *files)) && (names = calloc(n_frames, sizeof *names)) &&
+                      (times = malloc(n_frames * sizeof *times)),
+                  UK_ERR_NOMEM, "out of memory");
+    const int w = index_width(T);
+    for (size_t k = 0, f = 0; k < T; k++) {
+        if (k % every != 0) { /* not a frame: an older post's file of this record would sit beside the series */
+            char stale[PATH_MAX_LEN];
+            snprintf(stale, sizeof stale, "%s/%s_%0*zu.vtk", dir, stem, w, k);
+            UK_CALL_GOTO(remove_stale(stale));
+            continue;
+        }
+        snprintf(files[f], sizeof files[f], "%s_%0*zu.vtk", stem, w, k);
+        names[f] = files[f];
+        times[f] = c->t[k];
+        snprintf(path, sizeof path, "%s/%s", dir, files[f]);
         UK_CALL_GOTO(write_record(c, k, path, arrays, n_arrays, work));
+        f++;
     }
-    UK_CALL_GOTO(uk_vtk_write_series(series, names, c->t, T));
+    UK_CALL_GOTO(uk_vtk_write_series(series, names, times, n_frames));
     char list[256] = "";
     for (size_t a = 0; a < n_arrays; a++)
         snprintf(list + strlen(list), sizeof list - strlen(list), "%s%s", a ? ", " : "", arrays[a].name);
-    notify(c, series, "%zu file%s %s .. %s, t = %g .. %g s, point data: %s", T, T == 1 ? "" : "s", files[0],
-           files[T - 1], c->t[0], c->t[T - 1], n_arrays ? list : "none");
+    char which[160];
+    if (every == 1)
+        snprintf(which, sizeof which, "every record");
+    else
+        snprintf(which, sizeof which, "records 0, %zu, .. %zu of %zu (every %zu%s; --vtk-every 1 for all)", every,
+                 (n_frames - 1) * every, T, every, c->vtk.every ? "" : ": about " UK_POST_VTK_FRAMES_TEXT " frames");
+    notify(c, series, "%zu file%s %s .. %s: %s, t = %g .. %g s, point data: %s, %s", n_frames,
+           n_frames == 1 ? "" : "s", files[0], files[n_frames - 1], which, times[0], times[n_frames - 1],
+           n_arrays ? list : "none",
+           c->vtk.exact ? "as stored (float64 unless float32 results)" : "float32 (--vtk-double: as stored)");
 cleanup:
     free(files);
     free(names);
+    free(times);
     return status;
 }
 
@@ -724,23 +768,24 @@ static int surface_record(post_ctx *c, size_t k, const char *path, vtk_array *ar
     uk_vtk_field fields[8];
     UK_CALL(uk_results_read_nodes(c->rd, c->mesh, k, nodes));
     for (size_t a = 0; a < n_arrays; a++) {
-        if (arrays[a].series)
-            UK_CALL(uk_h5io_reader_read(c->rd, arrays[a].series, k, arrays[a].values,
-                                        (size_t)arrays[a].components * N));
-        else /* pressure_dynamic, after the pressure it is made from */
-            uk_loads_dynamic_pressure(N, nodes, arrays[a - 1].values, c->rho, c->g, arrays[a].values);
-        /* each array in the precision of the series it comes from (float32 ones exactly) */
-        const char *from = arrays[a].series ? arrays[a].series : arrays[a - 1].series;
-        fields[a] = (uk_vtk_field){arrays[a].name, arrays[a].components, arrays[a].values,
-                                   uk_h5io_reader_float32(c->rd, from)};
+        vtk_array *r = &arrays[a];
+        switch (r->from) {
+        case FROM_PRESSURE:
+        case FROM_PRESSURE_DYN:
+            UK_CALL(uk_results_read_pressure(c->rd, k, nodes, c->rho, c->g, r->from == FROM_PRESSURE_DYN, r->values));
+            break;
+        case FROM_VELOCITY: UK_CALL(uk_results_read_velocity(c->rd, c->mesh, k, r->values, c->vtk_work)); break;
+        default: UK_CALL(uk_h5io_reader_read(c->rd, r->series, k, r->values, (size_t)r->components * N)); break;
+        }
+        /* each array in the precision of the series it comes from (float32 ones exactly), or float32 frames */
+        fields[a] = (uk_vtk_field){r->name, r->components, r->values, as_float(c, r->series)};
     }
     char title[256];
     snprintf(title, sizeof title, "ukiyane liquid boundary at t = %.9g s of %.200s", c->t[k],
              c->scene_file && *c->scene_file ? c->scene_file : c->path);
     /* float points when the positions come from float32 data (nodes, or eta in a file without nodes) */
-    const int f32 = uk_h5io_reader_float32(c->rd, UK_RESULTS_NODES) ||
-                    (!has_series(c, UK_RESULTS_NODES) && uk_h5io_reader_float32(c->rd, UK_RESULTS_ETA));
-    uk_vtk_style style = {title, c->vtk_encoding, f32};
+    const int f32 = as_float(c, has_series(c, UK_RESULTS_NODES) ? UK_RESULTS_NODES : UK_RESULTS_ETA);
+    uk_vtk_style style = {title, c->vtk.encoding, f32};
     return uk_vtk_write_mesh(path, c->mesh, nodes, fields, n_arrays, NULL, 0, &style);
 }
 
@@ -750,21 +795,20 @@ static int roof_record(post_ctx *c, size_t k, const char *path, vtk_array *array
     uk_vtk_field fields[8];
     UK_CALL(uk_h5io_reader_read(c->rd, UK_RESULTS_ROOF_POSITIONS, k, pos, 3 * P));
     for (size_t a = 0; a < n_arrays; a++) {
-        if (arrays[a].series)
+        if (arrays[a].from == FROM_SERIES)
             UK_CALL(uk_h5io_reader_read(c->rd, arrays[a].series, k, arrays[a].values, 3 * P));
         else /* displacement from the initial roof */
             for (size_t i = 0; i < 3 * P; i++) arrays[a].values[i] = pos[i] - c->roof->positions[i];
-        const char *from = arrays[a].series ? arrays[a].series : UK_RESULTS_ROOF_POSITIONS;
         fields[a] = (uk_vtk_field){arrays[a].name, arrays[a].components, arrays[a].values,
-                                   uk_h5io_reader_float32(c->rd, from)};
+                                   as_float(c, arrays[a].series)};
     }
     char title[256];
     snprintf(title, sizeof title, "ukiyane roof particles at t = %.9g s of %.200s", c->t[k],
              c->scene_file && *c->scene_file ? c->scene_file : c->path);
-    uk_vtk_field bond_field = {"bond_force", 1, c->bond_force, uk_h5io_reader_float32(c->rd, UK_RESULTS_BOND_FORCES)};
+    uk_vtk_field bond_field = {"bond_force", 1, c->bond_force, as_float(c, UK_RESULTS_BOND_FORCES)};
     uk_vtk_bonds bonds = {c->bond_pairs, c->n_bonds, &bond_field, 1};
     if (c->bond_pairs) UK_CALL(uk_h5io_reader_read(c->rd, UK_RESULTS_BOND_FORCES, k, c->bond_force, c->n_bonds));
-    uk_vtk_style style = {title, c->vtk_encoding, uk_h5io_reader_float32(c->rd, UK_RESULTS_ROOF_POSITIONS)};
+    uk_vtk_style style = {title, c->vtk.encoding, as_float(c, UK_RESULTS_ROOF_POSITIONS)};
     return uk_vtk_write_particles(path, c->roof, pos, fields, n_arrays, c->bond_pairs ? &bonds : NULL, &style);
 }
 
@@ -784,21 +828,22 @@ static int surface_vtk(post_ctx *c, const char *dir)
 {
     int status = UK_OK;
     size_t N = c->mesh->n_nodes;
-    vtk_array all[] = {{UK_RESULTS_PHI, "phi", 1, NULL},
-                       {UK_RESULTS_Q, "q", 1, NULL},
-                       {UK_RESULTS_ETA, "eta", 1, NULL},
-                       {UK_RESULTS_PRESSURE, "pressure", 1, NULL},
-                       {NULL, "pressure_dynamic", 1, NULL},
-                       {UK_RESULTS_VELOCITY, "velocity", 3, NULL}};
+    const char *p_series = uk_results_pressure_series(c->rd);
+    /* velocity: stored, or derived from phi and q (whose precision it then has) */
+    const char *v_series = has_series(c, UK_RESULTS_VELOCITY) ? UK_RESULTS_VELOCITY
+                           : uk_h5io_reader_float32(c->rd, UK_RESULTS_PHI) ? UK_RESULTS_PHI
+                                                                             : UK_RESULTS_Q;
     vtk_array arrays[6];
     size_t n = 0;
     double *nodes = NULL;
-    const size_t n_all = sizeof all / sizeof all[0];
-    for (size_t a = 0; a < n_all; a++) {
-        if (!all[a].series || !has_series(c, all[a].series)) continue;
-        arrays[n++] = all[a];
-        if (a + 1 < n_all && !all[a + 1].series) arrays[n++] = all[a + 1]; /* computed from this one */
+    if (has_series(c, UK_RESULTS_PHI)) arrays[n++] = (vtk_array){FROM_SERIES, UK_RESULTS_PHI, "phi", 1, NULL};
+    if (has_series(c, UK_RESULTS_Q)) arrays[n++] = (vtk_array){FROM_SERIES, UK_RESULTS_Q, "q", 1, NULL};
+    if (has_series(c, UK_RESULTS_ETA)) arrays[n++] = (vtk_array){FROM_SERIES, UK_RESULTS_ETA, "eta", 1, NULL};
+    if (uk_results_has_pressure(c->rd)) {
+        arrays[n++] = (vtk_array){FROM_PRESSURE, p_series, "pressure", 1, NULL};
+        arrays[n++] = (vtk_array){FROM_PRESSURE_DYN, p_series, "pressure_dynamic", 1, NULL};
     }
+    if (uk_results_has_velocity(c->rd)) arrays[n++] = (vtk_array){FROM_VELOCITY, v_series, "velocity", 3, NULL};
     if (!uk_results_has_nodes(c->rd)) {
         UK_CHECK(n == 0, UK_ERR_INPUT,
                  "%s: has series '%s' but no '" UK_RESULTS_NODES "' (node positions [N,3] m), needed for the "
@@ -806,13 +851,16 @@ static int surface_vtk(post_ctx *c, const char *dir)
                  c->path, arrays[0].series);
         return UK_OK; /* no liquid in this run */
     }
-    UK_CHECK_GOTO(nodes = malloc(3 * N * sizeof *nodes), UK_ERR_NOMEM, "out of memory");
+    UK_CHECK_GOTO((nodes = malloc(3 * N * sizeof *nodes)) && (c->vtk_work = malloc(3 * N * sizeof *c->vtk_work)),
+                  UK_ERR_NOMEM, "out of memory");
     for (size_t a = 0; a < n; a++)
         UK_CHECK_GOTO(arrays[a].values = malloc((size_t)arrays[a].components * N * sizeof(double)), UK_ERR_NOMEM,
                       "out of memory");
     UK_CALL_GOTO(write_series(c, dir, "surface", arrays, n, nodes, surface_record));
 cleanup:
     free(nodes);
+    free(c->vtk_work);
+    c->vtk_work = NULL;
     for (size_t a = 0; a < n; a++) free(arrays[a].values);
     return status;
 }
@@ -822,15 +870,15 @@ static int roof_vtk(post_ctx *c, const char *dir)
     int status = UK_OK;
     if (!c->roof || !has_series(c, UK_RESULTS_ROOF_POSITIONS)) return UK_OK;
     size_t P = c->roof->n;
-    vtk_array all[] = {{NULL, "displacement", 3, NULL},
-                       {UK_RESULTS_ROOF_VELOCITIES, "velocity", 3, NULL},
-                       {UK_RESULTS_ROOF_FORCES, "force", 3, NULL},
-                       {UK_RESULTS_ROOF_ROTATIONS, "rotation", 3, NULL}};
+    vtk_array all[] = {{FROM_DISPLACEMENT, UK_RESULTS_ROOF_POSITIONS, "displacement", 3, NULL},
+                       {FROM_SERIES, UK_RESULTS_ROOF_VELOCITIES, "velocity", 3, NULL},
+                       {FROM_SERIES, UK_RESULTS_ROOF_FORCES, "force", 3, NULL},
+                       {FROM_SERIES, UK_RESULTS_ROOF_ROTATIONS, "rotation", 3, NULL}};
     vtk_array arrays[4];
     size_t n = 0;
     double *pos = NULL;
     for (size_t a = 0; a < sizeof all / sizeof all[0]; a++)
-        if (!all[a].series || has_series(c, all[a].series)) arrays[n++] = all[a];
+        if (all[a].from != FROM_SERIES || has_series(c, all[a].series)) arrays[n++] = all[a];
     UK_CHECK_GOTO(pos = malloc(3 * P * sizeof *pos), UK_ERR_NOMEM, "out of memory");
     for (size_t a = 0; a < n; a++)
         UK_CHECK_GOTO(arrays[a].values = malloc(3 * P * sizeof(double)), UK_ERR_NOMEM, "out of memory");
@@ -875,9 +923,18 @@ int uk_post_results_resampled(const char *h5_path, const char *out_dir, const ch
                               uk_vtk_encoding vtk_encoding, const uk_post_resample *resample,
                               uk_post_notify notify_fn, void *ctx)
 {
+    const uk_post_vtk_options vtk = {vtk_encoding, 1, 1};
+    return uk_post_results_with(h5_path, out_dir, vtk_dir, &vtk, resample, notify_fn, ctx);
+}
+
+int uk_post_results_with(const char *h5_path, const char *out_dir, const char *vtk_dir,
+                         const uk_post_vtk_options *vtk, const uk_post_resample *resample, uk_post_notify notify_fn,
+                         void *ctx)
+{
     int status = UK_OK;
-    post_ctx c = {.path = h5_path, .vtk_encoding = vtk_encoding, .notify = notify_fn, .ctx = ctx,
+    post_ctx c = {.path = h5_path, .vtk = {UK_VTK_BINARY, 1, 1}, .notify = notify_fn, .ctx = ctx,
                   .resample = resample};
+    if (vtk) c.vtk = *vtk;
     UK_CHECK(h5_path && *h5_path, UK_ERR_INPUT, "uk_post_results: no file name given");
     UK_CALL_GOTO(uk_h5io_reader_open(h5_path, &c.rd));
     UK_CALL_GOTO(uk_h5io_case_read(h5_path, &c.mesh, &c.roof, &c.scene_text, &c.scene_file));

@@ -62,4 +62,26 @@ int uk_post_results_resampled(const char *h5_path, const char *out_dir, const ch
                               uk_vtk_encoding vtk_encoding, const uk_post_resample *resample,
                               uk_post_notify notify, void *ctx);
 
+/* Which records become VTK frames and in what precision (ukiyane-post
+ * --vtk-every, --vtk-double; docs/post.md).  uk_post_results and
+ * uk_post_results_resampled write every record as stored ({enc, 1, 1}). */
+typedef struct {
+    uk_vtk_encoding encoding;
+    size_t every; /* a frame every `every` records, from record 0; 0: uk_post_vtk_every's default */
+    int exact;    /* 1: values and points as stored (double unless float32 results); 0: float32 */
+} uk_post_vtk_options;
+
+/* The default cadence aims at this many frames after record 0. */
+#define UK_POST_VTK_FRAMES 100
+#define UK_POST_VTK_FRAMES_TEXT "100"
+
+/* The cadence of `records` records: `every` when > 0, else the smallest
+ * that gives at most UK_POST_VTK_FRAMES + 1 frames (1 for short runs). */
+size_t uk_post_vtk_every(size_t records, size_t every);
+
+/* uk_post_results with resampling and the VTK options (vtk NULL: every record, as stored). */
+int uk_post_results_with(const char *h5_path, const char *out_dir, const char *vtk_dir,
+                         const uk_post_vtk_options *vtk, const uk_post_resample *resample, uk_post_notify notify,
+                         void *ctx);
+
 #endif

@@ -431,7 +431,7 @@ static int loads(summary *s)
 {
     const uk_summary_input *in = s->in;
     const uk_scene *sc = in->scene;
-    if (!has_series(in->rd, UK_RESULTS_PRESSURE) || !uk_results_has_nodes(in->rd)) return UK_OK;
+    if (!uk_results_has_pressure(in->rd) || !uk_results_has_nodes(in->rd)) return UK_OK;
     int status = UK_OK;
     size_t T = in->records, N = in->mesh->n_nodes;
     double *nodes = NULL, *p = NULL, *pd = NULL, *data = NULL, *theory = NULL;
@@ -442,8 +442,7 @@ static int loads(summary *s)
     const double base[3] = {0.0, 0.0, -sc->tank.liquid_depth}; /* the bottom's centre */
     for (size_t k = 0; k < T; k++) {
         UK_CALL_GOTO(uk_results_read_nodes(in->rd, in->mesh, k, nodes));
-        UK_CALL_GOTO(uk_h5io_reader_read(in->rd, UK_RESULTS_PRESSURE, k, p, N));
-        uk_loads_dynamic_pressure(N, nodes, p, sc->liquid.density, sc->gravity, pd);
+        UK_CALL_GOTO(uk_results_read_pressure(in->rd, k, nodes, sc->liquid.density, sc->gravity, 1, pd));
         double f[3], mw[3], mt[3];
         uk_loads_integrate(in->mesh, nodes, pd, base, f, mw, mt);
         double row[6] = {f[0], f[1], mt[0], mt[1], mw[0], mw[1]};

@@ -14,7 +14,7 @@
 #define UK_H5_CASE_FORMAT "ukiyane-case"
 #define UK_H5_RESULTS_FORMAT "ukiyane-results"
 #define UK_H5_FORMAT_VERSION 1         /* case files */
-#define UK_H5_RESULTS_FORMAT_VERSION 2 /* results files: 2 = float32 series, no `nodes` in linear runs */
+#define UK_H5_RESULTS_FORMAT_VERSION 3 /* results files: 2 = float32 series, no `nodes` in linear runs; 3 = pressure_dynamic for pressure, no `velocity` in linear runs */
 #define UK_H5_SERIES_NAME_MAX 63
 
 /* ---- errors and ids (uk_h5io_hdf5.c) ---- */

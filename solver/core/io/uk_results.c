@@ -6,6 +6,7 @@
 #include <string.h>
 
 #include "uk_error.h"
+#include "uk_velocity.h"
 
 #define LIQUID (UK_RESULTS_RUN_LIQUID | UK_RESULTS_RUN_COUPLED)
 #define ROOF (UK_RESULTS_RUN_COUPLED | UK_RESULTS_RUN_ROOF)
@@ -19,7 +20,8 @@ static const uk_results_entry table[UK_RESULTS_ID_COUNT] = {
     [UK_RESULTS_ID_PHI] = {UK_RESULTS_PHI, 1, {N}, "m^2/s", "velocity potential, tank frame", NULL, LIQUID},
     [UK_RESULTS_ID_Q] = {UK_RESULTS_Q, 1, {N}, "m/s", "normal derivative of phi, outward", NULL, LIQUID},
     [UK_RESULTS_ID_ETA] = {UK_RESULTS_ETA, 1, {N}, "m", "elevation above the still level", NULL, LIQUID},
-    [UK_RESULTS_ID_PRESSURE] = {UK_RESULTS_PRESSURE, 1, {N}, "Pa", "gauge pressure", NULL, LIQUID},
+    [UK_RESULTS_ID_PRESSURE_DYNAMIC] = {UK_RESULTS_PRESSURE_DYNAMIC, 1, {N}, "Pa",
+                                        "dynamic pressure: gauge pressure + rho g z", NULL, LIQUID},
     [UK_RESULTS_ID_VELOCITY] = {UK_RESULTS_VELOCITY, 2, {N, 3}, "m/s", "liquid velocity, tank frame", NULL, LIQUID},
     [UK_RESULTS_ID_ENERGY] = {UK_RESULTS_ENERGY, 1, {3}, "J", "kinetic, potential, total energy",
                               "roof kinetic, potential (springs, gravity, buoyancy, loads), total", ALL},
@@ -117,5 +119,62 @@ int uk_results_read_nodes(const uk_h5io_reader *rd, const uk_mesh *mesh, size_t 
         return uk_h5io_reader_read(rd, UK_RESULTS_NODES, k, nodes, 3 * n_nodes); /* names the missing series */
     UK_CALL(uk_h5io_reader_read(rd, UK_RESULTS_ETA, k, nodes, n_nodes)); /* eta in nodes[0..N-1], expanded in place */
     uk_results_nodes_from_eta(mesh, nodes, nodes);
+    return UK_OK;
+}
+
+void uk_results_velocity_from_fields(const uk_mesh *mesh, const double *phi, const double *q, double *vel,
+                                     double *wsum)
+{
+    uk_velocity_nodal(mesh, NULL, phi, q, 1u << UK_TAG_SURFACE, vel, wsum);
+}
+
+int uk_results_has_velocity(const uk_h5io_reader *rd)
+{
+    return has(rd, UK_RESULTS_VELOCITY) || (has(rd, UK_RESULTS_PHI) && has(rd, UK_RESULTS_Q));
+}
+
+int uk_results_read_velocity(const uk_h5io_reader *rd, const uk_mesh *mesh, size_t k, double *vel, double *work)
+{
+    const size_t n_nodes = mesh->n_nodes;
+    if (has(rd, UK_RESULTS_VELOCITY) || !has(rd, UK_RESULTS_PHI) || !has(rd, UK_RESULTS_Q))
+        return uk_h5io_reader_read(rd, UK_RESULTS_VELOCITY, k, vel, 3 * n_nodes); /* names the missing series */
+    double *phi = work, *q = work + n_nodes, *wsum = work + 2 * n_nodes;
+    UK_CALL(uk_h5io_reader_read(rd, UK_RESULTS_PHI, k, phi, n_nodes));
+    UK_CALL(uk_h5io_reader_read(rd, UK_RESULTS_Q, k, q, n_nodes));
+    uk_results_velocity_from_fields(mesh, phi, q, vel, wsum);
+    return UK_OK;
+}
+
+void uk_results_pressure_dynamic(size_t n, const double *nodes, const double *p, double rho, double g, double *p_dyn)
+{
+    for (size_t i = 0; i < n; i++) p_dyn[i] = p[i] + rho * g * nodes[3 * i + 2];
+}
+
+void uk_results_pressure_total(size_t n, const double *nodes, const double *p_dyn, double rho, double g, double *p)
+{
+    for (size_t i = 0; i < n; i++) p[i] = p_dyn[i] - rho * g * nodes[3 * i + 2];
+}
+
+int uk_results_has_pressure(const uk_h5io_reader *rd)
+{
+    return has(rd, UK_RESULTS_PRESSURE_DYNAMIC) || has(rd, UK_RESULTS_PRESSURE);
+}
+
+const char *uk_results_pressure_series(const uk_h5io_reader *rd)
+{
+    return has(rd, UK_RESULTS_PRESSURE_DYNAMIC) || !has(rd, UK_RESULTS_PRESSURE) ? UK_RESULTS_PRESSURE_DYNAMIC
+                                                                                  : UK_RESULTS_PRESSURE;
+}
+
+int uk_results_read_pressure(const uk_h5io_reader *rd, size_t k, const double *nodes, double rho, double g,
+                             int dynamic, double *out)
+{
+    const char *name = uk_results_pressure_series(rd);
+    size_t n = 0;
+    UK_CALL(uk_h5io_reader_shape(rd, name, NULL, NULL, &n)); /* names the missing series */
+    UK_CALL(uk_h5io_reader_read(rd, name, k, out, n));
+    const int stored_dynamic = strcmp(name, UK_RESULTS_PRESSURE_DYNAMIC) == 0;
+    if (dynamic && !stored_dynamic) uk_results_pressure_dynamic(n, nodes, out, rho, g, out);
+    if (!dynamic && stored_dynamic) uk_results_pressure_total(n, nodes, out, rho, g, out);
     return UK_OK;
 }

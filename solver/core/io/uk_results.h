@@ -19,8 +19,10 @@
 #define UK_RESULTS_PHI "phi"               /* [N] m^2/s, velocity potential (tank frame) */
 #define UK_RESULTS_Q "q"                   /* [N] m/s, dphi/dn (outward); at multiple nodes the surface copy's */
 #define UK_RESULTS_ETA "eta"               /* [N] m, elevation above the still level (surface and roof nodes; 0 elsewhere) */
-#define UK_RESULTS_PRESSURE "pressure"     /* [N] Pa, gauge pressure (hydrostatic included; 0 on the free surface) */
-#define UK_RESULTS_VELOCITY "velocity"     /* [N,3] m/s, liquid velocity grad(phi) (tank frame) */
+#define UK_RESULTS_PRESSURE_DYNAMIC "pressure_dynamic" /* [N] Pa, gauge pressure minus the still liquid's hydrostatic: p + rho g z */
+#define UK_RESULTS_VELOCITY "velocity"     /* [N,3] m/s, liquid velocity grad(phi) (tank frame); not in linear liquid runs (below) */
+/* Written by format versions 1 and 2 instead of pressure_dynamic, read by uk_results_read_pressure. */
+#define UK_RESULTS_PRESSURE "pressure"     /* [N] Pa, gauge pressure (hydrostatic included) */
 #define UK_RESULTS_ENERGY "energy"         /* [3] J: kinetic, potential, total (of the roof in a roof-only run) */
 #define UK_RESULTS_VOLUME "volume"         /* [] m^3, liquid volume */
 
@@ -51,7 +53,7 @@ typedef enum {
     UK_RESULTS_ID_PHI,
     UK_RESULTS_ID_Q,
     UK_RESULTS_ID_ETA,
-    UK_RESULTS_ID_PRESSURE,
+    UK_RESULTS_ID_PRESSURE_DYNAMIC,
     UK_RESULTS_ID_VELOCITY,
     UK_RESULTS_ID_ENERGY,
     UK_RESULTS_ID_VOLUME,
@@ -94,11 +96,14 @@ int uk_results_series(uk_results_run run, size_t N, size_t P, size_t B, uk_h5io_
 /* "N = mesh nodes" etc.: what a UK_RESULTS_DIM_* extent counts ("" for a fixed extent). */
 const char *uk_results_dim_meaning(int dim);
 
-/* ---- the node positions of a record ----
+/* ---- the node positions and velocities of a record ----
  * A linear liquid run without a roof moves its nodes only by eta, along z
  * (the display of the free surface; the geometry the BEM solves on is
  * fixed): its results file has no `nodes` series, and a record's positions
- * are /mesh/nodes with z + eta.  Every other liquid run writes `nodes`. */
+ * are /mesh/nodes with z + eta.  Nor has it `velocity`: a record's velocity
+ * is uk_results_velocity_from_fields of its phi and q on /mesh.  Every other
+ * liquid run writes both series (its nodes move; the nonlinear surface's
+ * velocity comes from its own surface fits). */
 
 /* nodes[N][3] = mesh nodes with z + eta[n]: the positions a file without `nodes` stands for. */
 void uk_results_nodes_from_eta(const uk_mesh *mesh, const double *eta, double *nodes);
@@ -110,5 +115,47 @@ int uk_results_has_nodes(const uk_h5io_reader *rd);
  * series, or (no such series) `mesh` (the file's /mesh) with z + eta.
  * UK_ERR_INPUT when the file has neither. */
 int uk_results_read_nodes(const uk_h5io_reader *rd, const uk_mesh *mesh, size_t k, double *nodes);
+
+/* vel[N][3] (m/s) from the mesh-node phi and q of a linear run without a roof
+ * on its fixed mesh: the solver's velocity (uk_velocity_nodal) with the BEM
+ * copies' values read back from the nodes (copies share phi; q is the free
+ * surface's on surface triangles and 0 on the fixed walls and bottom).
+ * wsum[N] is workspace. */
+void uk_results_velocity_from_fields(const uk_mesh *mesh, const double *phi, const double *q, double *vel,
+                                     double *wsum);
+
+/* 1 when the file gives velocities: a `velocity` series, or phi and q (the velocity derived). */
+int uk_results_has_velocity(const uk_h5io_reader *rd);
+
+/* The velocity of record k into vel[3 * mesh->n_nodes] (m/s): the `velocity`
+ * series, or (no such series) uk_results_velocity_from_fields of the record's
+ * phi and q on `mesh` (the file's /mesh); work holds 3 * mesh->n_nodes.
+ * UK_ERR_INPUT when the file has neither. */
+int uk_results_read_velocity(const uk_h5io_reader *rd, const uk_mesh *mesh, size_t k, double *vel, double *work);
+
+/* ---- the pressure of a record ----
+ * Files store the dynamic pressure p_dyn = p + rho g z (z of the record's
+ * node positions; rho and g those of the scene, /scene/text); the gauge
+ * pressure p (hydrostatic included) is p_dyn - rho g z.  Files of format
+ * versions 1 and 2 store p (`pressure`) instead; these read both kinds. */
+
+/* p_dyn[i] = p[i] + rho g z_i for n nodes at nodes[n][3] (Pa). */
+void uk_results_pressure_dynamic(size_t n, const double *nodes, const double *p, double rho, double g, double *p_dyn);
+
+/* p[i] = p_dyn[i] - rho g z_i: the inverse of uk_results_pressure_dynamic (to round-off). */
+void uk_results_pressure_total(size_t n, const double *nodes, const double *p_dyn, double rho, double g, double *p);
+
+/* 1 when the file gives pressures (`pressure_dynamic`, or `pressure` of an older file). */
+int uk_results_has_pressure(const uk_h5io_reader *rd);
+
+/* The series a record's pressure is read from: pressure_dynamic, or an older file's pressure. */
+const char *uk_results_pressure_series(const uk_h5io_reader *rd);
+
+/* Record k's dynamic pressure into p_dyn[N] (dynamic = 1) or its gauge
+ * pressure with the hydrostatic part (dynamic = 0), Pa, whichever the file
+ * stores; nodes[N][3] are the record's node positions (uk_results_read_nodes),
+ * rho and g the scene's (kg/m^3, m/s^2). */
+int uk_results_read_pressure(const uk_h5io_reader *rd, size_t k, const double *nodes, double rho, double g,
+                             int dynamic, double *out);
 
 #endif

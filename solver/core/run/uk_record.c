@@ -13,9 +13,14 @@
 struct uk_record {
     uk_h5io_results *res;
     int liquid, roof;
-    int fixed_nodes;      /* no `nodes` series: the mesh's positions with z + eta */
+    int fixed_nodes;      /* no `nodes` nor `velocity` series: derived from the mesh, eta, phi and q */
     const uk_mesh *mesh;  /* the run's mesh (fixed_nodes) */
     double *nodes_check;  /* [N][3] (fixed_nodes) */
+    double *vel_check;    /* [N][3] (fixed_nodes) */
+    double *wsum;         /* [N] (fixed_nodes) */
+    double *p_dyn;        /* [N] Pa, the stored dynamic pressure */
+    double rho, g;        /* kg/m^3, m/s^2 */
+    size_t n_nodes;
     double *bond_f;       /* [B] N */
     int32_t *bond_pairs;  /* [B][2] */
     double *bond_rest;    /* [B] m */
@@ -41,20 +46,32 @@ int uk_record_create(const char *path, const uk_h5io_results_info *info_in, cons
                       (rec->bond_pairs = calloc(2 * (B ? B : 1), sizeof *rec->bond_pairs)) != NULL &&
                       (rec->bond_rest = calloc(B ? B : 1, sizeof *rec->bond_rest)) != NULL,
                   UK_ERR_NOMEM, "out of memory");
+    UK_CHECK_GOTO(!rec->liquid || (opt && opt->density > 0.0 && opt->gravity > 0.0), UK_ERR_INPUT,
+                  "uk_record_create: a liquid run needs the liquid's density and gravity (the stored dynamic pressure)");
     const uk_results_run run = !rec->liquid ? UK_RESULTS_RUN_ROOF : rec->roof ? UK_RESULTS_RUN_COUPLED : UK_RESULTS_RUN_LIQUID;
     uk_h5io_series *series = rec->series;
     size_t n = 0;
     UK_CALL_GOTO(uk_results_series(run, N, P, B, series, &n));
     rec->fixed_nodes = opt && opt->fixed_nodes && run == UK_RESULTS_RUN_LIQUID && info_in->mesh;
     if (rec->fixed_nodes) {
-        /* nodes is the table's first series: left out, the rest keep their order */
-        UK_CHECK_GOTO(n > 0 && strcmp(series[0].name, UK_RESULTS_NODES) == 0, UK_ERR_INPUT,
-                      "uk_record_create: the results table does not start with '%s'", UK_RESULTS_NODES);
-        memmove(series, series + 1, (n - 1) * sizeof *series);
-        n--;
+        /* nodes and velocity left out (derived when read), the rest keep their order */
+        size_t kept = 0;
+        for (size_t i = 0; i < n; i++)
+            if (strcmp(series[i].name, UK_RESULTS_NODES) != 0 && strcmp(series[i].name, UK_RESULTS_VELOCITY) != 0)
+                series[kept++] = series[i];
+        UK_CHECK_GOTO(kept + 2 == n, UK_ERR_INPUT, "uk_record_create: the results table lacks '%s' or '%s'",
+                      UK_RESULTS_NODES, UK_RESULTS_VELOCITY);
+        n = kept;
         rec->mesh = info_in->mesh;
-        UK_CHECK_GOTO(rec->nodes_check = malloc(3 * N * sizeof *rec->nodes_check), UK_ERR_NOMEM, "out of memory");
+        UK_CHECK_GOTO((rec->nodes_check = malloc(3 * N * sizeof *rec->nodes_check)) &&
+                          (rec->vel_check = malloc(3 * N * sizeof *rec->vel_check)) &&
+                          (rec->wsum = malloc((N ? N : 1) * sizeof *rec->wsum)),
+                      UK_ERR_NOMEM, "out of memory");
     }
+    UK_CHECK_GOTO(rec->p_dyn = malloc((N ? N : 1) * sizeof *rec->p_dyn), UK_ERR_NOMEM, "out of memory");
+    rec->n_nodes = N;
+    rec->rho = opt ? opt->density : 0.0;
+    rec->g = opt ? opt->gravity : 0.0;
     for (size_t i = 0; opt && opt->float32 && i < n; i++) {
         /* the fields (an N, P or B extent) are the bulk of a file; scalars, [3] and time stay float64 */
         const uk_results_entry *e = uk_results_find(series[i].name);
@@ -94,16 +111,28 @@ int uk_record_write(uk_record *rec, uk_coupler *cp, const uk_excite *ex, double 
     if (rec->liquid) {
         UK_CALL(uk_coupler_fields_at(cp, t, ex, &f));
         rec->f = f;
-        const double *liquid[] = {f.nodes, f.phi, f.q, f.eta, f.pressure, f.velocity, f.energy, &f.volume};
+        /* the dynamic pressure at the record's node positions (the file's nodes, or the mesh's with z + eta) */
+        uk_results_pressure_dynamic(rec->n_nodes, f.nodes, f.pressure, rec->rho, rec->g,
+                                    rec->p_dyn);
         if (rec->fixed_nodes) {
-            /* the file stands for these positions by the mesh's and eta: make sure they are those, exactly */
+            /* the file stands for these positions by the mesh's and eta, and for this velocity by phi and q:
+             * make sure they are those, exactly */
             uk_results_nodes_from_eta(rec->mesh, f.eta, rec->nodes_check);
-            for (size_t i = 0; i < 3 * rec->mesh->n_nodes; i++)
+            uk_results_velocity_from_fields(rec->mesh, f.phi, f.q, rec->vel_check, rec->wsum);
+            for (size_t i = 0; i < 3 * rec->mesh->n_nodes; i++) {
                 UK_CHECK(rec->nodes_check[i] == f.nodes[i], UK_ERR_NUMERIC,
                          "t = %g s: node %zu of the liquid is not at the mesh's position with z + eta, which a "
                          "linear run's results file stands for", t, i / 3);
+                UK_CHECK(rec->vel_check[i] == f.velocity[i], UK_ERR_NUMERIC,
+                         "t = %g s: the velocity at node %zu is not the one derived from phi and q, which a "
+                         "linear run's results file stands for", t, i / 3);
+            }
         }
-        for (size_t i = rec->fixed_nodes ? 1 : 0; i < sizeof liquid / sizeof *liquid; i++) data[n++] = liquid[i];
+        const double *liquid[] = {f.nodes, f.phi, f.q, f.eta, rec->p_dyn, f.velocity, f.energy, &f.volume};
+        for (size_t i = 0; i < sizeof liquid / sizeof *liquid; i++) {
+            if (rec->fixed_nodes && (liquid[i] == f.nodes || liquid[i] == f.velocity)) continue;
+            data[n++] = liquid[i];
+        }
         energy = f.energy;
         *volume = f.volume;
     } else {
@@ -205,6 +234,9 @@ void uk_record_destroy(uk_record **rec)
     free((*rec)->bond_pairs);
     free((*rec)->bond_rest);
     free((*rec)->nodes_check);
+    free((*rec)->vel_check);
+    free((*rec)->wsum);
+    free((*rec)->p_dyn);
     free(*rec);
     *rec = NULL;
 }

@@ -12,12 +12,15 @@ typedef struct uk_record uk_record;
 
 /* How the records are stored (docs/formats.md). */
 typedef struct {
-    int fixed_nodes; /* 1: a linear liquid run without a roof: no `nodes` series (the mesh's, z + eta) */
+    int fixed_nodes; /* 1: a linear liquid run without a roof: no `nodes` series (the mesh's, z + eta) and no
+                      * `velocity` (derived from phi and q: uk_results_velocity_from_fields) */
     int float32;     /* 1: the series on nodes, particles and springs as float32 (output.precision) */
+    double density, gravity; /* kg/m^3, m/s^2: the dynamic pressure p + rho g z that is stored */
 } uk_record_options;
 
 /* Create the results file `path` (case info) with the series the coupler's
- * composition writes; opt NULL = every series, float64. */
+ * composition writes; opt NULL = every series, float64 (a run without a
+ * liquid: a liquid run needs opt's density and gravity). */
 int uk_record_create(const char *path, const uk_h5io_results_info *info, const uk_coupler *cp,
                      const uk_record_options *opt, uk_record **out);
 

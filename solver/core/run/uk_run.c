@@ -289,7 +289,8 @@ int uk_run_resume(const uk_scene *scene, const uk_mesh *mesh, const uk_roof *roo
     const uk_h5io_results_info info = {mesh, roof, scene->text, scene->file, case_path, NULL,
                                        plan->dt, plan->roof ? plan->roof_dt : 0.0, applied, n_applied, ck.bytes};
     const uk_record_options record_opt = {plan->surface == UK_SURFACE_LINEAR,
-                                          scene->output.precision == UK_PRECISION_FLOAT32};
+                                          scene->output.precision == UK_PRECISION_FLOAT32,
+                                          scene->liquid.density, scene->gravity};
     UK_CALL_GOTO(uk_record_create(fresh ? fresh : results_path, &info, cp, &record_opt, &rec));
     loop_state ls = {0};
     uk_guard guard;
