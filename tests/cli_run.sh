@@ -20,6 +20,28 @@ check '[ "$(head -1 "$tmp/l/wave_heights.csv")" = "t (s),right (m),left (m)" ]' 
 check '[ "$(wc -l < "$tmp/l/wave_heights.csv")" -eq 52 ]' "wave_heights.csv: 51 records"
 check '[ "$(head -c 4 "$tmp/l/wave_heights.png" | od -An -c | tr -d " ")" = "211PNG" ]' "wave_heights.png is a PNG"
 check '[ -s "$tmp/l/vtk/surface.vtk.series" ] && [ -s "$tmp/l/vtk/surface_0050.vtk" ]' "surface VTK series"
+# VTK frames: 51 records are few enough for every record by default, float32 (results.h5 keeps the
+# doubles); --vtk-every K writes records 0, K, 2K, ... (named by record), the series lists exactly
+# those, VTK's reader reads each, post says which records became frames and removes older frames
+vcheck() { /usr/bin/python3 tests/support/vtk_check.py "$@" > "$tmp/vc" 2>&1; }
+check 'vcheck "$tmp/l/vtk/surface.vtk.series" --files 51' "51 frames by default: $(cat "$tmp/vc")"
+n_nodes=$(h5dump -H -d /mesh/nodes "$tmp/l/results.h5" | sed -n 's/.*DATASPACE  SIMPLE { ( \([0-9]*\), 3 ).*/\1/p')
+check 'vcheck "$tmp/l/vtk/surface_0050.vtk" --points "$n_nodes" --points-type float --type phi:float --type q:float --type eta:float --type pressure:float --type pressure_dynamic:float --type velocity:float --type tag:int' \
+  "default frames are float32, with pressure, pressure_dynamic and the derived velocity: $(cat "$tmp/vc")"
+"$bin/ukiyane-post" "$tmp/l/results.h5" --vtk "$tmp/l/vtk" --vtk-every 20 > "$tmp/l/every.log" 2> "$tmp/err" || bad "post --vtk-every: $(cat "$tmp/err")"
+check 'vcheck "$tmp/l/vtk/surface.vtk.series" --files 3 && [ "$(ls "$tmp/l/vtk" | grep -c "^surface_[0-9]*\.vtk$")" -eq 3 ] && [ -s "$tmp/l/vtk/surface_0040.vtk" ]' \
+  "--vtk-every 20: records 0, 20, 40 listed and on disk, the older frames removed: $(cat "$tmp/vc"; ls "$tmp/l/vtk" | head -5)"
+check 'grep -q "3 files surface_0000.vtk .. surface_0040.vtk: records 0, 20, .. 40 of 51 (every 20; --vtk-every 1 for all)" "$tmp/l/every.log"' \
+  "post names the records that became frames: $(grep series "$tmp/l/every.log")"
+"$bin/ukiyane-post" "$tmp/l/results.h5" --vtk "$tmp/l/vd" --vtk-every 25 --vtk-double -q 2> "$tmp/err" || bad "post --vtk-double: $(cat "$tmp/err")"
+check 'vcheck "$tmp/l/vd/surface_0025.vtk" --points-type double --type phi:double --type pressure_dynamic:double --type velocity:double && vcheck "$tmp/l/vd/surface.vtk.series" --files 3' \
+  "--vtk-double keeps float64: $(cat "$tmp/vc")"
+for bad_k in 0 -3 x 2.5; do
+  "$bin/ukiyane-post" "$tmp/l/results.h5" --vtk "$tmp/l/vx" --vtk-every "$bad_k" > /dev/null 2> "$tmp/err"
+  rc=$?
+  check '[ $rc -eq 2 ] && grep -q "^ukiyane-post: --vtk-every: expected a whole number of records >= 1, got \"$bad_k\"$" "$tmp/err"' \
+    "--vtk-every $bad_k: usage error (rc $rc): $(cat "$tmp/err")"
+done
 # the wave at the right wall goes down first when the tank accelerates towards +x
 check 'awk -F, "NR==3 {exit !(\$2 < 0 && \$3 > 0)}" "$tmp/l/wave_heights.csv"' "right wall moves down first"
 
@@ -29,17 +51,21 @@ series_of() { h5ls "$1/results" 2> /dev/null | awk '{print $1}' | tr '\n' ' '; }
 type_of() { h5dump -H -d "/results/$2" "$1" 2> /dev/null | awk '/DATATYPE/ {print $2; exit}'; }
 check '! series_of "$tmp/l/results.h5" | grep -qw nodes && series_of "$tmp/l/results.h5" | grep -qw eta' \
   "a linear run writes no nodes series: $(series_of "$tmp/l/results.h5")"
+check '! series_of "$tmp/l/results.h5" | grep -qw velocity && ! series_of "$tmp/l/results.h5" | grep -qw pressure && series_of "$tmp/l/results.h5" | grep -qw pressure_dynamic' \
+  "a linear run writes pressure_dynamic, neither pressure nor velocity: $(series_of "$tmp/l/results.h5")"
+check '[ "$(h5dump -a /format_version "$tmp/l/results.h5" | awk "/\(0\)/ {print \$2}")" = 3 ]' "results format_version 3"
 check '[ "$(type_of "$tmp/l/results.h5" phi)" = H5T_IEEE_F64LE ]' "phi is float64 by default"
 sed -e 's/^free_surface: linear.*/free_surface: nonlinear/' -e 's/  end: 1.0/  end: 0.05/' "$tmp/liquid.yaml" > "$tmp/nl.yaml"
 "$bin/ukiyane-mesh" "$tmp/nl.yaml" -o "$tmp/n/mesh.h5" -q 2> "$tmp/err" || bad "nonlinear mesh: $(cat "$tmp/err")"
 "$bin/ukiyane-solve" run "$tmp/n/mesh.h5" -o "$tmp/n/results.h5" > /dev/null 2> "$tmp/err" \
   || bad "nonlinear solve: $(cat "$tmp/err")"
-check 'series_of "$tmp/n/results.h5" | grep -qw nodes' "a nonlinear run writes nodes: $(series_of "$tmp/n/results.h5")"
+check 'series_of "$tmp/n/results.h5" | grep -qw nodes && series_of "$tmp/n/results.h5" | grep -qw velocity' \
+  "a nonlinear run writes nodes and velocity: $(series_of "$tmp/n/results.h5")"
 awk '{ print } /^output:/ { print "  precision: float32" }' "$tmp/liquid.yaml" > "$tmp/f32.yaml"
 "$bin/ukiyane-mesh" "$tmp/f32.yaml" -o "$tmp/f/mesh.h5" -q 2> "$tmp/err" || bad "float32 mesh: $(cat "$tmp/err")"
 "$bin/ukiyane-solve" run "$tmp/f/mesh.h5" -o "$tmp/f/results.h5" > /dev/null 2> "$tmp/err" \
   || bad "float32 solve: $(cat "$tmp/err")"
-check '[ "$(type_of "$tmp/f/results.h5" phi)" = H5T_IEEE_F32LE ] && [ "$(type_of "$tmp/f/results.h5" velocity)" = H5T_IEEE_F32LE ]' \
+check '[ "$(type_of "$tmp/f/results.h5" phi)" = H5T_IEEE_F32LE ] && [ "$(type_of "$tmp/f/results.h5" pressure_dynamic)" = H5T_IEEE_F32LE ]' \
   "output.precision float32: phi is $(type_of "$tmp/f/results.h5" phi)"
 check '[ "$(type_of "$tmp/f/results.h5" time)" = H5T_IEEE_F64LE ] && [ "$(type_of "$tmp/f/results.h5" energy)" = H5T_IEEE_F64LE ]' \
   "time and energy stay float64"

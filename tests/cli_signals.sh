@@ -19,7 +19,7 @@ wait_for() {
   return 1
 }
 # records FILE.h5 DIR: how many records ukiyane-post reads from it (a VTK file each)
-records() { "$bin/ukiyane-post" "$1" --vtk "$2" -q 2> /dev/null && ls "$2" | grep -c '^surface_[0-9]*\.vtk$'; }
+records() { "$bin/ukiyane-post" "$1" --vtk "$2" --vtk-every 1 -q 2> /dev/null && ls "$2" | grep -c '^surface_[0-9]*\.vtk$'; }
 
 stop_run() { # SIGNAL EXPECTED-STATUS
   local sig=$1 want=$2 out="$tmp/$1/results.h5" n

@@ -498,8 +498,9 @@ static void set_version(const char *path, int v)
     H5Fclose(f);
 }
 
-/* Results files are version 2 (float32 series, no nodes in linear runs);
- * version 1 files read as before; a newer one is refused; case files stay version 1. */
+/* Results files are version 3 (pressure_dynamic, no velocity in linear runs;
+ * 2: float32 series, no nodes in linear runs); versions 1 and 2 read as
+ * before; a newer one is refused; case files stay version 1. */
 static void test_format_versions(void **state)
 {
     (void)state;
@@ -511,16 +512,16 @@ static void test_format_versions(void **state)
     assert_int_equal(uk_h5io_results_append(w, 0.0, data), UK_OK);
     assert_int_equal(uk_h5io_results_close(&w), UK_OK);
     uk_h5io_reader *rd = NULL;
-    for (int version = 1; version <= 3; version++) {
+    for (int version = 1; version <= 4; version++) {
         set_version(res, version);
         const int rc = uk_h5io_reader_open(res, &rd);
-        if (version <= 2) {
+        if (version <= 3) {
             if (rc != UK_OK) fail_msg("version %d: %s", version, uk_error_message());
             assert_int_equal(uk_h5io_reader_records(rd), 1);
             uk_h5io_reader_close(&rd);
         } else {
             assert_int_equal(rc, UK_ERR_INPUT);
-            assert_non_null(strstr(uk_error_message(), "format_version 3, this build reads versions 1..2"));
+            assert_non_null(strstr(uk_error_message(), "format_version 4, this build reads versions 1..3"));
         }
     }
     uk_mesh *m = tetra();

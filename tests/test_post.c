@@ -133,7 +133,7 @@ static const char *roof_text =
 /* Which series a synthetic results file gets (NO_BONDS: roof series without
  * /roof/bonds; NO_ETA: the liquid's series but eta; FLOAT32: the fields on
  * nodes, particles and springs stored as float32, as output.precision float32 does). */
-enum { WITH_LIQUID = 1, WITH_NODES = 2, WITH_ROOF = 4, NO_BONDS = 8, NO_ETA = 16, FLOAT32 = 32 };
+enum { WITH_LIQUID = 1, WITH_NODES = 2, WITH_ROOF = 4, NO_BONDS = 8, NO_ETA = 16, FLOAT32 = 32, DYNAMIC = 64 };
 
 /* Synthetic pore springs: particle i to i + 1, rest length their distance. */
 static uk_h5io_bonds *chain_bonds(const uk_roof *roof)
@@ -180,11 +180,14 @@ static void write_results(const char *path, const char *text, const uk_mesh *m, 
         {UK_RESULTS_ROOF_FORCES, 2, {P, 3}, "N", "roof forces", 0},
         {UK_RESULTS_BOND_FORCES, 1, {B}, "N", "bond forces", 0},
     };
+    if (what & DYNAMIC) { /* format 3: the dynamic pressure, no velocity */
+        all[3] = (uk_h5io_series){UK_RESULTS_PRESSURE_DYNAMIC, 1, {N}, "Pa", "dynamic pressure", 0};
+    }
     uk_h5io_series series[10];
     double *bufs[10];
     size_t n = 0;
     int pick[10] = {what & WITH_NODES, what & WITH_LIQUID, (what & WITH_LIQUID) && !(what & NO_ETA), what & WITH_LIQUID,
-                    what & WITH_LIQUID, 1, what & WITH_ROOF, what & WITH_ROOF, what & WITH_ROOF, (what & WITH_ROOF) && B};
+                    (what & WITH_LIQUID) && !(what & DYNAMIC), 1, what & WITH_ROOF, what & WITH_ROOF, what & WITH_ROOF, (what & WITH_ROOF) && B};
     int slot[10];
     for (int i = 0; i < 10; i++) {
         slot[i] = -1;
@@ -217,7 +220,8 @@ static void write_results(const char *path, const char *text, const uk_mesh *m, 
             }
             if (slot[1] >= 0) bufs[slot[1]][v] = x[0] + 2.0 * x[1] + t;
             if (slot[2] >= 0) bufs[slot[2]][v] = e;
-            if (slot[3] >= 0) bufs[slot[3]][v] = -1000.0 * 9.81 * x[2];
+            /* p = -rho g z0 (0 on the surface): p_dyn = p + rho g (z0 + e) = rho g e */
+            if (slot[3] >= 0) bufs[slot[3]][v] = what & DYNAMIC ? 1000.0 * 9.81 * e : -1000.0 * 9.81 * x[2];
             if (slot[4] >= 0)
                 for (int d = 0; d < 3; d++) bufs[slot[4]][3 * v + d] = 0.1 * (d + 1) * t;
         }
@@ -867,6 +871,76 @@ static void test_program(void **state)
     uk_scene_destroy(&s);
 }
 
+/* The default VTK cadence (uk_post_vtk_every): every record up to 101
+ * records; beyond, the smallest K whose frames 0, K, 2K, ... number at most
+ * 101 (K - 1 would give more); a given K is kept. */
+static void test_post_vtk_cadence(void **state)
+{
+    (void)state;
+    for (size_t T = 1; T <= 20000; T++) {
+        const size_t K = uk_post_vtk_every(T, 0), frames = (T - 1) / K + 1;
+        assert_true(K >= 1 && frames <= UK_POST_VTK_FRAMES + 1);
+        if (K > 1) assert_true((T - 1) / (K - 1) + 1 > UK_POST_VTK_FRAMES + 1);
+        if (T <= UK_POST_VTK_FRAMES + 1) assert_int_equal(K, 1);
+    }
+    assert_int_equal(uk_post_vtk_every(501, 0), 5); /* seed validation: records 0, 5, .., 500 */
+    assert_int_equal(uk_post_vtk_every(501, 1), 1);
+    assert_int_equal(uk_post_vtk_every(7, 3), 3);
+}
+
+/* A format-3 file (pressure_dynamic stored, no velocity) and a format-2 one
+ * (pressure) of the same field: post's VTK carries both pressures, the
+ * stored one as stored and the other as p_dyn = p + rho g z; the tank loads
+ * agree to round-off.  Reference: p = -rho g z0 and p_dyn = rho g eta (nodes
+ * moved by eta), which the two files are written from. */
+static void test_post_pressure_dynamic(void **state)
+{
+    (void)state;
+    uk_scene *s = scene_of(box_text);
+    uk_mesh *m = box_mesh(s);
+    char *dir = uk_test_tmpdir(), args[8192];
+    csv_table tab[2];
+    for (int f = 0; f < 2; f++) {
+        char *h5 = uk_test_join(dir, f ? "new.h5" : "old.h5"), *out = uk_test_join(dir, f ? "new" : "old"),
+             *vtk = uk_test_join(out, "vtk"), *csv = uk_test_join(out, "base_loads.csv");
+        write_results(h5, box_text, m, NULL, WITH_LIQUID | (f ? DYNAMIC : 0));
+        if (uk_post_results(h5, out, vtk, UK_VTK_BINARY, NULL, NULL) != UK_OK) fail_msg("%s", uk_error_message());
+        read_csv(csv, &tab[f]);
+        /* a surface node (z0 = 0, moved by eta) and a bottom node (eta = 0) */
+        unsigned char *mark = surface_nodes(m);
+        size_t sv = 0, bv = 0;
+        while (!mark[sv]) sv++;
+        while (m->nodes[3 * bv + 2] > -s->tank.liquid_depth + 1e-9) bv++;
+        const double t4 = DT * 4, e = eta_of(m->nodes[3 * sv], m->nodes[3 * sv + 1], t4), zb = m->nodes[3 * bv + 2];
+        assert_true(e != 0.0);
+        char *f4 = uk_test_join(vtk, "surface_0004.vtk");
+        snprintf(args, sizeof args,
+                 "%s --value pressure_dynamic:%zu:%.17g --value pressure:%zu:0 --value pressure_dynamic:%zu:0 "
+                 "--value pressure:%zu:%.17g --type pressure:double --type pressure_dynamic:double%s",
+                 f4, sv, 1000.0 * 9.81 * e, sv, bv, bv, -1000.0 * 9.81 * zb, f ? "" : " --arrays velocity");
+        assert_int_equal(vtk_check(args), 0);
+        free(mark);
+        free(f4);
+        free(h5);
+        free(out);
+        free(vtk);
+        free(csv);
+    }
+    /* loads from p_dyn: the same to round-off (1e-9 of the largest, the CSV's 10 digits) */
+    double amax = 0.0, dmax = 0.0;
+    assert_int_equal(tab[0].n_rows, tab[1].n_rows);
+    assert_int_equal(tab[0].n_cols, tab[1].n_cols);
+    for (int r = 0; r < tab[0].n_rows; r++)
+        for (int c = 1; c < tab[0].n_cols; c++) {
+            amax = fmax(amax, fabs(tab[0].v[r][c]));
+            dmax = fmax(dmax, fabs(tab[0].v[r][c] - tab[1].v[r][c]));
+        }
+    assert_true(amax > 0.0 && dmax <= 1e-9 * amax);
+    remove_dir(dir);
+    uk_mesh_destroy(&m);
+    uk_scene_destroy(&s);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -878,6 +952,8 @@ int main(void)
         cmocka_unit_test(test_post_roof_results),
         cmocka_unit_test(test_post_nodes_from_eta),
         cmocka_unit_test(test_post_float32),
+        cmocka_unit_test(test_post_vtk_cadence),
+        cmocka_unit_test(test_post_pressure_dynamic),
         cmocka_unit_test(test_post_missing_nodes),
         cmocka_unit_test(test_post_vtk_failure_halfway),
         cmocka_unit_test(test_program),

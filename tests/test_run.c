@@ -190,7 +190,8 @@ static double recorded_bond_force(uk_coupler *cp, const case_data *c)
     uk_record *rec = NULL;
     uk_run_summary sum = {0};
     double volume;
-    CHECK_OK(uk_record_create(out, &info, cp, NULL, &rec));
+    const uk_record_options opt = {0, 0, c->scene->liquid.density, c->scene->gravity};
+    CHECK_OK(uk_record_create(out, &info, cp, &opt, &rec));
     CHECK_OK(uk_record_write(rec, cp, ex, 0.0, &sum, &volume));
     CHECK_OK(uk_record_close(&rec));
     uk_h5io_reader *rd = NULL;
@@ -524,12 +525,12 @@ static void test_record_derived_fields(void **state)
                     qmax = fmax(qmax, fabs(q[k * N + i]));
                     n_inner += k == 0;
                 }
-            CHECK_OK(uk_results_read_pressure(rd, (size_t)k, nodes, rho, g, 0, got));
+            CHECK_OK(uk_results_read_pressure(rd, mesh, (size_t)k, nodes, rho, g, 0, got));
             for (size_t i = 0; i < N; i++) {
                 dp = fmax(dp, fabs(got[i] - p[k * N + i]));
                 pmax = fmax(pmax, fabs(p[k * N + i]));
             }
-            CHECK_OK(uk_results_read_pressure(rd, (size_t)k, nodes, rho, g, 1, got));
+            CHECK_OK(uk_results_read_pressure(rd, mesh, (size_t)k, nodes, rho, g, 1, got));
             if (k == 0)
                 for (size_t i = 0; i < N; i++) rest = fmax(rest, fabs(got[i]));
         }

@@ -3,9 +3,11 @@
 # The sizes of what a run writes: results.h5 and the VTK folder of
 # scenes/seed-validation.yaml and scenes/seed-floating-roof.yaml, with
 # output.precision float64 (the default) and float32, mesh -> solve -> post
-# as `make run` does; then seed-validation's float64 results.h5 repacked with
-# shuffle + deflate at levels 1, 4, 6 (h5repack), the measurement that chose
-# the writer's level.  Writes OUT.md (default docs/file-sizes.md).  About
+# as `make run` does (post's defaults: about 100 float32 VTK frames); then,
+# for seed-validation's float64 run, the bytes of each results series, the
+# VTK folder with post's --vtk-double and --vtk-every 1, and results.h5
+# repacked with shuffle + deflate at levels 1, 4, 6 (h5repack), the
+# measurement that chose the writer's level.  Writes OUT.md (default docs/file-sizes.md).  About
 # three minutes on 2 cores.  A build that does not know output.precision
 # (before it existed) gets n/a in the float32 rows.
 set -euo pipefail
@@ -36,6 +38,7 @@ for scene in seed-validation seed-floating-roof; do
       cat "$d/err" >&2
       exit 1
     fi
+    "$bin/ukiyane-post" "$d/mesh.h5" --vtk "$d/vtk" -q # mesh.vtk (and roof.vtk), as `make run`'s mesh stage
     s0=$(date +%s.%N)
     "$bin/ukiyane-solve" run "$d/mesh.h5" -o "$d/results.h5" > "$d/solve.log"
     s1=$(date +%s.%N)
@@ -47,8 +50,28 @@ for scene in seed-validation seed-floating-roof; do
   done
 done
 
-levels=""
+# seed validation, float64: where results.h5's bytes are (each series' logical and allocated bytes)
 src="$tmp/seed-validation-float64/results.h5"
+per=""
+for ds in $(h5ls "$src/results" | awk '$2 == "Dataset" {print $1}'); do
+  read -r logical allocated < <(h5ls -v "$src/results/$ds" | awk '/Storage:/ {print $2, $5}')
+  per+="| $ds | $(mb "$logical") | $(mb "$allocated") |"$'\n'
+done
+# the VTK folder of the same results with post's options (a build without them: n/a)
+frames=""
+for opts in "" "--vtk-double" "--vtk-every 1" "--vtk-every 1 --vtk-double"; do
+  v="$tmp/vtk-opts"
+  rm -rf "$v"
+  # shellcheck disable=SC2086 # the options are words
+  if "$bin/ukiyane-post" "$src" --vtk "$v" $opts -q 2> /dev/null; then
+    n=$(ls "$v" | grep -c '^surface_[0-9]*\.vtk$')
+    frames+="| ${opts:-(default)} | $n | $(mb "$(du -sb "$v" | cut -f1)") | $(awk -v b="$(stat -c %s "$v/surface_0000.vtk")" 'BEGIN { printf "%.0f", b / 1e3 }') |"$'\n'
+  else
+    frames+="| $opts | n/a | n/a | n/a |"$'\n'
+  fi
+done
+
+levels=""
 for l in 1 4 6; do
   t0=$(date +%s.%N)
   h5repack -f SHUF -f "GZIP=$l" "$src" "$tmp/repack-$l.h5"
@@ -63,11 +86,26 @@ done
   echo "$(date -u +%Y-%m-%d), with $("$bin/ukiyane-solve" --version)."
   echo "Each scene runs mesh -> solve -> post as \`make run\` does (binary legacy VTK),"
   echo "with \`output.precision\` float64 (the default) and float32. MB = 10^6 bytes;"
-  echo "vtk/ is the whole folder post writes (every record's surface and roof files)."
+  echo "vtk/ is the whole folder \`make run\` writes: mesh.vtk (and roof.vtk), then post's frames"
+  echo "with its defaults (surface and roof frames of about 100 records, float32)."
   echo
   echo "| scene | precision | results.h5 (MB) | vtk/ (MB) | total (MB) | solve / post (s) |"
   echo "|---|---|---|---|---|---|"
   printf "%s" "$rows"
+  echo
+  echo "Seed validation, float64: the series of results.h5 (MB of the values, and on disk after"
+  echo "shuffle + deflate):"
+  echo
+  echo "| series | values (MB) | on disk (MB) |"
+  echo "|---|---|---|"
+  printf "%s" "$per"
+  echo
+  echo "Seed validation, float64: vtk/ written by \`ukiyane-post results.h5 --vtk DIR [options]\`"
+  echo "(surface frames; kB = 10^3 bytes):"
+  echo
+  echo "| options | surface frames | vtk/ (MB) | one frame (kB) |"
+  echo "|---|---|---|---|"
+  printf "%s" "$frames"
   echo
   echo "The deflate level: seed-validation's float64 results.h5 repacked with"
   echo "\`h5repack -f SHUF -f GZIP=L\` (every dataset, the chunks as written):"

@@ -664,7 +664,7 @@ cleanup:
 typedef enum {
     FROM_SERIES,      /* the results series `series` as stored */
     FROM_PRESSURE,    /* the gauge pressure, hydrostatic included (uk_results_read_pressure) */
-    FROM_PRESSURE_DYN,/* the dynamic pressure (uk_results_read_pressure) */
+    FROM_PRESSURE_DYN, /* the dynamic pressure (uk_results_read_pressure) */
     FROM_VELOCITY,    /* the liquid velocity: the series, or derived from phi and q (uk_results_read_velocity) */
     FROM_DISPLACEMENT /* the roof's positions minus the initial roof's */
 } vtk_source;
@@ -696,8 +696,8 @@ static int remove_stale(const char *path)
 size_t uk_post_vtk_every(size_t records, size_t every)
 {
     if (every > 0) return every;
-    if (records <= UK_POST_VTK_FRAMES + 1) return 1;
-    return (records - 1 + UK_POST_VTK_FRAMES - 1) / UK_POST_VTK_FRAMES; /* ceil: at most 101 frames, 0 and the cadence's last */
+    /* the smallest K with floor((records - 1) / K) <= FRAMES: at most FRAMES intervals after record 0 */
+    return records > 0 ? (records - 1) / (UK_POST_VTK_FRAMES + 1) + 1 : 1;
 }
 
 /* 1 when a value of series `name` goes to VTK as float: float32 frames, or the series stored as float32. */
@@ -772,7 +772,8 @@ static int surface_record(post_ctx *c, size_t k, const char *path, vtk_array *ar
         switch (r->from) {
         case FROM_PRESSURE:
         case FROM_PRESSURE_DYN:
-            UK_CALL(uk_results_read_pressure(c->rd, k, nodes, c->rho, c->g, r->from == FROM_PRESSURE_DYN, r->values));
+            UK_CALL(uk_results_read_pressure(c->rd, c->mesh, k, nodes, c->rho, c->g, r->from == FROM_PRESSURE_DYN,
+                                             r->values));
             break;
         case FROM_VELOCITY: UK_CALL(uk_results_read_velocity(c->rd, c->mesh, k, r->values, c->vtk_work)); break;
         default: UK_CALL(uk_h5io_reader_read(c->rd, r->series, k, r->values, (size_t)r->components * N)); break;

@@ -442,7 +442,7 @@ static int loads(summary *s)
     const double base[3] = {0.0, 0.0, -sc->tank.liquid_depth}; /* the bottom's centre */
     for (size_t k = 0; k < T; k++) {
         UK_CALL_GOTO(uk_results_read_nodes(in->rd, in->mesh, k, nodes));
-        UK_CALL_GOTO(uk_results_read_pressure(in->rd, k, nodes, sc->liquid.density, sc->gravity, 1, pd));
+        UK_CALL_GOTO(uk_results_read_pressure(in->rd, in->mesh, k, nodes, sc->liquid.density, sc->gravity, 1, pd));
         double f[3], mw[3], mt[3];
         uk_loads_integrate(in->mesh, nodes, pd, base, f, mw, mt);
         double row[6] = {f[0], f[1], mt[0], mt[1], mw[0], mw[1]};

@@ -166,13 +166,12 @@ const char *uk_results_pressure_series(const uk_h5io_reader *rd)
                                                                                   : UK_RESULTS_PRESSURE;
 }
 
-int uk_results_read_pressure(const uk_h5io_reader *rd, size_t k, const double *nodes, double rho, double g,
-                             int dynamic, double *out)
+int uk_results_read_pressure(const uk_h5io_reader *rd, const uk_mesh *mesh, size_t k, const double *nodes,
+                             double rho, double g, int dynamic, double *out)
 {
     const char *name = uk_results_pressure_series(rd);
-    size_t n = 0;
-    UK_CALL(uk_h5io_reader_shape(rd, name, NULL, NULL, &n)); /* names the missing series */
-    UK_CALL(uk_h5io_reader_read(rd, name, k, out, n));
+    const size_t n = mesh->n_nodes;
+    UK_CALL(uk_h5io_reader_read(rd, name, k, out, n)); /* names a missing series, refuses another count */
     const int stored_dynamic = strcmp(name, UK_RESULTS_PRESSURE_DYNAMIC) == 0;
     if (dynamic && !stored_dynamic) uk_results_pressure_dynamic(n, nodes, out, rho, g, out);
     if (!dynamic && stored_dynamic) uk_results_pressure_total(n, nodes, out, rho, g, out);

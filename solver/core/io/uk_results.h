@@ -19,8 +19,9 @@
 #define UK_RESULTS_PHI "phi"               /* [N] m^2/s, velocity potential (tank frame) */
 #define UK_RESULTS_Q "q"                   /* [N] m/s, dphi/dn (outward); at multiple nodes the surface copy's */
 #define UK_RESULTS_ETA "eta"               /* [N] m, elevation above the still level (surface and roof nodes; 0 elsewhere) */
-#define UK_RESULTS_PRESSURE_DYNAMIC "pressure_dynamic" /* [N] Pa, gauge pressure minus the still liquid's hydrostatic: p + rho g z */
-#define UK_RESULTS_VELOCITY "velocity"     /* [N,3] m/s, liquid velocity grad(phi) (tank frame); not in linear liquid runs (below) */
+/* [N] Pa, the gauge pressure minus the still liquid's hydrostatic part: p + rho g z */
+#define UK_RESULTS_PRESSURE_DYNAMIC "pressure_dynamic"
+#define UK_RESULTS_VELOCITY "velocity"     /* [N,3] m/s, grad(phi) (tank frame); not in linear runs (below) */
 /* Written by format versions 1 and 2 instead of pressure_dynamic, read by uk_results_read_pressure. */
 #define UK_RESULTS_PRESSURE "pressure"     /* [N] Pa, gauge pressure (hydrostatic included) */
 #define UK_RESULTS_ENERGY "energy"         /* [3] J: kinetic, potential, total (of the roof in a roof-only run) */
@@ -151,11 +152,11 @@ int uk_results_has_pressure(const uk_h5io_reader *rd);
 /* The series a record's pressure is read from: pressure_dynamic, or an older file's pressure. */
 const char *uk_results_pressure_series(const uk_h5io_reader *rd);
 
-/* Record k's dynamic pressure into p_dyn[N] (dynamic = 1) or its gauge
+/* Record k's dynamic pressure into out[N] (dynamic = 1) or its gauge
  * pressure with the hydrostatic part (dynamic = 0), Pa, whichever the file
- * stores; nodes[N][3] are the record's node positions (uk_results_read_nodes),
- * rho and g the scene's (kg/m^3, m/s^2). */
-int uk_results_read_pressure(const uk_h5io_reader *rd, size_t k, const double *nodes, double rho, double g,
-                             int dynamic, double *out);
+ * stores; N = mesh->n_nodes (the file's /mesh), nodes[N][3] the record's node
+ * positions (uk_results_read_nodes), rho and g the scene's (kg/m^3, m/s^2). */
+int uk_results_read_pressure(const uk_h5io_reader *rd, const uk_mesh *mesh, size_t k, const double *nodes,
+                             double rho, double g, int dynamic, double *out);
 
 #endif
