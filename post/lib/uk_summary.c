@@ -434,8 +434,8 @@ static int loads(summary *s)
     if (!uk_results_has_pressure(in->rd) || !uk_results_has_nodes(in->rd)) return UK_OK;
     int status = UK_OK;
     size_t T = in->records, N = in->mesh->n_nodes;
-    double *nodes = NULL, *p = NULL, *pd = NULL, *data = NULL, *theory = NULL;
-    UK_CHECK_GOTO((nodes = malloc(3 * N * sizeof *nodes)) && (p = malloc(N * sizeof *p)) &&
+    double *nodes = NULL, *pd = NULL, *data = NULL, *theory = NULL;
+    UK_CHECK_GOTO((nodes = malloc(3 * N * sizeof *nodes)) &&
                       (pd = malloc(N * sizeof *pd)) && (data = malloc(8 * T * sizeof *data)) &&
                       (theory = malloc(2 * T * sizeof *theory)),
                   UK_ERR_NOMEM, "out of memory");
@@ -485,7 +485,6 @@ static int loads(summary *s)
     }
 cleanup:
     free(nodes);
-    free(p);
     free(pd);
     free(data);
     free(theory);
