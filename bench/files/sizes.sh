@@ -9,7 +9,8 @@
 # repacked with shuffle + deflate at levels 1, 4, 6 (h5repack), the
 # measurement that chose the writer's level.  Writes OUT.md (default docs/file-sizes.md).  About
 # three minutes on 2 cores.  A build that does not know output.precision
-# (before it existed) gets n/a in the float32 rows.
+# (before it existed) gets n/a in the float32 rows, one without post's
+# --vtk-every and --vtk-double n/a in their rows.
 set -euo pipefail
 build="${1:-build}"
 out="${2:-docs/file-sizes.md}"
@@ -86,8 +87,8 @@ done
   echo "$(date -u +%Y-%m-%d), with $("$bin/ukiyane-solve" --version)."
   echo "Each scene runs mesh -> solve -> post as \`make run\` does (binary legacy VTK),"
   echo "with \`output.precision\` float64 (the default) and float32. MB = 10^6 bytes;"
-  echo "vtk/ is the whole folder \`make run\` writes: mesh.vtk (and roof.vtk), then post's frames"
-  echo "with its defaults (surface and roof frames of about 100 records, float32)."
+  echo "vtk/ is the whole folder \`make run\` writes: mesh.vtk (and roof.vtk), then post's surface"
+  echo "and roof frames with post's defaults (the table of post's options below shows them)."
   echo
   echo "| scene | precision | results.h5 (MB) | vtk/ (MB) | total (MB) | solve / post (s) |"
   echo "|---|---|---|---|---|---|"
