@@ -1,9 +1,10 @@
-/* libFuzzer target: the case and results readers (uk_h5io_case_read,
- * uk_h5io_reader_*) with arbitrary bytes as the file.  Any input must end in
- * UK_OK (a mesh uk_mesh_check can judge, every record read or refused)
- * or an error with one line and no output, and no HDF5 object left open;
- * never a crash or a hang (the readers must not sleep-retry on a damaged
- * file). */
+/* libFuzzer target: the case reader (built as fuzz_case: uk_h5io_case_read,
+ * uk_mesh_check, uk_h5io_case_read_excitation) or the results reader (built
+ * with -DUK_FUZZ_RESULTS as fuzz_results: uk_h5io_reader_*) with arbitrary
+ * bytes as the file.  Any input must end in UK_OK (a mesh uk_mesh_check can
+ * judge, every record read or refused) or an error with one line and no
+ * output, and no HDF5 object left open; never a crash or a hang (the readers
+ * must not sleep-retry on a damaged file).  Seeds: fuzz/fuzz_h5_seed.c. */
 #include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -18,16 +19,18 @@
 int LLVMFuzzerInitialize(int *argc, char ***argv);
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
 
-static char file[64];
+static char file[4096];
 
 int LLVMFuzzerInitialize(int *argc, char ***argv)
 {
     (void)argc;
     (void)argv;
-    snprintf(file, sizeof file, "/tmp/uk-fuzz-h5-XXXXXX");
+    const char *dir = getenv("TMPDIR"); /* fuzz/run.sh points it at a memory file system when there is one */
+    if (snprintf(file, sizeof file, "%s/uk-fuzz-h5-XXXXXX", dir && *dir ? dir : "/tmp") >= (int)sizeof file) abort();
     int fd = mkstemp(file);
     if (fd < 0) abort();
     close(fd);
+    uk_h5io_keep_free_lists(); /* a file open then costs a memset, not fresh pages */
     return 0;
 }
 
@@ -36,6 +39,7 @@ static void one_line(int status)
     if (status != UK_OK && strchr(uk_error_message(), '\n') != NULL) abort();
 }
 
+#ifndef UK_FUZZ_RESULTS
 static void read_case(void)
 {
     uk_mesh *mesh = NULL;
@@ -49,8 +53,14 @@ static void read_case(void)
     uk_roof_destroy(&roof);
     free(text);
     free(name);
+    if (st != UK_OK) return; /* what the solver reads next, from a case file it could read */
+    uk_h5io_excitation_list ex;
+    st = uk_h5io_case_read_excitation(file, &ex);
+    one_line(st);
+    if (st != UK_OK && ex.n != 0) abort();
+    uk_h5io_excitation_list_free(&ex);
 }
-
+#else
 static void read_results(void)
 {
     uk_h5io_reader *rd = NULL;
@@ -74,6 +84,7 @@ static void read_results(void)
     }
     uk_h5io_reader_close(&rd);
 }
+#endif
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 {
@@ -81,8 +92,11 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     if (!f) abort();
     if (size && fwrite(data, 1, size, f) != size) abort();
     fclose(f);
+#ifndef UK_FUZZ_RESULTS
     read_case();
+#else
     read_results();
+#endif
     if (uk_h5io_open_objects() != 0) abort(); /* an error path left an HDF5 object open */
     return 0;
 }

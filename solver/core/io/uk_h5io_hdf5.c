@@ -99,6 +99,12 @@ size_t uk_h5io_open_objects(void)
     return n > 0 ? (size_t)n : 0;
 }
 
+void uk_h5io_keep_free_lists(void)
+{
+    uk_h5_quiet();
+    H5set_free_list_limits(-1, -1, -1, -1, -1, -1); /* -1: no limit */
+}
+
 void uk_h5_close(hid_t id)
 {
     if (id < 0) return;
