@@ -136,7 +136,11 @@ int uk_h5io_case_write_excited(const char *path, const uk_mesh *mesh, const uk_r
     UK_CHECK_GOTO(tmp = malloc(n), UK_ERR_NOMEM, "out of memory");
     snprintf(tmp, n, "%s.tmp", path);
 
-    H5_CHECK_GOTO((fapl = uk_h5_fapl(0)) >= 0, UK_ERR_LIB, "%s: cannot make file access properties", path);
+    /* the latest file format, as results files: every object header, the
+     * superblock and the group indexes carry a checksum, so damaged metadata
+     * fails to open instead of reaching libhdf5's decoders (which over-read
+     * on some damaged headers of the earliest format, fuzz/fuzz_h5.c) */
+    H5_CHECK_GOTO((fapl = uk_h5_fapl(1)) >= 0, UK_ERR_LIB, "%s: cannot make file access properties", path);
     H5_CHECK_GOTO((file = uk_h5_file_create(tmp, fapl)) >= 0, UK_ERR_IO,
                   "cannot create case file %s (writing %s first)", path, tmp);
     created = 1;
