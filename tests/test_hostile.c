@@ -41,7 +41,25 @@ typedef struct {
     hid_t f;
 } damaged_case;
 
-static void case_without(const char *dataset, damaged_case *c)
+static herr_t copy_attr(hid_t src, const char *name, const H5A_info_t *info, void *dst)
+{
+    (void)info;
+    hid_t a = H5Aopen(src, name, H5P_DEFAULT), t = H5Aget_type(a), sp = H5Aget_space(a);
+    unsigned char buf[256];
+    assert_true(H5Tget_size(t) * (size_t)H5Sget_simple_extent_npoints(sp) <= sizeof buf);
+    hid_t b = H5Acreate2(*(hid_t *)dst, name, t, sp, H5P_DEFAULT, H5P_DEFAULT);
+    assert_true(H5Aread(a, t, buf) >= 0 && H5Awrite(b, t, buf) >= 0);
+    H5Aclose(b);
+    H5Sclose(sp);
+    H5Tclose(t);
+    H5Aclose(a);
+    return 0;
+}
+
+/* `v18`: the case copied into a file of HDF5's earliest format (as other tools
+ * write: chunk indexes that record each chunk's size, no metadata checksums),
+ * where the test then writes. */
+static void case_without(const char *dataset, int v18, damaged_case *c)
 {
     c->dir = uk_test_tmpdir();
     c->path = uk_test_join(c->dir, "case.h5");
@@ -50,6 +68,17 @@ static void case_without(const char *dataset, damaged_case *c)
     uk_mesh_destroy(&m);
     c->f = H5Fopen(c->path, H5F_ACC_RDWR, H5P_DEFAULT);
     assert_true(c->f >= 0);
+    if (v18) {
+        char *copy = uk_test_join(c->dir, "copy.h5");
+        hid_t f = H5Fcreate(copy, H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
+        assert_true(f >= 0 && H5Aiterate2(c->f, H5_INDEX_NAME, H5_ITER_INC, NULL, copy_attr, &f) >= 0);
+        assert_true(H5Ocopy(c->f, "mesh", f, "mesh", H5P_DEFAULT, H5P_DEFAULT) >= 0);
+        assert_true(H5Ocopy(c->f, "scene", f, "scene", H5P_DEFAULT, H5P_DEFAULT) >= 0);
+        H5Fclose(c->f);
+        c->f = f;
+        assert_true(rename(copy, c->path) == 0);
+        free(copy);
+    }
     assert_true(H5Ldelete(c->f, dataset, H5P_DEFAULT) >= 0);
 }
 
@@ -75,7 +104,7 @@ static void test_rank_20(void **state)
 {
     (void)state;
     damaged_case c;
-    case_without("/mesh/nodes", &c);
+    case_without("/mesh/nodes", 0, &c);
     hsize_t dims[20];
     for (int i = 0; i < 20; i++) dims[i] = 1;
     hid_t sp = H5Screate_simple(20, dims, NULL);
@@ -92,12 +121,14 @@ static void test_rank_20(void **state)
  * 32-byte compressed chunk for 4 x n_tris bytes: libhdf5 1.10 copies the whole
  * chunk size from it (a heap over-read under ASan, garbage tags without).
  * Made here with a direct chunk write of a short chunk into an unfiltered
- * dataset; the reader must refuse it in one line. */
+ * dataset of a file in the earliest format (the latest format, the case
+ * writer's, records no size for an unfiltered chunk); the reader must refuse
+ * it in one line. */
 static void test_short_chunk(void **state)
 {
     (void)state;
     damaged_case c;
-    case_without("/mesh/triangle_tags", &c);
+    case_without("/mesh/triangle_tags", 1, &c);
     uk_mesh *m = uk_test_tetra();
     hsize_t n = m->n_tris;
     uk_mesh_destroy(&m);
@@ -706,6 +737,60 @@ static void test_checksums(void **state)
     uk_mesh_destroy(&m);
 }
 
+/* ---- found by fuzz/fuzz_h5.c: damaged metadata of a case file ------------- */
+
+/* Case files were written in HDF5's earliest format, whose object headers
+ * carry no checksum: the fuzzer's damaged attribute messages of the root
+ * group made libhdf5 1.10.8 over-read a heap buffer (ASan) and segfault in
+ * H5Aexists, and other flips read as wrong names and numbers.  Now in the
+ * latest format (checksummed metadata, as results files): every byte of the
+ * case file flipped in turn is refused in one line or reads back the mesh and
+ * scene file name written (the scene text is a dataset without chunks, so
+ * without a checksum: not compared). */
+static void test_case_metadata(void **state)
+{
+    (void)state;
+    char *dir = uk_test_tmpdir();
+    char *path = uk_test_join(dir, "case.h5"), *bad = uk_test_join(dir, "bad.h5");
+    uk_mesh *m = uk_test_tetra();
+    assert_int_equal(uk_h5io_case_write(path, m, NULL, "x: 1\n", "scene.yaml"), UK_OK);
+    size_t n = 0, refused = 0, same = 0;
+    unsigned char *orig = slurp(path, &n);
+    for (size_t off = 0; off < n; off++) {
+        FILE *f = fopen(bad, "wb");
+        orig[off] ^= 0xff;
+        assert_true(fwrite(orig, 1, n, f) == n);
+        orig[off] ^= 0xff;
+        fclose(f);
+        uk_mesh *m2 = NULL;
+        char *name = NULL;
+        if (uk_h5io_case_read(bad, &m2, NULL, NULL, &name) != UK_OK) {
+            expect_message(bad, NULL);
+            refused++;
+            continue;
+        }
+        if (strcmp(name, "scene.yaml") != 0 || m2->n_nodes != m->n_nodes || m2->n_tris != m->n_tris ||
+            memcmp(m2->nodes, m->nodes, 3 * m->n_nodes * sizeof *m->nodes) != 0 ||
+            memcmp(m2->tris, m->tris, 3 * m->n_tris * sizeof *m->tris) != 0 ||
+            memcmp(m2->tags, m->tags, m->n_tris * sizeof *m->tags) != 0)
+            fail_msg("byte %zu of %zu flipped: read without complaint as a different case (file '%s')", off, n, name);
+        same++;
+        uk_mesh_destroy(&m2);
+        free(name);
+    }
+    print_message("case file of %zu bytes: %zu flips refused, %zu read the same\n", n, refused, same);
+    assert_true(refused > n / 2);
+    assert_int_equal(uk_h5io_open_objects(), 0);
+    free(orig);
+    remove(bad);
+    remove(path);
+    rmdir(dir);
+    free(bad);
+    free(path);
+    free(dir);
+    uk_mesh_destroy(&m);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -721,6 +806,7 @@ int main(void)
         cmocka_unit_test(test_many_probes),
         cmocka_unit_test(test_messages),
         cmocka_unit_test(test_checksums),
+        cmocka_unit_test(test_case_metadata),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
