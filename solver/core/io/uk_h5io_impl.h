@@ -145,6 +145,8 @@ int uk_h5_series_create(hid_t g, const uk_h5io_series *decl, const char *path, u
 void uk_h5_series_release(uk_h5_series_w *s);
 /* Extend series s to records + 1 and write one record at index `records`. */
 int uk_h5_series_append(uk_h5_series_w *s, size_t records, const double *data, const char *path);
+/* Shrink series s back to `records` records. */
+int uk_h5_series_truncate(uk_h5_series_w *s, size_t records, const char *path);
 
 int uk_h5_series_open(hid_t g, const char *name, const char *path, uk_h5_series_r *s);
 void uk_h5_series_close(uk_h5_series_r *s);

@@ -244,16 +244,34 @@ int uk_h5io_results_append(uk_h5io_results *res, double t, const double *const *
     char what[48];
     snprintf(what, sizeof what, "record %zu", res->records);
     UK_CALL(reserve_space(res, what));
-    /* series first, time last: a crash in between leaves time one short, so
-     * readers (which take the shortest length) never see a record without data */
+    /* All or nothing: the series' values of the record are flushed first,
+     * time's last, in a flush of its own.  Readers count the shortest length,
+     * so the record counts only once time holds it, after every value of it
+     * reached the file; a failed write (EIO, a full disk) in either flush
+     * undoes the extensions, so that no later flush (the close) counts a
+     * record whose values never reached the disk (tests/test_write_error.c). */
+    int status = UK_OK;
     for (size_t i = 0; i < res->n_series; i++)
-        UK_CALL(uk_h5_series_append(&res->s[i], res->records, data[i], res->path));
-    UK_CALL(uk_h5_series_append(&res->time, res->records, &t, res->path));
-    if (H5Fflush(res->file, H5F_SCOPE_GLOBAL) < 0)
-        return H5_FAIL(UK_ERR_IO, "%s: cannot flush record %zu", res->path, res->records);
+        UK_CALL_GOTO(uk_h5_series_append(&res->s[i], res->records, data[i], res->path));
+    H5_CHECK_GOTO(H5Fflush(res->file, H5F_SCOPE_GLOBAL) >= 0, UK_ERR_IO,
+                  "%s: cannot flush record %zu (the file keeps the %zu records before it)", res->path, res->records,
+                  res->records);
+    UK_CALL_GOTO(uk_h5_series_append(&res->time, res->records, &t, res->path));
+    H5_CHECK_GOTO(H5Fflush(res->file, H5F_SCOPE_GLOBAL) >= 0, UK_ERR_IO,
+                  "%s: cannot flush record %zu (the file keeps the %zu records before it)", res->path, res->records,
+                  res->records);
     res->records++;
     res->last_t = t;
     return UK_OK;
+cleanup:
+    {
+        uk_error_saved why; /* the undo may fail too (a dead disk): keep the first reason */
+        uk_error_save(&why);
+        uk_h5_series_truncate(&res->time, res->records, res->path); /* each a no-op if not extended */
+        for (size_t i = 0; i < res->n_series; i++) uk_h5_series_truncate(&res->s[i], res->records, res->path);
+        uk_error_restore(&why);
+    }
+    return status;
 }
 
 size_t uk_h5io_results_records(const uk_h5io_results *res)

@@ -114,6 +114,16 @@ cleanup:
     return status;
 }
 
+/* Shrink series s back to `records` (undoing an append whose record did not
+ * reach the disk whole). */
+int uk_h5_series_truncate(uk_h5_series_w *s, size_t records, const char *path)
+{
+    s->dims[0] = (hsize_t)records;
+    if (H5Dset_extent(s->ds, s->dims) < 0)
+        return H5_FAIL(UK_ERR_IO, "%s: cannot shrink series '%s' back to %zu records", path, s->name, records);
+    return UK_OK;
+}
+
 /* ---- reading ---- */
 
 void uk_h5_series_close(uk_h5_series_r *s)
