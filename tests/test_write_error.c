@@ -1,5 +1,5 @@
 /* A write that fails in the middle of a record (issue 18, docs/testing.md,
- * "Hostile input" item 18): the flush of a record is all or nothing.  This
+ * "Hostile input" item 19): the flush of a record is all or nothing.  This
  * program replaces pwrite, the call libhdf5 writes files with, by one that
  * fails with EIO at its Nth call after being armed (once, or from then on),
  * then, for every N a record takes, writes three records, arms, appends a
