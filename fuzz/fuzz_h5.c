@@ -21,6 +21,11 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
 
 static char file[4096];
 
+static void remove_file(void)
+{
+    remove(file);
+}
+
 int LLVMFuzzerInitialize(int *argc, char ***argv)
 {
     (void)argc;
@@ -30,6 +35,7 @@ int LLVMFuzzerInitialize(int *argc, char ***argv)
     int fd = mkstemp(file);
     if (fd < 0) abort();
     close(fd);
+    atexit(remove_file);
     uk_h5io_keep_free_lists(); /* a file open then costs a memset, not fresh pages */
     return 0;
 }
