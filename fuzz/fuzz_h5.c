@@ -36,7 +36,7 @@ int LLVMFuzzerInitialize(int *argc, char ***argv)
     if (fd < 0) abort();
     close(fd);
     atexit(remove_file);
-    uk_h5io_keep_free_lists(); /* a file open then costs a memset, not fresh pages */
+    uk_h5io_keep_free_lists(); /* a file open then reuses its cache block, not fresh pages */
     return 0;
 }
 

@@ -204,9 +204,9 @@ const uk_h5io_bonds *uk_h5io_reader_bonds(const uk_h5io_reader *reader);
 size_t uk_h5io_open_objects(void);
 
 /* Let HDF5 keep the blocks it frees for reuse, whatever their size: each file
- * open allocates and clears a 0.5 MB metadata cache, which HDF5 otherwise
- * returns to malloc at each close.  For processes that open thousands of
- * files (the fuzz targets); the tools need not call it. */
+ * open allocates and clears a large block (its metadata cache), which HDF5
+ * otherwise returns to malloc at each close.  For processes that open
+ * thousands of files (the fuzz targets); the tools need not call it. */
 void uk_h5io_keep_free_lists(void);
 
 #endif
