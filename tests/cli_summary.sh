@@ -247,6 +247,25 @@ PY
 check 'grep -q "^ok" "$tmp/py.log"' "spring groups and hoop force"
 grep "^hoop" "$tmp/py.log"
 
+# the linear roof's monitor in the summary: the 0.1 s run held; with a rotation limit below
+# what that run reaches, the summary names the first violation the solver warned of
+check '[ "$(python3 -c "import json,sys; m = json.load(open(sys.argv[1]))[\"roof\"][\"linear_monitor\"]; print(m[\"held\"], m[\"first_violation\"])" "$tmp/d/summary.json")" = "True None" ] &&
+       grep -q "The linear roof (no roof-wall contact in it: its monitor checks the rim gap instead) held at all 11 records" "$tmp/d/summary.md" &&
+       ! grep -q "roof-wall contact force" "$tmp/d/summary.md"' "the linear roof held: said in the summary, no contact row"
+sed "s/^roof:/roof:\n  rotation_limit: 1.0e-7/" "$tmp/deck.yaml" > "$tmp/deck-tight.yaml"
+"$bin/ukiyane-mesh" "$tmp/deck-tight.yaml" -o "$tmp/dt/mesh.h5" -q 2> /dev/null || bad "tight mesh"
+"$bin/ukiyane-solve" run "$tmp/dt/mesh.h5" -o "$tmp/dt/results.h5" -q 2> "$tmp/dt/solve.err" || bad "tight solve: $(cat "$tmp/dt/solve.err")"
+"$bin/ukiyane-post" "$tmp/dt/results.h5" --out "$tmp/dt" > /dev/null 2>&1 || bad "tight post"
+warned=$(sed -n 's/.*did not hold from t = \([0-9.e+-]*\) s: roof rotation.*/\1/p' "$tmp/dt/solve.err")
+check '[ -n "$warned" ] && python3 -c "
+import json, sys
+m = json.load(open(sys.argv[1]))[\"roof\"][\"linear_monitor\"]
+v = m[\"first_violation\"]
+assert m[\"held\"] is False and v[\"check\"] == \"roof rotation\" and v[\"limit\"] == 1e-7 and v[\"value\"] > 1e-7
+assert abs(v[\"time\"] - float(sys.argv[2])) <= 1e-9, (v, sys.argv[2])
+" "$tmp/dt/summary.json" "$warned" && grep -q "^\*\*The linear roof did not hold from t = $warned s\*\* (roof rotation" "$tmp/dt/summary.md"' \
+  "a violated monitor: the summary's first violation is the solver's (t = $warned s), at the top of summary.md"
+
 # a box tank's single deck: no ring, the summary says so and writes no hoop file
 sed -e 's/^  end: .*/  end: 0.02/' -e 's/^  interval: .*/  interval: 0.01/' -e "s#file: records/#file: $PWD/scenes/records/#" \
   scenes/slab-single-deck.yaml > "$tmp/slab.yaml"

@@ -684,6 +684,20 @@ static int write_json(const summary *s)
             fprintf(f, ", \"wall_contact_rises\": %zu, ", s->roof.contact_rises);
             json_peak(f, "wall_force_max", &s->roof.wall_force, NULL);
         }
+        if (s->roof.have_monitor) {
+            const double *m = s->roof.monitor;
+            fprintf(f, ",\n    \"linear_monitor\": {\"held\": %s, \"first_violation\": ", m[UK_MONITOR_HELD] > 0 ? "true" : "false");
+            if (m[UK_MONITOR_HELD] > 0) {
+                fputs("null", f);
+            } else {
+                fprintf(f, "{\"time\": %.10g, \"check\": ", m[UK_MONITOR_T]);
+                json_string(f, uk_results_monitor_what((int)m[UK_MONITOR_WHAT]));
+                fprintf(f, ", \"particle\": %.0f, \"value\": %.10g, \"limit\": %.10g}", m[UK_MONITOR_PARTICLE],
+                        m[UK_MONITOR_VALUE], m[UK_MONITOR_LIMIT]);
+            }
+            fprintf(f, ", \"gap_min\": %.10g, \"strain_max\": %.10g, \"rotation_max_rad\": %.10g}", m[UK_MONITOR_GAP_MIN],
+                    m[UK_MONITOR_STRAIN_MAX], m[UK_MONITOR_ROTATION_MAX]);
+        }
         fputs("}", f);
     } else {
         fputs("null", f);
@@ -692,6 +706,23 @@ static int write_json(const summary *s)
     UK_CALL(uk_fs_tmp_commit(path, f, tmp));
     tell(s, path, "peaks, freeboard, periods, code estimates, loads%s", s->roof.have_roof ? ", roof" : "");
     return UK_OK;
+}
+
+/* The linear roof's monitor: whether the run stayed in the model's range
+ * (it has no wall contacts: the rim gap's check stands for them). */
+static void md_monitor(FILE *f, const double *m, size_t records)
+{
+    fprintf(f, "\nThe linear roof (no roof-wall contact in it: its monitor checks the rim gap instead) ");
+    if (m[UK_MONITOR_HELD] > 0)
+        fprintf(f, "held at all %zu records", records);
+    else
+        fprintf(f, "**did not hold from t = %.4g s**: %s at particle %.0f (%.4g, limit %.4g); the values after that "
+                   "are outside its range: rerun with `roof.model: edem`",
+                m[UK_MONITOR_T], uk_results_monitor_what((int)m[UK_MONITOR_WHAT]), m[UK_MONITOR_PARTICLE],
+                m[UK_MONITOR_VALUE], m[UK_MONITOR_LIMIT]);
+    fprintf(f, ". Over the run: smallest wall clearance %.4g m, largest bond strain %.3g, largest rotation of the "
+               "roof as a whole %.4g rad.\n",
+            m[UK_MONITOR_GAP_MIN], m[UK_MONITOR_STRAIN_MAX], m[UK_MONITOR_ROTATION_MAX]);
 }
 
 static void md_peak(FILE *f, const char *what, const uk_peak *p, const char *unit, const char *extra)
@@ -723,6 +754,10 @@ static int write_md(const summary *s)
     fprintf(f, "# Summary of %s\n\nResults file `%s`, %zu records to t = %g s. Fields and formulas: docs/post.md.\n\n",
             in->scene_file && *in->scene_file ? in->scene_file : "the run", in->path, in->records,
             in->t[in->records - 1]);
+    if (s->roof.have_monitor && !(s->roof.monitor[UK_MONITOR_HELD] > 0))
+        fprintf(f, "**The linear roof did not hold from t = %.4g s** (%s; Roof, below): every value after that is "
+                   "outside its range.\n\n",
+                s->roof.monitor[UK_MONITOR_T], uk_results_monitor_what((int)s->roof.monitor[UK_MONITOR_WHAT]));
     fputs("## Wave heights\n\n| where | peak | time | |\n|---|---|---|---|\n", f);
     for (size_t i = 0; s->probe_max && i < in->n_probes; i++) {
         char what[128];
@@ -800,11 +835,12 @@ static int write_md(const summary *s)
             md_peak(f, "pontoon hoop force, smallest", &s->roof.hoop_min, "N", where);
         }
         if (s->roof.have_seal) md_peak(f, "seal force (one particle)", &s->roof.seal, "N", "");
-        if (s->roof.have_walls) {
+        if (s->roof.have_walls && !s->roof.have_monitor) {
             snprintf(where, sizeof where, "%zu rises of the recorded contact count", s->roof.contact_rises);
             md_peak(f, "roof-wall contact force", &s->roof.wall_force, "N", where);
         }
         if (!s->roof.have_hoop) fprintf(f, "\nPontoon hoop force: none (%s).\n", s->roof.hoop_absent);
+        if (s->roof.have_monitor) md_monitor(f, s->roof.monitor, in->records);
         fputs("\n![roof displacement](roof_displacement.png)\n", f);
         if (s->roof.have_hoop && in->records >= 2) fputs("![pontoon hoop force](roof_hoop_forces.png)\n", f);
     }

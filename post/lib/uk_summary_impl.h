@@ -8,6 +8,7 @@
 
 #include "uk_h5io.h"
 #include "uk_note.h"
+#include "uk_results.h"
 #include "uk_summary.h"
 
 #define PATH_LEN 4096
@@ -61,6 +62,9 @@ typedef struct {
     const char *hoop_absent;
     uk_peak hoop_max, hoop_min;
     size_t hoop_max_cut, hoop_min_cut; /* cut c is at uk_summary_cut_deg(c) */
+    /* the linear roof's validity monitor at the last record (roof_monitor; have_monitor = 0: none) */
+    int have_monitor;
+    double monitor[UK_MONITOR_COUNT];
 } uk_summary_roof;
 
 /* The roof's peaks into *out (zeroed first; have_roof = 0 without a roof or

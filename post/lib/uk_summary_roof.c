@@ -174,6 +174,11 @@ int uk_summary_roof_compute(const uk_summary_input *in, const char *dir, uk_note
             peak_max(&s->wall_force, v, in->t[k]);
         }
     }
+    if (T > 0 && uk_summary_has_series(rd, UK_RESULTS_ROOF_MONITOR)) {
+        /* what the linear roof's monitor found over the whole run: its last record */
+        UK_CALL_GOTO(uk_h5io_reader_read(rd, UK_RESULTS_ROOF_MONITOR, T - 1, s->monitor, UK_MONITOR_COUNT));
+        s->have_monitor = s->monitor[UK_MONITOR_HELD] >= 0.0;
+    }
     s->have_roof = 1;
     if (cuts) UK_CALL_GOTO(hoop_write(&rc, s, hoop));
 cleanup:

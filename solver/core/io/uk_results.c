@@ -44,7 +44,19 @@ static const uk_results_entry table[UK_RESULTS_ID_COUNT] = {
                                      "particles touching a tank wall (side walls and bottom)", NULL, ROOF},
     [UK_RESULTS_ID_WALL_FORCE_MAX] = {UK_RESULTS_WALL_FORCE_MAX, 0, {0}, "N",
                                       "largest force of one particle-wall contact", NULL, ROOF},
+    [UK_RESULTS_ID_ROOF_MONITOR] = {UK_RESULTS_ROOF_MONITOR, 1, {UK_MONITOR_COUNT}, "mixed",
+                                    "the linear roof's validity monitor so far: held (1, 0 after a violation, -1 no "
+                                    "monitor), first violation's time (s, -1 none), check (0 none, 1 rim gap closed, 2 "
+                                    "bond strain, 3 roof rotation), particle, value, limit; smallest wall clearance (m), "
+                                    "largest bond strain, largest roof rotation (rad)",
+                                    NULL, ROOF},
 };
+
+const char *uk_results_monitor_what(int code)
+{
+    static const char *const what[] = {"none", "rim gap closed", "bond strain", "roof rotation"};
+    return code >= 0 && code < (int)(sizeof what / sizeof *what) ? what[code] : "unknown";
+}
 
 const uk_results_entry *uk_results_find(const char *name)
 {

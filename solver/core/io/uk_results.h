@@ -40,6 +40,25 @@
 #define UK_RESULTS_SEAL_FORCE_MAX "seal_force_max"   /* [] N, largest rim-seal force on one particle */
 #define UK_RESULTS_WALL_CONTACTS "wall_contacts"     /* [] 1, particles touching a wall (side walls, bottom) */
 #define UK_RESULTS_WALL_FORCE_MAX "wall_force_max"   /* [] N, largest force of one particle-wall contact */
+#define UK_RESULTS_ROOF_MONITOR "roof_monitor"       /* [9] the linear roof's validity monitor so far (uk_results_monitor) */
+
+/* The entries of a roof_monitor record: what the linear roof's monitor has
+ * found up to it (every entry 0 but HELD = -1 for a roof without a monitor,
+ * the EDEM's). */
+enum {
+    UK_MONITOR_HELD,       /* 1 while every check passed, 0 after the first violation, -1 no monitor */
+    UK_MONITOR_T,          /* s, time of the first violation (-1: none) */
+    UK_MONITOR_WHAT,       /* its check: 0 none, 1 rim gap closed, 2 bond strain, 3 roof rotation */
+    UK_MONITOR_PARTICLE,   /* its particle (a bond's first particle) */
+    UK_MONITOR_VALUE,      /* its quantity: clearance (m), strain, rotation (rad) */
+    UK_MONITOR_LIMIT,      /* the quantity's limit */
+    UK_MONITOR_GAP_MIN,    /* m, smallest roof-wall clearance so far */
+    UK_MONITOR_STRAIN_MAX, /* largest bond strain so far */
+    UK_MONITOR_ROTATION_MAX, /* rad, largest rotation of the roof as a whole so far */
+    UK_MONITOR_COUNT
+};
+/* The checks' names by UK_MONITOR_WHAT code (the monitor's own words). */
+const char *uk_results_monitor_what(int code);
 
 /* The kinds of run; a series row says which of them write it (bit mask). */
 typedef enum {
@@ -68,6 +87,7 @@ typedef enum {
     UK_RESULTS_ID_SEAL_FORCE_MAX,
     UK_RESULTS_ID_WALL_CONTACTS,
     UK_RESULTS_ID_WALL_FORCE_MAX,
+    UK_RESULTS_ID_ROOF_MONITOR,
     UK_RESULTS_ID_COUNT
 } uk_results_id;
 

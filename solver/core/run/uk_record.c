@@ -25,6 +25,7 @@ struct uk_record {
     int32_t *bond_pairs;  /* [B][2] */
     double *bond_rest;    /* [B] m */
     double contacts[4];   /* seal force, largest seal force, wall contacts, largest wall force */
+    double monitor[UK_MONITOR_COUNT]; /* the linear roof's validity monitor so far (uk_results.h) */
     uk_surface_fields f;  /* the last record's liquid fields (arrays of the liquid model) */
     uk_h5io_series series[UK_RESULTS_ID_COUNT]; /* what a record holds, in the file's order */
     size_t n_series;
@@ -93,6 +94,30 @@ cleanup:
     return status;
 }
 
+/* What the roof's validity monitor has found so far, as a roof_monitor record. */
+static void monitor_record(const uk_roof_model *roof, double *out)
+{
+    uk_roof_validity v = {0};
+    if (roof->ops->validity) roof->ops->validity(roof->impl, &v);
+    for (int k = 0; k < UK_MONITOR_COUNT; k++) out[k] = 0.0;
+    out[UK_MONITOR_HELD] = !v.checked ? -1.0 : v.held ? 1.0 : 0.0;
+    out[UK_MONITOR_T] = -1.0;
+    if (!v.checked) return;
+    if (!v.held) {
+        out[UK_MONITOR_T] = v.t;
+        for (int code = 1; code <= 3; code++) {
+            const char *w = uk_results_monitor_what(code);
+            if (v.what && strncmp(v.what, w, strlen(w)) == 0) out[UK_MONITOR_WHAT] = code;
+        }
+        out[UK_MONITOR_PARTICLE] = (double)v.particle;
+        out[UK_MONITOR_VALUE] = v.value;
+        out[UK_MONITOR_LIMIT] = v.limit;
+    }
+    out[UK_MONITOR_GAP_MIN] = v.records ? v.gap_min : 0.0;
+    out[UK_MONITOR_STRAIN_MAX] = v.strain_max;
+    out[UK_MONITOR_ROTATION_MAX] = v.rotation_max;
+}
+
 int uk_record_write(uk_record *rec, uk_coupler *cp, const uk_excite *ex, double t, uk_run_summary *sum,
                     double *volume)
 {
@@ -156,6 +181,8 @@ int uk_record_write(uk_record *rec, uk_coupler *cp, const uk_excite *ex, double 
         rec->contacts[2] = (double)c.wall_touching;
         rec->contacts[3] = c.wall_max;
         for (int k = 0; k < 4; k++) data[n++] = &rec->contacts[k];
+        monitor_record(roof, rec->monitor);
+        data[n++] = rec->monitor;
     }
     UK_CALL(uk_h5io_results_append(rec->res, t, data));
     sum->max_abs_eta = fmax(sum->max_abs_eta, uk_coupler_max_abs_eta(cp));
