@@ -32,12 +32,7 @@ mv "$tmp/s/gone" "$tmp/s/records"
 # bad records: one line naming the scene key and the record's file:line; no case file
 expect_error() { # expected-substring
   rm -f "$tmp/bad.h5"
-  "$bin/ukiyane-mesh" "$tmp/s/two-component-record.yaml" -o "$tmp/bad.h5" > /dev/null 2> "$tmp/err"
-  local rc=$?
-  [ $rc -ne 0 ] && ok || bad "exit status 0 for: $1"
-  grep -qF "$1" "$tmp/err" && ok || bad "message lacks '$1': $(cat "$tmp/err")"
-  [ "$(wc -l < "$tmp/err")" -eq 1 ] && ok || bad "not one line: $(cat "$tmp/err")"
-  [ ! -e "$tmp/bad.h5" ] && [ ! -e "$tmp/bad.h5.tmp" ] && ok || bad "output written despite the error: $1"
+  mesh_fails "$tmp/s/two-component-record.yaml" "$tmp/bad.h5" "$1"
 }
 cp "$tmp/s/records/synthetic-ew.knet" "$tmp/knet"
 sed -i '30s/^\( *[-0-9]*\) /\1.5 /' "$tmp/s/records/synthetic-ew.knet"

@@ -51,12 +51,7 @@ check "[ -s '$tmp/c/post/excitation.png' ]" "post wrote no excitation.png from t
 expect_error() { # TABLE-TEXT expected-substring
   printf "$1" > "$tmp/s/accel.csv"
   rm -rf "$tmp/bad"
-  "$bin/ukiyane-mesh" "$tmp/s/table.yaml" -o "$tmp/bad/mesh.h5" > /dev/null 2> "$tmp/err"
-  local rc=$?
-  [ $rc -eq 1 ] && ok || bad "exit status $rc for: $2"
-  grep -qF "$2" "$tmp/err" && ok || bad "message lacks '$2': $(cat "$tmp/err")"
-  [ "$(wc -l < "$tmp/err")" -eq 1 ] && ok || bad "not one line: $(cat "$tmp/err")"
-  [ ! -e "$tmp/bad" ] && ok || bad "output written despite the error: $2"
+  mesh_fails "$tmp/s/table.yaml" "$tmp/bad/mesh.h5" "$2"
 }
 expect_error '0 0\n0.1 x\n' "table.yaml:6:9: excitation.file: $tmp/s/accel.csv:2: expected two numbers"
 expect_error '0 0\n0.2 1\n0.1 2\n' "accel.csv:3: times must increase"
