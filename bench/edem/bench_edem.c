@@ -137,15 +137,26 @@ static int run_case(FILE *f, const bench_case *c, int threads, uint64_t *hash_ou
 
 int main(int argc, char **argv)
 {
+    static const char usage[] = "usage: bench_edem [OUT.md] [THREADS ...]\n"
+                                "  Times the EDEM step on the seed roof and a 1e5-particle roof at each thread count\n"
+                                "  (default: 1 and OpenMP's maximum) and writes the table to OUT.md\n"
+                                "  (default docs/performance-edem.md).\n";
+    if (argc > 1 && (!strcmp(argv[1], "-h") || !strcmp(argv[1], "--help"))) {
+        fputs(usage, stdout);
+        return 0;
+    }
+    if (argc > 1 && argv[1][0] == '-') {
+        fprintf(stderr, "bench_edem: unknown option '%s' (the first argument is the output file)\n%s", argv[1], usage);
+        return 2;
+    }
     const char *out = argc > 1 ? argv[1] : "docs/performance-edem.md";
     int threads[16], n_threads = 0;
     for (int a = 2; a < argc && n_threads < 16; a++) {
         char *end = NULL;
         const long t = strtol(argv[a], &end, 10);
         if (!end || *end || t < 1 || t > 1024) {
-            fprintf(stderr, "bench_edem: expected a thread count >= 1, got '%s'\nusage: bench_edem [out.md] [threads ...]\n",
-                    argv[a]);
-            return 1;
+            fprintf(stderr, "bench_edem: expected a thread count >= 1, got '%s'\n%s", argv[a], usage);
+            return 2;
         }
         threads[n_threads++] = (int)t;
     }
