@@ -22,6 +22,13 @@ packages=(
   libplplot-dev plplot-driver-cairo    # PNG plots
   python3                              # scripts, benchmarks
   clang libclang-rt-14-dev             # libFuzzer targets (fuzz/run.sh)
+  # the Slurm backend's test: a single-node Slurm (tests/support/slurm.sh,
+  # tests/cli_slurm.sh, docs/slurm-harness.md).  slurm-wlm gives slurmctld,
+  # slurmd and the client commands; munge authenticates them.  Their
+  # postinst scripts start no daemon where invoke-rc.d may not (no systemd);
+  # the test harness starts and stops its own.
+  slurm-wlm munge
+  procps                               # pgrep, ps: the Slurm harness checks no daemon outlives it
 )
 
 missing=()
