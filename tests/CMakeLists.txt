@@ -34,4 +34,10 @@ foreach(script ${UK_SCRIPT_TESTS})
     add_test(NAME ${name} COMMAND bash ${script} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
   endif()
   set_tests_properties(${name} PROPERTIES ENVIRONMENT "${UK_TEST_ENV}")
+  # a script that starts the single-node Slurm (tests/support/slurm.sh) runs
+  # while no other such script does: one cluster at a time on the machine
+  file(STRINGS ${script} uk_uses_slurm REGEX "support/slurm\\.sh")
+  if(uk_uses_slurm)
+    set_tests_properties(${name} PROPERTIES RESOURCE_LOCK slurm TIMEOUT 600)
+  endif()
 endforeach()

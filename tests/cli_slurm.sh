@@ -6,7 +6,8 @@
 # scontrol and in the job-completion log, while the others are COMPLETED;
 # resubmitting only its index (--array=2) runs that one alone; and once stopped,
 # none of the cluster's processes is left.  A daemon that does not start fails
-# the test, naming the daemon and showing its log: nothing is skipped.
+# the test, naming the daemon and showing its log: nothing is skipped (and the
+# harness's own failure report is checked first, with a slurmd that cannot start).
 cd "$(dirname "$0")/.."
 source tests/support/cli.sh
 source tests/support/slurm.sh
@@ -38,6 +39,24 @@ submit() { # ARRAY OUT [HANG]: prints the job id
 field() { sed -n "s/^$2 //p" "$1" 2> /dev/null; } # FILE KEY
 # the job-completion log's record(s) of array job J, task I
 jobcomp() { grep -E "ArrayJobId=$1 ArrayTaskId=$2 " "$UK_SLURM_DIR/jobcomp.txt" 2> /dev/null; }
+
+# 0. a daemon that cannot start (a slurmd that exits at once): slurm_start names
+# it, shows its log, returns 1 and leaves nothing of the cluster behind
+mkdir "$tmp/stub"
+cat > "$tmp/stub/slurmd" <<EOF
+#!/bin/sh
+[ "\$1" = -C ] && exec $(command -v slurmd) "\$@"
+echo "slurmd: fatal: a stand-in slurmd that cannot start" >&2
+exit 1
+EOF
+chmod +x "$tmp/stub/slurmd"
+out=$(PATH="$tmp/stub:$PATH"; slurm_start 30 2>&1; echo "rc=$?")
+check 'grep -qx "rc=1" <<< "$out"' "slurm_start with a slurmd that cannot start did not return 1: $out"
+check 'grep -q "slurmd did not start" <<< "$out" && grep -q "a stand-in slurmd that cannot start" <<< "$out"' \
+  "slurm_start did not name slurmd and show its log: $out"
+dir=$(sed -n 's|.*last lines of \(.*\)/log/slurmd.log:$|\1|p' <<< "$out")
+check '[ -n "$dir" ] && [ ! -e "$dir" ] && [ -z "$(UK_SLURM_DIR=$dir slurm_leftovers)" ]' \
+  "the failed start left its folder or processes: $dir $(UK_SLURM_DIR=$dir slurm_leftovers)"
 
 t=$(now)
 if ! slurm_start 60; then

@@ -23,8 +23,9 @@
 #                           (daemons, job steps, job processes); empty when none
 #
 # The cluster's processes are known by the folder: the daemons have it on their
-# command line, the job steps UK_SLURM_DAEMON=folder in their environment, the
-# jobs SLURM_JOB_ID and SLURM_CONF=folder/slurm.conf.  Nothing is read or written in /etc/slurm or /etc/munge, and the
+# command line, the job steps (slurmstepd) and slurmctld's slurmscriptd have a
+# log in the folder open, the jobs have SLURM_JOB_ID and SLURM_CONF=folder/slurm.conf in their
+# environment.  Nothing is read or written in /etc/slurm or /etc/munge, and the
 # ports are chosen free, so two harnesses on one machine do not meet; still,
 # tests that use it are run one at a time (ctest RESOURCE_LOCK slurm).
 
@@ -54,13 +55,16 @@ _slurm_fail() {
   return 1
 }
 
-# the command of the EXIT trap now set ('' when none)
+# _slurm_exit_trap: _SLURM_TRAP := the command of the EXIT trap now set ('' when
+# none).  In a subshell, trap -p shows the parent's trap, which is not set
+# there (only the subshell's own _slurm_on_exit is).
 _slurm_exit_trap() {
   local t
+  _SLURM_TRAP=
   t=$(trap -p EXIT)
   [ -n "$t" ] || return 0
   eval "set -- $t"
-  printf '%s' "$3"
+  if [ "$BASHPID" = "$$" ] || [ "$3" = _slurm_on_exit ]; then _SLURM_TRAP=$3; fi
 }
 _slurm_on_exit() {
   local prev=${_SLURM_PREV_TRAP:-}
@@ -80,6 +84,10 @@ slurm_start() {
     _slurm_log "must run as root (slurmd runs jobs as their users; SlurmUser=root)"
     return 1
   fi
+  if [ -n "${UK_SLURM_DIR:-}" ] && [ -d "$UK_SLURM_DIR" ]; then
+    _slurm_log "a cluster of this shell is running already ($UK_SLURM_DIR): slurm_stop first"
+    return 1
+  fi
   d=$(mktemp -d "${TMPDIR:-/tmp}/uk-slurm.XXXXXX") || return 1
   # munged wants its socket's folders searchable by all, its key folder private
   chmod 711 "$d"
@@ -88,8 +96,19 @@ slurm_start() {
   export UK_SLURM_DIR=$d
   _SLURM_DAEMONS=()
   # on exit: stop the cluster, then whatever the EXIT trap did before
-  _SLURM_PREV_TRAP=$(_slurm_exit_trap)
+  _slurm_exit_trap
+  _SLURM_PREV_TRAP=$_SLURM_TRAP
   trap '_slurm_on_exit' EXIT
+  # and should this shell be killed (SIGKILL, no trap), a watchdog in a session
+  # of its own stops the cluster within a second or two
+  _SLURM_WATCHDOG=
+  local me=$BASHPID
+  setsid bash -c 'while kill -0 "$1" 2> /dev/null && [ -d "$2" ]; do sleep 1; done
+    [ -d "$2" ] || exit 0
+    source "$3"; UK_SLURM_DIR=$2
+    for _ in 1 2 3; do left=$(slurm_leftovers | cut -d" " -f1); [ -n "$left" ] || break; kill -KILL $left; sleep 0.5; done
+    rm -rf "$2"' uk-slurm-watchdog "$me" "$d" "$(realpath "${BASH_SOURCE[0]}")" < /dev/null > /dev/null 2>&1 &
+  _SLURM_WATCHDOG=$!
 
   # munge: its own key, socket, pid, seed and log in the folder
   mungekey --create --keyfile="$d/munge-key/munge.key" 2> "$d/log/mungekey.log" ||
@@ -144,6 +163,7 @@ MpiDefault=none
 SwitchType=switch/none
 MailProg=/bin/true
 SchedulerType=sched/backfill
+SchedulerParameters=batch_sched_delay=0,sched_interval=1,bf_interval=1
 SelectType=select/cons_tres
 SelectTypeParameters=CR_CPU_Memory
 DefMemPerCPU=$((mem / cpus))
@@ -161,7 +181,7 @@ EOF
 
   # the daemons in the foreground of a background job: their pids are ours; the
   # folder on their command line (-f) tells them from any other Slurm
-  UK_SLURM_DAEMON=$d slurmctld -D -i -f "$SLURM_CONF" > "$d/log/slurmctld.out" 2>&1 &
+  slurmctld -D -i -f "$SLURM_CONF" > "$d/log/slurmctld.out" 2>&1 &
   _SLURM_DAEMONS+=($!)
   for ((t = 0; t < timeout * 5; t++)); do
     _slurm_alive "${_SLURM_DAEMONS[1]}" ||
@@ -172,7 +192,7 @@ EOF
   scontrol ping 2> /dev/null | grep -q 'is UP' ||
     { _slurm_fail slurmctld "no answer to scontrol ping within $timeout s" "$d/log/slurmctld.log"; return 1; }
 
-  UK_SLURM_DAEMON=$d slurmd -D -f "$SLURM_CONF" > "$d/log/slurmd.out" 2>&1 &
+  slurmd -D -f "$SLURM_CONF" > "$d/log/slurmd.out" 2>&1 &
   _SLURM_DAEMONS+=($!)
   for ((t = 0; t < timeout * 5; t++)); do
     _slurm_alive "${_SLURM_DAEMONS[2]}" ||
@@ -185,26 +205,36 @@ EOF
 }
 
 slurm_leftovers() {
-  local d=${UK_SLURM_DIR:-} p comm env
+  local d=${UK_SLURM_DIR:-} p comm fd mine
+  local -a cmd env
   [ -n "$d" ] || return 0
+  # bash builtins only: a fork per process would make a pass over /proc slow
   for p in /proc/[0-9]*; do
-    comm=$(cat "$p/comm" 2> /dev/null) || continue
+    { read -r comm < "$p/comm"; } 2> /dev/null || continue
+    cmd=() env=() mine=
+    { mapfile -d '' cmd < "$p/cmdline"; } 2> /dev/null
     case $comm in
       munged | slurmctld | slurmd)
-        tr '\0' ' ' 2> /dev/null < "$p/cmdline" | grep -qF -- "$d/" || continue ;;
+        [[ "${cmd[*]}" == *"$d/"* ]] && mine=1 ;;
+      slurmstepd | slurmscriptd)
+        # forked off by slurmd and slurmctld, they keep their logs open
+        for fd in "$p"/fd/*; do
+          [[ "$(readlink "$fd" 2> /dev/null)" == "$d/"* ]] && { mine=1; break; }
+        done ;;
       *)
-        env=$(tr '\0' '\n' 2> /dev/null < "$p/environ") || continue
-        grep -qxF "UK_SLURM_DAEMON=$d" <<< "$env" ||
-          { grep -q '^SLURM_JOB_ID=' <<< "$env" && grep -qxF "SLURM_CONF=$d/slurm.conf" <<< "$env"; } || continue ;;
+        { mapfile -d '' env < "$p/environ"; } 2> /dev/null
+        [[ " ${env[*]} " == *" SLURM_CONF=$d/slurm.conf "* && " ${env[*]}" == *" SLURM_JOB_ID="* ]] && mine=1 ;;
     esac
-    echo "${p#/proc/} $comm $(tr '\0' ' ' 2> /dev/null < "$p/cmdline")"
+    [ -n "$mine" ] && echo "${p#/proc/} $comm ${cmd[*]}"
   done
+  return 0
 }
 
 slurm_stop() {
   local d=${UK_SLURM_DIR:-} pid t left
   [ -n "$d" ] || return 0
-  if [ "$(_slurm_exit_trap)" = _slurm_on_exit ]; then
+  _slurm_exit_trap
+  if [ "$_SLURM_TRAP" = _slurm_on_exit ]; then
     if [ -n "${_SLURM_PREV_TRAP:-}" ]; then trap -- "$_SLURM_PREV_TRAP" EXIT; else trap - EXIT; fi
   fi
   if [ -n "${SLURM_CONF:-}" ] && _slurm_alive "${_SLURM_DAEMONS[1]:-}"; then
@@ -232,7 +262,8 @@ slurm_stop() {
     sleep 0.5
   done
   rm -rf "$d"
-  _SLURM_DAEMONS=()
+  [ -n "${_SLURM_WATCHDOG:-}" ] && { kill "$_SLURM_WATCHDOG" 2> /dev/null; wait "$_SLURM_WATCHDOG" 2> /dev/null; }
+  _SLURM_DAEMONS=() _SLURM_WATCHDOG=
   unset UK_SLURM_DIR SLURM_CONF
   return 0
 }
