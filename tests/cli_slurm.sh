@@ -98,6 +98,8 @@ done
 check '[ -z "$(field "$tmp/run1/task-2" end)" ]' "the killed task 2 went on to its end"
 check '[ "$(slurm_job_state "${job}_2")" = FAILED ]' "killed task 2: state '$(slurm_job_state "${job}_2")', not FAILED"
 check 'jobcomp "$job" 2 | grep -q "JobState=FAILED"' "killed task 2: no FAILED record in the job-completion log: $(cat "$dir/jobcomp.txt")"
+check '[ "$(slurm_task_states "$job" | tr "\n" ,)" = "0 COMPLETED,1 COMPLETED,2 FAILED,3 COMPLETED," ]' \
+  "slurm_task_states: $(slurm_task_states "$job" | tr "\n" ,)"
 # two tasks at the same time: some pair whose runs overlap
 overlap=$(for i in 0 1 3; do echo "$i $(field "$tmp/run1/task-$i" start) $(field "$tmp/run1/task-$i" end)"; done |
   awk '{ id[NR] = $1; s[NR] = $2; e[NR] = $3 }

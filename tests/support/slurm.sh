@@ -19,6 +19,8 @@
 #   slurm_job_state JOBID[_TASK]       prints the state of a job or array task
 #                           (COMPLETED, FAILED, ...): scontrol while the controller
 #                           remembers it, else the job-completion log
+#   slurm_task_states JOBID            prints "TASK STATE" for each task of array
+#                           job JOBID, by task (same sources)
 #   slurm_leftovers         prints the processes of this cluster still alive
 #                           (daemons, job steps, job processes); empty when none
 #
@@ -31,13 +33,17 @@
 
 _slurm_log() { echo "slurm harness: $*" >&2; }
 
-# a TCP port nobody listens on (the listening sockets in /proc/net/tcp{,6})
+# a TCP port nobody listens on (the listening sockets, state 0A, of
+# /proc/net/tcp and tcp6; their local address is ADDR:PORT in hex)
 _slurm_free_port() {
-  local used port
-  used=$(awk '$4 == "0A" { split($2, a, ":"); print strtonum("0x" a[2]) }' /proc/net/tcp /proc/net/tcp6 2>/dev/null)
+  local -A used=()
+  local _sl local _rem st _rest port
+  while read -r _sl local _rem st _rest; do
+    [ "$st" = 0A ] && used[$((16#${local##*:}))]=1
+  done < <(cat /proc/net/tcp /proc/net/tcp6 2> /dev/null)
   for _ in $(seq 50); do
     port=$((20000 + RANDOM % 20000))
-    grep -qx "$port" <<< "$used" || { echo "$port"; return 0; }
+    [ -z "${used[$port]:-}" ] && { echo "$port"; return 0; }
   done
   return 1
 }
@@ -302,4 +308,14 @@ slurm_job_state() {
     fi
   fi
   [ -n "$state" ] && echo "$state"
+}
+
+slurm_task_states() {
+  local job=$1 out
+  out=$(scontrol -o show job "$job" 2> /dev/null |
+    sed -n 's/.* ArrayTaskId=\([0-9]*\) .* JobState=\([A-Z_]*\) .*/\1 \2/p')
+  if [ -z "$out" ] && [ -s "${UK_SLURM_DIR:-}/jobcomp.txt" ]; then
+    out=$(sed -n "s/.* JobState=\([A-Z_]*\) .* ArrayJobId=$job ArrayTaskId=\([0-9]*\) .*/\2 \1/p" "$UK_SLURM_DIR/jobcomp.txt")
+  fi
+  [ -n "$out" ] && sort -n -u <<< "$out"
 }
