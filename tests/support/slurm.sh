@@ -8,9 +8,9 @@
 #                           this cluster) and UK_SLURM_DIR (the folder: slurm.conf,
 #                           logs, state, job-completion log jobcomp.txt).  Sets a
 #                           trap on EXIT that calls slurm_stop, then the EXIT trap
-#                           set before (tests/support/cli.sh's), if any.  On failure it says
-#                           which daemon failed, prints the last lines of its log,
-#                           stops what it started and returns 1.
+#                           set before (tests/support/cli.sh's), if any.  On
+#                           failure it says which daemon failed, prints the last
+#                           lines of its log, stops what it started, returns 1.
 #   slurm_stop              cancel every job, stop the daemons (TERM, then KILL),
 #                           kill whatever of the jobs is left, remove the folder.
 #                           Safe to call twice, and from a trap.
@@ -26,8 +26,8 @@
 #
 # The cluster's processes are known by the folder: the daemons have it on their
 # command line, the job steps (slurmstepd) and slurmctld's slurmscriptd have a
-# log in the folder open, the jobs have SLURM_JOB_ID and SLURM_CONF=folder/slurm.conf in their
-# environment.  Nothing is read or written in /etc/slurm or /etc/munge, and the
+# log in the folder open, the jobs have SLURM_JOB_ID and
+# SLURM_CONF=folder/slurm.conf in their environment.  Nothing is read or written in /etc/slurm or /etc/munge, and the
 # ports are chosen free, so two harnesses on one machine do not meet; still,
 # tests that use it are run one at a time (ctest RESOURCE_LOCK slurm).
 
@@ -187,9 +187,9 @@ EOF
 
   # the daemons in the foreground of a background job: their pids are ours; the
   # folder on their command line (-f) tells them from any other Slurm
-  slurmctld -D -i -f "$SLURM_CONF" > "$d/log/slurmctld.out" 2>&1 &
+  slurmctld -D -i -f "$SLURM_CONF" < /dev/null > "$d/log/slurmctld.out" 2>&1 &
   _SLURM_DAEMONS+=($!)
-  for ((t = 0; t < timeout * 5; t++)); do
+  for ((t = SECONDS + timeout; SECONDS < t; )); do
     _slurm_alive "${_SLURM_DAEMONS[1]}" ||
       { cat "$d/log/slurmctld.out" >> "$d/log/slurmctld.log" 2> /dev/null; _slurm_fail slurmctld "it exited" "$d/log/slurmctld.log"; return 1; }
     scontrol ping 2> /dev/null | grep -q 'is UP' && break
@@ -198,9 +198,9 @@ EOF
   scontrol ping 2> /dev/null | grep -q 'is UP' ||
     { _slurm_fail slurmctld "no answer to scontrol ping within $timeout s" "$d/log/slurmctld.log"; return 1; }
 
-  slurmd -D -f "$SLURM_CONF" > "$d/log/slurmd.out" 2>&1 &
+  slurmd -D -f "$SLURM_CONF" < /dev/null > "$d/log/slurmd.out" 2>&1 &
   _SLURM_DAEMONS+=($!)
-  for ((t = 0; t < timeout * 5; t++)); do
+  for ((t = SECONDS + timeout; SECONDS < t; )); do
     _slurm_alive "${_SLURM_DAEMONS[2]}" ||
       { cat "$d/log/slurmd.out" >> "$d/log/slurmd.log" 2> /dev/null; _slurm_fail slurmd "it exited" "$d/log/slurmd.log"; return 1; }
     [ "$(sinfo -h -N -o %T 2> /dev/null)" = idle ] && return 0
@@ -245,7 +245,7 @@ slurm_stop() {
   fi
   if [ -n "${SLURM_CONF:-}" ] && _slurm_alive "${_SLURM_DAEMONS[1]:-}"; then
     scancel --full --quiet --user="$(id -un)" 2> /dev/null
-    for ((t = 0; t < 50; t++)); do
+    for ((t = SECONDS + 10; SECONDS < t; )); do
       [ -z "$(squeue -h -o %i 2> /dev/null)" ] && break
       sleep 0.2
     done
@@ -253,7 +253,7 @@ slurm_stop() {
   # slurmd, slurmctld, munged: TERM, then KILL after 10 s
   for ((pid = ${#_SLURM_DAEMONS[@]} - 1; pid >= 0; pid--)); do
     kill -TERM "${_SLURM_DAEMONS[pid]}" 2> /dev/null
-    for ((t = 0; t < 50; t++)); do
+    for ((t = SECONDS + 10; SECONDS < t; )); do
       _slurm_alive "${_SLURM_DAEMONS[pid]}" || break
       sleep 0.2
     done
@@ -276,7 +276,7 @@ slurm_stop() {
 
 slurm_wait_idle() {
   local timeout=${1:-60} t
-  for ((t = 0; t < timeout * 5; t++)); do
+  for ((t = SECONDS + timeout; SECONDS < t; )); do
     [ "$(sinfo -h -N -o %T 2> /dev/null)" = idle ] && return 0
     sleep 0.2
   done
@@ -286,7 +286,7 @@ slurm_wait_idle() {
 
 slurm_wait_job() {
   local job=$1 timeout=${2:-120} t out
-  for ((t = 0; t < timeout * 5; t++)); do
+  for ((t = SECONDS + timeout; SECONDS < t; )); do
     out=$(squeue -h -j "$job" -o %i 2>&1) || { grep -q 'Invalid job id' <<< "$out" && return 0; }
     [ -z "$out" ] && return 0
     sleep 0.2
