@@ -17,7 +17,8 @@ elapsed() { awk -v a="$1" -v b="$2" 'BEGIN { printf "%.1f", b - a }'; }
 t_test=$(now)
 
 # the per-task script: OUT [HANG]: OUT/task-ID gets the task's id, job and start
-# and end times; task HANG writes OUT/pid-ID and waits (60 s at most) to be killed
+# and end times; task HANG writes OUT/pid-ID and waits (60 s at most) to be
+# killed with kill -9 (slurm_kill_task)
 cat > "$tmp/task.sh" <<'EOF'
 #!/bin/bash
 out=$1 hang=${2:--1} id=$SLURM_ARRAY_TASK_ID
@@ -77,7 +78,9 @@ check '[[ "$job" =~ ^[0-9]+$ ]]' "sbatch gave no job id: '$job'"
 for ((i = 0; i < 300; i++)); do [ -s "$tmp/run1/pid-2" ] && break; sleep 0.2; done
 if [ -s "$tmp/run1/pid-2" ]; then
   ok
-  kill -9 "$(cat "$tmp/run1/pid-2")"
+  # the harness finds the task's processes (its script among them) and kills them
+  killed=$(slurm_kill_task "$job" 2)
+  check 'grep -qw "$(cat "$tmp/run1/pid-2")" <<< "$killed"' "slurm_kill_task $job 2 did not kill the task's script: '$killed'"
 else
   bad "task 2 did not start within 60 s: $(squeue 2>&1)"
 fi

@@ -21,6 +21,10 @@
 #                           remembers it, else the job-completion log
 #   slurm_task_states JOBID            prints "TASK STATE" for each task of array
 #                           job JOBID, by task (same sources)
+#   slurm_task_pids JOBID TASK         prints the pids of the processes of a
+#                           running array task (its batch script and children)
+#   slurm_kill_task JOBID TASK         kill -9 of them (the task then ends FAILED);
+#                           prints their pids, returns 1 if none was running
 #   slurm_leftovers         prints the processes of this cluster still alive
 #                           (daemons, job steps, job processes); empty when none
 #
@@ -318,4 +322,26 @@ slurm_task_states() {
     out=$(sed -n "s/.* JobState=\([A-Z_]*\) .* ArrayJobId=$job ArrayTaskId=\([0-9]*\) .*/\2 \1/p" "$UK_SLURM_DIR/jobcomp.txt")
   fi
   [ -n "$out" ] && sort -n -u <<< "$out"
+}
+
+slurm_task_pids() {
+  local job=$1 task=$2 d=${UK_SLURM_DIR:-} p e
+  local -a env
+  [ -n "$d" ] || return 1
+  for p in /proc/[0-9]*; do
+    env=()
+    { mapfile -d '' env < "$p/environ"; } 2> /dev/null
+    e=" ${env[*]} "
+    [[ $e == *" SLURM_CONF=$d/slurm.conf "* && $e == *" SLURM_ARRAY_JOB_ID=$job "* &&
+       $e == *" SLURM_ARRAY_TASK_ID=$task "* ]] && echo "${p#/proc/}"
+  done
+  return 0
+}
+
+slurm_kill_task() {
+  local pids
+  pids=$(slurm_task_pids "$1" "$2")
+  [ -n "$pids" ] || { _slurm_log "no process of array task $1_$2 is running"; return 1; }
+  kill -KILL $pids 2> /dev/null
+  echo $pids
 }
