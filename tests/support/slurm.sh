@@ -98,7 +98,10 @@ slurm_start() {
     _slurm_log "a cluster of this shell is running already ($UK_SLURM_DIR): slurm_stop first"
     return 1
   fi
-  d=$(mktemp -d "${TMPDIR:-/tmp}/uk-slurm.XXXXXX") || return 1
+  # munged's socket path must fit a Unix socket's 108 bytes: a long TMPDIR is not used
+  local base=${TMPDIR:-/tmp}
+  [ ${#base} -le 60 ] || base=/tmp
+  d=$(mktemp -d "$base/uk-slurm.XXXXXX") || return 1
   # munged wants its socket's folders searchable by all, its key folder private
   chmod 711 "$d"
   mkdir -m 700 "$d/munge-key" "$d/state" "$d/spool"
