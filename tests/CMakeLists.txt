@@ -15,7 +15,7 @@ foreach(src ${UK_TEST_SOURCES})
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src} ${CMAKE_CURRENT_SOURCE_DIR}/support/uk_test_support.c)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
-  target_link_libraries(${name} PRIVATE ukpost ukverify ukmesher ukiyane PkgConfig::CMOCKA OpenMP::OpenMP_C)
+  target_link_libraries(${name} PRIVATE ukstudy ukpost ukverify ukmesher ukiyane PkgConfig::CMOCKA OpenMP::OpenMP_C)
   # tests may write files the way other tools do (the HDF5 C API), never the library code
   target_include_directories(${name} PRIVATE ${HDF5_C_INCLUDE_DIRS})
   target_link_libraries(${name} PRIVATE ${HDF5_C_LIBRARIES})

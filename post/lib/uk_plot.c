@@ -179,7 +179,7 @@ int uk_plot_series_png(const char *path, int width, int height, const char *titl
             plcol0(col);
             pllsty(dashed ? 2 : 1);
             plwidth(dashed ? 1.5 : 2.5);
-            if (cv->n >= 2) plline((PLINT)cv->n, px, py);
+            if (cv->n >= 2 && cv->points != 2) plline((PLINT)cv->n, px, py);
             if (cv->points) {
                 plssym(0.0, 1.2);
                 plpoin((PLINT)cv->n, px, py, 17);

@@ -28,14 +28,14 @@ int uk_plot_lines(const char *path, int width, int height, const char *title, co
                   size_t n_curves);
 
 /* A curve with its own x: n points, drawn as a line (n >= 2) and, when
- * points != 0, as markers. */
+ * points != 0, as markers; points == 2: markers only (a scatter plot). */
 typedef struct {
     const char *label;
     size_t n;
     const double *x, *y;
     int color;  /* palette index 0..7 */
     int dashed; /* 0 = solid, 1 = dashed */
-    int points; /* 1 = mark each point */
+    int points; /* 1 = mark each point, 2 = markers only */
 } uk_plot_series;
 
 typedef struct {
