@@ -13,7 +13,8 @@ python="${UK_PYTHON:-/usr/bin/python3}"
 packages=(
   cmake make gcc pkg-config            # build
   libgmsh-dev                          # mesher (gmsh C API)
-  libcyaml-dev libyaml-dev             # scene files
+  libcyaml-dev libyaml-dev             # scene and study files
+  libjson-c-dev                        # ukiyane-study collect: the cases' summary.json
   libhdf5-dev                          # case and results files
   hdf5-tools                           # h5dump, h5diff: scripts/roofed-frequency.py (make bench), tests/cli_summary.sh, scripts/thread-dependence.sh
   liblapacke-dev libopenblas-dev       # dense LU for the BEM

@@ -44,25 +44,25 @@ for f in $(grep -l '#include "uk_scene.h"' $core/*/*.[ch]); do
 done
 
 # no include cycle between modules: a.c includes b.h while b.c includes a.h
-for c in $core/*/*.c solver/verify/*.c mesher/lib/*.c post/lib/*.c; do
+for c in $core/*/*.c solver/verify/*.c mesher/lib/*.c post/lib/*.c study/lib/*.c; do
   a=$(basename "$c" .c)
   for inc in $(grep -o '^#include "[^"]*\.h"' "$c" | sed 's/#include "\(.*\)\.h"/\1/'); do
     [ "$inc" = "$a" ] && continue
-    for bc in $(ls $core/*/"$inc".c solver/verify/"$inc".c mesher/lib/"$inc".c post/lib/"$inc".c 2>/dev/null); do
+    for bc in $(ls $core/*/"$inc".c solver/verify/"$inc".c mesher/lib/"$inc".c post/lib/"$inc".c study/lib/"$inc".c 2>/dev/null); do
       if grep -q "^#include \"$a.h\"" "$bc"; then echo "layout: include cycle $a <-> $inc"; fail=1; fi
     done
   done
 done
 
 # no source file over 1000 lines
-for f in $(find solver mesher post -name '*.[ch]'); do
+for f in $(find solver mesher post study -name '*.[ch]'); do
   n=$(wc -l < "$f")
   [ "$n" -gt 1000 ] && { echo "layout: $f has $n lines (at most 1000)"; fail=1; }
 done
 
 # third-party headers behind their one adapter
 check_adapter() { # header allowed-path-regex
-  for f in $(grep -rl "#include <$1" solver mesher post --include=*.c --include=*.h); do
+  for f in $(grep -rl "#include <$1" solver mesher post study --include=*.c --include=*.h); do
     echo "$f" | grep -Eq "$2" || { echo "layout: $f includes <$1> outside its adapter"; fail=1; }
   done
 }
@@ -73,6 +73,8 @@ check_adapter suitesparse/ "^solver/core/base/uk_sparse.c$"
 check_adapter arpack/ "^solver/core/base/uk_eigs.c$"
 check_adapter cyaml "^solver/core/input/uk_scene_yaml.c$"
 check_adapter plplot "^post/lib/uk_plot.c$"
+check_adapter yaml.h "^solver/core/input/uk_scene_yaml.c$|^study/lib/uk_study_yaml.c$"
+check_adapter json-c/ "^study/lib/uk_study_json.c$"
 
 if [ $fail -eq 0 ]; then echo "layout: 1 passed, 0 failed"; else echo "layout: 0 passed, 1 failed"; fi
 exit $fail

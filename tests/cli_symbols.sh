@@ -3,7 +3,7 @@
 # notes, section 6), so the libraries can be linked into anything.
 set -euo pipefail
 build="$(dirname "${UK_BIN_DIR:?UK_BIN_DIR not set}")"
-libs=("$build/solver/libukiyane.a" "$build/mesher/libukmesher.a" "$build/post/libukpost.a")
+libs=("$build/solver/libukiyane.a" "$build/mesher/libukmesher.a" "$build/post/libukpost.a" "$build/study/libukstudy.a")
 for l in "${libs[@]}"; do
   [ -f "$l" ] || { echo "FAIL: library $l not built"; exit 1; }
 done

@@ -11,7 +11,7 @@ first_err() { head -1 "$tmp/err"; }
 
 version=$(sed -n 's/^project(ukiyane VERSION \([0-9.]*\).*/\1/p' CMakeLists.txt)
 check '[ -n "$version" ]' "the project version in CMakeLists.txt"
-for p in ukiyane-mesh ukiyane-solve ukiyane-post; do
+for p in ukiyane-mesh ukiyane-solve ukiyane-post ukiyane-study; do
   for opt in --help -h; do
     run $p $opt
     check '[ $rc -eq 0 ] && [ ! -s "$tmp/err" ] && head -1 "$tmp/out" | grep -q "^usage: $p "' \
@@ -24,7 +24,11 @@ for p in ukiyane-mesh ukiyane-solve ukiyane-post; do
       "$p $opt: one line '$p (ukiyane) $version [(git ...)]' (rc $rc: $(cat "$tmp/out") $(first_err))"
   done
   # an unknown option: the program's name, not its path; nothing on stdout
-  case $p in ukiyane-solve) args=(run x.h5 -o y.h5 --bogus) pre="$p: run" ;; *) args=(--bogus x) pre=$p ;; esac
+  case $p in
+    ukiyane-solve) args=(run x.h5 -o y.h5 --bogus) pre="$p: run" ;;
+    ukiyane-study) args=(run x.yaml -o y --bogus) pre="$p: run" ;;
+    *) args=(--bogus x) pre=$p ;;
+  esac
   run $p "${args[@]}"
   check '[ $rc -eq 2 ] && [ "$(first_err)" = "$pre: unrecognized option '"'"'--bogus'"'"'" ] && [ ! -s "$tmp/out" ]' \
     "$p ${args[*]}: exit 2, '$pre: unrecognized option' (rc $rc: $(first_err))"
@@ -43,6 +47,7 @@ help_has_options() { # PROGRAM SOURCE...
 help_has_options ukiyane-mesh mesher/ukiyane-mesh.c
 help_has_options ukiyane-solve solver/ukiyane-solve.c solver/solve_run.c solver/ukiyane-solve-verify.c
 help_has_options ukiyane-post post/ukiyane-post.c
+help_has_options ukiyane-study study/ukiyane-study.c
 "$bin/ukiyane-solve" --help > "$tmp/help"
 check 'grep -q "^usage: ukiyane-solve run MESH.h5" "$tmp/help" && grep -q "^usage: ukiyane-solve verify SCENE" "$tmp/help"' \
   "ukiyane-solve --help: the usage of run and of verify"

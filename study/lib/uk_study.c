@@ -56,11 +56,13 @@ int uk_study_safe_name(const char *text, char *out, size_t n)
         out[j++] = c;
     }
     out[j] = '\0';
-    /* no leading dot or dash (hidden files, options), no trailing dash */
-    size_t lead = strspn(out, ".-");
-    memmove(out, out + lead, j - lead + 1);
-    j -= lead;
-    while (j > 0 && out[j - 1] == '-') out[--j] = '\0';
+    while (j > 0 && out[j - 1] == '-' && text[strlen(text) - 1] != '-') out[--j] = '\0'; /* a dash for a trailing other */
+    if (j > 0 && (out[0] == '.' || out[0] == '-')) { /* no hidden file, no option: "_-1.0" */
+        if (j + 2 > n) j = n - 2;
+        memmove(out + 1, out, j);
+        out[0] = '_';
+        out[++j] = '\0';
+    }
     return j > 0;
 }
 
