@@ -151,7 +151,8 @@ static int expand(uk_study *s, const char *pattern, int line_node, char ***paths
     if (len == 0) return fail_at(s, s->doc, line_node, pattern, "%s is an empty list in the base scene", prefix);
     for (size_t i = 0; i < len; i++) {
         char sub[PATH_LEN];
-        snprintf(sub, sizeof sub, "%s[%zu]%s", prefix, i, star + 3);
+        UK_CHECK(snprintf(sub, sizeof sub, "%s[%zu]%s", prefix, i, star + 3) < (int)sizeof sub, UK_ERR_INPUT,
+                 "%s: key too long", pattern);
         UK_CALL(expand(s, sub, line_node, paths, n));
     }
     return UK_OK;

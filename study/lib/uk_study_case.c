@@ -228,7 +228,7 @@ int uk_study_case_read(const char *dir, uk_case_status *st)
         return UK_OK;
     }
     st->state = UK_CASE_FAILED;
-    snprintf(st->detail, sizeof st->detail, "unreadable status file: \"%s\"", line);
+    snprintf(st->detail, sizeof st->detail, "unreadable status file: \"%.900s\"", line);
     return UK_OK;
 }
 

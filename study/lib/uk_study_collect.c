@@ -180,7 +180,7 @@ int uk_study_collect(const char *out, size_t *n_rows, char **left_out, size_t *n
           f);
     size_t k = 0;
     for (size_t i = 0; i < n; i++) {
-        char dir[PATH_LEN], line[1400];
+        char dir[PATH_LEN - 64], line[1400];
         snprintf(dir, sizeof dir, "%s/cases/%s", out, names[i]);
         uk_case_status st;
         UK_CALL_GOTO(uk_study_case_read(dir, &st));

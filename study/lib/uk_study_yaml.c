@@ -338,7 +338,12 @@ int uk_study_yaml_emit(const uk_yaml_doc *base, const uk_yaml_set *sets, size_t 
 {
     int status = UK_OK;
     *text = NULL;
-    emit_ctx c = {base, sets, n_sets, is_file_key, {0}};
+    emit_ctx c;
+    memset(&c, 0, sizeof c);
+    c.base = base;
+    c.sets = sets;
+    c.n_sets = n_sets;
+    c.is_file_key = is_file_key;
     yaml_emitter_t em;
     int doc_ok = 0, em_ok = 0;
     text_sink sink = {0};
