@@ -4,6 +4,8 @@
 #   make test                                  build and run the test suite
 #   make run SCENE=scenes/x.yaml OUT=out/x     mesh -> solve -> post for one scene
 #   make mesh SCENE=... OUT=...                only the mesh stage (and its VTK view)
+#   make study STUDY=studies/x.yaml OUT=out/x  every case of a study (ukiyane-study run, local
+#                                              backend, -j JOBS) -> OUT/study.csv and plots
 #   make full-scale                            the full-size single-deck tank under the long-period
 #                                              record -> out/full-scale (the linear roof, minutes)
 #   make bench / make accuracy                 measurements written to docs/
@@ -25,7 +27,7 @@ MESH_BIN  := $(BIN)/ukiyane-mesh
 SOLVE_BIN := $(BIN)/ukiyane-solve
 POST_BIN  := $(BIN)/ukiyane-post
 
-.PHONY: all deps build help test demo run mesh full-scale bench accuracy clean FORCE
+.PHONY: all deps build help test demo run mesh study full-scale bench accuracy clean FORCE
 
 all: build
 
@@ -93,6 +95,12 @@ mesh: $(OUT)/mesh.h5 $(OUT)/vtk/mesh.vtk
 
 run: mesh $(OUT)/post.done
 
+# A study (docs/studies.md): its cases' mesh -> solve -> post chains, make -j $(JOBS);
+# re-running redoes only the cases that are not done.
+STUDY ?= studies/tank-farm.yaml
+study: build
+	$(BIN)/ukiyane-study run $(STUDY) -o $(if $(filter command line,$(origin OUT)),$(OUT),out/$(basename $(notdir $(STUDY)))) -j $(JOBS)
+
 bench: build
 	cmake --build $(BUILD) -j $(JOBS) --target bench
 	bash bench/run.sh $(BUILD)
@@ -101,6 +109,7 @@ bench: build
 	@echo "appended the EDEM throughput to docs/performance.md"
 	bash bench/couple/linear.sh $(BUILD) docs/linear-roof.md
 	bash bench/files/sizes.sh $(BUILD) docs/file-sizes.md
+	bash bench/study/jobs.sh $(BUILD) docs/studies.md
 
 accuracy: build
 	cmake --build $(BUILD) -j $(JOBS) --target accuracy
