@@ -12,6 +12,7 @@ study="$build/bin/ukiyane-study"
 [ -x "$study" ] || { echo "bench/study/jobs.sh: $study not found; build first (make build)" >&2; exit 1; }
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
+cores=$(nproc --all) # (before OMP_NUM_THREADS, which nproc obeys)
 export OMP_NUM_THREADS=1 OPENBLAS_NUM_THREADS=1 # one core per case: the cases are the parallelism
 
 load=$(cut -d' ' -f1-3 /proc/loadavg)
@@ -29,12 +30,14 @@ for j in 1 2; do
   rate[$j]=$(awk -v n="$n" -v w="$wall" 'BEGIN { printf "%.0f", n / w * 3600 }')
   rows+="| -j $j | $n | $wall | $sum | ${rate[$j]} |"$'\n'
 done
+load_end=$(cut -d' ' -f1-3 /proc/loadavg)
 ratio=$(awk -v a="${rate[1]}" -v b="${rate[2]}" 'BEGIN { printf "%.2f", b / a }')
 
 table=$(cat <<END
 <!-- bench/study/jobs.sh -->
-Measured by \`bash bench/study/jobs.sh\` on $(date -u +%Y-%m-%d) ($(nproc) cores, load average $load at the start;
-the machine's other work shares the cores):
+Measured by \`bash bench/study/jobs.sh\` on $(date -u +%Y-%m-%d) ($cores cores; load average $load at the start,
+$load_end at the end: other work on the machine shares its cores, and a loaded machine
+cannot show the second core's gain):
 
 | jobs | cases | wall (s) | the cases' wall times summed (s) | cases per hour |
 |---|---|---|---|---|

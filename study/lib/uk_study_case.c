@@ -179,7 +179,10 @@ int uk_study_case_stage(const char *dir, const char *stage, int last, char *cons
     if (*exit_code != 0) return write_status(dir, "failed %s: %s", stage, why);
     double sum;
     UK_CALL(update_times(dir, stage, seconds, &sum));
-    if (last) return write_status(dir, "done %.3f", sum);
+    if (last) { /* the case's make target last: a case killed before it is not done */
+        UK_CALL(write_status(dir, "done %.3f", sum));
+        return put_file(dir, "case.done", "");
+    }
     /* between stages: make, which starts the next */
     return write_status(dir, "running %ld %s %ld after-%s", (long)getppid(), host, (long)time(NULL), stage);
 }

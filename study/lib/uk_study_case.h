@@ -24,7 +24,7 @@ typedef struct {
 /* Run argv (argv[0] a program path) as stage `stage` of the case in `dir`:
  * status "running", the program's stdout and stderr appended to log.txt,
  * then the stage's time in `times` and, for the last stage (`last` != 0),
- * "done"; on failure "failed STAGE: LINE" with the program's last error line
+ * "done" and the file case.done (the case's make target); on failure "failed STAGE: LINE" with the program's last error line
  * on stderr (or how it died).  *exit_code: the program's exit status (128 + N
  * for signal N).  Errors only when the case folder cannot be written. */
 int uk_study_case_stage(const char *dir, const char *stage, int last, char *const argv[], int *exit_code);

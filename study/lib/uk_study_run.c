@@ -122,13 +122,13 @@ static int make_makefile(const uk_study *s, const char *bin, text *t)
     for (size_t c = 0; c < uk_study_n_cases(s); c++) UK_CALL(add(t, " %s", uk_study_case_at(s, c)->name));
     UK_CALL(add(t, "\n"));
     for (size_t c = 0; c < uk_study_n_cases(s); c++)
-        UK_CALL(add(t, "%s: $(C)/%s/summary.json\n", uk_study_case_at(s, c)->name, uk_study_case_at(s, c)->name));
+        UK_CALL(add(t, "%s: $(C)/%s/case.done\n", uk_study_case_at(s, c)->name, uk_study_case_at(s, c)->name));
     UK_CALL(add(t,
                 "$(C)/%%/mesh.h5: $(C)/%%/scene.yaml\n"
                 "\t@$(BIN)/ukiyane-study stage $(C)/$* mesh -- $(BIN)/ukiyane-mesh $< -o $@ --depfile $(C)/$*/mesh.d\n"
                 "$(C)/%%/results.h5: $(C)/%%/mesh.h5\n"
                 "\t@$(BIN)/ukiyane-study stage $(C)/$* solve -- $(BIN)/ukiyane-solve run $< -o $@\n"
-                "$(C)/%%/summary.json: $(C)/%%/results.h5\n"
+                "$(C)/%%/case.done: $(C)/%%/results.h5\n"
                 "\t@$(BIN)/ukiyane-study stage --last $(C)/$* post -- $(BIN)/ukiyane-post $< --out $(C)/$*\n"
                 "# the files each scene reads (its records), from the mesher\n"
                 "-include $(wildcard $(C)/*/mesh.d)\n"));
