@@ -27,6 +27,7 @@ static const char *usage =
     "  check    check every case's scene, write nothing\n"
     "  status   one line per case (done, failed with its error, running, pending)\n"
     "  collect  OUT/study.csv and the plots from the done cases\n"
+    "  (stage [--last] CASE_DIR STAGE -- PROGRAM ARGS...: one stage of a case, as OUT/Makefile runs it)\n"
     "  -o, --output DIR    the study's output folder\n"
     "  -b, --backend NAME  local (make -j N on this machine, the default) or slurm\n"
     "  -j, --jobs N        cases run at once (local; default 1)\n"

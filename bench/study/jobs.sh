@@ -19,16 +19,17 @@ load=$(cut -d' ' -f1-3 /proc/loadavg)
 rows=""
 declare -A rate
 for j in 1 2; do
-  t0=$(date +%s.%N)
-  "$study" run studies/tank-farm.yaml -o "$tmp/j$j" -j $j > "$tmp/j$j.log" 2>&1 ||
-    { cat "$tmp/j$j.log" >&2; echo "bench/study/jobs.sh: the study failed at -j $j" >&2; exit 1; }
-  t1=$(date +%s.%N)
+  TIMEFORMAT='%R %U %S'
+  { time "$study" run studies/tank-farm.yaml -o "$tmp/j$j" -j $j > "$tmp/j$j.log" 2>&1 ||
+    { cat "$tmp/j$j.log" >&2; echo "bench/study/jobs.sh: the study failed at -j $j" >&2; exit 1; }; } 2> "$tmp/j$j.time"
+  read -r wall user sys < "$tmp/j$j.time"
+  cpu=$(awk -v u="$user" -v s="$sys" 'BEGIN { printf "%.1f", u + s }')
   n=$(wc -l < "$tmp/j$j/cases.list")
   # the cases' own wall times summed (the stages' times in each case's status)
   sum=$(awk '/^done/ { s += $2 } END { printf "%.1f", s }' "$tmp/j$j"/cases/*/status)
-  wall=$(awk -v a="$t0" -v b="$t1" 'BEGIN { printf "%.1f", b - a }')
+  wall=$(awk -v w="$wall" 'BEGIN { printf "%.1f", w }')
   rate[$j]=$(awk -v n="$n" -v w="$wall" 'BEGIN { printf "%.0f", n / w * 3600 }')
-  rows+="| -j $j | $n | $wall | $sum | ${rate[$j]} |"$'\n'
+  rows+="| -j $j | $n | $wall | $sum | $cpu | ${rate[$j]} |"$'\n'
 done
 load_end=$(cut -d' ' -f1-3 /proc/loadavg)
 ratio=$(awk -v a="${rate[1]}" -v b="${rate[2]}" 'BEGIN { printf "%.2f", b / a }')
@@ -39,8 +40,8 @@ Measured by \`bash bench/study/jobs.sh\` on $(date -u +%Y-%m-%d) ($cores cores; 
 $load_end at the end: other work on the machine shares its cores, and a loaded machine
 cannot show the second core's gain):
 
-| jobs | cases | wall (s) | the cases' wall times summed (s) | cases per hour |
-|---|---|---|---|---|
+| jobs | cases | wall (s) | the cases' wall times summed (s) | CPU time, user + sys (s) | cases per hour |
+|---|---|---|---|---|---|
 ${rows}
 -j 2 runs **${ratio} ×** the cases per hour of -j 1.
 <!-- end -->

@@ -364,6 +364,8 @@ static int name_cases(uk_study *s)
                                       s->axes[a].names[cs->index[a]]);
         }
         if (!uk_study_safe_name(name, safe, sizeof safe)) snprintf(safe, sizeof safe, "case%zu", c + 1);
+        if (!strcmp(safe, "all")) /* the Makefile's target of every case */
+            snprintf(safe, sizeof safe, "all_");
         UK_CHECK(cs->name = strdup(safe), UK_ERR_NOMEM, "out of memory");
         for (size_t u = 0; u < c; u++)
             if (!strcmp(s->cases[u].name, safe)) {

@@ -2,6 +2,7 @@
 
 #include <json-c/json.h>
 #include <math.h>
+#include <stdio.h>
 #include <string.h>
 
 #include "uk_error.h"
@@ -28,7 +29,13 @@ static double number_at(json_object *o, const char *path)
 int uk_study_json_summary(const char *path, uk_study_summary *out)
 {
     json_object *root = json_object_from_file(path);
-    UK_CHECK(root, UK_ERR_INPUT, "%s: cannot read it as JSON: %s", path, json_util_get_last_err());
+    if (!root) {
+        const char *e = json_util_get_last_err();
+        char why[256];
+        snprintf(why, sizeof why, "%s", e ? e : "unreadable");
+        why[strcspn(why, "\n")] = '\0';
+        return UK_ERROR(UK_ERR_INPUT, "%s: cannot read it as JSON: %s", path, why);
+    }
     json_object *periods = NULL, *T = NULL;
     out->T1 = NAN;
     if (json_object_object_get_ex(root, "periods", &periods) && json_object_object_get_ex(periods, "T", &T) &&

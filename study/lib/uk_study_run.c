@@ -211,8 +211,7 @@ int uk_study_write(const uk_study *s, const char *out, const char *bin_dir)
     UK_CALL_GOTO(make_makefile(s, bin_dir, &mk));
     int fresh = !is_dir(out) || dir_empty(out);
     if (!fresh) {
-        UK_CALL_GOTO(check_same(s, out, list.s));
-        UK_CALL_GOTO(write_cases(s, out)); /* the same: nothing changes */
+        UK_CALL_GOTO(check_same(s, out, list.s)); /* the same cases: their files stay as they are */
         snprintf(path, sizeof path, "%s/values.tsv", out);
         UK_CALL_GOTO(put(path, values.s));
         snprintf(path, sizeof path, "%s/Makefile", out);
