@@ -153,13 +153,14 @@ static int dir_empty(const char *path)
     return empty;
 }
 
-/* The case files into folder `dir` (new). */
-static int write_cases(const uk_study *s, const char *dir)
+/* The case files into folder `dir` (only_missing: those not there). */
+static int write_cases(const uk_study *s, const char *dir, int only_missing)
 {
     char path[PATH_LEN];
     for (size_t c = 0; c < uk_study_n_cases(s); c++) {
         const uk_study_case *cs = uk_study_case_at(s, c);
         snprintf(path, sizeof path, "%s/cases/%s/scene.yaml", dir, cs->name);
+        if (only_missing && access(path, F_OK) == 0) continue;
         UK_CALL(uk_fs_mkdirs_for(path));
         char *head = malloc(strlen(cs->scene) + strlen(uk_study_file(s)) + 128);
         UK_CHECK(head, UK_ERR_NOMEM, "out of memory");
@@ -188,7 +189,7 @@ static int check_same(const uk_study *s, const char *out, const char *list)
         snprintf(path, sizeof path, "%s/cases/%s/scene.yaml", out, cs->name);
         char *scene = slurp(path);
         const char *body = scene ? strchr(scene, '\n') : NULL;
-        int ok = body && !strcmp(body + 1, cs->scene);
+        int ok = !scene || (body && !strcmp(body + 1, cs->scene)); /* a removed case folder is written again */
         free(scene);
         UK_CHECK(ok, UK_ERR_INPUT, "%s: case %s's scene differs from the one %s makes now (another study, or an edited "
                  "base scene or study); expected the same cases: use another -o folder", path, cs->name,
@@ -212,6 +213,7 @@ int uk_study_write(const uk_study *s, const char *out, const char *bin_dir)
     int fresh = !is_dir(out) || dir_empty(out);
     if (!fresh) {
         UK_CALL_GOTO(check_same(s, out, list.s)); /* the same cases: their files stay as they are */
+        UK_CALL_GOTO(write_cases(s, out, 1));
         snprintf(path, sizeof path, "%s/values.tsv", out);
         UK_CALL_GOTO(put(path, values.s));
         snprintf(path, sizeof path, "%s/Makefile", out);
@@ -222,7 +224,7 @@ int uk_study_write(const uk_study *s, const char *out, const char *bin_dir)
     while (n > 1 && out[n - 1] == '/') n--;
     snprintf(tmp, sizeof tmp, "%.*s.tmp.%ld", (int)n, out, (long)getpid());
     UK_CALL_GOTO(uk_fs_mkdirs(tmp));
-    UK_CALL_GOTO(write_cases(s, tmp));
+    UK_CALL_GOTO(write_cases(s, tmp, 0));
     snprintf(path, sizeof path, "%s/cases.list", tmp);
     UK_CALL_GOTO(put(path, list.s));
     snprintf(path, sizeof path, "%s/values.tsv", tmp);
