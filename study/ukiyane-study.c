@@ -14,15 +14,18 @@
 #include "uk_study_case.h"
 #include "uk_study_collect.h"
 #include "uk_study_run.h"
+#include "uk_study_slurm.h"
 
 static const char *usage =
-    "usage: ukiyane-study run STUDY.yaml -o OUT [--backend local|slurm] [-j N]\n"
+    "usage: ukiyane-study run STUDY.yaml -o OUT [--backend local|slurm] [-j N] [--wait]\n"
     "       ukiyane-study cases STUDY.yaml -o OUT\n"
     "       ukiyane-study check STUDY.yaml\n"
     "       ukiyane-study status OUT\n"
     "       ukiyane-study collect OUT\n"
     "  run      check every case, write OUT (the cases' scenes, cases.list, a Makefile), run\n"
-    "           the cases that are not done, then collect OUT/study.csv (local backend)\n"
+    "           the cases that are not done, then collect OUT/study.csv (local backend); with\n"
+    "           --backend slurm: submit them as one sbatch --array job and return (--wait: wait\n"
+    "           for it, then collect)\n"
     "  cases    check and write OUT only (run it later with make -f OUT/Makefile -j N)\n"
     "  check    check every case's scene, write nothing\n"
     "  status   one line per case (done, failed with its error, running, pending)\n"
@@ -31,6 +34,7 @@ static const char *usage =
     "  -o, --output DIR    the study's output folder\n"
     "  -b, --backend NAME  local (make -j N on this machine, the default) or slurm\n"
     "  -j, --jobs N        cases run at once (local; default 1)\n"
+    "  -w, --wait          slurm: wait until the job has left the queue, then collect\n"
     "  -h, --help          this text\n"
     "  -V, --version       the version\n"
     "Exit status: 0 done (every case done), 1 a runtime error or a case not done, 2 a usage error.\n";
@@ -86,6 +90,11 @@ static int print_status(const char *out, int *all_done)
     char **names = NULL;
     size_t n = 0, count[4] = {0};
     UK_CALL(uk_study_read_cases(out, &names, &n));
+    uk_study_queue *queue = NULL; /* read before the status files (uk_study_slurm.h) */
+    if (uk_study_queue_read(out, &queue) != UK_OK) {
+        uk_study_free_names(names, n);
+        return UK_ERR_IO;
+    }
     size_t width = 4;
     for (size_t i = 0; i < n; i++)
         if (strlen(names[i]) > width) width = strlen(names[i]);
@@ -94,6 +103,7 @@ static int print_status(const char *out, int *all_done)
         snprintf(dir, sizeof dir, "%s/cases/%s", out, names[i]);
         uk_case_status st;
         uk_study_case_read(dir, &st);
+        uk_study_queue_adjust(queue, i + 1, &st);
         count[st.state]++;
         printf("%-*s  %-7s  ", (int)width, names[i], uk_study_case_state_name(st.state));
         if (st.state == UK_CASE_DONE) printf("%.1f s\n", st.wall);
@@ -101,7 +111,9 @@ static int print_status(const char *out, int *all_done)
     }
     printf("%zu cases: %zu done, %zu failed, %zu running, %zu pending\n", n, count[UK_CASE_DONE],
            count[UK_CASE_FAILED], count[UK_CASE_RUNNING], count[UK_CASE_PENDING]);
+    if (*uk_study_queue_note(queue)) printf("%s\n", uk_study_queue_note(queue));
     *all_done = count[UK_CASE_DONE] == n;
+    uk_study_queue_free(&queue);
     uk_study_free_names(names, n);
     return UK_OK;
 }
@@ -163,14 +175,15 @@ int main(int argc, char **argv)
     }
     static const struct option options[] = {
         {"output", required_argument, NULL, 'o'}, {"backend", required_argument, NULL, 'b'},
-        {"jobs", required_argument, NULL, 'j'},   {"help", no_argument, NULL, 'h'},
+        {"jobs", required_argument, NULL, 'j'},   {"wait", no_argument, NULL, 'w'},
+        {"help", no_argument, NULL, 'h'},
         {"version", no_argument, NULL, 'V'},      {NULL, 0, NULL, 0}};
     const char *out = NULL, *backend_name = "local";
-    int jobs = 1, c;
+    int jobs = 1, wait = 0, c;
     char prefix[64];
     snprintf(prefix, sizeof prefix, "ukiyane-study: %s", cmd);
     optind = 2;
-    while ((c = uk_cli_getopt(argc, argv, "o:b:j:hV", options, prefix, stderr)) != -1) {
+    while ((c = uk_cli_getopt(argc, argv, "o:b:j:whV", options, prefix, stderr)) != -1) {
         switch (c) {
         case 'o': out = optarg; break;
         case 'b': backend_name = optarg; break;
@@ -184,6 +197,7 @@ int main(int argc, char **argv)
             jobs = (int)n;
             break;
         }
+        case 'w': wait = 1; break;
         case 'h': fputs(usage, stdout); return 0;
         case 'V': return uk_cli_version(stdout, "ukiyane-study");
         default: fputs(usage, stderr); return 2;
@@ -218,7 +232,7 @@ int main(int argc, char **argv)
     UK_CALL_GOTO(uk_study_write(s, out, bin));
     printf("ukiyane-study: %zu cases in %s (make -f %s/Makefile CASE runs one)\n", uk_study_n_cases(s), out, out);
     if (is_cases) goto cleanup;
-    uk_study_run_options o = {out, bin, jobs};
+    uk_study_run_options o = {out, bin, jobs, wait};
     int waited = 0;
     fflush(stdout);
     UK_CALL_GOTO(backend->run(s, &o, &waited));

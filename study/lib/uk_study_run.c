@@ -293,12 +293,7 @@ void uk_study_free_names(char **names, size_t n)
 const uk_study_backend *uk_study_backend_find(const char *name)
 {
     if (!strcmp(name, "local")) return uk_study_backend_local();
-    if (!strcmp(name, "slurm")) {
-        uk_error_set(UK_ERR_NOTIMPL, __FILE__, __LINE__,
-                     "--backend slurm: not built yet (the Slurm backend, study/lib/uk_study_slurm.c, is to come); "
-                     "expected --backend local");
-        return NULL;
-    }
+    if (!strcmp(name, "slurm")) return uk_study_backend_slurm();
     uk_error_set(UK_ERR_INPUT, __FILE__, __LINE__, "--backend %s: expected local or slurm", name);
     return NULL;
 }

@@ -19,6 +19,7 @@ typedef struct {
     const char *out;     /* OUT */
     const char *bin_dir; /* the folder of the programs (ukiyane-study's own) */
     int jobs;            /* -j N */
+    int wait;            /* slurm: wait until the submitted job has left the queue (local always waits) */
 } uk_study_run_options;
 
 typedef struct {
@@ -32,6 +33,7 @@ typedef struct {
 const uk_study_backend *uk_study_backend_find(const char *name);
 
 const uk_study_backend *uk_study_backend_local(void);
+const uk_study_backend *uk_study_backend_slurm(void); /* uk_study_slurm.c */
 
 /* Write OUT from the study whose cases are made and checked
  * (uk_study_make_cases).  A new OUT is written beside it (OUT.tmp.PID) and
