@@ -40,11 +40,11 @@ printf 'study:\n  base: %s\n  vary:\n    - key: tank.radius\n      values: [1.0,
 "$study" check "$tmp/kind.yaml" > /dev/null 2> "$tmp/err"
 check 'grep -q "kind.yaml:5: tank.radius: expected a number like tank.radius in the base scene (5.0), got \"big\"" "$tmp/err"' \
   "a value of the wrong kind: $(cat "$tmp/err")"
-# --backend slurm is not built yet: one line, nothing written
-"$study" run studies/tank-farm.yaml -o "$tmp/slurm-out" --backend slurm > /dev/null 2> "$tmp/err"
+# an unknown backend: one line, nothing written (--backend slurm: tests/cli_study_slurm.sh)
+"$study" run studies/tank-farm.yaml -o "$tmp/pbs-out" --backend pbs > /dev/null 2> "$tmp/err"
 rc=$?
-check '[ $rc -eq 1 ] && [ "$(wc -l < "$tmp/err")" -eq 1 ] && grep -q "slurm: not built yet" "$tmp/err" && [ ! -e "$tmp/slurm-out" ]' \
-  "--backend slurm: one 'not built yet' line, nothing written (rc $rc): $(cat "$tmp/err")"
+check '[ $rc -eq 1 ] && [ "$(wc -l < "$tmp/err")" -eq 1 ] && grep -q "backend pbs: expected local or slurm" "$tmp/err" && [ ! -e "$tmp/pbs-out" ]' \
+  "--backend pbs: one line, nothing written (rc $rc): $(cat "$tmp/err")"
 
 # ---- the example study, one case killed mid-run -----------------------------
 out=$tmp/farm
