@@ -127,6 +127,8 @@ for n in names:
             "freeboard_margin (m)": g(s["freeboard"]["margin"]),
             "api650 (m)": g(s["estimates"]["api650"]["delta_s"]),
             "housner_ec8 (m)": g(s["estimates"]["housner_ec8"]["d"])}
+    want["roof_wall_contacts"] = "" # no roof, or the linear roof (no contacts)
+    if "wall_contact_rises" in (s.get("roof") or {}): bad.append(n + ": summary.json has wall contacts")
     if roof == "none": want["roof_bond_force (N)"] = ""
     else: want["roof_bond_force (N)"] = g(max(s["roof"]["bond_tension"]["value"], abs(s["roof"]["bond_compression"]["value"])))
     for k, v in want.items():

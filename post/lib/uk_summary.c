@@ -680,7 +680,7 @@ static int write_json(const summary *s)
             fputs(", ", f);
             json_peak(f, "seal_force_max", &s->roof.seal, NULL);
         }
-        if (s->roof.have_walls) {
+        if (s->roof.have_walls && !s->roof.have_monitor) { /* the linear roof has no contacts */
             fprintf(f, ", \"wall_contact_rises\": %zu, ", s->roof.contact_rises);
             json_peak(f, "wall_force_max", &s->roof.wall_force, NULL);
         }
