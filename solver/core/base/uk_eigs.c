@@ -8,7 +8,8 @@
 
 #include "uk_error.h"
 
-int uk_eigs_lowest(const uk_sparse *a, double sigma, size_t nev, double tol, double *values, double *vectors)
+int uk_eigs_lowest(const uk_sparse *a, uk_sparse_factor *given, double sigma, size_t nev, double tol, double *values,
+                   double *vectors)
 {
     const size_t n = uk_sparse_size(a);
     UK_CHECK(nev > 0 && nev < n, UK_ERR_INPUT, "eigs: %zu eigenpairs of a %zu x %zu matrix (need 0 < count < size)",
@@ -23,7 +24,8 @@ int uk_eigs_lowest(const uk_sparse *a, double sigma, size_t nev, double tol, dou
     a_int *select = calloc(ncv, sizeof *select);
     UK_CHECK_GOTO(resid && v && workd && workl && select, UK_ERR_NOMEM,
                   "eigs: out of memory for %zu Lanczos vectors of length %zu", ncv, n);
-    UK_CALL_GOTO(uk_sparse_factor_create(a, -sigma, &f));
+    if (!given) UK_CALL_GOTO(uk_sparse_factor_create(a, -sigma, &f));
+    uk_sparse_factor *op = given ? given : f;
     /* a deterministic start vector (ARPACK's own is random) */
     for (size_t i = 0; i < n; i++) resid[i] = 1.0 + 0.5 * (double)((i * 2654435761u) % 1000) / 1000.0;
     a_int iparam[11] = {0}, ipntr[14] = {0}, ido = 0, info = 1;
@@ -34,7 +36,7 @@ int uk_eigs_lowest(const uk_sparse *a, double sigma, size_t nev, double tol, dou
         dsaupd_c(&ido, "I", (a_int)n, "LM", (a_int)nev, tol, resid, (a_int)ncv, v, (a_int)n, iparam, ipntr, workd,
                  workl, (a_int)lworkl, &info);
         if (ido != -1 && ido != 1) break;
-        UK_CALL_GOTO(uk_sparse_solve(f, &workd[ipntr[0] - 1], &workd[ipntr[1] - 1]));
+        UK_CALL_GOTO(uk_sparse_solve(op, &workd[ipntr[0] - 1], &workd[ipntr[1] - 1]));
     }
     UK_CHECK_GOTO(info >= 0, UK_ERR_LIB, "eigs: ARPACK dsaupd failed (info %d)", (int)info);
     UK_CHECK_GOTO(iparam[4] >= (a_int)nev, UK_ERR_NUMERIC,

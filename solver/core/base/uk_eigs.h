@@ -17,7 +17,10 @@
  * ascending into values [nev] and their orthonormal eigenvectors into the
  * columns of vectors (n x nev, column-major).  tol: relative accuracy of
  * the eigenvalues (0 = machine precision).  UK_ERR_NUMERIC when Lanczos did
- * not converge (the message says how many did). */
-int uk_eigs_lowest(const uk_sparse *a, double sigma, size_t nev, double tol, double *values, double *vectors);
+ * not converge (the message says how many did).  f: the factor of
+ * A - sigma I when the caller holds it already (uk_sparse_factor_create(a,
+ * -sigma)), so one factorisation serves both; NULL to factor here. */
+int uk_eigs_lowest(const uk_sparse *a, uk_sparse_factor *f, double sigma, size_t nev, double tol, double *values,
+                   double *vectors);
 
 #endif

@@ -499,12 +499,12 @@ static const uk_roof_ops modal_ops = {
 
 /* The n lowest eigenpairs of the mass-scaled stiffness (dense LAPACK for a
  * small roof, shift-invert Lanczos otherwise) into val [n], vec [nd][n]. */
-static int lowest_modes(const modal_roof *r, size_t n, double *val, double *vec)
+static int lowest_modes(modal_roof *r, size_t n, double *val, double *vec)
 {
     const size_t nd = r->nd;
     if (nd > UK_MODAL_DENSE_MAX) {
         /* basis vectors only: Rayleigh-Ritz with the whole K follows, so 1e-8 (not round-off) will do */
-        int st = uk_eigs_lowest(r->A, -r->sigma, n, 1e-8, val, vec);
+        int st = uk_eigs_lowest(r->A, r->fac, -r->sigma, n, 1e-8, val, vec); /* the one factor */
         return st == UK_OK ? UK_OK : uk_error_prefix("linear roof: the lowest modes");
     }
     double *dense = calloc(nd * nd, sizeof *dense);
