@@ -98,11 +98,36 @@ static int reserve(map_entry **e, size_t ne, size_t more, size_t *cap)
     return UK_OK;
 }
 
-static int entry_order(const void *a, const void *b)
+/* Order the entries by node, then by part, equal keys kept in the order
+ * they came (so their weights sum in that order): two stable counting
+ * passes, by part and then by node, O(ne) where a comparison sort of the
+ * million entries was most of the coupler's set-up. */
+static int sort_entries(map_entry *e, size_t ne)
 {
-    const map_entry *x = a, *y = b;
-    if (x->node != y->node) return x->node < y->node ? -1 : 1;
-    return (x->part > y->part) - (x->part < y->part);
+    if (ne < 2) return UK_OK;
+    int32_t top = 0;
+    for (size_t k = 0; k < ne; k++) {
+        UK_CHECK(e[k].node >= 0 && e[k].part >= 0, UK_ERR_NUMERIC, "couple: a negative index in the particle-node map");
+        if (e[k].node > top) top = e[k].node;
+        if (e[k].part > top) top = e[k].part;
+    }
+    size_t *count = calloc((size_t)top + 2, sizeof *count);
+    map_entry *tmp = malloc(ne * sizeof *tmp);
+    if (!count || !tmp) {
+        free(count);
+        free(tmp);
+        return UK_ERROR(UK_ERR_NOMEM, "couple: out of memory for the particle-node map");
+    }
+    for (int pass = 0; pass < 2; pass++) {
+        map_entry *from = pass == 0 ? e : tmp, *to = pass == 0 ? tmp : e;
+        memset(count, 0, ((size_t)top + 2) * sizeof *count);
+        for (size_t k = 0; k < ne; k++) count[(size_t)(pass == 0 ? from[k].part : from[k].node) + 1]++;
+        for (size_t v = 0; v <= (size_t)top; v++) count[v + 1] += count[v];
+        for (size_t k = 0; k < ne; k++) to[count[(size_t)(pass == 0 ? from[k].part : from[k].node)]++] = from[k];
+    }
+    free(count);
+    free(tmp);
+    return UK_OK;
 }
 
 /* Sharpen the rows.  Row i so far is the cell-weighted average of the
@@ -145,7 +170,7 @@ static int sharpen(uk_couple *c)
                 }
             }
     }
-    qsort(e, ne, sizeof *e, entry_order);
+    UK_CALL_GOTO(sort_entries(e, ne));
     part = malloc((ne + 1) * sizeof *part);
     val = malloc((ne + 1) * sizeof *val);
     UK_CHECK_GOTO(part && val, UK_ERR_NOMEM, "couple: out of memory for the particle-node map");
@@ -222,7 +247,7 @@ int uk_couple_impl_build_maps(uk_couple *c, double spacing)
                     for (int k = 0; k < 3; k++) e[ne++] = (map_entry){rn[k], (int32_t)b, wq * l[k]};
                 }
     }
-    qsort(e, ne, sizeof *e, entry_order);
+    UK_CALL_GOTO(sort_entries(e, ne));
     /* merge into rows */
     UK_CHECK_GOTO((c->w_start = calloc(nr + 1, sizeof *c->w_start)) && (c->dep = calloc(nr, sizeof *c->dep)) &&
                       (c->w_part = malloc((ne + 1) * sizeof *c->w_part)) &&
