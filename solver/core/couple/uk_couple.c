@@ -120,15 +120,18 @@ int uk_couple_impl_clip_negative(uk_couple *c, size_t k, double *B, const int32_
     }
     *clipped = neg;
     if (neg == 0) return UK_OK;
-    /* B = W^-1/2 V max(L, 0) V^T W^1/2 from the kept eigenpairs */
-    memset(B, 0, k * k * sizeof *B);
-    for (size_t e = neg; e < k; e++) {
-        const double *v = &A[e * k], l = ev[e];
-        for (size_t j = 0; j < k; j++) {
-            const double f = l * v[j] * sqrt(w[idx[j]]);
-            for (size_t i = 0; i < k; i++) B[j * k + i] += v[i] * f / sqrt(w[idx[i]]);
-        }
+    /* B = W^-1/2 V max(L, 0) V^T W^1/2 from the kept eigenpairs: with
+     * U = V_kept L^1/2 (in place), one product U U^T, then the scaling */
+    const size_t kept = k - neg;
+    double *U = &A[neg * k];
+    for (size_t e = 0; e < kept; e++) {
+        const double sl = sqrt(ev[neg + e]);
+        for (size_t i = 0; i < k; i++) U[e * k + i] *= sl;
     }
+    uk_dense_gemm_nt((int)k, (int)k, (int)kept, 1.0, U, (int)k, U, (int)k, 0.0, B, (int)k);
+    for (size_t i = 0; i < k; i++) ev[i] = sqrt(w[idx[i]]); /* ev: done with, now W^1/2 */
+    for (size_t j = 0; j < k; j++)
+        for (size_t i = 0; i < k; i++) B[j * k + i] *= ev[j] / ev[i];
     return UK_OK;
 }
 
