@@ -4,6 +4,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include <omp.h>
 #include <suitesparse/cholmod.h>
 
 #include "uk_error.h"
@@ -133,6 +134,24 @@ int uk_sparse_mul(const uk_sparse *a, double alpha, const double *x, double beta
     return UK_OK;
 }
 
+/* CHOLMOD's supernodal factorisation runs some loops (zeroing a supernode)
+ * on a team of its own compiled-in size (CHOLMOD_OMP_NUM_THREADS, 4 in the
+ * distributions' builds) whatever OMP_NUM_THREADS says; their threads'
+ * wake-ups and sleeps cost a one-thread run about a tenth of its CPU time.
+ * When one thread is asked for (and outside a parallel region), parallel
+ * regions are made inactive for the call: a team of one, the same numbers. */
+static int one_thread_begin(void)
+{
+    const int levels = omp_get_max_active_levels();
+    if (omp_get_max_threads() == 1 && !omp_in_parallel()) omp_set_max_active_levels(0);
+    return levels;
+}
+
+static void one_thread_end(int levels)
+{
+    if (omp_get_max_active_levels() != levels) omp_set_max_active_levels(levels);
+}
+
 int uk_sparse_factor_create(const uk_sparse *a, double shift, uk_sparse_factor **out)
 {
     *out = NULL;
@@ -141,8 +160,10 @@ int uk_sparse_factor_create(const uk_sparse *a, double shift, uk_sparse_factor *
     quiet_start(&f->cm);
     f->n = a->a->nrow;
     double beta[2] = {shift, 0.0};
+    const int levels = one_thread_begin();
     f->l = cholmod_analyze(a->a, &f->cm);
     int ok = f->l && cholmod_factorize_p(a->a, beta, NULL, 0, f->l, &f->cm);
+    one_thread_end(levels);
     if (!ok || f->cm.status == CHOLMOD_NOT_POSDEF) {
         const long col = f->l ? (long)f->l->minor : -1;
         const int nomem = f->cm.status == CHOLMOD_OUT_OF_MEMORY;
