@@ -2,6 +2,9 @@
 #include "solve_run.h"
 
 #include <getopt.h>
+#ifdef __GLIBC__
+#include <malloc.h>
+#endif
 #include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -129,6 +132,15 @@ int solve_run_main(int argc, char **argv)
         return 2;
     }
     const char *case_path = argv[optind];
+#ifdef __GLIBC__
+    /* The run allocates and frees buffers of 0.1-30 MB again and again (a
+     * compressed chunk's zlib state, the set-up's dense blocks): from the
+     * heap, kept (not trimmed), they are reused instead of mapped and faulted
+     * in afresh each time, a third of the seed roof scene's page faults and of
+     * its system time; the peak memory stays as it was. */
+    mallopt(M_MMAP_THRESHOLD, 32 << 20);
+    mallopt(M_TRIM_THRESHOLD, 256 << 20);
+#endif
     int status = UK_OK;
     uk_mesh *mesh = NULL;
     uk_roof *roof = NULL;
