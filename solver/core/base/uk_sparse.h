@@ -40,6 +40,10 @@ int uk_sparse_mul(const uk_sparse *a, double alpha, const double *x, double beta
 /* Cholesky factor of A + shift I; UK_ERR_NUMERIC when it is not positive
  * definite (naming the column). */
 int uk_sparse_factor_create(const uk_sparse *a, double shift, uk_sparse_factor **out);
+/* The same for coordinates that come in groups of `block` consecutive
+ * ones (a particle's six), ordered as groups: nested dissection of the
+ * groups' graph (cheaper to find, less fill than the default ordering). */
+int uk_sparse_factor_create_blocked(const uk_sparse *a, double shift, size_t block, uk_sparse_factor **out);
 void uk_sparse_factor_destroy(uk_sparse_factor **f);
 /* x = (A + shift I)^-1 b (x and b may be the same array). */
 int uk_sparse_solve(uk_sparse_factor *f, const double *b, double *x);

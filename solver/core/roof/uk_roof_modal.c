@@ -772,7 +772,7 @@ int uk_roof_modal_create(uk_edem *sys, const uk_roof *roof, double gravity, cons
     UK_CALL_GOTO(uk_sparse_create(&tk, &r->A));
     /* a shift far below the roof's frequencies of interest, far above round-off of the stiffest */
     r->sigma = 1e-9 * kmax;
-    UK_CALL_GOTO(uk_sparse_factor_create(r->A, r->sigma, &r->fac));
+    UK_CALL_GOTO(uk_sparse_factor_create_blocked(r->A, r->sigma, 6, &r->fac)); /* a particle's 6 together */
     r->rep.factor_nonzeros = uk_sparse_factor_nonzeros(r->fac);
     /* the cut-off: given, or the larger of a multiple of the mesh's liquid
      * frequency and of the lightest bottom particle's heave on the buoyancy
