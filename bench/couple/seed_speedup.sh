@@ -6,7 +6,9 @@
 # `ukiyane-solve run`, LINEAR_RUNS (default 5) and EDEM_RUNS (default 2) runs, interleaved,
 # and the ratio of the EDEM's fastest run to the linear roof's slowest and of the medians.
 # With --callgrind, also the linear run's instruction count (valgrind --tool=callgrind,
-# deterministic; about two minutes).  EDEM runs take 17-25 CPU s each.
+# deterministic; about two minutes), its profile kept as BUILD_DIR/seed-linear.callgrind
+# (`callgrind_annotate --inclusive=yes BUILD_DIR/seed-linear.callgrind` for the parts).
+# EDEM runs take 17-25 CPU s each.
 set -euo pipefail
 build="${1:-build}"
 n_lin="${2:-5}"
@@ -38,6 +40,6 @@ awk -v e="$(sort -g "$tmp/edem" | head -1)" -v l="$(sort -g "$tmp/lin" | tail -1
     -v me="$(median "$tmp/edem")" -v ml="$(median "$tmp/lin")" \
     'BEGIN {printf "speed-up: %.1fx (fastest EDEM / slowest linear), %.1fx (medians)\n", e / l, me / ml}'
 if [ "$cg" = --callgrind ]; then
-  valgrind --tool=callgrind --callgrind-out-file="$tmp/cg.out" "$bin/ukiyane-solve" run "$tmp/linear.h5" \
+  valgrind --tool=callgrind --callgrind-out-file="$build/seed-linear.callgrind" "$bin/ukiyane-solve" run "$tmp/linear.h5" \
     -o "$tmp/r-cg.h5" -q 2>&1 | awk '/Collected/ {print "callgrind, linear run: " $NF " instructions"}'
 fi
