@@ -37,8 +37,8 @@ ratio=$(awk -v a="${rate[1]}" -v b="${rate[2]}" 'BEGIN { printf "%.2f", b / a }'
 table=$(cat <<END
 <!-- bench/study/jobs.sh -->
 Measured by \`bash bench/study/jobs.sh\` on $(date -u +%Y-%m-%d) ($cores cores; load average $load at the start,
-$load_end at the end: other work on the machine shares its cores, and a loaded machine
-cannot show the second core's gain):
+$load_end at the end; other work running meanwhile would share the cores and hide the second
+core's gain):
 
 | jobs | cases | wall (s) | the cases' wall times summed (s) | CPU time, user + sys (s) | cases per hour |
 |---|---|---|---|---|---|
