@@ -199,6 +199,11 @@ static void test_errors(void **state)
          "study.yaml:6: study.vary[0]: unknown key \"colour\""},
         {"    - key: excitation.components[*].scale\n      values: [[1.0]]\n",
          "study.yaml:5: excitation.components[*].scale: expected a value like excitation.components[0].scale"},
+        /* an alias that holds itself (it crashed the copy), or expands a few lines into millions of nodes */
+        {"    - key: excitation.components\n      values: [&r [*r]]\n", "study.yaml:5:20: a YAML alias; expected the value"},
+        {"    - key: tank.radius\n      values: [&r 4.0, *r]\n", "study.yaml:5:24: a YAML alias"},
+        {"    - key: excitation.components\n      values: [[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]\n",
+         "study.yaml:5:43: nested deeper than 32 lists and sections"},
     };
     for (size_t i = 0; i < sizeof cases / sizeof *cases; i++) {
         char text[1024];

@@ -47,6 +47,43 @@ static char *read_all(const char *path, size_t *len)
     return buf;
 }
 
+/* The scene reader's rules before the document is built: no aliases (one
+ * could hold itself, or expand a few lines into millions of nodes) and no
+ * nesting deeper than a scene's (the document is walked recursively). */
+static int check_events(const char *path, const char *text, size_t len)
+{
+    enum { MAX_DEPTH = 32 };
+    yaml_parser_t parser;
+    UK_CHECK(yaml_parser_initialize(&parser), UK_ERR_NOMEM, "out of memory");
+    yaml_parser_set_input_string(&parser, (const unsigned char *)text, len);
+    int status = UK_OK, depth = 0;
+    for (;;) {
+        yaml_event_t event;
+        if (!yaml_parser_parse(&parser, &event)) {
+            status = UK_ERROR(UK_ERR_INPUT, "%s:%zu:%zu: not valid YAML: %s", path, parser.problem_mark.line + 1,
+                              parser.problem_mark.column + 1, parser.problem ? parser.problem : "parse error");
+            break;
+        }
+        yaml_event_type_t type = event.type;
+        size_t line = event.start_mark.line + 1, column = event.start_mark.column + 1;
+        yaml_event_delete(&event);
+        if (type == YAML_ALIAS_EVENT) {
+            status = UK_ERROR(UK_ERR_INPUT, "%s:%zu:%zu: a YAML alias; expected the value written out (aliases are not "
+                              "supported, as in scenes)", path, line, column);
+            break;
+        }
+        if ((type == YAML_SEQUENCE_START_EVENT || type == YAML_MAPPING_START_EVENT) && ++depth > MAX_DEPTH) {
+            status = UK_ERROR(UK_ERR_INPUT, "%s:%zu:%zu: nested deeper than %d lists and sections; expected a scene's "
+                              "or a study's nesting", path, line, column, MAX_DEPTH);
+            break;
+        }
+        if (type == YAML_SEQUENCE_END_EVENT || type == YAML_MAPPING_END_EVENT) depth--;
+        if (type == YAML_STREAM_END_EVENT) break;
+    }
+    yaml_parser_delete(&parser);
+    return status;
+}
+
 int uk_study_yaml_load(const char *path, uk_yaml_doc **out)
 {
     int status = UK_OK;
@@ -54,6 +91,10 @@ int uk_study_yaml_load(const char *path, uk_yaml_doc **out)
     size_t len = 0;
     char *text = read_all(path, &len);
     UK_CHECK(text, UK_ERR_IO, "%s: cannot read: %s", path, strerror(errno ? errno : EIO));
+    if (check_events(path, text, len) != UK_OK) {
+        free(text);
+        return UK_ERR_INPUT;
+    }
     uk_yaml_doc *d = calloc(1, sizeof *d);
     yaml_parser_t parser;
     int parser_ok = 0, doc_ok = 0;
