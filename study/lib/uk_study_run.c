@@ -203,8 +203,15 @@ int uk_study_write(const uk_study *s, const char *out, const char *bin_dir)
     int status = UK_OK;
     text list = {0}, values = {0}, mk = {0};
     char tmp[PATH_LEN] = "", path[PATH_LEN];
-    UK_CHECK(!strpbrk(out, " \t\n$%:#\\'\""), UK_ERR_INPUT, "%s: expected an output folder without spaces, $, %%, :, "
-             "#, quotes (make cannot name it)", out);
+    /* the Makefile names OUT by its absolute path: the current folder's too */
+    char cwd[PATH_LEN] = "";
+    if (out[0] != '/') UK_CHECK(getcwd(cwd, sizeof cwd), UK_ERR_IO, "cannot read the current folder: %s", strerror(errno));
+    UK_CHECK(!strpbrk(out, " \t\n$%:#\\'\"") && !strpbrk(cwd, " \t\n$%:#\\'\""), UK_ERR_INPUT,
+             "%s%s%s: expected an output folder without spaces, $, %%, :, #, quotes in its path (make cannot name it)",
+             cwd, cwd[0] ? "/" : "", out);
+    struct stat st;
+    UK_CHECK(stat(out, &st) != 0 || S_ISDIR(st.st_mode), UK_ERR_INPUT, "%s: exists and is not a folder; expected a new "
+             "or empty folder, or the output of the same study", out);
     UK_CHECK(!strpbrk(bin_dir, " \t\n$%:#\\'\""), UK_ERR_INPUT, "%s: the programs' folder has a space or a character "
              "make cannot name; install them elsewhere", bin_dir);
     UK_CALL_GOTO(make_list(s, &list));
