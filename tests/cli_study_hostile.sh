@@ -21,4 +21,24 @@ echo keep > "$tmp/afile"
 rc=$?
 check '[ $rc -eq 1 ] && grep -qF "afile: exists and is not a folder" "$tmp/err" && [ "$(cat "$tmp/afile")" = keep ] && [ -z "$(ls "$tmp" | grep tmp)" ]' \
   "OUT an existing file: refused, left as it was (rc $rc): $(cat "$tmp/err")"
+# ---- damaged study folders: status and collect -----------------------------
+out=$tmp/out
+"$study" cases "$tmp/small.yaml" -o "$out" > /dev/null 2>&1
+check '[ $? -eq 0 ] && [ "$(cat "$out/cases.list" | tr "\n" " ")" = "0.5 1.0 " ]' "cases: the two cases' folder"
+# valgrind when there is one: an empty status file was read as an uninitialised line
+vg=""
+command -v valgrind > /dev/null && vg="valgrind -q --error-exitcode=9"
+: > "$out/cases/0.5/status"
+$vg "$study" status "$out" > "$tmp/status" 2> "$tmp/err"
+rc=$?
+check '[ $rc -eq 1 ] && grep -Eq "^0.5 +pending" "$tmp/status" && [ ! -s "$tmp/err" ]'   "an empty status file: pending (rc $rc): $(cat "$tmp/status" "$tmp/err")"
+rm "$out/cases/0.5/status"
+# a damaged Slurm jobs file: its lines are ignored, not allocated for (it said "out of memory")
+mkdir -p "$out/slurm"
+printf '12 9223372036854775807\ngarbage\n13\n14 x-y\n-5 1\n15 2-\n16 -9223372036854775807-4\n' > "$out/slurm/jobs"
+"$study" status "$out" > "$tmp/status" 2> "$tmp/err"
+rc=$?
+check '[ $rc -eq 1 ] && grep -q "^2 cases: 0 done" "$tmp/status" && [ ! -s "$tmp/err" ]' \
+  "a damaged slurm/jobs: status reads the cases (rc $rc): $(cat "$tmp/status" "$tmp/err")"
+rm -r "$out/slurm"
 finish

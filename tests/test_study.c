@@ -204,6 +204,15 @@ static void test_errors(void **state)
         {"    - key: tank.radius\n      values: [&r 4.0, *r]\n", "study.yaml:5:24: a YAML alias"},
         {"    - key: excitation.components\n      values: [[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]\n",
          "study.yaml:5:43: nested deeper than 32 lists and sections"},
+        /* a product too large: refused at the axis that makes it so, before any case is made */
+        {
+        "    - {key: time.end, axis: a0, values: [1, 2, 3, 4, 5, 6, 7, 8, 9, 10]}\n"
+        "    - {key: time.end, axis: a1, values: [1, 2, 3, 4, 5, 6, 7, 8, 9, 10]}\n"
+        "    - {key: time.end, axis: a2, values: [1, 2, 3, 4, 5, 6, 7, 8, 9, 10]}\n"
+        "    - {key: time.end, axis: a3, values: [1, 2, 3, 4, 5, 6, 7, 8, 9, 10]}\n"
+        "    - {key: time.end, axis: a4, values: [1, 2, 3, 4, 5, 6, 7, 8, 9, 10]}\n"
+        "    - {key: time.end, axis: a5, values: [1, 2, 3, 4, 5, 6, 7, 8, 9, 10]}\n",
+         "study.yaml:9: study.vary: the axes up to this one make 1000000 cases; expected at most 100000"},
     };
     for (size_t i = 0; i < sizeof cases / sizeof *cases; i++) {
         char text[1024];

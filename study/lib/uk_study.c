@@ -481,7 +481,11 @@ int uk_study_load(const char *path, uk_study **out)
                 goto cleanup;
             }
         n_cases *= s->axes[a].n_values;
-        UK_CHECK_GOTO(n_cases <= 100000, UK_ERR_INPUT, "%s: study.vary: more than 100000 cases", path);
+        if (n_cases > UK_STUDY_MAX_CASES) {
+            status = fail_at(s, d, uk_study_yaml_item(d, vary, a), "study.vary",
+                             "the axes up to this one make %zu cases; expected at most %d", n_cases, UK_STUDY_MAX_CASES);
+            goto cleanup;
+        }
     }
     int slurm = uk_study_yaml_get(d, st, "slurm");
     if (slurm) UK_CALL_GOTO(load_slurm(s, slurm));

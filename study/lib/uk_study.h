@@ -31,6 +31,9 @@ typedef struct {
 
 typedef struct uk_study uk_study;
 
+/* The most cases a study may have (a larger product of axes is refused). */
+#define UK_STUDY_MAX_CASES 100000
+
 /* One case: its name, the value index on each axis, its scene text. */
 typedef struct {
     char *name;

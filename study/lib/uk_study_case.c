@@ -199,11 +199,11 @@ int uk_study_case_read(const char *dir, uk_case_status *st)
     }
     int got = fgets(line, sizeof line, f) != NULL;
     fclose(f);
-    line[strcspn(line, "\n")] = '\0';
-    if (!got) {
+    if (!got) { /* empty */
         st->state = UK_CASE_PENDING;
         return UK_OK;
     }
+    line[strcspn(line, "\n")] = '\0';
     if (!strncmp(line, "done", 4)) {
         st->state = UK_CASE_DONE;
         st->wall = strtod(line + 4, NULL);

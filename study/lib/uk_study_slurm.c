@@ -109,7 +109,9 @@ static void each_index(const char *list, void (*fn)(void *, long), void *ctx)
             b = strtol(p, &end, 10);
             if (end == p) break;
         }
-        for (long i = a; i <= b && i - a < 1000000; i++) fn(ctx, i);
+        if (a < 1) a = 1; /* a damaged list: only the indices a study can have */
+        if (b > UK_STUDY_MAX_CASES) b = UK_STUDY_MAX_CASES;
+        for (long i = a; i <= b; i++) fn(ctx, i);
         p = *end == ',' ? end + 1 : end;
         if (*end != ',') break;
     }
