@@ -41,4 +41,30 @@ rc=$?
 check '[ $rc -eq 1 ] && grep -q "^2 cases: 0 done" "$tmp/status" && [ ! -s "$tmp/err" ]' \
   "a damaged slurm/jobs: status reads the cases (rc $rc): $(cat "$tmp/status" "$tmp/err")"
 rm -r "$out/slurm"
+# collect: a case named "case" (the header's first column) has its own values (it had the
+# header's); a damaged summary.json leaves its case out
+cp scenes/records/synthetic-ew.knet "$tmp/r,\"q.knet"
+printf 'study:\n  base: %s\n  vary:\n    - key: excitation.components[0].file\n      values: [%s, "r,\\"q.knet"]\n      names: [case, q]\n' \
+  "$base" "$PWD/scenes/records/synthetic-ew.knet" > "$tmp/csv.yaml"
+"$study" cases "$tmp/csv.yaml" -o "$tmp/csv" > /dev/null 2> "$tmp/err"
+check '[ $? -eq 0 ]' "cases of csv.yaml: $(cat "$tmp/err")"
+for c in case q; do
+  echo "done 1.5" > "$tmp/csv/cases/$c/status"
+  echo '{"periods": {"T": [2.5]}, "contact_line": {"max": {"value": 0.3, "time": 1.0, "angle_deg": 5.0}}}' > "$tmp/csv/cases/$c/summary.json"
+done
+"$study" collect "$tmp/csv" > /dev/null 2> "$tmp/err"
+rc=$?
+python3 - "$tmp/csv/study.csv" > "$tmp/csv.txt" 2>&1 <<'PY'
+import csv, sys
+rows = {r["case"]: r for r in csv.DictReader(open(sys.argv[1]))}
+want = {"case": ("case", "single-deck"), "q": ("q", "single-deck")}
+got = {k: (r["excitation.components[0].file"], r["roof_type"]) for k, r in rows.items()}
+print("ok" if got == want else "%r, expected %r" % (got, want))
+PY
+check '[ $rc -eq 0 ] && [ "$(cat "$tmp/csv.txt")" = ok ]' "study.csv of a case named case (rc $rc): $(cat "$tmp/csv.txt" "$tmp/err")"
+printf '{"periods": {"T": [2.5]}, "contact_line": {"max": {"val' > "$tmp/csv/cases/q/summary.json"
+"$study" collect "$tmp/csv" > /dev/null 2> "$tmp/err"
+rc=$?
+check '[ $rc -eq 1 ] && grep -q "left out q: failed: .*summary.json: cannot read it as JSON" "$tmp/err" && [ "$(wc -l < "$tmp/csv/study.csv")" -eq 2 ]' \
+  "a truncated summary.json: its case left out (rc $rc): $(cat "$tmp/err")"
 finish

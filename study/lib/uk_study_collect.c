@@ -73,7 +73,8 @@ static void put_values(FILE *f, const char *line)
 static const char *values_line(const char *values, const char *name)
 {
     size_t n = strlen(name);
-    for (const char *p = values; p && *p;) {
+    const char *p = strchr(values, '\n'); /* after the header, whose first column is "case" (a case may be so named) */
+    for (p = p ? p + 1 : NULL; p && *p;) {
         if (!strncmp(p, name, n) && p[n] == '\t') return p;
         if (!strncmp(p, name, n) && p[n] == '\n') return p;
         p = strchr(p, '\n');
