@@ -10,6 +10,7 @@
 
 #include "uk_cli.h"
 #include "uk_error.h"
+#include "uk_fs.h"
 #include "uk_study.h"
 #include "uk_study_case.h"
 #include "uk_study_collect.h"
@@ -221,7 +222,8 @@ int main(int argc, char **argv)
     uk_study *s = NULL;
     int status = UK_OK;
     const uk_study_backend *backend = NULL;
-    char bin[PATH_MAX];
+    char bin[PATH_MAX], lock_path[PATH_MAX + 8];
+    int lock = -1;
     if (is_run && !(backend = uk_study_backend_find(backend_name))) return fail();
     UK_CALL_GOTO(bin_dir(bin, sizeof bin));
     UK_CALL_GOTO(load_checked(arg, &s));
@@ -235,6 +237,9 @@ int main(int argc, char **argv)
     uk_study_run_options o = {out, bin, jobs, wait};
     int waited = 0;
     fflush(stdout);
+    /* one run of OUT at a time: two would run (or submit) the same cases at once */
+    snprintf(lock_path, sizeof lock_path, "%s/cases", out);
+    UK_CALL_GOTO(uk_fs_lock(lock_path, &lock));
     UK_CALL_GOTO(backend->run(s, &o, &waited));
     if (waited) {
         int all_done = 0;
@@ -242,6 +247,7 @@ int main(int argc, char **argv)
         UK_CALL_GOTO(collect(out));
     }
 cleanup:
+    uk_fs_unlock(lock_path, &lock);
     uk_study_destroy(&s);
     return status == UK_OK ? 0 : fail();
 }

@@ -41,6 +41,16 @@ rc=$?
 check '[ $rc -eq 1 ] && grep -q "^2 cases: 0 done" "$tmp/status" && [ ! -s "$tmp/err" ]' \
   "a damaged slurm/jobs: status reads the cases (rc $rc): $(cat "$tmp/status" "$tmp/err")"
 rm -r "$out/slurm"
+# two runs of one OUT at once: the second is refused (it ran the same cases alongside)
+if command -v flock > /dev/null; then
+  (exec 9> "$out/cases.lock"; flock 9; exec sleep 30) > /dev/null 2>&1 & holder=$! # sleep holds the lock
+  for i in $(seq 1 50); do flock -n "$out/cases.lock" true || break; sleep 0.1; done
+  "$study" run "$tmp/small.yaml" -o "$out" > /dev/null 2> "$tmp/err"
+  rc=$?
+  kill $holder; wait $holder 2> /dev/null
+  check '[ $rc -eq 1 ] && [ "$(wc -l < "$tmp/err")" -eq 1 ] && grep -q "cases is being written by another run" "$tmp/err" && [ ! -e "$out/cases/0.5/status" ]' \
+    "a second run of a locked OUT: refused, no case started (rc $rc): $(cat "$tmp/err")"
+fi
 # collect: a case named "case" (the header's first column) has its own values (it had the
 # header's); a damaged summary.json leaves its case out
 cp scenes/records/synthetic-ew.knet "$tmp/r,\"q.knet"
