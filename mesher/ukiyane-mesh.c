@@ -38,6 +38,17 @@ static int fail(void)
     return 1;
 }
 
+/* A file name as make reads it in a rule: "\ ", "\:", "\#" and "$$" (a record
+ * file "a b:c.knet" broke the study's Makefile that includes the rule). */
+static void put_make_name(FILE *f, const char *name)
+{
+    for (const char *p = name; *p; p++) {
+        if (*p == ' ' || *p == ':' || *p == '#') fputc('\\', f);
+        if (*p == '$') fputc('$', f);
+        fputc(*p, f);
+    }
+}
+
 /* A make rule: the case file depends on the scene and the files it names. */
 static int write_depfile(const char *path, const char *target, const uk_scene *scene)
 {
@@ -48,12 +59,19 @@ static int write_depfile(const char *path, const char *target, const uk_scene *s
     snprintf(tmp, sizeof tmp, "%s.tmp", path);
     FILE *f = fopen(tmp, "w");
     UK_CHECK(f, UK_ERR_IO, "%s: cannot write the dependency file", path);
-    fprintf(f, "%s:", target);
+    put_make_name(f, target);
+    fputc(':', f);
     for (int i = 0; i < 6; i++)
-        if (deps[i]) fprintf(f, " %s", deps[i]);
+        if (deps[i]) {
+            fputc(' ', f);
+            put_make_name(f, deps[i]);
+        }
     fprintf(f, "\n");
     for (int i = 1; i < 6; i++) /* a deleted input must not break make */
-        if (deps[i]) fprintf(f, "%s:\n", deps[i]);
+        if (deps[i]) {
+            put_make_name(f, deps[i]);
+            fprintf(f, ":\n");
+        }
     int bad = fclose(f) != 0;
     if (bad || rename(tmp, path) != 0) {
         remove(tmp);

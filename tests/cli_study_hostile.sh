@@ -77,4 +77,19 @@ printf '{"periods": {"T": [2.5]}, "contact_line": {"max": {"val' > "$tmp/csv/cas
 rc=$?
 check '[ $rc -eq 1 ] && grep -q "left out q: failed: .*summary.json: cannot read it as JSON" "$tmp/err" && [ "$(wc -l < "$tmp/csv/study.csv")" -eq 2 ]' \
   "a truncated summary.json: its case left out (rc $rc): $(cat "$tmp/err")"
+# a record file whose name has a space and a colon: the mesher's rule of the files a case
+# reads (OUT/cases/*/mesh.d, included by OUT/Makefile) names it as make reads it; it broke
+# the whole Makefile ("multiple target patterns")
+cp scenes/records/synthetic-ew.knet "$tmp/x y:z.knet"
+printf 'study:\n  base: %s\n  vary:\n    - key: excitation.components[0].file\n      values: ["x y:z.knet"]\n      names: [xyz]\n    - key: roof\n      values: [~]\n' \
+  "$base" > "$tmp/colon.yaml"
+"$study" cases "$tmp/colon.yaml" -o "$tmp/colon" > /dev/null 2> "$tmp/err"
+c=$tmp/colon/cases/xyz_none
+"$bin/ukiyane-mesh" "$c/scene.yaml" -o "$c/mesh.h5" --depfile "$c/mesh.d" --quiet > /dev/null 2>> "$tmp/err"
+make -n -f "$tmp/colon/Makefile" xyz_none > "$tmp/make" 2>> "$tmp/err"
+rc=$?
+check '[ $rc -eq 0 ] && ! grep -q "ukiyane-mesh" "$tmp/make"' "make reads the rule of a record named x y:z.knet (rc $rc): $(cat "$tmp/err")"
+touch -d "+1 min" "$tmp/x y:z.knet"
+make -n -f "$tmp/colon/Makefile" xyz_none > "$tmp/make" 2>> "$tmp/err"
+check 'grep -q "ukiyane-mesh" "$tmp/make"' "an edited record remeshes its case: $(cat "$tmp/make" "$tmp/err")"
 finish
