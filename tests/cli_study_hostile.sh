@@ -77,6 +77,17 @@ printf '{"periods": {"T": [2.5]}, "contact_line": {"max": {"val' > "$tmp/csv/cas
 rc=$?
 check '[ $rc -eq 1 ] && grep -q "left out q: failed: .*summary.json: cannot read it as JSON" "$tmp/err" && [ "$(wc -l < "$tmp/csv/study.csv")" -eq 2 ]' \
   "a truncated summary.json: its case left out (rc $rc): $(cat "$tmp/err")"
+# a value of 4000 characters (a number): whole in values.tsv and study.csv (it was cut at 511)
+long=5.$(printf '0%.0s' $(seq 1 3998))
+printf 'study:\n  base: %s\n  name: long\n  vary:\n    - key: tank.radius\n      values: [%s]\n    - key: time.end\n      values: [1.0]\n' \
+  "$base" "$long" > "$tmp/long.yaml"
+"$study" cases "$tmp/long.yaml" -o "$tmp/long" > /dev/null 2> "$tmp/err"
+echo "done 1.5" > "$tmp/long/cases/long/status"
+cp "$tmp/csv/cases/case/summary.json" "$tmp/long/cases/long/summary.json"
+"$study" collect "$tmp/long" > /dev/null 2>> "$tmp/err"
+rc=$?
+got=$(python3 -c 'import csv, sys; r = list(csv.DictReader(open(sys.argv[1]))); print(len(r[0]["tank.radius"]), r[0]["time.end"])' "$tmp/long/study.csv" 2>&1)
+check '[ $rc -eq 0 ] && [ "$got" = "4000 1.0" ]' "a 4000-character value in study.csv (rc $rc): $got $(cat "$tmp/err")"
 # a record file whose name has a space and a colon: the mesher's rule of the files a case
 # reads (OUT/cases/*/mesh.d, included by OUT/Makefile) names it as make reads it; it broke
 # the whole Makefile ("multiple target patterns")

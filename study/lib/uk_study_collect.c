@@ -58,11 +58,11 @@ static void put_field(FILE *f, const char *s, size_t n)
     if (quote) fputc('"', f);
 }
 
-/* The tab-separated fields of `line` after its first, as CSV fields. */
+/* The tab-separated fields of `line` (to its '\n' or end) after its first, as CSV fields. */
 static void put_values(FILE *f, const char *line)
 {
-    const char *p = strchr(line, '\t');
-    while (p && *p == '\t') {
+    const char *p = line + strcspn(line, "\t\n");
+    while (*p == '\t') {
         p++;
         size_t n = strcspn(p, "\t\n");
         put_field(f, p, n);
@@ -171,11 +171,8 @@ int uk_study_collect(const char *out, size_t *n_rows, char **left_out, size_t *n
     snprintf(csv, sizeof csv, "%s/study.csv", out);
     UK_CALL_GOTO(uk_fs_tmp_open(csv, &f, &tmp));
     /* the header: case, the varied values' columns, then the results */
-    size_t hn = strcspn(values, "\n");
-    char header[4096];
-    snprintf(header, sizeof header, "%.*s", (int)(hn < sizeof header ? hn : sizeof header - 1), values);
     fputs("case", f);
-    put_values(f, header);
+    put_values(f, values); /* its first line */
     fputs(",roof_type,T1 (s),peak_wave_height (m),peak_time (s),peak_angle (deg),freeboard_margin (m),"
           "api650 (m),housner_ec8 (m),linear_first_mode (m),roof_bond_force (N),roof_wall_contacts,wall_time (s)\n",
           f);
@@ -224,11 +221,7 @@ int uk_study_collect(const char *out, size_t *n_rows, char **left_out, size_t *n
         }
         fputs(names[i], f);
         const char *vl = values_line(values, names[i]);
-        if (vl) {
-            size_t ln = strcspn(vl, "\n");
-            snprintf(line, sizeof line, "%.*s", (int)(ln < sizeof line ? ln : sizeof line - 1), vl);
-            put_values(f, line);
-        }
+        if (vl) put_values(f, vl); /* to the line's end: a long line was cut at 1400 characters */
         fprintf(f, ",%s", roof_name(r->roof));
         put_number(f, r->sum.T1);
         put_number(f, r->sum.peak);

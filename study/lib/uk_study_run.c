@@ -92,11 +92,11 @@ static int make_values(const uk_study *s, text *t)
     for (size_t c = 0; c < uk_study_n_cases(s); c++) {
         UK_CALL(add(t, "%s", uk_study_case_at(s, c)->name));
         for (size_t k = 0; k < uk_study_n_columns(s); k++) {
-            char v[512];
-            snprintf(v, sizeof v, "%s", uk_study_value(s, c, k));
-            for (char *p = v; *p; p++)
+            UK_CALL(add(t, "\t"));
+            size_t from = t->n;
+            UK_CALL(add(t, "%s", uk_study_value(s, c, k))); /* whole: a long value was cut at 511 characters */
+            for (char *p = t->s + from; *p; p++)
                 if (*p == '\t' || *p == '\n' || *p == '\r') *p = ' ';
-            UK_CALL(add(t, "\t%s", v));
         }
         UK_CALL(add(t, "\n"));
     }
