@@ -88,6 +88,19 @@ cp "$tmp/csv/cases/case/summary.json" "$tmp/long/cases/long/summary.json"
 rc=$?
 got=$(python3 -c 'import csv, sys; r = list(csv.DictReader(open(sys.argv[1]))); print(len(r[0]["tank.radius"]), r[0]["time.end"])' "$tmp/long/study.csv" 2>&1)
 check '[ $rc -eq 0 ] && [ "$got" = "4000 1.0" ]' "a 4000-character value in study.csv (rc $rc): $got $(cat "$tmp/err")"
+# a case name of 255 characters: its scene's comment line overflowed its buffer (valgrind: an invalid write)
+printf 'study:\n  base: %s\n  vary:\n    - key: tank.radius\n      values: [5.0]\n      names: [%s]\n    - key: time.end\n      values: [1.0]\n' \
+  "$base" "$(printf 'a%.0s' $(seq 1 250))" > "$tmp/longname.yaml"
+$vg "$study" cases "$tmp/longname.yaml" -o "$tmp/longname" > /dev/null 2> "$tmp/err"
+rc=$?
+check '[ $rc -eq 0 ] && [ ! -s "$tmp/err" ] && [ "$(cat "$tmp/longname/cases.list" | wc -c)" -eq 255 ]' "a 254-character case name (rc $rc): $(head -5 "$tmp/err")"
+# a study file whose name has a line break: the comment lines naming it stay one line each
+cp "$tmp/small.yaml" "$tmp/nl"$'\n'"all: x.yaml"
+"$study" cases "$tmp/nl"$'\n'"all: x.yaml" -o "$tmp/nl" > /dev/null 2> "$tmp/err" &&
+  "$study" cases "$tmp/nl"$'\n'"all: x.yaml" -o "$tmp/nl" > /dev/null 2>> "$tmp/err"
+rc=$?
+check '[ $rc -eq 0 ] && ! grep -q "^all: x.yaml" "$tmp/nl/Makefile" "$tmp/nl/cases/0.5/scene.yaml"' \
+  "a study named with a line break: no rule or key from its name, a rerun accepted (rc $rc): $(cat "$tmp/err")"
 # a record file whose name has a space and a colon: the mesher's rule of the files a case
 # reads (OUT/cases/*/mesh.d, included by OUT/Makefile) names it as make reads it; it broke
 # the whole Makefile ("multiple target patterns")

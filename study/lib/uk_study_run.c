@@ -78,6 +78,16 @@ static int add(text *t, const char *fmt, ...)
     }
 }
 
+/* The study file's path for a comment line of a written file: its line breaks
+ * as '?' (one in the path wrote Makefile rules and scene keys). */
+static char *comment_path(const uk_study *s)
+{
+    char *p = strdup(uk_study_file(s));
+    for (char *q = p; q && *q; q++)
+        if (*q == '\n' || *q == '\r') *q = '?';
+    return p;
+}
+
 static int make_list(const uk_study *s, text *t)
 {
     for (size_t c = 0; c < uk_study_n_cases(s); c++) UK_CALL(add(t, "%s\n", uk_study_case_at(s, c)->name));
@@ -105,7 +115,9 @@ static int make_values(const uk_study *s, text *t)
 
 static int make_makefile(const uk_study *s, const char *bin, text *t)
 {
-    UK_CALL(add(t,
+    char *file = comment_path(s);
+    UK_CHECK(file, UK_ERR_NOMEM, "out of memory");
+    int st = add(t,
                 "# Written by ukiyane-study from %s: each case's mesh -> solve -> post chain as\n"
                 "# file targets (docs/studies.md).  make -f THIS [-j N] [-k] [all | CASE...] from any folder;\n"
                 "# `make -f THIS CASE` runs case CASE alone (a Slurm array task runs just that).\n"
@@ -115,7 +127,9 @@ static int make_makefile(const uk_study *s, const char *bin, text *t)
                 ".DELETE_ON_ERROR:\n"
                 ".SECONDARY:\n"
                 ".SUFFIXES:\n",
-                uk_study_file(s), bin));
+                file, bin);
+    free(file);
+    UK_CALL(st);
     UK_CALL(add(t, ".PHONY: all"));
     for (size_t c = 0; c < uk_study_n_cases(s); c++) UK_CALL(add(t, " %s", uk_study_case_at(s, c)->name));
     UK_CALL(add(t, "\nall:"));
@@ -162,9 +176,11 @@ static int write_cases(const uk_study *s, const char *dir, int only_missing)
         snprintf(path, sizeof path, "%s/cases/%s/scene.yaml", dir, cs->name);
         if (only_missing && access(path, F_OK) == 0) continue;
         UK_CALL(uk_fs_mkdirs_for(path));
-        char *head = malloc(strlen(cs->scene) + strlen(uk_study_file(s)) + 128);
+        char *file = comment_path(s);
+        char *head = file ? malloc(strlen(cs->scene) + strlen(file) + strlen(cs->name) + 64) : NULL;
+        if (head) sprintf(head, "# case %s of %s (written by ukiyane-study)\n%s", cs->name, file, cs->scene);
+        free(file);
         UK_CHECK(head, UK_ERR_NOMEM, "out of memory");
-        sprintf(head, "# case %s of %s (written by ukiyane-study)\n%s", cs->name, uk_study_file(s), cs->scene);
         int st = put(path, head);
         free(head);
         UK_CALL(st);
