@@ -88,7 +88,7 @@ cp "$tmp/csv/cases/case/summary.json" "$tmp/long/cases/long/summary.json"
 rc=$?
 got=$(python3 -c 'import csv, sys; r = list(csv.DictReader(open(sys.argv[1]))); print(len(r[0]["tank.radius"]), r[0]["time.end"])' "$tmp/long/study.csv" 2>&1)
 check '[ $rc -eq 0 ] && [ "$got" = "4000 1.0" ]' "a 4000-character value in study.csv (rc $rc): $got $(cat "$tmp/err")"
-# a case name of 255 characters: its scene's comment line overflowed its buffer (valgrind: an invalid write)
+# a case name of 254 characters: its scene's comment line overflowed its buffer (valgrind: an invalid write)
 printf 'study:\n  base: %s\n  vary:\n    - key: tank.radius\n      values: [5.0]\n      names: [%s]\n    - key: time.end\n      values: [1.0]\n' \
   "$base" "$(printf 'a%.0s' $(seq 1 250))" > "$tmp/longname.yaml"
 $vg "$study" cases "$tmp/longname.yaml" -o "$tmp/longname" > /dev/null 2> "$tmp/err"
