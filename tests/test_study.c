@@ -204,6 +204,11 @@ static void test_errors(void **state)
         {"    - key: tank.radius\n      values: [&r 4.0, *r]\n", "study.yaml:5:24: a YAML alias"},
         {"    - key: excitation.components\n      values: [[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]\n",
          "study.yaml:5:43: nested deeper than 32 lists and sections"},
+        /* a key on two axes: the second axis's values were written nowhere */
+        {"    - key: tank.radius\n      values: [1.0, 2.0]\n    - axis: again\n      zip:\n        time.end: [1.0]\n        excitation.components[*].scale: [2.0]\n"
+         "    - key: excitation.components[1].scale\n      values: [3.0]\n",
+         "study.yaml:10: excitation.components[1].scale: excitation.components[1].scale is varied already at line 9 "
+         "(excitation.components[*].scale); expected each scene key on one axis"},
         /* a product too large: refused at the axis that makes it so, before any case is made */
         {
         "    - {key: time.end, axis: a0, values: [1, 2, 3, 4, 5, 6, 7, 8, 9, 10]}\n"

@@ -487,6 +487,20 @@ int uk_study_load(const char *path, uk_study **out)
             goto cleanup;
         }
     }
+    /* a key varied twice: the first would win and the other's values be written nowhere */
+    for (size_t a = 0; a < s->n_axes; a++)
+        for (size_t k = 0; k < s->axes[a].n_keys; k++)
+            for (size_t p = 0; p < s->axes[a].n_paths[k]; p++)
+                for (size_t u = 0; u <= a; u++)
+                    for (size_t l = 0; l < s->axes[u].n_keys && (u < a || l < k); l++)
+                        for (size_t q = 0; q < s->axes[u].n_paths[l]; q++)
+                            if (!strcmp(s->axes[a].paths[k][p], s->axes[u].paths[l][q])) {
+                                status = UK_ERROR(UK_ERR_INPUT, "%s:%d: %s: %s is varied already at line %d (%s); "
+                                                  "expected each scene key on one axis (a zip varies keys together)",
+                                                  path, s->axes[a].key_lines[k], s->axes[a].keys[k],
+                                                  s->axes[a].paths[k][p], s->axes[u].key_lines[l], s->axes[u].keys[l]);
+                                goto cleanup;
+                            }
     int slurm = uk_study_yaml_get(d, st, "slurm");
     if (slurm) UK_CALL_GOTO(load_slurm(s, slurm));
     s->n_cases = n_cases;
