@@ -72,6 +72,11 @@ got = {k: (r["excitation.components[0].file"], r["roof_type"]) for k, r in rows.
 print("ok" if got == want else "%r, expected %r" % (got, want))
 PY
 check '[ $rc -eq 0 ] && [ "$(cat "$tmp/csv.txt")" = ok ]' "study.csv of a case named case (rc $rc): $(cat "$tmp/csv.txt" "$tmp/err")"
+# a values.tsv without a case's line: its row has empty value fields, the columns stay in place
+grep -v "^q	" "$tmp/csv/values.tsv" > "$tmp/values" && cp "$tmp/values" "$tmp/csv/values.tsv"
+"$study" collect "$tmp/csv" > /dev/null 2> "$tmp/err"
+got=$(python3 -c 'import csv, sys; r = {r["case"]: r for r in csv.DictReader(open(sys.argv[1]))}["q"]; print(repr(r["excitation.components[0].file"]), r["roof_type"])' "$tmp/csv/study.csv" 2>&1)
+check '[ "$got" = "'"''"' single-deck" ]' "a case missing from values.tsv: empty fields in place: $got $(cat "$tmp/err")"
 printf '{"periods": {"T": [2.5]}, "contact_line": {"max": {"val' > "$tmp/csv/cases/q/summary.json"
 "$study" collect "$tmp/csv" > /dev/null 2> "$tmp/err"
 rc=$?

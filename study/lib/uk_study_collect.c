@@ -222,6 +222,9 @@ int uk_study_collect(const char *out, size_t *n_rows, char **left_out, size_t *n
         fputs(names[i], f);
         const char *vl = values_line(values, names[i]);
         if (vl) put_values(f, vl); /* to the line's end: a long line was cut at 1400 characters */
+        else /* a values.tsv without the case: empty fields, the columns stay in place */
+            for (const char *p = values; *p && *p != '\n'; p++)
+                if (*p == '\t') fputc(',', f);
         fprintf(f, ",%s", roof_name(r->roof));
         put_number(f, r->sum.T1);
         put_number(f, r->sum.peak);
