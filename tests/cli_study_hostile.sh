@@ -15,6 +15,13 @@ mkdir -p "$tmp/a b"
 rc=$?
 check '[ $rc -eq 1 ] && [ "$(wc -l < "$tmp/err")" -eq 1 ] && grep -qF "a b/out: expected an output folder without spaces" "$tmp/err" && [ -z "$(ls "$tmp/a b")" ]' \
   "a relative OUT in a folder with a space: one line, nothing written (rc $rc): $(cat "$tmp/err")"
+# OUT a symbolic link to a folder with a space: the Slurm tasks name OUT by its real path
+mkdir -p "$tmp/c d" && ln -s "$tmp/c d" "$tmp/link"
+"$study" cases "$tmp/small.yaml" -o "$tmp/link/out" > /dev/null 2>&1
+"$study" run "$tmp/small.yaml" -o "$tmp/link/out" --backend slurm > /dev/null 2> "$tmp/err"
+rc=$?
+check '[ $rc -eq 1 ] && [ "$(wc -l < "$tmp/err")" -eq 1 ] && grep -qF "c d/out has a space" "$tmp/err" && [ ! -e "$tmp/c d/out/slurm" ]' \
+  "--backend slurm into a link to a folder with a space: refused before submitting (rc $rc): $(cat "$tmp/err")"
 # OUT an existing file: refused before anything is written beside it
 echo keep > "$tmp/afile"
 "$study" cases "$tmp/small.yaml" -o "$tmp/afile" > /dev/null 2> "$tmp/err"

@@ -370,6 +370,9 @@ static int run_slurm(const uk_study *s, const uk_study_run_options *o, int *wait
     *waited = 0;
     char out[PATH_MAX];
     UK_CHECK(realpath(o->out, out), UK_ERR_IO, "%s: %s", o->out, strerror(errno));
+    /* the tasks name OUT by this path (a symbolic link's target may have what the given path has not) */
+    UK_CHECK(!strpbrk(out, " \t\n$:#\\'\""), UK_ERR_INPUT, "%s: the output folder's path %s has a space, $, :, #, a "
+             "quote or a backslash (make cannot name it); expected a folder without them", o->out, out);
     UK_CHECK(!strchr(out, '%'), UK_ERR_INPUT, "%s: a '%%' in the output folder's path (Slurm reads it as a file-name "
              "pattern); expected a folder without one", out);
 
