@@ -199,6 +199,25 @@ static void test_errors(void **state)
          "study.yaml:6: study.vary[0]: unknown key \"colour\""},
         {"    - key: excitation.components[*].scale\n      values: [[1.0]]\n",
          "study.yaml:5: excitation.components[*].scale: expected a value like excitation.components[0].scale"},
+        /* an alias that holds itself (it crashed the copy), or expands a few lines into millions of nodes */
+        {"    - key: excitation.components\n      values: [&r [*r]]\n", "study.yaml:5:20: a YAML alias; expected the value"},
+        {"    - key: tank.radius\n      values: [&r 4.0, *r]\n", "study.yaml:5:24: a YAML alias"},
+        {"    - key: excitation.components\n      values: [[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]\n",
+         "study.yaml:5:43: nested deeper than 32 lists and sections"},
+        /* a key on two axes: the second axis's values were written nowhere */
+        {"    - key: tank.radius\n      values: [1.0, 2.0]\n    - axis: again\n      zip:\n        time.end: [1.0]\n        excitation.components[*].scale: [2.0]\n"
+         "    - key: excitation.components[1].scale\n      values: [3.0]\n",
+         "study.yaml:10: excitation.components[1].scale: excitation.components[1].scale is varied already at line 9 "
+         "(excitation.components[*].scale); expected each scene key on one axis"},
+        /* a product too large: refused at the axis that makes it so, before any case is made */
+        {
+        "    - {key: time.end, axis: a0, values: [1, 2, 3, 4, 5, 6, 7, 8, 9, 10]}\n"
+        "    - {key: time.end, axis: a1, values: [1, 2, 3, 4, 5, 6, 7, 8, 9, 10]}\n"
+        "    - {key: time.end, axis: a2, values: [1, 2, 3, 4, 5, 6, 7, 8, 9, 10]}\n"
+        "    - {key: time.end, axis: a3, values: [1, 2, 3, 4, 5, 6, 7, 8, 9, 10]}\n"
+        "    - {key: time.end, axis: a4, values: [1, 2, 3, 4, 5, 6, 7, 8, 9, 10]}\n"
+        "    - {key: time.end, axis: a5, values: [1, 2, 3, 4, 5, 6, 7, 8, 9, 10]}\n",
+         "study.yaml:9: study.vary: the axes up to this one make 1000000 cases; expected at most 100000"},
     };
     for (size_t i = 0; i < sizeof cases / sizeof *cases; i++) {
         char text[1024];

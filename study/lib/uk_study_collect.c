@@ -58,11 +58,11 @@ static void put_field(FILE *f, const char *s, size_t n)
     if (quote) fputc('"', f);
 }
 
-/* The tab-separated fields of `line` after its first, as CSV fields. */
+/* The tab-separated fields of `line` (to its '\n' or end) after its first, as CSV fields. */
 static void put_values(FILE *f, const char *line)
 {
-    const char *p = strchr(line, '\t');
-    while (p && *p == '\t') {
+    const char *p = line + strcspn(line, "\t\n");
+    while (*p == '\t') {
         p++;
         size_t n = strcspn(p, "\t\n");
         put_field(f, p, n);
@@ -73,7 +73,8 @@ static void put_values(FILE *f, const char *line)
 static const char *values_line(const char *values, const char *name)
 {
     size_t n = strlen(name);
-    for (const char *p = values; p && *p;) {
+    const char *p = strchr(values, '\n'); /* after the header, whose first column is "case" (a case may be so named) */
+    for (p = p ? p + 1 : NULL; p && *p;) {
         if (!strncmp(p, name, n) && p[n] == '\t') return p;
         if (!strncmp(p, name, n) && p[n] == '\n') return p;
         p = strchr(p, '\n');
@@ -170,11 +171,8 @@ int uk_study_collect(const char *out, size_t *n_rows, char **left_out, size_t *n
     snprintf(csv, sizeof csv, "%s/study.csv", out);
     UK_CALL_GOTO(uk_fs_tmp_open(csv, &f, &tmp));
     /* the header: case, the varied values' columns, then the results */
-    size_t hn = strcspn(values, "\n");
-    char header[4096];
-    snprintf(header, sizeof header, "%.*s", (int)(hn < sizeof header ? hn : sizeof header - 1), values);
     fputs("case", f);
-    put_values(f, header);
+    put_values(f, values); /* its first line */
     fputs(",roof_type,T1 (s),peak_wave_height (m),peak_time (s),peak_angle (deg),freeboard_margin (m),"
           "api650 (m),housner_ec8 (m),linear_first_mode (m),roof_bond_force (N),roof_wall_contacts,wall_time (s)\n",
           f);
@@ -223,11 +221,10 @@ int uk_study_collect(const char *out, size_t *n_rows, char **left_out, size_t *n
         }
         fputs(names[i], f);
         const char *vl = values_line(values, names[i]);
-        if (vl) {
-            size_t ln = strcspn(vl, "\n");
-            snprintf(line, sizeof line, "%.*s", (int)(ln < sizeof line ? ln : sizeof line - 1), vl);
-            put_values(f, line);
-        }
+        if (vl) put_values(f, vl); /* to the line's end: a long line was cut at 1400 characters */
+        else /* a values.tsv without the case: empty fields, the columns stay in place */
+            for (const char *p = values; *p && *p != '\n'; p++)
+                if (*p == '\t') fputc(',', f);
         fprintf(f, ",%s", roof_name(r->roof));
         put_number(f, r->sum.T1);
         put_number(f, r->sum.peak);

@@ -78,6 +78,16 @@ static int add(text *t, const char *fmt, ...)
     }
 }
 
+/* The study file's path for a comment line of a written file: its line breaks
+ * as '?' (one in the path wrote Makefile rules and scene keys). */
+static char *comment_path(const uk_study *s)
+{
+    char *p = strdup(uk_study_file(s));
+    for (char *q = p; q && *q; q++)
+        if (*q == '\n' || *q == '\r') *q = '?';
+    return p;
+}
+
 static int make_list(const uk_study *s, text *t)
 {
     for (size_t c = 0; c < uk_study_n_cases(s); c++) UK_CALL(add(t, "%s\n", uk_study_case_at(s, c)->name));
@@ -92,11 +102,11 @@ static int make_values(const uk_study *s, text *t)
     for (size_t c = 0; c < uk_study_n_cases(s); c++) {
         UK_CALL(add(t, "%s", uk_study_case_at(s, c)->name));
         for (size_t k = 0; k < uk_study_n_columns(s); k++) {
-            char v[512];
-            snprintf(v, sizeof v, "%s", uk_study_value(s, c, k));
-            for (char *p = v; *p; p++)
+            UK_CALL(add(t, "\t"));
+            size_t from = t->n;
+            UK_CALL(add(t, "%s", uk_study_value(s, c, k))); /* whole: a long value was cut at 511 characters */
+            for (char *p = t->s + from; *p; p++)
                 if (*p == '\t' || *p == '\n' || *p == '\r') *p = ' ';
-            UK_CALL(add(t, "\t%s", v));
         }
         UK_CALL(add(t, "\n"));
     }
@@ -105,7 +115,9 @@ static int make_values(const uk_study *s, text *t)
 
 static int make_makefile(const uk_study *s, const char *bin, text *t)
 {
-    UK_CALL(add(t,
+    char *file = comment_path(s);
+    UK_CHECK(file, UK_ERR_NOMEM, "out of memory");
+    int st = add(t,
                 "# Written by ukiyane-study from %s: each case's mesh -> solve -> post chain as\n"
                 "# file targets (docs/studies.md).  make -f THIS [-j N] [-k] [all | CASE...] from any folder;\n"
                 "# `make -f THIS CASE` runs case CASE alone (a Slurm array task runs just that).\n"
@@ -115,7 +127,9 @@ static int make_makefile(const uk_study *s, const char *bin, text *t)
                 ".DELETE_ON_ERROR:\n"
                 ".SECONDARY:\n"
                 ".SUFFIXES:\n",
-                uk_study_file(s), bin));
+                file, bin);
+    free(file);
+    UK_CALL(st);
     UK_CALL(add(t, ".PHONY: all"));
     for (size_t c = 0; c < uk_study_n_cases(s); c++) UK_CALL(add(t, " %s", uk_study_case_at(s, c)->name));
     UK_CALL(add(t, "\nall:"));
@@ -162,9 +176,11 @@ static int write_cases(const uk_study *s, const char *dir, int only_missing)
         snprintf(path, sizeof path, "%s/cases/%s/scene.yaml", dir, cs->name);
         if (only_missing && access(path, F_OK) == 0) continue;
         UK_CALL(uk_fs_mkdirs_for(path));
-        char *head = malloc(strlen(cs->scene) + strlen(uk_study_file(s)) + 128);
+        char *file = comment_path(s);
+        char *head = file ? malloc(strlen(cs->scene) + strlen(file) + strlen(cs->name) + 64) : NULL;
+        if (head) sprintf(head, "# case %s of %s (written by ukiyane-study)\n%s", cs->name, file, cs->scene);
+        free(file);
         UK_CHECK(head, UK_ERR_NOMEM, "out of memory");
-        sprintf(head, "# case %s of %s (written by ukiyane-study)\n%s", cs->name, uk_study_file(s), cs->scene);
         int st = put(path, head);
         free(head);
         UK_CALL(st);
@@ -203,8 +219,15 @@ int uk_study_write(const uk_study *s, const char *out, const char *bin_dir)
     int status = UK_OK;
     text list = {0}, values = {0}, mk = {0};
     char tmp[PATH_LEN] = "", path[PATH_LEN];
-    UK_CHECK(!strpbrk(out, " \t\n$%:#\\'\""), UK_ERR_INPUT, "%s: expected an output folder without spaces, $, %%, :, "
-             "#, quotes (make cannot name it)", out);
+    /* the Makefile names OUT by its absolute path: the current folder's too */
+    char cwd[PATH_LEN] = "";
+    if (out[0] != '/') UK_CHECK(getcwd(cwd, sizeof cwd), UK_ERR_IO, "cannot read the current folder: %s", strerror(errno));
+    UK_CHECK(!strpbrk(out, " \t\n$%:#\\'\"") && !strpbrk(cwd, " \t\n$%:#\\'\""), UK_ERR_INPUT,
+             "%s%s%s: expected an output folder without spaces, $, %%, :, #, quotes in its path (make cannot name it)",
+             cwd, cwd[0] ? "/" : "", out);
+    struct stat st;
+    UK_CHECK(stat(out, &st) != 0 || S_ISDIR(st.st_mode), UK_ERR_INPUT, "%s: exists and is not a folder; expected a new "
+             "or empty folder, or the output of the same study", out);
     UK_CHECK(!strpbrk(bin_dir, " \t\n$%:#\\'\""), UK_ERR_INPUT, "%s: the programs' folder has a space or a character "
              "make cannot name; install them elsewhere", bin_dir);
     UK_CALL_GOTO(make_list(s, &list));
