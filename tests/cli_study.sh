@@ -74,21 +74,13 @@ check 'grep -q "^12 cases: 11 done, 1 failed, 0 running, 0 pending" "$tmp/status
 check '[ -e "$out/cases/$victim/results.h5.part" ] && [ ! -e "$out/cases/$victim/results.h5" ]' "the killed solver left only results.h5.part"
 
 # the others' results before the rerun
-for c in $(cat "$out/cases.list"); do
-  [ "$c" = "$victim" ] || stat -c "$c %i %y" "$out/cases/$c/results.h5"
-done > "$tmp/before"
+study_results_stamp "$out" "$victim" > "$tmp/before"
 "$study" run studies/tank-farm.yaml -o "$out" -j 2 > "$tmp/run2.log" 2>&1
 rc=$?
 check '[ $rc -eq 0 ]' "the second run: exit $rc: $(tail -3 "$tmp/run2.log")"
 check '[ "$(grep -c "^ukiyane-study: case .* done" "$tmp/run2.log")" -eq 1 ] && grep -q "^ukiyane-study: case $victim done" "$tmp/run2.log"' \
   "the second run ran the killed case alone: $(grep "case .* done" "$tmp/run2.log")"
-for c in $(cat "$out/cases.list"); do
-  [ "$c" = "$victim" ] || stat -c "$c %i %y" "$out/cases/$c/results.h5"
-done > "$tmp/after"
-check 'cmp -s "$tmp/before" "$tmp/after" && [ "$(wc -l < "$tmp/after")" -eq 11 ]' "the other cases' results.h5 untouched (inode, mtime)"
-"$study" status "$out" > "$tmp/status" 2>&1
-rc=$?
-check '[ $rc -eq 0 ] && grep -q "^12 cases: 12 done, 0 failed" "$tmp/status"' "status after the rerun: all done (rc $rc): $(tail -1 "$tmp/status")"
+study_rerun_done "$out" "$victim" "$tmp/before"
 
 # a case whose status says running but whose process is gone is failed
 cp "$out/cases/$victim/status" "$tmp/status.keep"

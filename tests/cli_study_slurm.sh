@@ -49,9 +49,7 @@ check 'grep -Eq "^$victim +failed +solve: killed by signal 9" "$tmp/status"' "th
 check 'grep -q "^12 cases: 11 done, 1 failed, 0 running, 0 pending" "$tmp/status"' "11 done, 1 failed: $(tail -1 "$tmp/status")"
 
 # ---- resubmitted: that case alone ------------------------------------------------
-for c in $(cat "$out/cases.list"); do
-  [ "$c" = "$victim" ] || stat -c "$c %i %y" "$out/cases/$c/results.h5"
-done > "$tmp/before"
+study_results_stamp "$out" "$victim" > "$tmp/before"
 "$study" run studies/tank-farm.yaml -o "$out" --backend slurm --wait > "$tmp/resubmit.log" 2>&1
 rc=$?
 check '[ $rc -eq 0 ]' "the resubmission with --wait: exit $rc: $(tail -3 "$tmp/resubmit.log")"
@@ -59,13 +57,7 @@ check 'grep -q "^ukiyane-study: submitted 1 case as Slurm job [0-9]* (--array=$i
   "the resubmission is the one case's index: $(head -2 "$tmp/resubmit.log")"
 check '[ "$(wc -l < "$out/slurm/jobs")" -eq 2 ] && tail -1 "$out/slurm/jobs" | grep -Eq "^[0-9]+ $index$"' \
   "slurm/jobs: the second job ran index $index only: $(cat "$out/slurm/jobs")"
-for c in $(cat "$out/cases.list"); do
-  [ "$c" = "$victim" ] || stat -c "$c %i %y" "$out/cases/$c/results.h5"
-done > "$tmp/after"
-check 'cmp -s "$tmp/before" "$tmp/after" && [ "$(wc -l < "$tmp/after")" -eq 11 ]' "the other cases' results.h5 untouched (inode, mtime)"
-"$study" status "$out" > "$tmp/status" 2>&1
-rc=$?
-check '[ $rc -eq 0 ] && grep -q "^12 cases: 12 done, 0 failed" "$tmp/status"' "status after the resubmission: all done (rc $rc): $(tail -1 "$tmp/status")"
+study_rerun_done "$out" "$victim" "$tmp/before"
 
 # a third run finds nothing to do and submits nothing
 "$study" run studies/tank-farm.yaml -o "$out" --backend slurm > "$tmp/third.log" 2>&1

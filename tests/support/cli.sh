@@ -24,3 +24,27 @@ mesh_fails() {
   [ ! -e "$out" ] && [ ! -e "$out.tmp" ] && { [ "$(dirname "$out")" = "$tmp" ] || [ ! -e "$(dirname "$out")" ]; } && ok ||
     bad "output written despite the error: $want"
 }
+
+# study_results_stamp OUT EXCEPT: "CASE INODE MTIME" of every case's results.h5 in the
+# study folder OUT but case EXCEPT, one line each (to show a rerun left them untouched).
+study_results_stamp() {
+  local c
+  for c in $(cat "$1/cases.list"); do
+    [ "$c" = "$2" ] || stat -c "$c %i %y" "$1/cases/$c/results.h5"
+  done
+}
+
+# study_rerun_done OUT EXCEPT BEFORE: after a rerun of the study folder OUT that was to
+# redo case EXCEPT only: the other cases' results.h5 are those of the stamp file BEFORE
+# (study_results_stamp), and `ukiyane-study status OUT` says every case is done (2 tallies).
+study_rerun_done() {
+  local n rc
+  n=$(wc -l < "$1/cases.list")
+  study_results_stamp "$1" "$2" > "$tmp/rerun_done.after"
+  cmp -s "$3" "$tmp/rerun_done.after" && [ "$(wc -l < "$tmp/rerun_done.after")" -eq $((n - 1)) ] && ok ||
+    bad "the other cases' results.h5 changed (inode, mtime): $(diff "$3" "$tmp/rerun_done.after" | head -3)"
+  "$bin/ukiyane-study" status "$1" > "$tmp/rerun_done.status" 2>&1
+  rc=$?
+  [ $rc -eq 0 ] && grep -q "^$n cases: $n done, 0 failed" "$tmp/rerun_done.status" && ok ||
+    bad "status after the rerun: not all done (rc $rc): $(tail -1 "$tmp/rerun_done.status")"
+}
