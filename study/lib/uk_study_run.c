@@ -2,7 +2,6 @@
 
 #include <dirent.h>
 #include <errno.h>
-#include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -11,6 +10,7 @@
 
 #include "uk_error.h"
 #include "uk_fs.h"
+#include "uk_study_text.h"
 
 #define PATH_LEN 4096
 
@@ -50,34 +50,6 @@ static int put(const char *path, const char *text)
     return uk_fs_tmp_commit(path, f, tmp);
 }
 
-/* A growing text. */
-typedef struct {
-    char *s;
-    size_t n, cap;
-} text;
-
-static int add(text *t, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
-static int add(text *t, const char *fmt, ...)
-{
-    for (;;) {
-        va_list ap;
-        va_start(ap, fmt);
-        int n = vsnprintf(t->s ? t->s + t->n : NULL, t->s ? t->cap - t->n : 0, fmt, ap);
-        va_end(ap);
-        UK_CHECK(n >= 0, UK_ERR_NOMEM, "out of memory");
-        if (t->s && t->n + (size_t)n < t->cap) {
-            t->n += (size_t)n;
-            return UK_OK;
-        }
-        size_t cap = t->cap ? t->cap : 4096;
-        while (cap <= t->n + (size_t)n) cap *= 2;
-        char *grown = realloc(t->s, cap);
-        UK_CHECK(grown, UK_ERR_NOMEM, "out of memory");
-        t->s = grown;
-        t->cap = cap;
-    }
-}
-
 /* The study file's path for a comment line of a written file: its line breaks
  * as '?' (one in the path wrote Makefile rules and scene keys). */
 static char *comment_path(const uk_study *s)
@@ -88,36 +60,36 @@ static char *comment_path(const uk_study *s)
     return p;
 }
 
-static int make_list(const uk_study *s, text *t)
+static int make_list(const uk_study *s, uk_text *t)
 {
-    for (size_t c = 0; c < uk_study_n_cases(s); c++) UK_CALL(add(t, "%s\n", uk_study_case_at(s, c)->name));
+    for (size_t c = 0; c < uk_study_n_cases(s); c++) UK_CALL(uk_text_add(t, "%s\n", uk_study_case_at(s, c)->name));
     return UK_OK;
 }
 
-static int make_values(const uk_study *s, text *t)
+static int make_values(const uk_study *s, uk_text *t)
 {
-    UK_CALL(add(t, "case"));
-    for (size_t k = 0; k < uk_study_n_columns(s); k++) UK_CALL(add(t, "\t%s", uk_study_column(s, k)));
-    UK_CALL(add(t, "\n"));
+    UK_CALL(uk_text_add(t, "case"));
+    for (size_t k = 0; k < uk_study_n_columns(s); k++) UK_CALL(uk_text_add(t, "\t%s", uk_study_column(s, k)));
+    UK_CALL(uk_text_add(t, "\n"));
     for (size_t c = 0; c < uk_study_n_cases(s); c++) {
-        UK_CALL(add(t, "%s", uk_study_case_at(s, c)->name));
+        UK_CALL(uk_text_add(t, "%s", uk_study_case_at(s, c)->name));
         for (size_t k = 0; k < uk_study_n_columns(s); k++) {
-            UK_CALL(add(t, "\t"));
+            UK_CALL(uk_text_add(t, "\t"));
             size_t from = t->n;
-            UK_CALL(add(t, "%s", uk_study_value(s, c, k))); /* whole: a long value was cut at 511 characters */
+            UK_CALL(uk_text_add(t, "%s", uk_study_value(s, c, k))); /* whole: a long value was cut at 511 characters */
             for (char *p = t->s + from; *p; p++)
                 if (*p == '\t' || *p == '\n' || *p == '\r') *p = ' ';
         }
-        UK_CALL(add(t, "\n"));
+        UK_CALL(uk_text_add(t, "\n"));
     }
     return UK_OK;
 }
 
-static int make_makefile(const uk_study *s, const char *bin, text *t)
+static int make_makefile(const uk_study *s, const char *bin, uk_text *t)
 {
     char *file = comment_path(s);
     UK_CHECK(file, UK_ERR_NOMEM, "out of memory");
-    int st = add(t,
+    int st = uk_text_add(t,
                 "# Written by ukiyane-study from %s: each case's mesh -> solve -> post chain as\n"
                 "# file targets (docs/studies.md).  make -f THIS [-j N] [-k] [all | CASE...] from any folder;\n"
                 "# `make -f THIS CASE` runs case CASE alone (a Slurm array task runs just that).\n"
@@ -130,14 +102,14 @@ static int make_makefile(const uk_study *s, const char *bin, text *t)
                 file, bin);
     free(file);
     UK_CALL(st);
-    UK_CALL(add(t, ".PHONY: all"));
-    for (size_t c = 0; c < uk_study_n_cases(s); c++) UK_CALL(add(t, " %s", uk_study_case_at(s, c)->name));
-    UK_CALL(add(t, "\nall:"));
-    for (size_t c = 0; c < uk_study_n_cases(s); c++) UK_CALL(add(t, " %s", uk_study_case_at(s, c)->name));
-    UK_CALL(add(t, "\n"));
+    UK_CALL(uk_text_add(t, ".PHONY: all"));
+    for (size_t c = 0; c < uk_study_n_cases(s); c++) UK_CALL(uk_text_add(t, " %s", uk_study_case_at(s, c)->name));
+    UK_CALL(uk_text_add(t, "\nall:"));
+    for (size_t c = 0; c < uk_study_n_cases(s); c++) UK_CALL(uk_text_add(t, " %s", uk_study_case_at(s, c)->name));
+    UK_CALL(uk_text_add(t, "\n"));
     for (size_t c = 0; c < uk_study_n_cases(s); c++)
-        UK_CALL(add(t, "%s: $(C)/%s/case.done\n", uk_study_case_at(s, c)->name, uk_study_case_at(s, c)->name));
-    UK_CALL(add(t,
+        UK_CALL(uk_text_add(t, "%s: $(C)/%s/case.done\n", uk_study_case_at(s, c)->name, uk_study_case_at(s, c)->name));
+    UK_CALL(uk_text_add(t,
                 "$(C)/%%/mesh.h5: $(C)/%%/scene.yaml\n"
                 "\t@$(BIN)/ukiyane-study stage $(C)/$* mesh -- $(BIN)/ukiyane-mesh $< -o $@ --depfile $(C)/$*/mesh.d\n"
                 "$(C)/%%/results.h5: $(C)/%%/mesh.h5\n"
@@ -217,7 +189,7 @@ static int check_same(const uk_study *s, const char *out, const char *list)
 int uk_study_write(const uk_study *s, const char *out, const char *bin_dir)
 {
     int status = UK_OK;
-    text list = {0}, values = {0}, mk = {0};
+    uk_text list = {0}, values = {0}, mk = {0};
     char tmp[PATH_LEN] = "", path[PATH_LEN];
     /* the Makefile names OUT by its absolute path: the current folder's too */
     char cwd[PATH_LEN] = "";

@@ -16,6 +16,7 @@
 #include "uk_fs.h"
 #include "uk_study.h"
 #include "uk_study_run.h"
+#include "uk_study_text.h"
 
 #define PATH_LEN 4096
 #define CAPTURE_MAX (1 << 22)
@@ -254,48 +255,25 @@ const char *uk_study_queue_note(const uk_study_queue *q) { return q ? q->note : 
 
 /* ---- submission --------------------------------------------------------- */
 
-typedef struct {
-    char *s;
-    size_t n, cap;
-} buf_t;
-
-static int buf_add(buf_t *b, const char *text)
-{
-    size_t len = strlen(text);
-    if (b->n + len + 1 > b->cap) {
-        size_t cap = b->cap ? b->cap : 256;
-        while (cap < b->n + len + 1) cap *= 2;
-        char *grown = realloc(b->s, cap);
-        UK_CHECK(grown, UK_ERR_NOMEM, "out of memory");
-        b->s = grown;
-        b->cap = cap;
-    }
-    memcpy(b->s + b->n, text, len + 1);
-    b->n += len;
-    return UK_OK;
-}
-
 /* `text` in single quotes for sh. */
-static int add_quoted(buf_t *b, const char *text)
+static int add_quoted(uk_text *b, const char *text)
 {
-    UK_CALL(buf_add(b, "'"));
+    UK_CALL(uk_text_add(b, "'"));
     for (const char *p = text; *p; p++) {
         char one[2] = {*p, '\0'};
-        UK_CALL(buf_add(b, *p == '\'' ? "'\\''" : one));
+        UK_CALL(uk_text_add(b, "%s", *p == '\'' ? "'\\''" : one));
     }
-    return buf_add(b, "'");
+    return uk_text_add(b, "'");
 }
 
 /* The indices as an --array list: runs of consecutive ones as "a-b". */
-static int array_list(const size_t *idx, size_t n, buf_t *b)
+static int array_list(const size_t *idx, size_t n, uk_text *b)
 {
     for (size_t k = 0; k < n;) {
         size_t e = k;
         while (e + 1 < n && idx[e + 1] == idx[e] + 1) e++;
-        char part[64];
-        if (e == k) snprintf(part, sizeof part, "%s%zu", k ? "," : "", idx[k]);
-        else snprintf(part, sizeof part, "%s%zu-%zu", k ? "," : "", idx[k], idx[e]);
-        UK_CALL(buf_add(b, part));
+        if (e == k) UK_CALL(uk_text_add(b, "%s%zu", k ? "," : "", idx[k]));
+        else UK_CALL(uk_text_add(b, "%s%zu-%zu", k ? "," : "", idx[k], idx[e]));
         k = e + 1;
     }
     return UK_OK;
@@ -303,14 +281,14 @@ static int array_list(const size_t *idx, size_t n, buf_t *b)
 
 static int write_script(const char *out, const char *path)
 {
-    buf_t b = {0};
-    int st = buf_add(&b, "#!/bin/sh\n"
+    uk_text b = {0};
+    int st = uk_text_add(&b, "%s", "#!/bin/sh\n"
                          "# Written by ukiyane-study (docs/studies.md): array task I runs the case on line I\n"
                          "# of cases.list with the same per-case command as the local backend.\n"
                          "set -u\nout=");
     if (st == UK_OK) st = add_quoted(&b, out);
     if (st == UK_OK)
-        st = buf_add(&b, "\n"
+        st = uk_text_add(&b, "%s", "\n"
                          "name=$(sed -n \"${SLURM_ARRAY_TASK_ID}p\" \"$out/cases.list\")\n"
                          "if [ -z \"$name\" ]; then\n"
                          "  echo \"ukiyane-study: no case on line ${SLURM_ARRAY_TASK_ID} of $out/cases.list\" >&2\n"
@@ -423,12 +401,11 @@ static int run_slurm(const uk_study *s, const uk_study_run_options *o, int *wait
     snprintf(script, sizeof script, "%s/job.sh", dir);
     snprintf(jobs, sizeof jobs, "%s/jobs", dir);
     snprintf(output, sizeof output, "--output=%s/%%A_%%a.out", dir);
-    buf_t list = {0}, arr = {0};
+    uk_text list = {0}, arr = {0};
     st = uk_fs_mkdirs(dir);
     if (st == UK_OK) st = write_script(out, script);
     if (st == UK_OK) st = array_list(todo, n_todo, &list);
-    if (st == UK_OK) st = buf_add(&arr, "--array=");
-    if (st == UK_OK) st = buf_add(&arr, list.s);
+    if (st == UK_OK) st = uk_text_add(&arr, "--array=%s", list.s);
     free(todo);
     if (st != UK_OK) {
         free(list.s);
