@@ -33,8 +33,9 @@ out=$tmp/out
 "$study" cases "$tmp/small.yaml" -o "$out" > /dev/null 2>&1
 check '[ $? -eq 0 ] && [ "$(cat "$out/cases.list" | tr "\n" " ")" = "0.5 1.0 " ]' "cases: the two cases' folder"
 # valgrind when there is one: an empty status file was read as an uninitialised line
+# (not on a sanitizer build, which valgrind cannot run and which checks memory itself)
 vg=""
-command -v valgrind > /dev/null && vg="valgrind -q --error-exitcode=9"
+command -v valgrind > /dev/null && ! ldd "$study" | grep -q libasan && vg="valgrind -q --error-exitcode=9"
 : > "$out/cases/0.5/status"
 $vg "$study" status "$out" > "$tmp/status" 2> "$tmp/err"
 rc=$?
