@@ -62,6 +62,16 @@ static uk_study *study_of(const char *text)
     return s;
 }
 
+/* Every case of s made and checked without a failure (the report shown if one failed). */
+static void cases_all_pass(uk_study *s)
+{
+    char *report = NULL;
+    size_t n_failed = 9;
+    assert_int_equal(uk_study_make_cases(s, &report, &n_failed), UK_OK);
+    if (n_failed) fail_msg("%zu cases failed: %s", n_failed, report);
+    assert_null(report);
+}
+
 /* Case i's scene, loaded by the scene reader. */
 static uk_scene *scene_of(uk_study *s, size_t i)
 {
@@ -106,11 +116,7 @@ static void test_product_and_names(void **state)
                            "      values: [0.5, 1.5, 2.5]\n");
     if (!s) fail_msg("%s", uk_error_message());
     assert_int_equal(uk_study_n_cases(s), 6);
-    char *report = NULL;
-    size_t n_failed = 9;
-    assert_int_equal(uk_study_make_cases(s, &report, &n_failed), UK_OK);
-    assert_int_equal(n_failed, 0);
-    assert_null(report);
+    cases_all_pass(s);
     assert_string_equal(uk_study_case_at(s, 0)->name, "1.0_0.5");
     assert_string_equal(uk_study_case_at(s, 1)->name, "1.0_1.5");
     assert_string_equal(uk_study_case_at(s, 5)->name, "2.0_2.5");
@@ -153,10 +159,7 @@ static void test_zip_mapping_null_pattern(void **state)
                            "      values: [~, {type: plate, particle_radius: 0.2, density: 800.0, rim_gap: 0.1}]\n");
     if (!s) fail_msg("%s", uk_error_message());
     assert_int_equal(uk_study_n_cases(s), 4);
-    char *report = NULL;
-    size_t n_failed = 0;
-    assert_int_equal(uk_study_make_cases(s, &report, &n_failed), UK_OK);
-    if (n_failed) fail_msg("%s", report);
+    cases_all_pass(s);
     assert_string_equal(uk_study_case_at(s, 0)->name, "record1-small-none");
     assert_string_equal(uk_study_case_at(s, 3)->name, "record1-big-roof2"); /* a mapping: axis name and number */
     uk_scene *sc = scene_of(s, 0);
